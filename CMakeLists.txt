@@ -1,0 +1,83 @@
+cmake_minimum_required(VERSION 3.16)
+project(vkc VERSION 0.1.0
+        DESCRIPTION "Virtual Kinematic Chain planning for coordinated mobile manipulation (header-only)"
+        LANGUAGES CXX)
+
+# Tests, tutorials, benchmarks and docs are on by default only when vkc is the top-level project.
+if(CMAKE_CURRENT_SOURCE_DIR STREQUAL CMAKE_SOURCE_DIR)
+  set(VKC_TOP_LEVEL ON)
+else()
+  set(VKC_TOP_LEVEL OFF)
+endif()
+option(VKC_BUILD_TESTS "Build the Catch2 test suite" ${VKC_TOP_LEVEL})
+option(VKC_BUILD_TUTORIALS "Build the tutorials" ${VKC_TOP_LEVEL})
+option(VKC_BUILD_BENCHMARKS "Build the Google Benchmark programs" ${VKC_TOP_LEVEL})
+option(VKC_BUILD_DOCS "Add the 'docs' target (Doxygen, warnings are errors)" ${VKC_TOP_LEVEL})
+option(VKC_SANITIZE "Build tests/tutorials with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(fcl 0.7 REQUIRED)
+find_package(urdfdom REQUIRED)
+
+include(GNUInstallDirs)
+
+add_library(vkc INTERFACE)
+add_library(vkc::vkc ALIAS vkc)
+target_compile_features(vkc INTERFACE cxx_std_17)
+target_include_directories(vkc INTERFACE
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(vkc INTERFACE Eigen3::Eigen fcl urdfdom::urdfdom_model)
+
+# Where the shipped robot/object/scene models live, for tutorials and tests in the build tree.
+set(VKC_SOURCE_MODELS_DIR "${CMAKE_CURRENT_SOURCE_DIR}/models")
+
+# ---------------------------------------------------------------- install + package config
+include(CMakePackageConfigHelpers)
+install(DIRECTORY include/vkc DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY models/ DESTINATION ${CMAKE_INSTALL_DATADIR}/vkc/models)
+install(TARGETS vkc EXPORT vkcTargets)
+install(EXPORT vkcTargets NAMESPACE vkc:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/vkc)
+configure_package_config_file(cmake/vkcConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/vkcConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/vkc
+  PATH_VARS CMAKE_INSTALL_DATADIR)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/vkcConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion ARCH_INDEPENDENT)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/vkcConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/vkcConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/vkc)
+
+# ---------------------------------------------------------------- developer targets
+# Flags shared by everything vkc builds itself (never imposed on users of vkc::vkc).
+add_library(vkc_dev_flags INTERFACE)
+target_compile_options(vkc_dev_flags INTERFACE -Wall -Wextra -Wpedantic)
+target_compile_definitions(vkc_dev_flags INTERFACE VKC_MODELS_DIR="${VKC_SOURCE_MODELS_DIR}")
+if(VKC_SANITIZE)
+  target_compile_options(vkc_dev_flags INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  target_link_options(vkc_dev_flags INTERFACE -fsanitize=address,undefined)
+endif()
+
+if(VKC_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(VKC_BUILD_TUTORIALS)
+  add_subdirectory(tutorials)
+endif()
+if(VKC_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()
+if(VKC_BUILD_DOCS)
+  find_package(Doxygen REQUIRED dot)
+  add_custom_target(docs
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_CURRENT_BINARY_DIR}/docs
+    COMMAND ${CMAKE_COMMAND} -E env VKC_DOCS_OUT=${CMAKE_CURRENT_BINARY_DIR}/docs
+            ${DOXYGEN_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/Doxyfile
+    WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
+    COMMENT "Doxygen API docs (warnings fail the build) -> ${CMAKE_CURRENT_BINARY_DIR}/docs/html"
+    VERBATIM)
+endif()

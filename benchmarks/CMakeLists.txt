@@ -1,0 +1,19 @@
+# Every benchmarks/bench_<module>.cpp is a Google Benchmark program.
+find_package(benchmark REQUIRED)
+find_package(orocos_kdl QUIET)
+find_package(kdl_parser QUIET)
+file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp)
+foreach(source IN LISTS sources)
+  get_filename_component(stem ${source} NAME_WE)
+  add_executable(${stem} ${source})
+  target_link_libraries(${stem} PRIVATE vkc::vkc vkc_dev_flags benchmark::benchmark)
+  target_compile_options(${stem} PRIVATE -march=native)
+endforeach()
+# KDL is the speed reference for the kinematics benchmark. The prebuilt KDL was compiled without
+# -march=native; with AVX Eigen would align its fixed-size members to 32 bytes and disagree with
+# KDL's objects, so this one program pins Eigen's alignment to 16 bytes. Users never pay for this.
+if(TARGET bench_kinematics)
+  target_include_directories(bench_kinematics PRIVATE ${orocos_kdl_INCLUDE_DIRS} ${kdl_parser_INCLUDE_DIRS})
+  target_link_libraries(bench_kinematics PRIVATE ${orocos_kdl_LIBRARIES} ${kdl_parser_LIBRARIES})
+  target_compile_definitions(bench_kinematics PRIVATE EIGEN_MAX_ALIGN_BYTES=16)
+endif()

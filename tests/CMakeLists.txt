@@ -1,0 +1,32 @@
+# One test executable per module: tests/<module>/*.cpp -> test_<module>.
+# Catch2's main is compiled once and shared, because header-only templates compile slowly.
+find_package(Catch2 2 REQUIRED)
+include(Catch)
+
+add_library(vkc_catch_main OBJECT catch_main.cpp)
+target_link_libraries(vkc_catch_main PUBLIC Catch2::Catch2 vkc_dev_flags)
+
+find_package(orocos_kdl QUIET)
+find_package(kdl_parser QUIET)
+
+set(VKC_TEST_MODULES core model kinematics graph collision optim search models planning)
+foreach(module IN LISTS VKC_TEST_MODULES)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*.cpp)
+  if(NOT sources)
+    continue()
+  endif()
+  add_executable(test_${module} ${sources} $<TARGET_OBJECTS:vkc_catch_main>)
+  target_link_libraries(test_${module} PRIVATE vkc::vkc vkc_dev_flags Catch2::Catch2)
+  target_compile_definitions(test_${module} PRIVATE VKC_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  # catch_discover_tests would run every binary at build time; one CTest entry per module is enough.
+  add_test(NAME ${module} COMMAND test_${module} --order decl)
+endforeach()
+
+# KDL is a test oracle only (FK and Jacobians).
+if(TARGET test_kinematics)
+  if(NOT orocos_kdl_FOUND OR NOT kdl_parser_FOUND)
+    message(FATAL_ERROR "The kinematics tests need KDL as an oracle: install liborocos-kdl-dev libkdl-parser-dev")
+  endif()
+  target_include_directories(test_kinematics PRIVATE ${orocos_kdl_INCLUDE_DIRS} ${kdl_parser_INCLUDE_DIRS})
+  target_link_libraries(test_kinematics PRIVATE ${orocos_kdl_LIBRARIES} ${kdl_parser_LIBRARIES})
+endif()
