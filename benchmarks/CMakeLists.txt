@@ -1,7 +1,6 @@
 # Every benchmarks/bench_<module>.cpp is a Google Benchmark program.
 find_package(benchmark REQUIRED)
-find_package(orocos_kdl QUIET)
-find_package(kdl_parser QUIET)
+include(${PROJECT_SOURCE_DIR}/cmake/VkcKdl.cmake)
 file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp)
 foreach(source IN LISTS sources)
   get_filename_component(stem ${source} NAME_WE)
@@ -13,7 +12,9 @@ endforeach()
 # -march=native; with AVX Eigen would align its fixed-size members to 32 bytes and disagree with
 # KDL's objects, so this one program pins Eigen's alignment to 16 bytes. Users never pay for this.
 if(TARGET bench_kinematics)
-  target_include_directories(bench_kinematics PRIVATE ${orocos_kdl_INCLUDE_DIRS} ${kdl_parser_INCLUDE_DIRS})
-  target_link_libraries(bench_kinematics PRIVATE ${orocos_kdl_LIBRARIES} ${kdl_parser_LIBRARIES})
+  if(NOT VKC_KDL_FOUND)
+    message(FATAL_ERROR "bench_kinematics needs KDL as the speed reference: install liborocos-kdl-dev libkdl-parser-dev")
+  endif()
+  target_link_libraries(bench_kinematics PRIVATE vkc_kdl_oracle)
   target_compile_definitions(bench_kinematics PRIVATE EIGEN_MAX_ALIGN_BYTES=16)
 endif()

@@ -6,8 +6,7 @@ include(Catch)
 add_library(vkc_catch_main OBJECT catch_main.cpp)
 target_link_libraries(vkc_catch_main PUBLIC Catch2::Catch2 vkc_dev_flags)
 
-find_package(orocos_kdl QUIET)
-find_package(kdl_parser QUIET)
+include(${PROJECT_SOURCE_DIR}/cmake/VkcKdl.cmake)
 
 set(VKC_TEST_MODULES core model kinematics graph collision optim search models planning)
 foreach(module IN LISTS VKC_TEST_MODULES)
@@ -24,9 +23,8 @@ endforeach()
 
 # KDL is a test oracle only (FK and Jacobians).
 if(TARGET test_kinematics)
-  if(NOT orocos_kdl_FOUND OR NOT kdl_parser_FOUND)
+  if(NOT VKC_KDL_FOUND)
     message(FATAL_ERROR "The kinematics tests need KDL as an oracle: install liborocos-kdl-dev libkdl-parser-dev")
   endif()
-  target_include_directories(test_kinematics PRIVATE ${orocos_kdl_INCLUDE_DIRS} ${kdl_parser_INCLUDE_DIRS})
-  target_link_libraries(test_kinematics PRIVATE ${orocos_kdl_LIBRARIES} ${kdl_parser_LIBRARIES})
+  target_link_libraries(test_kinematics PRIVATE vkc_kdl_oracle)
 endif()

@@ -5,3 +5,12 @@ foreach(source IN LISTS sources)
   add_executable(tutorial_${stem} ${source})
   target_link_libraries(tutorial_${stem} PRIVATE vkc::vkc vkc_dev_flags)
 endforeach()
+
+# Each tutorial also runs as a test, writing into the build tree.
+if(VKC_BUILD_TESTS)
+  foreach(source IN LISTS sources)
+    get_filename_component(stem ${source} NAME_WE)
+    add_test(NAME tutorial_${stem}
+             COMMAND tutorial_${stem} ${CMAKE_CURRENT_BINARY_DIR}/output/${stem})
+  endforeach()
+endif()

@@ -1,0 +1,106 @@
+#!/usr/bin/env bash
+# vkc quick start: install what is missing (Debian 12 packages), configure, build, and then
+#   demo              run the main demo, writing its results and pictures to vkc_output/
+#   test              run the whole test suite: every Catch2 test and tutorial via CTest, the Doxygen docs
+#                     with zero warnings, and a downstream project built against the installed package
+#   test --sanitize   the Catch2 tests once more, built with AddressSanitizer + UndefinedBehaviorSanitizer
+# Idempotent; run as root or as a user with sudo. Every step names itself; the first failing one stops the
+# script with a non-zero exit code and its name.
+set -euo pipefail
+
+here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+mode=${1:-}
+sanitize=0
+[ "${2:-}" = "--sanitize" ] && sanitize=1
+jobs=${VKC_JOBS:-$(nproc)}
+
+step() {  # step NAME COMMAND...: run, and on failure say which step failed
+  local name=$1; shift
+  echo "==> vkc: ${name}"
+  local start=$SECONDS
+  local rc=0
+  "$@" || rc=$?
+  if [ $rc -ne 0 ]; then
+    echo "vkc: step '${name}' FAILED (exit ${rc})" >&2
+    exit 1
+  fi
+  echo "    (${name}: $((SECONDS - start)) s)"
+}
+
+packages=(build-essential cmake pkg-config libeigen3-dev libfcl-dev libccd-dev liburdfdom-dev catch2 doxygen
+          graphviz liborocos-kdl-dev libkdl-parser-dev libbenchmark-dev)
+
+install_packages() {
+  local missing=()
+  for p in "${packages[@]}"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  done
+  if [ ${#missing[@]} -eq 0 ]; then
+    echo "    all ${#packages[@]} Debian packages present"
+    return 0
+  fi
+  echo "    installing: ${missing[*]}"
+  local sudo=()
+  if [ "$(id -u)" -ne 0 ]; then
+    command -v sudo >/dev/null || { echo "not root and no sudo: cannot install ${missing[*]}" >&2; return 1; }
+    sudo=(sudo)
+  fi
+  "${sudo[@]}" env DEBIAN_FRONTEND=noninteractive apt-get update -qq &&
+    "${sudo[@]}" env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${missing[@]}"
+}
+
+configure() {  # configure BUILD_DIR EXTRA_ARGS...
+  local dir=$1; shift
+  cmake -S "$here" -B "$dir" -DCMAKE_INSTALL_PREFIX="$dir/install" "$@" >"$dir.configure.log" 2>&1 ||
+    { cat "$dir.configure.log" >&2; return 1; }
+}
+
+downstream_check() {
+  local build=$1
+  rm -rf "$build/install" "$build/downstream"
+  cmake --install "$build" --prefix "$build/install" >/dev/null &&
+    cmake -S "$here/tests/downstream" -B "$build/downstream" -DCMAKE_PREFIX_PATH="$build/install" \
+      -DCMAKE_BUILD_TYPE=Release >/dev/null &&
+    cmake --build "$build/downstream" -j "$jobs" &&
+    "$build/downstream/vkc_downstream"
+}
+
+case "$mode" in
+  demo)
+    build="$here/build/release"
+    mkdir -p "$build"
+    step "install Debian packages" install_packages
+    step "configure (Release)" configure "$build" -DCMAKE_BUILD_TYPE=Release -DVKC_BUILD_TESTS=OFF \
+      -DVKC_BUILD_BENCHMARKS=OFF -DVKC_BUILD_DOCS=OFF
+    demo=$(sed -n 's/^# *demo: *//p' "$here/tutorials/DEMO" | head -1)
+    step "build the demo (tutorial_${demo})" cmake --build "$build" --target "tutorial_${demo}" -j "$jobs"
+    out="$here/vkc_output/${demo}"
+    step "run the demo -> ${out}" "$build/tutorials/tutorial_${demo}" "$out"
+    echo "vkc: demo done; results and pictures are in ${out}"
+    ;;
+  test)
+    step "install Debian packages" install_packages
+    if [ $sanitize -eq 1 ]; then
+      build="$here/build/sanitize"
+      mkdir -p "$build"
+      step "configure (ASan + UBSan)" configure "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DVKC_SANITIZE=ON \
+        -DVKC_BUILD_TUTORIALS=OFF -DVKC_BUILD_BENCHMARKS=OFF -DVKC_BUILD_DOCS=OFF
+      step "build the tests (ASan + UBSan)" cmake --build "$build" -j "$jobs"
+      step "run the tests (ASan + UBSan)" env ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
+        UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 ctest --test-dir "$build" --output-on-failure
+    else
+      build="$here/build/release"
+      mkdir -p "$build"
+      step "configure (Release)" configure "$build" -DCMAKE_BUILD_TYPE=Release
+      step "build tests, tutorials and benchmarks" cmake --build "$build" -j "$jobs"
+      step "run the tests and tutorials (CTest)" ctest --test-dir "$build" --output-on-failure
+      step "build the API docs (Doxygen, zero warnings)" cmake --build "$build" --target docs
+      step "downstream find_package(vkc) project" downstream_check "$build"
+    fi
+    echo "vkc: all test steps passed"
+    ;;
+  *)
+    echo "usage: $0 demo | test [--sanitize]" >&2
+    exit 2
+    ;;
+esac
