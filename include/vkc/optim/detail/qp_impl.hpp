@@ -1,0 +1,244 @@
+/// @file
+/// @brief Internals of the ADMM QP solver: input validation, Ruiz equilibration, KKT assembly, polishing.
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/SparseCore>
+#include <Eigen/SparseCholesky>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace vkc::detail {
+
+using QpSpMat = Eigen::SparseMatrix<double, Eigen::ColMajor, int>;
+using QpTriplet = Eigen::Triplet<double, int>;
+
+/// Bounds with |b| >= this value are treated as infinite (as in OSQP).
+inline constexpr double kQpInf = 1e30;
+/// Scaling factors are kept within [kQpMinScaling, kQpMaxScaling].
+inline constexpr double kQpMinScaling = 1e-4;
+inline constexpr double kQpMaxScaling = 1e4;
+/// Rows with u - l below this (in scaled units) are treated as equality rows.
+inline constexpr double kQpEqTol = 1e-4;
+/// Guard against division by zero in relative residuals.
+inline constexpr double kQpDivTol = 1e-10;
+
+/// Row type: 0 inequality, 1 equality, -1 free (both bounds infinite).
+enum class QpRowType : int { Free = -1, Inequality = 0, Equality = 1 };
+
+/// Convert a bound to +-infinity when its magnitude reaches kQpInf.
+inline double qpNormalizeBound(double b) {
+  if (b >= kQpInf) return std::numeric_limits<double>::infinity();
+  if (b <= -kQpInf) return -std::numeric_limits<double>::infinity();
+  return b;
+}
+
+inline bool qpAllFinite(const QpSpMat& M) {
+  const double* v = M.valuePtr();
+  const Eigen::Index nnz = M.isCompressed() ? M.nonZeros() : M.data().size();
+  for (Eigen::Index k = 0; k < nnz; ++k)
+    if (!std::isfinite(v[k])) return false;
+  return true;
+}
+
+/// First non-finite entry of a sparse matrix as "(i,j) = v", or an empty string.
+inline std::string qpFirstNonFinite(const QpSpMat& M) {
+  for (int j = 0; j < M.outerSize(); ++j)
+    for (QpSpMat::InnerIterator it(M, j); it; ++it)
+      if (!std::isfinite(it.value())) {
+        std::ostringstream os;
+        os << "(" << it.row() << "," << it.col() << ") = " << it.value();
+        return os.str();
+      }
+  return {};
+}
+
+/// Validate the problem data; returns an empty string when valid, otherwise a reason naming the item.
+inline std::string qpValidateProblem(const QpSpMat& P, const Eigen::VectorXd& q, const QpSpMat& A,
+                                     const Eigen::VectorXd& l, const Eigen::VectorXd& u) {
+  std::ostringstream os;
+  const Eigen::Index n = q.size();
+  if (n < 1) return "q: expected at least one variable (size >= 1), got size 0";
+  if (P.rows() != n || P.cols() != n) {
+    os << "P: expected " << n << "x" << n << " (n = q.size()), got " << P.rows() << "x" << P.cols();
+    return os.str();
+  }
+  if (A.cols() != n) {
+    os << "A: expected " << n << " columns (n = q.size()), got " << A.cols();
+    return os.str();
+  }
+  const Eigen::Index m = A.rows();
+  if (l.size() != m) {
+    os << "l: expected size " << m << " (rows of A), got " << l.size();
+    return os.str();
+  }
+  if (u.size() != m) {
+    os << "u: expected size " << m << " (rows of A), got " << u.size();
+    return os.str();
+  }
+  for (Eigen::Index i = 0; i < n; ++i)
+    if (!std::isfinite(q[i])) {
+      os << "q[" << i << "]: expected a finite value, got " << q[i];
+      return os.str();
+    }
+  if (std::string bad = qpFirstNonFinite(P); !bad.empty()) return "P" + bad + ": expected finite entries";
+  if (std::string bad = qpFirstNonFinite(A); !bad.empty()) return "A" + bad + ": expected finite entries";
+  for (Eigen::Index i = 0; i < m; ++i) {
+    if (std::isnan(l[i])) {
+      os << "l[" << i << "]: expected a number or -infinity, got NaN";
+      return os.str();
+    }
+    if (std::isnan(u[i])) {
+      os << "u[" << i << "]: expected a number or +infinity, got NaN";
+      return os.str();
+    }
+    if (l[i] >= kQpInf) {
+      os << "l[" << i << "]: expected < +infinity, got " << l[i];
+      return os.str();
+    }
+    if (u[i] <= -kQpInf) {
+      os << "u[" << i << "]: expected > -infinity, got " << u[i];
+      return os.str();
+    }
+    if (l[i] > u[i]) {
+      os << "bounds of row " << i << ": expected l[" << i << "] <= u[" << i << "], got l = " << l[i]
+         << " > u = " << u[i];
+      return os.str();
+    }
+  }
+  // Symmetry: a matrix with strictly-lower entries must be symmetric; an upper-triangular one is taken as
+  // the upper triangle of a symmetric matrix.
+  bool has_lower = false;
+  double max_abs = 0.0;
+  for (int j = 0; j < P.outerSize(); ++j)
+    for (QpSpMat::InnerIterator it(P, j); it; ++it) {
+      if (it.row() > it.col() && it.value() != 0.0) has_lower = true;
+      max_abs = std::max(max_abs, std::abs(it.value()));
+    }
+  if (has_lower) {
+    const QpSpMat Pt = P.transpose();
+    const QpSpMat D = P - Pt;
+    const double tol = 1e-9 * std::max(1.0, max_abs);
+    for (int j = 0; j < D.outerSize(); ++j)
+      for (QpSpMat::InnerIterator it(D, j); it; ++it)
+        if (std::abs(it.value()) > tol) {
+          os << "P: expected a symmetric matrix (or only its upper triangle), got P(" << it.row() << ","
+             << it.col() << ") = " << P.coeff(it.row(), it.col()) << " but P(" << it.col() << "," << it.row()
+             << ") = " << P.coeff(it.col(), it.row());
+          return os.str();
+        }
+  }
+  return {};
+}
+
+/// Infinity-norm of each column of the symmetric matrix whose upper triangle is Pu.
+inline void qpSymColNorms(const QpSpMat& Pu, Eigen::VectorXd& norms) {
+  norms.setZero(Pu.cols());
+  for (int j = 0; j < Pu.outerSize(); ++j)
+    for (QpSpMat::InnerIterator it(Pu, j); it; ++it) {
+      const double a = std::abs(it.value());
+      norms[j] = std::max(norms[j], a);
+      norms[it.row()] = std::max(norms[it.row()], a);
+    }
+}
+
+/// Column and row infinity norms of A.
+inline void qpColRowNorms(const QpSpMat& A, Eigen::VectorXd& cols, Eigen::VectorXd& rows) {
+  cols.setZero(A.cols());
+  rows.setZero(A.rows());
+  for (int j = 0; j < A.outerSize(); ++j)
+    for (QpSpMat::InnerIterator it(A, j); it; ++it) {
+      const double a = std::abs(it.value());
+      cols[j] = std::max(cols[j], a);
+      rows[it.row()] = std::max(rows[it.row()], a);
+    }
+}
+
+inline double qpLimitScaling(double v) {
+  if (v < kQpMinScaling) return 1.0;
+  return std::min(v, kQpMaxScaling);
+}
+
+/// Scale Pu <- diag(d) Pu diag(d), A <- diag(e) A diag(d) in place.
+inline void qpScaleMatrices(QpSpMat& Pu, QpSpMat& A, const Eigen::VectorXd& d, const Eigen::VectorXd& e) {
+  for (int j = 0; j < Pu.outerSize(); ++j)
+    for (QpSpMat::InnerIterator it(Pu, j); it; ++it) it.valueRef() *= d[it.row()] * d[j];
+  for (int j = 0; j < A.outerSize(); ++j)
+    for (QpSpMat::InnerIterator it(A, j); it; ++it) it.valueRef() *= e[it.row()] * d[j];
+}
+
+/// Modified Ruiz equilibration of [[P, A'], [A, 0]] followed by cost scaling (OSQP's scheme).
+/// On return Pu, A, q are the scaled data and D, E, c the factors: P_s = c D P D, q_s = c D q, A_s = E A D.
+inline void qpRuizEquilibrate(QpSpMat& Pu, Eigen::VectorXd& q, QpSpMat& A, int passes, Eigen::VectorXd& D,
+                              Eigen::VectorXd& E, double& c) {
+  const Eigen::Index n = q.size(), m = A.rows();
+  D.setOnes(n);
+  E.setOnes(m);
+  c = 1.0;
+  Eigen::VectorXd dn(n), an(n), en(m), dtmp(n), etmp(m);
+  for (int pass = 0; pass < passes; ++pass) {
+    qpSymColNorms(Pu, dn);
+    qpColRowNorms(A, an, en);
+    for (Eigen::Index j = 0; j < n; ++j) dtmp[j] = 1.0 / std::sqrt(qpLimitScaling(std::max(dn[j], an[j])));
+    for (Eigen::Index i = 0; i < m; ++i) etmp[i] = 1.0 / std::sqrt(qpLimitScaling(en[i]));
+    qpScaleMatrices(Pu, A, dtmp, etmp);
+    q.array() *= dtmp.array();
+    D.array() *= dtmp.array();
+    E.array() *= etmp.array();
+    // Cost scaling.
+    qpSymColNorms(Pu, dn);
+    const double mean_p = n > 0 ? dn.mean() : 0.0;
+    const double q_norm = qpLimitScaling(q.size() ? q.lpNorm<Eigen::Infinity>() : 0.0);
+    const double ctmp = 1.0 / qpLimitScaling(std::max(mean_p, q_norm));
+    Pu *= ctmp;
+    q *= ctmp;
+    c *= ctmp;
+  }
+}
+
+/// Row types of the (scaled) bounds.
+inline void qpRowTypes(const Eigen::VectorXd& l, const Eigen::VectorXd& u, std::vector<QpRowType>& type) {
+  type.resize(static_cast<std::size_t>(l.size()));
+  for (Eigen::Index i = 0; i < l.size(); ++i) {
+    if (std::isinf(l[i]) && std::isinf(u[i]))
+      type[static_cast<std::size_t>(i)] = QpRowType::Free;
+    else if (u[i] - l[i] < kQpEqTol)
+      type[static_cast<std::size_t>(i)] = QpRowType::Equality;
+    else
+      type[static_cast<std::size_t>(i)] = QpRowType::Inequality;
+  }
+}
+
+/// Upper triangle of [[Pu + sigma I, A'], [A, -diag(rho_inv)]] with every diagonal entry present.
+inline void qpAssembleKkt(const QpSpMat& Pu, const QpSpMat& A, double sigma, const Eigen::VectorXd& rho_inv,
+                          QpSpMat& K) {
+  const int n = static_cast<int>(Pu.cols()), m = static_cast<int>(A.rows());
+  std::vector<QpTriplet> trip;
+  trip.reserve(static_cast<std::size_t>(Pu.nonZeros() + A.nonZeros() + n + m));
+  for (int j = 0; j < n; ++j) {
+    for (QpSpMat::InnerIterator it(Pu, j); it; ++it)
+      if (it.row() <= j) trip.emplace_back(static_cast<int>(it.row()), j, it.value());
+    trip.emplace_back(j, j, sigma);
+  }
+  for (int j = 0; j < n; ++j)
+    for (QpSpMat::InnerIterator it(A, j); it; ++it) trip.emplace_back(j, n + static_cast<int>(it.row()), it.value());
+  for (int i = 0; i < m; ++i) trip.emplace_back(n + i, n + i, -rho_inv[i]);
+  K.resize(n + m, n + m);
+  K.setFromTriplets(trip.begin(), trip.end());
+  K.makeCompressed();
+}
+
+/// True when two compressed sparse matrices have the same size and the same pattern.
+inline bool qpSamePattern(const QpSpMat& a, const QpSpMat& b) {
+  if (a.rows() != b.rows() || a.cols() != b.cols() || a.nonZeros() != b.nonZeros()) return false;
+  if (!a.isCompressed() || !b.isCompressed()) return false;
+  return std::equal(a.outerIndexPtr(), a.outerIndexPtr() + a.outerSize() + 1, b.outerIndexPtr()) &&
+         std::equal(a.innerIndexPtr(), a.innerIndexPtr() + a.nonZeros(), b.innerIndexPtr());
+}
+
+}  // namespace vkc::detail

@@ -1,0 +1,693 @@
+/// @file
+/// @brief A self-contained sparse convex QP solver (ADMM with a quasi-definite KKT system, after OSQP).
+///
+/// Solves
+/// \f[ \min_x \tfrac12 x^\top P x + q^\top x \quad \text{s.t.} \quad l \le A x \le u, \f]
+/// with \f$P \succeq 0\f$, by the ADMM iteration of Stellato et al. (OSQP, 2020): Ruiz equilibration, per-row
+/// penalty \f$\rho\f$, adaptive \f$\rho\f$, over-relaxation, warm start, infeasibility certificates and optional
+/// solution polishing. Only Eigen is used; the KKT matrix is factorized with Eigen::SimplicialLDLT and the symbolic
+/// analysis is reused while the sparsity pattern is unchanged.
+#pragma once
+
+#include "vkc/core/exceptions.hpp"
+#include "vkc/optim/detail/qp_impl.hpp"
+
+#include <Eigen/Core>
+#include <Eigen/SparseCholesky>
+#include <Eigen/SparseCore>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+namespace vkc {
+
+/// @brief Bounds whose magnitude reaches this value are infinite; `std::numeric_limits<double>::infinity()` works too.
+inline constexpr double kQpInfinity = detail::kQpInf;
+
+/// @brief Outcome of a QP solve.
+enum class QpStatus {
+  Solved,            ///< primal and dual residuals below the tolerances.
+  SolvedInaccurate,  ///< iteration limit reached with residuals within `inaccurate_factor` times the tolerances.
+  PrimalInfeasible,  ///< a primal infeasibility certificate was found (returned in QpResult::y).
+  DualInfeasible,    ///< a dual infeasibility certificate (unbounded direction) was found (in QpResult::x).
+  MaxIterations,     ///< iteration limit reached without convergence.
+  NonConvex,         ///< the KKT matrix has the wrong inertia: P is not positive semidefinite.
+  InvalidInput       ///< the data or the settings are malformed; QpResult::reason names the item.
+};
+
+/// @brief Human-readable name of a QP status.
+/// @param status the status.
+/// @return a static string such as "Solved".
+inline const char* toString(QpStatus status) {
+  switch (status) {
+    case QpStatus::Solved: return "Solved";
+    case QpStatus::SolvedInaccurate: return "SolvedInaccurate";
+    case QpStatus::PrimalInfeasible: return "PrimalInfeasible";
+    case QpStatus::DualInfeasible: return "DualInfeasible";
+    case QpStatus::MaxIterations: return "MaxIterations";
+    case QpStatus::NonConvex: return "NonConvex";
+    case QpStatus::InvalidInput: return "InvalidInput";
+  }
+  return "Unknown";
+}
+
+/// @brief Data of the QP \f$\min \tfrac12 x^\top P x + q^\top x\f$ s.t. \f$l \le Ax \le u\f$.
+///
+/// `P` may be given either as the full symmetric matrix or as its upper triangle only: if `P` stores any entry
+/// strictly below the diagonal it must be symmetric (checked to 1e-9 relative), and in both cases only the upper
+/// triangle is read. Bounds may be \f$\pm\infty\f$ (or \f$\pm\f$kQpInfinity); \f$l_i = u_i\f$ makes row i an equality.
+struct QpProblem {
+  Eigen::SparseMatrix<double> P;  ///< n x n positive semidefinite cost Hessian (upper triangle or full symmetric).
+  Eigen::VectorXd q;              ///< n linear cost coefficients; its size defines n.
+  Eigen::SparseMatrix<double> A;  ///< m x n constraint matrix (m may be 0).
+  Eigen::VectorXd l;              ///< m lower bounds (-infinity allowed).
+  Eigen::VectorXd u;              ///< m upper bounds (+infinity allowed).
+};
+
+/// @brief Settings of the ADMM QP solver; defaults follow OSQP.
+struct QpSettings {
+  double rho = 0.1;                    ///< initial ADMM step \f$\rho\f$ for inequality rows.
+  double sigma = 1e-6;                 ///< regularization \f$\sigma\f$ of the x-block.
+  double alpha = 1.6;                  ///< relaxation parameter, in (0, 2).
+  double eps_abs = 1e-3;               ///< absolute tolerance on the primal and dual residuals.
+  double eps_rel = 1e-3;               ///< relative tolerance on the primal and dual residuals.
+  double eps_prim_inf = 1e-4;          ///< tolerance of the primal infeasibility certificate.
+  double eps_dual_inf = 1e-4;          ///< tolerance of the dual infeasibility certificate.
+  int max_iter = 4000;                 ///< maximum number of ADMM iterations per solve.
+  int check_termination = 25;          ///< residuals and certificates are checked every this many iterations.
+  bool adaptive_rho = true;            ///< adapt \f$\rho\f$ from the ratio of the residuals.
+  int adaptive_rho_interval = 25;      ///< iterations between \f$\rho\f$ updates (multiple of check_termination is best).
+  double adaptive_rho_tolerance = 5.0; ///< a new \f$\rho\f$ is adopted only when it changes by more than this factor.
+  double rho_min = 1e-6;               ///< smallest \f$\rho\f$ (also used for free rows).
+  double rho_max = 1e6;                ///< largest \f$\rho\f$.
+  double rho_eq_factor = 1e3;          ///< equality rows use rho_eq_factor times \f$\rho\f$.
+  int scaling_iterations = 10;         ///< passes of Ruiz equilibration (0 disables scaling).
+  bool warm_start = true;              ///< start each solve from the previous solution (else from zero).
+  bool polish = false;                 ///< polish the solution by solving the KKT system on the guessed active set.
+  double polish_delta = 1e-6;          ///< regularization of the polishing KKT system.
+  int polish_refine_iter = 3;          ///< iterative-refinement steps of the polishing solve.
+  double inaccurate_factor = 10.0;     ///< SolvedInaccurate when residuals are within this factor of the tolerances.
+};
+
+/// @brief Result of a QP solve (all quantities in the original, unscaled units).
+struct QpResult {
+  QpStatus status = QpStatus::InvalidInput;  ///< outcome.
+  std::string reason;          ///< human-readable explanation of the status.
+  Eigen::VectorXd x;           ///< primal solution (or the normalized unbounded direction when DualInfeasible).
+  Eigen::VectorXd y;           ///< dual solution, y > 0 on active upper bounds (or the certificate when PrimalInfeasible).
+  int iterations = 0;          ///< ADMM iterations performed.
+  double primal_residual = std::numeric_limits<double>::infinity();  ///< \f$\|Ax - z\|_\infty\f$.
+  double dual_residual = std::numeric_limits<double>::infinity();    ///< \f$\|Px + q + A^\top y\|_\infty\f$.
+  double objective = std::numeric_limits<double>::quiet_NaN();       ///< \f$\tfrac12 x^\top P x + q^\top x\f$.
+  double rho = 0.0;            ///< final \f$\rho\f$ (scaled problem).
+  int factorizations = 0;      ///< numeric KKT factorizations performed during this solve.
+  bool polished = false;       ///< true when the polished solution was accepted.
+  double solve_time = 0.0;     ///< wall time of the solve in seconds.
+};
+
+/// @brief ADMM solver for sparse convex QPs, with warm start and cheap data updates.
+///
+/// Typical use: `setup()` once, then `solve()`; after `updateBounds()` / `updateLinearCost()` the factorization is
+/// reused; after `updateMatrices()` with an unchanged pattern only a numeric refactorization is done.
+/// No method throws on bad data: invalid input makes `solve()` return QpStatus::InvalidInput with the reason.
+class QpSolver {
+ public:
+  /// @brief Load a problem: validate, equilibrate, assemble and factorize the KKT matrix.
+  /// @param problem the QP data.
+  /// @param settings solver settings.
+  /// @return true on success; false when the input is invalid (see lastError(); solve() then returns InvalidInput).
+  bool setup(const QpProblem& problem, const QpSettings& settings = QpSettings()) {
+    settings_ = settings;
+    have_iterate_ = false;
+    warm_pending_ = false;
+    rho_ = settings.rho;
+    if (!validateSettings()) return false;
+    const std::string bad = detail::qpValidateProblem(problem.P, problem.q, problem.A, problem.l, problem.u);
+    if (!bad.empty()) return fail(bad);
+    n_ = problem.q.size();
+    m_ = problem.A.rows();
+    P_in_ = problem.P.triangularView<Eigen::Upper>();
+    P_in_.makeCompressed();
+    A_in_ = problem.A;
+    A_in_.makeCompressed();
+    q_in_ = problem.q;
+    l_in_ = problem.l.unaryExpr([](double b) { return detail::qpNormalizeBound(b); });
+    u_in_ = problem.u.unaryExpr([](double b) { return detail::qpNormalizeBound(b); });
+    valid_ = true;
+    error_.clear();
+    rebuild();
+    return true;
+  }
+
+  /// @brief Replace the bounds; keeps the factorization unless a row changes between equality and inequality.
+  /// @param l new lower bounds (size m).
+  /// @param u new upper bounds (size m).
+  /// @return true on success; false on invalid input (solve() then returns InvalidInput).
+  bool updateBounds(const Eigen::VectorXd& l, const Eigen::VectorXd& u) {
+    if (!ready()) return false;
+    std::string bad = detail::qpValidateProblem(P_in_, q_in_, A_in_, l, u);
+    if (!bad.empty()) return fail(bad);
+    l_in_ = l.unaryExpr([](double b) { return detail::qpNormalizeBound(b); });
+    u_in_ = u.unaryExpr([](double b) { return detail::qpNormalizeBound(b); });
+    l_ = E_.cwiseProduct(l_in_);
+    u_ = E_.cwiseProduct(u_in_);
+    std::vector<detail::QpRowType> old = type_;
+    detail::qpRowTypes(l_, u_, type_);
+    if (old != type_) {
+      setRhoVector();
+      updateKktRho();
+    }
+    return true;
+  }
+
+  /// @brief Replace the linear cost q (the scaling is kept).
+  /// @param q new linear cost (size n).
+  /// @return true on success; false on invalid input.
+  bool updateLinearCost(const Eigen::VectorXd& q) {
+    if (!ready()) return false;
+    if (q.size() != n_) return fail(detail::cat("q: expected size ", n_, ", got ", q.size()));
+    std::string bad = detail::qpValidateProblem(P_in_, q, A_in_, l_in_, u_in_);
+    if (!bad.empty()) return fail(bad);
+    q_in_ = q;
+    q_ = c_ * D_.cwiseProduct(q_in_);
+    return true;
+  }
+
+  /// @brief Replace P and A (same dimensions). With an unchanged sparsity pattern the symbolic analysis is reused.
+  ///
+  /// The problem is re-equilibrated; the current iterate is kept (in unscaled units) for warm starting.
+  /// @param P new cost Hessian (n x n, upper triangle or full symmetric).
+  /// @param A new constraint matrix (m x n).
+  /// @return true on success; false on invalid input.
+  bool updateMatrices(const Eigen::SparseMatrix<double>& P, const Eigen::SparseMatrix<double>& A) {
+    if (!ready()) return false;
+    if (A.rows() != m_) return fail(detail::cat("A: expected ", m_, " rows, got ", A.rows()));
+    std::string bad = detail::qpValidateProblem(P, q_in_, A, l_in_, u_in_);
+    if (!bad.empty()) return fail(bad);
+    Eigen::VectorXd xu, yu;
+    const bool had = have_iterate_;
+    if (had) {
+      xu = D_.cwiseProduct(x_);
+      yu = E_.cwiseProduct(y_) / c_;
+    }
+    P_in_ = P.triangularView<Eigen::Upper>();
+    P_in_.makeCompressed();
+    A_in_ = A;
+    A_in_.makeCompressed();
+    rebuild();
+    if (had) setIterate(xu, yu);
+    return true;
+  }
+
+  /// @brief Start the next solve from (x, y) instead of the previous solution (or zero).
+  /// @param x primal guess (size n).
+  /// @param y dual guess (size m).
+  /// @return true on success; false when the sizes are wrong or values non-finite (the guess is then ignored).
+  bool warmStart(const Eigen::VectorXd& x, const Eigen::VectorXd& y) {
+    if (!valid_) return false;
+    if (x.size() != n_ || y.size() != m_ || !x.allFinite() || !y.allFinite()) return false;
+    setIterate(x, y);
+    warm_pending_ = true;
+    return true;
+  }
+
+  /// @brief Run ADMM from the warm start (or the previous solution, or zero) until a termination criterion holds.
+  /// @return the result; never throws.
+  QpResult solve() {
+    const auto t0 = std::chrono::steady_clock::now();
+    QpResult res;
+    if (!valid_) {
+      res.status = QpStatus::InvalidInput;
+      res.reason = error_.empty() ? "solver not set up" : error_;
+      return res;
+    }
+    factorizations_in_solve_ = 0;
+    if (!factor_ok_) {
+      res.status = QpStatus::NonConvex;
+      res.reason = factor_error_;
+      return res;
+    }
+    if (!(warm_pending_ || (settings_.warm_start && have_iterate_))) {
+      x_.setZero(n_);
+      z_.setZero(m_);
+      y_.setZero(m_);
+    }
+    warm_pending_ = false;
+    have_iterate_ = true;
+
+    const double alpha = settings_.alpha, sigma = settings_.sigma;
+    Eigen::VectorXd rhs(n_ + m_), sol(n_ + m_), x_prev(n_), z_prev(m_), y_prev(m_), zt(m_), ztr(m_);
+    Residuals r;
+    QpStatus status = QpStatus::MaxIterations;
+    int iter = 0;
+    for (iter = 1; iter <= settings_.max_iter; ++iter) {
+      const bool check = (iter % settings_.check_termination == 0) || iter == settings_.max_iter;
+      x_prev = x_;
+      z_prev = z_;
+      if (check) y_prev = y_;
+      rhs.head(n_) = sigma * x_prev - q_;
+      rhs.tail(m_) = z_prev - rho_inv_.cwiseProduct(y_);
+      sol = ldlt_.solve(rhs);
+      // x-update with relaxation; z-tilde from nu.
+      zt = z_prev + rho_inv_.cwiseProduct(sol.tail(m_) - y_);
+      x_ = alpha * sol.head(n_) + (1.0 - alpha) * x_prev;
+      ztr = alpha * zt + (1.0 - alpha) * z_prev;
+      z_ = (ztr + rho_inv_.cwiseProduct(y_)).cwiseMax(l_).cwiseMin(u_);
+      y_ += rho_vec_.cwiseProduct(ztr - z_);
+
+      if (!check) continue;
+      r = residuals(x_, z_, y_);
+      if (r.prim <= r.eps_prim && r.dual <= r.eps_dual) {
+        status = QpStatus::Solved;
+        break;
+      }
+      if (m_ > 0 && primalInfeasible(y_ - y_prev)) {
+        status = QpStatus::PrimalInfeasible;
+        break;
+      }
+      if (dualInfeasible(x_ - x_prev)) {
+        status = QpStatus::DualInfeasible;
+        break;
+      }
+      if (settings_.adaptive_rho && iter % settings_.adaptive_rho_interval == 0 && iter < settings_.max_iter &&
+          m_ > 0) {
+        if (!adaptRho(r)) {
+          status = QpStatus::NonConvex;
+          break;
+        }
+      }
+    }
+    res.iterations = std::min(iter, settings_.max_iter);
+    res.rho = rho_;
+    res.status = status;
+    switch (status) {
+      case QpStatus::Solved:
+        res.reason = "primal and dual residuals below tolerance";
+        break;
+      case QpStatus::PrimalInfeasible:
+        res.reason = "primal infeasibility certificate found (y holds it)";
+        res.x = D_.cwiseProduct(x_);
+        res.y = cert_;
+        res.primal_residual = r.prim;
+        res.dual_residual = r.dual;
+        res.solve_time = secondsSince(t0);
+        res.factorizations = factorizations_in_solve_;
+        have_iterate_ = false;  // the iterates diverge; do not warm start from them
+        return res;
+      case QpStatus::DualInfeasible:
+        res.reason = "dual infeasibility certificate found: the objective is unbounded below along x";
+        res.x = cert_;
+        res.y = E_.cwiseProduct(y_) / c_;
+        res.primal_residual = r.prim;
+        res.dual_residual = r.dual;
+        res.solve_time = secondsSince(t0);
+        res.factorizations = factorizations_in_solve_;
+        have_iterate_ = false;
+        return res;
+      case QpStatus::NonConvex:
+        res.reason = factor_error_;
+        res.solve_time = secondsSince(t0);
+        res.factorizations = factorizations_in_solve_;
+        return res;
+      default:
+        if (r.prim <= settings_.inaccurate_factor * r.eps_prim && r.dual <= settings_.inaccurate_factor * r.eps_dual) {
+          res.status = QpStatus::SolvedInaccurate;
+          res.reason = detail::cat("iteration limit ", settings_.max_iter,
+                                   " reached; residuals within ", settings_.inaccurate_factor, "x the tolerances");
+        } else {
+          res.reason = detail::cat("iteration limit ", settings_.max_iter, " reached (primal residual ", r.prim,
+                                   ", dual residual ", r.dual, ")");
+        }
+        break;
+    }
+    res.primal_residual = r.prim;
+    res.dual_residual = r.dual;
+    Eigen::VectorXd xs = x_, ys = y_;
+    if (settings_.polish && (status == QpStatus::Solved || res.status == QpStatus::SolvedInaccurate)) {
+      Eigen::VectorXd xp, zp, yp;
+      Residuals rp;
+      if (polish(xp, zp, yp, rp) && rp.prim <= std::max(r.prim, 1e-3 * settings_.eps_abs) &&
+          rp.dual <= std::max(r.dual, 1e-3 * settings_.eps_abs)) {
+        xs = xp;
+        ys = yp;
+        x_ = xp;
+        z_ = zp;
+        y_ = yp;
+        res.primal_residual = rp.prim;
+        res.dual_residual = rp.dual;
+        res.polished = true;
+        if (res.status == QpStatus::SolvedInaccurate && rp.prim <= rp.eps_prim && rp.dual <= rp.eps_dual) {
+          res.status = QpStatus::Solved;
+          res.reason = "solved after polishing";
+        }
+      }
+    }
+    res.x = D_.cwiseProduct(xs);
+    res.y = E_.cwiseProduct(ys) / c_;
+    const Eigen::VectorXd Px = Pu_.selfadjointView<Eigen::Upper>() * xs;
+    res.objective = (0.5 * xs.dot(Px) + q_.dot(xs)) / c_;
+    res.factorizations = factorizations_in_solve_;
+    res.solve_time = secondsSince(t0);
+    return res;
+  }
+
+  /// @brief The reason of the last failed setup/update, or an empty string.
+  /// @return the message.
+  const std::string& lastError() const { return error_; }
+
+  /// @brief Number of variables n of the loaded problem.
+  /// @return n (0 before a successful setup).
+  Eigen::Index numVariables() const { return n_; }
+
+  /// @brief Number of constraint rows m of the loaded problem.
+  /// @return m.
+  Eigen::Index numConstraints() const { return m_; }
+
+  /// @brief Number of symbolic analyses (sparsity-pattern orderings) done since construction.
+  /// @return the count; it stays constant across updates that keep the KKT pattern.
+  int symbolicAnalyses() const { return symbolic_count_; }
+
+  /// @brief Total number of numeric KKT factorizations since construction.
+  /// @return the count.
+  int numericFactorizations() const { return numeric_count_; }
+
+ private:
+  using SpMat = detail::QpSpMat;
+  struct Residuals {
+    double prim = std::numeric_limits<double>::infinity();
+    double dual = std::numeric_limits<double>::infinity();
+    double eps_prim = 0.0, eps_dual = 0.0;
+    double prim_norm = 0.0, dual_norm = 0.0;  // normalizers (unscaled)
+  };
+
+  static double secondsSince(std::chrono::steady_clock::time_point t0) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+
+  bool ready() {
+    if (!valid_) {
+      if (error_.empty()) error_ = "solver not set up";
+      return false;
+    }
+    return true;
+  }
+
+  bool fail(const std::string& why) {
+    valid_ = false;
+    error_ = why;
+    return false;
+  }
+
+  bool validateSettings() {
+    const QpSettings& s = settings_;
+    auto bad = [&](const char* name, double v, const char* expected) {
+      return fail(detail::cat("settings.", name, ": expected ", expected, ", got ", v));
+    };
+    if (!(s.rho > 0) || !std::isfinite(s.rho)) return bad("rho", s.rho, "a finite value > 0");
+    if (!(s.sigma > 0) || !std::isfinite(s.sigma)) return bad("sigma", s.sigma, "a finite value > 0");
+    if (!(s.alpha > 0 && s.alpha < 2)) return bad("alpha", s.alpha, "a value in (0, 2)");
+    if (!(s.eps_abs >= 0)) return bad("eps_abs", s.eps_abs, ">= 0");
+    if (!(s.eps_rel >= 0)) return bad("eps_rel", s.eps_rel, ">= 0");
+    if (s.eps_abs == 0 && s.eps_rel == 0) return bad("eps_abs", s.eps_abs, "eps_abs or eps_rel > 0");
+    if (!(s.eps_prim_inf > 0)) return bad("eps_prim_inf", s.eps_prim_inf, "> 0");
+    if (!(s.eps_dual_inf > 0)) return bad("eps_dual_inf", s.eps_dual_inf, "> 0");
+    if (s.max_iter < 1) return bad("max_iter", s.max_iter, ">= 1");
+    if (s.check_termination < 1) return bad("check_termination", s.check_termination, ">= 1");
+    if (s.adaptive_rho_interval < 1) return bad("adaptive_rho_interval", s.adaptive_rho_interval, ">= 1");
+    if (!(s.adaptive_rho_tolerance >= 1)) return bad("adaptive_rho_tolerance", s.adaptive_rho_tolerance, ">= 1");
+    if (!(s.rho_min > 0 && s.rho_min <= s.rho_max)) return bad("rho_min", s.rho_min, "0 < rho_min <= rho_max");
+    if (!(s.rho_eq_factor >= 1)) return bad("rho_eq_factor", s.rho_eq_factor, ">= 1");
+    if (s.scaling_iterations < 0) return bad("scaling_iterations", s.scaling_iterations, ">= 0");
+    if (!(s.polish_delta > 0)) return bad("polish_delta", s.polish_delta, "> 0");
+    if (s.polish_refine_iter < 0) return bad("polish_refine_iter", s.polish_refine_iter, ">= 0");
+    if (!(s.inaccurate_factor >= 1)) return bad("inaccurate_factor", s.inaccurate_factor, ">= 1");
+    return true;
+  }
+
+  // Scale the stored unscaled data, assemble the KKT matrix and factorize it (symbolic analysis only when the
+  // pattern changed).
+  void rebuild() {
+    Pu_ = P_in_;
+    A_ = A_in_;
+    q_ = q_in_;
+    detail::qpRuizEquilibrate(Pu_, q_, A_, settings_.scaling_iterations, D_, E_, c_);
+    l_ = E_.cwiseProduct(l_in_);
+    u_ = E_.cwiseProduct(u_in_);
+    detail::qpRowTypes(l_, u_, type_);
+    setRhoVector();
+    SpMat K;
+    detail::qpAssembleKkt(Pu_, A_, settings_.sigma, rho_inv_, K);
+    const bool same = analyzed_ && detail::qpSamePattern(K, K_);
+    K_ = std::move(K);
+    rho_diag_pos_.resize(static_cast<std::size_t>(m_));
+    for (Eigen::Index i = 0; i < m_; ++i)
+      rho_diag_pos_[static_cast<std::size_t>(i)] = K_.outerIndexPtr()[n_ + i + 1] - 1;
+    if (!same) {
+      ldlt_.analyzePattern(K_);
+      analyzed_ = true;
+      ++symbolic_count_;
+    }
+    factorize();
+  }
+
+  void setRhoVector() {
+    rho_vec_.resize(m_);
+    for (Eigen::Index i = 0; i < m_; ++i) {
+      switch (type_[static_cast<std::size_t>(i)]) {
+        case detail::QpRowType::Free: rho_vec_[i] = settings_.rho_min; break;
+        case detail::QpRowType::Equality: rho_vec_[i] = std::min(settings_.rho_max, settings_.rho_eq_factor * rho_); break;
+        case detail::QpRowType::Inequality: rho_vec_[i] = rho_; break;
+      }
+    }
+    rho_inv_ = rho_vec_.cwiseInverse();
+  }
+
+  void updateKktRho() {
+    for (Eigen::Index i = 0; i < m_; ++i) K_.valuePtr()[rho_diag_pos_[static_cast<std::size_t>(i)]] = -rho_inv_[i];
+    factorize();
+  }
+
+  bool factorize() {
+    ldlt_.factorize(K_);
+    ++numeric_count_;
+    ++factorizations_in_solve_;
+    factor_ok_ = false;
+    if (ldlt_.info() != Eigen::Success) {
+      factor_error_ = "KKT factorization failed (zero pivot): P is probably not positive semidefinite";
+      return false;
+    }
+    const Eigen::VectorXd& d = ldlt_.vectorD();
+    Eigen::Index pos = 0;
+    for (Eigen::Index i = 0; i < d.size(); ++i)
+      if (d[i] > 0) ++pos;
+    if (pos != n_) {
+      factor_error_ = detail::cat("KKT matrix has ", pos, " positive pivots, expected n = ", n_,
+                                  ": P + sigma I is not positive definite (P is not positive semidefinite)");
+      return false;
+    }
+    factor_ok_ = true;
+    return true;
+  }
+
+  void setIterate(const Eigen::VectorXd& xu, const Eigen::VectorXd& yu) {
+    x_ = D_.cwiseInverse().cwiseProduct(xu);
+    y_ = c_ * E_.cwiseInverse().cwiseProduct(yu);
+    z_ = (A_ * x_).cwiseMax(l_).cwiseMin(u_);
+    have_iterate_ = true;
+  }
+
+  Residuals residuals(const Eigen::VectorXd& x, const Eigen::VectorXd& z, const Eigen::VectorXd& y) const {
+    Residuals r;
+    const Eigen::VectorXd Einv = E_.cwiseInverse(), Dinv = D_.cwiseInverse();
+    if (m_ > 0) {
+      const Eigen::VectorXd Ax = A_ * x;
+      r.prim = Einv.cwiseProduct(Ax - z).lpNorm<Eigen::Infinity>();
+      r.prim_norm = std::max(Einv.cwiseProduct(Ax).lpNorm<Eigen::Infinity>(), Einv.cwiseProduct(z).lpNorm<Eigen::Infinity>());
+    } else {
+      r.prim = 0.0;
+    }
+    const Eigen::VectorXd Px = Pu_.selfadjointView<Eigen::Upper>() * x;
+    Eigen::VectorXd Aty = Eigen::VectorXd::Zero(n_);
+    if (m_ > 0) Aty = A_.transpose() * y;
+    const double cinv = 1.0 / c_;
+    r.dual = cinv * Dinv.cwiseProduct(Px + q_ + Aty).lpNorm<Eigen::Infinity>();
+    r.dual_norm = cinv * std::max({Dinv.cwiseProduct(Px).lpNorm<Eigen::Infinity>(),
+                                   Dinv.cwiseProduct(Aty).lpNorm<Eigen::Infinity>(),
+                                   Dinv.cwiseProduct(q_).lpNorm<Eigen::Infinity>()});
+    r.eps_prim = settings_.eps_abs + settings_.eps_rel * r.prim_norm;
+    r.eps_dual = settings_.eps_abs + settings_.eps_rel * r.dual_norm;
+    return r;
+  }
+
+  // Primal infeasibility: A' dy = 0 and u' max(dy, 0) + l' min(dy, 0) < 0 (dy projected on the bounds' polar cone).
+  bool primalInfeasible(Eigen::VectorXd dy) {
+    for (Eigen::Index i = 0; i < m_; ++i) {
+      const bool inf_u = std::isinf(u_[i]), inf_l = std::isinf(l_[i]);
+      if (inf_u && inf_l) dy[i] = 0.0;
+      else if (inf_u) dy[i] = std::min(dy[i], 0.0);
+      else if (inf_l) dy[i] = std::max(dy[i], 0.0);
+    }
+    const Eigen::VectorXd dyu = E_.cwiseProduct(dy);
+    const double norm = dyu.lpNorm<Eigen::Infinity>();
+    if (norm <= detail::kQpDivTol) return false;
+    double support = 0.0;
+    for (Eigen::Index i = 0; i < m_; ++i) {
+      if (dy[i] > 0) support += u_[i] * dy[i];
+      else if (dy[i] < 0) support += l_[i] * dy[i];
+    }
+    const double eps = settings_.eps_prim_inf;
+    if (!(support < -eps * norm)) return false;
+    const Eigen::VectorXd Atdy = D_.cwiseInverse().cwiseProduct(A_.transpose() * dy);
+    if (Atdy.lpNorm<Eigen::Infinity>() >= eps * norm) return false;
+    cert_ = dyu / norm;
+    return true;
+  }
+
+  // Dual infeasibility: P dx = 0, q' dx < 0, A dx in the recession cone of [l, u].
+  bool dualInfeasible(const Eigen::VectorXd& dx) {
+    const Eigen::VectorXd dxu = D_.cwiseProduct(dx);
+    const double norm = dxu.lpNorm<Eigen::Infinity>();
+    if (norm <= detail::kQpDivTol) return false;
+    const double eps = settings_.eps_dual_inf;
+    if (!(q_.dot(dx) / c_ < -eps * norm)) return false;
+    const Eigen::VectorXd Pdx = Pu_.selfadjointView<Eigen::Upper>() * dx;
+    if (D_.cwiseInverse().cwiseProduct(Pdx).lpNorm<Eigen::Infinity>() / c_ >= eps * norm) return false;
+    if (m_ > 0) {
+      const Eigen::VectorXd Adx = E_.cwiseInverse().cwiseProduct(A_ * dx);
+      for (Eigen::Index i = 0; i < m_; ++i) {
+        if (!std::isinf(u_[i]) && Adx[i] > eps * norm) return false;
+        if (!std::isinf(l_[i]) && Adx[i] < -eps * norm) return false;
+      }
+    }
+    cert_ = dxu / norm;
+    return true;
+  }
+
+  // rho <- rho sqrt(relative primal residual / relative dual residual), in the scaled problem.
+  bool adaptRho(const Residuals&) {
+    const Eigen::VectorXd Ax = A_ * x_;
+    const Eigen::VectorXd Px = Pu_.selfadjointView<Eigen::Upper>() * x_;
+    const Eigen::VectorXd Aty = A_.transpose() * y_;
+    const double prim = (Ax - z_).lpNorm<Eigen::Infinity>() /
+                        (std::max(Ax.lpNorm<Eigen::Infinity>(), z_.lpNorm<Eigen::Infinity>()) + detail::kQpDivTol);
+    const double dual = (Px + q_ + Aty).lpNorm<Eigen::Infinity>() /
+                        (std::max({Px.lpNorm<Eigen::Infinity>(), Aty.lpNorm<Eigen::Infinity>(),
+                                   q_.lpNorm<Eigen::Infinity>()}) + detail::kQpDivTol);
+    double rho_new = rho_ * std::sqrt(prim / (dual + detail::kQpDivTol));
+    rho_new = std::clamp(rho_new, settings_.rho_min, settings_.rho_max);
+    if (!std::isfinite(rho_new)) return true;
+    if (rho_new > rho_ * settings_.adaptive_rho_tolerance || rho_new < rho_ / settings_.adaptive_rho_tolerance) {
+      rho_ = rho_new;
+      setRhoVector();
+      updateKktRho();
+      return factor_ok_;
+    }
+    return true;
+  }
+
+  // Solve the equality-constrained QP on the guessed active set (scaled space).
+  bool polish(Eigen::VectorXd& xp, Eigen::VectorXd& zp, Eigen::VectorXd& yp, Residuals& rp) {
+    std::vector<int> act_row(static_cast<std::size_t>(m_), -1);
+    std::vector<int> rows;
+    Eigen::VectorXd b_full(m_);
+    std::vector<int> side(static_cast<std::size_t>(m_), 0);  // -1 lower active, +1 upper active
+    for (Eigen::Index i = 0; i < m_; ++i) {
+      if (z_[i] - l_[i] < -y_[i]) {
+        side[static_cast<std::size_t>(i)] = -1;
+        b_full[i] = l_[i];
+      } else if (u_[i] - z_[i] < y_[i]) {
+        side[static_cast<std::size_t>(i)] = 1;
+        b_full[i] = u_[i];
+      } else {
+        continue;
+      }
+      if (!std::isfinite(b_full[i])) {
+        side[static_cast<std::size_t>(i)] = 0;
+        continue;
+      }
+      act_row[static_cast<std::size_t>(i)] = static_cast<int>(rows.size());
+      rows.push_back(static_cast<int>(i));
+    }
+    const int n = static_cast<int>(n_), ma = static_cast<int>(rows.size());
+    std::vector<detail::QpTriplet> ta;
+    for (int j = 0; j < A_.outerSize(); ++j)
+      for (SpMat::InnerIterator it(A_, j); it; ++it) {
+        const int r = act_row[static_cast<std::size_t>(it.row())];
+        if (r >= 0) ta.emplace_back(r, j, it.value());
+      }
+    SpMat Ared(ma, n);
+    Ared.setFromTriplets(ta.begin(), ta.end());
+    SpMat K;
+    detail::qpAssembleKkt(Pu_, Ared, settings_.polish_delta, Eigen::VectorXd::Constant(ma, settings_.polish_delta), K);
+    Eigen::SimplicialLDLT<SpMat, Eigen::Upper, Eigen::AMDOrdering<int>> ldlt(K);
+    if (ldlt.info() != Eigen::Success) return false;
+    Eigen::VectorXd rhs(n + ma);
+    rhs.head(n) = -q_;
+    for (int k = 0; k < ma; ++k) rhs[n + k] = b_full[rows[static_cast<std::size_t>(k)]];
+    Eigen::VectorXd sol = ldlt.solve(rhs);
+    for (int it = 0; it < settings_.polish_refine_iter; ++it) {
+      Eigen::VectorXd Ks(n + ma);
+      Ks.head(n) = Pu_.selfadjointView<Eigen::Upper>() * sol.head(n) + Ared.transpose() * sol.tail(ma);
+      Ks.tail(ma) = Ared * sol.head(n);
+      sol += ldlt.solve(rhs - Ks);
+    }
+    if (!sol.allFinite()) return false;
+    xp = sol.head(n);
+    yp.setZero(m_);
+    const double ytol = 1e-7 * (1.0 + sol.tail(ma).lpNorm<Eigen::Infinity>());
+    for (int k = 0; k < ma; ++k) {
+      const int i = rows[static_cast<std::size_t>(k)];
+      const double yi = sol[n + k];
+      const bool eq = type_[static_cast<std::size_t>(i)] == detail::QpRowType::Equality;
+      if (!eq && side[static_cast<std::size_t>(i)] < 0 && yi > ytol) return false;
+      if (!eq && side[static_cast<std::size_t>(i)] > 0 && yi < -ytol) return false;
+      yp[i] = yi;
+    }
+    zp = (A_ * xp).cwiseMax(l_).cwiseMin(u_);
+    rp = residuals(xp, zp, yp);
+    return true;
+  }
+
+  QpSettings settings_;
+  bool valid_ = false;
+  std::string error_;
+  Eigen::Index n_ = 0, m_ = 0;
+  SpMat P_in_, A_in_;                          // unscaled data (P upper triangle)
+  Eigen::VectorXd q_in_, l_in_, u_in_;
+  SpMat Pu_, A_;                               // scaled data
+  Eigen::VectorXd q_, l_, u_;
+  Eigen::VectorXd D_, E_;
+  double c_ = 1.0;
+  std::vector<detail::QpRowType> type_;
+  double rho_ = 0.1;
+  Eigen::VectorXd rho_vec_, rho_inv_;
+  SpMat K_;
+  std::vector<int> rho_diag_pos_;
+  Eigen::SimplicialLDLT<SpMat, Eigen::Upper, Eigen::AMDOrdering<int>> ldlt_;
+  bool analyzed_ = false, factor_ok_ = false;
+  std::string factor_error_;
+  int symbolic_count_ = 0, numeric_count_ = 0, factorizations_in_solve_ = 0;
+  Eigen::VectorXd x_, z_, y_, cert_;
+  bool have_iterate_ = false, warm_pending_ = false;
+};
+
+/// @brief Solve one QP from a cold start.
+/// @param problem the QP data.
+/// @param settings solver settings.
+/// @return the result (status InvalidInput with a reason for malformed data; never throws).
+inline QpResult solveQp(const QpProblem& problem, const QpSettings& settings = QpSettings()) {
+  QpSolver solver;
+  if (!solver.setup(problem, settings)) {
+    QpResult res;
+    res.status = QpStatus::InvalidInput;
+    res.reason = solver.lastError();
+    return res;
+  }
+  return solver.solve();
+}
+
+}  // namespace vkc
