@@ -1,0 +1,298 @@
+/// @file
+/// @brief Generic A* (and Dijkstra) over an implicit graph with dense node indices.
+///
+/// The search module gives the planner an A*-based initial base path (Sec. IV-B of the paper, the
+/// "A*-based" initialization). This header knows nothing about grids: see occupancy_grid.hpp for the
+/// 2-D occupancy grid that feeds it.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "vkc/core/exceptions.hpp"
+
+namespace vkc {
+
+/// @brief Outcome of a graph search.
+enum class SearchStatus {
+  Found,           ///< An optimal path from start to goal was found (see SearchResult::path).
+  NoPath,          ///< Every node reachable from the start was expanded and the goal was not among them.
+  ExpansionLimit,  ///< SearchOptions::max_expansions nodes were expanded before the goal was reached.
+  InvalidInput     ///< The query or the graph broke the graph concept (reason says how); nothing was searched or the search was aborted.
+};
+
+/// @brief Human-readable name of a SearchStatus ("Found", "NoPath", ...).
+/// @param status the status to name.
+/// @return a static string naming the enumerator.
+inline const char* toString(SearchStatus status) {
+  switch (status) {
+    case SearchStatus::Found: return "Found";
+    case SearchStatus::NoPath: return "NoPath";
+    case SearchStatus::ExpansionLimit: return "ExpansionLimit";
+    case SearchStatus::InvalidInput: return "InvalidInput";
+  }
+  return "Unknown";
+}
+
+/// @brief Result of astar() / dijkstra().
+///
+/// `path` is non-empty only when `status == SearchStatus::Found`: a partial path is never returned.
+struct SearchResult {
+  SearchStatus status = SearchStatus::InvalidInput;  ///< What happened.
+  std::string reason;                                ///< Human-readable explanation (empty when Found).
+  std::vector<int> path;  ///< Node indices start..goal inclusive when Found (a single node when start == goal); else empty.
+  double cost = std::numeric_limits<double>::infinity();  ///< Sum of the edge costs along `path`; +inf unless Found.
+  std::size_t expanded = 0;  ///< Number of node expansions (a node re-expanded after reopening counts again).
+};
+
+/// @brief Limits for astar() / dijkstra().
+struct SearchOptions {
+  /// Stop with SearchStatus::ExpansionLimit after this many expansions; 0 means no limit (the search still
+  /// terminates: the graph is finite and costs are non-negative).
+  std::size_t max_expansions = 0;
+};
+
+class AStarWorkspace;
+
+/// @brief A* search from `start` to `goal` on an implicit graph, reusing `workspace` (declared here, defined
+/// below; see the definition for the graph concept, tie breaking and invalid input).
+/// @tparam Neighbours callable `void(int u, Visit&& visit)` calling `visit(v, cost)` per edge.
+/// @tparam Heuristic callable `double(int v)`, admissible.
+/// @param num_nodes number of nodes N (indices 0..N-1).
+/// @param start start node index.
+/// @param goal goal node index.
+/// @param neighbours edge enumerator.
+/// @param heuristic admissible cost-to-goal estimate.
+/// @param workspace memory reused between calls (grown as needed).
+/// @param options expansion limit.
+/// @return status, path (start..goal), cost and expansion count.
+template <typename Neighbours, typename Heuristic>
+SearchResult astar(int num_nodes, int start, int goal, Neighbours&& neighbours, Heuristic&& heuristic,
+                   AStarWorkspace& workspace, const SearchOptions& options = {});
+
+/// @brief Reusable memory for repeated searches on graphs of similar size (avoids re-allocation per query).
+///
+/// Entries are invalidated lazily with a generation counter, so a new query costs O(1) set-up rather than
+/// O(N). One workspace must not be used by two searches at the same time.
+class AStarWorkspace {
+ public:
+  /// @brief Construct an empty workspace; it grows on first use.
+  AStarWorkspace() = default;
+
+ private:
+  struct Entry {
+    double f;
+    double g;
+    int node;
+  };
+  template <typename N, typename H>
+  friend SearchResult astar(int, int, int, N&&, H&&, AStarWorkspace&, const SearchOptions&);
+
+  void prepare(int num_nodes) {
+    const auto n = static_cast<std::size_t>(num_nodes);
+    if (stamp_.size() < n) {
+      g_.resize(n);
+      parent_.resize(n);
+      closed_.resize(n);
+      stamp_.resize(n, 0u);
+    }
+    heap_.clear();
+    ++generation_;
+    if (generation_ == 0) {  // wrapped around: every stamp could collide, reset them all
+      std::fill(stamp_.begin(), stamp_.end(), 0u);
+      generation_ = 1;
+    }
+  }
+
+  std::vector<double> g_;
+  std::vector<int> parent_;
+  std::vector<std::uint8_t> closed_;
+  std::vector<std::uint32_t> stamp_;
+  std::vector<Entry> heap_;
+  std::uint32_t generation_ = 0;
+};
+
+/// @brief A* search from `start` to `goal` on an implicit graph, reusing `workspace`.
+///
+/// **Graph concept.** Nodes are the dense indices `0 .. num_nodes-1`. `neighbours(u, visit)` must call
+/// `visit(v, cost)` once for every edge `u -> v` (v an `int` in range, cost a finite `double >= 0`).
+/// `visit` is a generic callable, so `neighbours` is best written as a generic lambda
+/// `[&](int u, auto&& visit) { ... visit(v, c); ... }` (a `const std::function<void(int,double)>&`
+/// parameter works too, but is slower). `heuristic(v)` returns an estimate of the cost from v to the goal,
+/// finite and `>= 0`; it must be *admissible* (never above the true cost) for the result to be optimal.
+/// It need not be consistent: a closed node is reopened when a cheaper route to it is found, so with an
+/// admissible but inconsistent heuristic the result is still optimal (at the price of re-expansions);
+/// with a consistent one (Euclidean, octile, Manhattan on a grid) every node is expanded at most once.
+///
+/// **Algorithm.** Binary heap (std::push_heap / std::pop_heap) with lazy deletion, a closed set, and the
+/// goal test when a node is *popped*, not when it is generated (so the cost is optimal).
+///
+/// **Tie breaking (deterministic).** Among open entries the one popped first has the lower
+/// \f$ f = g + h \f$; on equal f the HIGHER g (deeper, closer to the goal); on equal g the LOWER node index.
+/// Edges are relaxed in the order `neighbours` reports them, and a node's parent only changes on a strict
+/// improvement, so the same query always returns the same path.
+///
+/// **Invalid input** (reported as SearchStatus::InvalidInput with a reason, never thrown, never a partial
+/// path): `num_nodes <= 0`, start or goal outside `[0, num_nodes)`, and — found during the search — a
+/// neighbour index out of range, a negative / NaN / infinite edge cost, a negative / NaN / infinite heuristic.
+///
+/// @tparam Neighbours callable `void(int u, Visit&& visit)` as described above.
+/// @tparam Heuristic callable `double(int v)`.
+/// @param num_nodes number of nodes N (indices 0..N-1).
+/// @param start start node index.
+/// @param goal goal node index.
+/// @param neighbours edge enumerator (see the graph concept above).
+/// @param heuristic admissible cost-to-goal estimate.
+/// @param workspace memory reused between calls (grown as needed).
+/// @param options expansion limit.
+/// @return status, path (start..goal), cost and expansion count.
+template <typename Neighbours, typename Heuristic>
+SearchResult astar(int num_nodes, int start, int goal, Neighbours&& neighbours, Heuristic&& heuristic,
+                   AStarWorkspace& workspace, const SearchOptions& options) {
+  using Entry = AStarWorkspace::Entry;
+  SearchResult result;
+  if (num_nodes <= 0) {
+    result.reason = detail::cat("astar: num_nodes must be positive, got ", num_nodes);
+    return result;
+  }
+  if (start < 0 || start >= num_nodes) {
+    result.reason = detail::cat("astar: start node ", start, " is outside [0, ", num_nodes, ")");
+    return result;
+  }
+  if (goal < 0 || goal >= num_nodes) {
+    result.reason = detail::cat("astar: goal node ", goal, " is outside [0, ", num_nodes, ")");
+    return result;
+  }
+
+  AStarWorkspace& ws = workspace;
+  ws.prepare(num_nodes);
+  const std::uint32_t gen = ws.generation_;
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+
+  // "a is popped after b": higher f, or equal f and lower g, or equal f and g and higher index.
+  const auto later = [](const Entry& a, const Entry& b) {
+    if (a.f != b.f) return a.f > b.f;
+    if (a.g != b.g) return a.g < b.g;
+    return a.node > b.node;
+  };
+  const auto touch = [&](int v) {
+    if (ws.stamp_[v] != gen) {
+      ws.stamp_[v] = gen;
+      ws.g_[v] = kInf;
+      ws.parent_[v] = -1;
+      ws.closed_[v] = 0;
+    }
+  };
+
+  const double h_start = heuristic(start);
+  if (!(h_start >= 0.0) || !std::isfinite(h_start)) {
+    result.reason = detail::cat("astar: heuristic(", start, ") = ", h_start, ", expected a finite value >= 0");
+    return result;
+  }
+  touch(start);
+  ws.g_[start] = 0.0;
+  ws.heap_.push_back(Entry{h_start, 0.0, start});
+
+  std::string error;  // set by the visitor on a broken graph; the search stops at the end of that expansion
+  int current = -1;
+  double current_g = 0.0;
+  const auto visit = [&](int v, double cost) {
+    if (!error.empty()) return;
+    if (v < 0 || v >= num_nodes) {
+      error = detail::cat("astar: neighbour ", v, " of node ", current, " is outside [0, ", num_nodes, ")");
+      return;
+    }
+    if (!(cost >= 0.0) || !std::isfinite(cost)) {
+      error = detail::cat("astar: edge ", current, " -> ", v, " has cost ", cost, ", expected a finite value >= 0");
+      return;
+    }
+    touch(v);
+    const double g_new = current_g + cost;
+    if (!(g_new < ws.g_[v])) return;  // only strict improvements change a parent: deterministic
+    const double h = heuristic(v);
+    if (!(h >= 0.0) || !std::isfinite(h)) {
+      error = detail::cat("astar: heuristic(", v, ") = ", h, ", expected a finite value >= 0");
+      return;
+    }
+    ws.g_[v] = g_new;
+    ws.parent_[v] = current;
+    ws.closed_[v] = 0;  // reopen (only happens with an inconsistent heuristic)
+    ws.heap_.push_back(Entry{g_new + h, g_new, v});
+    std::push_heap(ws.heap_.begin(), ws.heap_.end(), later);
+  };
+
+  while (!ws.heap_.empty()) {
+    std::pop_heap(ws.heap_.begin(), ws.heap_.end(), later);
+    const Entry top = ws.heap_.back();
+    ws.heap_.pop_back();
+    const int u = top.node;
+    if (ws.closed_[u] || top.g > ws.g_[u]) continue;  // stale entry (lazy deletion)
+
+    if (u == goal) {
+      result.status = SearchStatus::Found;
+      result.cost = ws.g_[u];
+      for (int v = goal; v != -1; v = ws.parent_[v]) {
+        result.path.push_back(v);
+        if (result.path.size() > static_cast<std::size_t>(num_nodes)) break;  // cannot happen; never loop forever
+      }
+      std::reverse(result.path.begin(), result.path.end());
+      return result;
+    }
+    if (options.max_expansions != 0 && result.expanded >= options.max_expansions) {
+      result.status = SearchStatus::ExpansionLimit;
+      result.reason = detail::cat("astar: expansion limit of ", options.max_expansions, " reached before the goal");
+      return result;
+    }
+    ws.closed_[u] = 1;
+    ++result.expanded;
+    current = u;
+    current_g = ws.g_[u];
+    neighbours(u, visit);
+    if (!error.empty()) {
+      result.status = SearchStatus::InvalidInput;
+      result.reason = error;
+      return result;
+    }
+  }
+  result.status = SearchStatus::NoPath;
+  result.reason = detail::cat("astar: goal node ", goal, " is not reachable from start node ", start, " (",
+                              result.expanded, " nodes expanded)");
+  return result;
+}
+
+/// @brief A* search from `start` to `goal` with a fresh workspace (see the overload taking an AStarWorkspace).
+/// @tparam Neighbours callable `void(int u, Visit&& visit)` calling `visit(v, cost)` per edge.
+/// @tparam Heuristic callable `double(int v)`, admissible.
+/// @param num_nodes number of nodes N (indices 0..N-1).
+/// @param start start node index.
+/// @param goal goal node index.
+/// @param neighbours edge enumerator.
+/// @param heuristic admissible cost-to-goal estimate.
+/// @param options expansion limit.
+/// @return status, path (start..goal), cost and expansion count.
+template <typename Neighbours, typename Heuristic>
+SearchResult astar(int num_nodes, int start, int goal, Neighbours&& neighbours, Heuristic&& heuristic,
+                   const SearchOptions& options = {}) {
+  AStarWorkspace workspace;
+  return astar(num_nodes, start, goal, neighbours, heuristic, workspace, options);
+}
+
+/// @brief Dijkstra's algorithm: astar() with the zero heuristic (same graph concept, same tie breaking).
+/// @tparam Neighbours callable `void(int u, Visit&& visit)` calling `visit(v, cost)` per edge.
+/// @param num_nodes number of nodes N (indices 0..N-1).
+/// @param start start node index.
+/// @param goal goal node index.
+/// @param neighbours edge enumerator.
+/// @param options expansion limit.
+/// @return status, path (start..goal), cost and expansion count.
+template <typename Neighbours>
+SearchResult dijkstra(int num_nodes, int start, int goal, Neighbours&& neighbours, const SearchOptions& options = {}) {
+  return astar(num_nodes, start, goal, neighbours, [](int) { return 0.0; }, options);
+}
+
+}  // namespace vkc
