@@ -1,0 +1,504 @@
+/// @file
+/// @brief CollisionScene: FCL objects for every link geometry and static obstacle, broad phase, signed-distance queries.
+#pragma once
+
+#include <fcl/fcl.h>
+
+#include <algorithm>
+#include <limits>
+#include <memory>
+#include <optional>
+#include <string>
+#include <tuple>
+#include <vector>
+
+#include "vkc/collision/allowed_collision_matrix.hpp"
+#include "vkc/collision/detail/fcl_narrowphase.hpp"
+#include "vkc/kinematics/forward_kinematics.hpp"
+#include "vkc/model/data.hpp"
+#include "vkc/model/model.hpp"
+
+namespace vkc {
+
+/// @brief One close or penetrating pair: a moving link against another moving link or a static obstacle.
+///
+/// Distances are signed (negative when penetrating, minus the penetration depth). The witness points satisfy
+/// \f$p_B - p_A = d\,n\f$: when separated they are the closest points, when penetrating the deepest points of A
+/// inside B and of B inside A. The normal is a unit vector pointing from A to B: moving B along +n (or A along
+/// -n) increases the distance.
+struct Contact {
+  int link_a = -1;    ///< index of the first link (always a moving link of the scene's model)
+  int link_b = -1;    ///< index of the second link for a link–link pair, else -1
+  int obstacle = -1;  ///< index of the static obstacle for a link–obstacle pair, else -1
+  int geom_a = -1;    ///< index of the geometry in link_a's collision list
+  int geom_b = -1;    ///< index of the geometry in link_b's collision list or in the obstacle's geometry list
+  std::string name_a; ///< name of link_a
+  std::string name_b; ///< name of link_b or of the obstacle
+  double distance = 0.0;                              ///< signed distance (m), negative when penetrating
+  Eigen::Vector3d point_a = Eigen::Vector3d::Zero();  ///< witness point on A (world)
+  Eigen::Vector3d point_b = Eigen::Vector3d::Zero();  ///< witness point on B (world)
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitX();  ///< unit normal from A to B (world)
+  Eigen::Vector3d local_a = Eigen::Vector3d::Zero();  ///< point_a in link_a's frame
+  Eigen::Vector3d local_b = Eigen::Vector3d::Zero();  ///< point_b in link_b's frame (link–link) or the world frame
+
+  /// @brief Whether the pair is link–link (self-collision, Eq. (7)) rather than link–obstacle (Eq. (6)).
+  /// @return true for link–link.
+  bool isSelfCollision() const { return link_b >= 0; }
+};
+
+/// @brief A free-standing static obstacle: a name, a world pose and one or more shapes placed in its frame.
+struct StaticObstacle {
+  std::string name;                                       ///< unique name (not shared with a link)
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity(); ///< pose of the obstacle frame in the world
+  std::vector<Geometry> geometries;                       ///< shapes, each with its origin in the obstacle frame
+};
+
+/// @brief Collision world for one Model: its links (which move with q) and static obstacles, over FCL.
+///
+/// Every collision Geometry of every link becomes an FCL object (boxes, cylinders, spheres and capsules as FCL
+/// primitives, meshes as `fcl::BVHModel<fcl::OBBRSSd>`); every obstacle Geometry too. Link objects live in one
+/// `fcl::DynamicAABBTreeCollisionManagerd`, obstacles in another, so a query only runs the narrow phase on the
+/// pairs whose AABBs are closer than the query threshold.
+///
+/// Design (Model / Data split): the FCL objects carry mutable transforms, so the scene is the workspace. Build it
+/// once, then per state call forwardKinematics(model, data, q) and update(model, data), then query. One scene per
+/// thread: copying a scene is cheap (the FCL geometries, which are immutable, are shared; objects and broad-phase
+/// trees are rebuilt). Obstacles are added before the first query (adding one later is allowed and rebuilds the
+/// obstacle tree).
+///
+/// Narrow phase (FCL 0.7, GST_LIBCCD): the distance of separated pairs comes from fcl::distance (GJK, or FCL's
+/// exact sphere routines); for penetrating pairs the depth comes from fcl::collide contacts where FCL has an exact
+/// dedicated routine (box–box, sphere–sphere/box/capsule/cylinder) or a mesh is involved, and from libccd's EPA
+/// (signed distance) for the other convex pairs, falling back to collide() contacts (MPR) when EPA throws or is
+/// inconsistent (it does on some touching configurations). GST_INDEP is never used (its box–box signed distance
+/// asserts). For meshes the penetration depth is that of FCL's triangle contacts (a mesh is a surface there).
+class CollisionScene {
+ public:
+  /// @brief A scene for a model: one FCL object per collision geometry of every link, no obstacles yet.
+  /// @param model the model whose links move with q (robot links and attached object links).
+  /// @throws vkc::InvalidArgument naming the link for a geometry with zero, negative or non-finite sizes.
+  explicit CollisionScene(const Model& model) : acm_(model), model_name_(model.name()) {
+    for (int i = 0; i < model.nlinks(); ++i) {
+      link_names_.push_back(model.link(i).name);
+      const auto& geoms = model.link(i).collision;
+      for (int g = 0; g < static_cast<int>(geoms.size()); ++g) {
+        const std::string owner = detail::cat("link '", model.link(i).name, "' collision geometry ", g);
+        check(geoms[g].origin.matrix().allFinite(), owner, ": origin is not finite");
+        Item it;
+        it.link = i;
+        it.geom = g;
+        it.origin = geoms[g].origin;
+        it.geometry = detail::makeFclGeometry(geoms[g].shape, owner);
+        it.radius = detail::boundingRadius(geoms[g].shape);
+        link_items_.push_back(std::move(it));
+      }
+    }
+    link_has_geometry_.assign(model.nlinks(), 0);
+    for (const Item& it : link_items_) link_has_geometry_[it.link] = 1;
+    rebuildLinkObjects();
+    rebuildObstacleObjects();
+  }
+
+  /// @brief Copy: shares the immutable FCL geometries, rebuilds objects and broad-phase trees (one per thread).
+  /// @param other the scene to copy (its current link transforms are kept).
+  CollisionScene(const CollisionScene& other)
+      : acm_(other.acm_),
+        model_name_(other.model_name_),
+        link_names_(other.link_names_),
+        link_has_geometry_(other.link_has_geometry_),
+        link_items_(other.link_items_),
+        obstacle_items_(other.obstacle_items_),
+        obstacles_(other.obstacles_) {
+    rebuildLinkObjects();
+    rebuildObstacleObjects();
+    for (size_t k = 0; k < link_objects_.size(); ++k) {
+      link_objects_[k]->setTransform(other.link_objects_[k]->getTransform());
+      link_objects_[k]->computeAABB();
+    }
+    link_pose_cache_ = other.link_pose_cache_;
+    link_manager_->update();
+  }
+  /// @brief Copy assignment (see the copy constructor).
+  /// @param other the scene to copy.
+  /// @return this scene.
+  CollisionScene& operator=(const CollisionScene& other) {
+    if (this != &other) {
+      CollisionScene tmp(other);
+      *this = std::move(tmp);
+    }
+    return *this;
+  }
+  /// @brief Move construction.
+  /// @param other the scene to move from (left empty).
+  CollisionScene(CollisionScene&& other) noexcept = default;
+  /// @brief Move assignment.
+  /// @param other the scene to move from (left empty).
+  /// @return this scene.
+  CollisionScene& operator=(CollisionScene&& other) noexcept = default;
+
+  /// @brief Add a static obstacle made of one shape.
+  /// @param name unique obstacle name (not a link name).
+  /// @param shape the shape, centred on the obstacle frame.
+  /// @param pose world pose of the obstacle frame.
+  /// @return the obstacle's index.
+  /// @throws vkc::InvalidArgument for a duplicate or empty name, bad sizes or a non-finite pose.
+  int addObstacle(const std::string& name, const Shape& shape, const Eigen::Isometry3d& pose) {
+    return addObstacle(StaticObstacle{name, pose, {Geometry{shape, Eigen::Isometry3d::Identity(), name}}});
+  }
+  /// @brief Add a static obstacle made of several shapes.
+  /// @param obstacle name, pose and geometries (at least one).
+  /// @return the obstacle's index.
+  /// @throws vkc::InvalidArgument for a duplicate or empty name, no geometry, bad sizes or a non-finite pose.
+  int addObstacle(const StaticObstacle& obstacle) {
+    check(!obstacle.name.empty(), "CollisionScene::addObstacle: obstacle name is empty");
+    check(!obstacle.geometries.empty(), "obstacle '", obstacle.name, "': expected at least one geometry, got none");
+    check(obstacle.pose.matrix().allFinite(), "obstacle '", obstacle.name, "': pose is not finite");
+    std::vector<Item> items;
+    for (int g = 0; g < static_cast<int>(obstacle.geometries.size()); ++g) {
+      const std::string owner = detail::cat("obstacle '", obstacle.name, "' geometry ", g);
+      check(obstacle.geometries[g].origin.matrix().allFinite(), owner, ": origin is not finite");
+      Item it;
+      it.obstacle = static_cast<int>(obstacles_.size());
+      it.geom = g;
+      it.origin = obstacle.geometries[g].origin;
+      it.geometry = detail::makeFclGeometry(obstacle.geometries[g].shape, owner);
+      it.radius = detail::boundingRadius(obstacle.geometries[g].shape);
+      items.push_back(std::move(it));
+    }
+    acm_.addObstacle(obstacle.name);  // throws on a duplicate name
+    obstacles_.push_back(obstacle);
+    for (Item& it : items) obstacle_items_.push_back(std::move(it));
+    rebuildObstacleObjects();
+    return static_cast<int>(obstacles_.size()) - 1;
+  }
+  /// @brief Add every link with collision geometry of a fixed model (furniture, a wall, a room) as obstacles.
+  ///
+  /// Each such link becomes one obstacle named `prefix + link name`, posed at `base_pose * T_link(q)`.
+  /// @param fixed the model (its joints are frozen at q).
+  /// @param q its configuration (size fixed.nq()).
+  /// @param base_pose world pose of the fixed model's root.
+  /// @param prefix prepended to link names to form obstacle names.
+  /// @return the new obstacles' indices.
+  /// @throws vkc::InvalidArgument for a wrong q size or a name clash.
+  template <typename Derived>
+  std::vector<int> addStaticModel(const Model& fixed, const Eigen::MatrixBase<Derived>& q,
+                                  const Eigen::Isometry3d& base_pose = Eigen::Isometry3d::Identity(),
+                                  const std::string& prefix = "") {
+    Data d(fixed);
+    forwardKinematics(fixed, d, q);
+    std::vector<int> out;
+    for (int i = 0; i < fixed.nlinks(); ++i) {
+      if (fixed.link(i).collision.empty()) continue;
+      out.push_back(addObstacle(StaticObstacle{prefix + fixed.link(i).name, base_pose * d.link_poses[i],
+                                               fixed.link(i).collision}));
+    }
+    return out;
+  }
+  /// @brief Add every link of a fixed model at its neutral configuration (see the overload with q).
+  /// @param fixed the model.
+  /// @param base_pose world pose of its root.
+  /// @param prefix prepended to link names to form obstacle names.
+  /// @return the new obstacles' indices.
+  std::vector<int> addStaticModel(const Model& fixed, const Eigen::Isometry3d& base_pose = Eigen::Isometry3d::Identity(),
+                                  const std::string& prefix = "") {
+    return addStaticModel(fixed, fixed.neutralConfiguration(), base_pose, prefix);
+  }
+
+  /// @brief Move every link object to the link poses in data (call after forwardKinematics()).
+  /// @param model the model the scene was built for.
+  /// @param data its workspace, filled by forwardKinematics().
+  /// @throws vkc::InvalidArgument if the model has another number of links than the scene.
+  void update(const Model& model, const Data& data) {
+    check(model.nlinks() == nlinks() && static_cast<int>(data.link_poses.size()) == nlinks(),
+          "CollisionScene::update: scene was built for model '", model_name_, "' with ", nlinks(),
+          " links, got model '", model.name(), "' with ", model.nlinks(), " links");
+    for (size_t k = 0; k < link_items_.size(); ++k) {
+      const Item& it = link_items_[k];
+      const Eigen::Isometry3d T = data.link_poses[it.link] * it.origin;
+      fcl::CollisionObjectd& o = *link_objects_[k];
+      o.setTransform(T);
+      o.computeAABB();
+      link_pose_cache_[it.link] = data.link_poses[it.link];
+    }
+    link_manager_->update();
+  }
+
+  /// @brief Every pair closer than a threshold, allowed pairs skipped.
+  ///
+  /// One Contact per geometry pair with signed distance < threshold, sorted by (link_a, link_b, obstacle,
+  /// geom_a, geom_b). Link–link pairs have link_a < link_b.
+  /// @note These are the terms of Eqs. (6) (link–obstacle) and (7) (link–link) of the paper; use a threshold
+  ///   of safety distance + buffer so nearly-active pairs are linearized too.
+  /// @param threshold distance below which a pair is reported (m; may be negative).
+  /// @param out the contacts (overwritten).
+  void contacts(double threshold, std::vector<Contact>& out) {
+    out.clear();
+    Query q{this, Mode::All, threshold, &out, false, std::nullopt};
+    runQuery(q);
+    std::sort(out.begin(), out.end(), [](const Contact& x, const Contact& y) {
+      return std::make_tuple(x.link_a, x.link_b, x.obstacle, x.geom_a, x.geom_b) <
+             std::make_tuple(y.link_a, y.link_b, y.obstacle, y.geom_a, y.geom_b);
+    });
+  }
+  /// @brief Every pair closer than a threshold (see the overload with an output argument).
+  /// @param threshold distance below which a pair is reported (m).
+  /// @return the contacts.
+  std::vector<Contact> contacts(double threshold) {
+    std::vector<Contact> out;
+    contacts(threshold, out);
+    return out;
+  }
+  /// @brief Whether any pair not in the allowed-collision matrix penetrates (signed distance < -tolerance).
+  /// @param tolerance penetration depth tolerated (m, >= 0).
+  /// @return true if some pair is in collision.
+  bool isColliding(double tolerance = 0.0) {
+    Query q{this, Mode::First, -tolerance, nullptr, false, std::nullopt};
+    runQuery(q);
+    return q.found;
+  }
+  /// @brief The pair with the smallest signed distance, allowed pairs skipped.
+  /// @param max_distance pairs farther than this are not looked at (m); nothing is returned if all are.
+  /// @return the closest pair, or nothing if no pair is within max_distance (or there is no pair at all).
+  std::optional<Contact> minimumDistance(double max_distance = std::numeric_limits<double>::infinity()) {
+    Query q{this, Mode::Min, max_distance, nullptr, false, std::nullopt};
+    runQuery(q);
+    return q.best;
+  }
+  /// @brief Like contacts() but for link–link pairs only, unsorted (used by generateAllowedCollisions()).
+  /// @param threshold distance below which a pair is reported (m).
+  /// @param out the contacts (overwritten).
+  void selfContacts(double threshold, std::vector<Contact>& out) {
+    out.clear();
+    Query q{this, Mode::All, threshold, &out, false, std::nullopt};
+    q.self_only = true;
+    runQuery(q);
+  }
+
+  /// @brief The allowed-collision matrix the queries use (adjacent links are already allowed).
+  /// @return a mutable reference.
+  AllowedCollisionMatrix& allowedCollisions() { return acm_; }
+  /// @brief The allowed-collision matrix the queries use.
+  /// @return a const reference.
+  const AllowedCollisionMatrix& allowedCollisions() const { return acm_; }
+
+  /// @brief Number of links of the model the scene was built for.
+  /// @return the link count.
+  int nlinks() const { return static_cast<int>(link_names_.size()); }
+  /// @brief Number of static obstacles.
+  /// @return the obstacle count.
+  int nobstacles() const { return static_cast<int>(obstacles_.size()); }
+  /// @brief Name of link i.
+  /// @param i link index.
+  /// @return the name.
+  const std::string& linkName(int i) const { return link_names_.at(i); }
+  /// @brief Whether link i has collision geometry.
+  /// @param i link index.
+  /// @return true if it has at least one collision shape.
+  bool hasCollisionGeometry(int i) const { return link_has_geometry_.at(i) != 0; }
+  /// @brief The obstacle with index i.
+  /// @param i obstacle index.
+  /// @return its description.
+  const StaticObstacle& obstacle(int i) const {
+    check(i >= 0 && i < nobstacles(), "CollisionScene: obstacle index ", i, " out of range [0, ", nobstacles(), ")");
+    return obstacles_[i];
+  }
+  /// @brief Index of an obstacle by name.
+  /// @param name the obstacle name.
+  /// @return its index.
+  /// @throws vkc::InvalidArgument if there is no obstacle of that name.
+  int obstacleIndex(const std::string& name) const {
+    for (int i = 0; i < nobstacles(); ++i)
+      if (obstacles_[i].name == name) return i;
+    throw InvalidArgument(detail::cat("CollisionScene: no obstacle named '", name, "'"));
+  }
+  /// @brief Number of link geometries (FCL objects that move with q).
+  /// @return the count.
+  int numLinkObjects() const { return static_cast<int>(link_items_.size()); }
+  /// @brief Number of obstacle geometries (static FCL objects).
+  /// @return the count.
+  int numObstacleObjects() const { return static_cast<int>(obstacle_items_.size()); }
+  /// @brief Narrow-phase pairs evaluated by the last query (what the broad phase and the matrix left).
+  /// @return the count.
+  int lastNarrowPhaseCount() const { return last_narrow_phase_; }
+  /// @brief Bounding radius of every collision geometry of a link about the link origin, max over geometries.
+  /// @param i link index.
+  /// @return \f$\max_g \|o_g\| + r_g\f$ (0 for a link without geometry).
+  double linkReach(int i) const {
+    double r = 0.0;
+    for (const Item& it : link_items_)
+      if (it.link == i) r = std::max(r, it.origin.translation().norm() + it.radius);
+    return r;
+  }
+  /// @brief Brute-force reference: the narrow phase on every non-allowed geometry pair (no broad phase).
+  ///   For tests and benchmarks.
+  /// @param threshold distance below which a pair is reported (m).
+  /// @return the contacts, sorted like contacts().
+  std::vector<Contact> contactsBruteForce(double threshold) {
+    std::vector<Contact> out;
+    for (size_t i = 0; i < link_objects_.size(); ++i) {
+      for (size_t j = i + 1; j < link_objects_.size(); ++j) pairCallback(link_objects_[i].get(), link_objects_[j].get(), threshold, out);
+      for (size_t j = 0; j < obstacle_objects_.size(); ++j)
+        pairCallback(link_objects_[i].get(), obstacle_objects_[j].get(), threshold, out);
+    }
+    std::sort(out.begin(), out.end(), [](const Contact& x, const Contact& y) {
+      return std::make_tuple(x.link_a, x.link_b, x.obstacle, x.geom_a, x.geom_b) <
+             std::make_tuple(y.link_a, y.link_b, y.obstacle, y.geom_a, y.geom_b);
+    });
+    return out;
+  }
+
+ private:
+  struct Item {
+    int link = -1;
+    int obstacle = -1;
+    int geom = -1;
+    Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();
+    std::shared_ptr<fcl::CollisionGeometryd> geometry;
+    double radius = 0.0;
+  };
+  enum class Mode { All, First, Min };
+  struct Query {
+    CollisionScene* scene;
+    Mode mode;
+    double threshold;
+    std::vector<Contact>* out;
+    bool found;
+    std::optional<Contact> best;
+    bool self_only = false;
+    int narrow = 0;
+  };
+
+  void rebuildLinkObjects() {
+    link_objects_.clear();
+    link_pose_cache_.assign(link_names_.size(), Eigen::Isometry3d::Identity());
+    for (const Item& it : link_items_) link_objects_.push_back(std::make_unique<fcl::CollisionObjectd>(it.geometry, it.origin));
+    for (size_t k = 0; k < link_items_.size(); ++k) link_objects_[k]->setUserData(&link_items_[k]);
+    link_manager_ = std::make_unique<fcl::DynamicAABBTreeCollisionManagerd>();
+    for (auto& o : link_objects_) link_manager_->registerObject(o.get());
+    link_manager_->setup();
+  }
+  void rebuildObstacleObjects() {
+    obstacle_objects_.clear();
+    for (const Item& it : obstacle_items_) {
+      const Eigen::Isometry3d T = obstacles_[it.obstacle].pose * it.origin;
+      obstacle_objects_.push_back(std::make_unique<fcl::CollisionObjectd>(it.geometry, T));
+    }
+    for (size_t k = 0; k < obstacle_items_.size(); ++k) obstacle_objects_[k]->setUserData(&obstacle_items_[k]);
+    obstacle_manager_ = std::make_unique<fcl::DynamicAABBTreeCollisionManagerd>();
+    for (auto& o : obstacle_objects_) obstacle_manager_->registerObject(o.get());
+    obstacle_manager_->setup();
+  }
+  // FCL's tree traversal descends while the AABB distance is < dist; AABB distances of overlapping boxes are 0.
+  static double pruneDistance(double threshold) { return threshold > 0.0 ? threshold : 1e-12; }
+
+  // Narrow phase on one pair; appends a Contact if closer than threshold. Returns the distance (inf if skipped).
+  double pairCallback(fcl::CollisionObjectd* o1, fcl::CollisionObjectd* o2, double threshold,
+                      std::vector<Contact>& out, bool self_only = false, int* narrow = nullptr) {
+    const Item* i1 = static_cast<const Item*>(o1->getUserData());
+    const Item* i2 = static_cast<const Item*>(o2->getUserData());
+    if (i1->link < 0) {
+      std::swap(o1, o2);
+      std::swap(i1, i2);
+    }
+    if (i1->link < 0) return std::numeric_limits<double>::infinity();  // two obstacles
+    if (i2->link >= 0) {
+      if (i1->link == i2->link) return std::numeric_limits<double>::infinity();
+      if (i1->link > i2->link) {
+        std::swap(o1, o2);
+        std::swap(i1, i2);
+      }
+      if (acm_.linksAllowed(i1->link, i2->link)) return std::numeric_limits<double>::infinity();
+    } else {
+      if (self_only) return std::numeric_limits<double>::infinity();
+      if (acm_.linkObstacleAllowed(i1->link, i2->obstacle)) return std::numeric_limits<double>::infinity();
+    }
+    // AABB pre-check against the threshold (the broad phase already did it for tree queries).
+    const double aabb_distance = o1->getAABB().distance(o2->getAABB());
+    if (aabb_distance > 0.0 && aabb_distance >= threshold) return std::numeric_limits<double>::infinity();
+    if (narrow) ++*narrow;
+    const detail::PairDistance pd = detail::pairDistance(*o1, *o2);
+    if (!(pd.distance < threshold)) return pd.distance;
+    Contact c;
+    c.link_a = i1->link;
+    c.geom_a = i1->geom;
+    c.name_a = link_names_[i1->link];
+    c.geom_b = i2->geom;
+    if (i2->link >= 0) {
+      c.link_b = i2->link;
+      c.name_b = link_names_[i2->link];
+      c.local_b = link_pose_cache_[i2->link].inverse() * pd.point_b;
+    } else {
+      c.obstacle = i2->obstacle;
+      c.name_b = obstacles_[i2->obstacle].name;
+      c.local_b = pd.point_b;
+    }
+    c.distance = pd.distance;
+    c.point_a = pd.point_a;
+    c.point_b = pd.point_b;
+    c.normal = pd.normal;
+    c.local_a = link_pose_cache_[i1->link].inverse() * pd.point_a;
+    out.push_back(std::move(c));
+    return pd.distance;
+  }
+
+  static bool distanceCallback(fcl::CollisionObjectd* o1, fcl::CollisionObjectd* o2, void* cdata, double& dist) {
+    Query& q = *static_cast<Query*>(cdata);
+    CollisionScene& s = *q.scene;
+    switch (q.mode) {
+      case Mode::All: {
+        s.pairCallback(o1, o2, q.threshold, *q.out, q.self_only, &q.narrow);
+        dist = pruneDistance(q.threshold);
+        return false;
+      }
+      case Mode::First: {
+        s.scratch_.clear();
+        s.pairCallback(o1, o2, q.threshold, s.scratch_, false, &q.narrow);
+        dist = pruneDistance(q.threshold);
+        if (!s.scratch_.empty()) {
+          q.found = true;
+          return true;
+        }
+        return false;
+      }
+      case Mode::Min: {
+        s.scratch_.clear();
+        const double limit = q.best ? q.best->distance : q.threshold;
+        s.pairCallback(o1, o2, std::isfinite(limit) ? limit : std::numeric_limits<double>::infinity(),
+                       s.scratch_, false, &q.narrow);
+        if (!s.scratch_.empty()) q.best = s.scratch_.front();
+        const double cur = q.best ? q.best->distance : q.threshold;
+        dist = std::isfinite(cur) ? pruneDistance(cur) : std::numeric_limits<double>::max();
+        return false;
+      }
+    }
+    return false;
+  }
+
+  void runQuery(Query& q) {
+    q.found = false;
+    q.narrow = 0;
+    if (!link_objects_.empty()) {
+      link_manager_->distance(&q, &CollisionScene::distanceCallback);
+      if (!(q.mode == Mode::First && q.found) && !q.self_only && !obstacle_objects_.empty())
+        link_manager_->distance(obstacle_manager_.get(), &q, &CollisionScene::distanceCallback);
+    }
+    last_narrow_phase_ = q.narrow;
+  }
+
+  AllowedCollisionMatrix acm_;
+  std::string model_name_;
+  std::vector<std::string> link_names_;
+  std::vector<char> link_has_geometry_;
+  std::vector<Item> link_items_;
+  std::vector<Item> obstacle_items_;
+  std::vector<StaticObstacle> obstacles_;
+  std::vector<std::unique_ptr<fcl::CollisionObjectd>> link_objects_;
+  std::vector<std::unique_ptr<fcl::CollisionObjectd>> obstacle_objects_;
+  std::unique_ptr<fcl::DynamicAABBTreeCollisionManagerd> link_manager_;
+  std::unique_ptr<fcl::DynamicAABBTreeCollisionManagerd> obstacle_manager_;
+  std::vector<Eigen::Isometry3d, Eigen::aligned_allocator<Eigen::Isometry3d>> link_pose_cache_;
+  std::vector<Contact> scratch_;
+  int last_narrow_phase_ = 0;
+};
+
+}  // namespace vkc
