@@ -1,0 +1,907 @@
+/// @file
+/// @brief Sequential convex optimization (TrajOpt-style penalty SQP with a trust region).
+///
+/// Solves
+/// \f[ \min_x f(x) \quad \text{s.t.} \quad g(x) \le 0,\; h(x) = 0,\; A x \in [l, u],\; lb \le x \le ub \f]
+/// by minimizing the exact \f$\ell_1\f$ merit function
+/// \f$ \phi(x) = f(x) + \sum_k \mu_k \big(\sum_i \max(g_{k,i}(x), 0) + \sum_i |h_{k,i}(x)|\big) \f$
+/// (one penalty coefficient \f$\mu_k\f$ per constraint term) with a sequence of convex QPs solved by vkc::QpSolver.
+/// Each QP linearizes the nonlinear terms at the current point x0, enters the constraints as exact \f$\ell_1\f$
+/// penalties with slack variables (so every QP is feasible), keeps the linear constraints and the bounds hard and
+/// restricts the step to a trust box \f$|x - x_0|_\infty \le \Delta\f$. A step is accepted when the true merit
+/// improvement is at least `improve_ratio_threshold` times the one predicted by the convex model; otherwise the box
+/// shrinks and the QP is re-solved with new bounds only (same factorization, warm start). When a penalty level has
+/// converged and some constraint is still violated, the coefficients of the violated terms are inflated.
+/// Reference: Schulman et al., "Motion planning with sequential convex optimization and convex collision checking",
+/// IJRR 2014 (Sec. 3); used by the paper's planner for Eqs. (1)-(7).
+#pragma once
+
+#include "vkc/core/exceptions.hpp"
+#include "vkc/optim/detail/sco_impl.hpp"
+#include "vkc/optim/qp.hpp"
+
+#include <Eigen/Core>
+#include <Eigen/SparseCore>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace vkc {
+
+/// @brief How a nonlinear cost residual r(x) enters the objective.
+enum class ScoCostKind {
+  SquaredError,   ///< \f$w \sum_i r_i(x)^2\f$, convexified by Gauss-Newton \f$w\|r_0 + J\,dx\|^2\f$.
+  AbsoluteError,  ///< \f$w \sum_i |r_i(x)|\f$, convexified with two slacks per row.
+  Hinge           ///< \f$w \sum_i \max(r_i(x), 0)\f$, convexified with one slack per row.
+};
+
+/// @brief Type of a nonlinear constraint term.
+enum class ScoConstraintKind {
+  Equality,   ///< \f$h(x) = 0\f$, penalized by \f$\mu \sum_i |h_i|\f$ (two slacks per row in the QP).
+  Inequality  ///< \f$g(x) \le 0\f$, penalized by \f$\mu \sum_i \max(g_i, 0)\f$ (one slack per row in the QP).
+};
+
+/// @brief Values and Jacobian of a vector function at a point.
+struct ScoLinearization {
+  Eigen::VectorXd values;                ///< function values r(x0), k rows.
+  Eigen::SparseMatrix<double> jacobian;  ///< k x n Jacobian dr/dx at x0 over ALL n variables.
+
+  /// @brief Build from values and Jacobian triplets.
+  /// @param values function values (k rows).
+  /// @param triplets Jacobian entries (row < k, col < n); duplicates are summed.
+  /// @param n number of optimization variables.
+  /// @return the linearization.
+  static ScoLinearization fromTriplets(Eigen::VectorXd values, const std::vector<Eigen::Triplet<double>>& triplets,
+                                       Eigen::Index n) {
+    ScoLinearization lin;
+    lin.jacobian.resize(values.size(), n);
+    lin.jacobian.setFromTriplets(triplets.begin(), triplets.end());
+    lin.values = std::move(values);
+    return lin;
+  }
+};
+
+/// @brief Callback returning the values of a term at x; the number of rows may change from call to call.
+using ScoEvaluateFn = std::function<Eigen::VectorXd(const Eigen::VectorXd&)>;
+/// @brief Callback returning values and Jacobian of a term at x; the number of rows may change from call to call.
+using ScoLinearizeFn = std::function<ScoLinearization(const Eigen::VectorXd&)>;
+
+/// @brief A nonlinear cost term \f$w\,\psi(r(x))\f$ with \f$\psi\f$ chosen by `kind`.
+struct ScoCostTerm {
+  std::string name;                              ///< name used in messages and reports.
+  ScoCostKind kind = ScoCostKind::SquaredError;  ///< how the residual enters the objective.
+  double weight = 1.0;                           ///< weight w >= 0.
+  ScoEvaluateFn evaluate;    ///< r(x), used for the merit; if empty, `linearize(x).values` is used.
+  ScoLinearizeFn linearize;  ///< r(x0) and its Jacobian, used to build the QP (required).
+};
+
+/// @brief A nonlinear constraint term \f$h(x) = 0\f$ or \f$g(x) \le 0\f$ (vector valued).
+struct ScoConstraintTerm {
+  std::string name;                                           ///< name used in messages and reports.
+  ScoConstraintKind kind = ScoConstraintKind::Inequality;     ///< equality or inequality.
+  double initial_penalty = 10.0;                              ///< initial merit coefficient \f$\mu\f$ (> 0).
+  ScoEvaluateFn evaluate;    ///< h(x) or g(x), used for the merit; if empty, `linearize(x).values` is used.
+  ScoLinearizeFn linearize;  ///< values and Jacobian at x0, used to build the QP (required).
+};
+
+/// @brief A sparse exact quadratic cost \f$\tfrac12 x^\top P x + q^\top x + c\f$.
+struct ScoQuadraticCost {
+  std::string name;               ///< name used in reports.
+  Eigen::SparseMatrix<double> P;  ///< n x n full symmetric positive semidefinite Hessian.
+  Eigen::VectorXd q;              ///< n linear coefficients.
+  double constant = 0.0;          ///< constant c.
+};
+
+/// @brief Hard linear constraints \f$l \le A x \le u\f$ (kept exactly in every QP).
+struct ScoLinearConstraint {
+  std::string name;               ///< name used in messages.
+  Eigen::SparseMatrix<double> A;  ///< m x n matrix.
+  Eigen::VectorXd l;              ///< m lower bounds (-infinity allowed).
+  Eigen::VectorXd u;              ///< m upper bounds (+infinity allowed).
+};
+
+/// @brief The optimization problem: n variables with bounds, and cost / constraint terms over them.
+///
+/// Call setVariables() first. All adders throw vkc::InvalidArgument on malformed input (wrong sizes, NaN,
+/// l > u, missing callbacks); callbacks that misbehave during solveSco() make it return ScoStatus::InvalidInput.
+class ScoProblem {
+ public:
+  /// @brief Declare the variables and their bounds (clears nothing else; call before adding terms).
+  /// @param n number of variables (>= 1).
+  /// @param lb lower bounds (size n, -infinity allowed).
+  /// @param ub upper bounds (size n, +infinity allowed, lb <= ub).
+  /// @param names optional variable names (empty or size n).
+  void setVariables(Eigen::Index n, const Eigen::VectorXd& lb, const Eigen::VectorXd& ub,
+                    std::vector<std::string> names = {}) {
+    check(n >= 1, "ScoProblem::setVariables: n: expected >= 1, got ", n);
+    check(lb.size() == n, "ScoProblem::setVariables: lb: expected size ", n, ", got ", lb.size());
+    check(ub.size() == n, "ScoProblem::setVariables: ub: expected size ", n, ", got ", ub.size());
+    check(names.empty() || static_cast<Eigen::Index>(names.size()) == n,
+          "ScoProblem::setVariables: names: expected 0 or ", n, " names, got ", names.size());
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const std::string var = names.empty() ? detail::cat("variable ", i) : detail::cat("variable '", names[i], "'");
+      check(!std::isnan(lb[i]) && !std::isnan(ub[i]), "ScoProblem::setVariables: ", var,
+            ": expected numeric bounds, got lb = ", lb[i], ", ub = ", ub[i]);
+      check(lb[i] <= ub[i], "ScoProblem::setVariables: ", var, ": expected lb <= ub, got lb = ", lb[i],
+            " > ub = ", ub[i]);
+    }
+    n_ = n;
+    lb_ = lb;
+    ub_ = ub;
+    names_ = std::move(names);
+  }
+
+  /// @brief Add the exact quadratic cost \f$\tfrac12 x^\top P x + q^\top x + c\f$.
+  /// @param P n x n positive semidefinite matrix, full symmetric or upper triangle only.
+  /// @param q n linear coefficients.
+  /// @param constant constant term c.
+  /// @param name name used in reports.
+  void addQuadraticCost(const Eigen::SparseMatrix<double>& P, const Eigen::VectorXd& q, double constant = 0.0,
+                        std::string name = "quadratic") {
+    requireVariables("addQuadraticCost");
+    check(P.rows() == n_ && P.cols() == n_, "ScoProblem::addQuadraticCost '", name, "': P: expected ", n_, "x", n_,
+          ", got ", P.rows(), "x", P.cols());
+    check(q.size() == n_, "ScoProblem::addQuadraticCost '", name, "': q: expected size ", n_, ", got ", q.size());
+    check(detail::scoAllFinite(P) && q.allFinite() && std::isfinite(constant), "ScoProblem::addQuadraticCost '",
+          name, "': expected finite P, q and constant");
+    ScoQuadraticCost c;
+    c.P = detail::scoSymmetrize(P);
+    const Eigen::SparseMatrix<double> asym = c.P - Eigen::SparseMatrix<double>(c.P.transpose());
+    double worst = 0.0, scale = 1.0;
+    for (int j = 0; j < asym.outerSize(); ++j)
+      for (Eigen::SparseMatrix<double>::InnerIterator it(asym, j); it; ++it) worst = std::max(worst, std::abs(it.value()));
+    for (int j = 0; j < c.P.outerSize(); ++j)
+      for (Eigen::SparseMatrix<double>::InnerIterator it(c.P, j); it; ++it) scale = std::max(scale, std::abs(it.value()));
+    check(worst <= 1e-9 * scale, "ScoProblem::addQuadraticCost '", name,
+          "': P: expected a symmetric matrix or its upper triangle, got asymmetry ", worst);
+    c.q = q;
+    c.constant = constant;
+    c.name = std::move(name);
+    quadratic_.push_back(std::move(c));
+  }
+
+  /// @brief Add hard linear constraints \f$l \le A x \le u\f$.
+  /// @param A m x n matrix.
+  /// @param l m lower bounds.
+  /// @param u m upper bounds (l <= u).
+  /// @param name name used in messages.
+  void addLinearConstraint(const Eigen::SparseMatrix<double>& A, const Eigen::VectorXd& l, const Eigen::VectorXd& u,
+                           std::string name = "linear") {
+    requireVariables("addLinearConstraint");
+    check(A.cols() == n_, "ScoProblem::addLinearConstraint '", name, "': A: expected ", n_, " columns, got ",
+          A.cols());
+    check(l.size() == A.rows() && u.size() == A.rows(), "ScoProblem::addLinearConstraint '", name,
+          "': l, u: expected size ", A.rows(), ", got ", l.size(), " and ", u.size());
+    check(detail::scoAllFinite(A), "ScoProblem::addLinearConstraint '", name, "': A: expected finite entries");
+    for (Eigen::Index i = 0; i < l.size(); ++i)
+      check(!std::isnan(l[i]) && !std::isnan(u[i]) && l[i] <= u[i], "ScoProblem::addLinearConstraint '", name,
+            "': row ", i, ": expected l <= u, got l = ", l[i], ", u = ", u[i]);
+    linear_.push_back(ScoLinearConstraint{std::move(name), A, l, u});
+  }
+
+  /// @brief Add a nonlinear cost term.
+  /// @param term the term; `linearize` is required and `weight` must be finite and >= 0.
+  void addCost(ScoCostTerm term) {
+    requireVariables("addCost");
+    check(static_cast<bool>(term.linearize), "ScoProblem::addCost '", term.name,
+          "': linearize: expected a callback, got an empty std::function");
+    check(std::isfinite(term.weight) && term.weight >= 0.0, "ScoProblem::addCost '", term.name,
+          "': weight: expected a finite value >= 0, got ", term.weight);
+    costs_.push_back(std::move(term));
+  }
+
+  /// @brief Add a nonlinear constraint term.
+  /// @param term the term; `linearize` is required and `initial_penalty` must be finite and > 0.
+  void addConstraint(ScoConstraintTerm term) {
+    requireVariables("addConstraint");
+    check(static_cast<bool>(term.linearize), "ScoProblem::addConstraint '", term.name,
+          "': linearize: expected a callback, got an empty std::function");
+    check(std::isfinite(term.initial_penalty) && term.initial_penalty > 0.0, "ScoProblem::addConstraint '",
+          term.name, "': initial_penalty: expected a finite value > 0, got ", term.initial_penalty);
+    constraints_.push_back(std::move(term));
+  }
+
+  /// @brief Number of variables.
+  /// @return n (0 before setVariables()).
+  Eigen::Index numVariables() const { return n_; }
+  /// @brief Lower variable bounds.
+  /// @return lb.
+  const Eigen::VectorXd& lowerBounds() const { return lb_; }
+  /// @brief Upper variable bounds.
+  /// @return ub.
+  const Eigen::VectorXd& upperBounds() const { return ub_; }
+  /// @brief Variable names (may be empty).
+  /// @return the names.
+  const std::vector<std::string>& variableNames() const { return names_; }
+  /// @brief The quadratic cost terms.
+  /// @return the terms in insertion order.
+  const std::vector<ScoQuadraticCost>& quadraticCosts() const { return quadratic_; }
+  /// @brief The hard linear constraints.
+  /// @return the blocks in insertion order.
+  const std::vector<ScoLinearConstraint>& linearConstraints() const { return linear_; }
+  /// @brief The nonlinear cost terms.
+  /// @return the terms in insertion order.
+  const std::vector<ScoCostTerm>& costs() const { return costs_; }
+  /// @brief The nonlinear constraint terms.
+  /// @return the terms in insertion order.
+  const std::vector<ScoConstraintTerm>& constraints() const { return constraints_; }
+
+ private:
+  void requireVariables(const char* who) const {
+    check(n_ > 0, "ScoProblem::", who, ": expected setVariables() to be called first, got no variables");
+  }
+
+  Eigen::Index n_ = 0;
+  Eigen::VectorXd lb_, ub_;
+  std::vector<std::string> names_;
+  std::vector<ScoQuadraticCost> quadratic_;
+  std::vector<ScoLinearConstraint> linear_;
+  std::vector<ScoCostTerm> costs_;
+  std::vector<ScoConstraintTerm> constraints_;
+};
+
+/// @brief Outcome of solveSco().
+enum class ScoStatus {
+  Converged,       ///< a penalty level converged with every constraint violation below cnt_tolerance.
+  IterationLimit,  ///< max_iter SQP iterations in one penalty pass.
+  PenaltyLimit,    ///< constraints still violated after max_merit_coeff_increases penalty passes.
+  TimeLimit,       ///< max_time exceeded.
+  QpFailure,       ///< max_qp_failures consecutive QP failures.
+  InvalidInput     ///< bad x0 / settings, or a callback returned malformed values (reason names the term).
+};
+
+/// @brief Human-readable name of an SCO status.
+/// @param status the status.
+/// @return a static string such as "Converged".
+inline const char* toString(ScoStatus status) {
+  switch (status) {
+    case ScoStatus::Converged: return "Converged";
+    case ScoStatus::IterationLimit: return "IterationLimit";
+    case ScoStatus::PenaltyLimit: return "PenaltyLimit";
+    case ScoStatus::TimeLimit: return "TimeLimit";
+    case ScoStatus::QpFailure: return "QpFailure";
+    case ScoStatus::InvalidInput: return "InvalidInput";
+  }
+  return "Unknown";
+}
+
+/// @brief One QP solve of the trust-region loop (accepted or rejected step).
+struct ScoIterationRecord {
+  int iteration = 0;               ///< SQP iteration (convexification) index, counted over all penalty passes.
+  int penalty_iteration = 0;       ///< penalty pass index (0-based).
+  double merit = 0.0;              ///< true merit at the current point x0.
+  double model_merit = 0.0;        ///< merit of the convex model at the QP solution.
+  double model_improvement = 0.0;  ///< merit - model_merit (predicted improvement).
+  double exact_improvement = 0.0;  ///< merit - true merit at the QP solution.
+  double ratio = 0.0;              ///< exact_improvement / model_improvement.
+  double trust_radius = 0.0;       ///< trust box half-width used for this QP.
+  double worst_violation = 0.0;    ///< largest constraint violation at the QP solution.
+  bool accepted = false;           ///< whether the step was accepted.
+  QpStatus qp_status = QpStatus::Solved;  ///< status of the QP solve.
+  bool second_order_correction = false;   ///< this QP was a second-order-correction re-solve of a rejected step.
+  int qp_iterations = 0;           ///< ADMM iterations of the QP solve.
+};
+
+/// @brief Settings of solveSco(); defaults are TrajOpt's reference values.
+struct ScoSettings {
+  double improve_ratio_threshold = 0.25;  ///< accept a step when exact / predicted improvement >= this.
+  double min_trust_box_size = 1e-4;       ///< a penalty level converges when the trust box falls below this.
+  double min_approx_improve = 1e-4;       ///< a penalty level converges when the predicted improvement is below this.
+  double min_approx_improve_frac = -std::numeric_limits<double>::infinity();  ///< ... or below this fraction of the merit.
+  int max_iter = 50;                      ///< SQP iterations (convexifications) per penalty pass.
+  double trust_shrink_ratio = 0.1;        ///< trust box factor after a rejected step, in (0, 1).
+  double trust_expand_ratio = 1.5;        ///< trust box factor after an accepted step, >= 1.
+  double initial_trust_box_size = 0.1;    ///< initial trust box half-width \f$\Delta\f$.
+  double max_trust_box_size = 1e3;        ///< upper limit of \f$\Delta\f$.
+  double cnt_tolerance = 1e-4;            ///< largest allowed constraint violation at convergence.
+  int max_merit_coeff_increases = 5;      ///< number of penalty passes.
+  double merit_coeff_increase_ratio = 10; ///< factor applied to the coefficients of violated terms.
+  bool inflate_only_violated = true;      ///< inflate only the violated terms (false: all constraint terms).
+  int max_qp_failures = 3;                ///< consecutive QP failures (with shrinking box) before QpFailure.
+  /// When a step is rejected, re-solve once with the constraint rows shifted by the values at the trial point
+  /// (a second-order correction against the Maratos effect; same factorization, new bounds only). Not in TrajOpt.
+  bool second_order_correction = true;
+  double max_time = std::numeric_limits<double>::infinity();  ///< wall-time limit in seconds.
+  QpSettings qp = defaultQp();            ///< settings of the inner QP solves (tight tolerances, polishing on).
+  std::function<void(const ScoIterationRecord&)> callback;  ///< optional, called after every QP solve.
+
+  /// @brief QP settings used by default inside SCO: tolerances 1e-6, polishing on, 10000 iterations.
+  /// @return the settings.
+  static QpSettings defaultQp() {
+    QpSettings s;
+    s.eps_abs = 1e-6;
+    s.eps_rel = 1e-6;
+    s.max_iter = 10000;
+    s.polish = true;
+    s.warm_start = true;
+    return s;
+  }
+};
+
+/// @brief Result of solveSco().
+struct ScoResult {
+  ScoStatus status = ScoStatus::InvalidInput;  ///< outcome.
+  std::string reason;                          ///< human-readable explanation.
+  Eigen::VectorXd x;                           ///< best (last accepted) point.
+  double cost = std::numeric_limits<double>::quiet_NaN();   ///< f(x): quadratic plus nonlinear costs.
+  double merit = std::numeric_limits<double>::quiet_NaN();  ///< merit at x with the final coefficients.
+  double worst_violation = std::numeric_limits<double>::quiet_NaN();  ///< largest constraint violation at x.
+  Eigen::VectorXd cost_values;            ///< value of each nonlinear cost term at x (insertion order).
+  Eigen::VectorXd constraint_violations;  ///< largest row violation of each constraint term at x.
+  Eigen::VectorXd penalty_coefficients;   ///< final \f$\mu\f$ of each constraint term.
+  int iterations = 0;                     ///< SQP iterations (convexifications).
+  int penalty_iterations = 0;             ///< penalty passes started.
+  int qp_solves = 0;                      ///< QP solves.
+  int accepted_steps = 0;                 ///< accepted trust-region steps.
+  std::vector<ScoIterationRecord> history;  ///< one record per QP solve.
+  double total_time = 0.0;     ///< wall time of solveSco() in seconds.
+  double qp_time = 0.0;        ///< time spent in QP setup/update/solve.
+  double callback_time = 0.0;  ///< time spent in evaluate() / linearize() callbacks.
+};
+
+namespace detail {
+
+/// Merit-function pieces at one point.
+struct ScoPoint {
+  bool ok = false;
+  double cost = 0.0;
+  Eigen::VectorXd cost_values;  // per nonlinear cost term
+  Eigen::VectorXd viol;         // per constraint term: sum of violations
+  Eigen::VectorXd worst;        // per constraint term: worst row
+  std::vector<Eigen::VectorXd> cnt_values;  // raw values of each constraint term
+  double worst_all = 0.0;
+  std::string error;
+  double merit(const Eigen::VectorXd& mu) const {
+    return ok ? cost + (viol.size() ? mu.dot(viol) : 0.0) : std::numeric_limits<double>::infinity();
+  }
+};
+
+inline int scoCostCode(ScoCostKind k) {
+  return k == ScoCostKind::SquaredError ? 0 : (k == ScoCostKind::AbsoluteError ? 1 : 2);
+}
+inline int scoCntCode(ScoConstraintKind k) { return k == ScoConstraintKind::Equality ? 1 : 2; }
+
+/// The solver state shared by the loop helpers.
+class ScoEngine {
+ public:
+  ScoEngine(const ScoProblem& prob, const ScoSettings& set, ScoResult& res) : p_(prob), s_(set), res_(res) {
+    n_ = p_.numVariables();
+    Pq_.resize(n_, n_);
+    qq_.setZero(n_);
+    cq_ = 0.0;
+    for (const ScoQuadraticCost& c : p_.quadraticCosts()) {
+      Pq_ += c.P;
+      qq_ += c.q;
+      cq_ += c.constant;
+    }
+    for (const ScoLinearConstraint& c : p_.linearConstraints()) lin_rows_ += c.A.rows();
+  }
+
+  // Values of a term at x, via evaluate() or linearize().values; timed.
+  template <typename Term>
+  bool termValues(const Term& t, const Eigen::VectorXd& x, Eigen::VectorXd& v, std::string& err) {
+    const auto t0 = std::chrono::steady_clock::now();
+    if (t.evaluate) v = t.evaluate(x);
+    else v = t.linearize(x).values;
+    res_.callback_time += scoSeconds(t0);
+    if (!v.allFinite()) {
+      err = detail::cat("term '", t.name, "': evaluate returned a non-finite value");
+      return false;
+    }
+    return true;
+  }
+
+  ScoPoint evaluate(const Eigen::VectorXd& x) {
+    ScoPoint pt;
+    const auto& costs = p_.costs();
+    const auto& cnts = p_.constraints();
+    pt.cost = 0.5 * x.dot(Pq_ * x) + qq_.dot(x) + cq_;
+    pt.cost_values.setZero(static_cast<Eigen::Index>(costs.size()));
+    pt.viol.setZero(static_cast<Eigen::Index>(cnts.size()));
+    pt.worst.setZero(static_cast<Eigen::Index>(cnts.size()));
+    pt.cnt_values.resize(cnts.size());
+    Eigen::VectorXd v;
+    for (std::size_t k = 0; k < costs.size(); ++k) {
+      if (!termValues(costs[k], x, v, pt.error)) return pt;
+      pt.cost_values[static_cast<Eigen::Index>(k)] = costs[k].weight * scoPenalty(scoCostCode(costs[k].kind), v);
+      pt.cost += pt.cost_values[static_cast<Eigen::Index>(k)];
+    }
+    for (std::size_t k = 0; k < cnts.size(); ++k) {
+      if (!termValues(cnts[k], x, v, pt.error)) return pt;
+      const int code = scoCntCode(cnts[k].kind);
+      pt.viol[static_cast<Eigen::Index>(k)] = scoPenalty(code, v);
+      pt.worst[static_cast<Eigen::Index>(k)] = scoWorst(code, v);
+      pt.cnt_values[k] = v;
+    }
+    pt.worst_all = pt.worst.size() ? pt.worst.maxCoeff() : 0.0;
+    pt.ok = std::isfinite(pt.cost);
+    if (!pt.ok) pt.error = "the cost is not finite";
+    return pt;
+  }
+
+  // Linearize every term at x0 and assemble the QP (all but the trust-box bounds). Returns an error or "".
+  std::string convexify(const Eigen::VectorXd& x0, const Eigen::VectorXd& mu) {
+    x0_ = x0;
+    const auto& costs = p_.costs();
+    const auto& cnts = p_.constraints();
+    cost_lin_.resize(costs.size());
+    cnt_lin_.resize(cnts.size());
+    const auto t0 = std::chrono::steady_clock::now();
+    for (std::size_t k = 0; k < costs.size(); ++k) cost_lin_[k] = costs[k].linearize(x0);
+    for (std::size_t k = 0; k < cnts.size(); ++k) cnt_lin_[k] = cnts[k].linearize(x0);
+    res_.callback_time += scoSeconds(t0);
+    auto checkLin = [&](const ScoLinearization& L, const std::string& name) -> std::string {
+      if (L.jacobian.rows() != L.values.size() || L.jacobian.cols() != n_)
+        return detail::cat("term '", name, "': linearize: expected a ", L.values.size(), "x", n_,
+                           " Jacobian (values rows x n), got ", L.jacobian.rows(), "x", L.jacobian.cols());
+      if (!L.values.allFinite() || !scoAllFinite(L.jacobian))
+        return detail::cat("term '", name, "': linearize returned non-finite values or Jacobian entries");
+      return {};
+    };
+    for (std::size_t k = 0; k < costs.size(); ++k)
+      if (std::string e = checkLin(cost_lin_[k], costs[k].name); !e.empty()) return e;
+    for (std::size_t k = 0; k < cnts.size(); ++k)
+      if (std::string e = checkLin(cnt_lin_[k], cnts[k].name); !e.empty()) return e;
+
+    // Slack layout.
+    Eigen::Index s = 0;
+    cost_slack_.assign(costs.size(), 0);
+    cnt_slack_.assign(cnts.size(), 0);
+    for (std::size_t k = 0; k < costs.size(); ++k) {
+      cost_slack_[k] = n_ + s;
+      const Eigen::Index r = cost_lin_[k].values.size();
+      if (costs[k].kind == ScoCostKind::AbsoluteError) s += 2 * r;
+      else if (costs[k].kind == ScoCostKind::Hinge) s += r;
+    }
+    for (std::size_t k = 0; k < cnts.size(); ++k) {
+      cnt_slack_[k] = n_ + s;
+      const Eigen::Index r = cnt_lin_[k].values.size();
+      s += cnts[k].kind == ScoConstraintKind::Equality ? 2 * r : r;
+    }
+    ns_ = s;
+    const Eigen::Index nv = n_ + s;
+
+    // The QP variables are the step d = x - x0 and the slacks: all row constants are then residuals, which keeps
+    // the QP's relative tolerances meaningful. Cost: quadratic terms + Gauss-Newton terms in d.
+    ScoSpMat P = Pq_;
+    Eigen::VectorXd q = Eigen::VectorXd::Zero(nv);
+    q.head(n_) = Pq_ * x0 + qq_;
+    for (std::size_t k = 0; k < costs.size(); ++k) {
+      if (costs[k].kind != ScoCostKind::SquaredError || costs[k].weight == 0.0) continue;
+      const ScoLinearization& L = cost_lin_[k];
+      const double w = costs[k].weight;
+      const ScoSpMat JtJ = ScoSpMat(L.jacobian.transpose()) * L.jacobian;
+      P += 2.0 * w * JtJ;
+      // w |r0 + J d|^2
+      q.head(n_) += 2.0 * w * (L.jacobian.transpose() * L.values);
+    }
+    P.conservativeResize(nv, nv);
+    P.makeCompressed();
+    fillSlackCosts(mu, q);
+
+    // Rows: [trust box on x (n)] [slacks >= 0 (s)] [linear] [penalty rows].
+    std::vector<Eigen::Triplet<double>> tr;
+    Eigen::Index rows = 0;
+    std::vector<double> lo, hi;
+    for (Eigen::Index i = 0; i < nv; ++i) tr.emplace_back(static_cast<int>(i), static_cast<int>(i), 1.0);
+    rows = nv;
+    lo.assign(static_cast<std::size_t>(nv), 0.0);
+    hi.assign(static_cast<std::size_t>(nv), std::numeric_limits<double>::infinity());
+    for (const ScoLinearConstraint& c : p_.linearConstraints()) {
+      for (int j = 0; j < c.A.outerSize(); ++j)
+        for (Eigen::SparseMatrix<double>::InnerIterator it(c.A, j); it; ++it)
+          tr.emplace_back(static_cast<int>(rows + it.row()), j, it.value());
+      const Eigen::VectorXd Ax0 = c.A * x0;
+      for (Eigen::Index i = 0; i < c.A.rows(); ++i) {
+        lo.push_back(c.l[i] - Ax0[i]);
+        hi.push_back(c.u[i] - Ax0[i]);
+      }
+      rows += c.A.rows();
+    }
+    auto addPenaltyRows = [&](const ScoLinearization& L, Eigen::Index slack0, bool two) {
+      const Eigen::VectorXd rhs = -L.values;  // J d + slacks  (=|<=)  -r0
+      for (int j = 0; j < L.jacobian.outerSize(); ++j)
+        for (Eigen::SparseMatrix<double>::InnerIterator it(L.jacobian, j); it; ++it)
+          tr.emplace_back(static_cast<int>(rows + it.row()), j, it.value());
+      for (Eigen::Index i = 0; i < L.values.size(); ++i) {
+        if (two) {
+          tr.emplace_back(static_cast<int>(rows + i), static_cast<int>(slack0 + 2 * i), 1.0);       // n
+          tr.emplace_back(static_cast<int>(rows + i), static_cast<int>(slack0 + 2 * i + 1), -1.0);  // p
+          lo.push_back(rhs[i]);
+        } else {
+          tr.emplace_back(static_cast<int>(rows + i), static_cast<int>(slack0 + i), -1.0);
+          lo.push_back(-std::numeric_limits<double>::infinity());
+        }
+        hi.push_back(rhs[i]);
+      }
+      rows += L.values.size();
+    };
+    for (std::size_t k = 0; k < costs.size(); ++k)
+      if (costs[k].kind != ScoCostKind::SquaredError)
+        addPenaltyRows(cost_lin_[k], cost_slack_[k], costs[k].kind == ScoCostKind::AbsoluteError);
+    cnt_row_.assign(cnts.size(), 0);
+    for (std::size_t k = 0; k < cnts.size(); ++k) {
+      cnt_row_[k] = rows;
+      addPenaltyRows(cnt_lin_[k], cnt_slack_[k], cnts[k].kind == ScoConstraintKind::Equality);
+    }
+
+    QpProblem qp;
+    qp.P = P;
+    qp.q = q;
+    qp.A.resize(rows, nv);
+    qp.A.setFromTriplets(tr.begin(), tr.end());
+    qp.A.makeCompressed();
+    qp.l = Eigen::Map<const Eigen::VectorXd>(lo.data(), static_cast<Eigen::Index>(lo.size()));
+    qp.u = Eigen::Map<const Eigen::VectorXd>(hi.data(), static_cast<Eigen::Index>(hi.size()));
+    setBox(qp.l, qp.u, s_.initial_trust_box_size);
+
+    // Load into the QP solver: reuse the symbolic analysis / warm start when the shape is unchanged.
+    const auto tq = std::chrono::steady_clock::now();
+    bool ok;
+    const bool same_shape = qp_ready_ && qp_.numVariables() == nv && qp_.numConstraints() == rows;
+    if (same_shape) {
+      ok = qp_.updateMatrices(qp.P, qp.A) && qp_.updateLinearCost(qp.q) && qp_.updateBounds(qp.l, qp.u);
+    } else {
+      ok = qp_.setup(qp, s_.qp);
+      if (ok) qp_.warmStart(initialGuess(), Eigen::VectorXd::Zero(rows));
+    }
+    res_.qp_time += scoSeconds(tq);
+    qp_ready_ = ok;
+    l_base_ = qp.l;
+    u_base_ = qp.u;
+    l_ = std::move(qp.l);
+    u_ = std::move(qp.u);
+    q_ = std::move(qp.q);
+    if (!ok) return detail::cat("QP setup failed: ", qp_.lastError());
+    return {};
+  }
+
+  // Penalty coefficients changed: only the slack costs change.
+  bool updatePenalties(const Eigen::VectorXd& mu) {
+    fillSlackCosts(mu, q_);
+    const auto tq = std::chrono::steady_clock::now();
+    const bool ok = qp_.updateLinearCost(q_);
+    res_.qp_time += scoSeconds(tq);
+    return ok;
+  }
+
+  // Solve the QP with trust box delta; x_new receives x0 + the step clamped into the box. With `soc` (the
+  // constraint values at a rejected trial point x0 + d), the rows of every constraint term whose row count matches
+  // are shifted to values(x0 + d) - J d: the second-order correction, same matrices, only new bounds.
+  QpResult solveBox(double delta, Eigen::VectorXd& x_new, const std::vector<Eigen::VectorXd>* soc = nullptr,
+                    const Eigen::VectorXd* d_trial = nullptr) {
+    l_ = l_base_;
+    u_ = u_base_;
+    if (soc) {
+      const auto& cnts = p_.constraints();
+      for (std::size_t k = 0; k < cnts.size(); ++k) {
+        const ScoLinearization& L = cnt_lin_[k];
+        if ((*soc)[k].size() != L.values.size() || L.values.size() == 0) continue;
+        const Eigen::VectorXd rhs = -((*soc)[k] - L.jacobian * (*d_trial));
+        u_.segment(cnt_row_[k], rhs.size()) = rhs;
+        if (cnts[k].kind == ScoConstraintKind::Equality) l_.segment(cnt_row_[k], rhs.size()) = rhs;
+      }
+    }
+    setBox(l_, u_, delta);
+    const auto tq = std::chrono::steady_clock::now();
+    QpResult r;
+    if (!qp_.updateBounds(l_, u_)) {
+      r.status = QpStatus::InvalidInput;
+      r.reason = qp_.lastError();
+    } else {
+      r = qp_.solve();
+    }
+    res_.qp_time += scoSeconds(tq);
+    ++res_.qp_solves;
+    if (r.status == QpStatus::Solved || r.status == QpStatus::SolvedInaccurate)
+      x_new = (x0_ + r.x.head(n_).cwiseMax(l_.head(n_)).cwiseMin(u_.head(n_)))
+                  .cwiseMax(p_.lowerBounds())
+                  .cwiseMin(p_.upperBounds());
+    return r;
+  }
+
+  // Merit of the convex model (linearizations at x0) at x.
+  double modelMerit(const Eigen::VectorXd& x, const Eigen::VectorXd& mu) const {
+    const auto& costs = p_.costs();
+    const auto& cnts = p_.constraints();
+    double m = 0.5 * x.dot(Pq_ * x) + qq_.dot(x) + cq_;
+    const Eigen::VectorXd dx = x - x0_;
+    for (std::size_t k = 0; k < costs.size(); ++k) {
+      const Eigen::VectorXd a = cost_lin_[k].values + cost_lin_[k].jacobian * dx;
+      m += costs[k].weight * scoPenalty(scoCostCode(costs[k].kind), a);
+    }
+    for (std::size_t k = 0; k < cnts.size(); ++k) {
+      const Eigen::VectorXd a = cnt_lin_[k].values + cnt_lin_[k].jacobian * dx;
+      m += mu[static_cast<Eigen::Index>(k)] * scoPenalty(scoCntCode(cnts[k].kind), a);
+    }
+    return m;
+  }
+
+ private:
+  void fillSlackCosts(const Eigen::VectorXd& mu, Eigen::VectorXd& q) const {
+    const auto& costs = p_.costs();
+    const auto& cnts = p_.constraints();
+    for (std::size_t k = 0; k < costs.size(); ++k) {
+      if (costs[k].kind == ScoCostKind::SquaredError) continue;
+      const Eigen::Index r = cost_lin_[k].values.size();
+      const Eigen::Index len = costs[k].kind == ScoCostKind::AbsoluteError ? 2 * r : r;
+      q.segment(cost_slack_[k], len).setConstant(costs[k].weight);
+    }
+    for (std::size_t k = 0; k < cnts.size(); ++k) {
+      const Eigen::Index r = cnt_lin_[k].values.size();
+      const Eigen::Index len = cnts[k].kind == ScoConstraintKind::Equality ? 2 * r : r;
+      q.segment(cnt_slack_[k], len).setConstant(mu[static_cast<Eigen::Index>(k)]);
+    }
+  }
+
+  // Box rows of the step d: [max(lb - x0, -delta), min(ub - x0, delta)]; x0 lies within [lb, ub], so the
+  // interval contains 0 and never crosses (the min/max below only guard against rounding).
+  void setBox(Eigen::VectorXd& l, Eigen::VectorXd& u, double delta) const {
+    for (Eigen::Index i = 0; i < n_; ++i) {
+      const double lo = std::max(p_.lowerBounds()[i] - x0_[i], -delta);
+      const double hi = std::min(p_.upperBounds()[i] - x0_[i], delta);
+      l[i] = std::min(lo, hi);
+      u[i] = std::max(lo, hi);
+    }
+  }
+
+  // Step 0 with slacks set to the violations at x0 (a feasible QP point).
+  Eigen::VectorXd initialGuess() const {
+    Eigen::VectorXd g = Eigen::VectorXd::Zero(n_ + ns_);
+    const auto& costs = p_.costs();
+    const auto& cnts = p_.constraints();
+    auto fill = [&](const Eigen::VectorXd& v, Eigen::Index s0, bool two) {
+      for (Eigen::Index i = 0; i < v.size(); ++i) {
+        if (two) {
+          g[s0 + 2 * i] = std::max(-v[i], 0.0);
+          g[s0 + 2 * i + 1] = std::max(v[i], 0.0);
+        } else {
+          g[s0 + i] = std::max(v[i], 0.0);
+        }
+      }
+    };
+    for (std::size_t k = 0; k < costs.size(); ++k)
+      if (costs[k].kind != ScoCostKind::SquaredError)
+        fill(cost_lin_[k].values, cost_slack_[k], costs[k].kind == ScoCostKind::AbsoluteError);
+    for (std::size_t k = 0; k < cnts.size(); ++k)
+      fill(cnt_lin_[k].values, cnt_slack_[k], cnts[k].kind == ScoConstraintKind::Equality);
+    return g;
+  }
+
+  const ScoProblem& p_;
+  const ScoSettings& s_;
+  ScoResult& res_;
+  Eigen::Index n_ = 0, ns_ = 0, lin_rows_ = 0;
+  ScoSpMat Pq_;
+  Eigen::VectorXd qq_;
+  double cq_ = 0.0;
+  Eigen::VectorXd x0_, l_, u_, q_, l_base_, u_base_;
+  std::vector<Eigen::Index> cnt_row_;
+  std::vector<ScoLinearization> cost_lin_, cnt_lin_;
+  std::vector<Eigen::Index> cost_slack_, cnt_slack_;
+  QpSolver qp_;
+  bool qp_ready_ = false;
+};
+
+inline std::string scoValidateSettings(const ScoSettings& s) {
+  auto bad = [](const char* name, double v, const char* expected) {
+    return detail::cat("settings.", name, ": expected ", expected, ", got ", v);
+  };
+  if (!(s.improve_ratio_threshold > 0 && s.improve_ratio_threshold < 1))
+    return bad("improve_ratio_threshold", s.improve_ratio_threshold, "a value in (0, 1)");
+  if (!(s.min_trust_box_size > 0)) return bad("min_trust_box_size", s.min_trust_box_size, "> 0");
+  if (!(s.initial_trust_box_size >= s.min_trust_box_size))
+    return bad("initial_trust_box_size", s.initial_trust_box_size, ">= min_trust_box_size");
+  if (!(s.max_trust_box_size >= s.initial_trust_box_size))
+    return bad("max_trust_box_size", s.max_trust_box_size, ">= initial_trust_box_size");
+  if (!(s.trust_shrink_ratio > 0 && s.trust_shrink_ratio < 1))
+    return bad("trust_shrink_ratio", s.trust_shrink_ratio, "a value in (0, 1)");
+  if (!(s.trust_expand_ratio >= 1)) return bad("trust_expand_ratio", s.trust_expand_ratio, ">= 1");
+  if (!(s.min_approx_improve >= 0)) return bad("min_approx_improve", s.min_approx_improve, ">= 0");
+  if (std::isnan(s.min_approx_improve_frac)) return bad("min_approx_improve_frac", s.min_approx_improve_frac, "a number");
+  if (s.max_iter < 1) return bad("max_iter", s.max_iter, ">= 1");
+  if (!(s.cnt_tolerance >= 0)) return bad("cnt_tolerance", s.cnt_tolerance, ">= 0");
+  if (s.max_merit_coeff_increases < 1) return bad("max_merit_coeff_increases", s.max_merit_coeff_increases, ">= 1");
+  if (!(s.merit_coeff_increase_ratio > 1))
+    return bad("merit_coeff_increase_ratio", s.merit_coeff_increase_ratio, "> 1");
+  if (s.max_qp_failures < 1) return bad("max_qp_failures", s.max_qp_failures, ">= 1");
+  if (!(s.max_time > 0)) return bad("max_time", s.max_time, "> 0");
+  return {};
+}
+
+}  // namespace detail
+
+/// @brief Minimize a ScoProblem from x0 by penalty SQP with a trust region (TrajOpt's BasicTrustRegionSQP).
+///
+/// x0 is first clamped into [lb, ub]. Every QP solve is recorded in ScoResult::history and passed to
+/// `settings.callback`. Never throws for algorithmic outcomes; exceptions thrown by user callbacks propagate.
+/// @param problem the problem (costs, constraints, bounds).
+/// @param x0 initial point (size n).
+/// @param settings solver settings.
+/// @return the result with status, reason, best point and diagnostics.
+/// @note Implements the SCO scheme the paper uses for Eqs. (1)-(7) (TrajOpt, Schulman et al. 2014, Alg. 1-2).
+inline ScoResult solveSco(const ScoProblem& problem, const Eigen::VectorXd& x0, const ScoSettings& settings = {}) {
+  const auto t_start = std::chrono::steady_clock::now();
+  ScoResult res;
+  auto finish = [&](ScoStatus st, std::string why) -> ScoResult {
+    res.status = st;
+    res.reason = std::move(why);
+    res.total_time = detail::scoSeconds(t_start);
+    return std::move(res);
+  };
+  const Eigen::Index n = problem.numVariables();
+  if (n == 0) return finish(ScoStatus::InvalidInput, "problem: expected setVariables() to be called, got no variables");
+  if (x0.size() != n) return finish(ScoStatus::InvalidInput, detail::cat("x0: expected size ", n, ", got ", x0.size()));
+  if (!x0.allFinite()) return finish(ScoStatus::InvalidInput, "x0: expected finite values, got NaN or infinity");
+  if (std::string bad = detail::scoValidateSettings(settings); !bad.empty())
+    return finish(ScoStatus::InvalidInput, bad);
+
+  const auto& cnts = problem.constraints();
+  Eigen::VectorXd mu(static_cast<Eigen::Index>(cnts.size()));
+  for (std::size_t k = 0; k < cnts.size(); ++k) mu[static_cast<Eigen::Index>(k)] = cnts[k].initial_penalty;
+  res.penalty_coefficients = mu;
+
+  Eigen::VectorXd x = x0.cwiseMax(problem.lowerBounds()).cwiseMin(problem.upperBounds());
+  detail::ScoEngine eng(problem, settings, res);
+  detail::ScoPoint cur = eng.evaluate(x);
+  auto store = [&](const detail::ScoPoint& pt) {
+    res.x = x;
+    res.cost = pt.cost;
+    res.merit = pt.merit(mu);
+    res.worst_violation = pt.worst_all;
+    res.cost_values = pt.cost_values;
+    res.constraint_violations = pt.worst;
+    res.penalty_coefficients = mu;
+  };
+  if (!cur.ok) return finish(ScoStatus::InvalidInput, detail::cat("at the initial point: ", cur.error));
+  store(cur);
+
+  double delta = settings.initial_trust_box_size;
+  bool need_convexify = true, penalties_changed = false;
+  for (int pass = 0; pass < settings.max_merit_coeff_increases; ++pass) {
+    res.penalty_iterations = pass + 1;
+    for (int it = 0;; ++it) {
+      if (it >= settings.max_iter) {
+        store(cur);
+        return finish(ScoStatus::IterationLimit,
+                      detail::cat("SQP iteration limit ", settings.max_iter, " reached in penalty pass ", pass,
+                                  " (worst violation ", cur.worst_all, ")"));
+      }
+      if (need_convexify) {
+        if (std::string err = eng.convexify(x, mu); !err.empty()) {
+          store(cur);
+          return finish(err.rfind("QP", 0) == 0 ? ScoStatus::QpFailure : ScoStatus::InvalidInput, err);
+        }
+        need_convexify = false;
+        penalties_changed = false;
+      } else if (penalties_changed) {
+        eng.updatePenalties(mu);
+        penalties_changed = false;
+      }
+      ++res.iterations;
+      const double old_merit = cur.merit(mu);
+      int qp_failures = 0;
+      bool accepted = false, converged = false;
+      while (delta >= settings.min_trust_box_size) {
+        if (detail::scoSeconds(t_start) > settings.max_time) {
+          store(cur);
+          return finish(ScoStatus::TimeLimit, detail::cat("time limit ", settings.max_time, " s exceeded"));
+        }
+        Eigen::VectorXd x_new;
+        const QpResult qr = eng.solveBox(delta, x_new);
+        ScoIterationRecord rec;
+        rec.iteration = res.iterations;
+        rec.penalty_iteration = pass;
+        rec.merit = old_merit;
+        rec.trust_radius = delta;
+        rec.qp_status = qr.status;
+        rec.qp_iterations = qr.iterations;
+        if (qr.status != QpStatus::Solved && qr.status != QpStatus::SolvedInaccurate) {
+          rec.model_merit = rec.ratio = std::numeric_limits<double>::quiet_NaN();
+          rec.worst_violation = cur.worst_all;
+          res.history.push_back(rec);
+          if (settings.callback) settings.callback(rec);
+          if (++qp_failures >= settings.max_qp_failures) {
+            store(cur);
+            return finish(ScoStatus::QpFailure, detail::cat(qp_failures, " consecutive QP failures, last: ",
+                                                            toString(qr.status), " (", qr.reason, ")"));
+          }
+          delta *= settings.trust_shrink_ratio;
+          continue;
+        }
+        qp_failures = 0;
+        const double model = eng.modelMerit(x_new, mu);
+        const detail::ScoPoint np = eng.evaluate(x_new);
+        const double new_merit = np.merit(mu);
+        const double approx = old_merit - model, exact = old_merit - new_merit;
+        rec.model_merit = model;
+        rec.model_improvement = approx;
+        rec.exact_improvement = exact;
+        rec.ratio = approx != 0.0 ? exact / approx : 0.0;
+        rec.worst_violation = np.ok ? np.worst_all : std::numeric_limits<double>::infinity();
+        detail::ScoPoint best = np;
+        if (approx < settings.min_approx_improve ||
+            approx / std::max(std::abs(old_merit), 1e-12) < settings.min_approx_improve_frac) {
+          converged = true;
+        } else if (!(exact >= 0.0) || !(rec.ratio >= settings.improve_ratio_threshold)) {
+          accepted = false;
+        } else {
+          accepted = true;
+        }
+        rec.accepted = accepted;
+        res.history.push_back(rec);
+        if (settings.callback) settings.callback(rec);
+        if (converged) break;
+        if (!accepted && settings.second_order_correction && np.ok && !cnts.empty()) {
+          // Second-order correction: re-solve with the constraint rows shifted by the curvature seen at x_new.
+          const Eigen::VectorXd d_trial = x_new - x;
+          Eigen::VectorXd x_soc;
+          const QpResult qs = eng.solveBox(delta, x_soc, &np.cnt_values, &d_trial);
+          ScoIterationRecord rs = rec;
+          rs.second_order_correction = true;
+          rs.qp_status = qs.status;
+          rs.qp_iterations = qs.iterations;
+          rs.accepted = false;
+          if (qs.status == QpStatus::Solved || qs.status == QpStatus::SolvedInaccurate) {
+            const detail::ScoPoint sp = eng.evaluate(x_soc);
+            rs.model_merit = eng.modelMerit(x_soc, mu);
+            rs.exact_improvement = old_merit - sp.merit(mu);
+            rs.ratio = rs.exact_improvement / approx;  // against the improvement predicted for the original step
+            rs.worst_violation = sp.ok ? sp.worst_all : std::numeric_limits<double>::infinity();
+            if (rs.exact_improvement >= 0.0 && rs.ratio >= settings.improve_ratio_threshold) {
+              rs.accepted = accepted = true;
+              x_new = x_soc;
+              best = sp;
+            }
+          }
+          res.history.push_back(rs);
+          if (settings.callback) settings.callback(rs);
+        }
+        if (!accepted) {
+          delta *= settings.trust_shrink_ratio;
+          continue;
+        }
+        {
+          x = x_new;
+          cur = best;
+          ++res.accepted_steps;
+          store(cur);
+          delta = std::min(delta * settings.trust_expand_ratio, settings.max_trust_box_size);
+          need_convexify = true;
+          break;
+        }
+      }
+      if (!accepted) break;  // converged at this penalty level (small model improvement or small trust box)
+    }
+    // Penalty adjustment.
+    store(cur);
+    if (cnts.empty() || cur.worst_all < settings.cnt_tolerance)
+      return finish(ScoStatus::Converged,
+                    detail::cat("converged: worst constraint violation ", cur.worst_all, " < cnt_tolerance ",
+                                settings.cnt_tolerance, " after ", res.iterations, " SQP iterations"));
+    if (pass + 1 == settings.max_merit_coeff_increases) break;
+    for (std::size_t k = 0; k < cnts.size(); ++k) {
+      const Eigen::Index kk = static_cast<Eigen::Index>(k);
+      if (!settings.inflate_only_violated || cur.worst[kk] >= settings.cnt_tolerance)
+        mu[kk] *= settings.merit_coeff_increase_ratio;
+    }
+    penalties_changed = true;
+    delta = std::max(delta, settings.min_trust_box_size / settings.trust_shrink_ratio * 1.5);
+    store(cur);
+  }
+  std::string worst_name;
+  for (Eigen::Index k = 0; k < cur.worst.size(); ++k)
+    if (cur.worst[k] >= settings.cnt_tolerance) worst_name += (worst_name.empty() ? "'" : ", '") + cnts[static_cast<std::size_t>(k)].name + "'";
+  return finish(ScoStatus::PenaltyLimit,
+                detail::cat("constraints still violated after ", settings.max_merit_coeff_increases,
+                            " penalty passes (worst violation ", cur.worst_all, " >= ", settings.cnt_tolerance,
+                            "; violated terms: ", worst_name, ")"));
+}
+
+}  // namespace vkc
