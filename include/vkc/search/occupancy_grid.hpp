@@ -431,8 +431,12 @@ inline GridPathResult planGridPath(const OccupancyGrid& grid, const Eigen::Vecto
   const bool eight = options.connectivity == Connectivity::Eight;
   const int goal_x = gc.x, goal_y = gc.y;
   const auto freeCell = [&](int x, int y) { return x >= 0 && y >= 0 && x < w && y < h && occ[y * w + x] == 0; };
+  // Row of a linear index without an integer division (the hot loop does one per generated node):
+  // (u + 0.5) / w is at least 0.5 / w away from an integer, far above the rounding of the product.
+  const double inv_w = 1.0 / static_cast<double>(w);
+  const auto rowOf = [inv_w](int u) { return static_cast<int>((static_cast<double>(u) + 0.5) * inv_w); };
   auto neighbours = [&](int u, auto&& visit) {
-    const int x = u % w, y = u / w;
+    const int y = rowOf(u), x = u - y * w;
     const bool e = freeCell(x + 1, y), n = freeCell(x, y + 1), wst = freeCell(x - 1, y), s = freeCell(x, y - 1);
     if (e) visit(u + 1, kOrth);
     if (n) visit(u + w, kOrth);
@@ -445,7 +449,8 @@ inline GridPathResult planGridPath(const OccupancyGrid& grid, const Eigen::Vecto
     if (e && s && freeCell(x + 1, y - 1)) visit(u - w + 1, kDiag);
   };
   auto heuristic = [&](int v) {
-    const int dx = std::abs(v % w - goal_x), dy = std::abs(v / w - goal_y);
+    const int vy = rowOf(v);
+    const int dx = std::abs(v - vy * w - goal_x), dy = std::abs(vy - goal_y);
     if (!eight) return kOrth * (dx + dy);
     return kOrth * std::max(dx, dy) + (kDiag - kOrth) * std::min(dx, dy);
   };
