@@ -331,7 +331,8 @@ class ModelTpl {
         check(js.axis.allFinite() && js.axis.norm() > 1e-9, "joint '", js.name,
               "': axis has zero length or is not finite (expected a non-zero 3-vector, got [",
               js.axis.transpose(), "])");
-        js.axis.normalize();
+        // Normalize, but leave an already unit axis alone so that cast() and rebuilt models keep it bit for bit.
+        if (std::abs(js.axis.squaredNorm() - 1.0) > 8.0 * std::numeric_limits<double>::epsilon()) js.axis.normalize();
         check(L.velocity > 0.0, "joint '", js.name, "': velocity limit must be > 0, got ", L.velocity);
       }
       if (js.type == JointType::Revolute || js.type == JointType::Prismatic) {

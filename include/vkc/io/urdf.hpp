@@ -1,0 +1,254 @@
+/// @file
+/// @brief Load a URDF robot description into a vkc::Model (urdfdom parses it; vkc checks it first).
+#pragma once
+
+#include <urdf_parser/urdf_parser.h>
+
+#include <algorithm>
+#include <cctype>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <limits>
+#include <map>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "vkc/core/exceptions.hpp"
+#include "vkc/io/detail/urdf_scan.hpp"
+#include "vkc/io/stl.hpp"
+#include "vkc/model/model.hpp"
+
+namespace vkc {
+
+/// @brief How parseUrdf() and loadUrdf() find meshes and fill in what URDF leaves open.
+struct UrdfOptions {
+  /// Package name -> folder, for `package://name/...` mesh URIs (looked up before `ROS_PACKAGE_PATH`).
+  std::map<std::string, std::string> package_paths;
+  /// Also search the folders of the `ROS_PACKAGE_PATH` environment variable for `package://` URIs.
+  bool use_ros_package_path = true;
+  /// Folder for relative mesh paths; empty means the URDF file's folder (loadUrdf()) or the current folder
+  /// (parseUrdf()).
+  std::string base_dir;
+  /// false: a mesh that is missing, unreadable or in an unsupported format (anything but STL) is an error naming
+  /// the link and the file. true: such a mesh is skipped with a warning on std::cerr (never silently).
+  bool skip_unsupported_meshes = false;
+  /// Read `<visual>` elements (false: only `<collision>` geometry is kept; visual meshes are often COLLADA).
+  bool load_visuals = true;
+  /// Velocity limit given to movable joints without `<limit>` (continuous joints) or with `velocity="0"`
+  /// (common in real files for "not specified"); infinity means unlimited. URDF requires the `velocity` and
+  /// `effort` attributes on every `<limit>`; a negative velocity is an error.
+  double default_velocity_limit = std::numeric_limits<double>::infinity();
+};
+
+namespace detail {
+
+inline Eigen::Isometry3d toIsometry(const urdf::Pose& p) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = Eigen::Quaterniond(p.rotation.w, p.rotation.x, p.rotation.y, p.rotation.z).normalized()
+                   .toRotationMatrix();
+  T.translation() = Eigen::Vector3d(p.position.x, p.position.y, p.position.z);
+  return T;
+}
+
+struct MeshLoader {
+  const UrdfOptions& options;
+  std::filesystem::path base_dir;
+  std::map<std::pair<std::string, std::string>, std::shared_ptr<const MeshData>> cache;
+
+  /// Returns false when the mesh is skipped (skip_unsupported_meshes), throws otherwise.
+  bool load(const urdf::Mesh& mesh, const std::string& where, Shape& shape) {
+    std::string why;
+    const std::filesystem::path path =
+        resolveMeshUri(mesh.filename, options.package_paths, options.use_ros_package_path, base_dir, why);
+    std::string ext = path.extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+    if (why.empty() && !std::filesystem::is_regular_file(path))
+      why = cat("file '", path.string(), "' does not exist");
+    else if (why.empty() && ext != ".stl")
+      why = cat("format '", ext, "' is not supported (vkc reads STL meshes only)");
+    const Eigen::Vector3d scale(mesh.scale.x, mesh.scale.y, mesh.scale.z);
+    if (why.empty()) {
+      std::ostringstream key;
+      key.precision(17);
+      key << scale.transpose();
+      auto& slot = cache[{path.string(), key.str()}];
+      try {
+        if (!slot) slot = loadStl(path.string(), scale);
+        shape = Shape::fromMesh(slot, mesh.filename);
+        return true;
+      } catch (const std::exception& e) {
+        why = e.what();
+      }
+    }
+    const std::string message = cat(where, ": mesh '", mesh.filename, "': ", why);
+    if (!options.skip_unsupported_meshes)
+      throw RuntimeError(message + " (set UrdfOptions::skip_unsupported_meshes to skip such meshes)");
+    std::cerr << "vkc::parseUrdf: warning: skipping " << message << "\n";
+    return false;
+  }
+};
+
+template <typename UrdfGeometryElement>
+void convertGeometry(const std::vector<std::shared_ptr<UrdfGeometryElement>>& elements, const std::string& where,
+                     const char* kind, MeshLoader& meshes, std::vector<Geometry>& out) {
+  for (std::size_t i = 0; i < elements.size(); ++i) {
+    const auto& e = elements[i];
+    if (!e || !e->geometry) continue;
+    const std::string here = cat(where, " ", kind, " #", i);
+    Geometry g;
+    g.name = e->name;
+    g.origin = toIsometry(e->origin);
+    try {
+      switch (e->geometry->type) {
+        case urdf::Geometry::BOX: {
+          const auto& b = static_cast<const urdf::Box&>(*e->geometry);
+          g.shape = Shape::box(b.dim.x, b.dim.y, b.dim.z);
+          break;
+        }
+        case urdf::Geometry::CYLINDER: {
+          const auto& c = static_cast<const urdf::Cylinder&>(*e->geometry);
+          g.shape = Shape::cylinder(c.radius, c.length);
+          break;
+        }
+        case urdf::Geometry::SPHERE: {
+          g.shape = Shape::sphere(static_cast<const urdf::Sphere&>(*e->geometry).radius);
+          break;
+        }
+        case urdf::Geometry::MESH: {
+          if (!meshes.load(static_cast<const urdf::Mesh&>(*e->geometry), here, g.shape)) continue;
+          break;
+        }
+        default:
+          throw InvalidArgument("unknown geometry type");
+      }
+    } catch (const InvalidArgument& ex) {
+      throw InvalidArgument(cat(here, ": ", ex.what()));
+    }
+    out.push_back(std::move(g));
+  }
+}
+
+inline Model buildModelFromUrdf(const std::string& xml, const UrdfOptions& options, const std::string& source,
+                                const std::filesystem::path& default_base) {
+  const UrdfScan scan = scanUrdf(xml, source);
+  urdf::ModelInterfaceSharedPtr urdf_model;
+  std::string urdfdom_messages;
+  {
+    ConsoleCapture capture;
+    try {
+      urdf_model = urdf::parseURDF(xml);
+    } catch (const std::exception& e) {
+      urdfdom_messages = e.what();
+    }
+    if (!urdf_model && urdfdom_messages.empty()) urdfdom_messages = capture.messages();
+    if (urdf_model && !capture.messages().empty())
+      std::cerr << "vkc::parseUrdf: " << source << ": urdfdom warned: " << capture.messages() << "\n";
+  }
+  if (!urdf_model)
+    throw InvalidArgument(cat(source, ": urdfdom rejected the robot description: ",
+                              urdfdom_messages.empty() ? std::string("(no message)") : urdfdom_messages));
+
+  MeshLoader meshes{options, options.base_dir.empty() ? default_base : std::filesystem::path(options.base_dir), {}};
+  std::vector<LinkSpec> links;
+  links.reserve(scan.links.size());
+  for (const std::string& name : scan.links) {
+    const urdf::LinkConstSharedPtr l = urdf_model->getLink(name);
+    check(l != nullptr, source, ": link '", name, "' vanished in urdfdom");
+    LinkSpec spec;
+    spec.name = name;
+    const std::string where = cat(source, ": link '", name, "'");
+    std::vector<urdf::CollisionSharedPtr> col = l->collision_array;
+    if (col.empty() && l->collision) col.push_back(l->collision);
+    convertGeometry(col, where, "collision", meshes, spec.collision);
+    if (options.load_visuals) {
+      std::vector<urdf::VisualSharedPtr> vis = l->visual_array;
+      if (vis.empty() && l->visual) vis.push_back(l->visual);
+      convertGeometry(vis, where, "visual", meshes, spec.visual);
+    }
+    links.push_back(std::move(spec));
+  }
+  std::vector<JointSpec> joints;
+  joints.reserve(scan.joints.size());
+  for (const std::string& name : scan.joints) {
+    const urdf::JointConstSharedPtr j = urdf_model->getJoint(name);
+    check(j != nullptr, source, ": joint '", name, "' vanished in urdfdom");
+    JointSpec spec;
+    spec.name = name;
+    spec.parent = j->parent_link_name;
+    spec.child = j->child_link_name;
+    spec.origin = toIsometry(j->parent_to_joint_origin_transform);
+    spec.axis = Eigen::Vector3d(j->axis.x, j->axis.y, j->axis.z);
+    switch (j->type) {
+      case urdf::Joint::REVOLUTE: spec.type = JointType::Revolute; break;
+      case urdf::Joint::CONTINUOUS: spec.type = JointType::Continuous; break;
+      case urdf::Joint::PRISMATIC: spec.type = JointType::Prismatic; break;
+      case urdf::Joint::FIXED: spec.type = JointType::Fixed; break;
+      default:
+        throw InvalidArgument(cat(source, ": joint '", name, "': unsupported joint type"));
+    }
+    if (spec.type == JointType::Fixed) spec.axis = Eigen::Vector3d::UnitX();
+    if (spec.type != JointType::Fixed && spec.axis.norm() < 1e-9) spec.axis = Eigen::Vector3d::UnitX();  // no <axis>
+    spec.limits.velocity = options.default_velocity_limit;
+    if (j->limits) {
+      if (spec.type == JointType::Revolute || spec.type == JointType::Prismatic) {
+        spec.limits.lower = j->limits->lower;
+        spec.limits.upper = j->limits->upper;
+      }
+      auto v = scan.has_velocity.find(name);
+      if (v != scan.has_velocity.end() && v->second) spec.limits.velocity = j->limits->velocity;
+      auto e = scan.has_effort.find(name);
+      if (e != scan.has_effort.end() && e->second) spec.limits.effort = j->limits->effort;
+    }
+    joints.push_back(std::move(spec));
+  }
+  try {
+    return Model(scan.robot_name, std::move(links), std::move(joints));
+  } catch (const InvalidArgument& e) {
+    throw InvalidArgument(cat(source, ": ", e.what()));
+  }
+}
+
+}  // namespace detail
+
+/// @brief Build a Model from URDF text.
+///
+/// Links and joints keep their document order wherever the tree allows it (the Model's topological order is a
+/// depth-first preorder from the root with children in the document order of their joints). What is read:
+/// joint origins, axes (normalized; a movable joint without `<axis>` gets the URDF default x), types,
+/// position limits of revolute and prismatic joints, velocity limits (see UrdfOptions::default_velocity_limit)
+/// and effort limits (infinity without `<limit>`); collision and visual geometry (box, cylinder, sphere, STL mesh).
+/// Ignored: inertia, dynamics, safety controllers, calibration, materials, `<gazebo>` and `<transmission>`.
+/// A continuous joint needs no `<limit>`; a fixed joint may carry any axis or none.
+///
+/// Refused with vkc::InvalidArgument (the message names the source and the offending link or joint):
+/// malformed XML, a missing `<robot>` element, no link, duplicate link or joint names, unknown parent or child
+/// links, a link with two parent joints, no root or several roots, unknown joint types, floating and planar
+/// joints (unsupported), mimic joints (unsupported), a revolute or prismatic joint without `<limit>`,
+/// lower > upper, a `<limit>` without effort or velocity, a negative velocity limit, a zero axis on a movable joint, and NaN, infinite or malformed
+/// numbers. Mesh problems raise vkc::RuntimeError (or a warning, see UrdfOptions::skip_unsupported_meshes).
+/// @param xml the URDF document.
+/// @param options package paths, mesh base folder and defaults.
+/// @return the model, named after the `<robot name>`.
+inline Model parseUrdf(const std::string& xml, const UrdfOptions& options = {}) {
+  return detail::buildModelFromUrdf(xml, options, "URDF string", std::filesystem::current_path());
+}
+
+/// @brief Read a URDF file and build a Model from it (see parseUrdf() for what is read and refused).
+/// @param path the URDF file; relative mesh paths are resolved against its folder unless
+///   UrdfOptions::base_dir is set.
+/// @param options package paths, mesh base folder and defaults.
+/// @return the model.
+/// @throws vkc::RuntimeError if the file cannot be read; vkc::InvalidArgument for invalid content.
+inline Model loadUrdf(const std::string& path, const UrdfOptions& options = {}) {
+  std::ifstream file(path);
+  if (!file) throw RuntimeError(detail::cat("URDF '", path, "': cannot open the file for reading"));
+  std::ostringstream content;
+  content << file.rdbuf();
+  const std::filesystem::path folder = std::filesystem::absolute(std::filesystem::path(path)).parent_path();
+  return detail::buildModelFromUrdf(content.str(), options, detail::cat("URDF '", path, "'"), folder);
+}
+
+}  // namespace vkc

@@ -1,0 +1,298 @@
+/// @file
+/// @brief Numerical inverse kinematics of one link pose: damped least squares (Levenberg-Marquardt) with joint
+/// limits, a joint mask, per-component weights and seeded random restarts.
+#pragma once
+
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "vkc/core/se3.hpp"
+#include "vkc/kinematics/forward_kinematics.hpp"
+#include "vkc/kinematics/jacobian.hpp"
+
+namespace vkc {
+
+/// @brief How an IK solve ended.
+enum class IkStatus {
+  Converged,      ///< the weighted pose error is below IkOptions::tolerance
+  MaxIterations,  ///< every attempt used up its iterations; the best attempt was still improving
+  NotReached,     ///< every attempt stalled in a local minimum above the tolerance (target likely unreachable)
+  InvalidInput    ///< the inputs are unusable (wrong sizes, non-finite values, nothing can move); see the reason
+};
+
+/// @brief Name of an IK status, for messages.
+/// @param status the status.
+/// @return "Converged", "MaxIterations", "NotReached" or "InvalidInput".
+inline const char* toString(IkStatus status) {
+  switch (status) {
+    case IkStatus::Converged: return "Converged";
+    case IkStatus::MaxIterations: return "MaxIterations";
+    case IkStatus::NotReached: return "NotReached";
+    case IkStatus::InvalidInput: return "InvalidInput";
+  }
+  return "unknown";
+}
+
+/// @brief Options of solveIk().
+struct IkOptions {
+  /// Weights of the pose error components \f$[x, y, z, r_x, r_y, r_z]\f$ (target frame, see poseError());
+  /// all >= 0, not all zero. Position-only IK: `(1, 1, 1, 0, 0, 0)`.
+  Vector6<double> weights = Vector6<double>::Ones();
+  /// Tool frame on the link: the pose that must reach the target is `linkPose * tool`.
+  Eigen::Isometry3d tool = Eigen::Isometry3d::Identity();
+  /// Which entries of q may move (size nq); empty means all. Entries that may not move keep the seed's value
+  /// (e.g. "arm only" IK on a whole-body chain).
+  std::vector<bool> mask;
+  /// Success when the weighted error norm \f$\|W e\|\f$ is at most this (m and rad).
+  double tolerance = 1e-6;
+  /// Iterations (FK + Jacobian evaluations) per attempt.
+  int max_iterations = 100;
+  /// Random restarts after the first attempt (which starts at the seed).
+  int max_restarts = 20;
+  /// Seed of the std::mt19937 that draws restart configurations (same seed, same result).
+  unsigned int seed = 42;
+  /// Initial Levenberg-Marquardt damping \f$\lambda\f$ (adapted during the solve).
+  double initial_damping = 1e-3;
+  /// Largest change of a single joint per iteration (rad or m); larger steps are scaled down.
+  double max_step = 0.5;
+  /// Restarts draw joints with finite limits uniformly within them, and unbounded joints uniformly in
+  /// [seed - random_range, seed + random_range].
+  double random_range = M_PI;
+};
+
+/// @brief Outcome of solveIk().
+struct IkResult {
+  IkStatus status = IkStatus::InvalidInput;  ///< how the solve ended
+  std::string reason;                         ///< a human-readable explanation (empty when Converged)
+  Eigen::VectorXd q;                          ///< the best configuration found (within limits; the seed if invalid)
+  double residual = std::numeric_limits<double>::infinity();  ///< weighted error norm \f$\|W e\|\f$ at q
+  int iterations = 0;                         ///< iterations used over all attempts
+  int restarts = 0;                           ///< random restarts used (0: the seed's attempt sufficed)
+};
+
+namespace detail {
+
+struct IkProblem {
+  const Model& model;
+  Data& data;
+  int link;
+  const Eigen::Isometry3d& target;
+  const IkOptions& options;
+  std::vector<int> free;  // q indices that may move
+  Eigen::Matrix<double, 6, Eigen::Dynamic> J_link;
+  Eigen::Matrix<double, 6, Eigen::Dynamic> J_err;  // weighted d e / d q over the free joints
+  Vector6<double> e_w;
+
+  /// FK at q, weighted error; if `jacobian`, also its Jacobian over the free joints. Returns the error norm.
+  double evaluate(const Eigen::VectorXd& q, bool jacobian) {
+    forwardKinematics(model, data, q);
+    const Eigen::Isometry3d T = data.link_poses[link] * options.tool;
+    e_w = options.weights.cwiseProduct(poseError(target, T));
+    if (jacobian) {
+      linkJacobian(model, data, link, options.tool.translation(), J_link);
+      const Eigen::Matrix<double, 6, 6> W_E = options.weights.asDiagonal() * poseErrorJacobian(target, T);
+      for (int k = 0; k < static_cast<int>(free.size()); ++k) J_err.col(k) = W_E * J_link.col(free[k]);
+    }
+    return e_w.norm();
+  }
+};
+
+enum class IkAttemptEnd { Converged, Stalled, OutOfIterations };
+
+/// One Levenberg-Marquardt descent with an active set for the joint limits.
+inline IkAttemptEnd ikAttempt(IkProblem& P, Eigen::VectorXd& q, double& residual, int& iterations) {
+  const IkOptions& o = P.options;
+  const Eigen::VectorXd& lo = P.model.lowerLimits();
+  const Eigen::VectorXd& hi = P.model.upperLimits();
+  const int n = static_cast<int>(P.free.size());
+  double lambda = o.initial_damping;
+  residual = P.evaluate(q, true);
+  ++iterations;
+  Eigen::VectorXd q_try(q.size());
+  Eigen::MatrixXd H(n, n);
+  Eigen::VectorXd g(n), dq(n);
+  std::vector<char> blocked(n);
+  Eigen::Matrix<double, 6, Eigen::Dynamic> J_saved(6, n);
+  Vector6<double> e_saved;
+  int used = 1, slow = 0;
+  while (true) {
+    if (residual <= o.tolerance) return IkAttemptEnd::Converged;
+    if (used >= o.max_iterations) return IkAttemptEnd::OutOfIterations;
+    g.noalias() = P.J_err.transpose() * P.e_w;  // gradient of 0.5 |W e|^2
+    H.noalias() = P.J_err.transpose() * P.J_err;
+    for (int k = 0; k < n; ++k) {
+      const int i = P.free[k];
+      const double span = 1e-12 * std::max(1.0, std::abs(q[i]));
+      blocked[k] = (q[i] <= lo[i] + span && g[k] > 0.0) || (q[i] >= hi[i] - span && g[k] < 0.0);
+    }
+    bool improved = false;
+    while (!improved) {
+      Eigen::MatrixXd A = H;
+      Eigen::VectorXd b = -g;
+      for (int k = 0; k < n; ++k) {
+        if (blocked[k]) {
+          A.row(k).setZero();
+          A.col(k).setZero();
+          A(k, k) = 1.0;
+          b[k] = 0.0;
+        } else {
+          A(k, k) += lambda * (1.0 + H(k, k));
+        }
+      }
+      dq = A.ldlt().solve(b);
+      const double biggest = dq.cwiseAbs().maxCoeff();
+      if (!(biggest < std::numeric_limits<double>::infinity())) return IkAttemptEnd::Stalled;
+      if (biggest > o.max_step) dq *= o.max_step / biggest;
+      q_try = q;
+      for (int k = 0; k < n; ++k) {
+        const int i = P.free[k];
+        q_try[i] = std::min(hi[i], std::max(lo[i], q[i] + dq[k]));
+      }
+      if (biggest < 1e-15) return IkAttemptEnd::Stalled;
+      J_saved = P.J_err;
+      e_saved = P.e_w;
+      const double r_try = P.evaluate(q_try, true);
+      ++iterations;
+      ++used;
+      if (r_try < residual) {
+        improved = true;
+        slow = (residual - r_try < 1e-9 * residual) ? slow + 1 : 0;
+        q = q_try;
+        residual = r_try;
+        lambda = std::max(lambda / 3.0, 1e-12);
+        if (residual > o.tolerance && slow >= 3) return IkAttemptEnd::Stalled;
+      } else {
+        P.J_err = J_saved;
+        P.e_w = e_saved;
+        lambda *= 4.0;
+        if (lambda > 1e10) return IkAttemptEnd::Stalled;
+      }
+      if (used >= o.max_iterations)
+        return residual <= o.tolerance ? IkAttemptEnd::Converged : IkAttemptEnd::OutOfIterations;
+    }
+  }
+}
+
+}  // namespace detail
+
+/// @brief Solve for a configuration that puts a link's tool frame at a target pose.
+///
+/// Minimizes \f$\tfrac12\|W e(q)\|^2\f$ with \f$e\f$ the pose error of poseError() (translation in the target
+/// frame and rotation vector) by Levenberg-Marquardt: \f$(J^\top J + \lambda(I + \mathrm{diag}\,J^\top J))\,
+/// \delta q = -J^\top W e\f$, \f$J = W\,\partial e/\partial\xi\;J_{link}\f$ (poseErrorJacobian() times the
+/// geometric Jacobian), restricted to the joints the mask frees. Joint limits are kept by projecting every
+/// step into them and freezing joints that sit on a limit while the gradient pushes outward (an active set).
+/// The damping adapts (divided by 3 after a successful step, multiplied by 4 after a failed one). An attempt
+/// ends when the error is below the tolerance, when it stalls (no descent possible: a local minimum) or after
+/// `max_iterations`; then up to `max_restarts` attempts start from random configurations drawn with
+/// `std::mt19937(options.seed)`. The best configuration over all attempts is returned.
+///
+/// Never throws on bad input: wrong sizes, non-finite values, a bad link index, invalid weights or a mask that
+/// frees no joint moving the link give IkStatus::InvalidInput with a reason naming the problem.
+/// On return `data` holds the forward kinematics of `result.q` (unless the input was invalid).
+/// Each iteration costs one forward kinematics and one Jacobian; nothing is cached between calls.
+/// @note Used to find goal configurations for the Cartesian goals of Eq. (3) of the paper.
+/// @param model the kinematic model.
+/// @param data its workspace (overwritten).
+/// @param link_index the link that carries the tool frame.
+/// @param target the target pose of the tool frame in the world.
+/// @param q_seed the start configuration (clamped into the limits); entries the mask keeps fixed stay at it.
+/// @param options weights, tool frame, mask, tolerance, iteration and restart limits, random seed.
+/// @return the status, reason, best q, its residual, the iterations and restarts used.
+inline IkResult solveIk(const Model& model, Data& data, int link_index, const Eigen::Isometry3d& target,
+                        const Eigen::Ref<const Eigen::VectorXd>& q_seed, const IkOptions& options = {}) {
+  IkResult result;
+  result.q = q_seed;
+  auto invalid = [&](std::string why) {
+    result.status = IkStatus::InvalidInput;
+    result.reason = "solveIk: " + std::move(why);
+    return result;
+  };
+  const int nq = model.nq();
+  if (link_index < 0 || link_index >= model.nlinks())
+    return invalid(detail::cat("link index ", link_index, " out of range [0, ", model.nlinks(), ")"));
+  if (q_seed.size() != nq) return invalid(detail::cat("seed has size ", q_seed.size(), ", expected nq = ", nq));
+  if (!q_seed.allFinite()) return invalid("seed has non-finite entries");
+  if (!target.matrix().allFinite()) return invalid("target pose is not finite");
+  if (static_cast<int>(data.link_poses.size()) != model.nlinks() || data.q.size() != nq)
+    return invalid(detail::cat("data was made for another model (", data.link_poses.size(), " links, model '",
+                               model.name(), "' has ", model.nlinks(), ")"));
+  if (!options.tool.matrix().allFinite()) return invalid("tool frame is not finite");
+  if (!options.weights.allFinite() || (options.weights.array() < 0.0).any() || options.weights.maxCoeff() <= 0.0)
+    return invalid(detail::cat("weights must be finite, >= 0 and not all zero, got [", options.weights.transpose(),
+                               "]"));
+  if (!(options.tolerance > 0.0)) return invalid(detail::cat("tolerance must be > 0, got ", options.tolerance));
+  if (options.max_iterations < 1 || options.max_restarts < 0)
+    return invalid(detail::cat("max_iterations must be >= 1 and max_restarts >= 0, got ", options.max_iterations,
+                               " and ", options.max_restarts));
+  if (!options.mask.empty() && static_cast<int>(options.mask.size()) != nq)
+    return invalid(detail::cat("mask has size ", options.mask.size(), ", expected nq = ", nq, " (or empty)"));
+  if (!(options.max_step > 0.0) || !(options.random_range > 0.0) || !(options.initial_damping > 0.0))
+    return invalid("max_step, random_range and initial_damping must be > 0");
+
+  detail::IkProblem P{model, data, link_index, target, options, {}, {}, {}, {}};
+  for (int k = link_index; k > 0; k = model.parentLink(k)) {
+    const int qi = model.jointQIndex(k - 1);
+    if (qi >= 0 && (options.mask.empty() || options.mask[qi])) P.free.push_back(qi);
+  }
+  std::sort(P.free.begin(), P.free.end());
+  if (P.free.empty())
+    return invalid(detail::cat("no free joint moves link '", model.link(link_index).name,
+                               "' (check the mask and the link)"));
+  P.J_link.resize(6, nq);
+  P.J_err.resize(6, static_cast<int>(P.free.size()));
+
+  const Eigen::VectorXd& lo = model.lowerLimits();
+  const Eigen::VectorXd& hi = model.upperLimits();
+  Eigen::VectorXd seed = q_seed;
+  for (int i = 0; i < nq; ++i) seed[i] = std::min(hi[i], std::max(lo[i], seed[i]));
+  std::mt19937 rng(options.seed);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+
+  double best_residual = std::numeric_limits<double>::infinity();
+  Eigen::VectorXd best_q = seed;
+  detail::IkAttemptEnd best_end = detail::IkAttemptEnd::Stalled;
+  for (int attempt = 0; attempt <= options.max_restarts; ++attempt) {
+    Eigen::VectorXd q = seed;
+    if (attempt > 0) {
+      for (int i : P.free) {
+        const double a = std::isfinite(lo[i]) ? lo[i] : seed[i] - options.random_range;
+        const double b = std::isfinite(hi[i]) ? hi[i] : seed[i] + options.random_range;
+        q[i] = a + (b - a) * unit(rng);
+      }
+    }
+    double residual = 0.0;
+    const detail::IkAttemptEnd end = detail::ikAttempt(P, q, residual, result.iterations);
+    if (residual < best_residual) {
+      best_residual = residual;
+      best_q = q;
+      best_end = end;
+    }
+    result.restarts = attempt;
+    if (end == detail::IkAttemptEnd::Converged) break;
+  }
+  result.q = best_q;
+  result.residual = best_residual;
+  forwardKinematics(model, data, best_q);
+  if (best_end == detail::IkAttemptEnd::Converged) {
+    result.status = IkStatus::Converged;
+  } else if (best_end == detail::IkAttemptEnd::OutOfIterations) {
+    result.status = IkStatus::MaxIterations;
+    result.reason = detail::cat("solveIk: no attempt reached the tolerance ", options.tolerance, " within ",
+                                options.max_iterations, " iterations (", options.max_restarts + 1,
+                                " attempts); best weighted error ", best_residual);
+  } else {
+    result.status = IkStatus::NotReached;
+    result.reason = detail::cat("solveIk: every attempt (", options.max_restarts + 1,
+                                ") stalled above the tolerance ", options.tolerance, "; best weighted error ",
+                                best_residual, " (target likely out of reach or blocked by joint limits)");
+  }
+  return result;
+}
+
+}  // namespace vkc

@@ -1,0 +1,183 @@
+// Jacobians against central finite differences and against forward-mode automatic differentiation
+// (Eigen's AutoDiffScalar with a fixed-size derivative vector); FK in float; explicit instantiations.
+#include <catch2/catch.hpp>
+
+#include <Eigen/Core>
+#include <unsupported/Eigen/AutoDiff>
+#include <random>
+
+#include "../common/random_model.hpp"
+#include "../common/ur5e.hpp"
+#include "vkc/io/urdf.hpp"
+#include "vkc/kinematics/jacobian.hpp"
+
+namespace {
+constexpr int kMaxDer = 32;  // random trees have at most 30 joints
+using AD = Eigen::AutoDiffScalar<Eigen::Matrix<double, kMaxDer, 1>>;
+using ADVec = Eigen::Matrix<AD, Eigen::Dynamic, 1>;
+}  // namespace
+
+// Every algorithm template compiles for double, float and AutoDiff.
+template void vkc::forwardKinematics<double, Eigen::VectorXd>(const vkc::ModelTpl<double>&, vkc::DataTpl<double>&,
+                                                              const Eigen::MatrixBase<Eigen::VectorXd>&);
+template void vkc::forwardKinematics<float, Eigen::VectorXf>(const vkc::ModelTpl<float>&, vkc::DataTpl<float>&,
+                                                             const Eigen::MatrixBase<Eigen::VectorXf>&);
+template void vkc::forwardKinematics<AD, ADVec>(const vkc::ModelTpl<AD>&, vkc::DataTpl<AD>&,
+                                                const Eigen::MatrixBase<ADVec>&);
+template void vkc::linkJacobian<float>(const vkc::ModelTpl<float>&, const vkc::DataTpl<float>&, int,
+                                       const vkc::ModelTpl<float>::Vector3&,
+                                       Eigen::Ref<vkc::ModelTpl<float>::Matrix6X>);
+template void vkc::linkJacobian<AD>(const vkc::ModelTpl<AD>&, const vkc::DataTpl<AD>&, int,
+                                    const vkc::ModelTpl<AD>::Vector3&, Eigen::Ref<vkc::ModelTpl<AD>::Matrix6X>);
+template void vkc::linkPositionJacobian<float>(const vkc::ModelTpl<float>&, const vkc::DataTpl<float>&, int,
+                                               const vkc::ModelTpl<float>::Vector3&,
+                                               Eigen::Ref<vkc::ModelTpl<float>::Matrix3X>);
+template void vkc::linkPositionJacobian<AD>(const vkc::ModelTpl<AD>&, const vkc::DataTpl<AD>&, int,
+                                            const vkc::ModelTpl<AD>::Vector3&,
+                                            Eigen::Ref<vkc::ModelTpl<AD>::Matrix3X>);
+
+namespace {
+
+// Largest absolute entry; 0 for an empty matrix (Eigen's maxCoeff() is undefined on empty matrices).
+template <typename D>
+double maxAbs(const Eigen::MatrixBase<D>& m) {
+  return m.size() == 0 ? 0.0 : m.cwiseAbs().maxCoeff();
+}
+
+Eigen::VectorXd randomQ(const vkc::Model& m, std::mt19937& rng) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  Eigen::VectorXd q(m.nq());
+  for (int i = 0; i < m.nq(); ++i) {
+    const double lo = std::isfinite(m.lowerLimits()[i]) ? m.lowerLimits()[i] : -M_PI;
+    const double hi = std::isfinite(m.upperLimits()[i]) ? m.upperLimits()[i] : M_PI;
+    q[i] = lo + (hi - lo) * u(rng);
+  }
+  return q;
+}
+
+std::vector<vkc::Model> testModels() {
+  std::vector<vkc::Model> models{vkc::parseUrdf(vkc::testing::ur5eUrdf()),
+                                 vkc::parseUrdf(vkc::testing::mobileUr5eUrdf())};
+  std::mt19937 rng(77);
+  for (int n : {1, 4, 9, 16, 30}) models.push_back(vkc::testing::randomTree(rng, n, n % 2 == 0).model);
+  return models;
+}
+
+}  // namespace
+
+TEST_CASE("Jacobians match central finite differences", "[kinematics][jacobian]") {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-0.3, 0.3);
+  for (const vkc::Model& m : testModels()) {
+    vkc::Data d(m), dp(m), dm(m);
+    Eigen::Matrix<double, 6, Eigen::Dynamic> J(6, m.nq());
+    for (int s = 0; s < 3; ++s) {
+      const Eigen::VectorXd q = randomQ(m, rng);
+      vkc::forwardKinematics(m, d, q);
+      for (int l = 0; l < m.nlinks(); ++l) {
+        const Eigen::Vector3d p(u(rng), u(rng), u(rng));
+        vkc::linkJacobian(m, d, l, p, J);
+        const double h = 1e-6;
+        for (int i = 0; i < m.nq(); ++i) {
+          Eigen::VectorXd qp = q, qm = q;
+          qp[i] += h;
+          qm[i] -= h;
+          vkc::forwardKinematics(m, dp, qp);
+          vkc::forwardKinematics(m, dm, qm);
+          Eigen::Matrix<double, 6, 1> fd;
+          fd.head<3>() = (dp.link_poses[l] * p - dm.link_poses[l] * p) / (2 * h);
+          fd.tail<3>() =
+              vkc::logSO3((dp.link_poses[l].linear() * dm.link_poses[l].linear().transpose()).eval()) / (2 * h);
+          CAPTURE(m.name(), m.nq(), l, i);
+          REQUIRE((J.col(i) - fd).cwiseAbs().maxCoeff() < 1e-8);
+        }
+      }
+    }
+  }
+}
+
+TEST_CASE("Jacobians match forward-mode automatic differentiation to 1e-12", "[kinematics][jacobian][autodiff]") {
+  std::mt19937 rng(6);
+  std::uniform_real_distribution<double> u(-0.3, 0.3);
+  for (const vkc::Model& m : testModels()) {
+    REQUIRE(m.nq() <= kMaxDer);
+    const vkc::ModelTpl<AD> ma = m.cast<AD>();
+    vkc::Data d(m);
+    vkc::DataTpl<AD> da(ma);
+    Eigen::Matrix<double, 6, Eigen::Dynamic> J(6, m.nq());
+    for (int s = 0; s < 3; ++s) {
+      const Eigen::VectorXd q = randomQ(m, rng);
+      ADVec qa(m.nq());
+      for (int i = 0; i < m.nq(); ++i) qa[i] = AD(q[i], kMaxDer, i);
+      vkc::forwardKinematics(ma, da, qa);
+      vkc::forwardKinematics(m, d, q);
+      for (int l = 0; l < m.nlinks(); ++l) {
+        const Eigen::Vector3d p(u(rng), u(rng), u(rng));
+        vkc::linkJacobian(m, d, l, p, J);
+        const vkc::Transform3<AD>& Ta = da.link_poses[l];
+        const Eigen::Matrix<AD, 3, 1> pa = Ta * p.cast<AD>();
+        Eigen::Matrix3d R;
+        for (int r = 0; r < 3; ++r)
+          for (int c = 0; c < 3; ++c) R(r, c) = Ta.linear()(r, c).value();
+        REQUIRE((R - d.link_poses[l].linear()).cwiseAbs().maxCoeff() < 1e-14);
+        for (int i = 0; i < m.nq(); ++i) {
+          Eigen::Matrix3d dR;
+          for (int r = 0; r < 3; ++r)
+            for (int c = 0; c < 3; ++c) dR(r, c) = Ta.linear()(r, c).derivatives()[i];
+          const Eigen::Matrix3d W = dR * R.transpose();  // [omega]_x
+          Eigen::Matrix<double, 6, 1> ad;
+          ad << pa[0].derivatives()[i], pa[1].derivatives()[i], pa[2].derivatives()[i], W(2, 1), W(0, 2), W(1, 0);
+          CAPTURE(m.name(), l, i);
+          REQUIRE((W + W.transpose()).cwiseAbs().maxCoeff() < 1e-12);
+          REQUIRE((J.col(i) - ad).cwiseAbs().maxCoeff() < 1e-12);
+        }
+      }
+      // The AutoDiff model's own Jacobian agrees with the double one in value.
+      Eigen::Matrix<AD, 6, Eigen::Dynamic> Ja(6, m.nq());
+      const int tip = m.nlinks() - 1;
+      vkc::linkJacobian(ma, da, tip, Eigen::Matrix<AD, 3, 1>::Zero(), Ja);
+      vkc::linkJacobian(m, d, tip, Eigen::Vector3d::Zero(), J);
+      for (int r = 0; r < 6; ++r)
+        for (int c = 0; c < m.nq(); ++c) REQUIRE(std::abs(Ja(r, c).value() - J(r, c)) < 1e-14);
+    }
+  }
+}
+
+TEST_CASE("FK and Jacobians in float agree with double", "[kinematics][float]") {
+  std::mt19937 rng(8);
+  for (const vkc::Model& m : testModels()) {
+    const vkc::ModelTpl<float> mf = m.cast<float>();
+    vkc::Data d(m);
+    vkc::DataTpl<float> df(mf);
+    const Eigen::VectorXd q = randomQ(m, rng);
+    vkc::forwardKinematics(m, d, q);
+    vkc::forwardKinematics(mf, df, q.cast<float>());
+    Eigen::Matrix<double, 6, Eigen::Dynamic> J(6, m.nq());
+    Eigen::Matrix<float, 6, Eigen::Dynamic> Jf(6, m.nq());
+    for (int l = 0; l < m.nlinks(); ++l) {
+      REQUIRE((df.link_poses[l].matrix().cast<double>() - d.link_poses[l].matrix()).cwiseAbs().maxCoeff() < 1e-4);
+      vkc::linkJacobian(m, d, l, Eigen::Vector3d::Zero(), J);
+      vkc::linkJacobian(mf, df, l, Eigen::Vector3f::Zero(), Jf);
+      REQUIRE(maxAbs(Jf.cast<double>() - J) < 1e-4);
+    }
+  }
+}
+
+TEST_CASE("Kinematics: bad sizes are refused", "[kinematics]") {
+  const vkc::Model m = vkc::parseUrdf(vkc::testing::ur5eUrdf());
+  vkc::Data d(m);
+  REQUIRE_THROWS_WITH(vkc::forwardKinematics(m, d, Eigen::VectorXd::Zero(5)),
+                      Catch::Contains("forwardKinematics: q has size 5, expected nq = 6"));
+  const vkc::Model other = vkc::parseUrdf(vkc::testing::mobileUr5eUrdf());
+  vkc::Data d_other(other);
+  REQUIRE_THROWS_WITH(vkc::forwardKinematics(m, d_other, Eigen::VectorXd::Zero(6)),
+                      Catch::Contains("data was made for another model"));
+  vkc::forwardKinematics(m, d, Eigen::VectorXd::Zero(6));
+  Eigen::Matrix<double, 6, Eigen::Dynamic> J(6, 5);
+  REQUIRE_THROWS_WITH(vkc::linkJacobian(m, d, 1, Eigen::Vector3d::Zero(), J),
+                      Catch::Contains("linkJacobian: J has 5 columns, expected nq = 6"));
+  Eigen::Matrix<double, 6, Eigen::Dynamic> J6(6, 6);
+  REQUIRE_THROWS_WITH(vkc::linkJacobian(m, d, 99, Eigen::Vector3d::Zero(), J6),
+                      Catch::Contains("link index 99 out of range"));
+  REQUIRE_THROWS_WITH(vkc::linkPose(m, d, -1), Catch::Contains("linkPose: link index -1 out of range"));
+}
