@@ -20,6 +20,7 @@
 #include <Eigen/Geometry>
 #include <cstdlib>
 #include <filesystem>
+#include <map>
 #include <optional>
 #include <string>
 #include <utility>
@@ -144,6 +145,9 @@ struct ObjectInfo {
   std::vector<std::string> joints;  ///< movable joints (0 = closed, positive = open)
   std::optional<GraspSpec> grasp;   ///< how to hold it; empty for furniture that is never held
   std::string tip_link;             ///< a tool's functional point (the stick's tip), empty if none
+  /// Joint values the object is used at when a scene does not say otherwise (joints not listed: 0 = closed);
+  /// e.g. the dishwasher's door is open, so that its rack can come out.
+  std::map<std::string, double> initial_joint_values;
   std::string description;          ///< one sentence: what it is and where it comes from
 };
 
@@ -304,6 +308,7 @@ inline ObjectInfo dishwasherInfo() {
                       detail::poseFromAxes(Eigen::Vector3d::Zero(), -Eigen::Vector3d::UnitY(),
                                            Eigen::Vector3d::UnitZ(), -Eigen::Vector3d::UnitX()),
                       "on the rack bar's centre, approaching the rack along -x, fingers closing vertically"};
+  o.initial_joint_values = {{"dishwasher_door_joint", 1.5707963267948966}};  // door open: the rack can come out
   o.description = "60 cm built-in dishwasher (0.6 x 0.6 x 0.85), drop-down door, upper rack at 0.45 m";
   return o;
 }

@@ -113,17 +113,18 @@ inline Eigen::Isometry3d planarPose(double x, double y, double z, double yaw) {
   return T;
 }
 
-/// A scene object from a catalogue entry.
+/// A scene object from a catalogue entry; `initial` overrides the entry's initial joint values.
 inline SceneObject sceneObjectFrom(const ObjectInfo& info, const std::string& name, const Eigen::Isometry3d& pose,
                                    const std::string& models_dir,
-                                   std::map<std::string, double> initial = {}) {
+                                   const std::map<std::string, double>& initial = {}) {
   SceneObject o;
   o.name = name;
   o.type = info.name;
   o.urdf = modelPath(info.file, models_dir);
   o.pose = pose;
   o.root_link = info.root_link;
-  o.initial_joint_values = std::move(initial);
+  o.initial_joint_values = info.initial_joint_values;
+  for (const auto& [joint, value] : initial) o.initial_joint_values[joint] = value;
   o.grasp = info.grasp;
   o.tip_link = info.tip_link;
   return o;
@@ -379,7 +380,7 @@ inline Scene householdScene(const std::string& models_dir = "") {
   s.objects.push_back(detail::sceneObjectFrom(lowDrawerCabinetInfo(), "low_drawer_cabinet",
                                               planarPose(0.30, 5.49, 0.0, -kPi / 2), models_dir));
   s.objects.push_back(detail::sceneObjectFrom(dishwasherInfo(), "dishwasher", planarPose(6.6, 0.62, 0.0, kPi / 2),
-                                              models_dir, {{"dishwasher_door_joint", kPi / 2}}));
+                                              models_dir));  // door open (the catalogue's initial value)
   s.objects.push_back(
       detail::sceneObjectFrom(fridgeInfo(), "fridge", planarPose(7.74, 5.0, 0.0, kPi), models_dir));
   s.objects.push_back(
