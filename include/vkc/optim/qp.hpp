@@ -90,6 +90,7 @@ struct QpSettings {
   bool polish = false;                 ///< polish the solution by solving the KKT system on the guessed active set.
   double polish_delta = 1e-6;          ///< regularization of the polishing KKT system.
   int polish_refine_iter = 3;          ///< iterative-refinement steps of the polishing solve.
+  int polish_passes = 8;               ///< active-set corrections of the polishing guess (1 = OSQP's single solve).
   double inaccurate_factor = 10.0;     ///< SolvedInaccurate when residuals are within this factor of the tolerances.
 };
 
@@ -330,8 +331,12 @@ class QpSolver {
     if (settings_.polish && (status == QpStatus::Solved || res.status == QpStatus::SolvedInaccurate)) {
       Eigen::VectorXd xp, zp, yp;
       Residuals rp;
-      if (polish(xp, zp, yp, rp) && rp.prim <= std::max(r.prim, 1e-3 * settings_.eps_abs) &&
-          rp.dual <= std::max(r.dual, 1e-3 * settings_.eps_abs)) {
+      // Accept the polished point when it meets the tolerances and its worst normalized residual is no larger
+      // than the ADMM point's.
+      auto worst = [](const Residuals& q) {
+        return std::max(q.prim / std::max(q.eps_prim, 1e-300), q.dual / std::max(q.eps_dual, 1e-300));
+      };
+      if (polish(xp, zp, yp, rp) && (rp.prim <= rp.eps_prim && rp.dual <= rp.eps_dual) && worst(rp) <= worst(r)) {
         xs = xp;
         ys = yp;
         x_ = xp;
@@ -340,7 +345,7 @@ class QpSolver {
         res.primal_residual = rp.prim;
         res.dual_residual = rp.dual;
         res.polished = true;
-        if (res.status == QpStatus::SolvedInaccurate && rp.prim <= rp.eps_prim && rp.dual <= rp.eps_dual) {
+        if (res.status == QpStatus::SolvedInaccurate) {
           res.status = QpStatus::Solved;
           res.reason = "solved after polishing";
         }
@@ -424,6 +429,7 @@ class QpSolver {
     if (s.scaling_iterations < 0) return bad("scaling_iterations", s.scaling_iterations, ">= 0");
     if (!(s.polish_delta > 0)) return bad("polish_delta", s.polish_delta, "> 0");
     if (s.polish_refine_iter < 0) return bad("polish_refine_iter", s.polish_refine_iter, ">= 0");
+    if (s.polish_passes < 1) return bad("polish_passes", s.polish_passes, ">= 1");
     if (!(s.inaccurate_factor >= 1)) return bad("inaccurate_factor", s.inaccurate_factor, ">= 1");
     return true;
   }
@@ -449,6 +455,7 @@ class QpSolver {
     if (!same) {
       ldlt_.analyzePattern(K_);
       analyzed_ = true;
+      polish_analyzed_ = false;
       ++symbolic_count_;
     }
     factorize();
@@ -589,63 +596,71 @@ class QpSolver {
     return true;
   }
 
-  // Solve the equality-constrained QP on the guessed active set (scaled space).
+  // Solve the equality-constrained QP on the guessed active set (scaled space), then refine the guess a few
+  // times (add violated rows, drop rows with wrong-signed multipliers) like a primal-dual active-set method.
+  // The reduced KKT system is solved through the full KKT pattern (active rows get -delta on the diagonal,
+  // inactive rows a large negative value that decouples them), so the symbolic analysis of the ADMM matrix is
+  // reused and every pass costs one numeric factorization; iterative refinement against the exact reduced
+  // system removes the regularization error.
   bool polish(Eigen::VectorXd& xp, Eigen::VectorXd& zp, Eigen::VectorXd& yp, Residuals& rp) {
-    std::vector<int> act_row(static_cast<std::size_t>(m_), -1);
-    std::vector<int> rows;
-    Eigen::VectorXd b_full(m_);
+    constexpr double kDecouple = 1e6;
     std::vector<int> side(static_cast<std::size_t>(m_), 0);  // -1 lower active, +1 upper active
+    auto sideOf = [&](Eigen::Index i) -> int& { return side[static_cast<std::size_t>(i)]; };
     for (Eigen::Index i = 0; i < m_; ++i) {
-      if (z_[i] - l_[i] < -y_[i]) {
-        side[static_cast<std::size_t>(i)] = -1;
-        b_full[i] = l_[i];
-      } else if (u_[i] - z_[i] < y_[i]) {
-        side[static_cast<std::size_t>(i)] = 1;
-        b_full[i] = u_[i];
-      } else {
-        continue;
-      }
-      if (!std::isfinite(b_full[i])) {
-        side[static_cast<std::size_t>(i)] = 0;
-        continue;
-      }
-      act_row[static_cast<std::size_t>(i)] = static_cast<int>(rows.size());
-      rows.push_back(static_cast<int>(i));
+      if (z_[i] - l_[i] < -y_[i] && std::isfinite(l_[i])) sideOf(i) = -1;
+      else if (u_[i] - z_[i] < y_[i] && std::isfinite(u_[i])) sideOf(i) = 1;
     }
-    const int n = static_cast<int>(n_), ma = static_cast<int>(rows.size());
-    std::vector<detail::QpTriplet> ta;
-    for (int j = 0; j < A_.outerSize(); ++j)
-      for (SpMat::InnerIterator it(A_, j); it; ++it) {
-        const int r = act_row[static_cast<std::size_t>(it.row())];
-        if (r >= 0) ta.emplace_back(r, j, it.value());
-      }
-    SpMat Ared(ma, n);
-    Ared.setFromTriplets(ta.begin(), ta.end());
-    SpMat K;
-    detail::qpAssembleKkt(Pu_, Ared, settings_.polish_delta, Eigen::VectorXd::Constant(ma, settings_.polish_delta), K);
-    Eigen::SimplicialLDLT<SpMat, Eigen::Upper, Eigen::AMDOrdering<int>> ldlt(K);
-    if (ldlt.info() != Eigen::Success) return false;
-    Eigen::VectorXd rhs(n + ma);
-    rhs.head(n) = -q_;
-    for (int k = 0; k < ma; ++k) rhs[n + k] = b_full[rows[static_cast<std::size_t>(k)]];
-    Eigen::VectorXd sol = ldlt.solve(rhs);
-    for (int it = 0; it < settings_.polish_refine_iter; ++it) {
-      Eigen::VectorXd Ks(n + ma);
-      Ks.head(n) = Pu_.selfadjointView<Eigen::Upper>() * sol.head(n) + Ared.transpose() * sol.tail(ma);
-      Ks.tail(ma) = Ared * sol.head(n);
-      sol += ldlt.solve(rhs - Ks);
+    if (!polish_analyzed_) {
+      ldlt_polish_.analyzePattern(K_);
+      polish_analyzed_ = true;
     }
-    if (!sol.allFinite()) return false;
-    xp = sol.head(n);
-    yp.setZero(m_);
-    const double ytol = 1e-7 * (1.0 + sol.tail(ma).lpNorm<Eigen::Infinity>());
-    for (int k = 0; k < ma; ++k) {
-      const int i = rows[static_cast<std::size_t>(k)];
-      const double yi = sol[n + k];
+    SpMat Kp = K_;
+    Eigen::VectorXd sol(n_ + m_), rhs(n_ + m_), r(n_ + m_);
+    Eigen::VectorXd x, nu;
+    for (int pass = 0; pass < settings_.polish_passes; ++pass) {
+      for (Eigen::Index i = 0; i < m_; ++i)
+        Kp.valuePtr()[rho_diag_pos_[static_cast<std::size_t>(i)]] = sideOf(i) != 0 ? -settings_.polish_delta : -kDecouple;
+      ldlt_polish_.factorize(Kp);
+      if (ldlt_polish_.info() != Eigen::Success) return false;
+      rhs.head(n_) = -q_;
+      for (Eigen::Index i = 0; i < m_; ++i) rhs[n_ + i] = sideOf(i) < 0 ? l_[i] : (sideOf(i) > 0 ? u_[i] : 0.0);
+      sol = ldlt_polish_.solve(rhs);
+      for (int it = 0; it <= settings_.polish_refine_iter; ++it) {
+        for (Eigen::Index i = 0; i < m_; ++i)
+          if (sideOf(i) == 0) sol[n_ + i] = 0.0;
+        if (it == settings_.polish_refine_iter) break;
+        x = sol.head(n_);
+        nu = sol.tail(m_);
+        r.head(n_) = rhs.head(n_) - (Pu_.selfadjointView<Eigen::Upper>() * x + A_.transpose() * nu);
+        const Eigen::VectorXd Ax = A_ * x;
+        for (Eigen::Index i = 0; i < m_; ++i) r[n_ + i] = sideOf(i) != 0 ? rhs[n_ + i] - Ax[i] : 0.0;
+        sol += ldlt_polish_.solve(r);
+      }
+      if (!sol.allFinite()) return false;
+      // Update the guess.
+      bool changed = false;
+      const Eigen::VectorXd Ax = A_ * sol.head(n_);
+      for (Eigen::Index i = 0; i < m_; ++i) {
+        const bool eq = type_[static_cast<std::size_t>(i)] == detail::QpRowType::Equality;
+        if (sideOf(i) == 0) {
+          if (Ax[i] > u_[i] + 1e-10 * (1.0 + std::abs(u_[i]))) sideOf(i) = 1, changed = true;
+          else if (Ax[i] < l_[i] - 1e-10 * (1.0 + std::abs(l_[i]))) sideOf(i) = -1, changed = true;
+        } else if (!eq && sideOf(i) * sol[n_ + i] < -1e-10) {
+          sideOf(i) = 0;
+          changed = true;
+        }
+      }
+      if (!changed) break;
+    }
+    xp = sol.head(n_);
+    yp = sol.tail(m_);
+    // Multipliers of the wrong sign are clipped to zero; the clipping then shows up in the dual residual, so a bad
+    // final guess is rejected by the residual test.
+    for (Eigen::Index i = 0; i < m_; ++i) {
       const bool eq = type_[static_cast<std::size_t>(i)] == detail::QpRowType::Equality;
-      if (!eq && side[static_cast<std::size_t>(i)] < 0 && yi > ytol) return false;
-      if (!eq && side[static_cast<std::size_t>(i)] > 0 && yi < -ytol) return false;
-      yp[i] = yi;
+      if (sideOf(i) == 0) yp[i] = 0.0;
+      else if (!eq && sideOf(i) < 0) yp[i] = std::min(yp[i], 0.0);
+      else if (!eq && sideOf(i) > 0) yp[i] = std::max(yp[i], 0.0);
     }
     zp = (A_ * xp).cwiseMax(l_).cwiseMin(u_);
     rp = residuals(xp, zp, yp);
@@ -667,8 +682,8 @@ class QpSolver {
   Eigen::VectorXd rho_vec_, rho_inv_;
   SpMat K_;
   std::vector<int> rho_diag_pos_;
-  Eigen::SimplicialLDLT<SpMat, Eigen::Upper, Eigen::AMDOrdering<int>> ldlt_;
-  bool analyzed_ = false, factor_ok_ = false;
+  Eigen::SimplicialLDLT<SpMat, Eigen::Upper, Eigen::AMDOrdering<int>> ldlt_, ldlt_polish_;
+  bool analyzed_ = false, factor_ok_ = false, polish_analyzed_ = false;
   std::string factor_error_;
   int symbolic_count_ = 0, numeric_count_ = 0, factorizations_in_solve_ = 0;
   Eigen::VectorXd x_, z_, y_, cert_;

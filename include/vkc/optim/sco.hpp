@@ -308,16 +308,16 @@ struct ScoSettings {
   /// (a second-order correction against the Maratos effect; same factorization, new bounds only). Not in TrajOpt.
   bool second_order_correction = true;
   double max_time = std::numeric_limits<double>::infinity();  ///< wall-time limit in seconds.
-  QpSettings qp = defaultQp();            ///< settings of the inner QP solves (tight tolerances, polishing on).
+  QpSettings qp = defaultQp();            ///< settings of the inner QP solves (see defaultQp()).
   std::function<void(const ScoIterationRecord&)> callback;  ///< optional, called after every QP solve.
 
-  /// @brief QP settings used by default inside SCO: tolerances 1e-6, polishing on, 10000 iterations.
+  /// @brief QP settings used by default inside SCO: tolerances 1e-4 (TrajOpt's eps_abs) with polishing on, which
+  /// turns the ADMM point into the exact solution of the guessed active set (checked; kept only when better).
   /// @return the settings.
   static QpSettings defaultQp() {
     QpSettings s;
-    s.eps_abs = 1e-6;
-    s.eps_rel = 1e-6;
-    s.max_iter = 10000;
+    s.eps_abs = 1e-4;
+    s.eps_rel = 1e-4;
     s.polish = true;
     s.warm_start = true;
     return s;

@@ -1,0 +1,188 @@
+// Benchmark of the ADMM QP solver on QPs shaped like one SCO step of trajectory optimization:
+// T waypoints x 10 DoF, banded velocity + acceleration costs, velocity-limit rows, linearized collision rows with
+// slacks (2 contacts per interior waypoint), fixed start/goal and a trust-region box.
+// "cold" = setup (equilibration, symbolic + numeric factorization) + solve from zero;
+// "warm" = bounds shrunk as after a rejected trust-region step, same factorization, warm start from the
+// solution with the larger box.
+#include <benchmark/benchmark.h>
+
+#include "vkc/optim/qp.hpp"
+#include "vkc/optim/sco.hpp"
+
+#include <cstdlib>
+#include <random>
+#include <vector>
+
+namespace {
+
+constexpr int kDof = 10;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+struct TrajQp {
+  vkc::QpProblem problem;
+  Eigen::VectorXd l_shrunk, u_shrunk;  // bounds after a trust-region shrink
+};
+
+// The QP in the step variables d (and slacks), as vkc::solveSco builds it.
+TrajQp makeTrajQp(int T, double delta) {
+  std::mt19937 rng(1234 + T);
+  std::normal_distribution<double> nd(0.0, 1.0);
+  std::uniform_real_distribution<double> ud(-1.0, 1.0);
+  const int nx = T * kDof;
+  const int contacts = 2 * (T - 2);
+  const int nv = nx + contacts;
+  // Current trajectory: straight line between two random configurations plus a wiggle.
+  Eigen::VectorXd qa(kDof), qb(kDof), x0(nx);
+  for (int j = 0; j < kDof; ++j) {
+    qa[j] = ud(rng);
+    qb[j] = ud(rng);
+  }
+  for (int t = 0; t < T; ++t) {
+    const double s = static_cast<double>(t) / (T - 1);
+    for (int j = 0; j < kDof; ++j) x0[t * kDof + j] = (1 - s) * qa[j] + s * qb[j] + 0.05 * std::sin(7.0 * s + j);
+  }
+  // Cost: w_v sum |x_{t+1} - x_t|^2 + w_a sum |x_{t+1} - 2 x_t + x_{t-1}|^2  (Hessian 2 (w_v Dv'Dv + w_a Da'Da)).
+  std::vector<Eigen::Triplet<double>> dt;
+  int row = 0;
+  for (int t = 0; t + 1 < T; ++t)
+    for (int j = 0; j < kDof; ++j, ++row) {
+      dt.emplace_back(row, t * kDof + j, -1.0);
+      dt.emplace_back(row, (t + 1) * kDof + j, 1.0);
+    }
+  Eigen::SparseMatrix<double> Dv(row, nv);
+  Dv.setFromTriplets(dt.begin(), dt.end());
+  dt.clear();
+  row = 0;
+  for (int t = 1; t + 1 < T; ++t)
+    for (int j = 0; j < kDof; ++j, ++row) {
+      dt.emplace_back(row, (t - 1) * kDof + j, 1.0);
+      dt.emplace_back(row, t * kDof + j, -2.0);
+      dt.emplace_back(row, (t + 1) * kDof + j, 1.0);
+    }
+  Eigen::SparseMatrix<double> Da(row, nv);
+  Da.setFromTriplets(dt.begin(), dt.end());
+  Eigen::SparseMatrix<double> P = 2.0 * Eigen::SparseMatrix<double>(Dv.transpose()) * Dv +
+                                  2.0 * 0.5 * Eigen::SparseMatrix<double>(Da.transpose()) * Da;
+  Eigen::VectorXd x0v = Eigen::VectorXd::Zero(nv);
+  x0v.head(nx) = x0;
+  Eigen::VectorXd q = P * x0v;
+  for (int c = 0; c < contacts; ++c) q[nx + c] = 20.0;  // penalty coefficient of the collision slacks
+
+  // Rows: box on d (nx), slacks >= 0, velocity limits, collision rows.
+  std::vector<Eigen::Triplet<double>> at;
+  std::vector<double> lo, hi;
+  const double vmax = 0.2;
+  for (int i = 0; i < nv; ++i) at.emplace_back(i, i, 1.0);
+  row = nv;
+  const Eigen::VectorXd lb = Eigen::VectorXd::Constant(nx, -2.9), ub = Eigen::VectorXd::Constant(nx, 2.9);
+  for (int i = 0; i < nx; ++i) {
+    const int t = i / kDof;
+    const bool fixed = (t == 0 || t == T - 1);
+    lo.push_back(fixed ? 0.0 : std::max(lb[i] - x0[i], -delta));
+    hi.push_back(fixed ? 0.0 : std::min(ub[i] - x0[i], delta));
+  }
+  for (int c = 0; c < contacts; ++c) {
+    lo.push_back(0.0);
+    hi.push_back(kInf);
+  }
+  for (int t = 0; t + 1 < T; ++t)
+    for (int j = 0; j < kDof; ++j, ++row) {
+      at.emplace_back(row, t * kDof + j, -1.0);
+      at.emplace_back(row, (t + 1) * kDof + j, 1.0);
+      const double v = x0[(t + 1) * kDof + j] - x0[t * kDof + j];
+      lo.push_back(-vmax - v);
+      hi.push_back(vmax - v);
+    }
+  for (int c = 0; c < contacts; ++c, ++row) {
+    const int t = 1 + c / 2;
+    // n' J(q_t): dense over the 10 DoF of waypoint t (the first joints move the links more).
+    for (int j = 0; j < kDof; ++j) at.emplace_back(row, t * kDof + j, nd(rng) * (1.0 - 0.07 * j));
+    at.emplace_back(row, nx + c, -1.0);
+    const double value = 0.05 * ud(rng);  // safety margin - distance at x0: about half of the rows are violated
+    lo.push_back(-kInf);
+    hi.push_back(-value);
+  }
+  TrajQp out;
+  out.problem.P = P;
+  out.problem.q = q;
+  out.problem.A.resize(row, nv);
+  out.problem.A.setFromTriplets(at.begin(), at.end());
+  out.problem.l = Eigen::Map<Eigen::VectorXd>(lo.data(), static_cast<Eigen::Index>(lo.size()));
+  out.problem.u = Eigen::Map<Eigen::VectorXd>(hi.data(), static_cast<Eigen::Index>(hi.size()));
+  out.l_shrunk = out.problem.l;
+  out.u_shrunk = out.problem.u;
+  for (int i = 0; i < nx; ++i) {  // trust-region shrink by 0.5
+    out.l_shrunk[i] = std::max(out.problem.l[i], -0.5 * delta);
+    out.u_shrunk[i] = std::min(out.problem.u[i], 0.5 * delta);
+  }
+  return out;
+}
+
+vkc::QpSettings settingsFor(int which) {
+  if (which == 0) return vkc::QpSettings();         // OSQP defaults: eps 1e-3, no polishing
+  vkc::QpSettings s = vkc::ScoSettings::defaultQp();  // what solveSco uses
+  if (const char* e = std::getenv("QP_EPS_ABS")) s.eps_abs = std::atof(e);
+  if (const char* e = std::getenv("QP_EPS_REL")) s.eps_rel = std::atof(e);
+  if (const char* e = std::getenv("QP_POLISH")) s.polish = std::atoi(e) != 0;
+  return s;
+}
+
+void BM_QpCold(benchmark::State& state) {
+  const int T = static_cast<int>(state.range(0));
+  const TrajQp qp = makeTrajQp(T, 0.1);
+  const vkc::QpSettings s = settingsFor(static_cast<int>(state.range(1)));
+  int iters = 0, solved = 0, polished = 0;
+  for (auto _ : state) {
+    vkc::QpSolver solver;
+    solver.setup(qp.problem, s);
+    const vkc::QpResult r = solver.solve();
+    benchmark::DoNotOptimize(r.x.data());
+    iters = r.iterations;
+    solved = r.status == vkc::QpStatus::Solved;
+    polished = r.polished;
+  }
+  state.counters["admm_iter"] = iters;
+  state.counters["solved"] = solved;
+  state.counters["polished"] = polished;
+  state.counters["vars"] = static_cast<double>(qp.problem.q.size());
+  state.counters["rows"] = static_cast<double>(qp.problem.A.rows());
+}
+
+void BM_QpWarm(benchmark::State& state) {
+  const int T = static_cast<int>(state.range(0));
+  const TrajQp qp = makeTrajQp(T, 0.1);
+  const vkc::QpSettings s = settingsFor(static_cast<int>(state.range(1)));
+  vkc::QpSolver solver;
+  solver.setup(qp.problem, s);
+  const vkc::QpResult big = solver.solve();
+  int iters = 0, solved = 0, polished = 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    solver.updateBounds(qp.problem.l, qp.problem.u);
+    solver.warmStart(big.x, big.y);
+    state.ResumeTiming();
+    solver.updateBounds(qp.l_shrunk, qp.u_shrunk);
+    const vkc::QpResult r = solver.solve();
+    benchmark::DoNotOptimize(r.x.data());
+    iters = r.iterations;
+    solved = r.status == vkc::QpStatus::Solved;
+    polished = r.polished;
+  }
+  state.counters["admm_iter"] = iters;
+  state.counters["solved"] = solved;
+  state.counters["polished"] = polished;
+  state.counters["symbolic"] = solver.symbolicAnalyses();
+}
+
+void trajArgs(benchmark::internal::Benchmark* b) {
+  for (int which : {0, 1})
+    for (int T : {10, 20, 30, 50, 100}) b->Args({T, which});
+  b->ArgNames({"T", "sco_settings"})->Unit(benchmark::kMillisecond);
+}
+
+}  // namespace
+
+BENCHMARK(BM_QpCold)->Apply(trajArgs);
+BENCHMARK(BM_QpWarm)->Apply(trajArgs);
+
+BENCHMARK_MAIN();
