@@ -166,6 +166,37 @@ TEST_CASE("qp: random feasible problems satisfy the KKT conditions", "[qp]") {
   }
 }
 
+TEST_CASE("qp: polishing turns a loose ADMM solution into the exact one", "[qp]") {
+  std::mt19937 rng(555);
+  int polished = 0;
+  const int trials = 20;
+  for (int trial = 0; trial < trials; ++trial) {
+    const vkc::QpProblem p = randomFeasibleQp(rng, 30, 40, 30);
+    const vkc::QpResult exact = vkc::solveQp(p, tight());
+    REQUIRE(exact.status == vkc::QpStatus::Solved);
+    vkc::QpSettings loose;  // eps 1e-3
+    loose.polish = true;
+    const vkc::QpResult r = vkc::solveQp(p, loose);
+    REQUIRE(r.status == vkc::QpStatus::Solved);
+    if (!r.polished) continue;
+    ++polished;
+    checkKkt(p, r, 1e-7);
+    CHECK(r.objective == Approx(exact.objective).epsilon(1e-7).margin(1e-7));
+  }
+  CHECK(polished >= trials * 3 / 4);
+  // A single polishing pass (OSQP's scheme) succeeds less often than the active-set refinement.
+  std::mt19937 rng2(555);
+  int single = 0;
+  for (int trial = 0; trial < trials; ++trial) {
+    const vkc::QpProblem p = randomFeasibleQp(rng2, 30, 40, 30);
+    vkc::QpSettings one;
+    one.polish = true;
+    one.polish_passes = 1;
+    single += vkc::solveQp(p, one).polished ? 1 : 0;
+  }
+  CHECK(single <= polished);
+}
+
 TEST_CASE("qp: primal infeasible problems are detected", "[qp]") {
   SECTION("x >= 1 and x <= 0") {
     vkc::QpProblem p;

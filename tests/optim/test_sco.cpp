@@ -135,6 +135,23 @@ TEST_CASE("sco: Hock-Schittkowski 71", "[sco]") {
   CHECK(r.qp_time + r.callback_time <= r.total_time * 1.0001 + 1e-6);
 }
 
+TEST_CASE("sco: HS71 with TrajOpt's reference loop (no second-order correction) and default settings", "[sco]") {
+  const vkc::ScoProblem p = hs71();
+  vkc::ScoSettings s;  // reference defaults
+  const vkc::ScoResult with_soc = vkc::solveSco(p, Eigen::Vector4d(1, 5, 5, 1), s);
+  REQUIRE(with_soc.status == vkc::ScoStatus::Converged);
+  CHECK(with_soc.cost == Approx(17.0140173).epsilon(1e-5));
+  CHECK(with_soc.worst_violation < s.cnt_tolerance);
+  s.second_order_correction = false;
+  s.max_iter = 500;
+  const vkc::ScoResult plain = vkc::solveSco(p, Eigen::Vector4d(1, 5, 5, 1), s);
+  CAPTURE(plain.reason, plain.iterations, with_soc.iterations);
+  REQUIRE(plain.status == vkc::ScoStatus::Converged);
+  CHECK(plain.cost == Approx(17.0140173).epsilon(1e-3));
+  CHECK(with_soc.iterations < plain.iterations);  // the correction avoids the zig-zag along the sphere
+  for (const auto& h : plain.history) CHECK_FALSE(h.second_order_correction);
+}
+
 TEST_CASE("sco: Rosenbrock constrained to the unit disk", "[sco]") {
   vkc::ScoProblem p;
   p.setVariables(2, Eigen::Vector2d::Constant(-kInf), Eigen::Vector2d::Constant(kInf));
@@ -213,10 +230,19 @@ TEST_CASE("sco: 2-D point trajectory around a circular obstacle (rows vary)", "[
   for (int t = 0; t < T; ++t) x0.segment<2>(2 * t) = start + (goal - start) * t / (T - 1.0);
   vkc::ScoSettings s;
   s.cnt_tolerance = 1e-4;
+  s.record_iterates = true;
   const vkc::ScoResult r = vkc::solveSco(p, x0, s);
   CAPTURE(r.reason, r.iterations, r.qp_solves);
   REQUIRE(r.status == vkc::ScoStatus::Converged);
   CHECK(r.x.head(2).isApprox(start));
+  // Recorded trial points respect the bounds and the trust box of their QP; the last accepted one is the result.
+  Eigen::VectorXd last_accepted = x0;
+  for (const auto& h : r.history) {
+    if (h.x.size() == 0) continue;
+    CHECK(h.x.head(2).isApprox(start));
+    if (h.accepted) last_accepted = h.x;
+  }
+  CHECK((last_accepted - r.x).norm() < 1e-12);
   CHECK((r.x.tail(2) - goal).norm() < 1e-12);
   for (int t = 0; t < T; ++t) CHECK((r.x.segment<2>(2 * t) - center).norm() >= radius + margin - 1e-4);
   // The obstacle is offset upwards, so the path goes below it.

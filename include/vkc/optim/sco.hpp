@@ -285,6 +285,7 @@ struct ScoIterationRecord {
   bool accepted = false;           ///< whether the step was accepted.
   QpStatus qp_status = QpStatus::Solved;  ///< status of the QP solve.
   bool second_order_correction = false;   ///< this QP was a second-order-correction re-solve of a rejected step.
+  Eigen::VectorXd x;  ///< the trial point (QP solution); filled only when ScoSettings::record_iterates is set.
   int qp_iterations = 0;           ///< ADMM iterations of the QP solve.
 };
 
@@ -310,6 +311,7 @@ struct ScoSettings {
   double max_time = std::numeric_limits<double>::infinity();  ///< wall-time limit in seconds.
   QpSettings qp = defaultQp();            ///< settings of the inner QP solves (see defaultQp()).
   std::function<void(const ScoIterationRecord&)> callback;  ///< optional, called after every QP solve.
+  bool record_iterates = false;  ///< store every trial point in ScoIterationRecord::x (for plots and debugging).
 
   /// @brief QP settings used by default inside SCO: tolerances 1e-4 (TrajOpt's eps_abs) with polishing on, which
   /// turns the ADMM point into the exact solution of the guessed active set (checked; kept only when better).
@@ -816,6 +818,7 @@ inline ScoResult solveSco(const ScoProblem& problem, const Eigen::VectorXd& x0, 
           continue;
         }
         qp_failures = 0;
+        if (settings.record_iterates) rec.x = x_new;
         const double model = eng.modelMerit(x_new, mu);
         const detail::ScoPoint np = eng.evaluate(x_new);
         const double new_merit = np.merit(mu);
@@ -848,7 +851,9 @@ inline ScoResult solveSco(const ScoProblem& problem, const Eigen::VectorXd& x0, 
           rs.qp_status = qs.status;
           rs.qp_iterations = qs.iterations;
           rs.accepted = false;
+          rs.x.resize(0);
           if (qs.status == QpStatus::Solved || qs.status == QpStatus::SolvedInaccurate) {
+            if (settings.record_iterates) rs.x = x_soc;
             const detail::ScoPoint sp = eng.evaluate(x_soc);
             rs.model_merit = eng.modelMerit(x_soc, mu);
             rs.exact_improvement = old_merit - sp.merit(mu);
