@@ -44,12 +44,14 @@ const std::vector<vkc::OccupancyGrid>& randomMaps() {
   return maps;
 }
 
+// Args: scenario, connectivity (4/8), jump point search (0/1; only used with 8).
 void BM_ArenaSearch(benchmark::State& state) {
   const int k = static_cast<int>(state.range(0));
   const auto s = vkc::arenaScenario(k);
   const vkc::OccupancyGrid& grid = arenaInflated(k);
   vkc::GridPathOptions o;
   o.connectivity = connectivity(state.range(1));
+  o.jump_point_search = state.range(2) != 0;
   vkc::AStarWorkspace ws;
   vkc::GridPathResult r;
   for (auto _ : state) {
@@ -59,14 +61,17 @@ void BM_ArenaSearch(benchmark::State& state) {
   state.counters["expansions"] = static_cast<double>(r.expansions);
   state.counters["cost_m"] = r.cost;
 }
-BENCHMARK(BM_ArenaSearch)->ArgsProduct({{1, 2, 3}, {4, 8}})->ArgNames({"scenario", "conn"})->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_ArenaSearch)
+    ->Args({1, 4, 0})->Args({2, 4, 0})->Args({3, 4, 0})
+    ->Args({1, 8, 0})->Args({2, 8, 0})->Args({3, 8, 0})
+    ->Args({1, 8, 1})->Args({2, 8, 1})->Args({3, 8, 1})
+    ->ArgNames({"scenario", "conn", "jps"})->Unit(benchmark::kMicrosecond);
 
-void BM_ArenaSearchFreshWorkspace(benchmark::State& state) {
+void BM_ArenaSearchFreshWorkspace(benchmark::State& state) {  // default options (8-connected, JPS)
   const int k = static_cast<int>(state.range(0));
   const auto s = vkc::arenaScenario(k);
   const vkc::OccupancyGrid& grid = arenaInflated(k);
   vkc::GridPathOptions o;
-  o.connectivity = connectivity(state.range(1));
   vkc::GridPathResult r;
   for (auto _ : state) {
     r = vkc::planGridPath(grid, s.start, s.goal, o);
@@ -74,12 +79,13 @@ void BM_ArenaSearchFreshWorkspace(benchmark::State& state) {
   }
   state.counters["expansions"] = static_cast<double>(r.expansions);
 }
-BENCHMARK(BM_ArenaSearchFreshWorkspace)->ArgsProduct({{1, 2, 3}, {4, 8}})->ArgNames({"scenario", "conn"})->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_ArenaSearchFreshWorkspace)->Arg(1)->Arg(2)->Arg(3)->ArgName("scenario")->Unit(benchmark::kMicrosecond);
 
-void BM_Random20(benchmark::State& state) {
+void BM_Random20(benchmark::State& state) {  // Args: connectivity, jump point search
   const auto& maps = randomMaps();
   vkc::GridPathOptions o;
   o.connectivity = connectivity(state.range(0));
+  o.jump_point_search = state.range(1) != 0;
   vkc::AStarWorkspace ws;
   std::size_t i = 0, expansions = 0, runs = 0;
   for (auto _ : state) {
@@ -90,12 +96,13 @@ void BM_Random20(benchmark::State& state) {
   }
   state.counters["mean_expansions"] = static_cast<double>(expansions) / static_cast<double>(runs);
 }
-BENCHMARK(BM_Random20)->Arg(4)->Arg(8)->ArgName("conn")->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Random20)->Args({4, 0})->Args({8, 0})->Args({8, 1})->ArgNames({"conn", "jps"})->Unit(benchmark::kMicrosecond);
 
-void BM_Empty(benchmark::State& state) {
+void BM_Empty(benchmark::State& state) {  // Args: connectivity, jump point search
   const vkc::OccupancyGrid grid;
   vkc::GridPathOptions o;
   o.connectivity = connectivity(state.range(0));
+  o.jump_point_search = state.range(1) != 0;
   vkc::AStarWorkspace ws;
   vkc::GridPathResult r;
   for (auto _ : state) {
@@ -104,7 +111,7 @@ void BM_Empty(benchmark::State& state) {
   }
   state.counters["expansions"] = static_cast<double>(r.expansions);
 }
-BENCHMARK(BM_Empty)->Arg(4)->Arg(8)->ArgName("conn")->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Empty)->Args({4, 0})->Args({8, 0})->Args({8, 1})->ArgNames({"conn", "jps"})->Unit(benchmark::kMicrosecond);
 
 void BM_ArenaPrepareGrid(benchmark::State& state) {  // rasterize + inflate
   const auto s = vkc::arenaScenario(static_cast<int>(state.range(0)));

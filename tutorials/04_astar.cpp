@@ -60,32 +60,33 @@ int main(int argc, char** argv) {
   std::filesystem::create_directories(out);
   const int T = 30;  // waypoints, as in the authors' settings
 
-  std::printf("%-34s %5s %9s %9s %9s %10s %5s\n", "scenario", "conn", "cost[m]", "raw[m]", "short[m]", "expansions",
-              "vert");
+  std::printf("%-34s %-9s %9s %9s %9s %10s %5s\n", "scenario", "search", "cost[m]", "raw[m]", "short[m]",
+              "expansions", "vert");
   for (int k = 1; k <= 3; ++k) {
     const vkc::ArenaScenario s = vkc::arenaScenario(k);
     const vkc::OccupancyGrid raw = vkc::arenaGrid(s);                      // obstacles, rasterized
     const vkc::OccupancyGrid inflated = vkc::inflate(raw, s.robot_radius);  // configuration space of the disc
 
-    // 4- and 8-connected searches, for comparison.
+    // Plain A* 4- and 8-connected, and the default: 8-connected with jump point search (same optimal cost).
     vkc::GridPathResult best;
-    for (const auto conn : {vkc::Connectivity::Four, vkc::Connectivity::Eight}) {
+    for (int variant = 0; variant < 3; ++variant) {
       vkc::GridPathOptions options;
-      options.connectivity = conn;
+      options.connectivity = variant == 0 ? vkc::Connectivity::Four : vkc::Connectivity::Eight;
+      options.jump_point_search = variant == 2;
+      const char* label = variant == 0 ? "A* 4" : variant == 1 ? "A* 8" : "JPS 8";
       const vkc::GridPathResult r = vkc::planGridPath(inflated, s.start, s.goal, options);
-      if (r.status != vkc::GridPathStatus::Found) {
-        std::printf("%-34s %5d  %s: %s\n", s.name.c_str(), static_cast<int>(conn), vkc::toString(r.status),
-                    r.reason.c_str());
+      if (r.status != vkc::GridPathStatus::Found) {  // never a partial path: a status and a reason
+        std::printf("%-34s %-9s %s: %s\n", s.name.c_str(), label, vkc::toString(r.status), r.reason.c_str());
         continue;
       }
       const auto shortcut = vkc::shortcutPath(inflated, r.path);
-      std::printf("%-34s %5d %9.3f %9.3f %9.3f %10zu %5zu\n", s.name.c_str(), static_cast<int>(conn), r.cost,
-                  vkc::pathLength(r.path), vkc::pathLength(shortcut), r.expansions, shortcut.size());
-      if (conn == vkc::Connectivity::Eight) best = r;
+      std::printf("%-34s %-9s %9.3f %9.3f %9.3f %10zu %5zu\n", s.name.c_str(), label, r.cost, vkc::pathLength(r.path),
+                  vkc::pathLength(shortcut), r.expansions, shortcut.size());
+      if (variant == 2) best = r;
     }
     if (best.status != vkc::GridPathStatus::Found) continue;
 
-    // Shortcut and resample the 8-connected path: T waypoints, equal arc-length spacing, tangent headings.
+    // Shortcut and resample the default (JPS, 8-connected) path: T waypoints, equal arc-length spacing, tangent headings.
     const std::vector<Eigen::Vector2d> shortcut = vkc::shortcutPath(inflated, best.path);
     const Eigen::MatrixXd waypoints = vkc::resamplePath(shortcut, T, /*start_yaw=*/0.0);
 
@@ -118,7 +119,7 @@ int main(int argc, char** argv) {
       svg << "<circle cx=\"" << m.sx(p.x()) << "\" cy=\"" << m.sy(p.y()) << "\" r=\""
           << s.robot_radius / inflated.resolution() * kScale << "\" fill=\"none\" stroke=\"black\"/>\n";
     svg << "<text x=\"10\" y=\"20\" font-family=\"sans-serif\" font-size=\"14\">" << s.name
-        << ": blue A* (8-connected), green shortcut, red " << T << " waypoints</text>\n</svg>\n";
+        << ": blue A* path (8-connected), green shortcut, red " << T << " waypoints</text>\n</svg>\n";
     std::printf("  wrote %s and %s\n", svg_path.string().c_str(), csv_path.string().c_str());
   }
   return 0;

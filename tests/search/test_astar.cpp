@@ -234,3 +234,19 @@ TEST_CASE("astar: a std::function neighbour callback works too", "[search][astar
   REQUIRE(r.cost == 2.0);
   REQUIRE(vkc::toString(r.status) == std::string("Found"));
 }
+
+TEST_CASE("astar: the workspace exposes each node's parent during and after the search", "[search][astar]") {
+  vkc::AStarWorkspace ws;
+  std::vector<int> seen_parent(6, -2);
+  auto line = [&](int u, auto&& visit) {
+    seen_parent[u] = ws.parentOf(u);  // final when u is expanded
+    if (u + 1 < 6) visit(u + 1, 1.0);
+  };
+  const auto r = vkc::astar(6, 0, 5, line, [](int) { return 0.0; }, ws);
+  REQUIRE(r.status == vkc::SearchStatus::Found);
+  REQUIRE(seen_parent == std::vector<int>{-1, 0, 1, 2, 3, -2});  // the goal is popped, not expanded
+  REQUIRE(ws.parentOf(5) == 4);
+  REQUIRE(ws.parentOf(0) == -1);
+  REQUIRE(ws.parentOf(-3) == -1);
+  REQUIRE(ws.parentOf(99) == -1);
+}

@@ -282,11 +282,14 @@ TEST_CASE("grid: planGridPath cost equals an O(N^2) Dijkstra oracle on hundreds 
       for (int q = 0; q < 3; ++q) {
         const GridCell gc = g.cellAt(free_cells[rng() % free_cells.size()]);
         const Eigen::Vector2d start = pointInCell(g, sc, rng), goal = pointInCell(g, gc, rng);
+        for (const bool jps : {false, true}) {
+        if (jps && !eight) continue;
         vkc::GridPathOptions opt;
         opt.connectivity = eight ? vkc::Connectivity::Eight : vkc::Connectivity::Four;
+        opt.jump_point_search = jps;
         const vkc::GridPathResult r = (q % 2) ? vkc::planGridPath(g, start, goal, opt, ws) : vkc::planGridPath(g, start, goal, opt);
         const double expected = dist[g.index(gc)];
-        CAPTURE(trial, w, h, res, density, eight, sc.x, sc.y, gc.x, gc.y);
+        CAPTURE(trial, w, h, res, density, eight, jps, sc.x, sc.y, gc.x, gc.y);
         ++queries;
         if (expected == kInf) {
           REQUIRE(r.status == vkc::GridPathStatus::NoPath);
@@ -327,12 +330,13 @@ TEST_CASE("grid: planGridPath cost equals an O(N^2) Dijkstra oracle on hundreds 
           for (std::size_t i = 1; i + 1 < r.cells.size(); ++i) REQUIRE(r.path[i] == g.cellCenter(r.cells[i]));
         }
         ++found;
+        }
       }
     }
   }
-  REQUIRE(queries > 1000);
-  REQUIRE(found > 700);
-  REQUIRE(no_path > 50);
+  REQUIRE(queries > 1500);
+  REQUIRE(found > 1000);
+  REQUIRE(no_path > 80);
 }
 
 TEST_CASE("grid: start == goal, statuses for occupied / outside end points, NaN end points throw",
@@ -375,14 +379,19 @@ TEST_CASE("grid: no path when a wall separates start and goal", "[search][grid][
   OccupancyGrid g;
   vkc::rasterize(g, vkc::makeBox2(5.0, 5.0, 0.2, 10.0));
   for (const auto c : {vkc::Connectivity::Four, vkc::Connectivity::Eight}) {
-    vkc::GridPathOptions o;
-    o.connectivity = c;
-    const auto r = vkc::planGridPath(g, {1.0, 1.0}, {9.0, 9.0}, o);
-    REQUIRE(r.status == vkc::GridPathStatus::NoPath);
-    REQUIRE(r.path.empty());
-    REQUIRE(r.cells.empty());
-    REQUIRE(std::isinf(r.cost));
-    REQUIRE(r.expansions == 4900);  // everything left of the wall (49 columns x 100 rows) was expanded
+    for (const bool jps : {false, true}) {
+      vkc::GridPathOptions o;
+      o.connectivity = c;
+      o.jump_point_search = jps;
+      const auto r = vkc::planGridPath(g, {1.0, 1.0}, {9.0, 9.0}, o);
+      REQUIRE(r.status == vkc::GridPathStatus::NoPath);
+      REQUIRE(r.path.empty());
+      REQUIRE(r.cells.empty());
+      REQUIRE(std::isinf(r.cost));
+      // plain A*: everything left of the wall (49 columns x 100 rows) was expanded
+      if (!jps || c == vkc::Connectivity::Four) REQUIRE(r.expansions == 4900);
+      if (jps && c == vkc::Connectivity::Eight) REQUIRE(r.expansions < 100);
+    }
   }
 }
 
@@ -425,12 +434,17 @@ TEST_CASE("grid: paths along the borders (outside counts as occupied)", "[search
 TEST_CASE("grid: on an empty grid the cost is the octile / Manhattan distance and A* expands few cells",
           "[search][grid][plan]") {
   OccupancyGrid g;
-  vkc::GridPathOptions four;
+  vkc::GridPathOptions four, eight, jps;
   four.connectivity = vkc::Connectivity::Four;
-  const auto r8 = vkc::planGridPath(g, {0.55, 0.55}, {7.05, 3.05});  // 65 x 25 cells apart
+  eight.jump_point_search = false;
+  const auto r8 = vkc::planGridPath(g, {0.55, 0.55}, {7.05, 3.05}, eight);  // 65 x 25 cells apart
   REQUIRE(r8.cost == Approx(0.1 * (40 + 25 * std::sqrt(2.0))));
   REQUIRE(r8.expansions == 65);  // exactly the cells of the path except the goal (tie breaking on higher g)
   const auto r4 = vkc::planGridPath(g, {0.55, 0.55}, {7.05, 3.05}, four);
   REQUIRE(r4.cost == Approx(0.1 * 90));
   REQUIRE(r4.expansions == 90);
+  const auto rj = vkc::planGridPath(g, {0.55, 0.55}, {7.05, 3.05}, jps);
+  REQUIRE(rj.cost == Approx(r8.cost));
+  REQUIRE(rj.cells.size() == 66);  // jump points filled in: one cell per move
+  REQUIRE(rj.expansions <= 3);
 }

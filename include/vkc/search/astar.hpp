@@ -59,18 +59,7 @@ struct SearchOptions {
 
 class AStarWorkspace;
 
-/// @brief A* search from `start` to `goal` on an implicit graph, reusing `workspace` (declared here, defined
-/// below; see the definition for the graph concept, tie breaking and invalid input).
-/// @tparam Neighbours callable `void(int u, Visit&& visit)` calling `visit(v, cost)` per edge.
-/// @tparam Heuristic callable `double(int v)`, admissible.
-/// @param num_nodes number of nodes N (indices 0..N-1).
-/// @param start start node index.
-/// @param goal goal node index.
-/// @param neighbours edge enumerator.
-/// @param heuristic admissible cost-to-goal estimate.
-/// @param workspace memory reused between calls (grown as needed).
-/// @param options expansion limit.
-/// @return status, path (start..goal), cost and expansion count.
+// Declared here (the workspace befriends it), documented and defined below.
 template <typename Neighbours, typename Heuristic>
 SearchResult astar(int num_nodes, int start, int goal, Neighbours&& neighbours, Heuristic&& heuristic,
                    AStarWorkspace& workspace, const SearchOptions& options = {});
@@ -84,6 +73,18 @@ class AStarWorkspace {
   /// @brief Construct an empty workspace; it grows on first use.
   AStarWorkspace() = default;
 
+  /// @brief Predecessor of `node` on its best known route in the search in progress (or the last search run
+  /// with this workspace); -1 for the start, for a node not reached, or an index out of range.
+  ///
+  /// Inside the `neighbours(u, visit)` callback the parent of `u` is final, so graph definitions that depend
+  /// on the incoming direction (jump point search, any-angle variants) can read it here.
+  /// @param node a node index.
+  /// @return the parent's index or -1.
+  int parentOf(int node) const {
+    if (node < 0 || static_cast<std::size_t>(node) >= nodes_.size() || nodes_[node].stamp != generation_) return -1;
+    return nodes_[node].parent;
+  }
+
  private:
   struct Entry {
     double f;
@@ -93,26 +94,25 @@ class AStarWorkspace {
   template <typename N, typename H>
   friend SearchResult astar(int, int, int, N&&, H&&, AStarWorkspace&, const SearchOptions&);
 
+  struct Node {
+    double g;             // best known cost from the start
+    int parent;           // predecessor on that route, -1 for none
+    std::uint32_t stamp;  // generation in which g/parent/closed were last reset
+    std::uint32_t closed;
+  };
+
   void prepare(int num_nodes) {
     const auto n = static_cast<std::size_t>(num_nodes);
-    if (stamp_.size() < n) {
-      g_.resize(n);
-      parent_.resize(n);
-      closed_.resize(n);
-      stamp_.resize(n, 0u);
-    }
+    if (nodes_.size() < n) nodes_.resize(n, Node{0.0, -1, 0u, 0u});
     heap_.clear();
     ++generation_;
     if (generation_ == 0) {  // wrapped around: every stamp could collide, reset them all
-      std::fill(stamp_.begin(), stamp_.end(), 0u);
+      for (auto& node : nodes_) node.stamp = 0u;
       generation_ = 1;
     }
   }
 
-  std::vector<double> g_;
-  std::vector<int> parent_;
-  std::vector<std::uint8_t> closed_;
-  std::vector<std::uint32_t> stamp_;
+  std::vector<Node> nodes_;
   std::vector<Entry> heap_;
   std::uint32_t generation_ = 0;
 };
@@ -129,7 +129,7 @@ class AStarWorkspace {
 /// admissible but inconsistent heuristic the result is still optimal (at the price of re-expansions);
 /// with a consistent one (Euclidean, octile, Manhattan on a grid) every node is expanded at most once.
 ///
-/// **Algorithm.** Binary heap (std::push_heap / std::pop_heap) with lazy deletion, a closed set, and the
+/// **Algorithm.** A binary heap (std::push_heap / std::pop_heap) of (f, g, node) entries with lazy deletion, a closed set, and the
 /// goal test when a node is *popped*, not when it is generated (so the cost is optimal).
 ///
 /// **Tie breaking (deterministic).** Among open entries the one popped first has the lower
@@ -173,6 +173,9 @@ SearchResult astar(int num_nodes, int start, int goal, Neighbours&& neighbours, 
   ws.prepare(num_nodes);
   const std::uint32_t gen = ws.generation_;
   constexpr double kInf = std::numeric_limits<double>::infinity();
+  constexpr double kMax = std::numeric_limits<double>::max();
+  AStarWorkspace::Node* nodes = ws.nodes_.data();
+  std::vector<Entry>& heap = ws.heap_;
 
   // "a is popped after b": higher f, or equal f and lower g, or equal f and g and higher index.
   const auto later = [](const Entry& a, const Entry& b) {
@@ -180,63 +183,61 @@ SearchResult astar(int num_nodes, int start, int goal, Neighbours&& neighbours, 
     if (a.g != b.g) return a.g < b.g;
     return a.node > b.node;
   };
-  const auto touch = [&](int v) {
-    if (ws.stamp_[v] != gen) {
-      ws.stamp_[v] = gen;
-      ws.g_[v] = kInf;
-      ws.parent_[v] = -1;
-      ws.closed_[v] = 0;
-    }
-  };
 
   const double h_start = heuristic(start);
-  if (!(h_start >= 0.0) || !std::isfinite(h_start)) {
+  if (!(h_start >= 0.0 && h_start <= kMax)) {
     result.reason = detail::cat("astar: heuristic(", start, ") = ", h_start, ", expected a finite value >= 0");
     return result;
   }
-  touch(start);
-  ws.g_[start] = 0.0;
-  ws.heap_.push_back(Entry{h_start, 0.0, start});
+  nodes[start] = AStarWorkspace::Node{0.0, -1, gen, 0u};
+  heap.push_back(Entry{h_start, 0.0, start});
 
-  std::string error;  // set by the visitor on a broken graph; the search stops at the end of that expansion
+  // A broken graph is recorded by the visitor (first problem only) and reported after that expansion.
+  enum class Broken { None, Neighbour, Cost, BadHeuristic } broken = Broken::None;
+  int bad_node = -1;
+  double bad_value = 0.0;
   int current = -1;
   double current_g = 0.0;
   const auto visit = [&](int v, double cost) {
-    if (!error.empty()) return;
-    if (v < 0 || v >= num_nodes) {
-      error = detail::cat("astar: neighbour ", v, " of node ", current, " is outside [0, ", num_nodes, ")");
+    if (static_cast<unsigned>(v) >= static_cast<unsigned>(num_nodes) || !(cost >= 0.0 && cost <= kMax)) {
+      if (broken == Broken::None) {
+        broken = static_cast<unsigned>(v) >= static_cast<unsigned>(num_nodes) ? Broken::Neighbour : Broken::Cost;
+        bad_node = v;
+        bad_value = cost;
+      }
       return;
     }
-    if (!(cost >= 0.0) || !std::isfinite(cost)) {
-      error = detail::cat("astar: edge ", current, " -> ", v, " has cost ", cost, ", expected a finite value >= 0");
-      return;
-    }
-    touch(v);
+    AStarWorkspace::Node& n = nodes[v];
+    if (n.stamp != gen) n = AStarWorkspace::Node{kInf, -1, gen, 0u};
     const double g_new = current_g + cost;
-    if (!(g_new < ws.g_[v])) return;  // only strict improvements change a parent: deterministic
+    if (!(g_new < n.g)) return;  // only strict improvements change a parent: deterministic
     const double h = heuristic(v);
-    if (!(h >= 0.0) || !std::isfinite(h)) {
-      error = detail::cat("astar: heuristic(", v, ") = ", h, ", expected a finite value >= 0");
+    if (!(h >= 0.0 && h <= kMax)) {
+      if (broken == Broken::None) {
+        broken = Broken::BadHeuristic;
+        bad_node = v;
+        bad_value = h;
+      }
       return;
     }
-    ws.g_[v] = g_new;
-    ws.parent_[v] = current;
-    ws.closed_[v] = 0;  // reopen (only happens with an inconsistent heuristic)
-    ws.heap_.push_back(Entry{g_new + h, g_new, v});
-    std::push_heap(ws.heap_.begin(), ws.heap_.end(), later);
+    n.g = g_new;
+    n.parent = current;
+    n.closed = 0u;  // reopen (only happens with an inconsistent heuristic)
+    heap.push_back(Entry{g_new + h, g_new, v});
+    std::push_heap(heap.begin(), heap.end(), later);
   };
 
-  while (!ws.heap_.empty()) {
-    std::pop_heap(ws.heap_.begin(), ws.heap_.end(), later);
-    const Entry top = ws.heap_.back();
-    ws.heap_.pop_back();
+  while (!heap.empty()) {
+    std::pop_heap(heap.begin(), heap.end(), later);
+    const Entry top = heap.back();
+    heap.pop_back();
     const int u = top.node;
-    if (ws.closed_[u] || top.g > ws.g_[u]) continue;  // stale entry (lazy deletion)
+    if (nodes[u].closed || top.g > nodes[u].g) continue;  // stale entry (lazy deletion)
 
     if (u == goal) {
       result.status = SearchStatus::Found;
-      result.cost = ws.g_[u];
-      for (int v = goal; v != -1; v = ws.parent_[v]) {
+      result.cost = nodes[u].g;
+      for (int v = goal; v != -1; v = nodes[v].parent) {
         result.path.push_back(v);
         if (result.path.size() > static_cast<std::size_t>(num_nodes)) break;  // cannot happen; never loop forever
       }
@@ -248,14 +249,20 @@ SearchResult astar(int num_nodes, int start, int goal, Neighbours&& neighbours, 
       result.reason = detail::cat("astar: expansion limit of ", options.max_expansions, " reached before the goal");
       return result;
     }
-    ws.closed_[u] = 1;
+    nodes[u].closed = 1u;
     ++result.expanded;
     current = u;
-    current_g = ws.g_[u];
+    current_g = nodes[u].g;
     neighbours(u, visit);
-    if (!error.empty()) {
+    if (broken != Broken::None) {
       result.status = SearchStatus::InvalidInput;
-      result.reason = error;
+      if (broken == Broken::Neighbour)
+        result.reason = detail::cat("astar: neighbour ", bad_node, " of node ", u, " is outside [0, ", num_nodes, ")");
+      else if (broken == Broken::Cost)
+        result.reason = detail::cat("astar: edge ", u, " -> ", bad_node, " has cost ", bad_value,
+                                    ", expected a finite value >= 0");
+      else
+        result.reason = detail::cat("astar: heuristic(", bad_node, ") = ", bad_value, ", expected a finite value >= 0");
       return result;
     }
   }

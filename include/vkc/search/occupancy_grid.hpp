@@ -333,6 +333,11 @@ enum class Connectivity {
 struct GridPathOptions {
   Connectivity connectivity = Connectivity::Eight;  ///< Neighbourhood (8-connected as in the authors' later code).
   std::size_t max_expansions = 0;                   ///< Expansion limit (0 = none; the search always terminates).
+  /// With 8-connectivity, search with jump point search (Harabor & Grastien 2011, in the variant without
+  /// corner cutting): the same optimal cost, far fewer (but costlier) expansions on open maps. The cells of the
+  /// path are the straight runs between jump points, so the path may differ from plain A*'s among equally
+  /// short ones. Ignored with 4-connectivity.
+  bool jump_point_search = true;
 };
 
 /// @brief Outcome of planGridPath().
@@ -371,7 +376,7 @@ struct GridPathResult {
   std::vector<Eigen::Vector2d> path;
   std::vector<GridCell> cells;  ///< Grid cells start..goal (one per cell, consecutive cells adjacent).
   double cost = std::numeric_limits<double>::infinity();  ///< Optimal grid cost (m, cell centre to cell centre).
-  std::size_t expansions = 0;                             ///< A* node expansions.
+  std::size_t expansions = 0;  ///< A* node expansions (jump points expanded, with jump point search).
 };
 
 /// @brief Shortest grid path between two world points with A* (octile heuristic for 8-, Manhattan for
@@ -448,6 +453,72 @@ inline GridPathResult planGridPath(const OccupancyGrid& grid, const Eigen::Vecto
     if (wst && s && freeCell(x - 1, y - 1)) visit(u - w - 1, kDiag);
     if (e && s && freeCell(x + 1, y - 1)) visit(u - w + 1, kDiag);
   };
+  // Jump point search (8-connected, no corner cutting): successors of a node are the jump points reached by
+  // straight or diagonal runs in the directions left after pruning by the incoming direction.
+  const int goal_index = gc.y * w + gc.x;
+  const auto jumpStraight = [&](int x, int y, int dx, int dy) -> int {  // exactly one of dx, dy is non-zero
+    for (;;) {
+      x += dx;
+      y += dy;
+      if (!freeCell(x, y)) return -1;
+      const int i = y * w + x;
+      if (i == goal_index) return i;
+      if (dx != 0) {
+        if ((freeCell(x, y - 1) && !freeCell(x - dx, y - 1)) || (freeCell(x, y + 1) && !freeCell(x - dx, y + 1))) return i;
+      } else {
+        if ((freeCell(x - 1, y) && !freeCell(x - 1, y - dy)) || (freeCell(x + 1, y) && !freeCell(x + 1, y - dy))) return i;
+      }
+    }
+  };
+  const auto jumpDiagonal = [&](int x, int y, int dx, int dy) -> int {
+    for (;;) {
+      if (!freeCell(x + dx, y) || !freeCell(x, y + dy)) return -1;  // no corner cutting
+      x += dx;
+      y += dy;
+      if (!freeCell(x, y)) return -1;
+      const int i = y * w + x;
+      if (i == goal_index) return i;
+      if (jumpStraight(x, y, dx, 0) >= 0 || jumpStraight(x, y, 0, dy) >= 0) return i;
+    }
+  };
+  auto jpsNeighbours = [&](int u, auto&& visit) {
+    const int y = rowOf(u), x = u - y * w;
+    const auto emit = [&](int dx, int dy) {
+      const int j = (dx != 0 && dy != 0) ? jumpDiagonal(x, y, dx, dy) : jumpStraight(x, y, dx, dy);
+      if (j < 0) return;
+      const int jy = rowOf(j);
+      const int steps = std::max(std::abs(j - jy * w - x), std::abs(jy - y));
+      visit(j, steps * ((dx != 0 && dy != 0) ? kDiag : kOrth));
+    };
+    const int p = workspace.parentOf(u);
+    if (p < 0) {  // the start: every direction
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx)
+          if (dx != 0 || dy != 0) emit(dx, dy);
+      return;
+    }
+    const int py = rowOf(p), px = p - py * w;
+    const int dx = (x > px) - (x < px), dy = (y > py) - (y < py);
+    if (dx != 0 && dy != 0) {
+      emit(0, dy);
+      emit(dx, 0);
+      emit(dx, dy);
+    } else if (dx != 0) {
+      const bool next = freeCell(x + dx, y), up = freeCell(x, y + 1), down = freeCell(x, y - 1);
+      if (next) emit(dx, 0);
+      if (next && up) emit(dx, 1);
+      if (next && down) emit(dx, -1);
+      if (up) emit(0, 1);
+      if (down) emit(0, -1);
+    } else {
+      const bool next = freeCell(x, y + dy), right = freeCell(x + 1, y), left = freeCell(x - 1, y);
+      if (next) emit(0, dy);
+      if (next && right) emit(1, dy);
+      if (next && left) emit(-1, dy);
+      if (right) emit(1, 0);
+      if (left) emit(-1, 0);
+    }
+  };
   auto heuristic = [&](int v) {
     const int vy = rowOf(v);
     const int dx = std::abs(v - vy * w - goal_x), dy = std::abs(vy - goal_y);
@@ -456,7 +527,9 @@ inline GridPathResult planGridPath(const OccupancyGrid& grid, const Eigen::Vecto
   };
   SearchOptions so;
   so.max_expansions = options.max_expansions;
-  const SearchResult sr = astar(grid.numCells(), sc.y * w + sc.x, gc.y * w + gc.x, neighbours, heuristic, workspace, so);
+  const bool jps = eight && options.jump_point_search;
+  const SearchResult sr = jps ? astar(grid.numCells(), sc.y * w + sc.x, goal_index, jpsNeighbours, heuristic, workspace, so)
+                              : astar(grid.numCells(), sc.y * w + sc.x, goal_index, neighbours, heuristic, workspace, so);
   result.expansions = sr.expanded;
   if (sr.status == SearchStatus::NoPath) {
     result.status = GridPathStatus::NoPath;
@@ -471,7 +544,18 @@ inline GridPathResult planGridPath(const OccupancyGrid& grid, const Eigen::Vecto
   }
   result.status = GridPathStatus::Found;
   result.cells.reserve(sr.path.size());
-  for (int i : sr.path) result.cells.push_back(GridCell{i % w, i / w});
+  for (std::size_t k = 0; k < sr.path.size(); ++k) {
+    const GridCell c{sr.path[k] % w, sr.path[k] / w};
+    if (k > 0) {  // fill in the straight run from the previous node (a single step without jump points)
+      GridCell p = result.cells.back();
+      const int dx = (c.x > p.x) - (c.x < p.x), dy = (c.y > p.y) - (c.y < p.y);
+      while (p.x + dx != c.x || p.y + dy != c.y) {
+        p = GridCell{p.x + dx, p.y + dy};
+        result.cells.push_back(p);
+      }
+    }
+    result.cells.push_back(c);
+  }
   std::size_t n_orth = 0, n_diag = 0;
   for (std::size_t i = 1; i < result.cells.size(); ++i)
     ++((result.cells[i].x != result.cells[i - 1].x && result.cells[i].y != result.cells[i - 1].y) ? n_diag : n_orth);
