@@ -11,8 +11,8 @@
   - tub: plinth block z 0..0.12, two side walls, a top and a back wall 0.02 thick (open front).
   - dishwasher_door_joint: revolute about +y along the bottom front edge (0, 0, 0.12), range [0, pi/2];
     0 = closed (vertical), pi/2 = open, lying flat at z 0.07..0.12 over x in [0, 0.72] in front of the tub.
-    Scenes start it OPEN (initial value pi/2, vkc::dishwasherInfo().initial_joint_values): the rack can only come out over the open door, and the open
-    door keeps the robot from standing in front of the dishwasher.
+    Scenes start it OPEN (initial value pi/2, vkc::dishwasherInfo().initial_joint_values): the rack can only
+    come out over the open door, and the open door keeps the robot from standing in front of the dishwasher.
   - dishwasher_rack_joint: prismatic along +x, range [0, 0.45], 0 = pushed in; origin (-0.04, 0, 0.45):
     the upper rack, 0.5 x 0.5 with 0.12 high walls, bottom at 0.45 m.
   - rack handle: bar 0.02 x 0.20 x 0.02 at 0.04 m in front of the rack's front wall, 0.08 m above the rack bottom.
