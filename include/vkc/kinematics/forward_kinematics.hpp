@@ -3,6 +3,9 @@
 #pragma once
 
 #include <cmath>
+#include <type_traits>
+
+#include "vkc/kinematics/detail/sincos.hpp"
 
 #include "vkc/model/data.hpp"
 #include "vkc/model/model.hpp"
@@ -57,18 +60,41 @@ void forwardKinematics(const ModelTpl<Scalar>& model, DataTpl<Scalar>& data, con
         model.name(), "' has ", model.nlinks(), ")");
   data.q = q.template cast<Scalar>();
   data.link_poses[0].setIdentity();
-  const int nj = model.njoints();
+  // Packed loop: the local rotation L = R_A Motion_R(q) from precomputed R_A, R_A K, R_A K^2 (Rodrigues), then
+  // F = P [L t; 0 1] as combinations of the parent's 4-vector columns (vectorizes well); no 4x4 products and no
+  // identity post-transforms.
+  const auto& kin = model.jointKinematics();
+  const int nj = static_cast<int>(kin.size());
   for (int j = 0; j < nj; ++j) {
-    const int child = j + 1;
-    const int parent = model.parentLink(child);
-    const int qi = model.jointQIndex(j);
-    Transform3<Scalar>& F = data.joint_frames[j];
-    F = data.link_poses[parent] * model.jointOrigin(j);
-    if (qi >= 0) F = F * jointMotion(model.jointType(j), model.jointAxis(j), Scalar(data.q[qi]));
-    if (model.jointHasPost(j)) {
-      data.link_poses[child] = F * model.jointPost(j);
+    const detail::JointKinematics<Scalar>& k = kin[j];
+    const auto& P = data.link_poses[k.parent].matrix();
+    auto& F = data.joint_frames[j].matrix();
+    Eigen::Matrix<Scalar, 3, 3> L;
+    Eigen::Matrix<Scalar, 3, 1> t = k.p;
+    if (k.q_index < 0) {
+      L = k.R;
+    } else if (k.type == JointType::Prismatic) {
+      L = k.R;
+      t += k.Ra * Scalar(data.q[k.q_index]);
     } else {
-      data.link_poses[child] = F;
+      using std::cos;
+      using std::sin;
+      const Scalar qj = data.q[k.q_index];
+      Scalar s, c;
+      if constexpr (std::is_same_v<Scalar, double>) {
+        detail::fastSinCos(qj, s, c);
+      } else {
+        s = sin(qj);
+        c = cos(qj);
+      }
+      L = k.R + s * k.RK + (Scalar(1) - c) * k.RK2;
+    }
+    for (int col = 0; col < 3; ++col) F.col(col) = P.col(0) * L(0, col) + P.col(1) * L(1, col) + P.col(2) * L(2, col);
+    F.col(3) = P.col(0) * t(0) + P.col(1) * t(1) + P.col(2) * t(2) + P.col(3);
+    if (k.has_post) {
+      data.link_poses[j + 1] = data.joint_frames[j] * model.jointPost(j);
+    } else {
+      data.link_poses[j + 1] = data.joint_frames[j];
     }
   }
 }

@@ -26,13 +26,14 @@ void linkJacobian(const ModelTpl<Scalar>& model, const DataTpl<Scalar>& data, in
   check(J.cols() == model.nq(), "linkJacobian: J has ", J.cols(), " columns, expected nq = ", model.nq());
   const Eigen::Matrix<Scalar, 3, 1> p = linkPose(model, data, link_index) * point_in_link;
   J.setZero();
-  for (int k = link_index; k > 0; k = model.parentLink(k)) {
+  const auto& kin = model.jointKinematics();
+  for (int k = link_index; k > 0; k = kin[k - 1].parent) {
     const int j = k - 1;
-    const int qi = model.jointQIndex(j);
+    const int qi = kin[j].q_index;
     if (qi < 0) continue;
     const Transform3<Scalar>& F = data.joint_frames[j];
-    const Eigen::Matrix<Scalar, 3, 1> a = F.linear() * model.jointAxis(j);
-    if (model.jointType(j) == JointType::Prismatic) {
+    const Eigen::Matrix<Scalar, 3, 1> a = data.link_poses[kin[j].parent].linear() * kin[j].Ra;  // = F.linear() * axis
+    if (kin[j].type == JointType::Prismatic) {
       J.template block<3, 1>(0, qi) = a;
     } else {
       J.template block<3, 1>(0, qi) = a.cross(p - F.translation());
@@ -56,13 +57,14 @@ void linkPositionJacobian(const ModelTpl<Scalar>& model, const DataTpl<Scalar>& 
   check(J.cols() == model.nq(), "linkPositionJacobian: J has ", J.cols(), " columns, expected nq = ", model.nq());
   const Eigen::Matrix<Scalar, 3, 1> p = linkPose(model, data, link_index) * point_in_link;
   J.setZero();
-  for (int k = link_index; k > 0; k = model.parentLink(k)) {
+  const auto& kin = model.jointKinematics();
+  for (int k = link_index; k > 0; k = kin[k - 1].parent) {
     const int j = k - 1;
-    const int qi = model.jointQIndex(j);
+    const int qi = kin[j].q_index;
     if (qi < 0) continue;
     const Transform3<Scalar>& F = data.joint_frames[j];
-    const Eigen::Matrix<Scalar, 3, 1> a = F.linear() * model.jointAxis(j);
-    if (model.jointType(j) == JointType::Prismatic) {
+    const Eigen::Matrix<Scalar, 3, 1> a = data.link_poses[kin[j].parent].linear() * kin[j].Ra;  // = F.linear() * axis
+    if (kin[j].type == JointType::Prismatic) {
       J.col(qi) = a;
     } else {
       J.col(qi) = a.cross(p - F.translation());

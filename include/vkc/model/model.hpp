@@ -12,6 +12,7 @@
 
 #include "vkc/core/exceptions.hpp"
 #include "vkc/core/se3.hpp"
+#include "vkc/model/detail/joint_kinematics.hpp"
 #include "vkc/model/geometry.hpp"
 
 namespace vkc {
@@ -254,6 +255,13 @@ class ModelTpl {
   /// @return the axis.
   const Vector3& jointAxis(int j) const { return axis_[checkJoint(j)]; }
 
+  /// @brief Packed per-joint numbers for the kinematics algorithms (origin rotation and its products with the
+  /// axis' cross-product matrix, parent link, q index), in joint order.
+  ///
+  /// An internal fast path for forwardKinematics() and the Jacobians; use the named accessors elsewhere.
+  /// @return one entry per joint.
+  const std::vector<detail::JointKinematics<Scalar>>& jointKinematics() const { return kin_; }
+
   /// @brief A configuration with every joint at 0, clamped into its limits.
   /// @return a vector of size nq().
   VectorX neutralConfiguration() const {
@@ -385,6 +393,7 @@ class ModelTpl {
     post_.resize(joints_.size());
     axis_.resize(joints_.size());
     has_post_.assign(joints_.size(), 0);
+    kin_.assign(joints_.size(), detail::JointKinematics<Scalar>{});
     for (int j = 0; j < static_cast<int>(joints_.size()); ++j) {
       const JointSpec& js = joints_[j];
       joint_index_[js.name] = j;
@@ -399,6 +408,18 @@ class ModelTpl {
       post_[j] = js.post.cast<Scalar>();
       axis_[j] = js.axis.cast<Scalar>();
       has_post_[j] = js.post.isApprox(Eigen::Isometry3d::Identity(), 0.0) ? 0 : 1;
+      detail::JointKinematics<Scalar>& k = kin_[j];
+      const Eigen::Matrix3d R = js.origin.linear();
+      const Eigen::Matrix3d K = skew(js.axis);
+      k.R = R.cast<Scalar>();
+      k.RK = (R * K).cast<Scalar>();
+      k.RK2 = (R * K * K).cast<Scalar>();
+      k.p = js.origin.translation().cast<Scalar>();
+      k.Ra = (R * js.axis).cast<Scalar>();
+      k.parent = parent;
+      k.q_index = q_index_[j];
+      k.type = js.type;
+      k.has_post = has_post_[j] != 0;
     }
     const int nq_ = nq();
     lower_.resize(nq_);
@@ -425,6 +446,7 @@ class ModelTpl {
   std::vector<Transform, Eigen::aligned_allocator<Transform>> post_;
   std::vector<Vector3, Eigen::aligned_allocator<Vector3>> axis_;
   std::vector<char> has_post_;
+  std::vector<detail::JointKinematics<Scalar>> kin_;
   VectorX lower_, upper_, velocity_;
 };
 
