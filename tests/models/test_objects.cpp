@@ -90,6 +90,7 @@ TEST_CASE("every catalogue object loads with its documented root, joints and gra
       CHECK((R.transpose() * R - Eigen::Matrix3d::Identity()).norm() < 1e-12);
       CHECK(R.determinant() == Approx(1.0).margin(1e-12));
       CHECK_FALSE(info.grasp->description.empty());
+      CHECK((info.grasp->T_ee_grasp() * info.grasp->T_grasp_ee).matrix().isIdentity(1e-12));
     }
     if (!info.tip_link.empty()) CHECK(m.hasLink(info.tip_link));
     CHECK_THROWS_AS(objectInfo("no_such_object"), InvalidArgument);

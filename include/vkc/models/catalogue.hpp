@@ -135,6 +135,10 @@ struct GraspSpec {
   std::string link;                                            ///< the object's link the hand holds
   Eigen::Isometry3d T_grasp_ee = Eigen::Isometry3d::Identity(); ///< pose of the robot's ee_link in `link`'s frame
   std::string description;                                     ///< in words: where and from which side
+
+  /// @brief The inverse transform, what attaching the object to the hand takes (vkc::attach's T_ee_grasp).
+  /// @return the pose of the grasp link in the ee_link frame, \f$T_{grasp,ee}^{-1}\f$.
+  Eigen::Isometry3d T_ee_grasp() const { return T_grasp_ee.inverse(); }
 };
 
 /// @brief A shipped object model: its file, root, movable joints and (if any) its grasp.
