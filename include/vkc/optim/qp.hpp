@@ -23,6 +23,12 @@
 #include <string>
 #include <vector>
 
+// GCC 12 reports false -Wmaybe-uninitialized warnings inside Eigen's AVX-512 packet reductions (-march=native).
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
+
 namespace vkc {
 
 /// @brief Bounds whose magnitude reaches this value are infinite; `std::numeric_limits<double>::infinity()` works too.
@@ -706,3 +712,7 @@ inline QpResult solveQp(const QpProblem& problem, const QpSettings& settings = Q
 }
 
 }  // namespace vkc
+
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif

@@ -14,6 +14,26 @@
 /// converged and some constraint is still violated, the coefficients of the violated terms are inflated.
 /// Reference: Schulman et al., "Motion planning with sequential convex optimization and convex collision checking",
 /// IJRR 2014 (Sec. 3); used by the paper's planner for Eqs. (1)-(7).
+///
+/// Two deviations from TrajOpt, both measured on the tests: the QP is written in the step \f$d = x - x_0\f$ (its
+/// row constants are then residuals, so the QP tolerances stay meaningful), and a rejected step gets one
+/// second-order correction (ScoSettings::second_order_correction; HS71: 18 instead of 179 SQP iterations).
+///
+/// Usage:
+/// @code
+/// vkc::ScoProblem problem;
+/// problem.setVariables(n, lb, ub);
+/// problem.addQuadraticCost(H, g);                      // exact 1/2 x'Hx + g'x
+/// vkc::ScoConstraintTerm c;
+/// c.name = "clearance";
+/// c.kind = vkc::ScoConstraintKind::Inequality;         // values <= 0
+/// c.linearize = [&](const Eigen::VectorXd& x) {        // values and k x n Jacobian at x
+///   return vkc::ScoLinearization::fromTriplets(values(x), jacobianTriplets(x), n);
+/// };
+/// problem.addConstraint(c);
+/// const vkc::ScoResult r = vkc::solveSco(problem, x0);
+/// if (r.status != vkc::ScoStatus::Converged) std::cerr << r.reason << "\n";
+/// @endcode
 #pragma once
 
 #include "vkc/core/exceptions.hpp"

@@ -191,9 +191,15 @@ inline void qpRuizEquilibrate(QpSpMat& Pu, Eigen::VectorXd& q, QpSpMat& A, int p
     D.array() *= dtmp.array();
     E.array() *= etmp.array();
     // Cost scaling.
+    // (plain loops: GCC 12 reports false -Wmaybe-uninitialized in Eigen's AVX-512 reductions here)
     qpSymColNorms(Pu, dn);
-    const double mean_p = n > 0 ? dn.mean() : 0.0;
-    const double q_norm = qpLimitScaling(q.size() ? q.lpNorm<Eigen::Infinity>() : 0.0);
+    double mean_p = 0.0, q_inf = 0.0;
+    for (Eigen::Index j = 0; j < n; ++j) {
+      mean_p += dn[j];
+      q_inf = std::max(q_inf, std::abs(q[j]));
+    }
+    mean_p = n > 0 ? mean_p / static_cast<double>(n) : 0.0;
+    const double q_norm = qpLimitScaling(q_inf);
     const double ctmp = 1.0 / qpLimitScaling(std::max(mean_p, q_norm));
     Pu *= ctmp;
     q *= ctmp;
