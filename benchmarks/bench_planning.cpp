@@ -1,0 +1,76 @@
+// Planning time of the VKC planner on the Sec. IV-C door and drawer tasks (Husky+UR5e), over seeded starts drawn
+// uniformly from each task's start region, and its growth with T (15, 30, 60). Every plan is validated
+// independently; the counters report the validated success rate, the median time per task (both stages) and the
+// time split summed over all runs.
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <random>
+#include <vector>
+
+#include "vkc/planning/tasks.hpp"
+
+namespace {
+
+constexpr int kStarts = 10;  // seeded starts per benchmark run
+
+std::vector<Eigen::Vector3d> seededStarts(const vkc::Scene& scene, const std::string& task, int count) {
+  const vkc::StartRegion& s = vkc::sceneTask(scene, task).start;
+  std::mt19937 rng(42);
+  std::uniform_real_distribution<double> ux(s.min.x(), s.max.x()), uy(s.min.y(), s.max.y()),
+      uyaw(s.yaw_min, s.yaw_max);
+  std::vector<Eigen::Vector3d> out;
+  for (int k = 0; k < 1000 && static_cast<int>(out.size()) < count; ++k) {
+    const Eigen::Vector3d st(ux(rng), uy(rng), uyaw(rng));
+    if (vkc::setupTask(scene, task, st).ok) out.push_back(st);
+  }
+  return out;
+}
+
+void runTask(benchmark::State& state, const vkc::Scene& scene, const std::string& task) {
+  vkc::PlannerOptions options;
+  options.steps = static_cast<int>(state.range(0));
+  const std::vector<Eigen::Vector3d> starts = seededStarts(scene, task, kStarts);
+  std::vector<vkc::TaskSetup> setups;
+  for (const auto& s : starts) setups.push_back(vkc::setupTask(scene, task, s));
+  std::vector<double> times;
+  int success = 0;
+  vkc::PlanTiming sum;
+  for (auto _ : state) {
+    for (const auto& setup : setups) {
+      const vkc::TaskPlanResult r = vkc::planTask(setup, options);
+      times.push_back(r.planning_time);
+      success += r.status == vkc::PlanStatus::Success;
+      for (const vkc::PlanResult* p : {&r.reach, &r.act}) {
+        sum.ik += p->timing.ik;
+        sum.astar += p->timing.astar;
+        sum.kinematics += p->timing.kinematics;
+        sum.collision += p->timing.collision;
+        sum.qp += p->timing.qp;
+        sum.validation += p->timing.validation;
+        sum.total += p->timing.total;
+      }
+    }
+  }
+  std::sort(times.begin(), times.end());
+  const double n = static_cast<double>(times.size());
+  state.counters["starts"] = n;
+  state.counters["success_rate"] = success / n;
+  state.counters["median_s"] = times.empty() ? 0.0 : times[times.size() / 2];
+  state.counters["ik_s"] = sum.ik / n;
+  state.counters["astar_s"] = sum.astar / n;
+  state.counters["kin_s"] = sum.kinematics / n;
+  state.counters["coll_s"] = sum.collision / n;
+  state.counters["qp_s"] = sum.qp / n;
+  state.counters["valid_s"] = sum.validation / n;
+}
+
+void BM_PlanDoor(benchmark::State& state) { runTask(state, vkc::doorRoomScene(), "open_door"); }
+void BM_PlanDrawer(benchmark::State& state) { runTask(state, vkc::drawerRoomScene(), "open_drawer"); }
+
+}  // namespace
+
+BENCHMARK(BM_PlanDoor)->Arg(30)->Arg(15)->Arg(60)->Iterations(1)->Unit(benchmark::kSecond);
+BENCHMARK(BM_PlanDrawer)->Arg(30)->Arg(15)->Arg(60)->Iterations(1)->Unit(benchmark::kSecond);
+
+BENCHMARK_MAIN();

@@ -1,0 +1,13 @@
+// Internal: wall-clock helper of the planning module.
+#pragma once
+
+#include <chrono>
+
+namespace vkc::detail {
+
+/// Seconds elapsed since t0 (steady clock).
+inline double secondsSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace vkc::detail

@@ -1,0 +1,338 @@
+/// @file
+/// @brief Initial trajectories for the optimizer (Sec. IV-B of the paper): Stationary, Interpolated, and A*-based
+/// (an A* base path on an occupancy grid, the other joints interpolated), and the goal configuration they aim at
+/// (whole-chain IK honouring the goal and the closed chain, collision-free).
+#pragma once
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "vkc/collision/collision_scene.hpp"
+#include "vkc/kinematics/forward_kinematics.hpp"
+#include "vkc/kinematics/inverse_kinematics.hpp"
+#include "vkc/planning/detail/timing.hpp"
+#include "vkc/planning/problem.hpp"
+#include "vkc/search/occupancy_grid.hpp"
+#include "vkc/search/path.hpp"
+#include "vkc/search/shapes2d.hpp"
+
+namespace vkc {
+
+/// @brief Stationary initialization: every waypoint equals the start.
+/// @param start \f$q_{init}\f$.
+/// @param steps T (>= 2).
+/// @return T x n trajectory.
+inline Eigen::MatrixXd stationaryInitialization(const Eigen::VectorXd& start, int steps) {
+  check(steps >= 2, "stationaryInitialization: expected T >= 2, got ", steps);
+  return start.transpose().replicate(steps, 1);
+}
+
+/// @brief Interpolated initialization: waypoints linearly spaced from the start to a goal configuration.
+/// @param start \f$q_{init}\f$.
+/// @param goal the goal configuration (same size).
+/// @param steps T (>= 2).
+/// @return T x n trajectory (first row start, last row goal).
+inline Eigen::MatrixXd interpolatedInitialization(const Eigen::VectorXd& start, const Eigen::VectorXd& goal,
+                                                  int steps) {
+  check(steps >= 2, "interpolatedInitialization: expected T >= 2, got ", steps);
+  check(start.size() == goal.size(), "interpolatedInitialization: start has size ", start.size(), ", goal has ",
+        goal.size());
+  Eigen::MatrixXd traj(steps, start.size());
+  for (int t = 0; t < steps; ++t) {
+    const double s = static_cast<double>(t) / (steps - 1);
+    traj.row(t) = ((1.0 - s) * start + s * goal).transpose();
+  }
+  return traj;
+}
+
+/// @brief Options of the occupancy grid built from a problem's obstacles for A*.
+struct GridOptions {
+  double resolution = 0.1;        ///< cell side (m): the paper's 10 m / 100 cells
+  double footprint_radius = 0.5;  ///< disc radius of the base footprint used to inflate (the authors' 0.5 m)
+  double margin = 1.5;            ///< extra extent around start, goal and obstacles (m)
+  double z_min = 0.0;             ///< obstacle parts below this height are ignored (m)
+  double z_max = 0.6;             ///< obstacle parts above this height are ignored (the base passes under)
+};
+
+namespace detail {
+
+inline std::vector<Eigen::Vector2d> convexHull2(std::vector<Eigen::Vector2d> p) {
+  std::sort(p.begin(), p.end(), [](const auto& a, const auto& b) { return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y()); });
+  if (p.size() < 3) return p;
+  auto cross = [](const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return (a - o).x() * (b - o).y() - (a - o).y() * (b - o).x();
+  };
+  std::vector<Eigen::Vector2d> h(2 * p.size());
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    while (k >= 2 && cross(h[k - 2], h[k - 1], p[i]) <= 0) --k;
+    h[k++] = p[i];
+  }
+  for (std::size_t i = p.size() - 1, t = k + 1; i > 0; --i) {
+    while (k >= t && cross(h[k - 2], h[k - 1], p[i - 1]) <= 0) --k;
+    h[k++] = p[i - 1];
+  }
+  h.resize(k - 1);
+  return h;
+}
+
+/// Top-down footprint of a geometry at a world pose, if its height range meets [z_min, z_max].
+inline bool footprint2(const Geometry& g, const Eigen::Isometry3d& T_world_frame, double z_min, double z_max,
+                       Shape2& out) {
+  const Eigen::Isometry3d T = T_world_frame * g.origin;
+  const Shape& s = g.shape;
+  std::vector<Eigen::Vector3d> pts;
+  if (s.type == ShapeType::Box) {
+    for (int i = 0; i < 8; ++i)
+      pts.push_back(T * Eigen::Vector3d((i & 1 ? 0.5 : -0.5) * s.size.x(), (i & 2 ? 0.5 : -0.5) * s.size.y(),
+                                        (i & 4 ? 0.5 : -0.5) * s.size.z()));
+  } else if (s.type == ShapeType::Mesh) {
+    for (const auto& v : s.mesh->vertices) pts.push_back(T * v);
+  } else {
+    const double half = s.type == ShapeType::Sphere ? 0.0 : 0.5 * s.length;
+    const Eigen::Vector3d a = T * Eigen::Vector3d(0, 0, -half), b = T * Eigen::Vector3d(0, 0, half);
+    const double zlo = std::min(a.z(), b.z()) - s.radius, zhi = std::max(a.z(), b.z()) + s.radius;
+    if (zhi < z_min || zlo > z_max) return false;
+    if ((a - b).head<2>().norm() < 1e-6) {
+      out = Disc2{a.head<2>(), s.radius};
+      return true;
+    }
+    for (const Eigen::Vector3d& c : {a, b})
+      for (int k = 0; k < 8; ++k) {
+        const double ang = k * M_PI / 4;
+        pts.push_back(c + s.radius / std::cos(M_PI / 8) * Eigen::Vector3d(std::cos(ang), std::sin(ang), 0));
+      }
+  }
+  double zlo = 1e300, zhi = -1e300;
+  for (const auto& p : pts) zlo = std::min(zlo, p.z()), zhi = std::max(zhi, p.z());
+  if (zhi < z_min || zlo > z_max) return false;
+  std::vector<Eigen::Vector2d> p2;
+  for (const auto& p : pts) p2.push_back(p.head<2>());
+  ConvexPolygon2 poly{convexHull2(p2)};
+  if (poly.vertices.size() < 3) return false;
+  out = poly;
+  return true;
+}
+
+}  // namespace detail
+
+/// @brief The (non-inflated) occupancy grid of a problem's static obstacles, seen from above.
+/// @param problem the problem (its obstacles).
+/// @param around points the grid must cover (start and goal base positions).
+/// @param options resolution, margin, height band.
+/// @return the grid with every obstacle part inside the height band rasterized.
+inline OccupancyGrid obstacleGrid(const PlanningProblem& problem, const std::vector<Eigen::Vector2d>& around,
+                                  const GridOptions& options = {}) {
+  std::vector<Shape2> shapes;
+  Eigen::Vector2d lo = Eigen::Vector2d::Constant(1e300), hi = Eigen::Vector2d::Constant(-1e300);
+  for (const auto& p : around) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+  for (const StaticObstacle& o : problem.obstacles)
+    for (const Geometry& g : o.geometries) {
+      Shape2 s;
+      if (!detail::footprint2(g, o.pose, options.z_min, options.z_max, s)) continue;
+      shapes.push_back(s);
+    }
+  lo.array() -= options.margin;
+  hi.array() += options.margin;
+  OccupancyGrid grid(lo, hi, options.resolution);
+  for (const auto& s : shapes) rasterize(grid, s);
+  return grid;
+}
+
+/// @brief Result of the A*-based initialization.
+struct AStarInitResult {
+  bool found = false;          ///< whether A* found a base path
+  std::string reason;          ///< why not (names the start or goal cell)
+  Eigen::MatrixXd trajectory;  ///< T x n initial trajectory (interpolated when no path was found)
+  std::vector<Eigen::Vector2d> base_path;  ///< the shortcut A* path (world x, y)
+  double time = 0.0;           ///< seconds spent in grid building and A*
+};
+
+/// @brief A*-based initialization (Sec. IV-B): A* base path on the inflated grid from the start's base position
+/// to the goal configuration's (if the start or goal lies in the inflated zone, with half the footprint radius,
+/// then with none), shortcut and resampled to T waypoints; base yaw, arm and object joints
+/// interpolated linearly (yaw optionally following the path heading in the middle of the path).
+/// @param problem the problem (base joint names, obstacles).
+/// @param goal the goal configuration (e.g. from goalConfiguration()).
+/// @param steps T.
+/// @param options grid options.
+/// @param follow_heading blend the base yaw toward the path heading in the middle of the path.
+/// @return the trajectory, the base path and whether A* found a path.
+inline AStarInitResult astarInitialization(const PlanningProblem& problem, const Eigen::VectorXd& goal, int steps,
+                                           const GridOptions& options = {}, bool follow_heading = false) {
+  const auto t0 = std::chrono::steady_clock::now();
+  AStarInitResult res;
+  res.trajectory = interpolatedInitialization(problem.start, goal, steps);
+  const Model& m = problem.model;
+  check(problem.base_joints.size() == 3 && m.hasJoint(problem.base_joints[0]) && m.hasJoint(problem.base_joints[1]) &&
+            m.hasJoint(problem.base_joints[2]),
+        "astarInitialization: the chain has no virtual base joints (x, y, yaw) named in problem.base_joints");
+  const int ix = m.qIndex(problem.base_joints[0]), iy = m.qIndex(problem.base_joints[1]),
+            iyaw = m.qIndex(problem.base_joints[2]);
+  const Eigen::Vector2d s(problem.start[ix], problem.start[iy]), g(goal[ix], goal[iy]);
+  const OccupancyGrid grid = obstacleGrid(problem, {s, g}, options);
+  // A base that starts or ends close to a wall (a robot at a door) sits in the inflated zone: retry with a
+  // smaller footprint (the path only initializes the optimizer, which keeps the true geometry collision-free).
+  OccupancyGrid inflated = inflate(grid, options.footprint_radius);
+  GridPathResult path = planGridPath(inflated, s, g, GridPathOptions{});
+  for (double f : {0.5, 0.0}) {
+    if (path.status != GridPathStatus::StartOccupied && path.status != GridPathStatus::GoalOccupied) break;
+    inflated = f > 0 ? inflate(grid, f * options.footprint_radius) : grid;
+    path = planGridPath(inflated, s, g, GridPathOptions{});
+  }
+  if (path.status != GridPathStatus::Found) {
+    res.reason = std::string("A* base path: ") + toString(path.status) + ": " + path.reason;
+    res.time = detail::secondsSince(t0);
+    return res;
+  }
+  res.found = true;
+  res.base_path = shortcutPath(inflated, path.path);
+  const Eigen::MatrixXd xyyaw = resamplePath(res.base_path, steps, problem.start[iyaw]);
+  for (int t = 0; t < steps; ++t) {
+    res.trajectory(t, ix) = xyyaw(t, 0);
+    res.trajectory(t, iy) = xyyaw(t, 1);
+    if (follow_heading) {
+      const double sfrac = static_cast<double>(t) / (steps - 1);
+      const double lin = (1 - sfrac) * problem.start[iyaw] + sfrac * goal[iyaw];
+      const double w = std::sin(M_PI * sfrac);  // 0 at both ends, 1 in the middle
+      double h = xyyaw(t, 2);
+      while (h - lin > M_PI) h -= 2 * M_PI;
+      while (h - lin < -M_PI) h += 2 * M_PI;
+      res.trajectory(t, iyaw) = (1 - w) * lin + w * h;
+    }
+  }
+  res.time = detail::secondsSince(t0);
+  return res;
+}
+
+/// @brief Options of goalConfiguration().
+struct GoalIkOptions {
+  int max_attempts = 60;          ///< seeded IK attempts (the authors: up to 100 random seeds)
+  int keep_solutions = 3;         ///< stop after this many collision-free solutions; the nearest is returned
+  double base_radius = 1.5;       ///< base x, y seeds are drawn within this radius of the start / the target (m)
+  double arm_noise = 0.6;         ///< std. dev. of arm-joint seed noise (rad)
+  double tolerance = 1e-4;        ///< IK tolerance (weighted pose error norm)
+  double penetration_tolerance = 0.0;  ///< a solution with deeper penetration than this is rejected (m)
+  unsigned int seed = 1;          ///< seed of the std::mt19937 drawing the seeds
+};
+
+/// @brief Result of goalConfiguration().
+struct GoalConfigurationResult {
+  bool found = false;   ///< a collision-free configuration satisfying the goal was found
+  std::string reason;   ///< why not
+  Eigen::VectorXd q;    ///< the configuration (the best attempt when not found)
+  int attempts = 0;     ///< IK attempts made
+  double time = 0.0;    ///< seconds spent
+};
+
+/// @brief A goal configuration: joint goals set, the closed chain (or else the first pose goal) reached by
+/// whole-chain IK with the goal joints held by the IK mask, collision-free, from seeded restarts.
+///
+/// With a closed chain the IK target is the closed-chain link's fixed pose with the goal joints fixed at their
+/// goal values (door at 1.5 rad, hand on the handle, frame in place). The nearest (in joint space) of up to
+/// `keep_solutions` collision-free solutions is returned.
+/// @param problem the problem.
+/// @param scene its collision scene (updated in place).
+/// @param options attempts, seeds, tolerances.
+/// @return the configuration and whether it is valid.
+inline GoalConfigurationResult goalConfiguration(const PlanningProblem& problem, CollisionScene& scene,
+                                                 const GoalIkOptions& options = {}) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const Model& m = problem.model;
+  GoalConfigurationResult res;
+  Eigen::VectorXd seed = problem.start;
+  std::vector<bool> mask(m.nq(), true);
+  for (const JointGoalSpec& g : problem.joint_goals) {
+    const int qi = m.qIndex(g.joint);
+    seed[qi] = std::clamp(g.value, m.lowerLimits()[qi], m.upperLimits()[qi]);
+    mask[qi] = false;
+  }
+  Data data(m);
+  auto collisionFree = [&](const Eigen::VectorXd& q) {
+    forwardKinematics(m, data, q);
+    scene.update(m, data);
+    return !scene.isColliding(options.penetration_tolerance);
+  };
+  int link = -1;
+  Eigen::Isometry3d target = Eigen::Isometry3d::Identity();
+  IkOptions ik;
+  ik.mask = mask;
+  ik.tolerance = options.tolerance;
+  ik.max_restarts = 0;
+  ik.max_iterations = 150;
+  if (!problem.closed_chains.empty()) {
+    link = m.linkIndex(problem.closed_chains.front().link);
+    target = problem.closed_chains.front().pose;
+  } else if (!problem.pose_goals.empty()) {
+    link = m.linkIndex(problem.pose_goals.front().link);
+    target = problem.pose_goals.front().pose;
+    ik.weights = problem.pose_goals.front().weights;
+  }
+  if (link < 0) {
+    res.q = seed;
+    res.found = collisionFree(seed);
+    if (!res.found) res.reason = "the start with the goal joint values set is in collision";
+    res.time = detail::secondsSince(t0);
+    return res;
+  }
+  const std::vector<JointRole> roles = jointRoles(problem);
+  int ix = -1, iy = -1, iyaw = -1;
+  if (problem.base_joints.size() == 3 && m.hasJoint(problem.base_joints[0])) {
+    ix = m.qIndex(problem.base_joints[0]);
+    iy = m.qIndex(problem.base_joints[1]);
+    iyaw = m.qIndex(problem.base_joints[2]);
+  }
+  std::mt19937 rng(options.seed);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  std::normal_distribution<double> N(0.0, 1.0);
+  std::vector<Eigen::VectorXd> solutions;
+  double best_residual = std::numeric_limits<double>::infinity();
+  res.q = seed;
+  for (int a = 0; a < options.max_attempts && static_cast<int>(solutions.size()) < options.keep_solutions; ++a) {
+    Eigen::VectorXd s = seed;
+    if (a > 0) {
+      for (int i = 0; i < m.nq(); ++i) {
+        if (!mask[i]) continue;
+        if (i == ix || i == iy) {
+          // half the seeds around the start, half around the target (inside the reach of the arm)
+          const double c = (a % 2 == 0) ? seed[i] : target.translation()[i == ix ? 0 : 1];
+          s[i] = c + options.base_radius * U(rng);
+        } else if (i == iyaw) {
+          s[i] = seed[i] + M_PI * U(rng);
+        } else if (roles[i] == JointRole::Arm || roles[i] == JointRole::Other) {
+          s[i] = seed[i] + options.arm_noise * N(rng);
+        }
+        s[i] = std::clamp(s[i], m.lowerLimits()[i], m.upperLimits()[i]);
+      }
+    }
+    const IkResult r = solveIk(m, data, link, target, s, ik);
+    ++res.attempts;
+    if (r.status != IkStatus::Converged) {
+      if (r.residual < best_residual) best_residual = r.residual, res.q = r.q;
+      continue;
+    }
+    if (!collisionFree(r.q)) continue;
+    solutions.push_back(r.q);
+  }
+  if (solutions.empty()) {
+    res.reason = detail::cat("no collision-free goal configuration in ", res.attempts,
+                             " IK attempts (best IK residual ", best_residual, ")");
+    res.time = detail::secondsSince(t0);
+    return res;
+  }
+  double best = std::numeric_limits<double>::infinity();
+  for (const auto& q : solutions) {
+    const double d = (q - problem.start).squaredNorm();
+    if (d < best) best = d, res.q = q;
+  }
+  res.found = true;
+  res.time = detail::secondsSince(t0);
+  return res;
+}
+
+}  // namespace vkc

@@ -1,0 +1,397 @@
+/// @file
+/// @brief The VKC planner: one trajectory optimization (Eqs. (1)-(7) of the paper) from a start to ONE goal,
+/// initialized Stationary, Interpolated or A*-based (Sec. IV-B), solved by SCO, validated independently.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <chrono>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "vkc/collision/collision_scene.hpp"
+#include "vkc/optim/sco.hpp"
+#include "vkc/planning/detail/timing.hpp"
+#include "vkc/planning/initialization.hpp"
+#include "vkc/planning/problem.hpp"
+#include "vkc/planning/scene_contacts.hpp"
+#include "vkc/planning/trajectory_terms.hpp"
+#include "vkc/planning/validation.hpp"
+
+namespace vkc {
+
+/// @brief How the initial trajectory is made (Sec. IV-B of the paper).
+enum class InitMethod {
+  Stationary,    ///< every waypoint = start
+  Interpolated,  ///< linear from the start to an IK goal configuration
+  AStar          ///< A* base path to the goal configuration's base, other joints interpolated
+};
+
+/// @brief Name of an initialization method.
+/// @param m the method.
+/// @return "stationary", "interpolated" or "astar".
+inline const char* toString(InitMethod m) {
+  switch (m) {
+    case InitMethod::Stationary: return "stationary";
+    case InitMethod::Interpolated: return "interpolated";
+    case InitMethod::AStar: return "astar";
+  }
+  return "unknown";
+}
+
+/// @brief Outcome of plan().
+enum class PlanStatus {
+  Success,                   ///< the trajectory passed validatePlan()
+  InvalidProblem,            ///< malformed problem (sizes, NaN, unknown names): see the reason
+  GoalJointNotInChain,       ///< a joint goal names a joint that is not a movable chain joint
+  StartOutsideLimits,        ///< the start violates a joint limit
+  StartInCollision,          ///< the start penetrates an obstacle or itself
+  StartViolatesClosedChain,  ///< the start does not satisfy the closed chain of Eq. (2)
+  GoalUnreachable,           ///< a goal value outside the limits, or no collision-free goal configuration by IK
+  NotConverged,              ///< the optimizer's result failed validation (reason: SCO status + failed checks)
+  TimeLimit                  ///< the planning time limit was reached
+};
+
+/// @brief Name of a plan status.
+/// @param s the status.
+/// @return a static string such as "Success".
+inline const char* toString(PlanStatus s) {
+  switch (s) {
+    case PlanStatus::Success: return "Success";
+    case PlanStatus::InvalidProblem: return "InvalidProblem";
+    case PlanStatus::GoalJointNotInChain: return "GoalJointNotInChain";
+    case PlanStatus::StartOutsideLimits: return "StartOutsideLimits";
+    case PlanStatus::StartInCollision: return "StartInCollision";
+    case PlanStatus::StartViolatesClosedChain: return "StartViolatesClosedChain";
+    case PlanStatus::GoalUnreachable: return "GoalUnreachable";
+    case PlanStatus::NotConverged: return "NotConverged";
+    case PlanStatus::TimeLimit: return "TimeLimit";
+  }
+  return "Unknown";
+}
+
+/// @brief Settings of plan(); defaults follow the authors' settings (experiments.md) where they exist.
+struct PlannerOptions {
+  int steps = 30;                      ///< T
+  InitMethod init = InitMethod::AStar; ///< initialization
+  double velocity_weight = 5.0;        ///< \f$W_{vel}\f$ of non-base joints (Eq. (1))
+  double base_velocity_weight = 40.0;  ///< \f$W_{vel}\f$ of base x and y (authors: 30-49)
+  double acceleration_weight = 5.0;    ///< \f$W_{acc}\f$ of every joint (Eq. (1))
+  double velocity_limit = 0.5;         ///< \f$\xi_{vel}\f$ per step (Eq. (5))
+  double acceleration_limit = 0.3;     ///< \f$\xi_{acc}\f$ per step (Eq. (5))
+  double safety_distance = 0.01;       ///< \f$d_{safe}\f$ of Eqs. (6), (7) (m)
+  double collision_buffer = 0.04;      ///< contacts within d_safe + buffer are linearized (m)
+  double collision_resolution = 0.05;  ///< largest joint change between swept-collision samples (rad or m)
+  int collision_max_substeps = 6;      ///< largest number of samples per segment
+  double collision_penalty = 10.0;     ///< initial \f$\mu\f$ of the collision term (authors: 10)
+  double closed_chain_penalty = 10.0;  ///< initial \f$\mu\f$ of the closed chain (authors: weight 10)
+  double joint_goal_penalty = 100.0;   ///< initial \f$\mu\f$ of joint goals (authors: 100)
+  double pose_goal_penalty = 10.0;     ///< initial \f$\mu\f$ of pose goals (authors: 10)
+  double start_penetration_tolerance = 0.0;  ///< deeper start penetration is StartInCollision (m)
+  double closed_chain_start_tolerance = 1e-3;  ///< larger start closed-chain error is StartViolatesClosedChain
+  int attempts = 2;                    ///< plan attempts, each with the next goal configuration (IK seed)
+  double time_limit = 10.0;            ///< overall wall-time limit (s)
+  ScoSettings sco = defaultSco();      ///< SCO settings (time limit capped by time_limit)
+  GridOptions grid;                    ///< A* grid
+  GoalIkOptions ik;                    ///< goal-configuration IK
+  ValidationOptions validation;        ///< validation tolerances (velocity/acceleration limits copied from above)
+
+  /// @brief SCO settings used by default: the VKC authors' values (constraint tolerance 1e-3, trust expand 1.5 /
+  /// shrink 0.5, min trust box 1e-3, min approx improve 1e-3), 100 iterations per penalty pass; QP tolerance 1e-3 with
+  /// polishing, at most 1000 ADMM iterations (tighter tolerances cost 3-4x the time for no validated gain).
+  /// @return the settings.
+  static ScoSettings defaultSco() {
+    ScoSettings s;
+    s.cnt_tolerance = 1e-3;
+    s.trust_expand_ratio = 1.5;
+    s.trust_shrink_ratio = 0.5;
+    s.min_trust_box_size = 1e-3;
+    s.min_approx_improve = 1e-3;
+    s.max_iter = 100;
+    s.initial_trust_box_size = 0.2;
+    s.qp.eps_abs = 1e-3;
+    s.qp.eps_rel = 1e-3;
+    s.qp.max_iter = 1000;
+    s.qp.polish = true;
+    return s;
+  }
+};
+
+/// @brief Wall time of a plan() call, split by activity (seconds).
+struct PlanTiming {
+  double total = 0.0;       ///< everything
+  double ik = 0.0;          ///< goal-configuration IK (with its collision checks)
+  double astar = 0.0;       ///< grid building and A*
+  double kinematics = 0.0;  ///< FK and Jacobians inside the optimizer (pose terms and contact linearization)
+  double collision = 0.0;   ///< collision queries inside the optimizer
+  double qp = 0.0;          ///< QP setup and solves
+  double validation = 0.0;  ///< validatePlan()
+};
+
+/// @brief Result of plan().
+struct PlanResult {
+  PlanStatus status = PlanStatus::InvalidProblem;  ///< outcome
+  std::string reason;                               ///< what went wrong (names the joint, link or pair)
+  Eigen::MatrixXd trajectory;                       ///< T x n chain trajectory (empty on early failure)
+  std::vector<std::string> joint_names;             ///< chain joint names (columns of `trajectory`)
+  Eigen::MatrixXd model_trajectory;                 ///< T x N trajectory of the full scene model (if known)
+  std::vector<std::string> model_joint_names;       ///< the scene model's joint names (columns of the above)
+  Eigen::MatrixXd initial_trajectory;               ///< the initialization that was optimized
+  Eigen::VectorXd goal_configuration;               ///< the IK goal configuration used (if any)
+  std::vector<Eigen::Vector2d> base_path;           ///< A* base path (if A* was used and found one)
+  ValidationReport validation;                      ///< the independent check of `trajectory`
+  /// Worst violation per constraint type (from `validation`), indexed by static_cast<int>(ConstraintType).
+  std::array<double, kNumConstraintTypes> worst_violation{};
+  ScoResult sco;                                    ///< the SCO run of the last attempt (history, statuses)
+  int attempts = 0;                                 ///< attempts made
+  PlanTiming timing;                                ///< time split
+};
+
+namespace detail {
+
+inline ScoConstraintTerm wrapTerm(std::shared_ptr<NonlinearTerm> term, double penalty, int n, double* clock) {
+  ScoConstraintTerm c;
+  c.name = term->name();
+  c.kind = term->isEquality() ? ScoConstraintKind::Equality : ScoConstraintKind::Inequality;
+  c.initial_penalty = penalty;
+  c.evaluate = [term, clock](const Eigen::VectorXd& x) {
+    const auto t0 = std::chrono::steady_clock::now();
+    Eigen::VectorXd v = term->evaluate(x);
+    if (clock) *clock += secondsSince(t0);
+    return v;
+  };
+  c.linearize = [term, n, clock](const Eigen::VectorXd& x) {
+    const auto t0 = std::chrono::steady_clock::now();
+    TermLinearization lin = term->linearize(x);
+    ScoLinearization out = ScoLinearization::fromTriplets(std::move(lin.values), lin.jacobian, n);
+    if (clock) *clock += secondsSince(t0);
+    return out;
+  };
+  return c;
+}
+
+inline ScoConstraintTerm wrapLinearSoft(const LinearTerm& lt, double penalty, int n) {
+  // l <= Ax <= u as two inequality rows per row: Ax - u <= 0 and l - Ax <= 0.
+  auto term = std::make_shared<LinearTerm>(lt);
+  ScoConstraintTerm c;
+  c.name = lt.name();
+  c.kind = ScoConstraintKind::Inequality;
+  c.initial_penalty = penalty;
+  auto values = [term](const Eigen::VectorXd& x) {
+    const Eigen::VectorXd a = term->evaluate(x);
+    Eigen::VectorXd v(2 * a.size());
+    v << a - term->upper(), term->lower() - a;
+    return v;
+  };
+  c.evaluate = values;
+  c.linearize = [term, values, n](const Eigen::VectorXd& x) {
+    Triplets t;
+    for (const auto& e : term->entries()) {
+      t.emplace_back(e.row(), e.col(), e.value());
+      t.emplace_back(e.row() + term->rows(), e.col(), -e.value());
+    }
+    return ScoLinearization::fromTriplets(values(x), t, n);
+  };
+  return c;
+}
+
+inline Eigen::SparseMatrix<double> toSparse(const LinearTerm& lt, int n) {
+  Eigen::SparseMatrix<double> A(lt.rows(), n);
+  A.setFromTriplets(lt.entries().begin(), lt.entries().end());
+  return A;
+}
+
+}  // namespace detail
+
+/// @brief Plan a trajectory on the VKC from the problem's start to its goal.
+///
+/// Steps: check the problem (start size, limits, closed chain, collision; goal joints in the chain and inside
+/// their limits); find a goal configuration by IK (Interpolated and A* inits); build the initial trajectory; build
+/// the SCO problem — cost Eq. (1), joint limits Eq. (4) as bounds with \f$q_1\f$ fixed, velocity and acceleration
+/// limits Eq. (5) as hard linear rows, closed chain Eq. (2), goals Eq. (3) and collisions Eqs. (6), (7) as
+/// \f$\ell_1\f$-penalized constraints — and solve it; validate the result with validatePlan(). On a failed
+/// validation, retry with the next goal configuration (up to `attempts`). Never throws: bad input gives
+/// PlanStatus::InvalidProblem with the reason; iteration and time limits always apply.
+/// @note Implements the planner of Sec. II and IV of the paper (Eqs. (1)-(7)).
+/// @param problem the problem.
+/// @param options settings.
+/// @return status, trajectory, diagnostics and time split.
+inline PlanResult plan(const PlanningProblem& problem, const PlannerOptions& options = {}) {
+  const auto t_start = std::chrono::steady_clock::now();
+  PlanResult res;
+  auto finish = [&](PlanStatus s, std::string why) {
+    res.status = s;
+    res.reason = std::move(why);
+    res.timing.total = detail::secondsSince(t_start);
+    return res;
+  };
+  try {
+    const Model& m = problem.model;
+    const int n = m.nq(), T = options.steps;
+    res.joint_names = m.qNames();
+    if (T < 3) return finish(PlanStatus::InvalidProblem, detail::cat("steps: expected T >= 3, got ", T));
+    if (problem.start.size() != n)
+      return finish(PlanStatus::InvalidProblem,
+                    detail::cat("start state has size ", problem.start.size(), ", expected the chain's nq = ", n));
+    if (!problem.start.allFinite()) return finish(PlanStatus::InvalidProblem, "start state is not finite");
+    for (const JointGoalSpec& g : problem.joint_goals) {
+      if (!m.hasJoint(g.joint) || m.jointQIndex(m.jointIndex(g.joint)) < 0)
+        return finish(PlanStatus::GoalJointNotInChain,
+                      detail::cat("goal joint '", g.joint, "' is not a movable joint of the chain '", m.name(), "'"));
+      const int qi = m.qIndex(g.joint);
+      if (!std::isfinite(g.value) || !(g.tolerance >= 0))
+        return finish(PlanStatus::InvalidProblem, detail::cat("goal joint '", g.joint, "': value ", g.value,
+                                                              " / tolerance ", g.tolerance, " invalid"));
+      if (g.value + g.tolerance < m.lowerLimits()[qi] || g.value - g.tolerance > m.upperLimits()[qi])
+        return finish(PlanStatus::GoalUnreachable,
+                      detail::cat("goal joint '", g.joint, "': value ", g.value, " is outside its limits [",
+                                  m.lowerLimits()[qi], ", ", m.upperLimits()[qi], "]"));
+    }
+    for (const PoseGoalSpec& g : problem.pose_goals)
+      if (!m.hasLink(g.link))
+        return finish(PlanStatus::InvalidProblem, detail::cat("pose goal link '", g.link, "' is not in the chain"));
+    for (const ClosedChainSpec& c : problem.closed_chains)
+      if (!m.hasLink(c.link))
+        return finish(PlanStatus::InvalidProblem, detail::cat("closed-chain link '", c.link, "' is not in the chain"));
+    if (problem.joint_goals.empty() && problem.pose_goals.empty())
+      return finish(PlanStatus::InvalidProblem, "the problem has no goal (expected a joint or a pose goal)");
+    for (int i = 0; i < n; ++i)
+      if (problem.start[i] < m.lowerLimits()[i] - 1e-9 || problem.start[i] > m.upperLimits()[i] + 1e-9)
+        return finish(PlanStatus::StartOutsideLimits,
+                      detail::cat("start: joint '", res.joint_names[i], "' = ", problem.start[i],
+                                  " is outside its limits [", m.lowerLimits()[i], ", ", m.upperLimits()[i], "]"));
+    Data data(m);
+    forwardKinematics(m, data, problem.start);
+    for (const ClosedChainSpec& c : problem.closed_chains) {
+      const double e = poseError<double>(c.pose, data.link_poses[m.linkIndex(c.link)]).cwiseAbs().maxCoeff();
+      if (e > options.closed_chain_start_tolerance)
+        return finish(PlanStatus::StartViolatesClosedChain,
+                      detail::cat("start: closed-chain link '", c.link, "' is ", e, " off its fixed pose"));
+    }
+    CollisionScene scene = makeCollisionScene(problem);
+    scene.update(m, data);
+    {
+      const std::vector<Contact> cs = scene.contacts(-options.start_penetration_tolerance);
+      if (!cs.empty())
+        return finish(PlanStatus::StartInCollision,
+                      detail::cat("start: '", cs.front().name_a, "' and '", cs.front().name_b, "' penetrate by ",
+                                  -cs.front().distance, " m"));
+    }
+
+    const TrajectoryLayout layout{T, n};
+    const std::vector<JointRole> roles = jointRoles(problem);
+    Eigen::VectorXd wv = Eigen::VectorXd::Constant(n, options.velocity_weight);
+    for (std::size_t b = 0; b < problem.base_joints.size() && b < 2; ++b)
+      if (m.hasJoint(problem.base_joints[b])) wv[m.qIndex(problem.base_joints[b])] = options.base_velocity_weight;
+    const SmoothnessCost cost(layout, wv, Eigen::VectorXd::Constant(n, options.acceleration_weight));
+    const LinearTerm vel = velocityLimits(layout, Eigen::VectorXd::Constant(n, options.velocity_limit));
+    const LinearTerm acc = accelerationLimits(layout, Eigen::VectorXd::Constant(n, options.acceleration_limit));
+    Eigen::VectorXd lb, ub;
+    variableBounds(m, problem.start, T, lb, ub);
+    ValidationOptions vopt = options.validation;
+    vopt.velocity_limit = options.velocity_limit;
+    vopt.acceleration_limit = options.acceleration_limit;
+
+    auto clock = std::make_shared<PlanningClock>();
+    GoalIkOptions ikopt = options.ik;
+    const int attempts = std::max(1, options.attempts);
+    for (int attempt = 0; attempt < attempts; ++attempt) {
+      res.attempts = attempt + 1;
+      const double remaining = options.time_limit - detail::secondsSince(t_start);
+      if (remaining <= 0) return finish(PlanStatus::TimeLimit, "time limit reached before the optimization");
+      // goal configuration and initial trajectory
+      Eigen::MatrixXd init;
+      if (options.init == InitMethod::Stationary) {
+        init = stationaryInitialization(problem.start, T);
+      } else {
+        const GoalConfigurationResult goal = goalConfiguration(problem, scene, ikopt);
+        res.timing.ik += goal.time;
+        ikopt.seed += 1000;  // the next attempt draws other seeds
+        if (!goal.found) {
+          if (attempt + 1 < attempts) continue;
+          return finish(PlanStatus::GoalUnreachable, "goal configuration: " + goal.reason);
+        }
+        res.goal_configuration = goal.q;
+        if (options.init == InitMethod::AStar) {
+          const AStarInitResult a = astarInitialization(problem, goal.q, T, options.grid);
+          res.timing.astar += a.time;
+          init = a.trajectory;  // interpolated if A* found no path (reason kept below)
+          res.base_path = a.base_path;
+          if (!a.found) res.reason = a.reason + " (fell back to interpolation); ";
+        } else {
+          init = interpolatedInitialization(problem.start, goal.q, T);
+        }
+      }
+      for (const JointGoalSpec& g : problem.joint_goals) {  // aim the last waypoint at the goal values
+        const int qi = m.qIndex(g.joint);
+        for (int t = 1; t < T; ++t)
+          if (options.init == InitMethod::Stationary)
+            init(t, qi) = problem.start[qi] + (g.value - problem.start[qi]) * t / (T - 1.0);
+      }
+      for (int t = 0; t < T; ++t)
+        for (int j = 0; j < n; ++j) init(t, j) = std::clamp(init(t, j), lb[t * n + j], ub[t * n + j]);
+      res.initial_trajectory = init;
+
+      // the SCO problem
+      const int N = layout.size();
+      ScoProblem sp;
+      sp.setVariables(N, lb, ub);
+      sp.addQuadraticCost(cost.hessian(), Eigen::VectorXd::Zero(N), 0.0, "smoothness");
+      if (vel.rows() > 0) sp.addLinearConstraint(detail::toSparse(vel, N), vel.lower(), vel.upper(), vel.name());
+      if (acc.rows() > 0) sp.addLinearConstraint(detail::toSparse(acc, N), acc.lower(), acc.upper(), acc.name());
+      for (const ClosedChainSpec& c : problem.closed_chains)
+        sp.addConstraint(detail::wrapTerm(std::shared_ptr<NonlinearTerm>(closedChainTerm(m, layout, c.link, c.pose)),
+                                          options.closed_chain_penalty, N, &clock->kinematics));
+      for (const JointGoalSpec& g : problem.joint_goals)
+        sp.addConstraint(detail::wrapLinearSoft(jointGoal(m, layout, g.joint, g.value, g.tolerance),
+                                                options.joint_goal_penalty, N));
+      for (const PoseGoalSpec& g : problem.pose_goals)
+        sp.addConstraint(detail::wrapTerm(std::shared_ptr<NonlinearTerm>(poseGoalTerm(m, layout, g.link, g.pose,
+                                                                                      g.weights)),
+                                          options.pose_goal_penalty, N, &clock->kinematics));
+      SceneContactSource contacts(scene, options.collision_resolution, options.collision_max_substeps, clock);
+      auto coll = std::make_shared<CollisionTerm>(m, layout, contacts, options.safety_distance,
+                                                  options.collision_buffer);
+      sp.addConstraint(detail::wrapTerm(coll, options.collision_penalty, N, nullptr));
+      ScoSettings ss = options.sco;
+      ss.max_time = std::min(ss.max_time, std::max(1e-3, options.time_limit - detail::secondsSince(t_start)));
+      const double coll_before = clock->collision, kin_before = clock->kinematics;
+      res.sco = solveSco(sp, flatten(init), ss);
+      res.timing.qp += res.sco.qp_time;
+      (void)coll_before;
+      (void)kin_before;
+      if (res.sco.status == ScoStatus::InvalidInput)
+        return finish(PlanStatus::InvalidProblem, "SCO: " + res.sco.reason);
+      res.trajectory = unflatten(res.sco.x, layout);
+      const auto tv = std::chrono::steady_clock::now();
+      res.validation = validatePlan(problem, res.trajectory, scene, vopt);
+      res.timing.validation += detail::secondsSince(tv);
+      res.worst_violation = res.validation.worst;
+      res.timing.kinematics = clock->kinematics;
+      res.timing.collision = clock->collision;
+      if (res.validation.valid) break;
+      res.reason += detail::cat("attempt ", attempt + 1, " (SCO ", toString(res.sco.status), ") failed validation: ",
+                                res.validation.reason, "; ");
+      if (res.sco.status == ScoStatus::TimeLimit ||
+          detail::secondsSince(t_start) >= options.time_limit)
+        return finish(PlanStatus::TimeLimit, detail::cat(res.reason, "SCO ", toString(res.sco.status),
+                                                         "; validation failed:\n", res.validation.reason));
+    }
+    if (problem.chain.nq() == n && !problem.model_joint_names.empty()) {
+      res.model_joint_names = problem.model_joint_names;
+      res.model_trajectory.resize(T, problem.chain.q_passive.size());
+      for (int t = 0; t < T; ++t)
+        res.model_trajectory.row(t) = problem.chain.toModelQ(res.trajectory.row(t).transpose()).transpose();
+    }
+    if (!res.validation.valid)
+      return finish(PlanStatus::NotConverged, detail::cat(res.reason, "SCO ", toString(res.sco.status), " (",
+                                                          res.sco.reason, "); validation failed:\n",
+                                                          res.validation.reason));
+    return finish(PlanStatus::Success, res.reason);
+  } catch (const std::exception& e) {
+    return finish(PlanStatus::InvalidProblem, e.what());
+  }
+}
+
+}  // namespace vkc

@@ -1,0 +1,204 @@
+/// @file
+/// @brief Object tasks of the paper's scenes (Sec. IV-C): put the Husky+UR5e and the scene's objects into one
+/// VkcState, then plan "reach the grasp" (a Cartesian goal, Eq. (3)) and "act on the object" (ONE joint goal on
+/// the VKC with the closed chain of Eq. (2)), each as one trajectory optimization.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <map>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "vkc/graph/attach.hpp"
+#include "vkc/graph/chain.hpp"
+#include "vkc/graph/virtual_base.hpp"
+#include "vkc/graph/vkc_state.hpp"
+#include "vkc/io/urdf.hpp"
+// models/scene.hpp declares a `vkc::SceneObject` (a scene description) that clashes with graph's
+// `vkc::SceneObject` (an object of a VkcState). Until one of them is renamed, the description is read here
+// under another name. (Reported to the models/graph owners.)
+#define SceneObject SceneDescriptionObject
+#include "vkc/models/scene.hpp"
+#undef SceneObject
+#include "vkc/models/catalogue.hpp"
+#include "vkc/planning/planner.hpp"
+
+namespace vkc {
+
+/// @brief A scene turned into planning structures for one object task.
+struct TaskSetup {
+  bool ok = false;                 ///< false if the start is unusable (reason says why)
+  std::string reason;              ///< why not
+  VkcState state;                  ///< robot on its virtual base + every scene object, at the start
+  RobotInfo robot;                 ///< the robot's description (ee link, gripper links, disabled pairs)
+  std::string object;              ///< the manipulated object
+  std::string grasp_link;          ///< the object's link the hand holds
+  Eigen::Isometry3d T_grasp_ee = Eigen::Isometry3d::Identity();  ///< hand pose in the grasp link
+  std::vector<JointGoalSpec> goals;                  ///< the task's ONE goal (object joint values)
+  std::vector<StaticObstacle> obstacles;             ///< walls, tables
+  std::vector<std::pair<std::string, std::string>> allowed_pairs;  ///< pairs never checked
+};
+
+/// @brief Build the task: load the robot and the objects, place the base at `base_start` (x, y, yaw) with the
+/// arm at its home pose, and collect obstacles, goals and allowed pairs.
+///
+/// Allowed pairs: the robot's disabled pairs, the gripper links against the held object's links, and every
+/// object link that already touches a static obstacle at the start (a door frame set in its wall).
+/// @param scene the scene description (e.g. doorRoomScene()).
+/// @param task_name the task (e.g. "open_door").
+/// @param base_start base_link's (x, y, yaw).
+/// @return the setup (ok = false when the start is in collision).
+inline TaskSetup setupTask(const Scene& scene, const std::string& task_name, const Eigen::Vector3d& base_start) {
+  TaskSetup s;
+  s.robot = huskyUr5eInfo();
+  const SceneTask& task = sceneTask(scene, task_name);
+  s.object = task.object;
+  const Model robot = loadUrdf(modelPath(s.robot.file));
+  VirtualBaseOptions vb;
+  vb.z_offset = s.robot.base_height;
+  vb.yaw.lower = -2 * M_PI;
+  vb.yaw.upper = 2 * M_PI;
+  Eigen::VectorXd q_robot = robot.neutralConfiguration();
+  for (std::size_t i = 0; i < s.robot.arm_joints.size(); ++i) q_robot[robot.qIndex(s.robot.arm_joints[i])] = s.robot.home[i];
+  s.state = makeVkcState(robot, s.robot.base_link, vb, q_robot);
+  s.state = s.state.withJointValue(vb.x_joint, base_start.x())
+                .withJointValue(vb.y_joint, base_start.y())
+                .withJointValue(vb.yaw_joint, base_start.z());
+  for (const auto& o : scene.objects) {
+    const Model m = loadUrdf(o.urdf);
+    ObjectOptions opt;
+    opt.q = m.neutralConfiguration();
+    for (const auto& kv : o.initial_joint_values) opt.q[m.qIndex(kv.first)] = kv.second;
+    s.state = addObject(s.state, o.name, m, o.pose, opt);
+    if (o.name == s.object) {
+      check(o.grasp.has_value(), "setupTask: object '", o.name, "' has no grasp");
+      s.grasp_link = o.grasp->link;
+      s.T_grasp_ee = o.grasp->T_grasp_ee;
+    }
+  }
+  const vkc::SceneObject& obj = s.state.object(s.object);
+  for (const auto& kv : task.joint_goals) s.goals.push_back({obj.jointName(kv.first), kv.second, 0.05});
+  for (const auto& ob : scene.obstacles)
+    s.obstacles.push_back(StaticObstacle{ob.name, ob.pose, {Geometry{ob.shape, Eigen::Isometry3d::Identity(), ob.name}}});
+  s.allowed_pairs = s.robot.disabled_collision_pairs;
+  for (const std::string& g : s.robot.gripper_links)
+    for (const std::string& l : obj.links) s.allowed_pairs.push_back({g, l});
+  // object links already touching obstacles (frames in walls) and touching each other's furniture
+  {
+    CollisionScene cs(s.state.model);
+    for (const auto& o : s.obstacles) cs.addObstacle(o);
+    Data d(s.state.model);
+    forwardKinematics(s.state.model, d, s.state.q);
+    cs.update(s.state.model, d);
+    for (const Contact& c : cs.contacts(1e-3)) {
+      const bool a_obj = s.state.linkOwner(c.name_a) != nullptr, b_obj = !c.isSelfCollision() ||
+                                                                       s.state.linkOwner(c.name_b) != nullptr;
+      if (a_obj && b_obj) {
+        s.allowed_pairs.push_back({c.name_a, c.name_b});
+        cs.allowedCollisions().allow(c.name_a, c.name_b);
+      }
+    }
+    for (const auto& pr : s.allowed_pairs) cs.allowedCollisions().allow(pr.first, pr.second);
+    const std::vector<Contact> bad = cs.contacts(0.0);
+    if (!bad.empty()) {
+      s.reason = detail::cat("start (", base_start.transpose(), "): '", bad.front().name_a, "' and '",
+                             bad.front().name_b, "' collide");
+      return s;
+    }
+  }
+  s.ok = true;
+  return s;
+}
+
+/// @brief The planning problem of one stage: the chain to `tip_link` of `state` with the task's obstacles and
+/// allowed pairs (unknown link names in the allowed pairs are skipped).
+/// @param setup the task.
+/// @param state the scene at the stage's start.
+/// @param tip_link the chain's tip.
+/// @return the problem, without goals.
+inline PlanningProblem stageProblem(const TaskSetup& setup, const VkcState& state, const std::string& tip_link) {
+  PlanningProblem p = problemFromVkcState(state, tip_link);
+  p.obstacles = setup.obstacles;
+  std::vector<std::string> obstacle_names;
+  for (const auto& o : setup.obstacles) obstacle_names.push_back(o.name);
+  auto known = [&](const std::string& n) {
+    return p.model.hasLink(n) || std::find(obstacle_names.begin(), obstacle_names.end(), n) != obstacle_names.end();
+  };
+  for (const auto& pr : setup.allowed_pairs)
+    if (known(pr.first) && known(pr.second)) p.allowed_pairs.push_back(pr);
+  return p;
+}
+
+/// @brief Result of planTask(): both stages and the whole motion in the scene's own joint names.
+struct TaskPlanResult {
+  PlanStatus status = PlanStatus::InvalidProblem;  ///< Success only if both stages validated
+  std::string reason;                               ///< which stage failed and why
+  PlanResult reach;                                 ///< stage 1: reach the grasp (Cartesian goal)
+  PlanResult act;                                   ///< stage 2: act on the object (joint goal on the VKC)
+  VkcState grasped;                                 ///< the VKC after attach (stage 2's start)
+  Eigen::MatrixXd trajectory;                       ///< both stages, robot + object joints (2T - 1 rows)
+  std::vector<std::string> joint_names;             ///< columns of `trajectory`
+  std::vector<JointRole> roles;                     ///< role of each column
+  double planning_time = 0.0;                       ///< seconds, both stages
+};
+
+/// @brief Plan an object task of Sec. IV-C: reach the grasp, attach (build the VKC), reach the ONE goal.
+/// @param setup the task (from setupTask()).
+/// @param options planner settings for both stages.
+/// @return both stages, the combined motion and the status.
+inline TaskPlanResult planTask(const TaskSetup& setup, const PlannerOptions& options = {}) {
+  TaskPlanResult r;
+  const auto t0 = std::chrono::steady_clock::now();
+  auto done = [&](PlanStatus s, std::string why) {
+    r.status = s;
+    r.reason = std::move(why);
+    r.planning_time = detail::secondsSince(t0);
+    return r;
+  };
+  if (!setup.ok) return done(PlanStatus::StartInCollision, setup.reason);
+  // stage 1: reach
+  PlanningProblem reach = stageProblem(setup, setup.state, setup.robot.ee_link);
+  PoseGoalSpec g;
+  g.link = setup.robot.ee_link;
+  g.pose = setup.state.linkPose(setup.grasp_link) * setup.T_grasp_ee;
+  g.tolerance = 2e-3;
+  reach.pose_goals.push_back(g);
+  r.reach = plan(reach, options);
+  if (r.reach.status != PlanStatus::Success) return done(r.reach.status, "reach stage: " + r.reach.reason);
+  const Eigen::VectorXd q_grasp = r.reach.model_trajectory.row(r.reach.model_trajectory.rows() - 1).transpose();
+  VkcState at_grasp = setup.state.withConfiguration(q_grasp);
+  // stage 2: attach at the actual hand pose and act
+  r.grasped = attach(at_grasp, setup.robot.ee_link, setup.object, setup.grasp_link);
+  PlanningProblem act = stageProblem(setup, r.grasped, r.grasped.object(setup.object).root_link);
+  act.joint_goals = setup.goals;
+  r.act = plan(act, options);
+  // combined trajectory in robot + object joint names
+  for (const std::string& b : setup.state.base_joints) r.joint_names.push_back(b), r.roles.push_back(JointRole::Base);
+  for (const std::string& a : setup.robot.arm_joints) r.joint_names.push_back(a), r.roles.push_back(JointRole::Arm);
+  for (const std::string& j : setup.state.object(setup.object).joints)
+    if (setup.state.model.hasJoint(j) && setup.state.model.jointQIndex(setup.state.model.jointIndex(j)) >= 0)
+      r.joint_names.push_back(j), r.roles.push_back(JointRole::Object);
+  auto gather = [&](const PlanResult& pr, Eigen::MatrixXd& out) {
+    const int T = static_cast<int>(pr.model_trajectory.rows());
+    out.resize(T, r.joint_names.size());
+    for (std::size_t c = 0; c < r.joint_names.size(); ++c) {
+      const auto it = std::find(pr.model_joint_names.begin(), pr.model_joint_names.end(), r.joint_names[c]);
+      const int k = static_cast<int>(it - pr.model_joint_names.begin());
+      out.col(c) = pr.model_trajectory.col(k);
+    }
+  };
+  Eigen::MatrixXd a, b;
+  gather(r.reach, a);
+  if (r.act.model_trajectory.rows() > 0) {
+    gather(r.act, b);
+    r.trajectory.resize(a.rows() + b.rows() - 1, a.cols());
+    r.trajectory << a, b.bottomRows(b.rows() - 1);
+  } else {
+    r.trajectory = a;
+  }
+  if (r.act.status != PlanStatus::Success) return done(r.act.status, "act stage: " + r.act.reason);
+  return done(PlanStatus::Success, "");
+}
+
+}  // namespace vkc

@@ -1,0 +1,138 @@
+/// @file
+/// @brief Validation of a trajectory independent of the optimizer: dense collision check of the interpolated
+/// motion, joint limits, per-step velocity and acceleration limits, closed-chain error and goal errors.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <cmath>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "vkc/collision/collision_scene.hpp"
+#include "vkc/collision/swept.hpp"
+#include "vkc/core/se3.hpp"
+#include "vkc/kinematics/forward_kinematics.hpp"
+#include "vkc/planning/problem.hpp"
+#include "vkc/planning/trajectory_terms.hpp"
+
+namespace vkc {
+
+/// @brief Tolerances of validatePlan().
+struct ValidationOptions {
+  double collision_step = 0.01;          ///< largest motion of any geometry point between checked states (m)
+  double penetration_tolerance = 0.0;    ///< signed distances below minus this count as collisions (m)
+  double limit_tolerance = 1e-6;         ///< allowed excess over joint limits (Eq. (4))
+  double velocity_limit = 0.5;           ///< per-step velocity limit \f$\xi_{vel}\f$ (Eq. (5))
+  double acceleration_limit = 0.3;       ///< per-step acceleration limit \f$\xi_{acc}\f$ (Eq. (5))
+  double motion_tolerance = 1e-4;        ///< allowed excess over the velocity / acceleration limits
+  double closed_chain_tolerance = 1e-2;  ///< largest closed-chain pose-error component at a waypoint (m, rad)
+  double goal_tolerance_slack = 1e-6;    ///< added to each joint goal's tolerance
+};
+
+/// @brief What validatePlan() found.
+struct ValidationReport {
+  bool valid = false;  ///< every check holds
+  std::string reason;  ///< the failed checks, one per line (empty when valid)
+  /// Worst violation per ConstraintType (indexed by static_cast<int>(type)): excess over the limit for limits,
+  /// error beyond nothing for closed chains (the raw largest error), excess over the tolerance for goals,
+  /// penetration depth for collisions (0 when collision-free).
+  std::array<double, kNumConstraintTypes> worst{};
+  double min_distance = std::numeric_limits<double>::infinity();  ///< distance of the first colliding pair (m)
+  int collision_step = -1;          ///< segment of the first collision (-1: none)
+  double collision_fraction = 0.0;  ///< its interpolation fraction
+  std::string collision_pair;       ///< the colliding pair "a - b"
+  int checked_states = 0;           ///< states checked for collision
+};
+
+/// @brief Check a trajectory against every constraint of the problem, independently of the optimizer.
+///
+/// Collision: the collision module's dense validateTrajectory(), sampling every segment so that no geometry point
+/// moves more than `collision_step` between checked states (allowed-collision matrix applied). Closed chains are checked
+/// at the waypoints. Success means all checks hold.
+/// @param problem the problem (model, goals, closed chains).
+/// @param trajectory T x n trajectory.
+/// @param scene the problem's collision scene (updated in place).
+/// @param options tolerances.
+/// @return the report.
+inline ValidationReport validatePlan(const PlanningProblem& problem, const Eigen::MatrixXd& trajectory,
+                                           CollisionScene& scene, const ValidationOptions& options = {}) {
+  const Model& m = problem.model;
+  check(trajectory.cols() == m.nq() && trajectory.rows() >= 1, "validatePlan: trajectory is ",
+        trajectory.rows(), " x ", trajectory.cols(), ", expected T x ", m.nq());
+  ValidationReport rep;
+  std::ostringstream why;
+  auto& worst = rep.worst;
+  auto at = [](ConstraintType t) { return static_cast<int>(t); };
+  const int T = static_cast<int>(trajectory.rows()), n = m.nq();
+  // Eq. (4)
+  for (int t = 0; t < T; ++t)
+    for (int j = 0; j < n; ++j) {
+      const double e = std::max(m.lowerLimits()[j] - trajectory(t, j), trajectory(t, j) - m.upperLimits()[j]);
+      if (e > worst[at(ConstraintType::JointLimit)]) worst[at(ConstraintType::JointLimit)] = e;
+    }
+  if (worst[at(ConstraintType::JointLimit)] > options.limit_tolerance)
+    why << "joint limits exceeded by " << worst[at(ConstraintType::JointLimit)] << "\n";
+  // Eq. (5)
+  for (int t = 0; t + 1 < T; ++t)
+    for (int j = 0; j < n; ++j) {
+      const double v = std::abs(trajectory(t + 1, j) - trajectory(t, j)) - options.velocity_limit;
+      worst[at(ConstraintType::Velocity)] = std::max(worst[at(ConstraintType::Velocity)], v);
+      if (t >= 1) {
+        const double a = std::abs(trajectory(t - 1, j) - 2 * trajectory(t, j) + trajectory(t + 1, j)) -
+                         options.acceleration_limit;
+        worst[at(ConstraintType::Acceleration)] = std::max(worst[at(ConstraintType::Acceleration)], a);
+      }
+    }
+  if (worst[at(ConstraintType::Velocity)] > options.motion_tolerance)
+    why << "velocity limit exceeded by " << worst[at(ConstraintType::Velocity)] << "\n";
+  if (worst[at(ConstraintType::Acceleration)] > options.motion_tolerance)
+    why << "acceleration limit exceeded by " << worst[at(ConstraintType::Acceleration)] << "\n";
+  // Eqs. (2), (3)
+  Data data(m);
+  for (const ClosedChainSpec& c : problem.closed_chains) {
+    const int l = m.linkIndex(c.link);
+    for (int t = 0; t < T; ++t) {
+      forwardKinematics(m, data, trajectory.row(t).transpose());
+      const double e = poseError<double>(c.pose, data.link_poses[l]).cwiseAbs().maxCoeff();
+      worst[at(ConstraintType::ClosedChain)] = std::max(worst[at(ConstraintType::ClosedChain)], e);
+    }
+  }
+  if (worst[at(ConstraintType::ClosedChain)] > options.closed_chain_tolerance)
+    why << "closed-chain error " << worst[at(ConstraintType::ClosedChain)] << " above "
+        << options.closed_chain_tolerance << "\n";
+  for (const JointGoalSpec& g : problem.joint_goals) {
+    const double e = std::abs(trajectory(T - 1, m.qIndex(g.joint)) - g.value) - g.tolerance;
+    worst[at(ConstraintType::JointGoal)] = std::max(worst[at(ConstraintType::JointGoal)], e);
+    if (e > options.goal_tolerance_slack)
+      why << "joint goal '" << g.joint << "' missed: " << trajectory(T - 1, m.qIndex(g.joint)) << " vs " << g.value
+          << " +- " << g.tolerance << "\n";
+  }
+  for (const PoseGoalSpec& g : problem.pose_goals) {
+    forwardKinematics(m, data, trajectory.row(T - 1).transpose());
+    const Vector6<double> e = poseError<double>(g.pose, data.link_poses[m.linkIndex(g.link)]);
+    const double err = (g.weights.cwiseProduct(e)).cwiseAbs().maxCoeff() - g.tolerance;
+    worst[at(ConstraintType::PoseGoal)] = std::max(worst[at(ConstraintType::PoseGoal)], err);
+    if (err > 0) why << "pose goal '" << g.link << "' missed by " << err << "\n";
+  }
+  // Eqs. (6), (7): the collision module's dense validator (every geometry point moves <= collision_step)
+  const TrajectoryCheck tc =
+      validateTrajectory(m, data, scene, trajectory, options.collision_step, options.penetration_tolerance);
+  rep.checked_states = tc.states_checked;
+  if (!tc.collision_free) {
+    rep.collision_step = tc.step;
+    rep.collision_fraction = tc.fraction;
+    if (tc.contact) {
+      rep.collision_pair = tc.contact->name_a + " - " + tc.contact->name_b;
+      rep.min_distance = tc.contact->distance;
+      worst[at(ConstraintType::Collision)] = -tc.contact->distance;
+    }
+    why << tc.reason << "\n";
+  }
+  rep.reason = why.str();
+  rep.valid = rep.reason.empty();
+  return rep;
+}
+
+}  // namespace vkc

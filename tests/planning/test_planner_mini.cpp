@@ -1,0 +1,91 @@
+// The planner on the small programmatic VKC: success with each initialization, and the failure statuses.
+#include <catch2/catch.hpp>
+
+#include "mini_vkc.hpp"
+#include "vkc/planning/planner.hpp"
+
+using namespace vkc;
+
+namespace {
+
+PlanningProblem miniProblem() {
+  PlanningProblem p;
+  p.model = testing::miniVkc();
+  p.start = Eigen::VectorXd::Zero(p.model.nq());
+  p.start[p.model.qIndex("elbow")] = 0.5;
+  p.start[p.model.qIndex("hinge")] = 0.1;
+  Data d(p.model);
+  forwardKinematics(p.model, d, p.start);
+  p.closed_chains.push_back({"frame", d.link_poses[p.model.linkIndex("frame")]});
+  p.joint_goals.push_back({"hinge", 0.8, 0.05});
+  return p;
+}
+
+}  // namespace
+
+TEST_CASE("planner: mini VKC joint goal succeeds with every initialization", "[planning][planner]") {
+  PlanningProblem p = miniProblem();
+  p.closed_chains.clear();  // the closed chain is exercised on the Husky+UR5e door and drawer (test_tasks.cpp)
+  p.joint_goals = {{"shoulder", 1.0, 0.05}};
+  for (InitMethod init : {InitMethod::Stationary, InitMethod::Interpolated, InitMethod::AStar}) {
+    PlannerOptions o;
+    o.init = init;
+    o.steps = 15;
+    const PlanResult r = plan(p, o);
+    CAPTURE(toString(init), r.reason, toString(r.sco.status));
+    REQUIRE(r.status == PlanStatus::Success);
+    CHECK(r.validation.valid);
+    const int h = p.model.qIndex("shoulder");
+    CHECK(std::abs(r.trajectory(o.steps - 1, h) - 1.0) <= 0.05 + 1e-6);
+    CHECK((r.trajectory.row(0).transpose() - p.start).norm() == Approx(0.0).margin(1e-9));
+    for (int t = 0; t + 1 < o.steps; ++t)
+      CHECK((r.trajectory.row(t + 1) - r.trajectory.row(t)).cwiseAbs().maxCoeff() <= o.velocity_limit + 1e-4);
+  }
+}
+
+TEST_CASE("planner: bad inputs give statuses naming the problem, never exceptions", "[planning][planner]") {
+  PlannerOptions o;
+  o.steps = 10;
+  o.init = InitMethod::Stationary;
+  {
+    PlanningProblem p = miniProblem();
+    p.joint_goals = {{"no_such_joint", 1.0, 0.05}};
+    const PlanResult r = plan(p, o);
+    CHECK(r.status == PlanStatus::GoalJointNotInChain);
+    CHECK(r.reason.find("no_such_joint") != std::string::npos);
+  }
+  {
+    PlanningProblem p = miniProblem();
+    p.start[p.model.qIndex("elbow")] = 2.9;  // limit 2.5
+    const PlanResult r = plan(p, o);
+    CHECK(r.status == PlanStatus::StartOutsideLimits);
+    CHECK(r.reason.find("elbow") != std::string::npos);
+  }
+  {
+    PlanningProblem p = miniProblem();
+    p.joint_goals = {{"hinge", 2.5, 0.05}};  // limit 1.6
+    const PlanResult r = plan(p, o);
+    CHECK(r.status == PlanStatus::GoalUnreachable);
+    CHECK(r.reason.find("hinge") != std::string::npos);
+  }
+  {
+    PlanningProblem p = miniProblem();
+    p.start = Eigen::VectorXd::Zero(3);
+    CHECK(plan(p, o).status == PlanStatus::InvalidProblem);
+  }
+  {
+    PlanningProblem p = miniProblem();
+    p.closed_chains[0].pose.translation().x() += 0.3;
+    CHECK(plan(p, o).status == PlanStatus::StartViolatesClosedChain);
+  }
+  {
+    PlanningProblem p = miniProblem();
+    Data d(p.model);
+    forwardKinematics(p.model, d, p.start);
+    p.obstacles.push_back({"pillar", d.link_poses[p.model.linkIndex("base")],
+                           {Geometry{Shape::box(0.2, 0.2, 0.2), Eigen::Isometry3d::Identity(), "pillar"}}});
+    const PlanResult r = plan(p, o);
+    CHECK(r.status == PlanStatus::StartInCollision);
+    CHECK(r.reason.find("pillar") != std::string::npos);
+  }
+}

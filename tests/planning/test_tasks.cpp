@@ -1,0 +1,62 @@
+// The planner on the paper's Sec. IV-C tasks with the Husky+UR5e: door (push open to 1.5 rad) and drawer (pull
+// 0.6 m), each from seeded starts; success means the INDEPENDENT validation passed.
+#include <catch2/catch.hpp>
+
+#include "vkc/planning/metrics.hpp"
+#include "vkc/planning/tasks.hpp"
+
+using namespace vkc;
+
+namespace {
+
+void checkTask(const Scene& scene, const std::string& task, const Eigen::Vector3d& start, const std::string& goal_joint,
+               double goal) {
+  const TaskSetup setup = setupTask(scene, task, start);
+  REQUIRE(setup.ok);
+  const TaskPlanResult r = planTask(setup);
+  CAPTURE(task, start.transpose(), r.reason);
+  REQUIRE(r.status == PlanStatus::Success);
+  CHECK(r.reach.validation.valid);
+  CHECK(r.act.validation.valid);
+  // the one goal holds at the end, the frame never moved (Eq. (2)), limits of Eq. (5) hold, in the scene's names
+  const auto it = std::find(r.joint_names.begin(), r.joint_names.end(), goal_joint);
+  REQUIRE(it != r.joint_names.end());
+  CHECK(std::abs(r.trajectory(r.trajectory.rows() - 1, it - r.joint_names.begin()) - goal) <= 0.05 + 1e-6);
+  CHECK(r.act.worst_violation[static_cast<int>(ConstraintType::ClosedChain)] < 1e-2);
+  const PlanningProblem act = stageProblem(setup, r.grasped, r.grasped.object(setup.object).root_link);
+  Data d(act.model);
+  const int frame = act.model.linkIndex(r.grasped.object(setup.object).root_link);
+  for (int t = 0; t < r.act.trajectory.rows(); ++t) {
+    forwardKinematics(act.model, d, r.act.trajectory.row(t).transpose());
+    CHECK((d.link_poses[frame].translation() - r.grasped.object(setup.object).T_world_root.translation()).norm() <
+          1e-2);
+  }
+  for (int t = 0; t + 1 < r.trajectory.rows(); ++t)
+    CHECK((r.trajectory.row(t + 1) - r.trajectory.row(t)).cwiseAbs().maxCoeff() <= 0.5 + 1e-4);
+  const PlanMetrics m = computeMetrics(r.trajectory, r.roles, true, r.planning_time);
+  CHECK(m.base_effort > 0.0);
+  CHECK(m.arm_effort > 0.0);
+}
+
+}  // namespace
+
+TEST_CASE("tasks: push the door open to 1.5 rad from seeded starts (Sec. IV-C)", "[planning][tasks]") {
+  const Scene scene = doorRoomScene();
+  for (const Eigen::Vector3d& start : {Eigen::Vector3d(3.5, 0.0, 0.0), Eigen::Vector3d(4.0, 2.5, -0.5)})
+    checkTask(scene, "open_door", start, "door_hinge", 1.5);
+}
+
+TEST_CASE("tasks: pull the drawer 0.6 m from seeded starts (Sec. IV-C)", "[planning][tasks]") {
+  const Scene scene = drawerRoomScene();
+  for (const Eigen::Vector3d& start : {Eigen::Vector3d(0.5, 2.5, 0.0), Eigen::Vector3d(0.8, 4.0, -0.3)})
+    checkTask(scene, "open_drawer", start, "drawer_joint", 0.6);
+}
+
+TEST_CASE("tasks: a start in collision is reported, not planned", "[planning][tasks]") {
+  const Scene scene = doorRoomScene();
+  const TaskSetup setup = setupTask(scene, "open_door", Eigen::Vector3d(4.9, 2.0, 0.0));  // inside the wall
+  CHECK_FALSE(setup.ok);
+  const TaskPlanResult r = planTask(setup);
+  CHECK(r.status == PlanStatus::StartInCollision);
+  CHECK(r.reason.find("wall") != std::string::npos);
+}
