@@ -58,7 +58,7 @@ bool runTask(const vkc::Scene& scene, const std::string& task_name, const std::f
   svg.addObstacles(setup.obstacles, {"#555555", "#bbbbbb", 1.0, 1.0});
   const vkc::PlanningProblem reach = vkc::stageProblem(setup, setup.state, setup.robot.ee_link);
   const std::vector<std::string> base_links{setup.robot.base_link};
-  const vkc::SceneObject& object = setup.state.object(setup.object);
+  const vkc::VkcObject& object = setup.state.object(setup.object);
   svg.addLinkFootprints(reach.model, r.reach.initial_trajectory, object.links, 100, {"#000000", "#dddddd", 1.0, 1.0});
   if (r.act.trajectory.rows() > 0) {
     const vkc::PlanningProblem act = vkc::stageProblem(setup, r.grasped, r.grasped.object(setup.object).root_link);

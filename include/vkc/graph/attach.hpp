@@ -20,7 +20,7 @@ namespace vkc {
 namespace detail {
 
 /// The combined name of an object's grasp link given either its own name or its combined name.
-inline std::string resolveObjectLink(const SceneObject& o, const std::string& link, const char* what) {
+inline std::string resolveObjectLink(const VkcObject& o, const std::string& link, const char* what) {
   if (o.original.hasLink(link)) return o.prefix + link;
   if (o.ownsLink(link)) return link;
   std::string known;
@@ -30,7 +30,7 @@ inline std::string resolveObjectLink(const SceneObject& o, const std::string& li
 }
 
 /// The object's joints in their original form, with combined names.
-inline std::vector<JointSpec> originalJointsRenamed(const SceneObject& o) {
+inline std::vector<JointSpec> originalJointsRenamed(const VkcObject& o) {
   std::vector<JointSpec> out = o.original.joints();
   for (JointSpec& j : out) {
     j.name = o.prefix + j.name;
@@ -72,7 +72,7 @@ inline VkcState attach(const VkcState& state, const std::string& ee_link, const 
                        const std::optional<Eigen::Isometry3d>& T_ee_grasp = std::nullopt,
                        const VirtualJoint& joint = VirtualJoint::fixed()) {
   const int oi = state.objectIndex(object);
-  const SceneObject& o = state.objects[oi];
+  const VkcObject& o = state.objects[oi];
   check(!o.attached, "attach: object '", object, "' is already attached (to link '", o.parent_link,
         "' by joint '", o.attach_joint, "'); detach it first");
   check(state.model.hasLink(ee_link), "attach: unknown end-effector link '", ee_link, "' (model '",
@@ -113,7 +113,7 @@ inline VkcState attach(const VkcState& state, const std::string& ee_link, const 
   if (joint.type != JointType::Fixed) q_default[s.model.qIndex(jname)] = 0.0;
   s.q = transferConfiguration(M, state.q, s.model, q_default);
 
-  SceneObject& r = s.objects[oi];
+  VkcObject& r = s.objects[oi];
   r.attached = true;
   r.rest_parent = o.parent_link;
   r.T_rest_parent_root = o.T_parent_root;
@@ -142,7 +142,7 @@ inline VkcState attach(const VkcState& state, const std::string& ee_link, const 
 ///   container that belongs to or hangs from the object.
 inline VkcState detach(const VkcState& state, const std::string& object, const std::string& container_link = "") {
   const int oi = state.objectIndex(object);
-  const SceneObject& o = state.objects[oi];
+  const VkcObject& o = state.objects[oi];
   check(o.attached, "detach: object '", object, "' is not attached (it rests on link '", o.parent_link, "')");
   const std::string container = container_link.empty() ? state.world_link : container_link;
   const Model& M = state.model;
@@ -175,7 +175,7 @@ inline VkcState detach(const VkcState& state, const std::string& object, const s
   VkcState s = state;
   s.model = Model(M.name(), M.links(), std::move(joints));
   s.q = transferConfiguration(M, state.q, s.model);
-  SceneObject& r = s.objects[oi];
+  VkcObject& r = s.objects[oi];
   r.attached = false;
   r.parent_link = container;
   r.T_parent_root = T_c_root;

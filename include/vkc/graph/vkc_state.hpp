@@ -81,7 +81,7 @@ struct VirtualJoint {
 /// While it rests, the object is in its original form, fixed by the joint `mount_joint` to `parent_link`.
 /// While attached, it hangs from `parent_link` (an end effector, or a link of another attached object) by the
 /// virtual joint `attach_joint`, rerooted at `grasp_link`; its own joints keep their names and values.
-struct SceneObject {
+struct VkcObject {
   std::string name;                 ///< object name, unique in the scene
   Model original;                   ///< the object's model as given to addObject() (never inverted)
   std::string prefix;               ///< prepended to the object's link and joint names in the combined model
@@ -156,7 +156,7 @@ struct VkcState {
   std::string base_link;                ///< the robot's base link ("" if the scene has no virtual base)
   std::vector<std::string> base_joints;  ///< names of the virtual base joints (x, y, yaw), empty if none
   std::vector<std::string> robot_joints;  ///< names of the robot's own joints (arm, wheels, gripper, ...)
-  std::vector<SceneObject> objects;     ///< the objects, in the order they were added
+  std::vector<VkcObject> objects;     ///< the objects, in the order they were added
 
   /// @brief Whether an object of that name exists.
   /// @param name object name.
@@ -166,7 +166,7 @@ struct VkcState {
   /// @param name object name.
   /// @return its record.
   /// @throws vkc::InvalidArgument naming the object if there is none.
-  const SceneObject& object(const std::string& name) const { return objects[objectIndex(name, true)]; }
+  const VkcObject& object(const std::string& name) const { return objects[objectIndex(name, true)]; }
   /// @brief Index of an object in `objects`.
   /// @param name object name.
   /// @param required throw if absent (else return -1).
@@ -184,7 +184,7 @@ struct VkcState {
   /// @brief The object that owns a link of the combined model, or nullptr for robot/world links.
   /// @param link combined link name.
   /// @return the owner or nullptr.
-  const SceneObject* linkOwner(const std::string& link) const {
+  const VkcObject* linkOwner(const std::string& link) const {
     for (const auto& o : objects)
       if (o.ownsLink(link)) return &o;
     return nullptr;
@@ -293,7 +293,7 @@ inline VkcState addObject(const VkcState& state, const std::string& name, const 
   const Eigen::VectorXd q_obj = options.q.size() == 0 ? object.neutralConfiguration() : options.q;
   object.checkConfiguration(q_obj, "addObject: object '" + name + "' joint values");
 
-  SceneObject rec;
+  VkcObject rec;
   rec.name = name;
   rec.original = object;
   rec.prefix = options.prefix;
@@ -346,7 +346,7 @@ inline VkcState addObject(const VkcState& state, const std::string& name, const 
 /// @return one entry per movable joint of the object.
 /// @throws vkc::InvalidArgument naming the object if it is unknown.
 inline std::vector<ObjectJointValue> objectJointValues(const VkcState& state, const std::string& object) {
-  const SceneObject& o = state.object(object);
+  const VkcObject& o = state.object(object);
   std::vector<ObjectJointValue> out;
   for (int i = 0; i < o.original.nq(); ++i) {
     const JointSpec& j = o.original.joint(o.original.qJoint(i));
@@ -355,13 +355,13 @@ inline std::vector<ObjectJointValue> objectJointValues(const VkcState& state, co
   return out;
 }
 
-/// @brief The configuration of an object in its own model's q order (for FK on `SceneObject::original`).
+/// @brief The configuration of an object in its own model's q order (for FK on `VkcObject::original`).
 /// @param state the scene.
 /// @param object the object's name.
 /// @return a vector of size `original.nq()`.
 /// @throws vkc::InvalidArgument naming the object if it is unknown.
 inline Eigen::VectorXd objectConfiguration(const VkcState& state, const std::string& object) {
-  const SceneObject& o = state.object(object);
+  const VkcObject& o = state.object(object);
   Eigen::VectorXd q(o.original.nq());
   for (int i = 0; i < o.original.nq(); ++i) q[i] = state.jointValue(o.prefix + o.original.joint(o.original.qJoint(i)).name);
   return q;

@@ -15,12 +15,7 @@
 #include "vkc/graph/virtual_base.hpp"
 #include "vkc/graph/vkc_state.hpp"
 #include "vkc/io/urdf.hpp"
-// models/scene.hpp declares a `vkc::SceneObject` (a scene description) that clashes with graph's
-// `vkc::SceneObject` (an object of a VkcState). Until one of them is renamed, the description is read here
-// under another name. (Reported to the models/graph owners.)
-#define SceneObject SceneDescriptionObject
 #include "vkc/models/scene.hpp"
-#undef SceneObject
 #include "vkc/models/catalogue.hpp"
 #include "vkc/planning/planner.hpp"
 
@@ -77,7 +72,7 @@ inline TaskSetup setupTask(const Scene& scene, const std::string& task_name, con
       s.T_grasp_ee = o.grasp->T_grasp_ee;
     }
   }
-  const vkc::SceneObject& obj = s.state.object(s.object);
+  const vkc::VkcObject& obj = s.state.object(s.object);
   for (const auto& kv : task.joint_goals) s.goals.push_back({obj.jointName(kv.first), kv.second, 0.05});
   for (const auto& ob : scene.obstacles)
     s.obstacles.push_back(StaticObstacle{ob.name, ob.pose, {Geometry{ob.shape, Eigen::Isometry3d::Identity(), ob.name}}});
