@@ -10,13 +10,13 @@
   NUMBERS (experiments.md, authors' values: height 1.9, door revolute about z over a quarter turn; width and
   depth chosen: 0.9 wide so that the door is large, 0.6 deep):
   - body: one solid box 0.6 x 0.9 x 1.9 (nothing is planned inside it).
-  - cabinet_door_joint: revolute about +z at (0, 0.45, 0) (the front edge on the +y side), range [0, pi/2];
-    0 = closed, positive = open (the free edge at y = -0.45 swings out to +x). The authors used [-pi/2, 0];
+  - cabinet_door_joint: revolute about -z at (0, -0.45, 0) (the front edge on the -y side), range [0, pi/2];
+    0 = closed, positive = open (the free edge at y = +0.45 swings out to +x). The authors used [-pi/2, 0];
     vkc's objects all open in the positive direction.
   - door panel 0.03 x 0.90 x 1.88 (z 0.01..1.89) in front of the body; its sweep is a quarter disc of radius
     0.90 about the hinge.
   - handle: vertical bar 0.02 x 0.02 x 0.30 centred 0.08 m out from the hinge plane (0.05 m in front of the door
-    face), 0.82 m from the hinge (0.08 from the free edge), 1.0 m high, on two standoffs.
+    face), 0.82 m from the hinge along +y (0.08 from the free edge), 1.0 m high, on two standoffs.
 
   GRASP. Graspable link `cabinet_handle` (frame at the bar centre). T_grasp_ee (pose of ee_link in
   cabinet_handle): translation (0, 0, 0); rotation columns x_ee = +z, y_ee = +y, z_ee = -x
@@ -37,20 +37,20 @@
   <joint name="cabinet_door_joint" type="revolute">
     <parent link="cabinet_body"/>
     <child link="cabinet_door"/>
-    <origin xyz="0 0.45 0" rpy="0 0 0"/>
-    <axis xyz="0 0 1"/>
+    <origin xyz="0 -0.45 0" rpy="0 0 0"/>
+    <axis xyz="0 0 -1"/>
     <limit lower="0" upper="1.5707963267948966" velocity="1.0" effort="100"/>
   </joint>
 
   <link name="cabinet_door">
-    <visual><origin xyz="0.015 -0.45 0.95"/><geometry><box size="0.03 0.9 1.88"/></geometry><material name="door_wood"/></visual>
-    <collision><origin xyz="0.015 -0.45 0.95"/><geometry><box size="0.03 0.9 1.88"/></geometry></collision>
+    <visual><origin xyz="0.015 0.45 0.95"/><geometry><box size="0.03 0.9 1.88"/></geometry><material name="door_wood"/></visual>
+    <collision><origin xyz="0.015 0.45 0.95"/><geometry><box size="0.03 0.9 1.88"/></geometry></collision>
   </link>
 
   <joint name="cabinet_handle_joint" type="fixed">
     <parent link="cabinet_door"/>
     <child link="cabinet_handle"/>
-    <origin xyz="0.08 -0.82 1.0" rpy="0 0 0"/>
+    <origin xyz="0.08 0.82 1.0" rpy="0 0 0"/>
   </joint>
 
   <link name="cabinet_handle">

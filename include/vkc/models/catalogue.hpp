@@ -280,7 +280,7 @@ inline ObjectInfo cabinetInfo() {
                       detail::poseFromAxes(Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ(),
                                            Eigen::Vector3d::UnitY(), -Eigen::Vector3d::UnitX()),
                       "on the vertical bar's centre, approaching the door along -x, fingers closing horizontally"};
-  o.description = "tall cabinet 0.6 x 0.9 x 1.9 with one 0.9 x 1.88 door hinged on its +y edge; handle at 1.0 m";
+  o.description = "tall cabinet 0.6 x 0.9 x 1.9 with one 0.9 x 1.88 door hinged on its -y edge; handle at 1.0 m";
   return o;
 }
 

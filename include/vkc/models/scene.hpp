@@ -329,8 +329,8 @@ inline Scene drawerRoomScene(const std::string& models_dir = "") {
 ///      | start 3                       D narrow door (4.5, 3)            |
 ///      |       [dining table]  start 2 D opens east                      |
 ///      |        (1.6, 2.6)  x 3.0..3.6 |       [======= island =======]  |
-///      |        [chair]  start 6       |start 4                          |
-///      | [cabinet]        x 2.6..3.4   |      [counter][DW][counter]     |
+///      |           [chair] start 6     |start 4                          |
+///      | [cabinet]         x 3.1..3.8  |      [counter][DW][counter]     |
 ///  y=0 +-------------------------------+---------------------------------+
 ///     x=0                            x=4.5                             x=8.5
 /// \endverbatim
@@ -344,10 +344,12 @@ inline Scene drawerRoomScene(const std::string& models_dir = "") {
 ///   door is 0.56 m, narrower than the robot, so the robot must stand beside the door and pull the rack
 ///   toward its side;
 /// - fridge against the east wall at (7.74, 5.0), yaw pi (facing -x), hinge at (7.74, 5.3);
-/// - cabinet against the south wall at (1.0, 0.62), yaw pi/2 (facing +y), hinge at (0.55, 0.62), its 0.9 m door
-///   sweeping the quarter disc north-east of the hinge; the chair at (1.55, 1.65) stands 0.18 m beyond that
-///   sweep (so the door can open fully) but inside the ring where the robot's base stands while it follows the
-///   handle's arc, blocking the robot (the paper: "the chair ... will block the robot's movement").
+/// - cabinet against the south wall at (1.0, 0.62), yaw pi/2 (facing +y), hinge at (1.45, 0.62) on its east
+///   edge, its 0.9 m door sweeping the quarter disc north-WEST of the hinge (closed it points west, open it
+///   points north with its handle side facing east, toward the room); the chair at (2.2, 1.5) stands east of
+///   the hinge, outside that sweep (so the door can open fully) but where the robot's base would stand to pull
+///   the handle near the goal, so the robot must work around it (the paper: "the chair ... will block the
+///   robot's movement");
 /// Obstacles: the walls, counter_west (x 5.6..6.28), counter_east (x 6.92..7.8), both y 0..0.62, 0.9 high, and
 /// the kitchen island x 5.6..7.6, y 1.9..2.5, 0.9 high.
 /// @param models_dir the models folder; empty means modelsDirectory().
@@ -386,7 +388,7 @@ inline Scene householdScene(const std::string& models_dir = "") {
   s.objects.push_back(
       detail::sceneObjectFrom(cabinetInfo(), "cabinet", planarPose(1.0, 0.62, 0.0, kPi / 2), models_dir));
   s.objects.push_back(
-      detail::sceneObjectFrom(chairInfo(), "chair", planarPose(1.55, 1.65, 0.0, kPi / 2), models_dir));
+      detail::sceneObjectFrom(chairInfo(), "chair", planarPose(2.2, 1.5, 0.0, kPi / 2), models_dir));
 
   auto task = [&](const char* name, const char* description, const char* object,
                   std::map<std::string, double> goals, const char* target, const StartRegion& start) {
@@ -423,7 +425,7 @@ inline Scene householdScene(const std::string& models_dir = "") {
   task("open_cabinet",
        "Sec. IV-D task 6: pull the cabinet's large door open; the chair blocks where the robot would stand",
        "cabinet", {{"cabinet_door_joint", 1.3}}, "",
-       detail::startRegion(2.6, 3.4, 0.7, 1.4, kPi - kPi / 6, kPi + kPi / 6, {3.0, 1.05, kPi}));
+       detail::startRegion(3.1, 3.8, 0.7, 1.4, kPi - kPi / 6, kPi + kPi / 6, {3.45, 1.05, kPi}));
   detail::sceneTaskByName(s, "open_narrow_door").base_goal = Eigen::Vector3d(5.6, 3.0, 0.0);
   s.start = s.tasks.front().start;
   return s;
