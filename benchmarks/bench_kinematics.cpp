@@ -10,6 +10,7 @@
 #include <kdl/tree.hpp>
 #include <kdl_parser/kdl_parser.hpp>
 
+#include <algorithm>
 #include <random>
 #include <stdexcept>
 #include <vector>
@@ -132,11 +133,14 @@ void BM_vkc_IK(benchmark::State& state) {
 
 }  // namespace
 
-BENCHMARK(BM_vkc_FK)->Arg(0)->Arg(1);
-BENCHMARK(BM_KDL_FK)->Arg(0)->Arg(1);
-BENCHMARK(BM_vkc_FK_Jacobian)->Arg(0)->Arg(1);
-BENCHMARK(BM_vkc_Jacobian_only)->Arg(0)->Arg(1);
-BENCHMARK(BM_KDL_Jacobian)->Arg(0)->Arg(1);
-BENCHMARK(BM_vkc_IK)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+// On a shared machine the minimum over repetitions (--benchmark_repetitions=N) is the least disturbed number.
+double minimum(const std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); }
+
+BENCHMARK(BM_vkc_FK)->Arg(0)->Arg(1)->ComputeStatistics("min", minimum);
+BENCHMARK(BM_KDL_FK)->Arg(0)->Arg(1)->ComputeStatistics("min", minimum);
+BENCHMARK(BM_vkc_FK_Jacobian)->Arg(0)->Arg(1)->ComputeStatistics("min", minimum);
+BENCHMARK(BM_vkc_Jacobian_only)->Arg(0)->Arg(1)->ComputeStatistics("min", minimum);
+BENCHMARK(BM_KDL_Jacobian)->Arg(0)->Arg(1)->ComputeStatistics("min", minimum);
+BENCHMARK(BM_vkc_IK)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond)->ComputeStatistics("min", minimum);
 
 BENCHMARK_MAIN();

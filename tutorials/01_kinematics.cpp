@@ -63,7 +63,7 @@ int main(int argc, char** argv) {
   const int ee = model.hasLink("ee_link") ? model.linkIndex("ee_link") : model.nlinks() - 1;
   vkc::Data data(model);  // workspace: allocate once, reuse
   Eigen::VectorXd q = model.neutralConfiguration();
-  for (int i = 0; i < model.nq(); ++i) q[i] = std::max(model.lowerLimits()[i], std::min(model.upperLimits()[i], 0.3 * (i + 1) - 0.9));
+  for (int i = 0; i < model.nq(); ++i) q[i] = std::max(model.lowerLimits()[i], std::min(model.upperLimits()[i], (3 * i - 6) / 10.0));
   vkc::forwardKinematics(model, data, q);
   const Eigen::Isometry3d& T_ee = vkc::linkPose(model, data, ee);
   std::cout << "\nq = " << q.transpose() << "\n";

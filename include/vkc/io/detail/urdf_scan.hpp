@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <locale>
+#include <mutex>
 #include <map>
 #include <set>
 #include <sstream>
@@ -186,10 +187,17 @@ inline UrdfScan scanUrdf(const std::string& xml, const std::string& source) {
   return scan;
 }
 
+/// One lock for every vkc URDF parse: console_bridge's output handler is process-global.
+inline std::mutex& consoleCaptureMutex() {
+  static std::mutex m;
+  return m;
+}
+
 /// Collects urdfdom's console_bridge messages while it parses, so that a failure can say what urdfdom said.
+/// Holds consoleCaptureMutex() for its lifetime, so concurrent vkc::parseUrdf() calls do not mix messages.
 class ConsoleCapture : public console_bridge::OutputHandler {
  public:
-  ConsoleCapture() { console_bridge::useOutputHandler(this); }
+  ConsoleCapture() : lock_(consoleCaptureMutex()) { console_bridge::useOutputHandler(this); }
   ~ConsoleCapture() override { console_bridge::restorePreviousOutputHandler(); }
   ConsoleCapture(const ConsoleCapture&) = delete;
   ConsoleCapture& operator=(const ConsoleCapture&) = delete;
@@ -199,6 +207,7 @@ class ConsoleCapture : public console_bridge::OutputHandler {
   const std::string& messages() const { return messages_; }
 
  private:
+  std::lock_guard<std::mutex> lock_;
   std::string messages_;
 };
 
