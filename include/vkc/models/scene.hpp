@@ -199,6 +199,7 @@ inline StartRegion startRegion(double x0, double x1, double y0, double y1, doubl
 /// @throws vkc::InvalidArgument if scenario is not 1, 2 or 3.
 inline Scene arenaScene(int scenario, const std::string& models_dir = "") {
   using detail::kPi;
+  const std::string dir = models_dir.empty() ? modelsDirectory() : models_dir;  // looked up once
   check(scenario >= 1 && scenario <= 3, "arenaScene: scenario must be 1, 2 or 3, got ", scenario);
   Scene s;
   s.name = detail::cat("arena_scenario_", scenario);
@@ -208,11 +209,11 @@ inline Scene arenaScene(int scenario, const std::string& models_dir = "") {
   s.bounds_max = Eigen::Vector2d(10.0, 10.0);
   detail::addBorderWalls(s, 1.0);
   s.objects.push_back(
-      detail::sceneObjectFrom(smallTableInfo(), "small_table", detail::planarPose(9.0, 5.0, 0.0, 0.0), models_dir));
+      detail::sceneObjectFrom(smallTableInfo(), "small_table", detail::planarPose(9.0, 5.0, 0.0, 0.0), dir));
   s.objects.push_back(
-      detail::sceneObjectFrom(stickInfo(), "stick", detail::planarPose(9.0, 5.0, 0.65, -kPi / 2), models_dir));
+      detail::sceneObjectFrom(stickInfo(), "stick", detail::planarPose(9.0, 5.0, 0.65, -kPi / 2), dir));
   s.objects.push_back(detail::sceneObjectFrom(targetCubeInfo(), "target_cube",
-                                              detail::planarPose(2.0, 8.0, 0.65, 0.0), models_dir));
+                                              detail::planarPose(2.0, 8.0, 0.65, 0.0), dir));
   s.obstacles.push_back(detail::boxObstacle("cube_pedestal", {2.0, 8.0, 0.3}, {0.3, 0.3, 0.6}));
   if (scenario == 2) {
     s.obstacles.push_back(detail::boxObstacle("box_1", {5.0, 4.0, 0.5}, {1.0, 1.0, 1.0}));
@@ -254,6 +255,7 @@ inline Scene arenaScene(int scenario, const std::string& models_dir = "") {
 /// @return the scene "door_room" with one task "open_door" (goal door_hinge = 1.5 rad, the authors' target).
 inline Scene doorRoomScene(const std::string& models_dir = "") {
   using detail::kPi;
+  const std::string dir = models_dir.empty() ? modelsDirectory() : models_dir;  // looked up once
   Scene s;
   s.name = "door_room";
   s.description = "Sec. IV-C door room 10 x 10 m: the 1.1 m door in the wall at x = 5, robot starts 0.8-2.5 m "
@@ -263,7 +265,7 @@ inline Scene doorRoomScene(const std::string& models_dir = "") {
   detail::addBorderWalls(s, 2.2);
   s.obstacles.push_back(detail::boxObstacle("wall_door_south", {5.0, -2.825, 1.1}, {0.1, 4.35, 2.2}));
   s.obstacles.push_back(detail::boxObstacle("wall_door_north", {5.0, 2.825, 1.1}, {0.1, 4.35, 2.2}));
-  s.objects.push_back(detail::sceneObjectFrom(doorInfo(), "door", detail::planarPose(5.0, 0.0, 0.0, 0.0), models_dir));
+  s.objects.push_back(detail::sceneObjectFrom(doorInfo(), "door", detail::planarPose(5.0, 0.0, 0.0, 0.0), dir));
   s.start = detail::startRegion(2.5, 4.2, -3.0, 3.0, -kPi / 4, kPi / 4, {3.5, 0.0, 0.0});
   SceneTask t;
   t.name = "open_door";
@@ -295,6 +297,7 @@ inline Scene doorRoomScene(const std::string& models_dir = "") {
 /// @return the scene "drawer_room" with one task "open_drawer" (goal drawer_joint = 0.6 m, the authors' target).
 inline Scene drawerRoomScene(const std::string& models_dir = "") {
   using detail::kPi;
+  const std::string dir = models_dir.empty() ? modelsDirectory() : models_dir;  // looked up once
   Scene s;
   s.name = "drawer_room";
   s.description = "Sec. IV-C drawer room: a drawer at (4, 2.5, 0.9) facing -x between two tables";
@@ -302,7 +305,7 @@ inline Scene drawerRoomScene(const std::string& models_dir = "") {
   s.bounds_max = Eigen::Vector2d(5.1, 6.5);
   detail::addBorderWalls(s, 2.2);
   s.objects.push_back(detail::sceneObjectFrom(drawerCabinetInfo(), "drawer_cabinet",
-                                              detail::planarPose(4.0, 2.5, 0.0, kPi), models_dir));
+                                              detail::planarPose(4.0, 2.5, 0.0, kPi), dir));
   s.obstacles.push_back(detail::boxObstacle("table_south", {3.4, 0.8, 0.375}, {1.0, 1.2, 0.75}));
   s.obstacles.push_back(detail::boxObstacle("table_north", {3.4, 4.2, 0.375}, {1.0, 1.2, 0.75}));
   s.start = detail::startRegion(0.0, 1.0, 0.0, 5.0, -kPi / 4, kPi / 4, {0.5, 2.5, 0.0});
@@ -357,6 +360,7 @@ inline Scene drawerRoomScene(const std::string& models_dir = "") {
 ///   pull_dishwasher_rack, open_fridge, open_cabinet (the paper's order), each with its own start region.
 inline Scene householdScene(const std::string& models_dir = "") {
   using detail::kPi;
+  const std::string dir = models_dir.empty() ? modelsDirectory() : models_dir;  // looked up once
   using detail::planarPose;
   Scene s;
   s.name = "household";
@@ -372,23 +376,23 @@ inline Scene householdScene(const std::string& models_dir = "") {
   s.obstacles.push_back(detail::boxObstacle("kitchen_island", {6.6, 2.2, 0.45}, {2.0, 0.6, 0.9}));
 
   s.objects.push_back(detail::sceneObjectFrom(coffeeTableInfo(), "coffee_table", planarPose(2.2, 4.6, 0.0, 0.0),
-                                              models_dir));
+                                              dir));
   s.objects.push_back(detail::sceneObjectFrom(targetCubeInfo(), "target_cube", planarPose(2.2, 4.6, 0.5, 0.0),
-                                              models_dir));
+                                              dir));
   s.objects.push_back(detail::sceneObjectFrom(diningTableInfo(), "dining_table", planarPose(1.6, 2.6, 0.0, 0.0),
-                                              models_dir));
+                                              dir));
   s.objects.push_back(detail::sceneObjectFrom(narrowDoorInfo(), "narrow_door", planarPose(4.5, 3.0, 0.0, 0.0),
-                                              models_dir));
+                                              dir));
   s.objects.push_back(detail::sceneObjectFrom(lowDrawerCabinetInfo(), "low_drawer_cabinet",
-                                              planarPose(0.30, 5.49, 0.0, -kPi / 2), models_dir));
+                                              planarPose(0.30, 5.49, 0.0, -kPi / 2), dir));
   s.objects.push_back(detail::sceneObjectFrom(dishwasherInfo(), "dishwasher", planarPose(6.6, 0.62, 0.0, kPi / 2),
-                                              models_dir));  // door open (the catalogue's initial value)
+                                              dir));  // door open (the catalogue's initial value)
   s.objects.push_back(
-      detail::sceneObjectFrom(fridgeInfo(), "fridge", planarPose(7.74, 5.0, 0.0, kPi), models_dir));
+      detail::sceneObjectFrom(fridgeInfo(), "fridge", planarPose(7.74, 5.0, 0.0, kPi), dir));
   s.objects.push_back(
-      detail::sceneObjectFrom(cabinetInfo(), "cabinet", planarPose(1.0, 0.62, 0.0, kPi / 2), models_dir));
+      detail::sceneObjectFrom(cabinetInfo(), "cabinet", planarPose(1.0, 0.62, 0.0, kPi / 2), dir));
   s.objects.push_back(
-      detail::sceneObjectFrom(chairInfo(), "chair", planarPose(2.2, 1.5, 0.0, kPi / 2), models_dir));
+      detail::sceneObjectFrom(chairInfo(), "chair", planarPose(2.2, 1.5, 0.0, kPi / 2), dir));
 
   auto task = [&](const char* name, const char* description, const char* object,
                   std::map<std::string, double> goals, const char* target, const StartRegion& start) {
