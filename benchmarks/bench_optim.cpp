@@ -180,9 +180,65 @@ void trajArgs(benchmark::internal::Benchmark* b) {
   b->ArgNames({"T", "sco_settings"})->Unit(benchmark::kMillisecond);
 }
 
+// Whole SCO solve of the tutorial-03 problem: a 2-D point moving from (0, 0) to (1, 0) around a disk, T waypoints,
+// velocity cost + clearance constraint (rows only for nearby waypoints).
+void BM_ScoPointRobot(benchmark::State& state) {
+  const int T = static_cast<int>(state.range(0)), n = 2 * T;
+  const Eigen::Vector2d center(0.5, 0.04);
+  const double radius = 0.2, safety = 0.03, buffer = 0.05;
+  Eigen::VectorXd lb = Eigen::VectorXd::Constant(n, -kInf), ub = Eigen::VectorXd::Constant(n, kInf);
+  lb.head<2>() = ub.head<2>() = Eigen::Vector2d(0, 0);
+  lb.tail<2>() = ub.tail<2>() = Eigen::Vector2d(1, 0);
+  std::vector<Eigen::Triplet<double>> h;
+  for (int t = 0; t + 1 < T; ++t)
+    for (int k = 0; k < 2; ++k) {
+      const int a = 2 * t + k, b = 2 * (t + 1) + k;
+      h.emplace_back(a, a, 2.0);
+      h.emplace_back(b, b, 2.0);
+      h.emplace_back(a, b, -2.0);
+      h.emplace_back(b, a, -2.0);
+    }
+  Eigen::SparseMatrix<double> H(n, n);
+  H.setFromTriplets(h.begin(), h.end());
+  vkc::ScoProblem problem;
+  problem.setVariables(n, lb, ub);
+  problem.addQuadraticCost(H, Eigen::VectorXd::Zero(n));
+  auto rows = [=](const Eigen::VectorXd& x) {
+    std::vector<double> v;
+    std::vector<Eigen::Triplet<double>> jac;
+    for (int t = 0; t < T; ++t) {
+      const Eigen::Vector2d d = x.segment<2>(2 * t) - center;
+      const double dist = d.norm() - radius;
+      if (dist > safety + buffer) continue;
+      const Eigen::Vector2d nrm = d / std::max(d.norm(), 1e-12);
+      jac.emplace_back(static_cast<int>(v.size()), 2 * t, -nrm.x());
+      jac.emplace_back(static_cast<int>(v.size()), 2 * t + 1, -nrm.y());
+      v.push_back(safety - dist);
+    }
+    return vkc::ScoLinearization::fromTriplets(
+        Eigen::Map<Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size())), jac, n);
+  };
+  vkc::ScoConstraintTerm c;
+  c.name = "clearance";
+  c.linearize = rows;
+  c.evaluate = [rows](const Eigen::VectorXd& x) { return rows(x).values; };
+  problem.addConstraint(c);
+  Eigen::VectorXd x0(n);
+  for (int t = 0; t < T; ++t) x0.segment<2>(2 * t) = Eigen::Vector2d(t / (T - 1.0), 0.0);
+  vkc::ScoResult r;
+  for (auto _ : state) {
+    r = vkc::solveSco(problem, x0);
+    benchmark::DoNotOptimize(r.x.data());
+  }
+  state.counters["converged"] = r.status == vkc::ScoStatus::Converged;
+  state.counters["qp_solves"] = r.qp_solves;
+  state.counters["qp_share"] = r.qp_time / r.total_time;
+}
+
 }  // namespace
 
 BENCHMARK(BM_QpCold)->Apply(trajArgs);
 BENCHMARK(BM_QpWarm)->Apply(trajArgs);
+BENCHMARK(BM_ScoPointRobot)->Arg(20)->Arg(50)->Arg(100)->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();
