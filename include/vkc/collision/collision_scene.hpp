@@ -66,12 +66,20 @@ struct StaticObstacle {
 /// trees are rebuilt). Obstacles are added before the first query (adding one later is allowed and rebuilds the
 /// obstacle tree).
 ///
-/// Narrow phase (FCL 0.7, GST_LIBCCD): the distance of separated pairs comes from fcl::distance (GJK, or FCL's
-/// exact sphere routines); for penetrating pairs the depth comes from fcl::collide contacts where FCL has an exact
-/// dedicated routine (box–box, sphere–sphere/box/capsule/cylinder) or a mesh is involved, and from libccd's EPA
-/// (signed distance) for the other convex pairs, falling back to collide() contacts (MPR) when EPA throws or is
-/// inconsistent (it does on some touching configurations). GST_INDEP is never used (its box–box signed distance
-/// asserts). For meshes the penetration depth is that of FCL's triangle contacts (a mesh is a surface there).
+/// Narrow phase (FCL 0.7, GST_LIBCCD; GST_INDEP is never used, its box–box signed distance asserts):
+/// - separated pairs: fcl::distance without signed distance (GJK, or FCL's exact sphere routines), closest points;
+/// - penetrating pairs: fcl::collide tells that they penetrate and gives a first normal; FCL's dedicated sphere
+///   routines (sphere–sphere/box/capsule) are exact as they are; capsule–capsule is computed exactly from the
+///   axis segments; box–box takes the separating-axis minimum over its 15 axes (FCL's box-box depth is too large
+///   for some edge–edge contacts); the other primitive pairs (cylinders, capsules against boxes, ...) minimize the
+///   projection overlap of the two analytic support functions over directions (multi-start: a 240-direction grid,
+///   face normals, axes, edge cross products, MPR's normal; then a local search). That overlap separates the pair
+///   along its direction, so the reported depth is never too small; in the tests it is the exact minimum in more
+///   than 90 % of random pairs. Witness points are the closest pair of the two support sets along ±n, so
+///   \f$p_B - p_A = d\,n\f$ also when penetrating. FCL's own signed distance (libccd EPA) is never called: in
+///   the Debian build of FCL 0.7 it fails an assertion (abort) on some configurations, and throws on others.
+/// - meshes: the penetration depth is that of FCL's triangle contacts (a mesh is a surface there: a primitive
+///   entirely inside a closed mesh is not seen as penetrating).
 class CollisionScene {
  public:
   /// @brief A scene for a model: one FCL object per collision geometry of every link, no obstacles yet.
