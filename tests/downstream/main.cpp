@@ -1,30 +1,21 @@
-// Compiles the umbrella header from an installed vkc and runs a tiny kinematics check.
+// A user's program built against the INSTALLED vkc: the umbrella header compiles, the shipped models are found
+// (through the package's vkc_MODELS_DIR and through vkc::modelsDirectory()), and the robot loads and moves.
 #include <vkc/vkc.hpp>
 
-#include <cmath>
 #include <filesystem>
 #include <iostream>
 
 int main() {
-  vkc::JointSpec j;
-  j.name = "j";
-  j.type = vkc::JointType::Revolute;
-  j.parent = "a";
-  j.child = "b";
-  j.axis = Eigen::Vector3d::UnitZ();
-  j.limits.lower = -1.0;
-  j.limits.upper = 1.0;
-  j.limits.velocity = 1.0;
-  j.post.translation() = Eigen::Vector3d(1.0, 0.0, 0.0);
-  vkc::Model model("downstream", {{"a", {}, {}}, {"b", {}, {}}}, {j});
-  vkc::Data data(model);
-  Eigen::VectorXd q(1);
-  q << M_PI / 2;
-  vkc::forwardKinematics(model, data, q);
-  const Eigen::Vector3d p = vkc::linkPose(model, data, 1).translation();
-  const bool ok = (p - Eigen::Vector3d(0.0, 1.0, 0.0)).norm() < 1e-12 &&
-                  std::filesystem::is_directory(VKC_INSTALLED_MODELS_DIR);
-  std::cout << "vkc downstream: link b at " << p.transpose() << ", models in " << VKC_INSTALLED_MODELS_DIR
-            << (ok ? " -- ok" : " -- WRONG") << "\n";
+  namespace fs = std::filesystem;
+  const fs::path from_cmake = VKC_INSTALLED_MODELS_DIR;  // ${vkc_MODELS_DIR} from find_package(vkc)
+  const fs::path found = vkc::modelsDirectory();         // the library's own lookup
+  vkc::Model robot = vkc::loadUrdf((from_cmake / "husky_ur5e.urdf").string());
+  vkc::Data data(robot);
+  vkc::forwardKinematics(robot, data, robot.neutralConfiguration());
+  const Eigen::Vector3d ee = vkc::linkPose(robot, data, robot.linkIndex("ee_link")).translation();
+  const bool ok = fs::equivalent(from_cmake, found) && robot.nq() == 6 && ee.norm() > 0.5;
+  std::cout << "vkc downstream: " << robot.name() << " with nq = " << robot.nq() << " loaded from " << from_cmake
+            << " (library lookup: " << found << "), ee_link at " << ee.transpose() << (ok ? " -- ok" : " -- WRONG")
+            << "\n";
   return ok ? 0 : 1;
 }
