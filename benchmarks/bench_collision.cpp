@@ -142,11 +142,11 @@ Model withPlanarBase(const Model& robot) {
 }
 
 struct Setup {
+  std::string what;  // declared first: makeModel() writes it before the model is built
   Model model;
   Data data{model};
   CollisionScene scene{model};
   std::vector<Eigen::VectorXd> states;
-  std::string what;
   static Model makeModel(std::string& what) {
     const std::string urdf = std::string(VKC_MODELS_DIR) + "/husky_ur5e.urdf";
     if (std::filesystem::exists(urdf)) {
@@ -295,7 +295,6 @@ void BM_PairVkc(benchmark::State& state) {
     d = r.distance;
     benchmark::DoNotOptimize(d);
   }
-  state.counters["distance"] = d;
   state.SetLabel(std::string(state.range(0) == 0 ? "box-box" : "cylinder-box") + (state.range(1) ? " penetrating" : " separated"));
 }
 BENCHMARK(BM_PairVkc)->Args({0, 0})->Args({0, 1})->Args({1, 0})->Args({1, 1});
@@ -311,7 +310,6 @@ void BM_PairFclSignedDistance(benchmark::State& state) {
     d = res.min_distance;
     benchmark::DoNotOptimize(d);
   }
-  state.counters["distance"] = d;
   state.SetLabel(std::string(state.range(0) == 0 ? "box-box" : "cylinder-box") + (state.range(1) ? " penetrating" : " separated"));
 }
 BENCHMARK(BM_PairFclSignedDistance)->Args({0, 0})->Args({0, 1})->Args({1, 0})->Args({1, 1});
