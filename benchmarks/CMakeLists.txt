@@ -1,4 +1,9 @@
-# Every benchmarks/bench_<module>.cpp is a Google Benchmark program.
+# Every benchmarks/bench_<module>.cpp is a Google Benchmark program, built with -march=native.
+#
+# The prebuilt Debian libraries whose ABI holds Eigen fixed-size members (libfcl: transforms inside
+# CollisionObject, DistanceResult, ...; liborocos-kdl) were compiled for plain x86-64. With AVX, Eigen would
+# align those members to 32 bytes and disagree with the libraries about the objects' layout (a probe crashed),
+# so these programs pin Eigen's alignment to 16 bytes. Users who build without -march=native need nothing.
 find_package(benchmark REQUIRED)
 include(${PROJECT_SOURCE_DIR}/cmake/VkcKdl.cmake)
 file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp)
@@ -7,14 +12,12 @@ foreach(source IN LISTS sources)
   add_executable(${stem} ${source})
   target_link_libraries(${stem} PRIVATE vkc::vkc vkc_dev_flags benchmark::benchmark)
   target_compile_options(${stem} PRIVATE -march=native)
+  target_compile_definitions(${stem} PRIVATE EIGEN_MAX_ALIGN_BYTES=16)
 endforeach()
-# KDL is the speed reference for the kinematics benchmark. The prebuilt KDL was compiled without
-# -march=native; with AVX Eigen would align its fixed-size members to 32 bytes and disagree with
-# KDL's objects, so this one program pins Eigen's alignment to 16 bytes. Users never pay for this.
+# KDL is the speed reference of the kinematics benchmark.
 if(TARGET bench_kinematics)
   if(NOT VKC_KDL_FOUND)
     message(FATAL_ERROR "bench_kinematics needs KDL as the speed reference: install liborocos-kdl-dev libkdl-parser-dev")
   endif()
   target_link_libraries(bench_kinematics PRIVATE vkc_kdl_oracle)
-  target_compile_definitions(bench_kinematics PRIVATE EIGEN_MAX_ALIGN_BYTES=16)
 endif()

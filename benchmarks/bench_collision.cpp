@@ -1,13 +1,7 @@
 // Collision benchmarks: a mobile manipulator (Husky-like base + UR5e-like arm, built in code) among household
 // obstacles at random states: all pairs within 5 cm with gradients; and per-pair narrow-phase times against
 // FCL's raw calls. Signed distance and its gradient implement Eqs. (6) and (7) of the paper.
-//
-// This program is built with -march=native while the prebuilt libfcl was not: with AVX, Eigen would align the
-// fixed-size members of FCL's objects (transforms in CollisionObject, DistanceResult, ...) to 32 bytes and disagree
-// with the library about their layout. Pin Eigen's alignment to 16 bytes for this translation unit (the only one).
-#ifndef EIGEN_MAX_ALIGN_BYTES
-#define EIGEN_MAX_ALIGN_BYTES 16
-#endif
+// (Eigen's alignment is pinned for all benchmarks in benchmarks/CMakeLists.txt: see there.)
 #include <benchmark/benchmark.h>
 
 #include <random>
