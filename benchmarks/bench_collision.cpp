@@ -268,6 +268,7 @@ struct Pair {
   std::shared_ptr<fcl::CollisionGeometryd> a, b;
   fcl::Transform3d ta, tb;
 };
+const char* const kPairNames[] = {"box-box", "cylinder-box", "capsule-box"};
 Pair makePair(int kind, bool penetrating) {
   Pair p;
   p.b = std::make_shared<fcl::Boxd>(1.0, 1.0, 1.0);
@@ -275,7 +276,8 @@ Pair makePair(int kind, bool penetrating) {
   p.ta = fcl::Transform3d::Identity();
   p.ta.linear() = Eigen::AngleAxisd(0.3, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
   if (kind == 0) p.a = std::make_shared<fcl::Boxd>(0.4, 0.3, 0.5);
-  else p.a = std::make_shared<fcl::Cylinderd>(0.15, 0.5);
+  else if (kind == 1) p.a = std::make_shared<fcl::Cylinderd>(0.15, 0.5);
+  else p.a = std::make_shared<fcl::Capsuled>(0.15, 0.5);
   p.ta.translation() << (penetrating ? 0.65 : 0.85), 0.1, 0.05;
   return p;
 }
@@ -289,9 +291,9 @@ void BM_PairVkc(benchmark::State& state) {
     d = r.distance;
     benchmark::DoNotOptimize(d);
   }
-  state.SetLabel(std::string(state.range(0) == 0 ? "box-box" : "cylinder-box") + (state.range(1) ? " penetrating" : " separated"));
+  state.SetLabel(std::string(kPairNames[state.range(0)]) + (state.range(1) ? " penetrating" : " separated"));
 }
-BENCHMARK(BM_PairVkc)->Args({0, 0})->Args({0, 1})->Args({1, 0})->Args({1, 1});
+BENCHMARK(BM_PairVkc)->Args({0, 0})->Args({0, 1})->Args({1, 0})->Args({1, 1})->Args({2, 0})->Args({2, 1});
 
 void BM_PairFclSignedDistance(benchmark::State& state) {
   const Pair p = makePair(static_cast<int>(state.range(0)), state.range(1) != 0);
@@ -304,9 +306,9 @@ void BM_PairFclSignedDistance(benchmark::State& state) {
     d = res.min_distance;
     benchmark::DoNotOptimize(d);
   }
-  state.SetLabel(std::string(state.range(0) == 0 ? "box-box" : "cylinder-box") + (state.range(1) ? " penetrating" : " separated"));
+  state.SetLabel(std::string(kPairNames[state.range(0)]) + (state.range(1) ? " penetrating" : " separated"));
 }
-BENCHMARK(BM_PairFclSignedDistance)->Args({0, 0})->Args({0, 1})->Args({1, 0})->Args({1, 1});
+BENCHMARK(BM_PairFclSignedDistance)->Args({0, 0})->Args({0, 1})->Args({1, 0})->Args({1, 1})->Args({2, 0})->Args({2, 1});
 
 void BM_PairFclCollideContacts(benchmark::State& state) {
   const Pair p = makePair(static_cast<int>(state.range(0)), true);
@@ -321,9 +323,9 @@ void BM_PairFclCollideContacts(benchmark::State& state) {
     benchmark::DoNotOptimize(depth);
   }
   state.counters["depth"] = depth;
-  state.SetLabel(state.range(0) == 0 ? "box-box penetrating" : "cylinder-box penetrating");
+  state.SetLabel(std::string(kPairNames[state.range(0)]) + " penetrating");
 }
-BENCHMARK(BM_PairFclCollideContacts)->Arg(0)->Arg(1);
+BENCHMARK(BM_PairFclCollideContacts)->Arg(0)->Arg(1)->Arg(2);
 
 }  // namespace
 

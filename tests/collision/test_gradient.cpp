@@ -44,11 +44,11 @@ TEST_CASE("distance gradient matches central finite differences (arm among obsta
       const double err = (g - fd).lpNorm<Eigen::Infinity>();
       const double tol = 2e-3 * std::max(1.0, fd.lpNorm<Eigen::Infinity>());
       const ShapeType ta = shapeOf(c, false), tb = shapeOf(c, true);
-      const bool exact_pair = (ta == ShapeType::Box && tb == ShapeType::Box) ||
-                              (ta == ShapeType::Sphere && tb != ShapeType::Cylinder) ||
-                              (tb == ShapeType::Sphere && ta != ShapeType::Cylinder);
+      // exact narrow phases: everything but cylinder/capsule against cylinder/capsule (see fcl_narrowphase.hpp)
+      const auto round = [](ShapeType t) { return t == ShapeType::Cylinder || t == ShapeType::Capsule; };
+      const bool exact_pair = !(round(ta) && round(tb));
       if (c.distance < 0 && !exact_pair) {
-        // penetration of cylinders / capsules against boxes etc.: depth from a multi-start minimization of the
+        // penetration of cylinders / capsules against each other: depth from a multi-start minimization of the
         // projection overlap, which is piecewise smooth; checked statistically below
         ++generic_pen;
         generic_pen_ok += err < tol;

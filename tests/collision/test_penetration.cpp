@@ -94,9 +94,12 @@ TEST_CASE("penetration depth is sufficient and minimal for random primitive pair
           m.translation() += std::max(depth - 2e-4, 0.0) * u;
           separated += !fclColliding(ga, ta, gb, m);
         }
-        // exact for FCL's dedicated routines (box-box, sphere-sphere/box/capsule); for the other pairs the depth is
-        // a local minimum of the projection overlap: never too small (the line above), rarely too large
-        const bool exact = (kind_a == 0 && kind_b == 0) || (kind_a == 3 && kind_b != 1);
+        // exact: box-box (SAT), sphere with anything (FCL's routines, closed-form sphere-cylinder), capsule-box
+        // (segment-box distance / SAT) and cylinder-box (finite candidates and great circles); for cylinder and
+        // capsule pairs the depth is a local minimum of the projection overlap: never too small (the line above),
+        // rarely too large
+        const auto round = [](int k) { return k == 1 || k == 2; };
+        const bool exact = !(round(kind_a) && round(kind_b));
         if (exact) CHECK(separated == 0);
         minimal += separated == 0;
       }

@@ -126,19 +126,17 @@ struct Support {
     }
   }
   /// h(u) = max over the shape of u.x for a unit u (world).
-  double value(const Eigen::Vector3d& u) const {
-    const Eigen::Vector3d l = R.transpose() * u;
-    double h = u.dot(c);
+  double value(const Eigen::Vector3d& u) const { return u.dot(c) + extent(R.transpose() * u); }
+  /// max over the centred, unrotated shape of l.x for a unit l (shape frame): the support value minus u.c.
+  double extent(const Eigen::Vector3d& l) const {
     switch (type) {
-      case fcl::GEOM_BOX: h += half.x() * std::abs(l.x()) + half.y() * std::abs(l.y()) + half.z() * std::abs(l.z()); break;
-      case fcl::GEOM_SPHERE: h += radius; break;
+      case fcl::GEOM_BOX: return half.x() * std::abs(l.x()) + half.y() * std::abs(l.y()) + half.z() * std::abs(l.z());
+      case fcl::GEOM_SPHERE: return radius;
       case fcl::GEOM_CYLINDER:
-        h += half_length * std::abs(l.z()) + radius * std::sqrt(std::max(0.0, l.x() * l.x() + l.y() * l.y()));
-        break;
-      case fcl::GEOM_CAPSULE: h += half_length * std::abs(l.z()) + radius; break;
-      default: break;
+        return half_length * std::abs(l.z()) + radius * std::sqrt(std::max(0.0, l.x() * l.x() + l.y() * l.y()));
+      case fcl::GEOM_CAPSULE: return half_length * std::abs(l.z()) + radius;
+      default: return 0.0;
     }
-    return h;
   }
   /// A point attaining h(u); where the support set is a face or an edge, the one closest to `hint` (world).
   Eigen::Vector3d point(const Eigen::Vector3d& u, const Eigen::Vector3d& hint) const {
@@ -229,10 +227,11 @@ inline void supportPair(const Support& A, const Support& B, const Eigen::Vector3
 /// iteration to the next (so it does not stall in the creases a box's support function has), the negative
 /// gradient tried first, steps shrinking to 1e-10 rad; then a polish by the fixed point
 /// \f$u \leftarrow (s_A(u) - s_B(-u)) / \|\cdot\|\f$ of the support points, which lands exactly on creases.
-inline double refineDirection(const Support& A, const Support& B, Eigen::Vector3d& u, double step) {
+inline double refineDirection(const Support& A, const Support& B, Eigen::Vector3d& u, double step,
+                              int max_iter = 500) {
   double best = overlap(A, B, u);
   double angle = 0.0;
-  for (int it = 0; it < 500 && step > 1e-10; ++it) {
+  for (int it = 0; it < max_iter && step > 1e-10; ++it) {
     const Eigen::Vector3d e1 = u.unitOrthogonal(), e2 = u.cross(e1);
     const Eigen::Vector3d g = A.point(u, A.c) - B.point(-u, B.c);  // gradient of overlap (where smooth)
     const Eigen::Vector3d gt = g - g.dot(u) * u;
@@ -273,70 +272,6 @@ inline double refineDirection(const Support& A, const Support& B, Eigen::Vector3
   return best;
 }
 
-/// The direction of least overlap (the penetration normal, from A to B): overlap(u) is evaluated on a coarse
-/// grid of 240 directions plus the candidates (MPR's normal n0, face normals, axes, the centre line); the best
-/// ones at least 25 degrees apart (up to four) are refined locally and the best result is kept. overlap(u) has several local minima (a capsule crossing
-/// the edge of a thin plate), hence the multi-start.
-inline Eigen::Vector3d refinePenetration(const Support& A, const Support& B, const Eigen::Vector3d& n0) {
-  std::vector<Eigen::Vector3d> cand{n0};
-  cand.reserve(280);
-  A.axes(cand);
-  B.axes(cand);
-  // edge-edge directions: cross products of the box edges / cylinder and capsule axes of A and B
-  auto edgeDirs = [](const Support& S) {
-    std::vector<Eigen::Vector3d> e;
-    if (S.type == fcl::GEOM_BOX) for (int i = 0; i < 3; ++i) e.push_back(S.R.col(i));
-    if (S.type == fcl::GEOM_CYLINDER || S.type == fcl::GEOM_CAPSULE) e.push_back(S.R.col(2));
-    return e;
-  };
-  for (const auto& ea : edgeDirs(A))
-    for (const auto& eb : edgeDirs(B)) {
-      const Eigen::Vector3d x = ea.cross(eb);
-      if (x.norm() < 1e-9) continue;
-      cand.push_back(x.normalized());
-      cand.push_back(-x.normalized());
-    }
-  if (A.type == fcl::GEOM_BOX && B.type == fcl::GEOM_BOX) {
-    // separating-axis theorem: the minimum overlap of two boxes is attained on one of these 15 axes
-    Eigen::Vector3d u = n0;
-    double best = overlap(A, B, u);
-    for (const auto& v : cand) {
-      const double o = overlap(A, B, v);
-      if (o < best) {
-        best = o;
-        u = v;
-      }
-    }
-    return u;
-  }
-  const Eigen::Vector3d dc = B.c - A.c;
-  if (dc.norm() > 1e-12) cand.push_back(dc.normalized());
-  for (const auto& d : sphereDirections()) cand.push_back(d);
-  // up to four starts: the best directions at least 25 degrees apart (one per basin of overlap(u))
-  std::vector<std::pair<double, int>> order;
-  order.reserve(cand.size());
-  for (int i = 0; i < static_cast<int>(cand.size()); ++i) order.emplace_back(overlap(A, B, cand[i]), i);
-  std::sort(order.begin(), order.end());
-  std::vector<int> starts;
-  for (const auto& oi : order) {
-    bool far = true;
-    for (int s : starts) far = far && cand[s].dot(cand[oi.second]) < 0.94;
-    if (far) starts.push_back(oi.second);
-    if (starts.size() == 8) break;
-  }
-  Eigen::Vector3d u_best = cand[order.front().second];
-  double best = 1e300;
-  for (int s : starts) {
-    Eigen::Vector3d u = cand[s];
-    const double o = refineDirection(A, B, u, 0.1);
-    if (o < best) {
-      best = o;
-      u_best = u;
-    }
-  }
-  return u_best;
-}
-
 /// Closest points between segments [p1, q1] and [p2, q2] (Ericson, Real-Time Collision Detection, 5.1.9).
 inline void closestSegmentPoints(const Eigen::Vector3d& p1, const Eigen::Vector3d& q1, const Eigen::Vector3d& p2,
                                  const Eigen::Vector3d& q2, Eigen::Vector3d& c1, Eigen::Vector3d& c2) {
@@ -368,11 +303,393 @@ inline void closestSegmentPoints(const Eigen::Vector3d& p1, const Eigen::Vector3
   c2 = p2 + t * d2;
 }
 
-/// Penetration from FCL contacts (the deepest contact; the centroid of the contacts sharing the deepest depth
-/// and normal, i.e. a face contact). For primitives the normal is refined to the direction of least overlap
-/// (FCL's dedicated routines are exact already) and the witness points are the support points of A along +n and
-/// of B along -n at the contact's lateral position, so that point_b - point_a = distance * normal.
+/// Closest point parameter of the segment \f$p + t\,d,\ t \in [0, 1]\f$ to the solid box \f$[-h, h]\f$ (all in box
+/// coordinates): the squared distance is convex and piecewise quadratic in t with breakpoints where a coordinate
+/// crosses a slab boundary, so it is minimized exactly piece by piece. Returns the squared distance, t in `t_out`.
+inline double segmentBoxClosest(const Eigen::Vector3d& p, const Eigen::Vector3d& d, const Eigen::Vector3d& h,
+                                double& t_out) {
+  auto sq = [&](double t) {
+    double s = 0.0;
+    for (int i = 0; i < 3; ++i) {
+      const double x = p[i] + t * d[i];
+      const double e = x > h[i] ? x - h[i] : (x < -h[i] ? x + h[i] : 0.0);
+      s += e * e;
+    }
+    return s;
+  };
+  double ts[8];
+  int n = 0;
+  ts[n++] = 0.0;
+  ts[n++] = 1.0;
+  for (int i = 0; i < 3; ++i)
+    if (std::abs(d[i]) > 1e-300)
+      for (double b : {h[i], -h[i]}) {
+        const double t = (b - p[i]) / d[i];
+        if (t > 0.0 && t < 1.0) ts[n++] = t;
+      }
+  for (int i = 1; i < n; ++i)  // insertion sort of at most 8 breakpoints
+    for (int j = i; j > 0 && ts[j - 1] > ts[j]; --j) std::swap(ts[j - 1], ts[j]);
+  double best = sq(0.0);
+  t_out = 0.0;
+  auto tryT = [&](double t) {
+    const double v = sq(t);
+    if (v < best) {
+      best = v;
+      t_out = t;
+    }
+  };
+  tryT(1.0);
+  for (int k = 0; k + 1 < n; ++k) {
+    const double a = ts[k], b = ts[k + 1];
+    tryT(a);
+    if (b - a <= 0.0) continue;
+    const double mid = 0.5 * (a + b);
+    double A = 0.0, B = 0.0;  // active quadratic: sum (p_i - bound_i + t d_i)^2
+    for (int i = 0; i < 3; ++i) {
+      const double x = p[i] + mid * d[i];
+      const double bound = x > h[i] ? h[i] : (x < -h[i] ? -h[i] : std::numeric_limits<double>::quiet_NaN());
+      if (std::isnan(bound)) continue;
+      A += d[i] * d[i];
+      B += d[i] * (p[i] - bound);
+    }
+    if (A > 0.0) tryT(std::clamp(-B / A, a, b));
+  }
+  return best;
+}
+
+/// Whether a Support pair is (box, cylinder/capsule) in some order; `box` / `round` get the roles.
+inline bool boxWith(const Support& A, const Support& B, fcl::NODE_TYPE other, const Support*& box,
+                    const Support*& round) {
+  if (A.type == fcl::GEOM_BOX && B.type == other) {
+    box = &A;
+    round = &B;
+    return true;
+  }
+  if (B.type == fcl::GEOM_BOX && A.type == other) {
+    box = &B;
+    round = &A;
+    return true;
+  }
+  return false;
+}
+
+/// Fill `out` from a penetration normal n (A to B): depth = overlap(n) >= 0, witness points the closest pair of
+/// the support sets of A along +n and of B along -n (from `hint`), projected so that p_B - p_A = d n.
+inline void fillFromNormal(const Support& A, const Support& B, const Eigen::Vector3d& n, const Eigen::Vector3d& hint,
+                           PairDistance& out) {
+  const double sa = A.value(n), sb = -B.value(-n);
+  out.normal = n;
+  out.distance = -std::max(sa - sb, 0.0);
+  Eigen::Vector3d pa, pb;
+  supportPair(A, B, n, hint, pa, pb);
+  const Eigen::Vector3d mid = 0.5 * (pa + pb);
+  out.point_a = mid + (sa - n.dot(mid)) * n;
+  out.point_b = mid + (sb - n.dot(mid)) * n;
+  out.valid = true;
+}
+
+/// Index of the least overlap among `cand` (unit directions); its value in `best`.
+inline int bestCandidate(const Support& A, const Support& B, const std::vector<Eigen::Vector3d>& cand, double& best) {
+  int k = 0;
+  best = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < static_cast<int>(cand.size()); ++i) {
+    const double o = overlap(A, B, cand[i]);
+    if (o < best) {
+      best = o;
+      k = i;
+    }
+  }
+  return k;
+}
+
+/// Minimum of overlap(u) over the great circle \f$u(\theta) = \cos\theta\, e_1 + \sin\theta\, e_2\f$ (e1, e2
+/// orthonormal): 48 samples, then golden-section search (32 steps, to ~1e-7 rad) around the two best local minima
+/// of the samples. Returns the minimum; the minimizer in `u`.
+inline double minimizeOnCircle(const Support& A, const Support& B, const Eigen::Vector3d& e1, const Eigen::Vector3d& e2,
+                               Eigen::Vector3d& u) {
+  constexpr int N = 48;
+  constexpr double step = 2.0 * 3.14159265358979323846 / N;
+  static const std::vector<std::pair<double, double>> cs = [] {
+    std::vector<std::pair<double, double>> v;
+    for (int i = 0; i < N; ++i) v.emplace_back(std::cos(i * step), std::sin(i * step));
+    return v;
+  }();
+  // overlap(u) = u.(cA - cB) + extA(RA^T u) + extB(-RB^T u), linear in (cos, sin) inside the extents
+  const Eigen::Vector3d dc = A.c - B.c;
+  const double c1 = e1.dot(dc), c2 = e2.dot(dc);
+  const Eigen::Vector3d a1 = A.R.transpose() * e1, a2 = A.R.transpose() * e2;
+  const Eigen::Vector3d b1 = -(B.R.transpose() * e1), b2 = -(B.R.transpose() * e2);
+  auto ov = [&](double co, double si) {
+    return co * c1 + si * c2 + A.extent(co * a1 + si * a2) + B.extent(co * b1 + si * b2);
+  };
+  auto ovAt = [&](double t) { return ov(std::cos(t), std::sin(t)); };
+  double f[N];
+  for (int i = 0; i < N; ++i) f[i] = ov(cs[i].first, cs[i].second);
+  int m1 = -1, m2 = -1;  // the two best sampled local minima
+  for (int i = 0; i < N; ++i) {
+    const double l = f[(i + N - 1) % N], r = f[(i + 1) % N];
+    if (!(f[i] <= l && f[i] <= r)) continue;
+    if (m1 < 0 || f[i] < f[m1]) {
+      m2 = m1;
+      m1 = i;
+    } else if (m2 < 0 || f[i] < f[m2]) {
+      m2 = i;
+    }
+  }
+  if (m1 < 0) m1 = 0;
+  double best = f[m1], t_best = m1 * step;
+  for (int m : {m1, m2}) {
+    if (m < 0) continue;
+    double a = (m - 1) * step, b = (m + 1) * step;
+    const double g = 0.61803398874989485;
+    double x1 = b - g * (b - a), x2 = a + g * (b - a);
+    double f1 = ovAt(x1), f2 = ovAt(x2);
+    for (int it = 0; it < 32; ++it) {
+      if (f1 < f2) {
+        b = x2;
+        x2 = x1;
+        f2 = f1;
+        x1 = b - g * (b - a);
+        f1 = ovAt(x1);
+      } else {
+        a = x1;
+        x1 = x2;
+        f1 = f2;
+        x2 = a + g * (b - a);
+        f2 = ovAt(x2);
+      }
+    }
+    const double x = f1 < f2 ? x1 : x2, fx = std::min(f1, f2);
+    if (fx < best) {
+      best = fx;
+      t_best = x;
+    }
+  }
+  u = std::cos(t_best) * e1 + std::sin(t_best) * e2;
+  return overlap(A, B, u);
+}
+
+/// Candidate normals for a pair: n0 (may be zero: skipped), ± face normals and axes, ± cross products of box
+/// edges / cylinder and capsule axes of A with those of B.
+inline void discreteCandidates(const Support& A, const Support& B, const Eigen::Vector3d& n0,
+                               std::vector<Eigen::Vector3d>& cand) {
+  if (n0.norm() > 0.5) cand.push_back(n0);
+  A.axes(cand);
+  B.axes(cand);
+  auto edgeDirs = [](const Support& S, Eigen::Vector3d* e) {
+    if (S.type == fcl::GEOM_BOX) {
+      for (int i = 0; i < 3; ++i) e[i] = S.R.col(i);
+      return 3;
+    }
+    if (S.type == fcl::GEOM_CYLINDER || S.type == fcl::GEOM_CAPSULE) {
+      e[0] = S.R.col(2);
+      return 1;
+    }
+    return 0;
+  };
+  Eigen::Vector3d ea[3], eb[3];
+  const int na = edgeDirs(A, ea), nb = edgeDirs(B, eb);
+  for (int i = 0; i < na; ++i)
+    for (int j = 0; j < nb; ++j) {
+      const Eigen::Vector3d x = ea[i].cross(eb[j]);
+      if (x.norm() < 1e-9) continue;
+      cand.push_back(x.normalized());
+      cand.push_back(-x.normalized());
+    }
+}
+
+/// Exact signed distance between a capsule and a box (either order), separated or penetrating.
+///
+/// A capsule is its axis segment dilated by its radius r, so its signed distance to the box is that of the
+/// segment minus r. While the segment stays outside the box (penetration depth < r, the usual case) this is the
+/// segment–box distance (segmentBoxClosest()) minus r. Once the segment touches or enters the box, the depth is
+/// r plus the segment–box penetration depth, which the separating-axis theorem gives exactly over the face
+/// normals of their Minkowski difference (a zonotope generated by the three box edges and the segment): the three
+/// box face normals and the segment direction crossed with the three box edges. Both branches meet at depth r
+/// (continuous), witness points satisfy \f$p_B - p_A = d\,n\f$.
+inline void capsuleBoxDistance(const Support& A, const Support& B, const Support& box, const Support& cap,
+                               PairDistance& out) {
+  const Eigen::Vector3d axis = cap.R.col(2);
+  const Eigen::Vector3d p0 = box.R.transpose() * (cap.c - cap.half_length * axis - box.c);
+  const Eigen::Vector3d d = box.R.transpose() * (2.0 * cap.half_length * axis);
+  double t = 0.0;
+  const double dist = std::sqrt(segmentBoxClosest(p0, d, box.half, t));
+  if (dist > 1e-9) {
+    const Eigen::Vector3d q = p0 + t * d, b = q.cwiseMax(-box.half).cwiseMin(box.half);
+    const Eigen::Vector3d nb = box.R * ((q - b) / dist);  // from the box to the capsule
+    const Eigen::Vector3d pbox = box.c + box.R * b, pcap = box.c + box.R * q - cap.radius * nb;
+    const bool cap_is_a = &cap == &A;
+    out.distance = dist - cap.radius;
+    out.normal = cap_is_a ? Eigen::Vector3d(-nb) : nb;
+    out.point_a = cap_is_a ? pcap : pbox;
+    out.point_b = cap_is_a ? pbox : pcap;
+    out.valid = true;
+    return;
+  }
+  std::vector<Eigen::Vector3d> cand;
+  cand.reserve(16);
+  discreteCandidates(A, B, Eigen::Vector3d::Zero(), cand);
+  double best = 0.0;
+  const int k = bestCandidate(A, B, cand, best);
+  fillFromNormal(A, B, cand[k], 0.5 * (A.c + B.c), out);
+}
+
+/// Penetration normal between a cylinder and a box (either order) whose overlap is positive.
+///
+/// The minimum of overlap(u) (the depth) is attained where the deepest point of the Minkowski difference has a
+/// unique normal, which rules out the cylinder-rim-point / box-vertex combination; every other combination of
+/// support features has its normal either in a finite set (box face normals, cylinder axis, axis × box edges) or
+/// on a great circle (perpendicular to the cylinder axis: the cylinder's side; perpendicular to a box edge: a box
+/// edge). So the global minimum is the least of the finite candidates and of the minima of overlap on those four
+/// great circles (each found by sampling plus golden-section search, minimizeOnCircle()). Any direction's overlap
+/// separates the pair, so the result is never too small; it is the exact depth unless a circle's minimum is
+/// missed by its 48-sample grid (two minima within 7.5 degrees).
+inline Eigen::Vector3d cylinderBoxNormal(const Support& A, const Support& B, const Support& box, const Support& cyl,
+                                         const Eigen::Vector3d& n0) {
+  std::vector<Eigen::Vector3d> cand;
+  cand.reserve(24);
+  discreteCandidates(A, B, n0, cand);
+  const Eigen::Vector3d dc = B.c - A.c;
+  if (dc.norm() > 1e-12) cand.push_back(dc.normalized());
+  double best = 0.0;
+  Eigen::Vector3d u = cand[bestCandidate(A, B, cand, best)];
+  auto circle = [&](const Eigen::Vector3d& normal) {
+    const Eigen::Vector3d e1 = normal.unitOrthogonal(), e2 = normal.cross(e1);
+    Eigen::Vector3d v;
+    const double o = minimizeOnCircle(A, B, e1, e2, v);
+    if (o < best) {
+      best = o;
+      u = v;
+    }
+  };
+  circle(cyl.R.col(2));
+  for (int i = 0; i < 3; ++i) circle(box.R.col(i));
+  return u;
+}
+
+/// The direction of least overlap (the penetration normal, from A to B) for the pairs without a closed form.
+///
+/// Box–box: the separating-axis minimum over the 15 axes (exact). Others (cylinder–cylinder, cylinder–capsule):
+/// the least of the finite candidates (n0 = MPR's normal, face normals, axes, cross products of axes/edges, the
+/// centre line), of the minima of overlap on the great circles perpendicular to each axis / box edge (where the
+/// side of a cylinder or capsule, or a box edge, is a support feature; minimizeOnCircle()) and of a 240-direction
+/// grid; the best three at least 25 degrees apart are refined by a short pattern search (40 steps) and the best
+/// result is kept. Any direction's overlap separates the pair, so the depth is never too small; rim–rim contacts
+/// of two cylinders (a curved patch off those circles) rely on the local search and may be slightly too large.
+inline Eigen::Vector3d refinePenetration(const Support& A, const Support& B, const Eigen::Vector3d& n0) {
+  std::vector<Eigen::Vector3d> cand;
+  cand.reserve(280);
+  discreteCandidates(A, B, n0, cand);
+  double best = 0.0;
+  if (A.type == fcl::GEOM_BOX && B.type == fcl::GEOM_BOX) return cand[bestCandidate(A, B, cand, best)];
+  const Eigen::Vector3d dc = B.c - A.c;
+  if (dc.norm() > 1e-12) cand.push_back(dc.normalized());
+  for (const Support* S : {&A, &B}) {
+    const int ne = S->type == fcl::GEOM_BOX ? 3 : (S->type == fcl::GEOM_CYLINDER || S->type == fcl::GEOM_CAPSULE);
+    for (int i = 0; i < ne; ++i) {
+      const Eigen::Vector3d axis = S->R.col(S->type == fcl::GEOM_BOX ? i : 2);
+      const Eigen::Vector3d e1 = axis.unitOrthogonal(), e2 = axis.cross(e1);
+      Eigen::Vector3d v;
+      minimizeOnCircle(A, B, e1, e2, v);
+      cand.push_back(v);
+    }
+  }
+  for (const auto& d : sphereDirections()) cand.push_back(d);
+  std::vector<std::pair<double, int>> order;
+  order.reserve(cand.size());
+  for (int i = 0; i < static_cast<int>(cand.size()); ++i) order.emplace_back(overlap(A, B, cand[i]), i);
+  std::sort(order.begin(), order.end());
+  std::vector<int> starts;
+  for (const auto& oi : order) {
+    bool far = true;
+    for (int s : starts) far = far && cand[s].dot(cand[oi.second]) < 0.94;
+    if (far) starts.push_back(oi.second);
+    if (starts.size() == 3) break;
+  }
+  Eigen::Vector3d u_best = cand[order.front().second];
+  best = order.front().first;
+  for (int s : starts) {
+    Eigen::Vector3d u = cand[s];
+    const double o = refineDirection(A, B, u, 0.05, 40);
+    if (o < best) {
+      best = o;
+      u_best = u;
+    }
+  }
+  return u_best;
+}
+
+/// Exact signed distance between a sphere and a cylinder (either order), separated or penetrating: the signed
+/// distance of the sphere's centre to the solid cylinder (a rectangle in the (radial, axial) half-plane) minus the
+/// sphere's radius.
+inline void sphereCylinderDistance(const Support& A, const Support& B, const Support& sph, const Support& cyl,
+                                   PairDistance& out) {
+  const Eigen::Vector3d l = cyl.R.transpose() * (sph.c - cyl.c);
+  const double rho = std::hypot(l.x(), l.y()), h = cyl.half_length, r = cyl.radius;
+  const Eigen::Vector3d er = rho > 1e-12 ? Eigen::Vector3d(l.x() / rho, l.y() / rho, 0.0) : Eigen::Vector3d::UnitX();
+  const double dr = rho - r, dz = std::abs(l.z()) - h, sz = l.z() >= 0.0 ? 1.0 : -1.0;
+  double sd = 0.0;
+  Eigen::Vector3d nl, bl;  // outward normal and nearest boundary point, cylinder frame
+  if (dr > 0.0 || dz > 0.0) {
+    bl = std::min(rho, r) * er;
+    bl.z() = std::clamp(l.z(), -h, h);
+    const Eigen::Vector3d v = l - bl;
+    sd = v.norm();
+    nl = sd > 1e-300 ? Eigen::Vector3d(v / sd) : (dr > dz ? er : Eigen::Vector3d(0, 0, sz));
+  } else if (dr > dz) {
+    sd = dr;
+    nl = er;
+    bl = l - sd * nl;
+  } else {
+    sd = dz;
+    nl = Eigen::Vector3d(0, 0, sz);
+    bl = l - sd * nl;
+  }
+  const Eigen::Vector3d n = cyl.R * nl, pcyl = cyl.c + cyl.R * bl, psph = sph.c - sph.radius * n;
+  const bool sph_is_a = &sph == &A;
+  out.distance = sd - sph.radius;
+  out.normal = sph_is_a ? Eigen::Vector3d(-n) : n;
+  out.point_a = sph_is_a ? psph : pcyl;
+  out.point_b = sph_is_a ? pcyl : psph;
+  out.valid = true;
+  (void)B;
+}
+
+/// Penetration of two overlapping objects (GJK found no positive distance).
+///
+/// Fast paths without fcl::collide: cylinder–box (cylinderBoxNormal()) and capsule–capsule (axis segments minus
+/// the radii, exact while the axes do not cross). Otherwise fcl::collide gives the deepest contact (the centroid
+/// of the contacts sharing the deepest depth and normal, i.e. a face contact) and a first normal; for primitives
+/// the normal is refined to the direction of least overlap (FCL's dedicated sphere routines are exact already; the
+/// remaining pairs get refinePenetration()) and the witness points are the support points of A along +n and of B
+/// along -n at the contact's lateral position, so that point_b - point_a = distance * normal.
 inline bool penetrationByContacts(const fcl::CollisionObjectd& a, const fcl::CollisionObjectd& b, PairDistance& out) {
+  Support A, B;
+  const bool prim = A.init(a) && B.init(b);
+  if (prim) {
+    const Support *box = nullptr, *cyl = nullptr;
+    if (boxWith(A, B, fcl::GEOM_CYLINDER, box, cyl)) {
+      fillFromNormal(A, B, cylinderBoxNormal(A, B, *box, *cyl, Eigen::Vector3d::Zero()), 0.5 * (A.c + B.c), out);
+      return true;
+    }
+    if (A.type == fcl::GEOM_CAPSULE && B.type == fcl::GEOM_CAPSULE) {
+      // exact: distance between the axis segments minus the radii
+      const Eigen::Vector3d p1 = A.c - A.half_length * A.R.col(2), q1 = A.c + A.half_length * A.R.col(2);
+      const Eigen::Vector3d p2 = B.c - B.half_length * B.R.col(2), q2 = B.c + B.half_length * B.R.col(2);
+      Eigen::Vector3d c1, c2;
+      closestSegmentPoints(p1, q1, p2, q2, c1, c2);
+      const Eigen::Vector3d v = c2 - c1;
+      if (v.norm() > 1e-9) {
+        const Eigen::Vector3d nn = v.normalized();
+        out.normal = nn;
+        out.distance = v.norm() - A.radius - B.radius;
+        out.point_a = c1 + A.radius * nn;
+        out.point_b = out.point_a + out.distance * nn;
+        out.valid = true;
+        return true;
+      }
+    }
+  }
   fcl::CollisionRequestd req(8, true);
   req.gjk_solver_type = fcl::GST_LIBCCD;
   fcl::CollisionResultd res;
@@ -403,37 +720,11 @@ inline bool penetrationByContacts(const fcl::CollisionObjectd& a, const fcl::Col
   }
   pos /= count;
   out.valid = true;
-  Support A, B;
-  if (A.init(a) && B.init(b) && A.type == fcl::GEOM_CAPSULE && B.type == fcl::GEOM_CAPSULE) {
-    // exact: distance between the axis segments minus the radii
-    const Eigen::Vector3d p1 = A.c - A.half_length * A.R.col(2), q1 = A.c + A.half_length * A.R.col(2);
-    const Eigen::Vector3d p2 = B.c - B.half_length * B.R.col(2), q2 = B.c + B.half_length * B.R.col(2);
-    Eigen::Vector3d c1, c2;
-    closestSegmentPoints(p1, q1, p2, q2, c1, c2);
-    const Eigen::Vector3d v = c2 - c1;
-    if (v.norm() > 1e-9) {
-      const Eigen::Vector3d nn = v.normalized();
-      out.normal = nn;
-      out.distance = v.norm() - A.radius - B.radius;
-      out.point_a = c1 + A.radius * nn;
-      out.point_b = out.point_a + out.distance * nn;
-      return true;
-    }
-  }
-  if (A.init(a) && B.init(b)) {
-    const bool exact = exactContacts(*a.collisionGeometry(), *b.collisionGeometry());
-    if (!exact) n = refinePenetration(A, B, n);
-    const double sa = A.value(n), sb = -B.value(-n);
-    depth = std::max(sa - sb, 0.0);
-    out.normal = n;
-    out.distance = -depth;
+  if (prim) {
     // Support points of A along +n and of B along -n; where a support set is a face or an edge, the closest pair
     // between the two support sets (so a vertex-face contact gets the vertex, an edge-edge contact the crossing).
-    Eigen::Vector3d pa, pb;
-    supportPair(A, B, n, pos, pa, pb);
-    const Eigen::Vector3d mid = 0.5 * (pa + pb);
-    out.point_a = mid + (sa - n.dot(mid)) * n;
-    out.point_b = mid + (sb - n.dot(mid)) * n;
+    if (!exactContacts(*a.collisionGeometry(), *b.collisionGeometry())) n = refinePenetration(A, B, n);
+    fillFromNormal(A, B, n, pos, out);
     return true;
   }
   depth = std::max(depth, 0.0);
@@ -449,6 +740,25 @@ inline bool penetrationByContacts(const fcl::CollisionObjectd& a, const fcl::Col
 /// configurations. Separated pairs: GJK distance and closest points; penetrating pairs: penetrationByContacts().
 inline PairDistance pairDistance(const fcl::CollisionObjectd& a, const fcl::CollisionObjectd& b) {
   PairDistance out;
+  {
+    // closed-form pairs, separated or penetrating: capsule–box, sphere–cylinder
+    Support A, B;
+    const Support *box = nullptr, *other = nullptr;
+    if (A.init(a) && B.init(b)) {
+      if (boxWith(A, B, fcl::GEOM_CAPSULE, box, other)) {
+        capsuleBoxDistance(A, B, *box, *other, out);
+        return out;
+      }
+      if (A.type == fcl::GEOM_SPHERE && B.type == fcl::GEOM_CYLINDER) {
+        sphereCylinderDistance(A, B, A, B, out);
+        return out;
+      }
+      if (B.type == fcl::GEOM_SPHERE && A.type == fcl::GEOM_CYLINDER) {
+        sphereCylinderDistance(A, B, B, A, out);
+        return out;
+      }
+    }
+  }
   fcl::DistanceRequestd req(true, false, 0.0, 0.0, 1e-9, fcl::GST_LIBCCD);
   fcl::DistanceResultd res;
   bool ok = true;
