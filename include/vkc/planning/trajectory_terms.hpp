@@ -616,9 +616,14 @@ class CollisionTerm : public NonlinearTerm {
   /// @brief The contacts within \f$d_{safe}\f$ + buffer at X.
   /// @param X the flattened trajectory.
   /// @return the contacts.
+  /// The last query is cached: SCO evaluates a trial point and, once it is accepted, linearizes at the same point.
   std::vector<TrajectoryContact> findContacts(const Eigen::VectorXd& X) const {
     layout_.checkVector(X, name_);
-    return source_(model_, unflatten(X, layout_), safety_ + buffer_);
+    if (cache_valid_ && cache_x_.size() == X.size() && cache_x_ == X) return cache_contacts_;
+    cache_contacts_ = source_(model_, unflatten(X, layout_), safety_ + buffer_);
+    cache_x_ = X;
+    cache_valid_ = true;
+    return cache_contacts_;
   }
   /// @brief The safety distance.
   /// @return \f$d_{safe}\f$.
@@ -632,6 +637,9 @@ class CollisionTerm : public NonlinearTerm {
   double safety_, buffer_;
   std::string name_ = "collision";
   Eigen::Matrix<double, 3, Eigen::Dynamic> Ja_, Jb_;
+  mutable bool cache_valid_ = false;
+  mutable Eigen::VectorXd cache_x_;
+  mutable std::vector<TrajectoryContact> cache_contacts_;
 };
 
 }  // namespace vkc
