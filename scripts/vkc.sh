@@ -83,7 +83,7 @@ case "$mode" in
     if [ $sanitize -eq 1 ]; then
       build="$here/build/sanitize"
       mkdir -p "$build"
-      step "configure (ASan + UBSan)" configure "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DVKC_SANITIZE=ON \
+      step "configure (ASan + UBSan)" configure "$build" -DCMAKE_BUILD_TYPE=Sanitize -DCMAKE_CXX_FLAGS_SANITIZE="-O1" -DVKC_SANITIZE=ON \
         -DVKC_BUILD_TUTORIALS=OFF -DVKC_BUILD_BENCHMARKS=OFF -DVKC_BUILD_DOCS=OFF
       step "build the tests (ASan + UBSan)" cmake --build "$build" -j "$jobs"
       step "run the tests (ASan + UBSan)" env ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
