@@ -268,7 +268,7 @@ struct Pair {
   std::shared_ptr<fcl::CollisionGeometryd> a, b;
   fcl::Transform3d ta, tb;
 };
-const char* const kPairNames[] = {"box-box", "cylinder-box", "capsule-box"};
+const char* const kPairNames[] = {"box-box", "cylinder-box", "capsule-box", "cylinder-cylinder"};
 Pair makePair(int kind, bool penetrating) {
   Pair p;
   p.b = std::make_shared<fcl::Boxd>(1.0, 1.0, 1.0);
@@ -277,7 +277,9 @@ Pair makePair(int kind, bool penetrating) {
   p.ta.linear() = Eigen::AngleAxisd(0.3, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
   if (kind == 0) p.a = std::make_shared<fcl::Boxd>(0.4, 0.3, 0.5);
   else if (kind == 1) p.a = std::make_shared<fcl::Cylinderd>(0.15, 0.5);
-  else p.a = std::make_shared<fcl::Capsuled>(0.15, 0.5);
+  else if (kind == 2) p.a = std::make_shared<fcl::Capsuled>(0.15, 0.5);
+  else p.a = std::make_shared<fcl::Cylinderd>(0.15, 0.5);
+  if (kind == 3) p.b = std::make_shared<fcl::Cylinderd>(0.5, 1.0);  // the generic (no closed form) path
   p.ta.translation() << (penetrating ? 0.65 : 0.85), 0.1, 0.05;
   return p;
 }
@@ -293,7 +295,7 @@ void BM_PairVkc(benchmark::State& state) {
   }
   state.SetLabel(std::string(kPairNames[state.range(0)]) + (state.range(1) ? " penetrating" : " separated"));
 }
-BENCHMARK(BM_PairVkc)->Args({0, 0})->Args({0, 1})->Args({1, 0})->Args({1, 1})->Args({2, 0})->Args({2, 1});
+BENCHMARK(BM_PairVkc)->Args({0, 0})->Args({0, 1})->Args({1, 0})->Args({1, 1})->Args({2, 0})->Args({2, 1})->Args({3, 0})->Args({3, 1});
 
 void BM_PairFclSignedDistance(benchmark::State& state) {
   const Pair p = makePair(static_cast<int>(state.range(0)), state.range(1) != 0);
@@ -308,7 +310,7 @@ void BM_PairFclSignedDistance(benchmark::State& state) {
   }
   state.SetLabel(std::string(kPairNames[state.range(0)]) + (state.range(1) ? " penetrating" : " separated"));
 }
-BENCHMARK(BM_PairFclSignedDistance)->Args({0, 0})->Args({0, 1})->Args({1, 0})->Args({1, 1})->Args({2, 0})->Args({2, 1});
+BENCHMARK(BM_PairFclSignedDistance)->Args({0, 0})->Args({0, 1})->Args({1, 0})->Args({1, 1})->Args({2, 0})->Args({2, 1})->Args({3, 0})->Args({3, 1});
 
 void BM_PairFclCollideContacts(benchmark::State& state) {
   const Pair p = makePair(static_cast<int>(state.range(0)), true);
@@ -325,7 +327,7 @@ void BM_PairFclCollideContacts(benchmark::State& state) {
   state.counters["depth"] = depth;
   state.SetLabel(std::string(kPairNames[state.range(0)]) + " penetrating");
 }
-BENCHMARK(BM_PairFclCollideContacts)->Arg(0)->Arg(1)->Arg(2);
+BENCHMARK(BM_PairFclCollideContacts)->Arg(0)->Arg(1)->Arg(2)->Arg(3);
 
 }  // namespace
 

@@ -68,16 +68,22 @@ struct StaticObstacle {
 ///
 /// Narrow phase (FCL 0.7, GST_LIBCCD; GST_INDEP is never used, its box–box signed distance asserts):
 /// - separated pairs: fcl::distance without signed distance (GJK, or FCL's exact sphere routines), closest points;
-/// - penetrating pairs: fcl::collide tells that they penetrate and gives a first normal; FCL's dedicated sphere
-///   routines (sphere–sphere/box/capsule) are exact as they are; capsule–capsule is computed exactly from the
-///   axis segments; box–box takes the separating-axis minimum over its 15 axes (FCL's box-box depth is too large
-///   for some edge–edge contacts); the other primitive pairs (cylinders, capsules against boxes, ...) minimize the
-///   projection overlap of the two analytic support functions over directions (multi-start: a 240-direction grid,
-///   face normals, axes, edge cross products, MPR's normal; then a local search). That overlap separates the pair
-///   along its direction, so the reported depth is never too small; in the tests it is the exact minimum in more
-///   than 90 % of random pairs. Witness points are the closest pair of the two support sets along ±n, so
-///   \f$p_B - p_A = d\,n\f$ also when penetrating. FCL's own signed distance (libccd EPA) is never called: in
-///   the Debian build of FCL 0.7 it fails an assertion (abort) on some configurations, and throws on others.
+/// - closed forms, separated or penetrating, without FCL: capsule–box (the signed distance of the axis segment to
+///   the box minus the radius: exact segment–box closest points while the axis is outside the box, the
+///   separating-axis minimum over the box faces and segment × box edges once it enters) and sphere–cylinder
+///   (signed distance of the centre to the solid cylinder minus the radius);
+/// - penetrating pairs (GJK found no positive distance): FCL's dedicated sphere routines (sphere–sphere/box/capsule)
+///   are exact as they are; capsule–capsule is computed exactly from the axis segments; box–box takes the
+///   separating-axis minimum over its 15 axes (FCL's box-box depth is too large for some edge–edge contacts);
+///   cylinder–box minimizes the projection overlap of the two analytic support functions over the directions
+///   where the minimum can lie (box face normals, cylinder axis, axis × box edges, and the great circles
+///   perpendicular to the axis and to each box edge): exact up to the 1-D search on those circles; the remaining
+///   pairs (cylinder/capsule against cylinder/capsule with crossing axes) minimize that overlap from candidates,
+///   those great circles and a 240-direction grid with a short local search. Any direction's overlap separates
+///   the pair along it, so the reported depth is never too small. Witness points are the closest pair of the two
+///   support sets along ±n, so \f$p_B - p_A = d\,n\f$ also when penetrating. FCL's own signed distance (libccd
+///   EPA) is never called: in the Debian build of FCL 0.7 it fails an assertion (abort) on some configurations,
+///   and throws on others.
 /// - meshes: the penetration depth is that of FCL's triangle contacts (a mesh is a surface there: a primitive
 ///   entirely inside a closed mesh is not seen as penetrating).
 class CollisionScene {

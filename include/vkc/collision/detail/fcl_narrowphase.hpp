@@ -77,9 +77,10 @@ inline double boundingRadius(const Shape& s) {
 }
 
 /// Whether FCL 0.7 has an exact dedicated intersection routine (with contacts) for the pair: sphere–sphere,
-/// sphere–box, sphere–capsule. The other pairs get their normal from refinePenetration(): box–box by the
-/// separating-axis theorem over its 15 axes (FCL's box-box depth is too large for some edge-edge contacts), the
-/// others (libccd's MPR is approximate) by a multi-start minimization of the projection overlap.
+/// sphere–box, sphere–capsule. Capsule–box, sphere–cylinder (pairDistance()), cylinder–box and capsule–capsule
+/// (penetrationByContacts()) have their own exact paths; the other pairs get their normal from
+/// refinePenetration(): box–box by the separating-axis theorem over its 15 axes (FCL's box-box depth is too large
+/// for some edge-edge contacts), the others (libccd's MPR is approximate) by a minimization of the overlap.
 inline bool exactContacts(const fcl::CollisionGeometryd& a, const fcl::CollisionGeometryd& b) {
   const fcl::NODE_TYPE ta = a.getNodeType(), tb = b.getNodeType();
   auto sphereWith = [](fcl::NODE_TYPE s, fcl::NODE_TYPE o) {
@@ -210,10 +211,10 @@ inline const std::vector<Eigen::Vector3d>& sphereDirections() {
 /// Closest pair between the support sets of A along u and of B along -u (faces, edges or points), by alternating
 /// projections from a hint: the touching features' contact point, needed for the rotational part of the gradient.
 inline void supportPair(const Support& A, const Support& B, const Eigen::Vector3d& u, const Eigen::Vector3d& hint,
-                        Eigen::Vector3d& pa, Eigen::Vector3d& pb) {
+                        Eigen::Vector3d& pa, Eigen::Vector3d& pb, int max_iter = 200) {
   pb = B.point(-u, hint);
   pa = A.point(u, pb);
-  for (int it = 0; it < 200; ++it) {
+  for (int it = 0; it < max_iter; ++it) {
     const Eigen::Vector3d nb = B.point(-u, pa);
     const Eigen::Vector3d na = A.point(u, nb);
     const double change = (na - pa).squaredNorm() + (nb - pb).squaredNorm();
@@ -228,7 +229,7 @@ inline void supportPair(const Support& A, const Support& B, const Eigen::Vector3
 /// gradient tried first, steps shrinking to 1e-10 rad; then a polish by the fixed point
 /// \f$u \leftarrow (s_A(u) - s_B(-u)) / \|\cdot\|\f$ of the support points, which lands exactly on creases.
 inline double refineDirection(const Support& A, const Support& B, Eigen::Vector3d& u, double step,
-                              int max_iter = 500) {
+                              int max_iter = 500, int polish_iter = 30, int polish_pair_iter = 200) {
   double best = overlap(A, B, u);
   double angle = 0.0;
   for (int it = 0; it < max_iter && step > 1e-10; ++it) {
@@ -237,14 +238,20 @@ inline double refineDirection(const Support& A, const Support& B, Eigen::Vector3
     const Eigen::Vector3d gt = g - g.dot(u) * u;
     const double gn = gt.norm();
     bool improved = false;
+    double ca = std::cos(angle), sa = std::sin(angle);  // pattern direction k: angle + k pi/4, by rotation
+    constexpr double r45 = 0.70710678118654752;
     for (int k = -1; k < 8 && !improved; ++k) {
       Eigen::Vector3d d;
       if (k < 0) {
         if (gn <= 1e-12) continue;
         d = -gt / gn;
       } else {
-        const double a = angle + k * 0.78539816339744831;
-        d = std::cos(a) * e1 + std::sin(a) * e2;
+        if (k > 0) {
+          const double c2 = r45 * (ca - sa), s2 = r45 * (sa + ca);
+          ca = c2;
+          sa = s2;
+        }
+        d = ca * e1 + sa * e2;
       }
       const Eigen::Vector3d v = (u + step * d).normalized();
       const double o = overlap(A, B, v);
@@ -258,8 +265,8 @@ inline double refineDirection(const Support& A, const Support& B, Eigen::Vector3
     step = improved ? step * 1.5 : step * 0.5;
   }
   Eigen::Vector3d pa, pb;
-  for (int it = 0; it < 30; ++it) {
-    supportPair(A, B, u, it == 0 ? A.c : pb, pa, pb);
+  for (int it = 0; it < polish_iter; ++it) {
+    supportPair(A, B, u, it == 0 ? A.c : pb, pa, pb, polish_pair_iter);
     Eigen::Vector3d v = pa - pb;
     const double len = v.norm();
     if (len < 1e-12) break;
@@ -573,8 +580,8 @@ inline Eigen::Vector3d cylinderBoxNormal(const Support& A, const Support& B, con
 /// the least of the finite candidates (n0 = MPR's normal, face normals, axes, cross products of axes/edges, the
 /// centre line), of the minima of overlap on the great circles perpendicular to each axis / box edge (where the
 /// side of a cylinder or capsule, or a box edge, is a support feature; minimizeOnCircle()) and of a 240-direction
-/// grid; the best three at least 25 degrees apart are refined by a short pattern search (40 steps) and the best
-/// result is kept. Any direction's overlap separates the pair, so the depth is never too small; rim–rim contacts
+/// grid; the best two at least 25 degrees apart are refined by a short pattern search (30 steps, 10 polish
+/// steps) and the best result is kept. Any direction's overlap separates the pair, so the depth is never too small; rim–rim contacts
 /// of two cylinders (a curved patch off those circles) rely on the local search and may be slightly too large.
 inline Eigen::Vector3d refinePenetration(const Support& A, const Support& B, const Eigen::Vector3d& n0) {
   std::vector<Eigen::Vector3d> cand;
@@ -604,13 +611,13 @@ inline Eigen::Vector3d refinePenetration(const Support& A, const Support& B, con
     bool far = true;
     for (int s : starts) far = far && cand[s].dot(cand[oi.second]) < 0.94;
     if (far) starts.push_back(oi.second);
-    if (starts.size() == 3) break;
+    if (starts.size() == 2) break;
   }
   Eigen::Vector3d u_best = cand[order.front().second];
   best = order.front().first;
   for (int s : starts) {
     Eigen::Vector3d u = cand[s];
-    const double o = refineDirection(A, B, u, 0.05, 40);
+    const double o = refineDirection(A, B, u, 0.05, 30, 10, 20);
     if (o < best) {
       best = o;
       u_best = u;
@@ -737,7 +744,8 @@ inline bool penetrationByContacts(const fcl::CollisionObjectd& a, const fcl::Col
 
 /// Signed distance between two FCL objects (policy documented at CollisionScene). libccd's EPA (FCL's signed
 /// distance) is never called: in the Debian build of FCL 0.7 it can fail an assertion and abort on some
-/// configurations. Separated pairs: GJK distance and closest points; penetrating pairs: penetrationByContacts().
+/// configurations. Capsule–box and sphere–cylinder: closed form (capsuleBoxDistance(), sphereCylinderDistance());
+/// other separated pairs: GJK distance and closest points; other penetrating pairs: penetrationByContacts().
 inline PairDistance pairDistance(const fcl::CollisionObjectd& a, const fcl::CollisionObjectd& b) {
   PairDistance out;
   {
