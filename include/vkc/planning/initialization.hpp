@@ -219,6 +219,9 @@ struct GoalIkOptions {
   double tolerance = 1e-4;        ///< IK tolerance (weighted pose error norm)
   double penetration_tolerance = 0.0;  ///< a solution with deeper penetration than this is rejected (m)
   unsigned int seed = 1;          ///< seed of the std::mt19937 drawing the seeds
+  /// Also try the unperturbed seed (the start with the goal joints set) first. The planner's retries turn this off:
+  /// the unperturbed seed converges to the same configuration every time, so a retry would repeat the failed run.
+  bool try_unperturbed_seed = true;
 };
 
 /// @brief Result of goalConfiguration().
@@ -295,7 +298,7 @@ inline GoalConfigurationResult goalConfiguration(const PlanningProblem& problem,
   res.q = seed;
   for (int a = 0; a < options.max_attempts && static_cast<int>(solutions.size()) < options.keep_solutions; ++a) {
     Eigen::VectorXd s = seed;
-    if (a > 0) {
+    if (a > 0 || !options.try_unperturbed_seed) {
       for (int i = 0; i < m.nq(); ++i) {
         if (!mask[i]) continue;
         if (i == ix || i == iy) {

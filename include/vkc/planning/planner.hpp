@@ -98,8 +98,9 @@ struct PlannerOptions {
   ValidationOptions validation;        ///< validation tolerances (velocity/acceleration limits copied from above)
 
   /// @brief SCO settings used by default: the VKC authors' values (constraint tolerance 1e-3, trust expand 1.5 /
-  /// shrink 0.5, min trust box 1e-3, min approx improve 1e-3), 100 iterations per penalty pass; QP tolerance 1e-3 with
-  /// polishing, at most 1000 ADMM iterations (tighter tolerances cost 3-4x the time for no validated gain).
+  /// shrink 0.5, min trust box 1e-3, min approx improve 1e-3), 100 iterations per penalty pass; QP tolerance 3e-3 with
+  /// polishing, at most 1000 ADMM iterations (measured on the door and drawer tasks, 10 starts each: 1e-3 costs
+  /// about 1.5x the time for no validated gain, 1e-2 loses door successes; polishing makes up the accuracy).
   /// @return the settings.
   static ScoSettings defaultSco() {
     ScoSettings s;
@@ -110,8 +111,8 @@ struct PlannerOptions {
     s.min_approx_improve = 1e-3;
     s.max_iter = 100;
     s.initial_trust_box_size = 0.2;
-    s.qp.eps_abs = 1e-3;
-    s.qp.eps_rel = 1e-3;
+    s.qp.eps_abs = 3e-3;
+    s.qp.eps_rel = 3e-3;
     s.qp.max_iter = 1000;
     s.qp.polish = true;
     return s;
@@ -307,7 +308,8 @@ inline PlanResult plan(const PlanningProblem& problem, const PlannerOptions& opt
       } else {
         const GoalConfigurationResult goal = goalConfiguration(problem, scene, ikopt);
         res.timing.ik += goal.time;
-        ikopt.seed += 1000;  // the next attempt draws other seeds
+        ikopt.seed += 1000;                  // the next attempt draws other seeds ...
+        ikopt.try_unperturbed_seed = false;  // ... and none that repeats this attempt's goal configuration
         if (!goal.found) {
           if (attempt + 1 < attempts) continue;
           return finish(PlanStatus::GoalUnreachable, "goal configuration: " + goal.reason);

@@ -138,11 +138,11 @@ struct TaskPlanResult {
   double planning_time = 0.0;                       ///< seconds, both stages
 };
 
-/// @brief Plan an object task of Sec. IV-C: reach the grasp, attach (build the VKC), reach the ONE goal.
-/// @param setup the task (from setupTask()).
-/// @param options planner settings for both stages.
-/// @return both stages, the combined motion and the status.
-inline TaskPlanResult planTask(const TaskSetup& setup, const PlannerOptions& options = {}) {
+namespace detail {
+
+/// One try of planTask(): both stages with the given options (reach options may differ from the act options).
+inline TaskPlanResult planTaskOnce(const TaskSetup& setup, const PlannerOptions& reach_options,
+                                   const PlannerOptions& options) {
   TaskPlanResult r;
   const auto t0 = std::chrono::steady_clock::now();
   auto done = [&](PlanStatus s, std::string why) {
@@ -151,7 +151,6 @@ inline TaskPlanResult planTask(const TaskSetup& setup, const PlannerOptions& opt
     r.planning_time = detail::secondsSince(t0);
     return r;
   };
-  if (!setup.ok) return done(PlanStatus::StartInCollision, setup.reason);
   // stage 1: reach
   PlanningProblem reach = stageProblem(setup, setup.state, setup.robot.ee_link);
   PoseGoalSpec g;
@@ -159,7 +158,7 @@ inline TaskPlanResult planTask(const TaskSetup& setup, const PlannerOptions& opt
   g.pose = setup.state.linkPose(setup.grasp_link) * setup.T_grasp_ee;
   g.tolerance = 2e-3;
   reach.pose_goals.push_back(g);
-  r.reach = plan(reach, options);
+  r.reach = plan(reach, reach_options);
   if (r.reach.status != PlanStatus::Success) return done(r.reach.status, "reach stage: " + r.reach.reason);
   const Eigen::VectorXd q_grasp = r.reach.model_trajectory.row(r.reach.model_trajectory.rows() - 1).transpose();
   VkcState at_grasp = setup.state.withConfiguration(q_grasp);
@@ -194,6 +193,44 @@ inline TaskPlanResult planTask(const TaskSetup& setup, const PlannerOptions& opt
   }
   if (r.act.status != PlanStatus::Success) return done(r.act.status, "act stage: " + r.act.reason);
   return done(PlanStatus::Success, "");
+}
+
+}  // namespace detail
+
+/// @brief Plan an object task of Sec. IV-C: reach the grasp, attach (build the VKC), reach the ONE goal.
+///
+/// Multiple initializations (TrajOpt's multi-init): when a try fails (either stage), the whole task is planned
+/// again with the reach stage's goal configuration drawn from other IK seeds (a different base placement at the
+/// handle), up to `task_attempts` tries; a retry starts only while less than `options.time_limit` has passed (each
+/// stage's plan() keeps its own `time_limit`). Only failed tries cost extra time; `planning_time` counts every try.
+/// @param setup the task (from setupTask()).
+/// @param options planner settings for both stages.
+/// @param task_attempts largest number of tries (>= 1).
+/// @return both stages of the last try, the combined motion and the status.
+inline TaskPlanResult planTask(const TaskSetup& setup, const PlannerOptions& options = {}, int task_attempts = 2) {
+  const auto t0 = std::chrono::steady_clock::now();
+  TaskPlanResult r;
+  if (!setup.ok) {
+    r.status = PlanStatus::StartInCollision;
+    r.reason = setup.reason;
+    return r;
+  }
+  std::string earlier;
+  PlannerOptions reach_options = options, act_options = options;
+  for (int k = 0; k < std::max(1, task_attempts); ++k) {
+    if (k > 0 && detail::secondsSince(t0) >= options.time_limit) break;  // no retry after the time limit
+    if (k > 0) {
+      reach_options.ik.seed = options.ik.seed + 7919u * static_cast<unsigned>(k);
+      reach_options.ik.try_unperturbed_seed = false;
+    }
+    r = detail::planTaskOnce(setup, reach_options, act_options);
+    if (r.status == PlanStatus::Success || r.status == PlanStatus::InvalidProblem) break;
+    earlier += detail::cat("try ", k + 1, ": ", r.reason, "\n");
+  }
+  r.planning_time = detail::secondsSince(t0);
+  if (r.status != PlanStatus::Success && !earlier.empty()) r.reason = earlier;
+  else if (r.status == PlanStatus::Success && !earlier.empty()) r.reason = "succeeded after failed tries:\n" + earlier;
+  return r;
 }
 
 }  // namespace vkc
