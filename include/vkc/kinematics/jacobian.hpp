@@ -6,6 +6,23 @@
 
 namespace vkc {
 
+namespace detail {
+
+/// Visit every movable joint between a link and the root: visit(q index, world axis, is prismatic, joint origin).
+template <typename Scalar, typename Visit>
+void visitJointColumns(const ModelTpl<Scalar>& model, const DataTpl<Scalar>& data, int link_index, Visit&& visit) {
+  const auto& kin = model.jointKinematics();
+  for (int k = link_index; k > 0; k = kin[k - 1].parent) {
+    const int j = k - 1;
+    const int qi = kin[j].q_index;
+    if (qi < 0) continue;
+    const Eigen::Matrix<Scalar, 3, 1> a = data.link_poses[kin[j].parent].linear() * kin[j].Ra;  // = F.linear() * axis
+    visit(qi, a, kin[j].type == JointType::Prismatic, data.joint_frames[j].translation());
+  }
+}
+
+}  // namespace detail
+
 /// @brief The 6 x nq geometric Jacobian of a point on a link (world axes).
 ///
 /// Rows 0-2 are the linear velocity of the point, rows 3-5 the angular velocity of the link, both in world
@@ -26,20 +43,14 @@ void linkJacobian(const ModelTpl<Scalar>& model, const DataTpl<Scalar>& data, in
   check(J.cols() == model.nq(), "linkJacobian: J has ", J.cols(), " columns, expected nq = ", model.nq());
   const Eigen::Matrix<Scalar, 3, 1> p = linkPose(model, data, link_index) * point_in_link;
   J.setZero();
-  const auto& kin = model.jointKinematics();
-  for (int k = link_index; k > 0; k = kin[k - 1].parent) {
-    const int j = k - 1;
-    const int qi = kin[j].q_index;
-    if (qi < 0) continue;
-    const Transform3<Scalar>& F = data.joint_frames[j];
-    const Eigen::Matrix<Scalar, 3, 1> a = data.link_poses[kin[j].parent].linear() * kin[j].Ra;  // = F.linear() * axis
-    if (kin[j].type == JointType::Prismatic) {
+  detail::visitJointColumns(model, data, link_index, [&](int qi, const auto& a, bool prismatic, const auto& o) {
+    if (prismatic) {
       J.template block<3, 1>(0, qi) = a;
     } else {
-      J.template block<3, 1>(0, qi) = a.cross(p - F.translation());
+      J.template block<3, 1>(0, qi) = a.cross(p - o);
       J.template block<3, 1>(3, qi) = a;
     }
-  }
+  });
 }
 
 /// @brief The 3 x nq position Jacobian of a point on a link (rows 0-2 of linkJacobian()).
@@ -57,19 +68,9 @@ void linkPositionJacobian(const ModelTpl<Scalar>& model, const DataTpl<Scalar>& 
   check(J.cols() == model.nq(), "linkPositionJacobian: J has ", J.cols(), " columns, expected nq = ", model.nq());
   const Eigen::Matrix<Scalar, 3, 1> p = linkPose(model, data, link_index) * point_in_link;
   J.setZero();
-  const auto& kin = model.jointKinematics();
-  for (int k = link_index; k > 0; k = kin[k - 1].parent) {
-    const int j = k - 1;
-    const int qi = kin[j].q_index;
-    if (qi < 0) continue;
-    const Transform3<Scalar>& F = data.joint_frames[j];
-    const Eigen::Matrix<Scalar, 3, 1> a = data.link_poses[kin[j].parent].linear() * kin[j].Ra;  // = F.linear() * axis
-    if (kin[j].type == JointType::Prismatic) {
-      J.col(qi) = a;
-    } else {
-      J.col(qi) = a.cross(p - F.translation());
-    }
-  }
+  detail::visitJointColumns(model, data, link_index, [&](int qi, const auto& a, bool prismatic, const auto& o) {
+    J.col(qi) = prismatic ? Eigen::Matrix<Scalar, 3, 1>(a) : Eigen::Matrix<Scalar, 3, 1>(a.cross(p - o));
+  });
 }
 
 /// @brief Convenience overload returning the 6 x nq geometric Jacobian of a link's origin.
