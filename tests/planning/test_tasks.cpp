@@ -13,7 +13,12 @@ void checkTask(const Scene& scene, const std::string& task, const Eigen::Vector3
                double goal) {
   const TaskSetup setup = setupTask(scene, task, start);
   REQUIRE(setup.ok);
-  const TaskPlanResult r = planTask(setup);
+  // No wall-time limits here: the outcome must not depend on the machine's speed (a sanitizer build is ~10x
+  // slower); the SCO and QP iteration limits still bound the work.
+  PlannerOptions options;
+  options.time_limit = 1e6;
+  options.sco.max_time = 1e6;
+  const TaskPlanResult r = planTask(setup, options);
   CAPTURE(task, start.transpose(), r.reason);
   REQUIRE(r.status == PlanStatus::Success);
   CHECK(r.reach.validation.valid);
