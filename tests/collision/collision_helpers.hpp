@@ -11,6 +11,28 @@
 
 namespace vkc::testing {
 
+/// FCL's own boolean collision test of two geometries at two poses (libccd), the oracle of the penetration tests.
+inline bool fclColliding(const std::shared_ptr<fcl::CollisionGeometryd>& a, const Eigen::Isometry3d& ta,
+                         const std::shared_ptr<fcl::CollisionGeometryd>& b, const Eigen::Isometry3d& tb) {
+  fcl::CollisionObjectd oa(a, ta), ob(b, tb);
+  fcl::CollisionRequestd req;
+  req.gjk_solver_type = fcl::GST_LIBCCD;
+  fcl::CollisionResultd res;
+  fcl::collide(&oa, &ob, req, res);
+  return res.isCollision();
+}
+
+/// A random rigid pose: uniform-ish rotation, translation in [-spread, spread]^3.
+inline Eigen::Isometry3d randomPose(std::mt19937& rng, double spread) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  Eigen::Quaterniond qr(u(rng), u(rng), u(rng), u(rng));
+  qr.normalize();
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = qr.toRotationMatrix();
+  T.translation() << spread * u(rng), spread * u(rng), spread * u(rng);
+  return T;
+}
+
 inline Eigen::Isometry3d pose(double x, double y, double z, double yaw = 0.0, double pitch = 0.0, double roll = 0.0) {
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   T.linear() = (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *

@@ -16,22 +16,7 @@ bool collidingAfter(const std::shared_ptr<fcl::CollisionGeometryd>& a, const Eig
                     const std::shared_ptr<fcl::CollisionGeometryd>& b, Eigen::Isometry3d tb,
                     const Eigen::Vector3d& shift) {
   tb.translation() += shift;
-  fcl::CollisionObjectd oa(a, ta), ob(b, tb);
-  fcl::CollisionRequestd req;
-  req.gjk_solver_type = fcl::GST_LIBCCD;
-  fcl::CollisionResultd res;
-  fcl::collide(&oa, &ob, req, res);
-  return res.isCollision();
-}
-
-Eigen::Isometry3d randomPose(std::mt19937& rng, double spread) {
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  Eigen::Quaterniond qr(u(rng), u(rng), u(rng), u(rng));
-  qr.normalize();
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear() = qr.toRotationMatrix();
-  T.translation() << spread * u(rng), spread * u(rng), spread * u(rng);
-  return T;
+  return fclColliding(a, ta, b, tb);
 }
 
 // support value max_{x in S} u.x, written independently of the library

@@ -11,26 +11,6 @@ using namespace vkc::testing;
 
 namespace {
 
-bool fclColliding(const std::shared_ptr<fcl::CollisionGeometryd>& a, const Eigen::Isometry3d& ta,
-                  const std::shared_ptr<fcl::CollisionGeometryd>& b, const Eigen::Isometry3d& tb) {
-  fcl::CollisionObjectd oa(a, ta), ob(b, tb);
-  fcl::CollisionRequestd req;
-  req.gjk_solver_type = fcl::GST_LIBCCD;
-  fcl::CollisionResultd res;
-  fcl::collide(&oa, &ob, req, res);
-  return res.isCollision();
-}
-
-Eigen::Isometry3d randomPose(std::mt19937& rng, double spread) {
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  Eigen::Quaterniond qr(u(rng), u(rng), u(rng), u(rng));
-  qr.normalize();
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear() = qr.toRotationMatrix();
-  T.translation() << spread * u(rng), spread * u(rng), spread * u(rng);
-  return T;
-}
-
 Shape randomShape(std::mt19937& rng, int kind) {
   std::uniform_real_distribution<double> s(0.05, 0.3);
   switch (kind) {
