@@ -1,7 +1,8 @@
 // Planning time of the VKC planner on the Sec. IV-C door and drawer tasks (Husky+UR5e), over seeded starts drawn
-// uniformly from each task's start region, and its growth with T (15, 30, 60). Every plan is validated
-// independently; the counters report the validated success rate, the median time per task (both stages) and the
-// time split summed over all runs.
+// uniformly from each task's start region, its growth with T (15, 30, 60), and its growth with the number of
+// obstacles (door room plus 0, 8, 32 or 128 clutter boxes placed where they block nothing: behind the start region
+// and beyond the door's swing). Every plan is validated independently; the counters report the validated success
+// rate, the median time per task (both stages) and the mean time split per task.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -27,12 +28,33 @@ std::vector<Eigen::Vector3d> seededStarts(const vkc::Scene& scene, const std::st
   return out;
 }
 
-void runTask(benchmark::State& state, const vkc::Scene& scene, const std::string& task) {
+// `count` boxes 0.3 x 0.3 x 0.8 m on a seeded random spot in x in [0.3, 2.0] (behind the door room's start region,
+// x >= 2.5) or x in [7.8, 9.7] (beyond the door's swing and the base's path through the doorway), y in [-4.7, 4.7].
+std::vector<vkc::StaticObstacle> clutter(int count) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> side(0.0, 1.0), ux(0.0, 1.0), uy(-4.7, 4.7);
+  std::vector<vkc::StaticObstacle> out;
+  for (int k = 0; k < count; ++k) {
+    const double x = side(rng) < 0.5 ? 0.3 + 1.7 * ux(rng) : 7.8 + 1.9 * ux(rng);
+    vkc::StaticObstacle o;
+    o.name = "clutter_" + std::to_string(k);
+    o.pose = Eigen::Isometry3d(Eigen::Translation3d(x, uy(rng), 0.4));
+    o.geometries = {vkc::Geometry{vkc::Shape::box(0.3, 0.3, 0.8), Eigen::Isometry3d::Identity(), o.name}};
+    out.push_back(o);
+  }
+  return out;
+}
+
+void runTask(benchmark::State& state, const vkc::Scene& scene, const std::string& task, int clutter_count = 0) {
   vkc::PlannerOptions options;
   options.steps = static_cast<int>(state.range(0));
   const std::vector<Eigen::Vector3d> starts = seededStarts(scene, task, kStarts);
   std::vector<vkc::TaskSetup> setups;
-  for (const auto& s : starts) setups.push_back(vkc::setupTask(scene, task, s));
+  const std::vector<vkc::StaticObstacle> extra = clutter(clutter_count);
+  for (const auto& s : starts) {
+    setups.push_back(vkc::setupTask(scene, task, s));
+    setups.back().obstacles.insert(setups.back().obstacles.end(), extra.begin(), extra.end());
+  }
   std::vector<double> times;
   int success = 0;
   vkc::PlanTiming sum;
@@ -55,8 +77,12 @@ void runTask(benchmark::State& state, const vkc::Scene& scene, const std::string
   std::sort(times.begin(), times.end());
   const double n = static_cast<double>(times.size());
   state.counters["starts"] = n;
+  state.counters["obstacles"] = setups.empty() ? 0.0 : static_cast<double>(setups.front().obstacles.size());
   state.counters["success_rate"] = success / n;
   state.counters["median_s"] = times.empty() ? 0.0 : times[times.size() / 2];
+  double total = 0.0;
+  for (double t : times) total += t;
+  state.counters["mean_s"] = times.empty() ? 0.0 : total / n;
   state.counters["ik_s"] = sum.ik / n;
   state.counters["astar_s"] = sum.astar / n;
   state.counters["kin_s"] = sum.kinematics / n;
@@ -67,10 +93,20 @@ void runTask(benchmark::State& state, const vkc::Scene& scene, const std::string
 
 void BM_PlanDoor(benchmark::State& state) { runTask(state, vkc::doorRoomScene(), "open_door"); }
 void BM_PlanDrawer(benchmark::State& state) { runTask(state, vkc::drawerRoomScene(), "open_drawer"); }
+void BM_PlanDoorClutter(benchmark::State& state) {
+  runTask(state, vkc::doorRoomScene(), "open_door", static_cast<int>(state.range(1)));
+}
 
 }  // namespace
 
 BENCHMARK(BM_PlanDoor)->Arg(30)->Arg(15)->Arg(60)->Iterations(1)->Unit(benchmark::kSecond);
 BENCHMARK(BM_PlanDrawer)->Arg(30)->Arg(15)->Arg(60)->Iterations(1)->Unit(benchmark::kSecond);
+BENCHMARK(BM_PlanDoorClutter)
+    ->Args({30, 0})
+    ->Args({30, 8})
+    ->Args({30, 32})
+    ->Args({30, 128})
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond);
 
 BENCHMARK_MAIN();

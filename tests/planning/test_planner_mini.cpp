@@ -89,3 +89,36 @@ TEST_CASE("planner: bad inputs give statuses naming the problem, never exception
     CHECK(r.reason.find("pillar") != std::string::npos);
   }
 }
+
+TEST_CASE("planner: the goal attraction picks the IK goal configuration among those meeting a pose goal",
+          "[planning][planner]") {
+  // A position-only goal for the hand leaves the base and the arm redundant; without the attraction the
+  // smoothness cost of Eq. (1) keeps the last waypoint near the start, with it the last waypoint moves to the IK
+  // goal configuration the initialization aimed at (the one checked collision-free).
+  PlanningProblem p = miniProblem();
+  p.closed_chains.clear();
+  p.joint_goals.clear();
+  PoseGoalSpec g;
+  g.link = "hand";
+  g.pose = Eigen::Isometry3d(Eigen::Translation3d(1.2, 0.8, 0.45));
+  g.weights << 1, 1, 1, 0, 0, 0;
+  g.tolerance = 2e-3;
+  p.pose_goals.push_back(g);
+  double off[2];
+  for (int k = 0; k < 2; ++k) {
+    PlannerOptions o;
+    o.init = InitMethod::Interpolated;
+    o.steps = 15;
+    o.goal_attraction_weight = k == 0 ? 0.0 : 5.0;
+    const PlanResult r = plan(p, o);
+    CAPTURE(k, r.reason);
+    REQUIRE(r.status == PlanStatus::Success);
+    REQUIRE(r.goal_configuration.size() == p.model.nq());
+    Data d(p.model);
+    forwardKinematics(p.model, d, r.trajectory.row(o.steps - 1).transpose());
+    CHECK((d.link_poses[p.model.linkIndex("hand")].translation() - g.pose.translation()).norm() < 2e-3 * 1.8);
+    off[k] = (r.trajectory.row(o.steps - 1).transpose() - r.goal_configuration).norm();
+  }
+  CAPTURE(off[0], off[1]);
+  CHECK(off[1] < 0.5 * off[0]);
+}

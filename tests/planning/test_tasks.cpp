@@ -47,7 +47,10 @@ void checkTask(const Scene& scene, const std::string& task, const Eigen::Vector3
 
 TEST_CASE("tasks: push the door open to 1.5 rad from seeded starts (Sec. IV-C)", "[planning][tasks]") {
   const Scene scene = doorRoomScene();
-  for (const Eigen::Vector3d& start : {Eigen::Vector3d(3.5, 0.0, 0.0), Eigen::Vector3d(4.0, 2.5, -0.5)})
+  // (4.19, -3.0, 0.69): from beside the wall; without the goal attraction the reach stage ended with the base
+  // beside the door and the act stage failed.
+  for (const Eigen::Vector3d& start :
+       {Eigen::Vector3d(3.5, 0.0, 0.0), Eigen::Vector3d(4.0, 2.5, -0.5), Eigen::Vector3d(4.19, -3.0, 0.69)})
     checkTask(scene, "open_door", start, "door_hinge", 1.5);
 }
 

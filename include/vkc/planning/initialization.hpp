@@ -338,4 +338,54 @@ inline GoalConfigurationResult goalConfiguration(const PlanningProblem& problem,
   return res;
 }
 
+/// @brief Move every waypoint of an initial trajectory onto the closed chain of Eq. (2), keeping the goal joints.
+///
+/// An interpolated or A* initialization of a VKC with a closed chain (the door frame fixed in its wall) breaks the
+/// chain between its ends: interpolating the joints does not keep the frame in place. For t = 2..T this runs the
+/// whole-chain IK of solveIk() to the first closed-chain link's fixed pose, with the goal joints held at their
+/// waypoint values (the door angle keeps its schedule), seeded at the waypoint shifted by the previous waypoint's
+/// correction (so consecutive corrections agree). A waypoint whose IK does not converge, or whose correction
+/// exceeds `max_change` in some joint, is left as it was. The first waypoint (the start) is never changed. The
+/// optimizer then starts with the closed chain satisfied everywhere instead of recovering it through the
+/// \f$\ell_1\f$ penalty of Eq. (2).
+/// @param problem the problem (model, closed chains, joint goals, limits).
+/// @param trajectory T x n initial trajectory, changed in place.
+/// @param max_change largest correction of one joint at one waypoint (rad or m, > 0).
+/// @return the number of waypoints moved onto the closed chain.
+/// @throws vkc::InvalidArgument for a trajectory with the wrong number of columns or max_change <= 0.
+inline int projectOntoClosedChain(const PlanningProblem& problem, Eigen::MatrixXd& trajectory,
+                                  double max_change = 1.0) {
+  const Model& m = problem.model;
+  check(trajectory.cols() == m.nq(), "projectOntoClosedChain: trajectory has ", trajectory.cols(),
+        " columns, expected the chain's nq = ", m.nq());
+  check(max_change > 0.0, "projectOntoClosedChain: max_change must be > 0, got ", max_change);
+  if (problem.closed_chains.empty() || trajectory.rows() < 2) return 0;
+  const ClosedChainSpec& cc = problem.closed_chains.front();
+  check(m.hasLink(cc.link), "projectOntoClosedChain: closed-chain link '", cc.link, "' is not in the chain");
+  IkOptions ik;
+  ik.mask.assign(m.nq(), true);
+  for (const JointGoalSpec& g : problem.joint_goals)
+    if (m.hasJoint(g.joint) && m.jointQIndex(m.jointIndex(g.joint)) >= 0) ik.mask[m.qIndex(g.joint)] = false;
+  ik.tolerance = 1e-6;
+  ik.max_iterations = 60;
+  ik.max_restarts = 0;
+  const int link = m.linkIndex(cc.link);
+  Data data(m);
+  Eigen::VectorXd correction = Eigen::VectorXd::Zero(m.nq());
+  int moved = 0;
+  for (int t = 1; t < trajectory.rows(); ++t) {
+    const Eigen::VectorXd row = trajectory.row(t).transpose();
+    Eigen::VectorXd seed = row + correction;
+    seed = seed.cwiseMax(m.lowerLimits()).cwiseMin(m.upperLimits());
+    for (int i = 0; i < m.nq(); ++i)
+      if (!ik.mask[i]) seed[i] = row[i];
+    const IkResult r = solveIk(m, data, link, cc.pose, seed, ik);
+    if (r.status != IkStatus::Converged || (r.q - row).cwiseAbs().maxCoeff() > max_change) continue;
+    correction = r.q - row;
+    trajectory.row(t) = r.q.transpose();
+    ++moved;
+  }
+  return moved;
+}
+
 }  // namespace vkc

@@ -96,6 +96,8 @@ struct PlannerOptions {
   /// each (T = 30): 0 gives door 8/10 (base ends beside the door, act stage fails), 1 gives door 30/30 and drawer
   /// 29/30, 5 gives door 30/30 and drawer 30/30 with the lower median time.
   double goal_attraction_weight = 5.0;
+  /// Move the initial trajectory onto the closed chain of Eq. (2) before optimizing (projectOntoClosedChain()).
+  bool project_closed_chain_init = true;
   double start_penetration_tolerance = 0.0;  ///< deeper start penetration is StartInCollision (m)
   double closed_chain_start_tolerance = 1e-3;  ///< larger start closed-chain error is StartViolatesClosedChain
   int attempts = 2;                    ///< plan attempts, each with the next goal configuration (IK seed)
@@ -130,7 +132,7 @@ struct PlannerOptions {
 /// @brief Wall time of a plan() call, split by activity (seconds).
 struct PlanTiming {
   double total = 0.0;       ///< everything
-  double ik = 0.0;          ///< goal-configuration IK (with its collision checks)
+  double ik = 0.0;          ///< goal-configuration IK (with its collision checks) and the closed-chain projection of the init
   double astar = 0.0;       ///< grid building and A*
   double kinematics = 0.0;  ///< FK and Jacobians inside the optimizer (pose terms and contact linearization)
   double collision = 0.0;   ///< collision queries inside the optimizer
@@ -341,6 +343,11 @@ inline PlanResult plan(const PlanningProblem& problem, const PlannerOptions& opt
       }
       for (int t = 0; t < T; ++t)
         for (int j = 0; j < n; ++j) init(t, j) = std::clamp(init(t, j), lb[t * n + j], ub[t * n + j]);
+      if (options.project_closed_chain_init && !problem.closed_chains.empty()) {
+        const auto tp = std::chrono::steady_clock::now();
+        projectOntoClosedChain(problem, init);
+        res.timing.ik += detail::secondsSince(tp);
+      }
       res.initial_trajectory = init;
 
       // the SCO problem
