@@ -115,7 +115,8 @@ TEST_CASE("a thin wall is caught between two states on either side of it", "[col
   const TrajectoryCheck ok = validateTrajectory(model, data, scene, free_traj);
   CHECK(ok.collision_free);
   CHECK(ok.step == -1);
-  CHECK(ok.states_checked > 80);
+  CHECK(ok.states_checked >= 2);  // conservative advancement: 0.85 m of motion >= 0.44 m from the wall
+  CHECK(ok.states_checked < 30);  // (the dense grid has 86 states)
   // bad input
   CHECK_THROWS_AS(validateTrajectory(model, data, scene, Eigen::MatrixXd(2, 3)), InvalidArgument);
   CHECK_THROWS_AS(sweptSubsteps(model, scene, q0, q1, 0.0), InvalidArgument);

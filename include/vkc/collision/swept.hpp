@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cmath>
+#include <limits>
 #include <map>
 #include <optional>
 #include <string>
@@ -68,6 +69,143 @@ double motionBound(const Model& model, const CollisionScene& scene, const Eigen:
   }
   return bound;
 }
+
+/// @brief Per-link and per-pair upper bounds on the motion of collision geometry along one joint-space segment,
+///   tighter than motionBound(): the basis of conservative advancement (validateTrajectory(), the planner's
+///   contact sampling).
+///
+/// For the segment \f$q(t) = (1-t)\,q_0 + t\,q_1\f$, \f$t \in [0, 1]\f$, and a link a with collision geometry, the
+/// path from the root to a is walked: a movable joint j on it contributes \f$L_{j,a}\,|\Delta q_j|\f$ with
+/// \f$L_{j,a} = 1\f$ (prismatic) or \f$L_{j,a}\f$ = the largest distance from the joint's axis point to a geometry
+/// point of **link a only** (the offsets of the joints between j and a, their post-transforms, the largest
+/// extension \f$\max(|q_{0,i}|, |q_{1,i}|)\f$ of the prismatic joints between them, and a's geometry reach). Summed
+/// over the path this bounds the length of the path of every geometry point of a (linkBound()).
+///
+/// For a link–link pair (a, b) only the joints below their lowest common ancestor c count: the joints above c
+/// move both links by the same rigid motion, which leaves their distance unchanged, so the change of the pair's
+/// distance is at most the motion of a relative to c plus that of b relative to c (pairBound()). For a
+/// link–obstacle pair it is linkBound(a). Every value is for the whole segment; on a sub-interval
+/// \f$[t_1, t_2]\f$ the bound is \f$(t_2 - t_1)\f$ times it (each term is linear in \f$|\Delta q|\f$, and the lever
+/// arms, taken over the whole segment, bound those of any sub-interval). Signed distances are 1-Lipschitz in the
+/// motion of the geometry, so a pair at distance d at \f$q(t_1)\f$ keeps a distance \f$\ge d - (t_2 - t_1)\,
+/// \text{pairBound}\f$ on \f$[t_1, t_2]\f$.
+///
+/// Build once per model and scene (the allowed-collision matrix is read at construction), then call setSegment()
+/// per segment (O(links x depth)).
+class PairMotionBounds {
+ public:
+  /// @brief Precompute the link tree (depths, lowest common ancestors) and the pairs the scene checks.
+  /// @param model the model.
+  /// @param scene its collision scene (geometry reach, allowed-collision matrix as of now).
+  /// @throws vkc::InvalidArgument if the scene was built for a model with another number of links.
+  PairMotionBounds(const Model& model, const CollisionScene& scene) {
+    check(scene.nlinks() == model.nlinks(), "PairMotionBounds: scene has ", scene.nlinks(), " links, model '",
+          model.name(), "' has ", model.nlinks());
+    n_ = model.nlinks();
+    depth_.assign(n_, 0);
+    parent_.assign(n_, -1);
+    reach_.assign(n_, 0.0);
+    geom_.assign(n_, 0);
+    for (int l = 0; l < n_; ++l) {
+      parent_[l] = model.parentLink(l);
+      depth_[l] = parent_[l] < 0 ? 0 : depth_[parent_[l]] + 1;  // topological order: parents first
+      geom_[l] = scene.hasCollisionGeometry(l) ? 1 : 0;
+      if (geom_[l]) reach_[l] = scene.linkReach(l);
+    }
+    const AllowedCollisionMatrix& acm = scene.allowedCollisions();
+    obstacle_checked_.assign(n_, 0);
+    for (int l = 0; l < n_; ++l) {
+      if (!geom_[l]) continue;
+      for (int o = 0; o < scene.nobstacles() && !obstacle_checked_[l]; ++o)
+        if (!acm.linkObstacleAllowed(l, o)) obstacle_checked_[l] = 1;
+      for (int b = l + 1; b < n_; ++b)
+        if (geom_[b] && !acm.linksAllowed(l, b)) self_pairs_.emplace_back(l, b, lca(l, b));
+    }
+    prefix_.assign(n_, {});
+    for (int l = 0; l < n_; ++l) prefix_[l].assign(depth_[l] + 1, 0.0);
+  }
+
+  /// @brief Compute the bounds of the segment from q0 to q1.
+  /// @param model the model given to the constructor.
+  /// @param q0 first state (size nq).
+  /// @param q1 second state (size nq).
+  /// @throws vkc::InvalidArgument for wrong sizes, non-finite entries or another model.
+  template <typename D0, typename D1>
+  void setSegment(const Model& model, const Eigen::MatrixBase<D0>& q0, const Eigen::MatrixBase<D1>& q1) {
+    check(model.nlinks() == n_, "PairMotionBounds::setSegment: built for ", n_, " links, model '", model.name(),
+          "' has ", model.nlinks());
+    check(q0.size() == model.nq() && q1.size() == model.nq(), "PairMotionBounds::setSegment: states have sizes ",
+          q0.size(), " and ", q1.size(), ", expected nq = ", model.nq());
+    check(q0.allFinite() && q1.allFinite(), "PairMotionBounds::setSegment: states are not finite");
+    max_link_ = 0.0;
+    for (int a = 0; a < n_; ++a) {
+      if (!geom_[a]) continue;
+      std::vector<double>& pre = prefix_[a];
+      // contributions of the joints into the path nodes, from a up to the root (pre[k]: joint into the node at
+      // depth k), then prefix sums from the root down
+      double r = reach_[a];
+      for (int x = a; parent_[x] >= 0; x = parent_[x]) {
+        const int j = x - 1;
+        const int qi = model.jointQIndex(j);
+        const bool prismatic = model.jointType(j) == JointType::Prismatic;
+        const double post = model.jointPost(j).translation().norm();
+        double c = 0.0;
+        if (qi >= 0) {
+          const double dq = std::abs(double(q1[qi]) - double(q0[qi]));
+          c = (prismatic ? 1.0 : post + r) * dq;
+        }
+        pre[depth_[x]] = c;
+        r += model.jointOrigin(j).translation().norm() + post;
+        if (qi >= 0 && prismatic) r += std::max(std::abs(double(q0[qi])), std::abs(double(q1[qi])));
+      }
+      pre[0] = 0.0;
+      for (size_t k = 1; k < pre.size(); ++k) pre[k] += pre[k - 1];
+      if (obstacle_checked_[a]) max_link_ = std::max(max_link_, pre.back());
+    }
+    max_pair_ = max_link_;
+    for (const auto& [a, b, c] : self_pairs_) max_pair_ = std::max(max_pair_, relative(a, c) + relative(b, c));
+  }
+
+  /// @brief Bound on the path length of any geometry point of a link over the segment (m).
+  /// @param link link index (0 for a link without geometry).
+  /// @return the bound.
+  double linkBound(int link) const { return geom_.at(link) ? prefix_[link].back() : 0.0; }
+  /// @brief Bound on the change of the signed distance of a pair over the segment (m).
+  /// @param link_a first link.
+  /// @param link_b second link, or -1 for a static obstacle.
+  /// @return linkBound(link_a) for an obstacle, else the motions of both relative to their common ancestor.
+  double pairBound(int link_a, int link_b) const {
+    if (link_b < 0) return linkBound(link_a);
+    if (!geom_.at(link_a) || !geom_.at(link_b)) return 0.0;
+    const int c = lca(link_a, link_b);
+    return relative(link_a, c) + relative(link_b, c);
+  }
+  /// @brief The largest pairBound() over every pair the scene checks (non-allowed link–link pairs and links with
+  ///   a non-allowed obstacle), i.e. a bound for the pairs a query did not report.
+  /// @return the bound (m).
+  double maxPairBound() const { return max_pair_; }
+
+ private:
+  int lca(int a, int b) const {
+    while (depth_[a] > depth_[b]) a = parent_[a];
+    while (depth_[b] > depth_[a]) b = parent_[b];
+    while (a != b) {
+      a = parent_[a];
+      b = parent_[b];
+    }
+    return a;
+  }
+  // motion of link a relative to its ancestor c
+  double relative(int a, int c) const { return prefix_[a].back() - prefix_[a][depth_[c]]; }
+
+  int n_ = 0;
+  std::vector<int> depth_, parent_;
+  std::vector<char> geom_, obstacle_checked_;
+  std::vector<double> reach_;
+  std::vector<std::tuple<int, int, int>> self_pairs_;  // (a, b, lowest common ancestor)
+  std::vector<std::vector<double>> prefix_;
+  double max_link_ = 0.0, max_pair_ = 0.0;
+};
 
 /// @brief Number of sub-steps so that no collision-geometry point moves more than max_step per sub-step.
 /// @param model the model.
@@ -166,17 +304,48 @@ struct TrajectoryCheck {
   std::string reason;              ///< human-readable summary ("collision between 'a' and 'b' ..." or "collision free")
 };
 
-/// @brief Dense validation of a whole trajectory: every segment sampled so that no geometry point moves more
-///   than max_step between checks; stops at the first state in collision.
+namespace detail {
+/// Distance up to which validateTrajectory() asks the scene for pair distances (m): pairs farther than this are
+/// culled by the broad phase and bounded by it. Measured on the door and drawer tasks (0.1 .. 0.4 m: within 10%).
+constexpr double kAdvancementQueryDistance = 0.2;
+/// Subtracted from every computed distance before it is used as a lower bound (m): covers the convergence
+/// tolerance of GJK (1e-9 m) with a wide margin.
+constexpr double kAdvancementMargin = 1e-4;
+}  // namespace detail
+
+/// @brief Validation of a whole trajectory, exactly as dense as sampling every segment so that no geometry point
+///   moves more than max_step between checks, but checking only the samples that conservative advancement cannot
+///   prove free; stops at the first state in collision.
 ///
-/// Independent of any optimizer: use it to judge success of a planned trajectory.
+/// The dense reference: segment k is sampled at \f$t = s/N_k\f$, \f$s = 0..N_k-1\f$, with
+/// \f$N_k\f$ = sweptSubsteps(), then the last waypoint; a state is in collision if some pair's signed distance is
+/// below -tolerance. This function visits the same grid of states in the same order but checks a state only if
+/// the last checked state cannot prove it free: at a checked state one query, `contacts(D)` with
+/// D = detail::kAdvancementQueryDistance, gives the distance \f$d_p\f$ of every pair closer than D (the others are
+/// at least D away); the following grid states are skipped while, for every reported pair p, the accumulated
+/// PairMotionBounds::pairBound() from the checked state is \f$\le d_p - \epsilon\f$ and the accumulated
+/// PairMotionBounds::maxPairBound() is \f$\le D - \epsilon\f$ (\f$\epsilon\f$ = detail::kAdvancementMargin). Far from
+/// everything a handful of queries covers a whole trajectory; near contact every grid state is checked as before.
+///
+/// Why the result is the dense one (collision_free, step, fraction, q, contact; only states_checked differs):
+/// (1) every checked state is a grid state, and it is declared colliding iff some pair's distance, computed by
+/// the same narrow phase as isColliding(), is below -tolerance (penetrating pairs have overlapping bounding boxes
+/// and are always reported by contacts(D)); (2) a skipped grid state is collision free: the true distance of a
+/// reported pair there is at least its true distance at the checked state minus the pair's motion bound, i.e.
+/// \f$\ge (d_p - \delta) - (d_p - \epsilon) = \epsilon - \delta > 0\f$ where \f$\delta \ll \epsilon\f$ is the narrow
+/// phase's error on a separated pair (GJK tolerance; closed forms are exact); an unreported pair was at least
+/// \f$D - \delta\f$ away (its bounding boxes are at least D apart, or its computed distance is) and moved at most
+/// \f$D - \epsilon\f$; a pair at a positive distance is reported separated (GJK finds a positive distance), hence
+/// not colliding for any tolerance >= 0. Allowed pairs are skipped by both. So the first colliding grid state of
+/// the dense check is the first state this function finds colliding, and if the dense check finds none, neither
+/// does this (tests/collision/test_advancement.cpp keeps the dense check as an oracle).
 /// @param model the model.
 /// @param data workspace (left at the last checked state).
 /// @param scene the scene (left at the last checked state).
 /// @param trajectory T x nq, one waypoint per row (T >= 1).
-/// @param max_step largest motion per check (m), default 1 cm.
+/// @param max_step largest motion per grid step (m), default 1 cm.
 /// @param tolerance penetration depth tolerated (m, >= 0).
-/// @return where the first collision is, if any.
+/// @return where the first collision is, if any, and the number of states actually checked.
 /// @throws vkc::InvalidArgument for a wrong number of columns, an empty or non-finite trajectory.
 template <typename Derived>
 TrajectoryCheck validateTrajectory(const Model& model, Data& data, CollisionScene& scene,
@@ -188,40 +357,98 @@ TrajectoryCheck validateTrajectory(const Model& model, Data& data, CollisionScen
   check(tolerance >= 0.0, "validateTrajectory: tolerance must be >= 0, got ", tolerance);
   TrajectoryCheck r;
   const int T = static_cast<int>(trajectory.rows());
+  for (int k = 0; k < T; ++k)
+    model.checkConfiguration(trajectory.row(k).transpose(), detail::cat("trajectory row ", k));
+  std::vector<int> N(std::max(0, T - 1));
+  for (int k = 0; k + 1 < T; ++k)
+    N[k] = sweptSubsteps(model, scene, trajectory.row(k).transpose(), trajectory.row(k + 1).transpose(), max_step);
+  const double D = detail::kAdvancementQueryDistance, eps = detail::kAdvancementMargin;
+  PairMotionBounds bounds(model, scene);
+  int bounds_segment = -1;
+  std::vector<Contact> cs;
+  std::vector<double> budget, used;
   Eigen::VectorXd q(model.nq());
+  // check grid state (k, s); returns true on a collision (r filled)
   auto test = [&](int step, double t) {
     forwardKinematics(model, data, q);
     scene.update(model, data);
     ++r.states_checked;
-    if (!scene.isColliding(tolerance)) return false;
+    scene.contacts(D, cs);
+    const Contact* deepest = nullptr;
+    for (const Contact& c : cs)
+      if (!deepest || c.distance < deepest->distance) deepest = &c;
+    if (!deepest || !(deepest->distance < -tolerance)) return false;
     r.collision_free = false;
     r.step = step;
     r.fraction = t;
     r.q = q;
-    std::vector<Contact> cs;
-    scene.contacts(-tolerance, cs);
-    for (const Contact& c : cs)
-      if (!r.contact || c.distance < r.contact->distance) r.contact = c;
-    if (r.contact)
-      r.reason = detail::cat("collision between '", r.contact->name_a, "' and '", r.contact->name_b,
-                             "' (distance ", r.contact->distance, " m) at step ", step, ", fraction ", t);
-    else
-      r.reason = detail::cat("collision at step ", step, ", fraction ", t);
+    r.contact = *deepest;
+    r.reason = detail::cat("collision between '", r.contact->name_a, "' and '", r.contact->name_b, "' (distance ",
+                           r.contact->distance, " m) at step ", step, ", fraction ", t);
     return true;
   };
-  for (int k = 0; k < T; ++k)
-    model.checkConfiguration(trajectory.row(k).transpose(), detail::cat("trajectory row ", k));
-  for (int k = 0; k + 1 < T; ++k) {
-    const Eigen::VectorXd a = trajectory.row(k).transpose(), b = trajectory.row(k + 1).transpose();
-    const int N = sweptSubsteps(model, scene, a, b, max_step);
-    for (int s = 0; s < N; ++s) {
-      const double t = static_cast<double>(s) / N;
-      q = (1.0 - t) * a + t * b;
-      if (test(k, t)) return r;
+  int k = 0, s = 0;  // current grid state: segment k, sub-step s (k == T - 1: the last waypoint)
+  while (true) {
+    if (k == T - 1) {
+      q = trajectory.row(T - 1).transpose();
+      if (test(T - 1, 0.0)) return r;
+      break;
     }
+    const double t = static_cast<double>(s) / N[k];
+    {
+      const Eigen::VectorXd a = trajectory.row(k).transpose(), b = trajectory.row(k + 1).transpose();
+      q = (1.0 - t) * a + t * b;  // the dense check's expression: bit-identical states
+    }
+    if (test(k, t)) return r;
+    // conservative advancement: budgets of the reported pairs and of all others
+    budget.assign(cs.size() + 1, 0.0);
+    used.assign(cs.size() + 1, 0.0);
+    for (size_t i = 0; i < cs.size(); ++i) budget[i] = cs[i].distance - eps;
+    budget[cs.size()] = D - eps;
+    bool done = false;
+    while (true) {
+      if (bounds_segment != k) {
+        bounds.setSegment(model, trajectory.row(k).transpose(), trajectory.row(k + 1).transpose());
+        bounds_segment = k;
+      }
+      // largest number m of grid steps from (k, s) whose accumulated bounds stay within every budget
+      long m = std::numeric_limits<long>::max();
+      for (size_t i = 0; i <= cs.size() && m > 0; ++i) {
+        const double c = (i < cs.size() ? bounds.pairBound(cs[i].link_a, cs[i].link_b) : bounds.maxPairBound()) / N[k];
+        if (c <= 0.0) continue;
+        const double room = budget[i] - used[i];
+        if (room < c) {
+          m = 0;
+          break;
+        }
+        long mi = static_cast<long>(std::min(std::floor(room / c), 1e15));
+        while (mi > 0 && used[i] + static_cast<double>(mi) * c > budget[i]) --mi;
+        m = std::min(m, mi);
+      }
+      const long left = N[k] - s;  // grid steps to the next waypoint (k + 1, 0)
+      if (m >= left) {
+        // every state up to and including the next waypoint is free: carry the budgets into segment k + 1
+        for (size_t i = 0; i <= cs.size(); ++i) {
+          const double c = (i < cs.size() ? bounds.pairBound(cs[i].link_a, cs[i].link_b) : bounds.maxPairBound()) / N[k];
+          used[i] += static_cast<double>(left) * c;
+        }
+        ++k;
+        s = 0;
+        if (k == T - 1) {
+          done = true;  // the last waypoint is free too
+          break;
+        }
+        continue;
+      }
+      s += static_cast<int>(m) + 1;  // states s + 1 .. s + m are free; check the next one
+      if (s == N[k]) {
+        ++k;
+        s = 0;
+      }
+      break;
+    }
+    if (done) break;
   }
-  q = trajectory.row(T - 1).transpose();
-  if (test(T - 1, 0.0)) return r;
   r.reason = "collision free";
   return r;
 }
