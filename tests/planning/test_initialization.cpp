@@ -1,0 +1,116 @@
+// Initializations of Sec. IV-B on the small programmatic VKC: Stationary and Interpolated shapes, the A* base path
+// around an obstacle, the goal configuration by IK (goal joint held, closed chain met, collision-free), and the
+// projection of an initial trajectory onto the closed chain of Eq. (2).
+#include <catch2/catch.hpp>
+
+#include "mini_vkc.hpp"
+#include "vkc/planning/initialization.hpp"
+
+using namespace vkc;
+
+namespace {
+
+PlanningProblem closedChainProblem() {
+  PlanningProblem p;
+  p.model = testing::miniVkc();
+  p.start = Eigen::VectorXd::Zero(p.model.nq());  // elbow 0: the door's hinge axis is vertical, so turning the
+  p.start[p.model.qIndex("hinge")] = 0.1;         // hinge is possible by moving the base around the frame
+  Data d(p.model);
+  forwardKinematics(p.model, d, p.start);
+  p.closed_chains.push_back({"frame", d.link_poses[p.model.linkIndex("frame")]});
+  p.joint_goals.push_back({"hinge", 0.8, 0.05});
+  return p;
+}
+
+double closedChainError(const PlanningProblem& p, const Eigen::VectorXd& q) {
+  Data d(p.model);
+  forwardKinematics(p.model, d, q);
+  return poseError<double>(p.closed_chains.front().pose, d.link_poses[p.model.linkIndex("frame")])
+      .cwiseAbs()
+      .maxCoeff();
+}
+
+}  // namespace
+
+TEST_CASE("initialization: stationary and interpolated trajectories", "[planning][init]") {
+  const Eigen::Vector3d a(0.0, 1.0, -1.0), b(1.0, 3.0, -1.0);
+  const Eigen::MatrixXd s = stationaryInitialization(a, 4);
+  REQUIRE(s.rows() == 4);
+  for (int t = 0; t < 4; ++t) CHECK((s.row(t).transpose() - a).norm() == 0.0);
+  const Eigen::MatrixXd l = interpolatedInitialization(a, b, 5);
+  CHECK((l.row(0).transpose() - a).norm() == 0.0);
+  CHECK((l.row(4).transpose() - b).norm() == 0.0);
+  CHECK((l.row(2).transpose() - 0.5 * (a + b)).norm() == Approx(0.0).margin(1e-15));
+  CHECK_THROWS_WITH(interpolatedInitialization(a, Eigen::Vector2d::Zero(), 5), Catch::Contains("size"));
+  CHECK_THROWS_WITH(stationaryInitialization(a, 1), Catch::Contains("T >= 2"));
+}
+
+TEST_CASE("initialization: goal configuration holds the goal joint, the closed chain, and is collision-free",
+          "[planning][init]") {
+  const PlanningProblem p = closedChainProblem();
+  CollisionScene scene = makeCollisionScene(p);
+  const GoalConfigurationResult g = goalConfiguration(p, scene);
+  CAPTURE(g.reason);
+  REQUIRE(g.found);
+  CHECK(g.q[p.model.qIndex("hinge")] == Approx(0.8).margin(1e-12));
+  CHECK(closedChainError(p, g.q) < 1e-4);
+  Data d(p.model);
+  forwardKinematics(p.model, d, g.q);
+  scene.update(p.model, d);
+  CHECK_FALSE(scene.isColliding());
+}
+
+TEST_CASE("initialization: projection onto the closed chain keeps the start and the goal-joint schedule",
+          "[planning][init]") {
+  const PlanningProblem p = closedChainProblem();
+  CollisionScene scene = makeCollisionScene(p);
+  const GoalConfigurationResult g = goalConfiguration(p, scene);
+  REQUIRE(g.found);
+  const int T = 12;
+  const Eigen::MatrixXd before = interpolatedInitialization(p.start, g.q, T);
+  // interpolating the joints breaks the closed chain between its two (closed) ends
+  double worst_before = 0.0;
+  for (int t = 0; t < T; ++t) worst_before = std::max(worst_before, closedChainError(p, before.row(t).transpose()));
+  CHECK(worst_before > 1e-2);
+  Eigen::MatrixXd after = before;
+  const int moved = projectOntoClosedChain(p, after);
+  CHECK(moved == T - 1);
+  CHECK((after.row(0) - before.row(0)).norm() == 0.0);
+  const int h = p.model.qIndex("hinge");
+  for (int t = 0; t < T; ++t) {
+    CAPTURE(t);
+    CHECK(closedChainError(p, after.row(t).transpose()) < 1e-5);
+    CHECK(after(t, h) == before(t, h));
+  }
+  Eigen::MatrixXd wrong(T, 3);
+  CHECK_THROWS_WITH(projectOntoClosedChain(p, wrong), Catch::Contains("columns"));
+}
+
+TEST_CASE("initialization: the A* base path goes around an obstacle between start and goal", "[planning][init]") {
+  PlanningProblem p;
+  p.model = testing::miniVkc();
+  p.start = Eigen::VectorXd::Zero(p.model.nq());
+  p.joint_goals.push_back({"shoulder", 0.0, 0.05});
+  p.obstacles.push_back({"block", Eigen::Isometry3d(Eigen::Translation3d(2.0, 0.0, 0.3)),
+                         {Geometry{Shape::box(0.6, 1.0, 0.6), Eigen::Isometry3d::Identity(), "block"}}});
+  Eigen::VectorXd goal = p.start;
+  goal[p.model.qIndex("base_x")] = 4.0;
+  GridOptions grid;
+  grid.footprint_radius = 0.35;
+  const AStarInitResult a = astarInitialization(p, goal, 20, grid);
+  CAPTURE(a.reason);
+  REQUIRE(a.found);
+  REQUIRE(a.trajectory.rows() == 20);
+  const int ix = p.model.qIndex("base_x"), iy = p.model.qIndex("base_y");
+  CHECK(a.trajectory(0, ix) == Approx(0.0).margin(1e-9));
+  CHECK(a.trajectory(19, ix) == Approx(4.0).margin(1e-9));
+  // the straight line crosses the block (x in [1.7, 2.3], |y| <= 0.5); the path must pass beside it, clear of the
+  // footprint radius
+  double max_abs_y = 0.0;
+  for (int t = 0; t < 20; ++t) {
+    const double x = a.trajectory(t, ix), y = a.trajectory(t, iy);
+    max_abs_y = std::max(max_abs_y, std::abs(y));
+    if (x > 1.7 - 0.35 && x < 2.3 + 0.35) CHECK(std::abs(y) > 0.5);
+  }
+  CHECK(max_abs_y > 0.5 + 0.3);
+}
