@@ -49,6 +49,7 @@
 #include "vkc/models/catalogue.hpp"
 #include "vkc/models/scene.hpp"
 // planning/
+#include "vkc/planning/baselines.hpp"
 #include "vkc/planning/initialization.hpp"
 #include "vkc/planning/metrics.hpp"
 #include "vkc/planning/planner.hpp"

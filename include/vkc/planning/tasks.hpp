@@ -5,6 +5,7 @@
 #pragma once
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <map>
 #include <string>
 #include <utility>
@@ -125,6 +126,42 @@ inline PlanningProblem stageProblem(const TaskSetup& setup, const VkcState& stat
   return p;
 }
 
+/// @brief The reach stage's problem: the chain from the world to the end effector, ONE Cartesian goal (Eq. (3)):
+/// the hand at the task's grasp on the object (tolerance 2 mm).
+/// @param setup the task.
+/// @return the problem.
+inline PlanningProblem reachProblem(const TaskSetup& setup) {
+  PlanningProblem reach = stageProblem(setup, setup.state, setup.robot.ee_link);
+  PoseGoalSpec g;
+  g.link = setup.robot.ee_link;
+  g.pose = setup.state.linkPose(setup.grasp_link) * setup.T_grasp_ee;
+  g.tolerance = 2e-3;
+  reach.pose_goals.push_back(g);
+  return reach;
+}
+
+/// @brief The scene at the end of a reach motion with the object attached to the hand (the VKC, Sec. III-A).
+///
+/// The attachment is taken from the actual hand pose at `q_model` (attach()), so a reach that met its goal within
+/// tolerance still gives an exact closed chain.
+/// @param setup the task.
+/// @param q_model the scene model's configuration at the grasp (last row of a reach stage's model trajectory).
+/// @return the VKC state, the act stage's start.
+inline VkcState graspedState(const TaskSetup& setup, const Eigen::VectorXd& q_model) {
+  return attach(setup.state.withConfiguration(q_model), setup.robot.ee_link, setup.object, setup.grasp_link);
+}
+
+/// @brief The act stage's problem on the VKC: the chain from the world through the robot and the inverted object
+/// to the object's old root, whose pose stays fixed (the closed chain of Eq. (2)), and the task's ONE joint goal.
+/// @param setup the task.
+/// @param grasped the scene after graspedState().
+/// @return the problem.
+inline PlanningProblem actProblem(const TaskSetup& setup, const VkcState& grasped) {
+  PlanningProblem act = stageProblem(setup, grasped, grasped.object(setup.object).root_link);
+  act.joint_goals = setup.goals;
+  return act;
+}
+
 /// @brief Result of planTask(): both stages and the whole motion in the scene's own joint names.
 struct TaskPlanResult {
   PlanStatus status = PlanStatus::InvalidProblem;  ///< Success only if both stages validated
@@ -140,6 +177,39 @@ struct TaskPlanResult {
 
 namespace detail {
 
+// The columns of a task's combined trajectory: base, arm, then the object's movable joints.
+inline void taskColumns(const TaskSetup& setup, std::vector<std::string>& names, std::vector<JointRole>& roles) {
+  names.clear();
+  roles.clear();
+  for (const std::string& b : setup.state.base_joints) names.push_back(b), roles.push_back(JointRole::Base);
+  for (const std::string& a : setup.robot.arm_joints) names.push_back(a), roles.push_back(JointRole::Arm);
+  for (const std::string& j : setup.state.object(setup.object).joints)
+    if (setup.state.model.hasJoint(j) && setup.state.model.jointQIndex(setup.state.model.jointIndex(j)) >= 0)
+      names.push_back(j), roles.push_back(JointRole::Object);
+}
+
+// The named columns of a model trajectory (rows x names.size(); empty if the trajectory is empty).
+inline Eigen::MatrixXd gatherColumns(const std::vector<std::string>& names, const Eigen::MatrixXd& model_trajectory,
+                                     const std::vector<std::string>& model_names) {
+  Eigen::MatrixXd out(model_trajectory.rows(), static_cast<Eigen::Index>(names.size()));
+  if (model_trajectory.rows() == 0) return out;
+  for (std::size_t c = 0; c < names.size(); ++c) {
+    const auto it = std::find(model_names.begin(), model_names.end(), names[c]);
+    check(it != model_names.end(), "task trajectory: joint '", names[c], "' is not in the stage's model");
+    out.col(static_cast<Eigen::Index>(c)) = model_trajectory.col(it - model_names.begin());
+  }
+  return out;
+}
+
+// Two stages back to back, the shared waypoint once.
+inline Eigen::MatrixXd joinStages(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
+  if (b.rows() == 0) return a;
+  if (a.rows() == 0) return b;
+  Eigen::MatrixXd out(a.rows() + b.rows() - 1, a.cols());
+  out << a, b.bottomRows(b.rows() - 1);
+  return out;
+}
+
 /// One try of planTask(): both stages with the given options (reach options may differ from the act options).
 inline TaskPlanResult planTaskOnce(const TaskSetup& setup, const PlannerOptions& reach_options,
                                    const PlannerOptions& options) {
@@ -152,45 +222,15 @@ inline TaskPlanResult planTaskOnce(const TaskSetup& setup, const PlannerOptions&
     return r;
   };
   // stage 1: reach
-  PlanningProblem reach = stageProblem(setup, setup.state, setup.robot.ee_link);
-  PoseGoalSpec g;
-  g.link = setup.robot.ee_link;
-  g.pose = setup.state.linkPose(setup.grasp_link) * setup.T_grasp_ee;
-  g.tolerance = 2e-3;
-  reach.pose_goals.push_back(g);
-  r.reach = plan(reach, reach_options);
+  r.reach = plan(reachProblem(setup), reach_options);
   if (r.reach.status != PlanStatus::Success) return done(r.reach.status, "reach stage: " + r.reach.reason);
-  const Eigen::VectorXd q_grasp = r.reach.model_trajectory.row(r.reach.model_trajectory.rows() - 1).transpose();
-  VkcState at_grasp = setup.state.withConfiguration(q_grasp);
   // stage 2: attach at the actual hand pose and act
-  r.grasped = attach(at_grasp, setup.robot.ee_link, setup.object, setup.grasp_link);
-  PlanningProblem act = stageProblem(setup, r.grasped, r.grasped.object(setup.object).root_link);
-  act.joint_goals = setup.goals;
-  r.act = plan(act, options);
+  r.grasped = graspedState(setup, r.reach.model_trajectory.row(r.reach.model_trajectory.rows() - 1).transpose());
+  r.act = plan(actProblem(setup, r.grasped), options);
   // combined trajectory in robot + object joint names
-  for (const std::string& b : setup.state.base_joints) r.joint_names.push_back(b), r.roles.push_back(JointRole::Base);
-  for (const std::string& a : setup.robot.arm_joints) r.joint_names.push_back(a), r.roles.push_back(JointRole::Arm);
-  for (const std::string& j : setup.state.object(setup.object).joints)
-    if (setup.state.model.hasJoint(j) && setup.state.model.jointQIndex(setup.state.model.jointIndex(j)) >= 0)
-      r.joint_names.push_back(j), r.roles.push_back(JointRole::Object);
-  auto gather = [&](const PlanResult& pr, Eigen::MatrixXd& out) {
-    const int T = static_cast<int>(pr.model_trajectory.rows());
-    out.resize(T, r.joint_names.size());
-    for (std::size_t c = 0; c < r.joint_names.size(); ++c) {
-      const auto it = std::find(pr.model_joint_names.begin(), pr.model_joint_names.end(), r.joint_names[c]);
-      const int k = static_cast<int>(it - pr.model_joint_names.begin());
-      out.col(c) = pr.model_trajectory.col(k);
-    }
-  };
-  Eigen::MatrixXd a, b;
-  gather(r.reach, a);
-  if (r.act.model_trajectory.rows() > 0) {
-    gather(r.act, b);
-    r.trajectory.resize(a.rows() + b.rows() - 1, a.cols());
-    r.trajectory << a, b.bottomRows(b.rows() - 1);
-  } else {
-    r.trajectory = a;
-  }
+  taskColumns(setup, r.joint_names, r.roles);
+  r.trajectory = joinStages(gatherColumns(r.joint_names, r.reach.model_trajectory, r.reach.model_joint_names),
+                            gatherColumns(r.joint_names, r.act.model_trajectory, r.act.model_joint_names));
   if (r.act.status != PlanStatus::Success) return done(r.act.status, "act stage: " + r.act.reason);
   return done(PlanStatus::Success, "");
 }

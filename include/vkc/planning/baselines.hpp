@@ -1,0 +1,308 @@
+/// @file
+/// @brief The paper's two baselines (Sec. IV-C), which plan the base and the arm separately: B1 — an A* base path
+/// between two given base poses, the arm found by IK to the handle at every waypoint; B2 — B1 plus a per-step
+/// refinement of the object's and the arm's poses that avoids collisions.
+///
+/// Unlike the VKC planner, the baselines need intermediate goals: where the base stands when the hand reaches the
+/// handle and where it stands when the object is open. As in the authors' code these are found by whole-chain IK
+/// from seeded restarts (collision-free, the nearest kept): goalConfiguration() of the reach stage and of the act
+/// stage. Every baseline trajectory is judged by the same independent validatePlan() as the VKC planner's.
+#pragma once
+
+#include <Eigen/Core>
+#include <chrono>
+#include <string>
+#include <vector>
+
+#include "vkc/collision/collision_scene.hpp"
+#include "vkc/kinematics/inverse_kinematics.hpp"
+#include "vkc/planning/initialization.hpp"
+#include "vkc/planning/planner.hpp"
+#include "vkc/planning/problem.hpp"
+#include "vkc/planning/tasks.hpp"
+#include "vkc/planning/validation.hpp"
+
+namespace vkc {
+
+/// @brief Which baseline of Sec. IV-C.
+enum class BaselineMethod {
+  B1,  ///< A* base path, then arm IK to the handle at every waypoint; the object joint advances target / (T - 1)
+  B2   ///< B1 with the object increment and the arm pose refined at each step to avoid collisions
+};
+
+/// @brief Name of a baseline.
+/// @param m the baseline.
+/// @return "B1" or "B2".
+inline const char* toString(BaselineMethod m) { return m == BaselineMethod::B1 ? "B1" : "B2"; }
+
+/// @brief Settings of the baselines (the authors' values where they exist).
+struct BaselineOptions {
+  int steps = 30;                 ///< T, waypoints per stage (the authors: 30)
+  GridOptions grid;               ///< A* grid of the base path
+  GoalIkOptions ik;               ///< whole-chain IK of the intermediate base poses
+  int arm_ik_seeds = 8;           ///< arm IK attempts per waypoint: the previous arm pose, then perturbed seeds
+  double arm_seed_noise = 0.3;    ///< std. dev. of the perturbation of later arm IK seeds (rad)
+  double nudge = 0.1;             ///< B2: on collision the object increment shrinks by this fraction per try
+  int max_nudges = 10;            ///< B2: tries per step (increment x 1, 0.9, ..., down to holding the object)
+  double velocity_limit = 0.5;     ///< per-step velocity limit of the validation (Eq. (5)), as the planner's
+  double acceleration_limit = 0.3; ///< per-step acceleration limit of the validation (Eq. (5)), as the planner's
+  ValidationOptions validation;   ///< tolerances of validatePlan() (velocity / acceleration limits from above)
+  unsigned int seed = 5;          ///< seed of the arm-seed perturbations
+};
+
+/// @brief Result of one baseline stage.
+struct BaselineResult {
+  PlanStatus status = PlanStatus::InvalidProblem;  ///< Success only if validatePlan() passed
+  std::string reason;                               ///< what failed (step, IK or collision, validation)
+  Eigen::MatrixXd trajectory;                       ///< T x n chain trajectory (empty on early failure)
+  Eigen::MatrixXd model_trajectory;                 ///< T x N trajectory of the full scene model (if known)
+  std::vector<std::string> model_joint_names;       ///< the scene model's joint names
+  Eigen::VectorXd goal_configuration;               ///< the intermediate goal (base pose and arm) used
+  std::vector<Eigen::Vector2d> base_path;           ///< the A* base path
+  int failed_step = -1;                             ///< first waypoint without an IK solution (-1: none)
+  bool steps_feasible = false;  ///< every waypoint had an IK solution (and, for B2, a collision-free one)
+  ValidationReport validation;  ///< the independent check
+  double planning_time = 0.0;   ///< seconds
+};
+
+namespace detail {
+
+inline void baselineModelTrajectory(const PlanningProblem& problem, BaselineResult& r) {
+  if (problem.chain.nq() != problem.model.nq() || problem.model_joint_names.empty() || r.trajectory.rows() == 0)
+    return;
+  r.model_joint_names = problem.model_joint_names;
+  r.model_trajectory.resize(r.trajectory.rows(), problem.chain.q_passive.size());
+  for (int t = 0; t < r.trajectory.rows(); ++t)
+    r.model_trajectory.row(t) = problem.chain.toModelQ(r.trajectory.row(t).transpose()).transpose();
+}
+
+inline ValidationReport baselineValidate(const PlanningProblem& problem, const Eigen::MatrixXd& traj,
+                                         CollisionScene& scene, const BaselineOptions& o) {
+  ValidationOptions v = o.validation;
+  v.velocity_limit = o.velocity_limit;
+  v.acceleration_limit = o.acceleration_limit;
+  return validatePlan(problem, traj, scene, v);
+}
+
+}  // namespace detail
+
+/// @brief The baselines' reach stage: A* base path from the start to the reach base pose, arm interpolated.
+///
+/// The reach base pose (an intermediate goal the VKC planner does not need) is the whole-chain IK solution of the
+/// problem's first pose goal (hand at the handle), collision-free, nearest of the seeded restarts. The motion is
+/// astarInitialization() itself, validated as is (no optimization); B1 and B2 share this stage.
+/// @param problem the reach problem (a pose goal, no closed chain), e.g. from stageProblem().
+/// @param options settings.
+/// @return the stage; status GoalUnreachable when no reach base pose is found.
+inline BaselineResult planBaselineReach(const PlanningProblem& problem, const BaselineOptions& options = {}) {
+  const auto t0 = std::chrono::steady_clock::now();
+  BaselineResult r;
+  auto done = [&](PlanStatus s, std::string why) {
+    r.status = s;
+    r.reason = std::move(why);
+    detail::baselineModelTrajectory(problem, r);
+    r.planning_time = detail::secondsSince(t0);
+    return r;
+  };
+  try {
+    if (problem.pose_goals.empty())
+      return done(PlanStatus::InvalidProblem, "baseline reach: expected a pose goal (the hand at the handle)");
+    if (options.steps < 3) return done(PlanStatus::InvalidProblem, detail::cat("steps: expected >= 3, got ", options.steps));
+    CollisionScene scene = makeCollisionScene(problem);
+    const GoalConfigurationResult g = goalConfiguration(problem, scene, options.ik);
+    if (!g.found) return done(PlanStatus::GoalUnreachable, "reach base pose: " + g.reason);
+    r.goal_configuration = g.q;
+    const AStarInitResult a = astarInitialization(problem, g.q, options.steps, options.grid);
+    r.trajectory = a.trajectory;
+    r.base_path = a.base_path;
+    r.steps_feasible = a.found;
+    if (!a.found) r.reason = a.reason + " (straight base line used); ";
+    r.validation = detail::baselineValidate(problem, r.trajectory, scene, options);
+    if (!r.validation.valid) return done(PlanStatus::NotConverged, r.reason + "validation failed:\n" + r.validation.reason);
+    return done(PlanStatus::Success, r.reason);
+  } catch (const std::exception& e) {
+    return done(PlanStatus::InvalidProblem, e.what());
+  }
+}
+
+/// @brief The baselines' act stage on a VKC problem with a closed chain and one object-joint goal.
+///
+/// 1. The "open" base pose (intermediate goal): whole-chain IK with the object at its goal value, hand on the
+///    handle, frame in place, collision-free (goalConfiguration()).
+/// 2. The base alone: the A* base path from the start's base pose to it, resampled to T waypoints (yaw
+///    interpolated) — the base never reacts to the arm or the object.
+/// 3. Per waypoint t, with the base fixed on the path: the object joint value — B1: start + (goal - start) t / (T-1);
+///    B2: current + (goal - current) / (steps left), shrunk by `nudge` per try while the arm IK fails or the pose
+///    collides — and the arm (the chain's Arm joints only) by IK so that the closed chain of Eq. (2) holds (the
+///    hand on the handle), from the previous arm pose first (least change), then from perturbed seeds. B1 takes
+///    the first converged solution, collision or not; B2 the first collision-free one.
+/// A waypoint without an IK solution ends the stage (status NotConverged, `failed_step`); otherwise validatePlan()
+/// decides, with the same tolerances as for the VKC planner.
+/// @param problem the act problem (closed chain, one joint goal on an Object joint), e.g. from stageProblem().
+/// @param method B1 or B2.
+/// @param options settings.
+/// @return the stage.
+inline BaselineResult planBaselineAct(const PlanningProblem& problem, BaselineMethod method,
+                                      const BaselineOptions& options = {}) {
+  const auto t0 = std::chrono::steady_clock::now();
+  BaselineResult r;
+  auto done = [&](PlanStatus s, std::string why) {
+    r.status = s;
+    r.reason = std::move(why);
+    detail::baselineModelTrajectory(problem, r);
+    r.planning_time = detail::secondsSince(t0);
+    return r;
+  };
+  try {
+    const Model& m = problem.model;
+    const int n = m.nq(), T = options.steps;
+    if (T < 3) return done(PlanStatus::InvalidProblem, detail::cat("steps: expected >= 3, got ", T));
+    if (problem.closed_chains.empty())
+      return done(PlanStatus::InvalidProblem, "baseline act: expected a closed chain (the object's fixed root)");
+    if (problem.joint_goals.size() != 1)
+      return done(PlanStatus::InvalidProblem,
+                  detail::cat("baseline act: expected exactly one joint goal, got ", problem.joint_goals.size()));
+    const JointGoalSpec& goal = problem.joint_goals.front();
+    if (!m.hasJoint(goal.joint) || m.jointQIndex(m.jointIndex(goal.joint)) < 0)
+      return done(PlanStatus::GoalJointNotInChain, detail::cat("goal joint '", goal.joint, "' is not in the chain"));
+    if (problem.start.size() != n)
+      return done(PlanStatus::InvalidProblem,
+                  detail::cat("start state has size ", problem.start.size(), ", expected the chain's nq = ", n));
+    const int gi = m.qIndex(goal.joint);
+    const std::vector<JointRole> roles = jointRoles(problem);
+    std::vector<bool> arm_mask(n, false);
+    int arm_count = 0;
+    for (int i = 0; i < n; ++i)
+      if (roles[i] == JointRole::Arm) arm_mask[i] = true, ++arm_count;
+    if (arm_count == 0) return done(PlanStatus::InvalidProblem, "baseline act: the chain has no Arm joints");
+
+    CollisionScene scene = makeCollisionScene(problem);
+    Data data(m);
+    auto collides = [&](const Eigen::VectorXd& q) {
+      forwardKinematics(m, data, q);
+      scene.update(m, data);
+      return scene.isColliding(0.0);
+    };
+    // 1.-2. the "open" base pose and the base path
+    const GoalConfigurationResult g = goalConfiguration(problem, scene, options.ik);
+    if (!g.found) return done(PlanStatus::GoalUnreachable, "open base pose: " + g.reason);
+    r.goal_configuration = g.q;
+    const AStarInitResult a = astarInitialization(problem, g.q, T, options.grid);
+    r.base_path = a.base_path;
+    if (!a.found) r.reason = a.reason + " (straight base line used); ";
+
+    // 3. object joint and arm per waypoint
+    IkOptions ik;
+    ik.mask = arm_mask;
+    ik.tolerance = 1e-5;
+    ik.max_iterations = 100;
+    ik.max_restarts = 0;
+    const int frame = m.linkIndex(problem.closed_chains.front().link);
+    const Eigen::Isometry3d& target = problem.closed_chains.front().pose;
+    std::mt19937 rng(options.seed);
+    std::normal_distribution<double> noise(0.0, options.arm_seed_noise);
+    r.trajectory.resize(T, n);
+    r.trajectory.row(0) = problem.start.transpose();
+    Eigen::VectorXd prev = problem.start;
+    auto armIk = [&](Eigen::VectorXd q, bool need_free, Eigen::VectorXd& out) {
+      for (int k = 0; k < std::max(1, options.arm_ik_seeds); ++k) {
+        Eigen::VectorXd s = q;
+        if (k > 0)
+          for (int i = 0; i < n; ++i)
+            if (arm_mask[i]) s[i] = std::clamp(q[i] + noise(rng), m.lowerLimits()[i], m.upperLimits()[i]);
+        const IkResult ir = solveIk(m, data, frame, target, s, ik);
+        if (ir.status != IkStatus::Converged) continue;
+        if (need_free && collides(ir.q)) continue;
+        out = ir.q;
+        return true;
+      }
+      return false;
+    };
+    const double start_value = problem.start[gi];
+    for (int t = 1; t < T; ++t) {
+      Eigen::VectorXd q = prev;
+      for (int i = 0; i < n; ++i)
+        if (roles[i] == JointRole::Base) q[i] = a.trajectory(t, i);
+      Eigen::VectorXd sol;
+      bool ok = false;
+      if (method == BaselineMethod::B1) {
+        q[gi] = start_value + (goal.value - start_value) * t / (T - 1.0);
+        ok = armIk(q, false, sol);
+      } else {
+        const double inc = (goal.value - prev[gi]) / (T - t);
+        for (int k = 0; k <= options.max_nudges && !ok; ++k) {
+          const double f = std::max(0.0, 1.0 - k * options.nudge);
+          q[gi] = prev[gi] + f * inc;
+          ok = armIk(q, true, sol);
+        }
+      }
+      if (!ok) {
+        r.failed_step = t;
+        r.trajectory.conservativeResize(t, n);
+        return done(PlanStatus::NotConverged,
+                    detail::cat(r.reason, toString(method), ": no ",
+                                method == BaselineMethod::B2 ? "collision-free " : "", "arm IK solution at waypoint ",
+                                t, " (", goal.joint, " = ", q[gi], ")"));
+      }
+      r.trajectory.row(t) = sol.transpose();
+      prev = sol;
+    }
+    r.steps_feasible = true;
+    r.validation = detail::baselineValidate(problem, r.trajectory, scene, options);
+    if (!r.validation.valid) return done(PlanStatus::NotConverged, r.reason + "validation failed:\n" + r.validation.reason);
+    return done(PlanStatus::Success, r.reason);
+  } catch (const std::exception& e) {
+    return done(PlanStatus::InvalidProblem, e.what());
+  }
+}
+
+/// @brief Result of planTaskBaseline(): both stages and the whole motion in the scene's own joint names.
+struct BaselineTaskResult {
+  PlanStatus status = PlanStatus::InvalidProblem;  ///< Success only if both stages validated
+  std::string reason;                               ///< which stage failed and why
+  BaselineMethod method = BaselineMethod::B1;       ///< the baseline
+  BaselineResult reach;                             ///< stage 1: A* base path to the reach base pose
+  BaselineResult act;                               ///< stage 2: base path to the open base pose + arm IK
+  VkcState grasped;                                 ///< the VKC after attach (stage 2's start)
+  Eigen::MatrixXd trajectory;                       ///< both stages, robot + object joints (2T - 1 rows)
+  std::vector<std::string> joint_names;             ///< columns of `trajectory`
+  std::vector<JointRole> roles;                     ///< role of each column
+  double planning_time = 0.0;                       ///< seconds, both stages
+};
+
+/// @brief A Sec. IV-C task by a baseline: planBaselineReach(), attach, planBaselineAct().
+///
+/// The same setup, goal, validation and trajectory layout as planTask(), so the metrics compare directly.
+/// @param setup the task (from setupTask()).
+/// @param method B1 or B2.
+/// @param options settings.
+/// @return both stages, the combined motion and the status.
+inline BaselineTaskResult planTaskBaseline(const TaskSetup& setup, BaselineMethod method,
+                                           const BaselineOptions& options = {}) {
+  const auto t0 = std::chrono::steady_clock::now();
+  BaselineTaskResult r;
+  r.method = method;
+  auto done = [&](PlanStatus s, std::string why) {
+    r.status = s;
+    r.reason = std::move(why);
+    r.planning_time = detail::secondsSince(t0);
+    return r;
+  };
+  if (!setup.ok) return done(PlanStatus::StartInCollision, setup.reason);
+  try {
+    detail::taskColumns(setup, r.joint_names, r.roles);
+    r.reach = planBaselineReach(reachProblem(setup), options);
+    r.trajectory = detail::gatherColumns(r.joint_names, r.reach.model_trajectory, r.reach.model_joint_names);
+    if (r.reach.status != PlanStatus::Success) return done(r.reach.status, "reach stage: " + r.reach.reason);
+    r.grasped = graspedState(setup, r.reach.model_trajectory.row(r.reach.model_trajectory.rows() - 1).transpose());
+    r.act = planBaselineAct(actProblem(setup, r.grasped), method, options);
+    r.trajectory = detail::joinStages(
+        r.trajectory, detail::gatherColumns(r.joint_names, r.act.model_trajectory, r.act.model_joint_names));
+    if (r.act.status != PlanStatus::Success) return done(r.act.status, "act stage: " + r.act.reason);
+    return done(PlanStatus::Success, "");
+  } catch (const std::exception& e) {
+    return done(PlanStatus::InvalidProblem, e.what());
+  }
+}
+
+}  // namespace vkc
