@@ -61,6 +61,13 @@ inline const char* toString(QpStatus status) {
   return "Unknown";
 }
 
+/// @brief Algorithm used by QpSolver::solve().
+enum class QpMethod {
+  Admm,          ///< OSQP-style ADMM (cheap iterations, many of them; infeasibility certificates).
+  InteriorPoint  ///< primal-dual interior point (Mehrotra predictor-corrector) on the same KKT pattern; accurate in
+                 ///< a few tens of factorizations; falls back to ADMM when it does not converge.
+};
+
 /// @brief Data of the QP \f$\min \tfrac12 x^\top P x + q^\top x\f$ s.t. \f$l \le Ax \le u\f$.
 ///
 /// `P` may be given either as the full symmetric matrix or as its upper triangle only: if `P` stores any entry
@@ -98,6 +105,11 @@ struct QpSettings {
   int polish_refine_iter = 3;          ///< iterative-refinement steps of the polishing solve.
   int polish_passes = 8;               ///< active-set corrections of the polishing guess (1 = OSQP's single solve).
   double inaccurate_factor = 10.0;     ///< SolvedInaccurate when residuals are within this factor of the tolerances.
+  QpMethod method = QpMethod::Admm;    ///< algorithm of solve().
+  int ipm_max_iter = 60;               ///< iteration limit of the interior-point method (before the ADMM fallback).
+  /// Interior point: besides the residual tests, exit only when the complementarity gap \f$\sum_i s_i\lambda_i\f$
+  /// (unscaled) is below ipm_gap_tolerance \f$(1 + |\text{objective}|)\f$.
+  double ipm_gap_tolerance = 1e-6;
 };
 
 /// @brief Result of a QP solve (all quantities in the original, unscaled units).
@@ -245,6 +257,17 @@ class QpSolver {
     }
     warm_pending_ = false;
     have_iterate_ = true;
+    if (settings_.method == QpMethod::InteriorPoint && m_ > 0 && solveIpm(res)) {
+      res.solve_time = secondsSince(t0);
+      return res;
+    }
+    if (admm_stale_ && !factorize()) {
+      res.status = QpStatus::NonConvex;
+      res.reason = factor_error_;
+      res.factorizations = factorizations_in_solve_;
+      res.solve_time = secondsSince(t0);
+      return res;
+    }
 
     const double alpha = settings_.alpha, sigma = settings_.sigma;
     Eigen::VectorXd rhs(n_ + m_), sol(n_ + m_), x_prev(n_), z_prev(m_), y_prev(m_), zt(m_), ztr(m_);
@@ -464,7 +487,12 @@ class QpSolver {
       polish_analyzed_ = false;
       ++symbolic_count_;
     }
-    factorize();
+    if (settings_.method == QpMethod::Admm) {
+      factorize();
+    } else {
+      admm_stale_ = true;  // the interior point factorizes its own values; ADMM factorizes on demand
+      factor_ok_ = true;
+    }
   }
 
   void setRhoVector() {
@@ -479,12 +507,15 @@ class QpSolver {
     rho_inv_ = rho_vec_.cwiseInverse();
   }
 
-  void updateKktRho() {
+  // New rho values into the KKT matrix; factorized now, or (interior-point mode, outside ADMM) when ADMM needs it.
+  void updateKktRho(bool now = false) {
     for (Eigen::Index i = 0; i < m_; ++i) K_.valuePtr()[rho_diag_pos_[static_cast<std::size_t>(i)]] = -rho_inv_[i];
-    factorize();
+    if (now || settings_.method == QpMethod::Admm) factorize();
+    else admm_stale_ = true;
   }
 
   bool factorize() {
+    admm_stale_ = false;
     ldlt_.factorize(K_);
     ++numeric_count_;
     ++factorizations_in_solve_;
@@ -596,9 +627,223 @@ class QpSolver {
     if (rho_new > rho_ * settings_.adaptive_rho_tolerance || rho_new < rho_ / settings_.adaptive_rho_tolerance) {
       rho_ = rho_new;
       setRhoVector();
-      updateKktRho();
+      updateKktRho(true);
       return factor_ok_;
     }
+    return true;
+  }
+
+  // Primal-dual interior point (Mehrotra predictor-corrector) in the scaled space. Rows with a finite lower bound
+  // get a slack s_l = a_i'x - l_i >= 0 and multiplier lam_l >= 0, rows with a finite upper bound s_u = u_i - a_i'x,
+  // lam_u; equality rows a multiplier y_e and a tiny regularization. The Newton system is
+  // [[P + sigma I, A'], [A, -W^-1]] with W_i = lam_u/s_u + lam_l/s_l: the ADMM KKT pattern with other diagonal
+  // values, so the symbolic analysis is shared. Returns false (iterates untouched) when it does not converge.
+  bool solveIpm(QpResult& res) {
+    const Eigen::Index n = n_, m = m_;
+    constexpr double kEqReg = 1e-8, kWMin = 1e-13, kWMax = 1e13, kFrac = 0.995;
+    constexpr int kRefine = 1;
+    std::vector<char> hl(static_cast<std::size_t>(m)), hu(static_cast<std::size_t>(m)), eq(static_cast<std::size_t>(m));
+    Eigen::VectorXd b = Eigen::VectorXd::Zero(m);
+    Eigen::Index ncomp = 0;
+    for (Eigen::Index i = 0; i < m; ++i) {
+      const std::size_t k = static_cast<std::size_t>(i);
+      eq[k] = type_[k] == detail::QpRowType::Equality;
+      hl[k] = !eq[k] && std::isfinite(l_[i]);
+      hu[k] = !eq[k] && std::isfinite(u_[i]);
+      if (eq[k]) b[i] = 0.5 * (l_[i] + u_[i]);
+      ncomp += hl[k] + hu[k];
+    }
+    ipm_K_ = K_;
+    Eigen::VectorXd x = x_, Ax = A_ * x_;
+    Eigen::VectorXd sl = Eigen::VectorXd::Zero(m), su = sl, ll = sl, lu = sl, ye = sl, W = sl;
+    for (Eigen::Index i = 0; i < m; ++i) {
+      const std::size_t k = static_cast<std::size_t>(i);
+      if (hl[k]) sl[i] = std::max(Ax[i] - l_[i], 1.0), ll[i] = 1.0;
+      if (hu[k]) su[i] = std::max(u_[i] - Ax[i], 1.0), lu[i] = 1.0;
+    }
+    Eigen::VectorXd y(m), Px(n), Aty(n), rd(n), ru(m), rl(m), rhs(n + m), sol(n + m), t(m);
+    Eigen::VectorXd dx(n), dsl(m), dsu(m), dll(m), dlu(m), dye(m), dsl_a(m), dsu_a(m), dll_a(m), dlu_a(m);
+    Eigen::VectorXd rlc(m), ruc(m), dy(m), corr(n + m);
+    const Eigen::VectorXd Einv = E_.cwiseInverse(), Dinv = D_.cwiseInverse();
+    const double cinv = 1.0 / c_;
+    // Newton direction for complementarity targets ruc (s_u lam_u row), rlc (s_l lam_l row).
+    auto direction = [&]() {
+      rhs.head(n) = -rd;
+      for (Eigen::Index i = 0; i < m; ++i) {
+        const std::size_t k = static_cast<std::size_t>(i);
+        if (eq[k]) {
+          rhs[n + i] = -(Ax[i] - b[i]);
+          continue;
+        }
+        double ci = 0.0;
+        if (hu[k]) ci += ruc[i] / su[i] + lu[i] / su[i] * ru[i];
+        if (hl[k]) ci += -rlc[i] / sl[i] + ll[i] / sl[i] * rl[i];
+        rhs[n + i] = -ci / W[i];
+      }
+      sol = ldlt_.solve(rhs);
+      for (int refine = 0;; ++refine) {
+        dx = sol.head(n);
+        t = A_ * dx;
+        for (Eigen::Index i = 0; i < m; ++i) {
+          const std::size_t k = static_cast<std::size_t>(i);
+          dye[i] = eq[k] ? sol[n + i] : 0.0;
+          dsu[i] = dlu[i] = dsl[i] = dll[i] = 0.0;
+          if (hu[k]) {
+            dsu[i] = -ru[i] - t[i];
+            dlu[i] = (ruc[i] - lu[i] * dsu[i]) / su[i];
+          }
+          if (hl[k]) {
+            dsl[i] = t[i] + rl[i];
+            dll[i] = (rlc[i] - ll[i] * dsl[i]) / sl[i];
+          }
+          dy[i] = eq[k] ? dye[i] : dlu[i] - dll[i];
+        }
+        if (refine == kRefine) break;
+        // Iterative refinement against the unregularized Newton equations: the multipliers of inequality rows are
+        // exact functions of dx, so only the stationarity rows and the equality rows leave a residual.
+        corr.head(n) = -rd - Pu_.selfadjointView<Eigen::Upper>() * dx - A_.transpose() * dy;
+        for (Eigen::Index i = 0; i < m; ++i)
+          corr[n + i] = eq[static_cast<std::size_t>(i)] ? -(Ax[i] - b[i]) - t[i] : 0.0;
+        if (corr.lpNorm<Eigen::Infinity>() <= 1e-9 * (1.0 + rhs.lpNorm<Eigen::Infinity>())) break;
+        sol.head(n) = dx;
+        sol.tail(m) = dye;
+        sol += ldlt_.solve(corr);
+      }
+    };
+    auto maxStep = [&](const Eigen::VectorXd& v, const Eigen::VectorXd& dv, const std::vector<char>& has) {
+      double a = 1.0;
+      for (Eigen::Index i = 0; i < m; ++i)
+        if (has[static_cast<std::size_t>(i)] && dv[i] < 0.0) a = std::min(a, -v[i] / dv[i]);
+      return a;
+    };
+    auto stepAll = [&]() {
+      return std::min({maxStep(sl, dsl, hl), maxStep(su, dsu, hu), maxStep(ll, dll, hl), maxStep(lu, dlu, hu)});
+    };
+    bool converged = false;
+    Residuals r, best_r;
+    double best_score = std::numeric_limits<double>::infinity();
+    int best_it = 0;
+    Eigen::VectorXd best_x, best_ll, best_lu, best_ye;
+    int it = 0;
+    for (it = 1; it <= settings_.ipm_max_iter; ++it) {
+      for (Eigen::Index i = 0; i < m; ++i) y[i] = eq[static_cast<std::size_t>(i)] ? ye[i] : lu[i] - ll[i];
+      Px = Pu_.selfadjointView<Eigen::Upper>() * x;
+      Aty = A_.transpose() * y;
+      rd = Px + q_ + Aty;
+      double gap = 0.0, prim = 0.0;
+      for (Eigen::Index i = 0; i < m; ++i) {
+        const std::size_t k = static_cast<std::size_t>(i);
+        ru[i] = hu[k] ? Ax[i] + su[i] - u_[i] : 0.0;
+        rl[i] = hl[k] ? Ax[i] - sl[i] - l_[i] : 0.0;
+        const double ri = eq[k] ? Ax[i] - b[i] : std::max(std::abs(ru[i]), std::abs(rl[i]));
+        prim = std::max(prim, Einv[i] * std::abs(ri));
+        if (hu[k]) gap += su[i] * lu[i];
+        if (hl[k]) gap += sl[i] * ll[i];
+      }
+      // Termination in unscaled units (the normalizers of residuals()).
+      r.prim = prim;
+      r.prim_norm = Einv.cwiseProduct(Ax).lpNorm<Eigen::Infinity>();
+      r.dual = cinv * Dinv.cwiseProduct(rd).lpNorm<Eigen::Infinity>();
+      r.dual_norm = cinv * std::max({Dinv.cwiseProduct(Px).lpNorm<Eigen::Infinity>(),
+                                     Dinv.cwiseProduct(Aty).lpNorm<Eigen::Infinity>(),
+                                     Dinv.cwiseProduct(q_).lpNorm<Eigen::Infinity>()});
+      r.eps_prim = settings_.eps_abs + settings_.eps_rel * r.prim_norm;
+      r.eps_dual = settings_.eps_abs + settings_.eps_rel * r.dual_norm;
+      const double obj = cinv * (0.5 * x.dot(Px) + q_.dot(x));
+      const double score = std::max({r.prim / std::max(r.eps_prim, 1e-300), r.dual / std::max(r.eps_dual, 1e-300),
+                                     cinv * gap / (settings_.ipm_gap_tolerance * (1.0 + std::abs(obj)))});
+      if (score <= 1.0) {
+        converged = true;
+        break;
+      }
+      // Keep the best iterate: near the solution the Newton systems get ill-conditioned and a step can undo progress.
+      if (score < best_score) {
+        best_score = score;
+        best_it = it;
+        best_x = x, best_ll = ll, best_lu = lu, best_ye = ye, best_r = r;
+      } else if (it - best_it >= 5) {
+        break;  // no progress for 5 iterations
+      }
+      const double mu = ncomp > 0 ? gap / static_cast<double>(ncomp) : 0.0;
+      // KKT values on the shared pattern.
+      for (Eigen::Index i = 0; i < m; ++i) {
+        const std::size_t k = static_cast<std::size_t>(i);
+        double w = 0.0;
+        if (eq[k]) {
+          ipm_K_.valuePtr()[rho_diag_pos_[k]] = -kEqReg;
+          continue;
+        }
+        if (hu[k]) w += lu[i] / su[i];
+        if (hl[k]) w += ll[i] / sl[i];
+        W[i] = std::clamp(w, kWMin, kWMax);
+        ipm_K_.valuePtr()[rho_diag_pos_[k]] = -1.0 / W[i];
+      }
+      admm_stale_ = true;
+      ldlt_.factorize(ipm_K_);
+      ++numeric_count_;
+      ++factorizations_in_solve_;
+      if (ldlt_.info() != Eigen::Success) return false;
+      {  // inertia (n positive pivots) or P is not positive semidefinite: let ADMM's factorization report it
+        Eigen::Index pos = 0;
+        const Eigen::VectorXd& dd = ldlt_.vectorD();
+        for (Eigen::Index i = 0; i < dd.size(); ++i) pos += dd[i] > 0;
+        if (pos != n) return false;
+      }
+      // Predictor (affine scaling).
+      for (Eigen::Index i = 0; i < m; ++i) {
+        ruc[i] = -su[i] * lu[i];
+        rlc[i] = -sl[i] * ll[i];
+      }
+      direction();
+      const double a_aff = stepAll();
+      double gap_aff = 0.0;
+      for (Eigen::Index i = 0; i < m; ++i) {
+        const std::size_t k = static_cast<std::size_t>(i);
+        if (hu[k]) gap_aff += (su[i] + a_aff * dsu[i]) * (lu[i] + a_aff * dlu[i]);
+        if (hl[k]) gap_aff += (sl[i] + a_aff * dsl[i]) * (ll[i] + a_aff * dll[i]);
+      }
+      const double mu_aff = ncomp > 0 ? gap_aff / static_cast<double>(ncomp) : 0.0;
+      const double sig = mu > 0 ? std::pow(std::clamp(mu_aff / mu, 0.0, 1.0), 3) : 0.0;
+      // Corrector with centering.
+      dsl_a = dsl, dsu_a = dsu, dll_a = dll, dlu_a = dlu;
+      for (Eigen::Index i = 0; i < m; ++i) {
+        ruc[i] = sig * mu - su[i] * lu[i] - dsu_a[i] * dlu_a[i];
+        rlc[i] = sig * mu - sl[i] * ll[i] - dsl_a[i] * dll_a[i];
+      }
+      direction();
+      const double a = std::min(1.0, kFrac * stepAll());
+      if (!(a > 1e-10) || !sol.allFinite()) return false;
+      x += a * dx;
+      sl += a * dsl;
+      su += a * dsu;
+      ll += a * dll;
+      lu += a * dlu;
+      ye += a * dye;
+      Ax = A_ * x;
+    }
+    if (!converged) {
+      if (!(best_score <= settings_.inaccurate_factor)) return false;
+      x = best_x, ll = best_ll, lu = best_lu, ye = best_ye, r = best_r;
+      Ax = A_ * x;
+      res.status = QpStatus::SolvedInaccurate;
+      res.reason = detail::cat("interior point: stalled or iteration limit ", settings_.ipm_max_iter,
+                               " reached; residuals and gap within ", settings_.inaccurate_factor, "x the tolerances");
+    } else {
+      res.status = QpStatus::Solved;
+      res.reason = "interior point: residuals and complementarity gap below tolerance";
+    }
+    for (Eigen::Index i = 0; i < m; ++i) y[i] = eq[static_cast<std::size_t>(i)] ? ye[i] : lu[i] - ll[i];
+    x_ = x;
+    y_ = y;
+    z_ = Ax.cwiseMax(l_).cwiseMin(u_);
+    res.iterations = std::min(it, settings_.ipm_max_iter);
+    res.primal_residual = r.prim;
+    res.dual_residual = r.dual;
+    res.rho = rho_;
+    res.x = D_.cwiseProduct(x_);
+    res.y = E_.cwiseProduct(y_) * cinv;
+    res.objective = cinv * (0.5 * x_.dot(Pu_.selfadjointView<Eigen::Upper>() * x_) + q_.dot(x_));
+    res.factorizations = factorizations_in_solve_;
     return true;
   }
 
@@ -686,10 +931,10 @@ class QpSolver {
   std::vector<detail::QpRowType> type_;
   double rho_ = 0.1;
   Eigen::VectorXd rho_vec_, rho_inv_;
-  SpMat K_;
+  SpMat K_, ipm_K_;
   std::vector<int> rho_diag_pos_;
   Eigen::SimplicialLDLT<SpMat, Eigen::Upper, Eigen::AMDOrdering<int>> ldlt_, ldlt_polish_;
-  bool analyzed_ = false, factor_ok_ = false, polish_analyzed_ = false;
+  bool analyzed_ = false, factor_ok_ = false, polish_analyzed_ = false, admm_stale_ = false;
   std::string factor_error_;
   int symbolic_count_ = 0, numeric_count_ = 0, factorizations_in_solve_ = 0;
   Eigen::VectorXd x_, z_, y_, cert_;
@@ -716,3 +961,4 @@ inline QpResult solveQp(const QpProblem& problem, const QpSettings& settings = Q
 #if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic pop
 #endif
+

@@ -328,6 +328,10 @@ struct ScoSettings {
   /// When a step is rejected, re-solve once with the constraint rows shifted by the values at the trial point
   /// (a second-order correction against the Maratos effect; same factorization, new bounds only). Not in TrajOpt.
   bool second_order_correction = true;
+  /// After a rejected step the trust box shrinks from \f$\min(\Delta, \|x_{new} - x_0\|_\infty)\f$ instead of
+  /// \f$\Delta\f$: when the QP step lies well inside the box, shrinking \f$\Delta\f$ alone returns the same rejected
+  /// step several times (measured on the door task: up to 10 identical re-solves). Not in TrajOpt.
+  bool shrink_from_step = true;
   double max_time = std::numeric_limits<double>::infinity();  ///< wall-time limit in seconds.
   QpSettings qp = defaultQp();            ///< settings of the inner QP solves (see defaultQp()).
   std::function<void(const ScoIterationRecord&)> callback;  ///< optional, called after every QP solve.
@@ -889,7 +893,10 @@ inline ScoResult solveSco(const ScoProblem& problem, const Eigen::VectorXd& x0, 
           if (settings.callback) settings.callback(rs);
         }
         if (!accepted) {
-          delta *= settings.trust_shrink_ratio;
+          // Shrink from the step actually taken: a box much larger than the step would take several re-solves
+          // that return the same rejected point.
+          const double step = settings.shrink_from_step ? (x_new - x).lpNorm<Eigen::Infinity>() : delta;
+          delta = std::min(delta, step) * settings.trust_shrink_ratio;
           continue;
         }
         {
@@ -930,3 +937,4 @@ inline ScoResult solveSco(const ScoProblem& problem, const Eigen::VectorXd& x0, 
 }
 
 }  // namespace vkc
+

@@ -1,0 +1,230 @@
+// Tests of the interior-point method of vkc::QpSolver (QpMethod::InteriorPoint) against direct KKT solves, known
+// LP optima, tight ADMM solutions and the KKT conditions; and its ADMM fallback for infeasible / non-convex data.
+#include <catch2/catch.hpp>
+
+#include "vkc/optim/qp.hpp"
+
+#include <Eigen/Dense>
+
+#include <limits>
+#include <random>
+
+namespace {
+
+using SpMat = Eigen::SparseMatrix<double>;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+Eigen::MatrixXd randomDense(std::mt19937& rng, int r, int c, double density) {
+  std::normal_distribution<double> nd(0.0, 1.0);
+  std::uniform_real_distribution<double> ud(0.0, 1.0);
+  Eigen::MatrixXd M = Eigen::MatrixXd::Zero(r, c);
+  for (int i = 0; i < r; ++i)
+    for (int j = 0; j < c; ++j)
+      if (ud(rng) < density) M(i, j) = nd(rng);
+  return M;
+}
+
+// Feasible random QP with equality, one-sided, two-sided and free rows; P = M'M (rank k) + 1e-2 I.
+vkc::QpProblem randomQp(std::mt19937& rng, int n, int m, int k) {
+  std::uniform_real_distribution<double> ud(0.0, 1.0);
+  vkc::QpProblem p;
+  const Eigen::MatrixXd M = randomDense(rng, k, n, 0.5);
+  Eigen::MatrixXd P = M.transpose() * M;
+  P.diagonal().array() += 1e-2;
+  p.P = P.sparseView();
+  p.q = randomDense(rng, n, 1, 1.0);
+  const Eigen::MatrixXd A = randomDense(rng, m, n, 0.4);
+  p.A = A.sparseView();
+  const Eigen::VectorXd Ax = A * randomDense(rng, n, 1, 1.0);
+  p.l.resize(m);
+  p.u.resize(m);
+  for (int i = 0; i < m; ++i) {
+    const double t = ud(rng);
+    if (t < 0.15) p.l[i] = p.u[i] = Ax[i];
+    else if (t < 0.35) p.l[i] = -kInf, p.u[i] = Ax[i] + ud(rng);
+    else if (t < 0.55) p.l[i] = Ax[i] - ud(rng), p.u[i] = kInf;
+    else if (t < 0.6) p.l[i] = -kInf, p.u[i] = kInf;
+    else p.l[i] = Ax[i] - ud(rng), p.u[i] = Ax[i] + ud(rng);
+  }
+  return p;
+}
+
+vkc::QpSettings ipm(double eps = 1e-8) {
+  vkc::QpSettings s;
+  s.method = vkc::QpMethod::InteriorPoint;
+  s.eps_abs = s.eps_rel = eps;
+  s.ipm_gap_tolerance = 1e-10;
+  return s;
+}
+
+void checkKkt(const vkc::QpProblem& p, const vkc::QpResult& r, double tol) {
+  const Eigen::MatrixXd P = Eigen::MatrixXd(p.P);
+  const Eigen::MatrixXd A(p.A);
+  const Eigen::VectorXd Ax = A * r.x;
+  CHECK((P * r.x + p.q + A.transpose() * r.y).lpNorm<Eigen::Infinity>() < tol);
+  for (int i = 0; i < A.rows(); ++i) {
+    CAPTURE(i, Ax[i], p.l[i], p.u[i], r.y[i]);
+    CHECK(Ax[i] >= p.l[i] - tol);
+    CHECK(Ax[i] <= p.u[i] + tol);
+    if (r.y[i] > tol) CHECK(Ax[i] == Approx(p.u[i]).margin(tol * 10));
+    if (r.y[i] < -tol) CHECK(Ax[i] == Approx(p.l[i]).margin(tol * 10));
+  }
+}
+
+}  // namespace
+
+TEST_CASE("qp ipm: equality-constrained QP matches a direct KKT solve", "[qp][ipm]") {
+  std::mt19937 rng(7);
+  const int n = 12, m = 5;
+  const Eigen::MatrixXd M = randomDense(rng, n, n, 1.0);
+  const Eigen::MatrixXd P = M.transpose() * M + Eigen::MatrixXd::Identity(n, n);
+  const Eigen::MatrixXd A = randomDense(rng, m, n, 1.0);
+  const Eigen::VectorXd q = randomDense(rng, n, 1, 1.0), b = randomDense(rng, m, 1, 1.0);
+  Eigen::MatrixXd K = Eigen::MatrixXd::Zero(n + m, n + m);
+  K.topLeftCorner(n, n) = P;
+  K.topRightCorner(n, m) = A.transpose();
+  K.bottomLeftCorner(m, n) = A;
+  Eigen::VectorXd rhs(n + m);
+  rhs << -q, b;
+  const Eigen::VectorXd direct = K.fullPivLu().solve(rhs);
+  vkc::QpProblem p{P.sparseView(), q, A.sparseView(), b, b};
+  const vkc::QpResult r = vkc::solveQp(p, ipm());
+  REQUIRE(r.status == vkc::QpStatus::Solved);
+  CHECK((r.x - direct.head(n)).lpNorm<Eigen::Infinity>() < 1e-6);
+  CHECK((r.y - direct.tail(m)).lpNorm<Eigen::Infinity>() < 1e-5);
+  CHECK(r.iterations < 30);
+}
+
+TEST_CASE("qp ipm: an LP reaches its known vertex", "[qp][ipm]") {
+  // min -x1 - x2  s.t. x1 + 2 x2 <= 4, 3 x1 + x2 <= 6, x >= 0: optimum (1.6, 1.2), objective -2.8.
+  vkc::QpProblem p;
+  p.P.resize(2, 2);
+  p.q = Eigen::Vector2d(-1.0, -1.0);
+  Eigen::MatrixXd A(4, 2);
+  A << 1, 2, 3, 1, 1, 0, 0, 1;
+  p.A = A.sparseView();
+  p.l = Eigen::Vector4d(-kInf, -kInf, 0.0, 0.0);
+  p.u = Eigen::Vector4d(4.0, 6.0, kInf, kInf);
+  const vkc::QpResult r = vkc::solveQp(p, ipm());
+  REQUIRE(r.status == vkc::QpStatus::Solved);
+  CHECK(r.x[0] == Approx(1.6).margin(1e-6));
+  CHECK(r.x[1] == Approx(1.2).margin(1e-6));
+  CHECK(r.objective == Approx(-2.8).margin(1e-6));
+  // Multipliers of the two active rows: A'y = -q on the active rows -> y = (0.4, 0.2).
+  CHECK(r.y[0] == Approx(0.4).margin(1e-6));
+  CHECK(r.y[1] == Approx(0.2).margin(1e-6));
+}
+
+TEST_CASE("qp ipm: random QPs satisfy the KKT conditions and agree with tight ADMM", "[qp][ipm]") {
+  std::mt19937 rng(2024);
+  for (int trial = 0; trial < 12; ++trial) {
+    CAPTURE(trial);
+    const int n = 8 + trial, m = 6 + 2 * trial;
+    const vkc::QpProblem p = randomQp(rng, n, m, n / 2);
+    const vkc::QpResult r = vkc::solveQp(p, ipm());
+    REQUIRE(r.status == vkc::QpStatus::Solved);
+    CHECK(r.iterations <= 40);
+    checkKkt(p, r, 1e-6);
+    vkc::QpSettings tight;
+    tight.eps_abs = tight.eps_rel = 1e-10;
+    tight.max_iter = 200000;
+    tight.polish = true;
+    const vkc::QpResult ref = vkc::solveQp(p, tight);
+    REQUIRE(ref.status == vkc::QpStatus::Solved);
+    CHECK(r.objective == Approx(ref.objective).margin(1e-6));
+    CHECK((r.x - ref.x).lpNorm<Eigen::Infinity>() < 1e-4);  // P has rank n/2 + 1e-2 I: unique optimum
+  }
+}
+
+TEST_CASE("qp ipm: an exact l1-penalty QP (slack form, nearly an LP) is solved exactly at loose tolerances", "[qp][ipm]") {
+  // min 1e-3 |d|^2 + mu (n + p)  s.t. J d + n - p = -r, n, p >= 0, -delta <= d <= delta: the shape of the SCO
+  // subproblems. With J = I the optimum is d = clamp(-r, -delta, delta) (mu dominates).
+  const int k = 6;
+  const double mu = 1e3, delta = 0.2;
+  Eigen::VectorXd r0(k);
+  r0 << 0.05, -0.1, 0.3, -0.4, 0.0, 0.15;
+  const int n = 3 * k;
+  Eigen::MatrixXd P = Eigen::MatrixXd::Zero(n, n);
+  P.topLeftCorner(k, k) = 2e-3 * Eigen::MatrixXd::Identity(k, k);
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(n);
+  q.tail(2 * k).setConstant(mu);
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(n + k, n);
+  A.topRows(n).setIdentity();
+  for (int i = 0; i < k; ++i) {
+    A(n + i, i) = 1.0;
+    A(n + i, k + 2 * i) = 1.0;
+    A(n + i, k + 2 * i + 1) = -1.0;
+  }
+  Eigen::VectorXd l(n + k), u(n + k);
+  l.head(k).setConstant(-delta);
+  u.head(k).setConstant(delta);
+  l.segment(k, 2 * k).setZero();
+  u.segment(k, 2 * k).setConstant(kInf);
+  l.tail(k) = -r0;
+  u.tail(k) = -r0;
+  vkc::QpProblem p{P.sparseView(), q, A.sparseView(), l, u};
+  vkc::QpSettings s = ipm(3e-3);
+  s.ipm_gap_tolerance = 1e-6;
+  const vkc::QpResult r = vkc::solveQp(p, s);
+  REQUIRE(r.status == vkc::QpStatus::Solved);
+  for (int i = 0; i < k; ++i) CHECK(r.x[i] == Approx(std::clamp(-r0[i], -delta, delta)).margin(1e-5));
+}
+
+TEST_CASE("qp ipm: bound and cost updates keep working and match fresh solves", "[qp][ipm]") {
+  std::mt19937 rng(99);
+  vkc::QpProblem p = randomQp(rng, 15, 20, 6);
+  vkc::QpSolver solver;
+  REQUIRE(solver.setup(p, ipm()));
+  REQUIRE(solver.solve().status == vkc::QpStatus::Solved);
+  const int symbolic = solver.symbolicAnalyses();
+  for (int round = 0; round < 3; ++round) {
+    for (int i = 0; i < p.l.size(); ++i) {
+      if (std::isfinite(p.u[i]) && p.u[i] > p.l[i]) p.u[i] += 0.1;
+      if (std::isfinite(p.l[i]) && p.u[i] > p.l[i]) p.l[i] -= 0.05;
+    }
+    p.q *= 1.1;
+    REQUIRE(solver.updateBounds(p.l, p.u));
+    REQUIRE(solver.updateLinearCost(p.q));
+    const vkc::QpResult r = solver.solve();
+    const vkc::QpResult fresh = vkc::solveQp(p, ipm());
+    REQUIRE(r.status == vkc::QpStatus::Solved);
+    CHECK((r.x - fresh.x).lpNorm<Eigen::Infinity>() < 1e-6);
+  }
+  CHECK(solver.symbolicAnalyses() == symbolic);
+}
+
+TEST_CASE("qp ipm: infeasible, unbounded and non-convex problems fall back to ADMM's certificates", "[qp][ipm]") {
+  {  // x1 + x2 <= 1 and x1 + x2 >= 3
+    vkc::QpProblem p;
+    p.P = Eigen::MatrixXd::Identity(2, 2).sparseView();
+    p.q = Eigen::Vector2d(1.0, 1.0);
+    Eigen::MatrixXd A(2, 2);
+    A << 1, 1, 1, 1;
+    p.A = A.sparseView();
+    p.l = Eigen::Vector2d(-kInf, 3.0);
+    p.u = Eigen::Vector2d(1.0, kInf);
+    CHECK(vkc::solveQp(p, ipm(1e-4)).status == vkc::QpStatus::PrimalInfeasible);
+  }
+  {  // min -x1 s.t. x2 in [0, 1]: unbounded along x1
+    vkc::QpProblem p;
+    p.P.resize(2, 2);
+    p.q = Eigen::Vector2d(-1.0, 0.0);
+    Eigen::MatrixXd A(1, 2);
+    A << 0, 1;
+    p.A = A.sparseView();
+    p.l = Eigen::VectorXd::Zero(1);
+    p.u = Eigen::VectorXd::Ones(1);
+    CHECK(vkc::solveQp(p, ipm(1e-4)).status == vkc::QpStatus::DualInfeasible);
+  }
+  {  // indefinite P
+    vkc::QpProblem p;
+    Eigen::MatrixXd P(2, 2);
+    P << 1, 0, 0, -1;
+    p.P = P.sparseView();
+    p.q = Eigen::Vector2d(0.0, 0.0);
+    p.A = Eigen::MatrixXd::Identity(2, 2).sparseView();
+    p.l = Eigen::Vector2d(-1.0, -1.0);
+    p.u = Eigen::Vector2d(1.0, 1.0);
+    CHECK(vkc::solveQp(p, ipm(1e-4)).status == vkc::QpStatus::NonConvex);
+  }
+}
