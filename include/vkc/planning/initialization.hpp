@@ -122,6 +122,8 @@ inline bool footprint2(const Geometry& g, const Eigen::Isometry3d& T_world_frame
 }  // namespace detail
 
 /// @brief The (non-inflated) occupancy grid of a problem's static obstacles, seen from above.
+///
+/// The grid covers the given points and every obstacle footprint (up to 50 m beyond the points), plus the margin.
 /// @param problem the problem (its obstacles).
 /// @param around points the grid must cover (start and goal base positions).
 /// @param options resolution, margin, height band.
@@ -137,6 +139,15 @@ inline OccupancyGrid obstacleGrid(const PlanningProblem& problem, const std::vec
       if (!detail::footprint2(g, o.pose, options.z_min, options.z_max, s)) continue;
       shapes.push_back(s);
     }
+  // cover the obstacles too (clipped to 50 m around the points): a detour may leave the start-goal box, e.g.
+  // through a gap beside a long wall
+  const Eigen::Vector2d clip_lo = lo.array() - 50.0, clip_hi = hi.array() + 50.0;
+  for (const Shape2& s : shapes) {
+    Eigen::Vector2d slo, shi;
+    detail::shapeBounds(s, slo, shi);
+    lo = lo.cwiseMin(slo.cwiseMax(clip_lo));
+    hi = hi.cwiseMax(shi.cwiseMin(clip_hi));
+  }
   lo.array() -= options.margin;
   hi.array() += options.margin;
   OccupancyGrid grid(lo, hi, options.resolution);

@@ -296,8 +296,13 @@ inline PlanResult plan(const PlanningProblem& problem, const PlannerOptions& opt
     for (std::size_t b = 0; b < problem.base_joints.size() && b < 2; ++b)
       if (m.hasJoint(problem.base_joints[b])) wv[m.qIndex(problem.base_joints[b])] = options.base_velocity_weight;
     const SmoothnessCost cost(layout, wv, Eigen::VectorXd::Constant(n, options.acceleration_weight));
-    const LinearTerm vel = velocityLimits(layout, Eigen::VectorXd::Constant(n, options.velocity_limit));
-    const LinearTerm acc = accelerationLimits(layout, Eigen::VectorXd::Constant(n, options.acceleration_limit));
+    // The QP meets its rows only to its tolerance, so the hard rows of Eq. (5) get that much margin: the validated
+    // limits are the user's (a row met to 1e-3 would otherwise fail the 1e-4 validation).
+    const double row_margin = 2.0 * (options.sco.qp.eps_abs + options.sco.qp.eps_rel);
+    auto shrunk = [&](double limit) { return limit - std::min(row_margin, 0.1 * limit); };
+    const LinearTerm vel = velocityLimits(layout, Eigen::VectorXd::Constant(n, shrunk(options.velocity_limit)));
+    const LinearTerm acc =
+        accelerationLimits(layout, Eigen::VectorXd::Constant(n, shrunk(options.acceleration_limit)));
     Eigen::VectorXd lb, ub;
     variableBounds(m, problem.start, T, lb, ub);
     ValidationOptions vopt = options.validation;

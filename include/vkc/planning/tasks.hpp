@@ -39,7 +39,8 @@ struct TaskSetup {
 /// @brief Build the task: load the robot and the objects, place the base at `base_start` (x, y, yaw) with the
 /// arm at its home pose, and collect obstacles, goals and allowed pairs.
 ///
-/// Allowed pairs: the robot's disabled pairs, the gripper links against the held object's links, and every
+/// Objects with a grasp and no movable joints (a stick, a cube) are added as BaseMount::Free, every other object as
+/// BaseMount::Anchored. Allowed pairs: the robot's disabled pairs, the gripper links against the held object's links, and every
 /// object link that already touches a static obstacle at the start (a door frame set in its wall).
 /// @param scene the scene description (e.g. doorRoomScene()).
 /// @param task_name the task (e.g. "open_door").
@@ -64,6 +65,9 @@ inline TaskSetup setupTask(const Scene& scene, const std::string& task_name, con
   for (const auto& o : scene.objects) {
     const Model m = loadUrdf(o.urdf);
     ObjectOptions opt;
+    // a graspable object without joints (stick, cube) is Free: picked up, it leaves the world (no closed chain);
+    // articulated furniture (door, drawer cabinet) stays Anchored at its root (the closed chain of Eq. (2))
+    opt.mount = o.grasp.has_value() && m.nq() == 0 ? BaseMount::Free : BaseMount::Anchored;
     opt.q = m.neutralConfiguration();
     for (const auto& kv : o.initial_joint_values) opt.q[m.qIndex(kv.first)] = kv.second;
     s.state = addObject(s.state, o.name, m, o.pose, opt);
@@ -84,6 +88,16 @@ inline TaskSetup setupTask(const Scene& scene, const std::string& task_name, con
   {
     CollisionScene cs(s.state.model);
     for (const auto& o : s.obstacles) cs.addObstacle(o);
+    // resting objects are all fixed to the world, one rigid body, so their pairs start out "adjacent"; a Free
+    // object (a stick on a table) leaves that body when picked up, so its touching pairs must be found here
+    for (const auto& o : scene.objects) {
+      const vkc::VkcObject& vo = s.state.object(o.name);
+      if (vo.mount != BaseMount::Free) continue;
+      for (const std::string& a : vo.links)
+        for (const auto& other : scene.objects)
+          if (other.name != o.name)
+            for (const std::string& b : s.state.object(other.name).links) cs.allowedCollisions().disallow(a, b);
+    }
     Data d(s.state.model);
     forwardKinematics(s.state.model, d, s.state.q);
     cs.update(s.state.model, d);
