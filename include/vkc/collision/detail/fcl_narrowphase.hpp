@@ -13,6 +13,7 @@
 #include <memory>
 #include <vector>
 
+#include "vkc/collision/detail/gjk.hpp"
 #include "vkc/core/exceptions.hpp"
 #include "vkc/model/geometry.hpp"
 
@@ -745,9 +746,14 @@ inline bool penetrationByContacts(const fcl::CollisionObjectd& a, const fcl::Col
 /// Signed distance between two FCL objects (policy documented at CollisionScene). libccd's EPA (FCL's signed
 /// distance) is never called: in the Debian build of FCL 0.7 it can fail an assertion and abort on some
 /// configurations. Capsule–box and sphere–cylinder: closed form (capsuleBoxDistance(), sphereCylinderDistance());
-/// other separated pairs: GJK distance and closest points; other penetrating pairs: penetrationByContacts().
+/// other separated pairs of primitives: our GJK (gjkDistance(): exact for polytopes, spheres and capsules, with
+/// exact closest features for cylinders); pairs with a mesh: FCL's GJK distance (libccd); penetrating pairs:
+/// penetrationByContacts().
 inline PairDistance pairDistance(const fcl::CollisionObjectd& a, const fcl::CollisionObjectd& b) {
   PairDistance out;
+  bool ok = true, have = false;
+  Eigen::Vector3d pa = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN()), pb = pa;
+  double d = std::numeric_limits<double>::quiet_NaN();
   {
     // closed-form pairs, separated or penetrating: capsule–box, sphere–cylinder
     Support A, B;
@@ -765,28 +771,48 @@ inline PairDistance pairDistance(const fcl::CollisionObjectd& a, const fcl::Coll
         sphereCylinderDistance(A, B, B, A, out);
         return out;
       }
+      // the other primitive pairs: GJK on the cores, in a frame centred at A (round-off relative to the pair)
+      const Eigen::Vector3d origin = A.c;
+      GjkShape ga, gb;
+      ga.init(a, origin);
+      gb.init(b, origin);
+      const GjkResult g = gjkDistance(ga, gb);
+      if (g.status == GjkStatus::Separated) {
+        out.distance = g.distance;
+        out.point_a = g.point_a + origin;
+        out.point_b = g.point_b + origin;
+        out.normal = g.normal;
+        out.valid = true;
+        return out;
+      }
+      have = true;
+      d = std::max(g.distance, 0.0);
+      pa = g.point_a + origin;
+      pb = g.point_b + origin;
     }
   }
-  fcl::DistanceRequestd req(true, false, 0.0, 0.0, 1e-9, fcl::GST_LIBCCD);
-  fcl::DistanceResultd res;
-  bool ok = true;
-  try {
-    fcl::distance(&a, &b, req, res);
-  } catch (const std::exception&) {
-    ok = false;
-  }
-  const Eigen::Vector3d pa = res.nearest_points[0], pb = res.nearest_points[1];
-  const double d = res.min_distance;
-  if (ok && std::isfinite(d) && d > 1e-9 && pa.allFinite() && pb.allFinite()) {
-    const Eigen::Vector3d diff = pb - pa;
-    const double len = diff.norm();
-    if (len > 1e-12) {
-      out.distance = d;
-      out.point_a = pa;
-      out.point_b = pb;
-      out.normal = diff / len;
-      out.valid = true;
-      return out;
+  if (!have) {
+    fcl::DistanceRequestd req(true, false, 0.0, 0.0, 1e-9, fcl::GST_LIBCCD);
+    fcl::DistanceResultd res;
+    try {
+      fcl::distance(&a, &b, req, res);
+    } catch (const std::exception&) {
+      ok = false;
+    }
+    pa = res.nearest_points[0];
+    pb = res.nearest_points[1];
+    d = res.min_distance;
+    if (ok && std::isfinite(d) && d > 1e-9 && pa.allFinite() && pb.allFinite()) {
+      const Eigen::Vector3d diff = pb - pa;
+      const double len = diff.norm();
+      if (len > 1e-12) {
+        out.distance = d;
+        out.point_a = pa;
+        out.point_b = pb;
+        out.normal = diff / len;
+        out.valid = true;
+        return out;
+      }
     }
   }
   if (penetrationByContacts(a, b, out)) return out;
