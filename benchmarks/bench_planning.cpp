@@ -15,19 +15,6 @@ namespace {
 
 constexpr int kStarts = 10;  // seeded starts per benchmark run
 
-std::vector<Eigen::Vector3d> seededStarts(const vkc::Scene& scene, const std::string& task, int count) {
-  const vkc::StartRegion& s = vkc::sceneTask(scene, task).start;
-  std::mt19937 rng(42);
-  std::uniform_real_distribution<double> ux(s.min.x(), s.max.x()), uy(s.min.y(), s.max.y()),
-      uyaw(s.yaw_min, s.yaw_max);
-  std::vector<Eigen::Vector3d> out;
-  for (int k = 0; k < 1000 && static_cast<int>(out.size()) < count; ++k) {
-    const Eigen::Vector3d st(ux(rng), uy(rng), uyaw(rng));
-    if (vkc::setupTask(scene, task, st).ok) out.push_back(st);
-  }
-  return out;
-}
-
 // `count` boxes 0.3 x 0.3 x 0.8 m on a seeded random spot in x in [0.3, 2.0] (behind the door room's start region,
 // x >= 2.5) or x in [7.8, 9.7] (beyond the door's swing and the base's path through the doorway), y in [-4.7, 4.7].
 std::vector<vkc::StaticObstacle> clutter(int count) {
@@ -48,7 +35,7 @@ std::vector<vkc::StaticObstacle> clutter(int count) {
 void runTask(benchmark::State& state, const vkc::Scene& scene, const std::string& task, int clutter_count = 0) {
   vkc::PlannerOptions options;
   options.steps = static_cast<int>(state.range(0));
-  const std::vector<Eigen::Vector3d> starts = seededStarts(scene, task, kStarts);
+  const std::vector<Eigen::Vector3d> starts = vkc::sampleStarts(scene, task, kStarts, 42);
   std::vector<vkc::TaskSetup> setups;
   const std::vector<vkc::StaticObstacle> extra = clutter(clutter_count);
   for (const auto& s : starts) {

@@ -10,7 +10,6 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <random>
 #include <string>
 #include <vector>
 
@@ -34,20 +33,6 @@ struct Tally {
   }
 };
 
-// Seeded starts drawn uniformly from the task's start region (the ones not in collision).
-std::vector<Eigen::Vector3d> drawStarts(const vkc::Scene& scene, const std::string& task, int count) {
-  const vkc::StartRegion& s = vkc::sceneTask(scene, task).start;
-  std::mt19937 rng(2021);
-  std::uniform_real_distribution<double> ux(s.min.x(), s.max.x()), uy(s.min.y(), s.max.y()),
-      uyaw(s.yaw_min, s.yaw_max);
-  std::vector<Eigen::Vector3d> out;
-  for (int k = 0; k < 1000 && static_cast<int>(out.size()) < count; ++k) {
-    const Eigen::Vector3d st(ux(rng), uy(rng), uyaw(rng));
-    if (vkc::setupTask(scene, task, st).ok) out.push_back(st);
-  }
-  return out;
-}
-
 std::vector<Eigen::Vector2d> basePath(const Eigen::MatrixXd& traj) {
   std::vector<Eigen::Vector2d> p;
   for (int t = 0; t < traj.rows(); ++t) p.emplace_back(traj(t, 0), traj(t, 1));
@@ -60,7 +45,7 @@ void runTask(const vkc::Scene& scene, const std::string& task, int count, const 
   const char* names[3] = {"VKC", "B1", "B2"};
   Tally tally[3];
   bool drawn = false;
-  for (const Eigen::Vector3d& start : drawStarts(scene, task, count)) {
+  for (const Eigen::Vector3d& start : vkc::sampleStarts(scene, task, count, 2021)) {
     const vkc::TaskSetup setup = vkc::setupTask(scene, task, start);
     const vkc::TaskPlanResult vkc_r = vkc::planTask(setup);
     const vkc::BaselineTaskResult b1 = vkc::planTaskBaseline(setup, vkc::BaselineMethod::B1);

@@ -9,7 +9,6 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <random>
 #include <string>
 #include <vector>
 
@@ -61,19 +60,6 @@ StickRun runStick(const vkc::Scene& scene, const vkc::TaskSetup& setup, const vk
   return run;
 }
 
-std::vector<Eigen::Vector3d> drawStarts(const vkc::Scene& scene, int count) {
-  const vkc::StartRegion& s = vkc::sceneTask(scene, "stick_to_cube").start;
-  std::mt19937 rng(3);
-  std::uniform_real_distribution<double> ux(s.min.x(), s.max.x()), uy(s.min.y(), s.max.y()),
-      uyaw(s.yaw_min, s.yaw_max);
-  std::vector<Eigen::Vector3d> out;
-  for (int k = 0; k < 1000 && static_cast<int>(out.size()) < count; ++k) {
-    const Eigen::Vector3d st(ux(rng), uy(rng), uyaw(rng));
-    if (vkc::setupTask(scene, "stick_to_cube", st).ok) out.push_back(st);
-  }
-  return out;
-}
-
 void addBasePath(vkc::TopDownSvg& svg, const vkc::PlanResult& r, const char* color) {
   std::vector<Eigen::Vector2d> p;
   for (int t = 0; t < r.trajectory.rows(); ++t) p.emplace_back(r.trajectory(t, 0), r.trajectory(t, 1));
@@ -100,7 +86,7 @@ int main(int argc, char** argv) {
     std::printf("\n== scenario %d: %s\n", sc, scene.description.c_str());
     vkc::TopDownSvg svg(40.0);
     bool drawn = false;
-    for (const Eigen::Vector3d& start : drawStarts(scene, count)) {
+    for (const Eigen::Vector3d& start : vkc::sampleStarts(scene, "stick_to_cube", count, 3)) {
       const vkc::TaskSetup setup = vkc::setupTask(scene, "stick_to_cube", start);
       std::printf("  start (%5.2f, %5.2f, %5.2f):", start.x(), start.y(), start.z());
       if (!drawn) svg.addObstacles(setup.obstacles, {"#555555", "#bbbbbb", 1.0, 1.0});

@@ -68,3 +68,24 @@ TEST_CASE("tasks: a start in collision is reported, not planned", "[planning][ta
   CHECK(r.status == PlanStatus::StartInCollision);
   CHECK(r.reason.find("wall") != std::string::npos);
 }
+
+TEST_CASE("tasks: seeded starts are reproducible, inside the start region and collision-free", "[planning][tasks]") {
+  const Scene scene = doorRoomScene();
+  const std::vector<Eigen::Vector3d> a = sampleStarts(scene, "open_door", 5, 11), b = sampleStarts(scene, "open_door", 5, 11);
+  const std::vector<Eigen::Vector3d> c = sampleStarts(scene, "open_door", 5, 12);
+  REQUIRE(a.size() == 5);
+  REQUIRE(c.size() == 5);
+  const StartRegion& r = sceneTask(scene, "open_door").start;
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    CHECK(a[k] == b[k]);
+    CHECK(a[k].x() >= r.min.x());
+    CHECK(a[k].x() <= r.max.x());
+    CHECK(a[k].y() >= r.min.y());
+    CHECK(a[k].y() <= r.max.y());
+    CHECK(a[k].z() >= r.yaw_min);
+    CHECK(a[k].z() <= r.yaw_max);
+    CHECK(setupTask(scene, "open_door", a[k]).ok);
+  }
+  CHECK(a[0] != c[0]);
+  CHECK_THROWS_WITH(sampleStarts(scene, "no_such_task", 1, 1), Catch::Contains("no_such_task"));
+}

@@ -76,6 +76,15 @@ inline void baselineModelTrajectory(const PlanningProblem& problem, BaselineResu
     r.model_trajectory.row(t) = problem.chain.toModelQ(r.trajectory.row(t).transpose()).transpose();
 }
 
+inline BaselineResult baselineFinish(const PlanningProblem& problem, std::chrono::steady_clock::time_point t0,
+                                     PlanStatus s, std::string why, BaselineResult& r) {
+  r.status = s;
+  r.reason = std::move(why);
+  baselineModelTrajectory(problem, r);
+  r.planning_time = secondsSince(t0);
+  return r;
+}
+
 inline ValidationReport baselineValidate(const PlanningProblem& problem, const Eigen::MatrixXd& traj,
                                          CollisionScene& scene, const BaselineOptions& o) {
   ValidationOptions v = o.validation;
@@ -97,13 +106,7 @@ inline ValidationReport baselineValidate(const PlanningProblem& problem, const E
 inline BaselineResult planBaselineReach(const PlanningProblem& problem, const BaselineOptions& options = {}) {
   const auto t0 = std::chrono::steady_clock::now();
   BaselineResult r;
-  auto done = [&](PlanStatus s, std::string why) {
-    r.status = s;
-    r.reason = std::move(why);
-    detail::baselineModelTrajectory(problem, r);
-    r.planning_time = detail::secondsSince(t0);
-    return r;
-  };
+  auto done = [&](PlanStatus s, std::string why) { return detail::baselineFinish(problem, t0, s, std::move(why), r); };
   try {
     if (problem.pose_goals.empty())
       return done(PlanStatus::InvalidProblem, "baseline reach: expected a pose goal (the hand at the handle)");
@@ -146,13 +149,7 @@ inline BaselineResult planBaselineAct(const PlanningProblem& problem, BaselineMe
                                       const BaselineOptions& options = {}) {
   const auto t0 = std::chrono::steady_clock::now();
   BaselineResult r;
-  auto done = [&](PlanStatus s, std::string why) {
-    r.status = s;
-    r.reason = std::move(why);
-    detail::baselineModelTrajectory(problem, r);
-    r.planning_time = detail::secondsSince(t0);
-    return r;
-  };
+  auto done = [&](PlanStatus s, std::string why) { return detail::baselineFinish(problem, t0, s, std::move(why), r); };
   try {
     const Model& m = problem.model;
     const int n = m.nq(), T = options.steps;

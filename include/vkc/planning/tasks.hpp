@@ -7,6 +7,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <map>
+#include <random>
 #include <string>
 #include <utility>
 #include <vector>
@@ -119,6 +120,29 @@ inline TaskSetup setupTask(const Scene& scene, const std::string& task_name, con
   }
   s.ok = true;
   return s;
+}
+
+/// @brief Seeded base starts (x, y, yaw) drawn uniformly from a task's start region, skipping starts in collision.
+///
+/// The same seed gives the same starts: experiments, benchmarks and tutorials compare methods on equal starts.
+/// @param scene the scene.
+/// @param task_name the task whose start region is sampled.
+/// @param count how many starts (at most 1000 draws are made).
+/// @param seed seed of the std::mt19937.
+/// @return up to `count` starts for which setupTask() succeeds.
+/// @throws vkc::InvalidArgument for an unknown task.
+inline std::vector<Eigen::Vector3d> sampleStarts(const Scene& scene, const std::string& task_name, int count,
+                                                 unsigned int seed) {
+  const StartRegion& s = sceneTask(scene, task_name).start;
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> ux(s.min.x(), s.max.x()), uy(s.min.y(), s.max.y()),
+      uyaw(s.yaw_min, s.yaw_max);
+  std::vector<Eigen::Vector3d> out;
+  for (int k = 0; k < 1000 && static_cast<int>(out.size()) < count; ++k) {
+    const Eigen::Vector3d st(ux(rng), uy(rng), uyaw(rng));
+    if (setupTask(scene, task_name, st).ok) out.push_back(st);
+  }
+  return out;
 }
 
 /// @brief The planning problem of one stage: the chain to `tip_link` of `state` with the task's obstacles and
