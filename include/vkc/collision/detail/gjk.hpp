@@ -290,6 +290,7 @@ inline double pointCylinderClosest(const GjkShape& cyl, const Eigen::Vector3d& p
 inline bool segmentCylinderClosest(const GjkShape& cyl, const Eigen::Vector3d& p0, const Eigen::Vector3d& p1, double& t,
                                    Eigen::Vector3d& on_seg, Eigen::Vector3d& on_cyl, double& dist) {
   const Eigen::Vector3d e = p1 - p0;
+  const double elen = e.norm();
   bool ok = true;
   auto deriv = [&](double tt, Eigen::Vector3d& ps, Eigen::Vector3d& q, double& d) {
     ps = p0 + tt * e;
@@ -339,7 +340,7 @@ inline bool segmentCylinderClosest(const GjkShape& cyl, const Eigen::Vector3d& p
           if (side == 1) g_lo *= 0.5;
           side = 1;
         }
-        if (step <= 1e-16 || t_hi - t_lo <= 1e-16) break;
+        if (step * elen <= 1e-13 || t_hi - t_lo <= 1e-16) break;  // t to 1e-13 m: normal to ~1e-12 / d
       }
     }
   }
@@ -479,7 +480,20 @@ inline bool polishCylinder(const GjkShape& A, const GjkShape& B, GjkResult& r) {
       trySeg(corner(s0), corner(s1));
     };
     if (nf == 0) {
-      for (int i = 0; i < 3; ++i) edge(sgn, i);
+      // the vertex, if it and its closest cylinder point are mutually closest (then exact); else its three edges
+      const Eigen::Vector3d v = corner(sgn);
+      Eigen::Vector3d q;
+      const double dv = pointCylinderClosest(cyl, v, q);
+      const Eigen::Vector3d ql = other.R.transpose() * (q - other.c);
+      bool vertex = dv > 0.0;
+      for (int i = 0; i < 3; ++i) vertex = vertex && sgn[i] * ql[i] >= other.half[i];
+      if (vertex) {
+        best = dv;
+        best_o = v;
+        best_c = q;
+      } else {
+        for (int i = 0; i < 3; ++i) edge(sgn, i);
+      }
     } else if (nf == 1) {
       edge(sgn, free_axes[0]);
     } else if (nf == 2) {
@@ -512,12 +526,23 @@ inline bool polishCylinder(const GjkShape& A, const GjkShape& B, GjkResult& r) {
         xl[k] = sgn[k] * other.half[k];
         best_o = other.c + other.R * xl;
       } else {
-        for (int j = 0; j < 2; ++j)
-          for (double sj : {-1.0, 1.0}) {
-            Eigen::Vector3d s = sgn;
-            s[free_axes[j]] = sj;
-            edge(s, free_axes[1 - j]);
-          }
+        // the closest point is on the face's boundary, on the side(s) where the projection leaves the face
+        int tried = 0;
+        for (int j = 0; j < 2; ++j) {
+          const int a = free_axes[j];
+          if (std::abs(xl[a]) <= other.half[a]) continue;
+          Eigen::Vector3d s = sgn;
+          s[a] = xl[a] > 0.0 ? 1.0 : -1.0;
+          edge(s, free_axes[1 - j]);
+          ++tried;
+        }
+        if (tried == 0)  // X below the face's plane (not separated through it): all four edges
+          for (int j = 0; j < 2; ++j)
+            for (double sj : {-1.0, 1.0}) {
+              Eigen::Vector3d s = sgn;
+              s[free_axes[j]] = sj;
+              edge(s, free_axes[1 - j]);
+            }
       }
     } else {
       return false;
