@@ -7,6 +7,12 @@
 /// penalty \f$\rho\f$, adaptive \f$\rho\f$, over-relaxation, warm start, infeasibility certificates and optional
 /// solution polishing. Only Eigen is used; the KKT matrix is factorized with Eigen::SimplicialLDLT and the symbolic
 /// analysis is reused while the sparsity pattern is unchanged.
+///
+/// QpSettings::method = QpMethod::InteriorPoint selects a primal-dual interior-point method (Mehrotra
+/// predictor-corrector) instead, on the same KKT pattern: 10-20 factorizations give a solution accurate to the
+/// gap tolerance, where ADMM needs hundreds of iterations and on nearly-linear problems (the exact-penalty SCO
+/// subproblems) stops far from the optimum at loose tolerances. When it does not converge (infeasible or unbounded
+/// data, non-convex P) solve() falls back to ADMM, whose certificates and statuses are returned.
 #pragma once
 
 #include "vkc/core/exceptions.hpp"
@@ -192,6 +198,12 @@ class QpSolver {
     std::string bad = detail::qpValidateProblem(P_in_, q, A_in_, l_in_, u_in_);
     if (!bad.empty()) return fail(bad);
     q_in_ = q;
+    if (settings_.method == QpMethod::InteriorPoint) {
+      // No factorization is kept between interior-point solves: re-equilibrate, so that the cost scaling follows
+      // q (an SCO penalty increase multiplies parts of q by 10; a stale cost scale made the interior point diverge).
+      rescale();
+      return true;
+    }
     q_ = c_ * D_.cwiseProduct(q_in_);
     return true;
   }
@@ -207,18 +219,11 @@ class QpSolver {
     if (A.rows() != m_) return fail(detail::cat("A: expected ", m_, " rows, got ", A.rows()));
     std::string bad = detail::qpValidateProblem(P, q_in_, A, l_in_, u_in_);
     if (!bad.empty()) return fail(bad);
-    Eigen::VectorXd xu, yu;
-    const bool had = have_iterate_;
-    if (had) {
-      xu = D_.cwiseProduct(x_);
-      yu = E_.cwiseProduct(y_) / c_;
-    }
     P_in_ = P.triangularView<Eigen::Upper>();
     P_in_.makeCompressed();
     A_in_ = A;
     A_in_.makeCompressed();
-    rebuild();
-    if (had) setIterate(xu, yu);
+    rescale();
     return true;
   }
 
@@ -463,6 +468,18 @@ class QpSolver {
     return true;
   }
 
+  // rebuild() keeping the current iterate (in unscaled units) for warm starting.
+  void rescale() {
+    Eigen::VectorXd xu, yu;
+    const bool had = have_iterate_;
+    if (had) {
+      xu = D_.cwiseProduct(x_);
+      yu = E_.cwiseProduct(y_) / c_;
+    }
+    rebuild();
+    if (had) setIterate(xu, yu);
+  }
+
   // Scale the stored unscaled data, assemble the KKT matrix and factorize it (symbolic analysis only when the
   // pattern changed).
   void rebuild() {
@@ -654,7 +671,9 @@ class QpSolver {
       ncomp += hl[k] + hu[k];
     }
     ipm_K_ = K_;
-    Eigen::VectorXd x = x_, Ax = A_ * x_;
+    // Cold start at x = 0 with unit slacks and multipliers: an interior point gains little from the previous
+    // solution (it lies on the boundary); every SCO subproblem tried converged in 10-20 iterations from here.
+    Eigen::VectorXd x = Eigen::VectorXd::Zero(n), Ax = Eigen::VectorXd::Zero(m);
     Eigen::VectorXd sl = Eigen::VectorXd::Zero(m), su = sl, ll = sl, lu = sl, ye = sl, W = sl;
     for (Eigen::Index i = 0; i < m; ++i) {
       const std::size_t k = static_cast<std::size_t>(i);
@@ -666,6 +685,7 @@ class QpSolver {
     Eigen::VectorXd rlc(m), ruc(m), dy(m), corr(n + m);
     const Eigen::VectorXd Einv = E_.cwiseInverse(), Dinv = D_.cwiseInverse();
     const double cinv = 1.0 / c_;
+    double w_max = 0.0;
     // Newton direction for complementarity targets ruc (s_u lam_u row), rlc (s_l lam_l row).
     auto direction = [&]() {
       rhs.head(n) = -rd;
@@ -698,7 +718,7 @@ class QpSolver {
           }
           dy[i] = eq[k] ? dye[i] : dlu[i] - dll[i];
         }
-        if (refine == kRefine) break;
+        if (refine == kRefine || w_max < 1e8) break;  // refine only when W is badly spread (near the solution)
         // Iterative refinement against the unregularized Newton equations: the multipliers of inequality rows are
         // exact functions of dx, so only the stationarity rows and the equality rows leave a residual.
         corr.head(n) = -rd - Pu_.selfadjointView<Eigen::Upper>() * dx - A_.transpose() * dy;
@@ -761,11 +781,12 @@ class QpSolver {
         best_score = score;
         best_it = it;
         best_x = x, best_ll = ll, best_lu = lu, best_ye = ye, best_r = r;
-      } else if (it - best_it >= 5) {
-        break;  // no progress for 5 iterations
+      } else if (it - best_it >= 8) {
+        break;  // no progress for 8 iterations
       }
       const double mu = ncomp > 0 ? gap / static_cast<double>(ncomp) : 0.0;
       // KKT values on the shared pattern.
+      w_max = 0.0;
       for (Eigen::Index i = 0; i < m; ++i) {
         const std::size_t k = static_cast<std::size_t>(i);
         double w = 0.0;
@@ -776,6 +797,7 @@ class QpSolver {
         if (hu[k]) w += lu[i] / su[i];
         if (hl[k]) w += ll[i] / sl[i];
         W[i] = std::clamp(w, kWMin, kWMax);
+        w_max = std::max(w_max, W[i]);
         ipm_K_.valuePtr()[rho_diag_pos_[k]] = -1.0 / W[i];
       }
       admm_stale_ = true;

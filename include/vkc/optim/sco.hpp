@@ -337,11 +337,15 @@ struct ScoSettings {
   std::function<void(const ScoIterationRecord&)> callback;  ///< optional, called after every QP solve.
   bool record_iterates = false;  ///< store every trial point in ScoIterationRecord::x (for plots and debugging).
 
-  /// @brief QP settings used by default inside SCO: tolerances 1e-4 (TrajOpt's eps_abs) with polishing on, which
-  /// turns the ADMM point into the exact solution of the guessed active set (checked; kept only when better).
+  /// @brief QP settings used by default inside SCO: the interior-point method (QpMethod::InteriorPoint) with
+  /// tolerances 1e-4 (TrajOpt's eps_abs). The subproblems are nearly linear (exact l1 penalties with large
+  /// coefficients, a small smoothness cost): measured on 44 QPs of the door task, ADMM at the planner's tolerance
+  /// 3e-3 stopped more than 1e-2 away from the optimum in 34 of them (polishing rescued 10), the interior point in
+  /// none, in 10-17 factorizations each. Polishing and warm start apply to the ADMM fallback.
   /// @return the settings.
   static QpSettings defaultQp() {
     QpSettings s;
+    s.method = QpMethod::InteriorPoint;
     s.eps_abs = 1e-4;
     s.eps_rel = 1e-4;
     s.polish = true;
@@ -571,8 +575,10 @@ class ScoEngine {
     const auto tq = std::chrono::steady_clock::now();
     bool ok;
     const bool same_shape = qp_ready_ && qp_.numVariables() == nv && qp_.numConstraints() == rows;
-    if (same_shape) {
-      ok = qp_.updateMatrices(qp.P, qp.A) && qp_.updateLinearCost(qp.q) && qp_.updateBounds(qp.l, qp.u);
+    if (same_shape && s_.qp.method == QpMethod::InteriorPoint) {
+      ok = qp_.setup(qp, s_.qp);  // fresh scaling; the symbolic analysis is kept when the KKT pattern is unchanged
+    } else if (same_shape) {
+      ok = qp_.updateLinearCost(qp.q) && qp_.updateMatrices(qp.P, qp.A) && qp_.updateBounds(qp.l, qp.u);
     } else {
       ok = qp_.setup(qp, s_.qp);
       if (ok) qp_.warmStart(initialGuess(), Eigen::VectorXd::Zero(rows));
