@@ -278,6 +278,66 @@ class CollisionScene {
     runQuery(q);
     return q.best;
   }
+  /// @brief Signed distance of one geometry pair at the link poses in data: the narrow phase of contacts() on that
+  ///   pair alone (no broad phase, no allowed-collision matrix, no threshold), for re-evaluating pairs that are
+  ///   known to be the only ones close enough to matter (conservative advancement).
+  ///
+  /// Does not move the scene's objects (the next scene-wide query still needs update()); the result is
+  /// bit-identical to the pair's entry in contacts() after update(model, data).
+  /// @param data link poses (forwardKinematics() of the scene's model).
+  /// @param link_a first link (the lower index of a link–link pair).
+  /// @param geom_a geometry index in link_a's collision list.
+  /// @param link_b second link (> link_a), or -1 for an obstacle.
+  /// @param obstacle obstacle index if link_b is -1, else ignored.
+  /// @param geom_b geometry index in link_b's or the obstacle's list.
+  /// @return the contact (distance, witness points, normal, names, local points).
+  /// @throws vkc::InvalidArgument for indices that name no geometry, link_b <= link_a, or a Data of another size.
+  Contact pairContact(const Data& data, int link_a, int geom_a, int link_b, int obstacle, int geom_b) const {
+    check(static_cast<int>(data.link_poses.size()) == nlinks(), "CollisionScene::pairContact: data has ",
+          data.link_poses.size(), " link poses, the scene has ", nlinks(), " links");
+    auto find = [](const std::vector<Item>& items, int owner, bool link, int geom) -> int {
+      auto it = std::lower_bound(items.begin(), items.end(), std::make_pair(owner, geom),
+                                 [link](const Item& x, const std::pair<int, int>& k) {
+                                   return std::make_pair(link ? x.link : x.obstacle, x.geom) < k;
+                                 });
+      if (it == items.end() || (link ? it->link : it->obstacle) != owner || it->geom != geom) return -1;
+      return static_cast<int>(it - items.begin());
+    };
+    const int ia = find(link_items_, link_a, true, geom_a);
+    check(ia >= 0, "CollisionScene::pairContact: link ", link_a, " has no collision geometry ", geom_a);
+    const Item& A = link_items_[ia];
+    const fcl::CollisionObjectd oa(A.geometry, fcl::Transform3d(data.link_poses[link_a] * A.origin));
+    Contact c;
+    c.link_a = link_a;
+    c.geom_a = geom_a;
+    c.name_a = link_names_[link_a];
+    c.geom_b = geom_b;
+    detail::PairDistance pd;
+    if (link_b >= 0) {
+      check(link_b > link_a, "CollisionScene::pairContact: expected link_b > link_a, got ", link_b, " and ", link_a);
+      const int ib = find(link_items_, link_b, true, geom_b);
+      check(ib >= 0, "CollisionScene::pairContact: link ", link_b, " has no collision geometry ", geom_b);
+      const Item& B = link_items_[ib];
+      const fcl::CollisionObjectd ob(B.geometry, fcl::Transform3d(data.link_poses[link_b] * B.origin));
+      pd = detail::pairDistance(oa, ob);
+      c.link_b = link_b;
+      c.name_b = link_names_[link_b];
+      c.local_b = data.link_poses[link_b].inverse() * pd.point_b;
+    } else {
+      const int ib = find(obstacle_items_, obstacle, false, geom_b);
+      check(ib >= 0, "CollisionScene::pairContact: obstacle ", obstacle, " has no geometry ", geom_b);
+      pd = detail::pairDistance(oa, *obstacle_objects_[ib]);
+      c.obstacle = obstacle;
+      c.name_b = obstacles_[obstacle].name;
+      c.local_b = pd.point_b;
+    }
+    c.distance = pd.distance;
+    c.point_a = pd.point_a;
+    c.point_b = pd.point_b;
+    c.normal = pd.normal;
+    c.local_a = data.link_poses[link_a].inverse() * pd.point_a;
+    return c;
+  }
   /// @brief Like contacts() but for link–link pairs only, unsorted (used by generateAllowedCollisions()).
   /// @param threshold distance below which a pair is reported (m).
   /// @param out the contacts (overwritten).

@@ -300,7 +300,9 @@ struct TrajectoryCheck {
   double fraction = 0.0;           ///< position t in that segment of the colliding state
   Eigen::VectorXd q;               ///< the first colliding state (empty if none)
   std::optional<Contact> contact;  ///< the deepest pair at that state, with names
-  int states_checked = 0;          ///< number of states checked
+  int states_checked = 0;          ///< number of states checked (a scene query or a re-evaluation of pairs there)
+  int scene_queries = 0;           ///< of those, states where the whole scene was queried (validateTrajectory())
+  int pair_queries = 0;            ///< single geometry pairs re-evaluated at the other states (validateTrajectory())
   std::string reason;              ///< human-readable summary ("collision between 'a' and 'b' ..." or "collision free")
 };
 
@@ -314,38 +316,42 @@ constexpr double kAdvancementMargin = 1e-4;
 }  // namespace detail
 
 /// @brief Validation of a whole trajectory, exactly as dense as sampling every segment so that no geometry point
-///   moves more than max_step between checks, but checking only the samples that conservative advancement cannot
-///   prove free; stops at the first state in collision.
+///   moves more than max_step between checks, but evaluating only what conservative advancement cannot prove
+///   free; stops at the first state in collision.
 ///
 /// The dense reference: segment k is sampled at \f$t = s/N_k\f$, \f$s = 0..N_k-1\f$, with
 /// \f$N_k\f$ = sweptSubsteps(), then the last waypoint; a state is in collision if some pair's signed distance is
-/// below -tolerance. This function visits the same grid of states in the same order but checks a state only if
-/// the last checked state cannot prove it free: at a checked state one query, `contacts(D)` with
-/// D = detail::kAdvancementQueryDistance, gives the distance \f$d_p\f$ of every pair closer than D (the others are
-/// at least D away); the following grid states are skipped while, for every reported pair p, the accumulated
-/// PairMotionBounds::pairBound() from the checked state is \f$\le d_p - \epsilon\f$ and the accumulated
-/// PairMotionBounds::maxPairBound() is \f$\le D - \epsilon\f$ (\f$\epsilon\f$ = detail::kAdvancementMargin). Far from
-/// everything a handful of queries covers a whole trajectory; near contact every grid state is checked as before.
+/// below -tolerance. This function walks the same grid of states in the same order. A scene query
+/// `contacts(D)` (D = detail::kAdvancementQueryDistance) gives the distance \f$d_p\f$ of every pair closer than D;
+/// the others are at least D away. From then on each reported pair p has the budget \f$d_p - \epsilon\f$
+/// (\f$\epsilon\f$ = detail::kAdvancementMargin) and all the other pairs together \f$D - \epsilon\f$; walking the
+/// grid, a pair's budget is charged with its PairMotionBounds::pairBound() per grid step (the others with
+/// PairMotionBounds::maxPairBound()). A grid state is skipped while no budget is exceeded; at the first state
+/// where some are, only those pairs are re-evaluated there (CollisionScene::pairContact(), which restarts their
+/// budgets), or the whole scene is queried again if the budget of the unreported pairs ran out. Far from
+/// everything a handful of queries covers a whole trajectory; near contact the close pairs are re-evaluated at
+/// every grid state, and nothing else.
 ///
-/// Why the result is the dense one (collision_free, step, fraction, q, contact; only states_checked differs):
-/// (1) every checked state is a grid state, and it is declared colliding iff some pair's distance, computed by
-/// the same narrow phase as isColliding(), is below -tolerance (penetrating pairs have overlapping bounding boxes
-/// and are always reported by contacts(D)); (2) a skipped grid state is collision free: the true distance of a
-/// reported pair there is at least its true distance at the checked state minus the pair's motion bound, i.e.
-/// \f$\ge (d_p - \delta) - (d_p - \epsilon) = \epsilon - \delta > 0\f$ where \f$\delta \ll \epsilon\f$ is the narrow
-/// phase's error on a separated pair (GJK tolerance; closed forms are exact); an unreported pair was at least
+/// Why the result is the dense one (collision_free, step, fraction, q, contact; only the counts differ):
+/// (1) every evaluated state is a grid state, computed by the same expression, and a pair's distance there is
+/// computed by the same narrow phase as in isColliding() (a penetrating pair has overlapping bounding boxes and is
+/// always reported by contacts(D)); the reported contact is the deepest of contacts(-tolerance) there, as before;
+/// (2) at a grid state, a pair that is not evaluated is free: its true distance is at least its true distance
+/// where it was last evaluated minus the bound accumulated since, i.e. \f$\ge (d_p - \delta) - (d_p - \epsilon) =
+/// \epsilon - \delta > 0\f$ where \f$\delta \ll \epsilon\f$ is the narrow phase's error on a separated pair (GJK
+/// tolerance 1e-9 m; closed forms are exact); a pair the last scene query did not report was at least
 /// \f$D - \delta\f$ away (its bounding boxes are at least D apart, or its computed distance is) and moved at most
 /// \f$D - \epsilon\f$; a pair at a positive distance is reported separated (GJK finds a positive distance), hence
-/// not colliding for any tolerance >= 0. Allowed pairs are skipped by both. So the first colliding grid state of
-/// the dense check is the first state this function finds colliding, and if the dense check finds none, neither
-/// does this (tests/collision/test_advancement.cpp keeps the dense check as an oracle).
+/// not colliding for any tolerance >= 0. Allowed pairs are skipped by both. So a grid state is found colliding iff
+/// the dense check finds it colliding, the first one is the same, and if the dense check finds none, neither does
+/// this (tests/collision/test_advancement.cpp keeps the dense check as the oracle).
 /// @param model the model.
 /// @param data workspace (left at the last checked state).
 /// @param scene the scene (left at the last checked state).
 /// @param trajectory T x nq, one waypoint per row (T >= 1).
 /// @param max_step largest motion per grid step (m), default 1 cm.
 /// @param tolerance penetration depth tolerated (m, >= 0).
-/// @return where the first collision is, if any, and the number of states actually checked.
+/// @return where the first collision is, if any, and the numbers of states, scene queries and pair re-evaluations.
 /// @throws vkc::InvalidArgument for a wrong number of columns, an empty or non-finite trajectory.
 template <typename Derived>
 TrajectoryCheck validateTrajectory(const Model& model, Data& data, CollisionScene& scene,
@@ -364,90 +370,116 @@ TrajectoryCheck validateTrajectory(const Model& model, Data& data, CollisionScen
     N[k] = sweptSubsteps(model, scene, trajectory.row(k).transpose(), trajectory.row(k + 1).transpose(), max_step);
   const double D = detail::kAdvancementQueryDistance, eps = detail::kAdvancementMargin;
   PairMotionBounds bounds(model, scene);
-  int bounds_segment = -1;
+  struct Tracked {
+    int link_a, geom_a, link_b, obstacle, geom_b;
+    double budget, used, cost;  // distance budget (m), bound accumulated since evaluated, bound per grid step
+    long steps;                 // grid steps left within the budget
+  };
+  std::vector<Tracked> pairs;  // the pairs closer than D at the last scene query; the last entry: all others
   std::vector<Contact> cs;
-  std::vector<double> budget, used;
   Eigen::VectorXd q(model.nq());
-  // check grid state (k, s); returns true on a collision (r filled)
-  auto test = [&](int step, double t) {
+  auto stateAt = [&](int k, int s) {
+    if (k == T - 1) {
+      q = trajectory.row(T - 1).transpose();
+      return;
+    }
+    const double t = static_cast<double>(s) / N[k];
+    const Eigen::VectorXd a = trajectory.row(k).transpose(), b = trajectory.row(k + 1).transpose();
+    q = (1.0 - t) * a + t * b;  // the dense check's expression: bit-identical states
+  };
+  auto report = [&](int k, int s) {  // q is colliding: the deepest pair, as the dense check reports it
+    const double t = k == T - 1 ? 0.0 : static_cast<double>(s) / N[k];
+    scene.update(model, data);
+    scene.contacts(-tolerance, cs);
+    r.collision_free = false;
+    r.step = k;
+    r.fraction = t;
+    r.q = q;
+    for (const Contact& c : cs)
+      if (!r.contact || c.distance < r.contact->distance) r.contact = c;
+    if (r.contact)
+      r.reason = detail::cat("collision between '", r.contact->name_a, "' and '", r.contact->name_b, "' (distance ",
+                             r.contact->distance, " m) at step ", k, ", fraction ", t);
+    else
+      r.reason = detail::cat("collision at step ", k, ", fraction ", t);
+  };
+  auto setCosts = [&](int k) {
+    if (k >= T - 1) return;
+    bounds.setSegment(model, trajectory.row(k).transpose(), trajectory.row(k + 1).transpose());
+    for (Tracked& p : pairs)
+      p.cost = (p.link_a < 0 ? bounds.maxPairBound() : bounds.pairBound(p.link_a, p.link_b)) / N[k];
+  };
+  // a scene query at (k, s): returns true on a collision
+  auto fullCheck = [&](int k, int s) {
     forwardKinematics(model, data, q);
     scene.update(model, data);
     ++r.states_checked;
+    ++r.scene_queries;
     scene.contacts(D, cs);
-    const Contact* deepest = nullptr;
     for (const Contact& c : cs)
-      if (!deepest || c.distance < deepest->distance) deepest = &c;
-    if (!deepest || !(deepest->distance < -tolerance)) return false;
-    r.collision_free = false;
-    r.step = step;
-    r.fraction = t;
-    r.q = q;
-    r.contact = *deepest;
-    r.reason = detail::cat("collision between '", r.contact->name_a, "' and '", r.contact->name_b, "' (distance ",
-                           r.contact->distance, " m) at step ", step, ", fraction ", t);
-    return true;
+      if (c.distance < -tolerance) {
+        report(k, s);
+        return true;
+      }
+    pairs.clear();
+    for (const Contact& c : cs)
+      pairs.push_back(Tracked{c.link_a, c.geom_a, c.link_b, c.obstacle, c.geom_b, c.distance - eps, 0.0, 0.0, 0});
+    pairs.push_back(Tracked{-1, -1, -1, -1, -1, D - eps, 0.0, 0.0, 0});
+    setCosts(k);
+    return false;
   };
   int k = 0, s = 0;  // current grid state: segment k, sub-step s (k == T - 1: the last waypoint)
-  while (true) {
-    if (k == T - 1) {
-      q = trajectory.row(T - 1).transpose();
-      if (test(T - 1, 0.0)) return r;
-      break;
+  stateAt(k, s);
+  if (fullCheck(k, s)) return r;
+  while (k < T - 1) {
+    // largest number m of grid steps from (k, s) within every budget
+    long m = std::numeric_limits<long>::max();
+    for (Tracked& p : pairs) {
+      p.steps = std::numeric_limits<long>::max();
+      if (p.cost > 0.0) {
+        const double room = p.budget - p.used;
+        long mi = room < p.cost ? 0 : static_cast<long>(std::min(std::floor(room / p.cost), 1e15));
+        while (mi > 0 && p.used + static_cast<double>(mi) * p.cost > p.budget) --mi;
+        p.steps = mi;
+      }
+      m = std::min(m, p.steps);
     }
-    const double t = static_cast<double>(s) / N[k];
-    {
-      const Eigen::VectorXd a = trajectory.row(k).transpose(), b = trajectory.row(k + 1).transpose();
-      q = (1.0 - t) * a + t * b;  // the dense check's expression: bit-identical states
+    const long left = N[k] - s;  // grid steps to the next waypoint (k + 1, 0)
+    if (m >= left) {             // every state up to and including the next waypoint is free
+      for (Tracked& p : pairs) p.used += static_cast<double>(left) * p.cost;
+      ++k;
+      s = 0;
+      setCosts(k);
+      continue;  // at k == T - 1 the last waypoint is free too
     }
-    if (test(k, t)) return r;
-    // conservative advancement: budgets of the reported pairs and of all others
-    budget.assign(cs.size() + 1, 0.0);
-    used.assign(cs.size() + 1, 0.0);
-    for (size_t i = 0; i < cs.size(); ++i) budget[i] = cs[i].distance - eps;
-    budget[cs.size()] = D - eps;
-    bool done = false;
-    while (true) {
-      if (bounds_segment != k) {
-        bounds.setSegment(model, trajectory.row(k).transpose(), trajectory.row(k + 1).transpose());
-        bounds_segment = k;
-      }
-      // largest number m of grid steps from (k, s) whose accumulated bounds stay within every budget
-      long m = std::numeric_limits<long>::max();
-      for (size_t i = 0; i <= cs.size() && m > 0; ++i) {
-        const double c = (i < cs.size() ? bounds.pairBound(cs[i].link_a, cs[i].link_b) : bounds.maxPairBound()) / N[k];
-        if (c <= 0.0) continue;
-        const double room = budget[i] - used[i];
-        if (room < c) {
-          m = 0;
-          break;
-        }
-        long mi = static_cast<long>(std::min(std::floor(room / c), 1e15));
-        while (mi > 0 && used[i] + static_cast<double>(mi) * c > budget[i]) --mi;
-        m = std::min(m, mi);
-      }
-      const long left = N[k] - s;  // grid steps to the next waypoint (k + 1, 0)
-      if (m >= left) {
-        // every state up to and including the next waypoint is free: carry the budgets into segment k + 1
-        for (size_t i = 0; i <= cs.size(); ++i) {
-          const double c = (i < cs.size() ? bounds.pairBound(cs[i].link_a, cs[i].link_b) : bounds.maxPairBound()) / N[k];
-          used[i] += static_cast<double>(left) * c;
-        }
-        ++k;
-        s = 0;
-        if (k == T - 1) {
-          done = true;  // the last waypoint is free too
-          break;
-        }
-        continue;
-      }
-      s += static_cast<int>(m) + 1;  // states s + 1 .. s + m are free; check the next one
-      if (s == N[k]) {
-        ++k;
-        s = 0;
-      }
-      break;
+    // states s + 1 .. s + m are free; the next one is due for the pairs whose budget ends there
+    for (Tracked& p : pairs) p.used += static_cast<double>(m + 1) * p.cost;
+    const int seg = k;
+    s += static_cast<int>(m) + 1;
+    if (s == N[k]) {
+      ++k;
+      s = 0;
     }
-    if (done) break;
+    stateAt(k, s);
+    const bool far_due = pairs.back().steps == m;
+    if (far_due) {
+      if (fullCheck(k, s)) return r;
+      continue;
+    }
+    if (k != seg) setCosts(k);
+    forwardKinematics(model, data, q);
+    ++r.states_checked;
+    for (Tracked& p : pairs) {
+      if (p.steps != m) continue;
+      const Contact c = scene.pairContact(data, p.link_a, p.geom_a, p.link_b, p.obstacle, p.geom_b);
+      ++r.pair_queries;
+      if (c.distance < -tolerance) {
+        report(k, s);
+        return r;
+      }
+      p.budget = c.distance - eps;
+      p.used = 0.0;
+    }
   }
   r.reason = "collision free";
   return r;
