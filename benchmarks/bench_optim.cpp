@@ -1,9 +1,11 @@
-// Benchmark of the ADMM QP solver on QPs shaped like one SCO step of trajectory optimization:
+// Benchmark of the QP solver (ADMM and interior point) on QPs shaped like one SCO step of trajectory optimization:
 // T waypoints x 10 DoF, banded velocity + acceleration costs, velocity-limit rows, linearized collision rows with
 // slacks (2 contacts per interior waypoint), fixed start/goal and a trust-region box.
 // "cold" = setup (equilibration, symbolic + numeric factorization) + solve from zero;
 // "warm" = bounds shrunk as after a rejected trust-region step, same factorization, warm start from the
 // solution with the larger box.
+// sco_settings: 0 = QpSettings() (OSQP defaults, ADMM), 1 = ScoSettings::defaultQp() (interior point),
+// 2 = defaultQp() with method = Admm (the SCO default before the interior point).
 #include <benchmark/benchmark.h>
 
 #include "vkc/optim/qp.hpp"
@@ -121,6 +123,7 @@ TrajQp makeTrajQp(int T, double delta) {
 vkc::QpSettings settingsFor(int which) {
   if (which == 0) return vkc::QpSettings();         // OSQP defaults: eps 1e-3, no polishing
   vkc::QpSettings s = vkc::ScoSettings::defaultQp();  // what solveSco uses
+  if (which == 2) s.method = vkc::QpMethod::Admm;
   if (const char* e = std::getenv("QP_EPS_ABS")) s.eps_abs = std::atof(e);
   if (const char* e = std::getenv("QP_EPS_REL")) s.eps_rel = std::atof(e);
   if (const char* e = std::getenv("QP_POLISH")) s.polish = std::atoi(e) != 0;
@@ -141,7 +144,7 @@ void BM_QpCold(benchmark::State& state) {
     solved = r.status == vkc::QpStatus::Solved;
     polished = r.polished;
   }
-  state.counters["admm_iter"] = iters;
+  state.counters["iter"] = iters;
   state.counters["solved"] = solved;
   state.counters["polished"] = polished;
   state.counters["vars"] = static_cast<double>(qp.problem.q.size());
@@ -168,14 +171,14 @@ void BM_QpWarm(benchmark::State& state) {
     solved = r.status == vkc::QpStatus::Solved;
     polished = r.polished;
   }
-  state.counters["admm_iter"] = iters;
+  state.counters["iter"] = iters;
   state.counters["solved"] = solved;
   state.counters["polished"] = polished;
   state.counters["symbolic"] = solver.symbolicAnalyses();
 }
 
 void trajArgs(benchmark::internal::Benchmark* b) {
-  for (int which : {0, 1})
+  for (int which : {0, 1, 2})
     for (int T : {10, 20, 30, 50, 100}) b->Args({T, which});
   b->ArgNames({"T", "sco_settings"})->Unit(benchmark::kMillisecond);
 }

@@ -228,3 +228,26 @@ TEST_CASE("qp ipm: infeasible, unbounded and non-convex problems fall back to AD
     CHECK(vkc::solveQp(p, ipm(1e-4)).status == vkc::QpStatus::NonConvex);
   }
 }
+
+TEST_CASE("qp ipm: invalid interior-point settings are reported", "[qp][ipm]") {
+  vkc::QpProblem p;
+  p.P = Eigen::MatrixXd::Identity(2, 2).sparseView();
+  p.q = Eigen::Vector2d(1.0, -1.0);
+  p.A = Eigen::MatrixXd::Identity(2, 2).sparseView();
+  p.l = Eigen::Vector2d(-1.0, -1.0);
+  p.u = Eigen::Vector2d(1.0, 1.0);
+  vkc::QpSettings s = ipm();
+  s.ipm_max_iter = 0;
+  vkc::QpResult r = vkc::solveQp(p, s);
+  CHECK(r.status == vkc::QpStatus::InvalidInput);
+  CHECK(r.reason.find("settings.ipm_max_iter") != std::string::npos);
+  s = ipm();
+  s.ipm_gap_tolerance = 0.0;
+  r = vkc::solveQp(p, s);
+  CHECK(r.status == vkc::QpStatus::InvalidInput);
+  CHECK(r.reason.find("settings.ipm_gap_tolerance") != std::string::npos);
+  r = vkc::solveQp(p, ipm());  // min 1/2|x|^2 + x1 - x2 on the box: x = (-1, 1)
+  REQUIRE(r.status == vkc::QpStatus::Solved);
+  CHECK(r.x[0] == Approx(-1.0).margin(1e-6));
+  CHECK(r.x[1] == Approx(1.0).margin(1e-6));
+}

@@ -114,7 +114,7 @@ struct QpSettings {
   QpMethod method = QpMethod::Admm;    ///< algorithm of solve().
   int ipm_max_iter = 60;               ///< iteration limit of the interior-point method (before the ADMM fallback).
   /// Interior point: besides the residual tests, exit only when the complementarity gap \f$\sum_i s_i\lambda_i\f$
-  /// (unscaled) is below ipm_gap_tolerance \f$(1 + |\text{objective}|)\f$.
+  /// (unscaled) is below ipm_gap_tolerance \f$(1 + |f|)\f$, f the objective value (> 0).
   double ipm_gap_tolerance = 1e-6;
 };
 
@@ -465,6 +465,9 @@ class QpSolver {
     if (s.polish_refine_iter < 0) return bad("polish_refine_iter", s.polish_refine_iter, ">= 0");
     if (s.polish_passes < 1) return bad("polish_passes", s.polish_passes, ">= 1");
     if (!(s.inaccurate_factor >= 1)) return bad("inaccurate_factor", s.inaccurate_factor, ">= 1");
+    if (s.ipm_max_iter < 1) return bad("ipm_max_iter", s.ipm_max_iter, ">= 1");
+    if (!(s.ipm_gap_tolerance > 0) || !std::isfinite(s.ipm_gap_tolerance))
+      return bad("ipm_gap_tolerance", s.ipm_gap_tolerance, "a finite value > 0");
     return true;
   }
 
