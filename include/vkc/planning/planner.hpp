@@ -108,9 +108,9 @@ struct PlannerOptions {
   ValidationOptions validation;        ///< validation tolerances (velocity/acceleration limits copied from above)
 
   /// @brief SCO settings used by default: the VKC authors' values (constraint tolerance 1e-3, trust expand 1.5 /
-  /// shrink 0.5, min trust box 1e-3, min approx improve 1e-3), 100 iterations per penalty pass; QP tolerance 3e-3 with
-  /// polishing, at most 1000 ADMM iterations (measured on the door and drawer tasks, 10 starts each: 1e-3 costs
-  /// about 1.5x the time for no validated gain, 1e-2 loses door successes; polishing makes up the accuracy).
+  /// shrink 0.5, min trust box 1e-3, min approx improve 1e-3), 100 iterations per penalty pass; the interior-point
+  /// QP with tolerance 3e-3 (polishing and at most 1000 iterations apply to its ADMM fallback), no second-order
+  /// correction.
   /// @return the settings.
   static ScoSettings defaultSco() {
     ScoSettings s;
@@ -125,6 +125,9 @@ struct PlannerOptions {
     s.qp.eps_rel = 3e-3;
     s.qp.max_iter = 1000;
     s.qp.polish = true;
+    // the interior-point QP (ScoSettings::defaultQp()) returns exact steps; the second-order correction then
+    // costs QP solves without a validated gain (door, 20 starts: 20/20 either way, act-stage QP solves 26 -> 18)
+    s.second_order_correction = false;
     return s;
   }
 };
