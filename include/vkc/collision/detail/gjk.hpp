@@ -289,12 +289,20 @@ inline double pointCylinderClosest(const GjkShape& cyl, const Eigen::Vector3d& p
 /// round-off. Returns false if the segment touches the cylinder. Parameter in t, points in on_seg / on_cyl.
 inline bool segmentCylinderClosest(const GjkShape& cyl, const Eigen::Vector3d& p0, const Eigen::Vector3d& p1, double& t,
                                    Eigen::Vector3d& on_seg, Eigen::Vector3d& on_cyl, double& dist) {
-  const Eigen::Vector3d e = p1 - p0;
-  const double elen = e.norm();
+  // the search runs in the cylinder's frame (no rotations per evaluation)
+  const Eigen::Vector3d l0 = cyl.R.transpose() * (p0 - cyl.c), e = cyl.R.transpose() * (p1 - p0);
+  const double elen = e.norm(), r = cyl.radius, hz = cyl.half_length;
   bool ok = true;
   auto deriv = [&](double tt, Eigen::Vector3d& ps, Eigen::Vector3d& q, double& d) {
-    ps = p0 + tt * e;
-    d = pointCylinderClosest(cyl, ps, q);
+    ps = l0 + tt * e;
+    const double rho = std::sqrt(ps.x() * ps.x() + ps.y() * ps.y());
+    q = ps;
+    q.z() = std::clamp(ps.z(), -hz, hz);
+    if (rho > r) {
+      q.x() *= r / rho;
+      q.y() *= r / rho;
+    }
+    d = (ps - q).norm();
     if (!(d > 0.0)) {
       ok = false;
       return 0.0;
@@ -344,8 +352,8 @@ inline bool segmentCylinderClosest(const GjkShape& cyl, const Eigen::Vector3d& p
       }
     }
   }
-  on_seg = ps;
-  on_cyl = q;
+  on_seg = cyl.c + cyl.R * ps;
+  on_cyl = cyl.c + cyl.R * q;
   dist = d;
   return true;
 }
