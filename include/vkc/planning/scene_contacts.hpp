@@ -1,18 +1,21 @@
 /// @file
-/// @brief Contacts of a whole trajectory from a CollisionScene: discrete at the waypoints and swept along every
-/// segment by dense interpolation, each attributed to its segment by interpolation fraction.
+/// @brief Contacts of a whole trajectory from a CollisionScene: at the waypoints and swept along every segment by
+/// adaptive interpolation (conservative advancement), each attributed to its segment by interpolation fraction.
 #pragma once
 
 #include <Eigen/Core>
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <memory>
 #include <tuple>
 #include <vector>
 
 #include "vkc/collision/collision_scene.hpp"
+#include "vkc/collision/swept.hpp"
 #include "vkc/kinematics/forward_kinematics.hpp"
 #include "vkc/planning/detail/timing.hpp"
 #include "vkc/planning/trajectory_terms.hpp"
@@ -25,84 +28,335 @@ struct PlanningClock {
   double collision = 0.0;   ///< collision-scene updates and distance queries
 };
 
-/// @brief A ContactSource over a CollisionScene (for CollisionTerm).
+/// @brief A ContactSource over a CollisionScene (for CollisionTerm), sampling every segment adaptively by
+///   conservative advancement, pair by pair.
 ///
-/// For every segment \f$[q_t, q_{t+1}]\f$ the states at fractions \f$k/K\f$, \f$k = 0..K-1\f$, are checked, with
-/// K chosen so that no joint moves more than `resolution` between checks (at most `max_substeps`); the last
-/// waypoint is checked too. Per segment and geometry pair only the closest sample is kept, so a pair contributes
-/// one hinge per segment, linearized at its interpolation fraction (a continuous check in the sense of
-/// TrajOpt: a contact between waypoints pulls on both neighbours).
+/// Per segment \f$[q_t, q_{t+1}]\f$, a scene query `contacts(threshold + lookahead)` at the waypoint (fraction 0)
+/// returns the pairs closer than that; each such pair p is then re-evaluated on its own
+/// (CollisionScene::pairContact()) at fractions spaced by
+/// \f$\Delta_p = \max(\rho,\ d_p - \text{threshold} + \rho/2) / B_p\f$, with \f$d_p\f$ its last distance, \f$B_p\f$
+/// the motion of its geometry on the segment (m; for a link–link pair, the sum of both links' motions in the frame
+/// of their lowest common ancestor: the joints above it move both rigidly) and \f$\rho\f$ =
+/// `resolution`; the pairs not reported are covered until \f$(\text{lookahead} + \rho/2) / B_{max}\f$ (the
+/// largest motion of a pair the scene checks), where the scene is queried again; budgets carry over waypoints, so
+/// a slow stretch of trajectory far from everything costs one scene query for several segments. A link's motion is **estimated** from its
+/// actual poses at fractions 0, 1/2 and 1 (per piece: translation change + rotation angle x geometry reach,
+/// times 1.25), not bounded: the rigorous chain bounds (PairMotionBounds) add the levers of every joint without
+/// the cancellations of a closed chain (the door frame at the tip of the door VKC never moves, yet its bound
+/// is ~1.5 m per step), which made the optimizer sample ten times more than needed. The guarantee below therefore
+/// holds as far as the estimate bounds the true motion (second-order accurate in the step); the independent
+/// validateTrajectory() remains the rigorous check. The next waypoint is the first sample of the next segment; the last
+/// waypoint is queried too. This gives, for every pair and every state between two consecutive evaluations of it
+/// (as long as the step is not clamped by `max_substeps`):
+/// \f[ d_p(a) \ge \min(\text{threshold},\ d_p(a_i),\ d_p(a_{i+1})) - \rho/2, \f]
+/// because the pair either moves at most \f$\rho\f$ between the two (so it cannot dip more than \f$\rho/2\f$ below
+/// both) or cannot come closer than threshold \f$- \rho/2\f$ from \f$a_i\f$. Hence a pair that comes closer than
+/// threshold \f$- \rho/2\f$ anywhere on a segment is reported for that segment, at a sample at most \f$\rho/2\f$ above
+/// its true minimum; and if every sample keeps \f$d \ge d_{safe}\f$ with \f$\rho \le 2 d_{safe}\f$, the motion is
+/// collision free between the samples too. Segments far from everything cost one scene query; near pairs are
+/// sampled at most \f$\rho\f$ of relative motion apart (finer than a fixed joint-space step when levers are long)
+/// at the cost of one narrow-phase call each. Per segment and geometry pair only the closest sample is kept, so a
+/// pair contributes one hinge per segment, linearized at its interpolation fraction (a continuous check in the
+/// sense of TrajOpt: a contact between waypoints pulls on both neighbours).
 class SceneContactSource {
  public:
-  /// @brief Build over a scene (copied).
+  /// @brief Build over a scene (copied; its allowed-collision matrix as of now).
   /// @param scene the collision scene of the chain model.
-  /// @param resolution largest joint change between checked states (rad or m, > 0).
-  /// @param max_substeps largest number of checks per segment (>= 1).
+  /// @param resolution \f$\rho\f$: largest relative motion (m) of a near pair between two samples; the guarantee
+  ///   above bounds missed dips by \f$\rho/2\f$ (choose \f$\rho \le 2\,d_{safe}\f$), > 0.
+  /// @param max_substeps no step is shorter than 1 / max_substeps of a segment (>= 1): at most that many
+  ///   evaluations per pair and segment; where a pair would need more, the guarantee is lost for it there.
   /// @param clock optional timing accumulator (may be null).
-  SceneContactSource(const CollisionScene& scene, double resolution = 0.05, int max_substeps = 6,
-                     std::shared_ptr<PlanningClock> clock = nullptr)
+  /// @param lookahead extra distance beyond the threshold up to which pairs are queried to size the steps (m,
+  ///   >= 0): larger values make steps far from obstacles longer and queries slower.
+  /// @throws vkc::InvalidArgument for a non-positive resolution, max_substeps < 1 or a negative lookahead.
+  SceneContactSource(const CollisionScene& scene, double resolution = 0.02, int max_substeps = 32,
+                     std::shared_ptr<PlanningClock> clock = nullptr, double lookahead = 0.1)
       : scene_(std::make_shared<CollisionScene>(scene)), resolution_(resolution), max_substeps_(max_substeps),
-        clock_(std::move(clock)) {
-    check(resolution > 0.0 && max_substeps >= 1, "SceneContactSource: expected resolution > 0 and max_substeps >= 1");
+        lookahead_(lookahead), clock_(std::move(clock)) {
+    check(std::isfinite(resolution) && resolution > 0.0, "SceneContactSource: resolution must be finite and > 0, got ",
+          resolution);
+    check(max_substeps >= 1, "SceneContactSource: max_substeps must be >= 1, got ", max_substeps);
+    check(std::isfinite(lookahead) && lookahead >= 0.0, "SceneContactSource: lookahead must be finite and >= 0, got ",
+          lookahead);
   }
 
   /// @brief The contacts of a trajectory closer than `threshold`.
   /// @param model the chain model the scene was built for.
   /// @param trajectory T x n trajectory.
   /// @param threshold distance of interest (m).
-  /// @return the contacts, one per (segment, pair).
+  /// @return the contacts, one per (segment, pair), each at the pair's closest sample of the segment.
   std::vector<TrajectoryContact> operator()(const Model& model, const Eigen::MatrixXd& trajectory,
                                             double threshold) const {
-    if (!data_ || static_cast<int>(data_->link_poses.size()) != model.nlinks()) data_ = std::make_shared<Data>(model);
-    std::vector<TrajectoryContact> out;
-    const int T = static_cast<int>(trajectory.rows());
-    using Key = std::tuple<int, int, int, int, int>;
-    for (int t = 0; t < T; ++t) {
-      std::map<Key, TrajectoryContact> best;
-      int K = 1;
-      if (t + 1 < T) {
-        const double span = (trajectory.row(t + 1) - trajectory.row(t)).cwiseAbs().maxCoeff();
-        K = std::clamp(static_cast<int>(std::ceil(span / resolution_)), 1, max_substeps_);
-      }
-      for (int k = 0; k < K; ++k) {
-        const double a = static_cast<double>(k) / K;
-        Eigen::VectorXd q = trajectory.row(t).transpose();
-        if (a > 0.0) q = (1.0 - a) * q + a * trajectory.row(t + 1).transpose();
-        auto t0 = std::chrono::steady_clock::now();
-        forwardKinematics(model, *data_, q);
-        if (clock_) clock_->kinematics += detail::secondsSince(t0);
-        t0 = std::chrono::steady_clock::now();
-        scene_->update(model, *data_);
-        scene_->contacts(threshold, buffer_);
-        if (clock_) clock_->collision += detail::secondsSince(t0);
-        for (const Contact& c : buffer_) {
-          const Key key{c.link_a, c.link_b, c.obstacle, c.geom_a, c.geom_b};
-          auto it = best.find(key);
-          if (it != best.end() && it->second.distance <= c.distance) continue;
-          TrajectoryContact tc;
-          tc.step = t;
-          tc.fraction = a;
-          tc.link_a = c.link_a;
-          tc.link_b = c.link_b;
-          tc.point_a = c.point_a;
-          tc.point_b = c.point_b;
-          tc.normal = c.normal;
-          tc.distance = c.distance;
-          best[key] = tc;
+    if (!data_ || static_cast<int>(data_->link_poses.size()) != model.nlinks()) {
+      data_ = std::make_shared<Data>(model);
+      probe_ = std::make_shared<Data>(model);
+      geom_offset_.assign(model.nlinks() + 1, 0);
+      centres_.clear();
+      radii_.clear();
+      for (int l = 0; l < model.nlinks(); ++l) {
+        geom_offset_[l + 1] = geom_offset_[l] + static_cast<int>(model.link(l).collision.size());
+        for (const Geometry& g : model.link(l).collision) {
+          centres_.push_back(g.origin.translation());
+          radii_.push_back(detail::boundingRadius(g.shape));
         }
       }
+      motion_.assign(centres_.size(), 0.0);
+      link_motion_.assign(model.nlinks(), 0.0);
+      self_pairs_.clear();
+      obstacle_links_.clear();
+      const AllowedCollisionMatrix& acm = scene_->allowedCollisions();
+      for (int a = 0; a < model.nlinks(); ++a) {
+        if (!scene_->hasCollisionGeometry(a)) continue;
+        for (int o = 0; o < scene_->nobstacles(); ++o)
+          if (!acm.linkObstacleAllowed(a, o)) {
+            obstacle_links_.push_back(a);
+            break;
+          }
+        for (int b = a + 1; b < model.nlinks(); ++b)
+          if (scene_->hasCollisionGeometry(b) && !acm.linksAllowed(a, b)) self_pairs_.emplace_back(a, b);
+      }
+      // lowest common ancestors: a link-link pair's distance only changes with the joints below it
+      relative_index_.clear();
+      relative_.clear();
+      self_pair_rel_.clear();
+      auto lca = [&](int a, int b) {
+        while (a != b) (a > b ? a : b) = model.parentLink(a > b ? a : b);  // parents have smaller indices
+        return a;
+      };
+      auto relIndex = [&](int l, int c) {
+        auto it = relative_index_.find({l, c});
+        if (it != relative_index_.end()) return it->second;
+        const int k = static_cast<int>(relative_.size());
+        relative_.emplace_back(l, c);
+        relative_index_[{l, c}] = k;
+        return k;
+      };
+      for (const auto& [a, b] : self_pairs_) {
+        const int c = lca(a, b);
+        self_pair_rel_[{a, b}] = {relIndex(a, c), relIndex(b, c)};
+      }
+      relative_motion_.assign(relative_.size(), 0.0);
+    }
+    std::vector<TrajectoryContact> out;
+    const int T = static_cast<int>(trajectory.rows());
+    const double query = threshold + lookahead_, half = 0.5 * resolution_, min_step = 1.0 / max_substeps_;
+    using Key = std::tuple<int, int, int, int, int>;
+    struct Tracked {
+      Contact c;         // the pair (indices) and its last distance
+      double allowance;  // motion allowed from its last evaluation to the next one (m)
+      double used;       // motion since its last evaluation (m)
+      double rate;       // its motion per unit fraction on the current segment (m)
+    };
+    std::map<Key, TrajectoryContact> best;  // the current segment's closest samples
+    std::vector<Tracked> pairs;             // the pairs of the last scene query; pairs[0]: all the others
+    Eigen::VectorXd q(model.nq());
+    auto record = [&](const Contact& c, int t, double a) {
+      if (!(c.distance < threshold)) return;
+      const Key key{c.link_a, c.link_b, c.obstacle, c.geom_a, c.geom_b};
+      auto it = best.find(key);
+      if (it != best.end() && it->second.distance <= c.distance) return;
+      TrajectoryContact tc;
+      tc.step = t;
+      tc.fraction = a;
+      tc.link_a = c.link_a;
+      tc.link_b = c.link_b;
+      tc.point_a = c.point_a;
+      tc.point_b = c.point_b;
+      tc.normal = c.normal;
+      tc.distance = c.distance;
+      best[key] = tc;
+    };
+    auto allowance = [&](double d) { return std::max(resolution_, d - threshold + half); };
+    double far = 0.0;  // motion estimate of the pairs not tracked, per unit fraction of the current segment
+    auto assignRates = [&](int t) {
+      pairs[0].rate = far;
+      for (size_t i = 1; i < pairs.size(); ++i)
+        pairs[i].rate = t + 1 >= T ? 0.0
+                        : pairs[i].c.link_b >= 0 ? selfPairMotion(pairs[i].c.link_a, pairs[i].c.link_b)
+                                                 : geometryMotion(pairs[i].c.link_a, pairs[i].c.geom_a);
+    };
+    auto setRates = [&](int t) {
+      far = t + 1 < T ? estimateMotion(model, trajectory, t) : 0.0;
+      assignRates(t);
+    };
+    auto stateAt = [&](int t, double a) {
+      q = trajectory.row(t).transpose();
+      if (a > 0.0) q = (1.0 - a) * q + a * trajectory.row(t + 1).transpose();
+      const auto t0 = std::chrono::steady_clock::now();
+      forwardKinematics(model, *data_, q);
+      if (clock_) clock_->kinematics += detail::secondsSince(t0);
+      ++samples_;
+    };
+    auto sceneQuery = [&](int t, double a) {
+      stateAt(t, a);
+      const auto t0 = std::chrono::steady_clock::now();
+      scene_->update(model, *data_);
+      scene_->contacts(query, buffer_);
+      ++scene_queries_;
+      pairs.resize(1);
+      pairs[0].allowance = lookahead_ + half;
+      pairs[0].used = 0.0;
+      for (const Contact& c : buffer_) {
+        record(c, t, a);
+        pairs.push_back(Tracked{c, allowance(c.distance), 0.0, 0.0});
+      }
+      if (clock_) clock_->collision += detail::secondsSince(t0);
+    };
+    pairs.resize(1);
+    int t = 0;
+    double a = 0.0;
+    {
+      const auto t0 = std::chrono::steady_clock::now();
+      sceneQuery(0, 0.0);
+      setRates(0);
+      if (clock_) clock_->collision += detail::secondsSince(t0);
+    }
+    while (t < T - 1) {
+      // the next event: the first pair (or the untracked ones) to use up its allowance, at most 1/max_substeps of a
+      // segment after its last evaluation
+      double next = std::numeric_limits<double>::infinity();
+      for (const Tracked& p : pairs)
+        if (p.rate > 0.0) next = std::min(next, a + std::max((p.allowance - p.used) / p.rate, 0.0));
+      if (!(next < 1.0)) {  // nothing due on this segment: carry the motion into the next one
+        for (Tracked& p : pairs) p.used += (1.0 - a) * p.rate;
+        for (auto& kv : best) out.push_back(kv.second);
+        best.clear();
+        ++t;
+        a = 0.0;
+        const auto t0 = std::chrono::steady_clock::now();
+        setRates(t);
+        if (clock_) clock_->collision += detail::secondsSince(t0);
+        continue;
+      }
+      next = std::max(next, a + std::min(min_step, 1.0 - a) * 0.5);  // progress on every event
+      if (!(next < 1.0)) next = a + 0.5 * (1.0 - a);
+      for (Tracked& p : pairs) p.used += (next - a) * p.rate;
+      a = next;
+      if (pairs[0].used >= pairs[0].allowance * (1.0 - 1e-12)) {
+        sceneQuery(t, a);
+        const auto t0 = std::chrono::steady_clock::now();
+        assignRates(t);
+        if (clock_) clock_->collision += detail::secondsSince(t0);
+        continue;
+      }
+      // re-evaluate every pair that is due or within a quarter of its allowance of being due (batching)
+      stateAt(t, a);
+      const auto t0 = std::chrono::steady_clock::now();
+      for (size_t i = 1; i < pairs.size(); ++i) {
+        Tracked& p = pairs[i];
+        if (p.used < 0.75 * p.allowance) continue;
+        p.c = scene_->pairContact(*data_, p.c.link_a, p.c.geom_a, p.c.link_b, p.c.obstacle, p.c.geom_b);
+        ++pair_queries_;
+        record(p.c, t, a);
+        p.allowance = std::max(allowance(p.c.distance), p.rate * min_step);
+        p.used = 0.0;
+      }
+      if (clock_) clock_->collision += detail::secondsSince(t0);
+    }
+    // the last waypoint: the pairs closer than the threshold there (a pair tracked across it keeps its closest
+    // sample in the last segment)
+    for (auto& kv : best) out.push_back(kv.second);
+    best.clear();
+    if (T > 1) {
+      stateAt(T - 1, 0.0);
+      const auto t0 = std::chrono::steady_clock::now();
+      scene_->update(model, *data_);
+      scene_->contacts(threshold, buffer_);
+      ++scene_queries_;
+      for (const Contact& c : buffer_) record(c, T - 1, 0.0);
+      if (clock_) clock_->collision += detail::secondsSince(t0);
       for (auto& kv : best) out.push_back(kv.second);
     }
     return out;
   }
 
+  /// @brief Number of states sampled (forward kinematics) by all calls so far.
+  /// @return the count.
+  long samples() const { return samples_; }
+  /// @brief Number of scene-wide queries by all calls so far.
+  /// @return the count.
+  long sceneQueries() const { return scene_queries_; }
+  /// @brief Number of single-pair re-evaluations by all calls so far.
+  /// @return the count.
+  long pairQueries() const { return pair_queries_; }
+
  private:
+  // Motion estimate of every collision geometry on segment t (m): the polyline through its poses at fractions 0,
+  // 1/2 and 1, each piece |change of the geometry's centre| + rotation angle x bounding radius (exact for a rigid
+  // body that moves along those chords), times kMotionSafety; returns the largest estimate of a pair the scene
+  // checks (link-obstacle: one link's, link-link: both links' summed).
+  double estimateMotion(const Model& model, const Eigen::MatrixXd& trajectory, int t) const {
+    const int n = model.nlinks();
+    const Eigen::VectorXd q0 = trajectory.row(t).transpose(), q1 = trajectory.row(t + 1).transpose();
+    const auto t0 = std::chrono::steady_clock::now();
+    std::fill(motion_.begin(), motion_.end(), 0.0);
+    std::fill(relative_motion_.begin(), relative_motion_.end(), 0.0);
+    for (auto& P : poses_) P.resize(n);
+    const Eigen::VectorXd qm = 0.5 * (q0 + q1);
+    for (int i = 0; i < 3; ++i) {
+      forwardKinematics(model, *probe_, i == 0 ? q0 : i == 1 ? qm : q1);
+      for (int l = 0; l < n; ++l) poses_[i][l] = probe_->link_poses[l];
+    }
+    // displacement of every geometry of link l between two poses: centre change + rotation angle x radius
+    auto geometryDisplacement = [&](const Eigen::Isometry3d& A, const Eigen::Isometry3d& B, int k) {
+      const double angle = std::abs(Eigen::AngleAxisd(A.linear().transpose() * B.linear()).angle());
+      return (B * centres_[k] - A * centres_[k]).norm() + angle * radii_[k];
+    };
+    for (int piece = 0; piece < 2; ++piece) {
+      for (int l = 0; l < n; ++l)
+        for (int k = geom_offset_[l]; k < geom_offset_[l + 1]; ++k)
+          motion_[k] += geometryDisplacement(poses_[piece][l], poses_[piece + 1][l], k);
+      for (size_t r = 0; r < relative_.size(); ++r) {  // motion of link l in the frame of its ancestor c
+        const auto [l, c] = relative_[r];
+        if (l == c) continue;
+        const Eigen::Isometry3d A = poses_[piece][c].inverse() * poses_[piece][l];
+        const Eigen::Isometry3d B = poses_[piece + 1][c].inverse() * poses_[piece + 1][l];
+        double m = 0.0;
+        for (int k = geom_offset_[l]; k < geom_offset_[l + 1]; ++k) m = std::max(m, geometryDisplacement(A, B, k));
+        relative_motion_[r] += m;
+      }
+    }
+    for (double& m : relative_motion_) m *= kMotionSafety;
+    if (clock_) clock_->kinematics += detail::secondsSince(t0);
+    for (double& m : motion_) m *= kMotionSafety;
+    for (int l = 0; l < n; ++l) {
+      link_motion_[l] = 0.0;
+      for (int k = geom_offset_[l]; k < geom_offset_[l + 1]; ++k) link_motion_[l] = std::max(link_motion_[l], motion_[k]);
+    }
+    double far = 0.0;  // the largest estimate of a pair the scene checks
+    for (int l : obstacle_links_) far = std::max(far, link_motion_[l]);
+    for (const auto& [a, b] : self_pairs_) far = std::max(far, selfPairMotion(a, b));
+    return far;
+  }
+  double geometryMotion(int link, int geom) const { return motion_[geom_offset_[link] + geom]; }
+  // motion estimate of a link-link pair: both links in the frame of their lowest common ancestor
+  double selfPairMotion(int a, int b) const {
+    auto it = self_pair_rel_.find({a, b});
+    if (it == self_pair_rel_.end()) return link_motion_[a] + link_motion_[b];
+    return relative_motion_[it->second.first] + relative_motion_[it->second.second];
+  }
+  static constexpr double kMotionSafety = 1.25;  // margin on the polyline estimate for the path's curvature
+
   std::shared_ptr<CollisionScene> scene_;
   double resolution_;
   int max_substeps_;
+  double lookahead_;
   std::shared_ptr<PlanningClock> clock_;
   mutable std::shared_ptr<Data> data_;
+  mutable std::shared_ptr<Data> probe_;
+  mutable std::vector<int> geom_offset_;  // first geometry of each link in centres_ / radii_ / motion_
+  mutable std::vector<Eigen::Vector3d> centres_;
+  mutable std::vector<double> radii_, motion_, link_motion_;
+  mutable std::vector<std::pair<int, int>> self_pairs_;  // link pairs the scene checks
+  mutable std::vector<int> obstacle_links_;              // links checked against some obstacle
+  mutable std::array<std::vector<Eigen::Isometry3d, Eigen::aligned_allocator<Eigen::Isometry3d>>, 3> poses_;
+  mutable std::map<std::pair<int, int>, int> relative_index_;            // (link, ancestor) -> relative_ index
+  mutable std::vector<std::pair<int, int>> relative_;                    // (link, ancestor)
+  mutable std::vector<double> relative_motion_;                          // estimate per relative_ entry
+  mutable std::map<std::pair<int, int>, std::pair<int, int>> self_pair_rel_;  // (a, b) -> relative_ of a, of b
   mutable std::vector<Contact> buffer_;
+  mutable long samples_ = 0, scene_queries_ = 0, pair_queries_ = 0;
 };
 
 }  // namespace vkc

@@ -43,13 +43,14 @@ struct ValidationReport {
   int collision_step = -1;          ///< segment of the first collision (-1: none)
   double collision_fraction = 0.0;  ///< its interpolation fraction
   std::string collision_pair;       ///< the colliding pair "a - b"
-  int checked_states = 0;           ///< states checked for collision
+  int checked_states = 0;           ///< states at which something was evaluated (TrajectoryCheck::states_checked)
 };
 
 /// @brief Check a trajectory against every constraint of the problem, independently of the optimizer.
 ///
-/// Collision: the collision module's dense validateTrajectory(), sampling every segment so that no geometry point
-/// moves more than `collision_step` between checked states (allowed-collision matrix applied). Closed chains are checked
+/// Collision: the collision module's validateTrajectory(): the result of checking every segment so that no geometry
+/// point moves more than `collision_step` between checked states (allowed-collision matrix applied), obtained by
+/// conservative advancement (only the states and pairs that distance bounds cannot prove free are evaluated). Closed chains are checked
 /// at the waypoints. Success means all checks hold.
 /// @param problem the problem (model, goals, closed chains).
 /// @param trajectory T x n trajectory.
@@ -116,7 +117,7 @@ inline ValidationReport validatePlan(const PlanningProblem& problem, const Eigen
     worst[at(ConstraintType::PoseGoal)] = std::max(worst[at(ConstraintType::PoseGoal)], err);
     if (err > 0) why << "pose goal '" << g.link << "' missed by " << err << "\n";
   }
-  // Eqs. (6), (7): the collision module's dense validator (every geometry point moves <= collision_step)
+  // Eqs. (6), (7): the collision module's validator (as dense as every geometry point moving <= collision_step)
   const TrajectoryCheck tc =
       validateTrajectory(m, data, scene, trajectory, options.collision_step, options.penetration_tolerance);
   rep.checked_states = tc.states_checked;
