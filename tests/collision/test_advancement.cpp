@@ -257,3 +257,33 @@ TEST_CASE("advancing validation needs a handful of states far from everything, d
   CHECK(one.collision_free);
   CHECK(one.states_checked == 1);
 }
+
+TEST_CASE("a single pair's contact is the one the scene query reports, bit for bit", "[collision][advancement]") {
+  const Model model = mobileArm();
+  Data data(model);
+  CollisionScene scene(model);
+  addArmObstacles(scene);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  int compared = 0;
+  for (int trial = 0; trial < 20; ++trial) {
+    Eigen::VectorXd q(model.nq());
+    for (int i = 0; i < model.nq(); ++i) q[i] = 1.2 * u(rng);
+    forwardKinematics(model, data, q);
+    scene.update(model, data);
+    for (const Contact& c : scene.contacts(0.3)) {
+      const Contact p = scene.pairContact(data, c.link_a, c.geom_a, c.link_b, c.obstacle, c.geom_b);
+      CHECK(p.distance == c.distance);
+      CHECK(p.point_a == c.point_a);
+      CHECK(p.point_b == c.point_b);
+      CHECK(p.normal == c.normal);
+      CHECK(p.name_b == c.name_b);
+      CHECK(keyOf(p) == keyOf(c));
+      ++compared;
+    }
+  }
+  CHECK(compared > 20);
+  CHECK_THROWS_AS(scene.pairContact(data, 0, 0, -1, 0, 0), InvalidArgument);  // the world link has no geometry
+  const int hand = model.linkIndex("hand");
+  CHECK_THROWS_AS(scene.pairContact(data, hand, 0, hand - 1, -1, 0), InvalidArgument);  // link_b < link_a
+}
