@@ -82,8 +82,11 @@ struct PlannerOptions {
   double acceleration_limit = 0.3;     ///< \f$\xi_{acc}\f$ per step (Eq. (5))
   double safety_distance = 0.01;       ///< \f$d_{safe}\f$ of Eqs. (6), (7) (m)
   double collision_buffer = 0.04;      ///< contacts within d_safe + buffer are linearized (m)
-  double collision_resolution = 0.05;  ///< largest joint change between swept-collision samples (rad or m)
-  int collision_max_substeps = 6;      ///< largest number of samples per segment
+  /// Largest (estimated) motion of a geometry pair between the optimizer's swept-collision samples (m; see
+  /// SceneContactSource). At most 2 d_safe, so a converged plan does not dip below 0 between samples; measured,
+  /// door and drawer 20 starts each: 0.02 / 32 and 0.05 / 6 both 20/20, 0.02 the lower mean time.
+  double collision_resolution = 0.02;
+  int collision_max_substeps = 32;     ///< no sample step shorter than 1 / this of a segment
   double collision_penalty = 10.0;     ///< initial \f$\mu\f$ of the collision term (authors: 10)
   double closed_chain_penalty = 10.0;  ///< initial \f$\mu\f$ of the closed chain (authors: weight 10)
   double joint_goal_penalty = 100.0;   ///< initial \f$\mu\f$ of joint goals (authors: 100)
