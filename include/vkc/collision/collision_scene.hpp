@@ -66,8 +66,11 @@ struct StaticObstacle {
 /// trees are rebuilt). Obstacles are added before the first query (adding one later is allowed and rebuilds the
 /// obstacle tree).
 ///
-/// Narrow phase (FCL 0.7, GST_LIBCCD; GST_INDEP is never used, its box–box signed distance asserts):
-/// - separated pairs: fcl::distance without signed distance (GJK, or FCL's exact sphere routines), closest points;
+/// Narrow phase (FCL 0.7 for the broad phase and meshes; GST_INDEP is never used, its box–box signed distance
+/// asserts):
+/// - separated primitive pairs: our own GJK (detail/gjk.hpp: spheres and capsules as margins on a point or segment,
+///   exact closest features for cylinders), distance and closest points to about 1e-9 m; pairs with a mesh:
+///   fcl::distance (libccd GJK) without signed distance;
 /// - closed forms, separated or penetrating, without FCL: capsule–box (the signed distance of the axis segment to
 ///   the box minus the radius: exact segment–box closest points while the axis is outside the box, the
 ///   separating-axis minimum over the box faces and segment × box edges once it enters) and sphere–cylinder
