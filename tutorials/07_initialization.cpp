@@ -47,8 +47,8 @@ StickRun runStick(const vkc::Scene& scene, const vkc::TaskSetup& setup, const vk
   vkc::PlanningProblem tool = vkc::stageProblem(setup, grasped, tip);
   vkc::PoseGoalSpec g;
   g.link = tip;
-  g.pose = Eigen::Isometry3d(Eigen::Translation3d(grasped.linkPose(grasped.object(task.target).root_link).translation() +
-                                                  Eigen::Vector3d(0.0, -0.08, 0.03)));
+  const Eigen::Vector3d cube = grasped.linkPose(grasped.object(task.target).root_link).translation();
+  g.pose = Eigen::Isometry3d(Eigen::Translation3d(cube + Eigen::Vector3d(0.0, -0.08, 0.03)));
   // the stick's long axis (its y) level and pointing at the cube (world +y); its roll about that axis is free
   g.weights << 1, 1, 1, 1, 0, 1;
   g.tolerance = 1e-2;

@@ -6,7 +6,8 @@
 
 using namespace vkc;
 
-TEST_CASE("baselines: B1 and B2 pull the drawer with the hand on the handle at every waypoint", "[planning][baselines]") {
+TEST_CASE("baselines: B1 and B2 pull the drawer with the hand on the handle at every waypoint",
+          "[planning][baselines]") {
   const Scene scene = drawerRoomScene();
   const TaskSetup setup = setupTask(scene, "open_drawer", Eigen::Vector3d(0.5, 2.5, 0.0));
   REQUIRE(setup.ok);
@@ -58,7 +59,8 @@ TEST_CASE("baselines: bad problems give statuses naming the problem", "[planning
   }
   const BaselineResult reached = planBaselineReach(reach);
   REQUIRE(reached.status == PlanStatus::Success);
-  const VkcState grasped = graspedState(setup, reached.model_trajectory.row(reached.model_trajectory.rows() - 1).transpose());
+  const VkcState grasped =
+      graspedState(setup, reached.model_trajectory.row(reached.model_trajectory.rows() - 1).transpose());
   {
     PlanningProblem act = actProblem(setup, grasped);
     act.joint_goals.push_back(act.joint_goals.front());

@@ -71,7 +71,8 @@ TEST_CASE("tasks: a start in collision is reported, not planned", "[planning][ta
 
 TEST_CASE("tasks: seeded starts are reproducible, inside the start region and collision-free", "[planning][tasks]") {
   const Scene scene = doorRoomScene();
-  const std::vector<Eigen::Vector3d> a = sampleStarts(scene, "open_door", 5, 11), b = sampleStarts(scene, "open_door", 5, 11);
+  const std::vector<Eigen::Vector3d> a = sampleStarts(scene, "open_door", 5, 11);
+  const std::vector<Eigen::Vector3d> b = sampleStarts(scene, "open_door", 5, 11);
   const std::vector<Eigen::Vector3d> c = sampleStarts(scene, "open_door", 5, 12);
   REQUIRE(a.size() == 5);
   REQUIRE(c.size() == 5);

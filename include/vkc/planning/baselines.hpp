@@ -110,7 +110,8 @@ inline BaselineResult planBaselineReach(const PlanningProblem& problem, const Ba
   try {
     if (problem.pose_goals.empty())
       return done(PlanStatus::InvalidProblem, "baseline reach: expected a pose goal (the hand at the handle)");
-    if (options.steps < 3) return done(PlanStatus::InvalidProblem, detail::cat("steps: expected >= 3, got ", options.steps));
+    if (options.steps < 3)
+      return done(PlanStatus::InvalidProblem, detail::cat("steps: expected >= 3, got ", options.steps));
     CollisionScene scene = makeCollisionScene(problem);
     const GoalConfigurationResult g = goalConfiguration(problem, scene, options.ik);
     if (!g.found) return done(PlanStatus::GoalUnreachable, "reach base pose: " + g.reason);
@@ -121,7 +122,8 @@ inline BaselineResult planBaselineReach(const PlanningProblem& problem, const Ba
     r.steps_feasible = a.found;
     if (!a.found) r.reason = a.reason + " (straight base line used); ";
     r.validation = detail::baselineValidate(problem, r.trajectory, scene, options);
-    if (!r.validation.valid) return done(PlanStatus::NotConverged, r.reason + "validation failed:\n" + r.validation.reason);
+    if (!r.validation.valid)
+      return done(PlanStatus::NotConverged, r.reason + "validation failed:\n" + r.validation.reason);
     return done(PlanStatus::Success, r.reason);
   } catch (const std::exception& e) {
     return done(PlanStatus::InvalidProblem, e.what());
@@ -246,7 +248,8 @@ inline BaselineResult planBaselineAct(const PlanningProblem& problem, BaselineMe
     }
     r.steps_feasible = true;
     r.validation = detail::baselineValidate(problem, r.trajectory, scene, options);
-    if (!r.validation.valid) return done(PlanStatus::NotConverged, r.reason + "validation failed:\n" + r.validation.reason);
+    if (!r.validation.valid)
+      return done(PlanStatus::NotConverged, r.reason + "validation failed:\n" + r.validation.reason);
     return done(PlanStatus::Success, r.reason);
   } catch (const std::exception& e) {
     return done(PlanStatus::InvalidProblem, e.what());

@@ -138,7 +138,7 @@ struct PlannerOptions {
 /// @brief Wall time of a plan() call, split by activity (seconds).
 struct PlanTiming {
   double total = 0.0;       ///< everything
-  double ik = 0.0;          ///< goal-configuration IK (with its collision checks) and the closed-chain projection of the init
+  double ik = 0.0;          ///< goal-configuration IK (with its collision checks), closed-chain projection of the init
   double astar = 0.0;       ///< grid building and A*
   double kinematics = 0.0;  ///< FK and Jacobians inside the optimizer (pose terms and contact linearization)
   double collision = 0.0;   ///< collision queries inside the optimizer

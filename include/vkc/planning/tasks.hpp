@@ -41,8 +41,9 @@ struct TaskSetup {
 /// arm at its home pose, and collect obstacles, goals and allowed pairs.
 ///
 /// Objects with a grasp and no movable joints (a stick, a cube) are added as BaseMount::Free, every other object as
-/// BaseMount::Anchored. Allowed pairs: the robot's disabled pairs, the gripper links against the held object's links, and every
-/// object link that already touches a static obstacle at the start (a door frame set in its wall).
+/// BaseMount::Anchored. Allowed pairs: the robot's disabled pairs, the gripper links against the held object's
+/// links, and every object link that already touches a static obstacle or another object at the start (a door frame
+/// set in its wall, a stick lying on a table).
 /// @param scene the scene description (e.g. doorRoomScene()).
 /// @param task_name the task (e.g. "open_door").
 /// @param base_start base_link's (x, y, yaw).
@@ -58,7 +59,8 @@ inline TaskSetup setupTask(const Scene& scene, const std::string& task_name, con
   vb.yaw.lower = -2 * M_PI;
   vb.yaw.upper = 2 * M_PI;
   Eigen::VectorXd q_robot = robot.neutralConfiguration();
-  for (std::size_t i = 0; i < s.robot.arm_joints.size(); ++i) q_robot[robot.qIndex(s.robot.arm_joints[i])] = s.robot.home[i];
+  for (std::size_t i = 0; i < s.robot.arm_joints.size(); ++i)
+    q_robot[robot.qIndex(s.robot.arm_joints[i])] = s.robot.home[i];
   s.state = makeVkcState(robot, s.robot.base_link, vb, q_robot);
   s.state = s.state.withJointValue(vb.x_joint, base_start.x())
                 .withJointValue(vb.y_joint, base_start.y())
@@ -81,7 +83,8 @@ inline TaskSetup setupTask(const Scene& scene, const std::string& task_name, con
   const vkc::VkcObject& obj = s.state.object(s.object);
   for (const auto& kv : task.joint_goals) s.goals.push_back({obj.jointName(kv.first), kv.second, 0.05});
   for (const auto& ob : scene.obstacles)
-    s.obstacles.push_back(StaticObstacle{ob.name, ob.pose, {Geometry{ob.shape, Eigen::Isometry3d::Identity(), ob.name}}});
+    s.obstacles.push_back(
+        StaticObstacle{ob.name, ob.pose, {Geometry{ob.shape, Eigen::Isometry3d::Identity(), ob.name}}});
   s.allowed_pairs = s.robot.disabled_collision_pairs;
   for (const std::string& g : s.robot.gripper_links)
     for (const std::string& l : obj.links) s.allowed_pairs.push_back({g, l});
