@@ -1,6 +1,7 @@
 // Tests of the ADMM QP solver (vkc/optim/qp.hpp) against direct KKT solves and KKT conditions.
 #include <catch2/catch.hpp>
 
+#include "qp_test_helpers.hpp"
 #include "vkc/optim/qp.hpp"
 
 #include <Eigen/Dense>
@@ -11,26 +12,13 @@
 namespace {
 
 using SpMat = Eigen::SparseMatrix<double>;
-constexpr double kInf = std::numeric_limits<double>::infinity();
+using vkc::testing::checkKkt;
+using vkc::testing::kInf;
+using vkc::testing::randomFeasibleQp;
+using vkc::testing::randomMatrix;
+using vkc::testing::randomVector;
 
 SpMat toSparse(const Eigen::MatrixXd& M) { return M.sparseView(); }
-
-Eigen::MatrixXd randomMatrix(std::mt19937& rng, int r, int c, double density = 1.0) {
-  std::normal_distribution<double> nd(0.0, 1.0);
-  std::uniform_real_distribution<double> ud(0.0, 1.0);
-  Eigen::MatrixXd M = Eigen::MatrixXd::Zero(r, c);
-  for (int i = 0; i < r; ++i)
-    for (int j = 0; j < c; ++j)
-      if (ud(rng) < density) M(i, j) = nd(rng);
-  return M;
-}
-
-Eigen::VectorXd randomVector(std::mt19937& rng, int n) {
-  std::normal_distribution<double> nd(0.0, 1.0);
-  Eigen::VectorXd v(n);
-  for (int i = 0; i < n; ++i) v[i] = nd(rng);
-  return v;
-}
 
 vkc::QpSettings tight() {
   vkc::QpSettings s;
@@ -38,55 +26,6 @@ vkc::QpSettings tight() {
   s.eps_rel = 1e-9;
   s.max_iter = 20000;
   return s;
-}
-
-// KKT conditions of the QP at (x, y) with y > 0 on upper-active rows: stationarity, feasibility, complementarity.
-void checkKkt(const vkc::QpProblem& p, const vkc::QpResult& r, double tol) {
-  const Eigen::MatrixXd P = Eigen::MatrixXd(p.P).selfadjointView<Eigen::Upper>();
-  const Eigen::MatrixXd A(p.A);
-  const Eigen::VectorXd Ax = A * r.x;
-  const double stat = (P * r.x + p.q + A.transpose() * r.y).lpNorm<Eigen::Infinity>();
-  CHECK(stat < tol);
-  for (int i = 0; i < A.rows(); ++i) {
-    CAPTURE(i, Ax[i], p.l[i], p.u[i], r.y[i]);
-    CHECK(Ax[i] >= p.l[i] - tol);
-    CHECK(Ax[i] <= p.u[i] + tol);
-    if (r.y[i] > tol) CHECK(Ax[i] == Approx(p.u[i]).margin(tol * 10));
-    if (r.y[i] < -tol) CHECK(Ax[i] == Approx(p.l[i]).margin(tol * 10));
-  }
-}
-
-// Feasible random QP: P = M'M (rank deficient when k < n) + small diagonal, rows mixing all bound types.
-vkc::QpProblem randomFeasibleQp(std::mt19937& rng, int n, int m, int k) {
-  std::uniform_real_distribution<double> ud(0.0, 1.0);
-  vkc::QpProblem p;
-  const Eigen::MatrixXd M = randomMatrix(rng, k, n, 0.5);
-  Eigen::MatrixXd P = M.transpose() * M;
-  P.diagonal().array() += 1e-2;
-  p.P = toSparse(P);
-  p.q = randomVector(rng, n);
-  const Eigen::MatrixXd A = randomMatrix(rng, m, n, 0.4);
-  p.A = toSparse(A);
-  const Eigen::VectorXd xf = randomVector(rng, n);
-  const Eigen::VectorXd Ax = A * xf;
-  p.l.resize(m);
-  p.u.resize(m);
-  for (int i = 0; i < m; ++i) {
-    const double t = ud(rng);
-    if (t < 0.15) {
-      p.l[i] = p.u[i] = Ax[i];
-    } else if (t < 0.4) {
-      p.l[i] = -kInf;
-      p.u[i] = Ax[i] + ud(rng);
-    } else if (t < 0.6) {
-      p.l[i] = Ax[i] - ud(rng);
-      p.u[i] = kInf;
-    } else {
-      p.l[i] = Ax[i] - ud(rng);
-      p.u[i] = Ax[i] + ud(rng);
-    }
-  }
-  return p;
 }
 
 }  // namespace

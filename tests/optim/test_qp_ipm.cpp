@@ -2,6 +2,7 @@
 // LP optima, tight ADMM solutions and the KKT conditions; and its ADMM fallback for infeasible / non-convex data.
 #include <catch2/catch.hpp>
 
+#include "qp_test_helpers.hpp"
 #include "vkc/optim/qp.hpp"
 
 #include <Eigen/Dense>
@@ -12,42 +13,10 @@
 namespace {
 
 using SpMat = Eigen::SparseMatrix<double>;
-constexpr double kInf = std::numeric_limits<double>::infinity();
-
-Eigen::MatrixXd randomDense(std::mt19937& rng, int r, int c, double density) {
-  std::normal_distribution<double> nd(0.0, 1.0);
-  std::uniform_real_distribution<double> ud(0.0, 1.0);
-  Eigen::MatrixXd M = Eigen::MatrixXd::Zero(r, c);
-  for (int i = 0; i < r; ++i)
-    for (int j = 0; j < c; ++j)
-      if (ud(rng) < density) M(i, j) = nd(rng);
-  return M;
-}
-
-// Feasible random QP with equality, one-sided, two-sided and free rows; P = M'M (rank k) + 1e-2 I.
-vkc::QpProblem randomQp(std::mt19937& rng, int n, int m, int k) {
-  std::uniform_real_distribution<double> ud(0.0, 1.0);
-  vkc::QpProblem p;
-  const Eigen::MatrixXd M = randomDense(rng, k, n, 0.5);
-  Eigen::MatrixXd P = M.transpose() * M;
-  P.diagonal().array() += 1e-2;
-  p.P = P.sparseView();
-  p.q = randomDense(rng, n, 1, 1.0);
-  const Eigen::MatrixXd A = randomDense(rng, m, n, 0.4);
-  p.A = A.sparseView();
-  const Eigen::VectorXd Ax = A * randomDense(rng, n, 1, 1.0);
-  p.l.resize(m);
-  p.u.resize(m);
-  for (int i = 0; i < m; ++i) {
-    const double t = ud(rng);
-    if (t < 0.15) p.l[i] = p.u[i] = Ax[i];
-    else if (t < 0.35) p.l[i] = -kInf, p.u[i] = Ax[i] + ud(rng);
-    else if (t < 0.55) p.l[i] = Ax[i] - ud(rng), p.u[i] = kInf;
-    else if (t < 0.6) p.l[i] = -kInf, p.u[i] = kInf;
-    else p.l[i] = Ax[i] - ud(rng), p.u[i] = Ax[i] + ud(rng);
-  }
-  return p;
-}
+using vkc::testing::checkKkt;
+using vkc::testing::kInf;
+using vkc::testing::randomFeasibleQp;
+using vkc::testing::randomMatrix;
 
 vkc::QpSettings ipm(double eps = 1e-8) {
   vkc::QpSettings s;
@@ -57,29 +26,15 @@ vkc::QpSettings ipm(double eps = 1e-8) {
   return s;
 }
 
-void checkKkt(const vkc::QpProblem& p, const vkc::QpResult& r, double tol) {
-  const Eigen::MatrixXd P = Eigen::MatrixXd(p.P);
-  const Eigen::MatrixXd A(p.A);
-  const Eigen::VectorXd Ax = A * r.x;
-  CHECK((P * r.x + p.q + A.transpose() * r.y).lpNorm<Eigen::Infinity>() < tol);
-  for (int i = 0; i < A.rows(); ++i) {
-    CAPTURE(i, Ax[i], p.l[i], p.u[i], r.y[i]);
-    CHECK(Ax[i] >= p.l[i] - tol);
-    CHECK(Ax[i] <= p.u[i] + tol);
-    if (r.y[i] > tol) CHECK(Ax[i] == Approx(p.u[i]).margin(tol * 10));
-    if (r.y[i] < -tol) CHECK(Ax[i] == Approx(p.l[i]).margin(tol * 10));
-  }
-}
-
 }  // namespace
 
 TEST_CASE("qp ipm: equality-constrained QP matches a direct KKT solve", "[qp][ipm]") {
   std::mt19937 rng(7);
   const int n = 12, m = 5;
-  const Eigen::MatrixXd M = randomDense(rng, n, n, 1.0);
+  const Eigen::MatrixXd M = randomMatrix(rng, n, n, 1.0);
   const Eigen::MatrixXd P = M.transpose() * M + Eigen::MatrixXd::Identity(n, n);
-  const Eigen::MatrixXd A = randomDense(rng, m, n, 1.0);
-  const Eigen::VectorXd q = randomDense(rng, n, 1, 1.0), b = randomDense(rng, m, 1, 1.0);
+  const Eigen::MatrixXd A = randomMatrix(rng, m, n, 1.0);
+  const Eigen::VectorXd q = randomMatrix(rng, n, 1, 1.0), b = randomMatrix(rng, m, 1, 1.0);
   Eigen::MatrixXd K = Eigen::MatrixXd::Zero(n + m, n + m);
   K.topLeftCorner(n, n) = P;
   K.topRightCorner(n, m) = A.transpose();
@@ -120,7 +75,7 @@ TEST_CASE("qp ipm: random QPs satisfy the KKT conditions and agree with tight AD
   for (int trial = 0; trial < 12; ++trial) {
     CAPTURE(trial);
     const int n = 8 + trial, m = 6 + 2 * trial;
-    const vkc::QpProblem p = randomQp(rng, n, m, n / 2);
+    const vkc::QpProblem p = randomFeasibleQp(rng, n, m, n / 2);
     const vkc::QpResult r = vkc::solveQp(p, ipm());
     REQUIRE(r.status == vkc::QpStatus::Solved);
     CHECK(r.iterations <= 40);
@@ -172,7 +127,7 @@ TEST_CASE("qp ipm: an exact l1-penalty QP (slack form, nearly an LP) is solved e
 
 TEST_CASE("qp ipm: bound and cost updates keep working and match fresh solves", "[qp][ipm]") {
   std::mt19937 rng(99);
-  vkc::QpProblem p = randomQp(rng, 15, 20, 6);
+  vkc::QpProblem p = randomFeasibleQp(rng, 15, 20, 6);
   vkc::QpSolver solver;
   REQUIRE(solver.setup(p, ipm()));
   REQUIRE(solver.solve().status == vkc::QpStatus::Solved);
