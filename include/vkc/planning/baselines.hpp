@@ -85,12 +85,17 @@ inline BaselineResult baselineFinish(const PlanningProblem& problem, std::chrono
   return r;
 }
 
-inline ValidationReport baselineValidate(const PlanningProblem& problem, const Eigen::MatrixXd& traj,
-                                         CollisionScene& scene, const BaselineOptions& o) {
+// Validate the finished trajectory with the planner's validatePlan() (the options' motion limits) and finish.
+inline BaselineResult baselineJudge(const PlanningProblem& problem, CollisionScene& scene, const BaselineOptions& o,
+                                    std::chrono::steady_clock::time_point t0, BaselineResult& r) {
   ValidationOptions v = o.validation;
   v.velocity_limit = o.velocity_limit;
   v.acceleration_limit = o.acceleration_limit;
-  return validatePlan(problem, traj, scene, v);
+  r.validation = validatePlan(problem, r.trajectory, scene, v);
+  if (!r.validation.valid)
+    return baselineFinish(problem, t0, PlanStatus::NotConverged,
+                          r.reason + "validation failed:\n" + r.validation.reason, r);
+  return baselineFinish(problem, t0, PlanStatus::Success, r.reason, r);
 }
 
 }  // namespace detail
@@ -121,10 +126,7 @@ inline BaselineResult planBaselineReach(const PlanningProblem& problem, const Ba
     r.base_path = a.base_path;
     r.steps_feasible = a.found;
     if (!a.found) r.reason = a.reason + " (straight base line used); ";
-    r.validation = detail::baselineValidate(problem, r.trajectory, scene, options);
-    if (!r.validation.valid)
-      return done(PlanStatus::NotConverged, r.reason + "validation failed:\n" + r.validation.reason);
-    return done(PlanStatus::Success, r.reason);
+    return detail::baselineJudge(problem, scene, options, t0, r);
   } catch (const std::exception& e) {
     return done(PlanStatus::InvalidProblem, e.what());
   }
@@ -247,10 +249,7 @@ inline BaselineResult planBaselineAct(const PlanningProblem& problem, BaselineMe
       prev = sol;
     }
     r.steps_feasible = true;
-    r.validation = detail::baselineValidate(problem, r.trajectory, scene, options);
-    if (!r.validation.valid)
-      return done(PlanStatus::NotConverged, r.reason + "validation failed:\n" + r.validation.reason);
-    return done(PlanStatus::Success, r.reason);
+    return detail::baselineJudge(problem, scene, options, t0, r);
   } catch (const std::exception& e) {
     return done(PlanStatus::InvalidProblem, e.what());
   }
