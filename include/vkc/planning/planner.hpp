@@ -95,9 +95,9 @@ struct PlannerOptions {
   /// A* inits): cost \f$w\,\|q_T - q_g\|^2\f$ added to Eq. (1). The goal constraints of Eq. (3) decide what the last
   /// waypoint must satisfy; this term only chooses among the configurations that satisfy them (for a Cartesian goal
   /// the base could otherwise end anywhere the arm still reaches, e.g. squeezed beside a door), so the placement
-  /// checked collision-free by IK is the one the optimizer converges to. 0 disables it. Measured on 30 seeded starts
-  /// each (T = 30): 0 gives door 8/10 (base ends beside the door, act stage fails), 1 gives door 30/30 and drawer
-  /// 29/30, 5 gives door 30/30 and drawer 30/30 with the lower median time.
+  /// checked collision-free by IK is the one the optimizer converges to. 0 disables it. Measured (T = 30): 0 gives
+  /// door 8/10 on 10 seeded starts (the base ends beside the door, the act stage fails); on 30 seeded starts each,
+  /// 1 gives door 30/30 and drawer 29/30, 5 gives door 30/30 and drawer 30/30 with the lower median time.
   double goal_attraction_weight = 5.0;
   /// Move the initial trajectory onto the closed chain of Eq. (2) before optimizing (projectOntoClosedChain()).
   bool project_closed_chain_init = true;
