@@ -6,6 +6,7 @@
 #include <Eigen/Dense>
 
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <set>
 
@@ -186,48 +187,71 @@ TEST_CASE("sco: Rosenbrock constrained to the unit disk", "[sco]") {
   CHECK(rl.reason.find("iteration limit") != std::string::npos);
 }
 
-TEST_CASE("sco: 2-D point trajectory around a circular obstacle (rows vary)", "[sco]") {
-  const int T = 20, d = 2, n = T * d;
-  const Eigen::Vector2d start(0.0, 0.0), goal(1.0, 0.0), center(0.5, 0.03);
-  const double radius = 0.2, margin = 0.02, buffer = 0.05;
-  Eigen::VectorXd lb = Eigen::VectorXd::Constant(n, -kInf), ub = Eigen::VectorXd::Constant(n, kInf);
-  lb.head(2) = ub.head(2) = start;
-  lb.tail(2) = ub.tail(2) = goal;
-  vkc::ScoProblem p;
-  p.setVariables(n, lb, ub);
-  p.addQuadraticCost(velocityHessian(T, d), Eigen::VectorXd::Zero(n), 0.0, "velocity");
-  // Collision-like term: one row per waypoint within radius + margin + buffer (the row count changes).
-  std::set<Eigen::Index> row_counts;
-  auto rows = [=](const Eigen::VectorXd& x, std::vector<Eigen::Triplet<double>>* tr) {
-    std::vector<double> vals;
-    for (int t = 0; t < T; ++t) {
-      const Eigen::Vector2d pt = x.segment<2>(2 * t);
-      const Eigen::Vector2d dvec = pt - center;
-      const double dist = dvec.norm();
-      if (dist >= radius + margin + buffer) continue;
-      const Eigen::Vector2d nrm = dvec / std::max(dist, 1e-12);
-      if (tr) {
-        tr->emplace_back(static_cast<int>(vals.size()), 2 * t, -nrm[0]);
-        tr->emplace_back(static_cast<int>(vals.size()), 2 * t + 1, -nrm[1]);
-      }
-      vals.push_back(radius + margin - dist);  // <= 0
-    }
-    return Eigen::VectorXd(Eigen::Map<Eigen::VectorXd>(vals.data(), static_cast<Eigen::Index>(vals.size())));
-  };
-  vkc::ScoConstraintTerm obs;
-  obs.name = "obstacle";
-  obs.kind = vkc::ScoConstraintKind::Inequality;
-  obs.evaluate = [rows](const Eigen::VectorXd& x) { return rows(x, nullptr); };
-  obs.linearize = [rows, &row_counts, n](const Eigen::VectorXd& x) {
-    std::vector<Eigen::Triplet<double>> tr;
-    Eigen::VectorXd v = rows(x, &tr);
-    row_counts.insert(v.size());
-    return vkc::ScoLinearization::fromTriplets(v, tr, n);
-  };
-  p.addConstraint(obs);
+namespace {
 
-  Eigen::VectorXd x0(n);
-  for (int t = 0; t < T; ++t) x0.segment<2>(2 * t) = start + (goal - start) * t / (T - 1.0);
+// A 2-D point trajectory from (0, 0) to (1, 0) past a disc offset upwards: velocity cost, start and goal as bounds,
+// and a collision-like term with one row per waypoint near the disc (the row count changes between linearizations;
+// `row_counts`, if given, collects them). x0 is the straight line.
+struct PointObstacle {
+  static constexpr int T = 20, d = 2, n = T * d;
+  const Eigen::Vector2d start{0.0, 0.0}, goal{1.0, 0.0}, center{0.5, 0.03};
+  const double radius = 0.2, margin = 0.02, buffer = 0.05;
+  Eigen::VectorXd lb, ub, x0;
+  std::function<Eigen::VectorXd(const Eigen::VectorXd&, std::vector<Eigen::Triplet<double>>*)> rows;
+  vkc::ScoConstraintTerm obs;
+  vkc::ScoProblem p;
+
+  explicit PointObstacle(std::set<Eigen::Index>* row_counts = nullptr) {
+    lb = Eigen::VectorXd::Constant(n, -kInf), ub = Eigen::VectorXd::Constant(n, kInf);
+    lb.head(2) = ub.head(2) = start;
+    lb.tail(2) = ub.tail(2) = goal;
+    p.setVariables(n, lb, ub);
+    p.addQuadraticCost(velocityHessian(T, d), Eigen::VectorXd::Zero(n), 0.0, "velocity");
+    const Eigen::Vector2d c = center;
+    const double reach = radius + margin + buffer, keep = radius + margin;
+    rows = [c, reach, keep](const Eigen::VectorXd& x, std::vector<Eigen::Triplet<double>>* tr) {
+      std::vector<double> vals;
+      for (int t = 0; t < T; ++t) {
+        const Eigen::Vector2d dvec = x.segment<2>(2 * t) - c;
+        const double dist = dvec.norm();
+        if (dist >= reach) continue;
+        const Eigen::Vector2d nrm = dvec / std::max(dist, 1e-12);
+        if (tr) {
+          tr->emplace_back(static_cast<int>(vals.size()), 2 * t, -nrm[0]);
+          tr->emplace_back(static_cast<int>(vals.size()), 2 * t + 1, -nrm[1]);
+        }
+        vals.push_back(keep - dist);  // <= 0
+      }
+      return Eigen::VectorXd(Eigen::Map<Eigen::VectorXd>(vals.data(), static_cast<Eigen::Index>(vals.size())));
+    };
+    obs.name = "obstacle";
+    obs.kind = vkc::ScoConstraintKind::Inequality;
+    auto f = rows;
+    obs.evaluate = [f](const Eigen::VectorXd& x) { return f(x, nullptr); };
+    obs.linearize = [f, row_counts](const Eigen::VectorXd& x) {
+      std::vector<Eigen::Triplet<double>> tr;
+      Eigen::VectorXd v = f(x, &tr);
+      if (row_counts) row_counts->insert(v.size());
+      return vkc::ScoLinearization::fromTriplets(v, tr, n);
+    };
+    p.addConstraint(obs);
+    x0.resize(n);
+    for (int t = 0; t < T; ++t) x0.segment<2>(2 * t) = start + (goal - start) * t / (T - 1.0);
+  }
+};
+
+}  // namespace
+
+TEST_CASE("sco: 2-D point trajectory around a circular obstacle (rows vary)", "[sco]") {
+  std::set<Eigen::Index> row_counts;
+  const PointObstacle po(&row_counts);
+  const int T = po.T, d = po.d, n = po.n;
+  const Eigen::Vector2d start = po.start, goal = po.goal, center = po.center;
+  const double radius = po.radius, margin = po.margin;
+  const Eigen::VectorXd &lb = po.lb, &ub = po.ub, &x0 = po.x0;
+  const vkc::ScoProblem& p = po.p;
+  const vkc::ScoConstraintTerm& obs = po.obs;
+  const auto rows = po.rows;
   vkc::ScoSettings s;
   s.cnt_tolerance = 1e-4;
   s.record_iterates = true;
@@ -559,4 +583,70 @@ TEST_CASE("sco: the callback sees every QP solve; rejected steps re-solve withou
   bool saw_reject = false;
   for (const auto& h : r.history) saw_reject |= !h.accepted;
   CHECK(saw_reject);
+}
+
+TEST_CASE("sco: per-term tolerances decide convergence and which penalties grow", "[sco]") {
+  // x^3 <= -1 and x^3 >= 1 conflict: the best compromise x = 0 violates each by 1.
+  auto conflicting = [](double tolerance) {
+    vkc::ScoProblem p;
+    p.setVariables(1, Eigen::VectorXd::Constant(1, -kInf), Eigen::VectorXd::Constant(1, kInf));
+    for (double sign : {1.0, -1.0}) {
+      vkc::ScoConstraintTerm c;
+      c.name = sign > 0 ? "x^3 <= -1" : "x^3 >= 1";
+      c.tolerance = sign > 0 ? tolerance : -1.0;  // the second term always uses cnt_tolerance
+      c.linearize = [sign](const Eigen::VectorXd& x) {
+        return denseLin(Eigen::VectorXd::Constant(1, sign * (x[0] * x[0] * x[0] + sign)),
+                        Eigen::MatrixXd::Constant(1, 1, sign * 3 * x[0] * x[0]));
+      };
+      p.addConstraint(c);
+    }
+    return p;
+  };
+  vkc::ScoSettings s;
+  s.cnt_tolerance = 1.5;  // both violations (1 each at the compromise) are accepted
+  const vkc::ScoResult loose = vkc::solveSco(conflicting(-1.0), Eigen::VectorXd::Constant(1, 0.3), s);
+  CHECK(loose.status == vkc::ScoStatus::Converged);
+  CHECK(loose.penalty_iterations == 1);
+  CHECK(loose.worst_violation < 1.5);
+  CHECK(loose.worst_violation > 0.5);
+  // A tight tolerance on the first term alone: only its penalty grows, and the report names only it.
+  const vkc::ScoResult tight = vkc::solveSco(conflicting(1e-3), Eigen::VectorXd::Constant(1, 0.3), s);
+  CHECK(tight.status == vkc::ScoStatus::PenaltyLimit);
+  CHECK(tight.penalty_iterations == s.max_merit_coeff_increases);
+  CHECK(tight.reason.find("'x^3 <= -1'") != std::string::npos);
+  CHECK(tight.reason.find("'x^3 >= 1'") == std::string::npos);
+  CHECK(tight.penalty_coefficients[0] > 10.0);
+  // Bad values are named.
+  vkc::ScoProblem p = conflicting(-1.0);
+  vkc::ScoConstraintTerm c = p.constraints().front();
+  c.tolerance = std::nan("");
+  CHECK_THROWS_WITH(p.addConstraint(c), Catch::Contains("tolerance"));
+  s.feasible_improve_frac = 1.0;
+  const vkc::ScoResult bad = vkc::solveSco(conflicting(-1.0), Eigen::VectorXd::Constant(1, 0.3), s);
+  CHECK(bad.status == vkc::ScoStatus::InvalidInput);
+  CHECK(bad.reason.find("feasible_improve_frac") != std::string::npos);
+}
+
+TEST_CASE("sco: feasible_improve_frac stops a feasible point's small predicted gains", "[sco]") {
+  const PointObstacle po;
+  vkc::ScoSettings s;
+  s.cnt_tolerance = 1e-4;
+  const vkc::ScoResult full = vkc::solveSco(po.p, po.x0, s);
+  REQUIRE(full.status == vkc::ScoStatus::Converged);
+  s.feasible_improve_frac = 0.05;
+  const vkc::ScoResult early = vkc::solveSco(po.p, po.x0, s);
+  CAPTURE(full.qp_solves, early.qp_solves, full.cost, early.cost);
+  REQUIRE(early.status == vkc::ScoStatus::Converged);
+  CHECK(early.qp_solves < full.qp_solves);
+  // still feasible to the tolerance, and the cost within the fraction of the fully converged one
+  CHECK(early.worst_violation < s.cnt_tolerance);
+  for (int t = 0; t < po.T; ++t)
+    CHECK((early.x.segment<2>(2 * t) - po.center).norm() >= po.radius + po.margin - s.cnt_tolerance);
+  // the same iterations as the full run up to the stop, which came at a predicted gain below the fraction
+  REQUIRE(early.history.size() <= full.history.size());
+  for (std::size_t k = 0; k < early.history.size(); ++k) CHECK(early.history[k].merit == full.history[k].merit);
+  const vkc::ScoIterationRecord& last = early.history.back();
+  CHECK(last.model_improvement < s.feasible_improve_frac * last.merit);
+  CHECK(last.model_improvement >= s.min_approx_improve);  // the TrajOpt test alone would have gone on
+  CHECK(early.cost >= full.cost * (1.0 - 1e-9));
 }

@@ -110,6 +110,9 @@ TEST_CASE("planner: the goal attraction picks the IK goal configuration among th
     o.init = InitMethod::Interpolated;
     o.steps = 15;
     o.goal_attraction_weight = k == 0 ? 0.0 : 5.0;
+    // the converged optima are compared: the interpolated init already meets the goal and is within 3 % of the
+    // optimal merit, where the default feasible-point stop would keep it
+    o.sco.feasible_improve_frac = 0.0;
     const PlanResult r = plan(p, o);
     CAPTURE(k, r.reason);
     REQUIRE(r.status == PlanStatus::Success);

@@ -106,6 +106,11 @@ struct ScoConstraintTerm {
   std::string name;                                           ///< name used in messages and reports.
   ScoConstraintKind kind = ScoConstraintKind::Inequality;     ///< equality or inequality.
   double initial_penalty = 10.0;                              ///< initial merit coefficient \f$\mu\f$ (> 0).
+  /// Largest violation of this term accepted at convergence; negative (the default) uses
+  /// ScoSettings::cnt_tolerance. A caller whose own acceptance test is looser for some term (a planner that
+  /// validates a closed chain to 1e-2 but collisions to a margin) sets it per term, so the solver does not spend
+  /// penalty passes driving that term below what is checked.
+  double tolerance = -1.0;
   ScoEvaluateFn evaluate;    ///< h(x) or g(x), used for the merit; if empty, `linearize(x).values` is used.
   ScoLinearizeFn linearize;  ///< values and Jacobian at x0, used to build the QP (required).
 };
@@ -224,6 +229,8 @@ class ScoProblem {
           "': linearize: expected a callback, got an empty std::function");
     check(std::isfinite(term.initial_penalty) && term.initial_penalty > 0.0, "ScoProblem::addConstraint '",
           term.name, "': initial_penalty: expected a finite value > 0, got ", term.initial_penalty);
+    check(!std::isnan(term.tolerance), "ScoProblem::addConstraint '", term.name,
+          "': tolerance: expected a number (negative: use ScoSettings::cnt_tolerance), got NaN");
     constraints_.push_back(std::move(term));
   }
 
@@ -268,7 +275,7 @@ class ScoProblem {
 
 /// @brief Outcome of solveSco().
 enum class ScoStatus {
-  Converged,       ///< a penalty level converged with every constraint violation below cnt_tolerance.
+  Converged,       ///< a penalty level converged with every constraint term within its tolerance.
   IterationLimit,  ///< max_iter SQP iterations in one penalty pass.
   PenaltyLimit,    ///< constraints still violated after max_merit_coeff_increases penalty passes.
   TimeLimit,       ///< max_time exceeded.
@@ -325,6 +332,11 @@ struct ScoSettings {
   double merit_coeff_increase_ratio = 10; ///< factor applied to the coefficients of violated terms.
   bool inflate_only_violated = true;      ///< inflate only the violated terms (false: all constraint terms).
   int max_qp_failures = 3;                ///< consecutive QP failures (with shrinking box) before QpFailure.
+  /// When the current point already meets every term's tolerance, a penalty level also converges once the
+  /// predicted improvement falls below this fraction of the merit (0 disables; not in TrajOpt). Near a feasible
+  /// optimum with contacts coming and going the model keeps predicting ~1 % gains that the true merit does not
+  /// show, and the trust box then shrinks over many rejected QPs for a gain below that fraction.
+  double feasible_improve_frac = 0.0;
   /// When a step is rejected, re-solve once with the constraint rows shifted by the values at the trial point
   /// (a second-order correction against the Maratos effect; same factorization, new bounds only). Not in TrajOpt.
   bool second_order_correction = true;
@@ -743,6 +755,8 @@ inline std::string scoValidateSettings(const ScoSettings& s) {
   if (!(s.merit_coeff_increase_ratio > 1))
     return bad("merit_coeff_increase_ratio", s.merit_coeff_increase_ratio, "> 1");
   if (s.max_qp_failures < 1) return bad("max_qp_failures", s.max_qp_failures, ">= 1");
+  if (!(s.feasible_improve_frac >= 0 && s.feasible_improve_frac < 1))
+    return bad("feasible_improve_frac", s.feasible_improve_frac, "a value in [0, 1)");
   if (!(s.max_time > 0)) return bad("max_time", s.max_time, "> 0");
   return {};
 }
@@ -778,6 +792,11 @@ inline ScoResult solveSco(const ScoProblem& problem, const Eigen::VectorXd& x0, 
   Eigen::VectorXd mu(static_cast<Eigen::Index>(cnts.size()));
   for (std::size_t k = 0; k < cnts.size(); ++k) mu[static_cast<Eigen::Index>(k)] = cnts[k].initial_penalty;
   res.penalty_coefficients = mu;
+
+  Eigen::VectorXd tol(mu.size());  // per-term convergence tolerance
+  for (std::size_t k = 0; k < cnts.size(); ++k)
+    tol[static_cast<Eigen::Index>(k)] = cnts[k].tolerance >= 0.0 ? cnts[k].tolerance : settings.cnt_tolerance;
+  auto feasible = [&](const detail::ScoPoint& pt) { return (pt.worst.array() < tol.array()).all(); };
 
   Eigen::VectorXd x = x0.cwiseMax(problem.lowerBounds()).cwiseMin(problem.upperBounds());
   detail::ScoEngine eng(problem, settings, res);
@@ -859,8 +878,9 @@ inline ScoResult solveSco(const ScoProblem& problem, const Eigen::VectorXd& x0, 
         rec.ratio = approx != 0.0 ? exact / approx : 0.0;
         rec.worst_violation = np.ok ? np.worst_all : std::numeric_limits<double>::infinity();
         detail::ScoPoint best = np;
-        if (approx < settings.min_approx_improve ||
-            approx / std::max(std::abs(old_merit), 1e-12) < settings.min_approx_improve_frac) {
+        const double approx_frac = approx / std::max(std::abs(old_merit), 1e-12);
+        if (approx < settings.min_approx_improve || approx_frac < settings.min_approx_improve_frac ||
+            (approx_frac < settings.feasible_improve_frac && feasible(cur))) {
           converged = true;
         } else if (!(exact >= 0.0) || !(rec.ratio >= settings.improve_ratio_threshold)) {
           accepted = false;
@@ -919,14 +939,14 @@ inline ScoResult solveSco(const ScoProblem& problem, const Eigen::VectorXd& x0, 
     }
     // Penalty adjustment.
     store(cur);
-    if (cnts.empty() || cur.worst_all < settings.cnt_tolerance)
+    if (cnts.empty() || feasible(cur))
       return finish(ScoStatus::Converged,
-                    detail::cat("converged: worst constraint violation ", cur.worst_all, " < cnt_tolerance ",
-                                settings.cnt_tolerance, " after ", res.iterations, " SQP iterations"));
+                    detail::cat("converged: every constraint term within its tolerance (worst violation ",
+                                cur.worst_all, ") after ", res.iterations, " SQP iterations"));
     if (pass + 1 == settings.max_merit_coeff_increases) break;
     for (std::size_t k = 0; k < cnts.size(); ++k) {
       const Eigen::Index kk = static_cast<Eigen::Index>(k);
-      if (!settings.inflate_only_violated || cur.worst[kk] >= settings.cnt_tolerance)
+      if (!settings.inflate_only_violated || cur.worst[kk] >= tol[kk])
         mu[kk] *= settings.merit_coeff_increase_ratio;
     }
     penalties_changed = true;
@@ -935,11 +955,11 @@ inline ScoResult solveSco(const ScoProblem& problem, const Eigen::VectorXd& x0, 
   }
   std::string worst_name;
   for (Eigen::Index k = 0; k < cur.worst.size(); ++k)
-    if (cur.worst[k] >= settings.cnt_tolerance) worst_name += (worst_name.empty() ? "'" : ", '") + cnts[static_cast<std::size_t>(k)].name + "'";
+    if (cur.worst[k] >= tol[k]) worst_name += (worst_name.empty() ? "'" : ", '") + cnts[static_cast<std::size_t>(k)].name + "'";
   return finish(ScoStatus::PenaltyLimit,
                 detail::cat("constraints still violated after ", settings.max_merit_coeff_increases,
-                            " penalty passes (worst violation ", cur.worst_all, " >= ", settings.cnt_tolerance,
-                            "; violated terms: ", worst_name, ")"));
+                            " penalty passes (worst violation ", cur.worst_all,
+                            "; terms over their tolerance: ", worst_name, ")"));
 }
 
 }  // namespace vkc

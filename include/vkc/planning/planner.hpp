@@ -101,6 +101,14 @@ struct PlannerOptions {
   double goal_attraction_weight = 5.0;
   /// Move the initial trajectory onto the closed chain of Eq. (2) before optimizing (projectOntoClosedChain()).
   bool project_closed_chain_init = true;
+  /// Convergence tolerance of the closed-chain terms (Eq. (2)), as a fraction of
+  /// ValidationOptions::closed_chain_tolerance (ScoConstraintTerm::tolerance).
+  double closed_chain_tolerance_fraction = 0.25;
+  /// Convergence tolerance of pose goals (Eq. (3)), as a fraction of each goal's PoseGoalSpec::tolerance.
+  double pose_goal_tolerance_fraction = 0.25;
+  /// Convergence tolerance of the collision term (Eqs. (6), (7)), as a fraction of `safety_distance`: the samples
+  /// keep at least (1 - this) d_safe clearance.
+  double collision_tolerance_fraction = 0.2;
   double start_penetration_tolerance = 0.0;  ///< deeper start penetration is StartInCollision (m)
   double closed_chain_start_tolerance = 1e-3;  ///< larger start closed-chain error is StartViolatesClosedChain
   int attempts = 2;                    ///< plan attempts, each with the next goal configuration (IK seed)
@@ -113,7 +121,12 @@ struct PlannerOptions {
   /// @brief SCO settings used by default: the VKC authors' values (constraint tolerance 1e-3, trust expand 1.5 /
   /// shrink 0.5, min trust box 1e-3, min approx improve 1e-3), 100 iterations per penalty pass; the interior-point
   /// QP with tolerance 3e-3 (polishing and at most 1000 iterations apply to its ADMM fallback), no second-order
-  /// correction.
+  /// correction; and a stop at feasible points whose predicted gain is below 3 % of the merit
+  /// (ScoSettings::feasible_improve_frac; the terms' own tolerances are set by plan(), see the `*_tolerance_fraction`
+  /// options). Measured on 20 seeded starts each (T = 30): without the stop and with every term at 1e-3, door
+  /// 20/20 in 21.2 QP solves per task (median 0.245 s), drawer 20/20; with it, door 20/20 in 6.8 (0.096 s) and
+  /// drawer 20/20 in 3.2, the door's mean smoothness cost 10.38 against 10.96 (the late iterations only pushed
+  /// violations below what validation checks, at the cost's expense).
   /// @return the settings.
   static ScoSettings defaultSco() {
     ScoSettings s;
@@ -131,6 +144,7 @@ struct PlannerOptions {
     // the interior-point QP (ScoSettings::defaultQp()) returns exact steps; the second-order correction then
     // costs QP solves without a validated gain (door, 20 starts: 20/20 either way, act-stage QP solves 26 -> 18)
     s.second_order_correction = false;
+    s.feasible_improve_frac = 3e-2;
     return s;
   }
 };
@@ -381,20 +395,28 @@ inline PlanResult plan(const PlanningProblem& problem, const PlannerOptions& opt
       }
       if (vel.rows() > 0) sp.addLinearConstraint(detail::toSparse(vel, N), vel.lower(), vel.upper(), vel.name());
       if (acc.rows() > 0) sp.addLinearConstraint(detail::toSparse(acc, N), acc.lower(), acc.upper(), acc.name());
-      for (const ClosedChainSpec& c : problem.closed_chains)
-        sp.addConstraint(detail::wrapTerm(std::shared_ptr<NonlinearTerm>(closedChainTerm(m, layout, c.link, c.pose)),
-                                          options.closed_chain_penalty, N, &clock->kinematics));
+      for (const ClosedChainSpec& c : problem.closed_chains) {
+        ScoConstraintTerm t = detail::wrapTerm(std::shared_ptr<NonlinearTerm>(closedChainTerm(m, layout, c.link, c.pose)),
+                                               options.closed_chain_penalty, N, &clock->kinematics);
+        t.tolerance = options.closed_chain_tolerance_fraction * vopt.closed_chain_tolerance;
+        sp.addConstraint(std::move(t));
+      }
       for (const JointGoalSpec& g : problem.joint_goals)
         sp.addConstraint(detail::wrapLinearSoft(jointGoal(m, layout, g.joint, g.value, g.tolerance),
                                                 options.joint_goal_penalty, N));
-      for (const PoseGoalSpec& g : problem.pose_goals)
-        sp.addConstraint(detail::wrapTerm(std::shared_ptr<NonlinearTerm>(poseGoalTerm(m, layout, g.link, g.pose,
-                                                                                      g.weights)),
-                                          options.pose_goal_penalty, N, &clock->kinematics));
+      for (const PoseGoalSpec& g : problem.pose_goals) {
+        ScoConstraintTerm t = detail::wrapTerm(
+            std::shared_ptr<NonlinearTerm>(poseGoalTerm(m, layout, g.link, g.pose, g.weights)),
+            options.pose_goal_penalty, N, &clock->kinematics);
+        t.tolerance = options.pose_goal_tolerance_fraction * g.tolerance;
+        sp.addConstraint(std::move(t));
+      }
       SceneContactSource contacts(scene, options.collision_resolution, options.collision_max_substeps, clock);
       auto coll = std::make_shared<CollisionTerm>(m, layout, contacts, options.safety_distance,
                                                   options.collision_buffer);
-      sp.addConstraint(detail::wrapTerm(coll, options.collision_penalty, N, nullptr));
+      ScoConstraintTerm ct = detail::wrapTerm(coll, options.collision_penalty, N, nullptr);
+      ct.tolerance = options.collision_tolerance_fraction * options.safety_distance;
+      sp.addConstraint(std::move(ct));
       ScoSettings ss = options.sco;
       ss.max_time = std::min(ss.max_time, std::max(1e-3, options.time_limit - detail::secondsSince(t_start)));
       const double coll_before = clock->collision, kin_before = clock->kinematics;
