@@ -328,3 +328,31 @@ TEST_CASE("GJK: iteration cap returns an upper bound and never hangs", "[collisi
     CHECK(full.iterations <= GjkOptions().max_iterations + 1);
   }
 }
+
+TEST_CASE("separating-axis lower bound never exceeds the distance and is exact on the line of centres",
+          "[collision][gjk]") {
+  std::mt19937 rng(7);
+  for (int ta = 0; ta < 4; ++ta)
+    for (int tb = 0; tb < 4; ++tb) {
+      int separated = 0, bounded = 0;
+      for (int trial = 0; trial < 300; ++trial) {
+        const GeomPtr ga = randomGeometry(ta, rng), gb = randomGeometry(tb, rng);
+        const fcl::CollisionObjectd a(ga, randomPose(rng, 0.6)), b(gb, randomPose(rng, 0.6));
+        const PairDistance pd = pairDistance(a, b);
+        REQUIRE(pd.valid);
+        const double lower = separationLowerBound(a, b);
+        CAPTURE(kNames[ta], kNames[tb], trial, pd.distance, lower);
+        REQUIRE(std::isfinite(lower));
+        CHECK(lower <= pd.distance + 1e-12);  // also for penetrating pairs (signed distance)
+        separated += pd.distance > 0.0;
+        bounded += lower > 0.0;
+      }
+      CAPTURE(kNames[ta], kNames[tb], separated, bounded);
+      CHECK(bounded > 0);  // it settles some separated pairs of every kind
+    }
+  // two spheres: the line of centres gives the exact distance
+  const fcl::CollisionObjectd s1(std::make_shared<fcl::Sphered>(0.1), Eigen::Isometry3d::Identity());
+  const fcl::CollisionObjectd s2(std::make_shared<fcl::Sphered>(0.2),
+                                 Eigen::Isometry3d(Eigen::Translation3d(0.3, 0.4, 0.0)));
+  CHECK(separationLowerBound(s1, s2) == Approx(0.2).margin(1e-12));
+}

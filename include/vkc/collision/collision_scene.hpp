@@ -40,6 +40,9 @@ struct Contact {
   Eigen::Vector3d normal = Eigen::Vector3d::UnitX();  ///< unit normal from A to B (world)
   Eigen::Vector3d local_a = Eigen::Vector3d::Zero();  ///< point_a in link_a's frame
   Eigen::Vector3d local_b = Eigen::Vector3d::Zero();  ///< point_b in link_b's frame (link–link) or the world frame
+  /// false when a query with an `exact_below` distance settled the pair by a separating-axis lower bound:
+  /// `distance` is then only a lower bound (>= exact_below) and the points and normal are not set.
+  bool exact = true;
 
   /// @brief Whether the pair is link–link (self-collision, Eq. (7)) rather than link–obstacle (Eq. (6)).
   /// @return true for link–link.
@@ -248,9 +251,14 @@ class CollisionScene {
   ///   of safety distance + buffer so nearly-active pairs are linearized too.
   /// @param threshold distance below which a pair is reported (m; may be negative).
   /// @param out the contacts (overwritten).
-  void contacts(double threshold, std::vector<Contact>& out) {
+  /// @param exact_below pairs whose separating-axis lower bound is at least this far apart are reported with that
+  ///   bound as their distance and Contact::exact false, without the narrow phase (for callers that only need to
+  ///   know that such pairs are at least that far, e.g. to size steps); default: every reported pair exact.
+  void contacts(double threshold, std::vector<Contact>& out,
+                double exact_below = std::numeric_limits<double>::infinity()) {
     out.clear();
     Query q{this, Mode::All, threshold, &out, false, std::nullopt};
+    q.exact_below = exact_below;
     runQuery(q);
     std::sort(out.begin(), out.end(), [](const Contact& x, const Contact& y) {
       return std::make_tuple(x.link_a, x.link_b, x.obstacle, x.geom_a, x.geom_b) <
@@ -293,9 +301,12 @@ class CollisionScene {
   /// @param link_b second link (> link_a), or -1 for an obstacle.
   /// @param obstacle obstacle index if link_b is -1, else ignored.
   /// @param geom_b geometry index in link_b's or the obstacle's list.
+  /// @param exact_below as in contacts(): a pair whose separating-axis lower bound is at least this is returned with
+  ///   that bound and Contact::exact false (default: always exact).
   /// @return the contact (distance, witness points, normal, names, local points).
   /// @throws vkc::InvalidArgument for indices that name no geometry, link_b <= link_a, or a Data of another size.
-  Contact pairContact(const Data& data, int link_a, int geom_a, int link_b, int obstacle, int geom_b) const {
+  Contact pairContact(const Data& data, int link_a, int geom_a, int link_b, int obstacle, int geom_b,
+                      double exact_below = std::numeric_limits<double>::infinity()) const {
     check(static_cast<int>(data.link_poses.size()) == nlinks(), "CollisionScene::pairContact: data has ",
           data.link_poses.size(), " link poses, the scene has ", nlinks(), " links");
     auto find = [](const std::vector<Item>& items, int owner, bool link, int geom) -> int {
@@ -322,16 +333,18 @@ class CollisionScene {
       check(ib >= 0, "CollisionScene::pairContact: link ", link_b, " has no collision geometry ", geom_b);
       const Item& B = link_items_[ib];
       const fcl::CollisionObjectd ob(B.geometry, fcl::Transform3d(data.link_poses[link_b] * B.origin));
-      pd = detail::pairDistance(oa, ob);
       c.link_b = link_b;
       c.name_b = link_names_[link_b];
+      if (boundOnly(oa, ob, exact_below, c)) return c;
+      pd = detail::pairDistance(oa, ob);
       c.local_b = data.link_poses[link_b].inverse() * pd.point_b;
     } else {
       const int ib = find(obstacle_items_, obstacle, false, geom_b);
       check(ib >= 0, "CollisionScene::pairContact: obstacle ", obstacle, " has no geometry ", geom_b);
-      pd = detail::pairDistance(oa, *obstacle_objects_[ib]);
       c.obstacle = obstacle;
       c.name_b = obstacles_[obstacle].name;
+      if (boundOnly(oa, *obstacle_objects_[ib], exact_below, c)) return c;
+      pd = detail::pairDistance(oa, *obstacle_objects_[ib]);
       c.local_b = pd.point_b;
     }
     c.distance = pd.distance;
@@ -443,7 +456,19 @@ class CollisionScene {
     std::optional<Contact> best;
     bool self_only = false;
     int narrow = 0;
+    double exact_below = std::numeric_limits<double>::infinity();
   };
+
+  // A pair settled by its separating-axis lower bound (>= exact_below): c gets the bound as distance, not exact.
+  static bool boundOnly(const fcl::CollisionObjectd& a, const fcl::CollisionObjectd& b, double exact_below,
+                        Contact& c) {
+    if (!(exact_below < std::numeric_limits<double>::infinity())) return false;
+    const double lower = detail::separationLowerBound(a, b);
+    if (!(lower >= exact_below)) return false;
+    c.distance = lower;
+    c.exact = false;
+    return true;
+  }
 
   void rebuildLinkObjects() {
     link_objects_.clear();
@@ -468,9 +493,11 @@ class CollisionScene {
   // FCL's tree traversal descends while the AABB distance is < dist; AABB distances of overlapping boxes are 0.
   static double pruneDistance(double threshold) { return threshold > 0.0 ? threshold : 1e-12; }
 
-  // Narrow phase on one pair; appends a Contact if closer than threshold. Returns the distance (inf if skipped).
+  // Narrow phase on one pair; appends a Contact if closer than threshold. Returns the distance, a lower bound of it
+  // when a separating axis settles the pair, or inf if the pair is skipped.
   double pairCallback(fcl::CollisionObjectd* o1, fcl::CollisionObjectd* o2, double threshold,
-                      std::vector<Contact>& out, bool self_only = false, int* narrow = nullptr) {
+                      std::vector<Contact>& out, bool self_only = false, int* narrow = nullptr,
+                      double exact_below = std::numeric_limits<double>::infinity()) {
     const Item* i1 = static_cast<const Item*>(o1->getUserData());
     const Item* i2 = static_cast<const Item*>(o2->getUserData());
     if (i1->link < 0) {
@@ -492,23 +519,37 @@ class CollisionScene {
     // AABB pre-check against the threshold (the broad phase already did it for tree queries).
     const double aabb_distance = o1->getAABB().distance(o2->getAABB());
     if (aabb_distance > 0.0 && aabb_distance >= threshold) return std::numeric_limits<double>::infinity();
+    // A separating-axis lower bound (a few support evaluations) settles most pairs whose AABBs overlap but whose
+    // shapes are beyond the threshold (a mobile base's box against the arm above it) without the narrow phase.
+    const double lower = detail::separationLowerBound(*o1, *o2);
+    if (lower > 0.0 && lower >= threshold) return lower;
+    auto named = [&]() {
+      Contact c;
+      c.link_a = i1->link;
+      c.geom_a = i1->geom;
+      c.name_a = link_names_[i1->link];
+      c.geom_b = i2->geom;
+      if (i2->link >= 0) {
+        c.link_b = i2->link;
+        c.name_b = link_names_[i2->link];
+      } else {
+        c.obstacle = i2->obstacle;
+        c.name_b = obstacles_[i2->obstacle].name;
+      }
+      return c;
+    };
+    if (lower >= exact_below) {  // far enough for the caller: the bound will do
+      Contact c = named();
+      c.distance = lower;
+      c.exact = false;
+      out.push_back(std::move(c));
+      return lower;
+    }
     if (narrow) ++*narrow;
     const detail::PairDistance pd = detail::pairDistance(*o1, *o2);
     if (!(pd.distance < threshold)) return pd.distance;
-    Contact c;
-    c.link_a = i1->link;
-    c.geom_a = i1->geom;
-    c.name_a = link_names_[i1->link];
-    c.geom_b = i2->geom;
-    if (i2->link >= 0) {
-      c.link_b = i2->link;
-      c.name_b = link_names_[i2->link];
-      c.local_b = link_pose_cache_[i2->link].inverse() * pd.point_b;
-    } else {
-      c.obstacle = i2->obstacle;
-      c.name_b = obstacles_[i2->obstacle].name;
-      c.local_b = pd.point_b;
-    }
+    Contact c = named();
+    c.local_b = i2->link >= 0 ? Eigen::Vector3d(link_pose_cache_[i2->link].inverse() * pd.point_b) : pd.point_b;
     c.distance = pd.distance;
     c.point_a = pd.point_a;
     c.point_b = pd.point_b;
@@ -523,7 +564,7 @@ class CollisionScene {
     CollisionScene& s = *q.scene;
     switch (q.mode) {
       case Mode::All: {
-        s.pairCallback(o1, o2, q.threshold, *q.out, q.self_only, &q.narrow);
+        s.pairCallback(o1, o2, q.threshold, *q.out, q.self_only, &q.narrow, q.exact_below);
         dist = pruneDistance(q.threshold);
         return false;
       }

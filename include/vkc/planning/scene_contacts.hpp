@@ -192,7 +192,7 @@ class SceneContactSource {
       stateAt(t, a);
       const auto t0 = std::chrono::steady_clock::now();
       scene_->update(model, *data_);
-      scene_->contacts(query, buffer_);
+      scene_->contacts(query, buffer_, threshold);  // pairs beyond the threshold only size steps: bounds do
       ++scene_queries_;
       pairs.resize(1);
       pairs[0].allowance = lookahead_ + half;
@@ -246,7 +246,7 @@ class SceneContactSource {
       for (size_t i = 1; i < pairs.size(); ++i) {
         Tracked& p = pairs[i];
         if (p.used < 0.75 * p.allowance) continue;
-        p.c = scene_->pairContact(*data_, p.c.link_a, p.c.geom_a, p.c.link_b, p.c.obstacle, p.c.geom_b);
+        p.c = scene_->pairContact(*data_, p.c.link_a, p.c.geom_a, p.c.link_b, p.c.obstacle, p.c.geom_b, threshold);
         ++pair_queries_;
         record(p.c, t, a);
         p.allowance = std::max(allowance(p.c.distance), p.rate * min_step);

@@ -743,6 +743,32 @@ inline bool penetrationByContacts(const fcl::CollisionObjectd& a, const fcl::Col
   return true;
 }
 
+/// A lower bound of the distance between two primitives (box, sphere, cylinder, capsule) by separating axes: for a
+/// unit axis u, the gap between A's largest and B's smallest support value along u (either way round) never exceeds
+/// the distance, so the largest gap over the axes tried (the line of centres and both shapes' frame axes) bounds
+/// it below. Costs a few support evaluations, against a GJK run; -infinity for other geometry (meshes) or when no
+/// axis separates the shapes.
+inline double separationLowerBound(const fcl::CollisionObjectd& a, const fcl::CollisionObjectd& b) {
+  Support A, B;
+  double best = -std::numeric_limits<double>::infinity();
+  if (!A.init(a) || !B.init(b)) return best;
+  auto gap = [&](const Eigen::Vector3d& u) {  // u need not point from A to B: both orders are tried
+    const double ab = -B.value(-u) - A.value(u), ba = -A.value(-u) - B.value(u);
+    best = std::max(best, std::max(ab, ba));
+  };
+  const Eigen::Vector3d d = B.c - A.c;
+  const double len = d.norm();
+  if (len > 1e-12) gap(d / len);
+  for (const Support* S : {&A, &B}) {
+    if (S->type == fcl::GEOM_SPHERE) continue;
+    if (S->type == fcl::GEOM_BOX)
+      for (int i = 0; i < 3; ++i) gap(S->R.col(i));
+    else
+      gap(S->R.col(2));  // cylinder and capsule axes
+  }
+  return best;
+}
+
 /// Signed distance between two FCL objects (policy documented at CollisionScene). libccd's EPA (FCL's signed
 /// distance) is never called: in the Debian build of FCL 0.7 it can fail an assertion and abort on some
 /// configurations. Capsule–box and sphere–cylinder: closed form (capsuleBoxDistance(), sphereCylinderDistance());
