@@ -2,6 +2,8 @@
 #include <catch2/catch.hpp>
 
 #include <filesystem>
+#include <map>
+#include <random>
 
 #include "collision_helpers.hpp"
 #include "vkc/io/urdf.hpp"
@@ -122,4 +124,52 @@ TEST_CASE("Husky + UR5e at its home pose has no self-collision", "[collision][sc
   for (const Contact& c : scene.contacts(0.0))
     FAIL_CHECK("home pose self-contact " << c.name_a << " - " << c.name_b << " d = " << c.distance);
   CHECK_FALSE(scene.isColliding());
+}
+
+TEST_CASE("contacts with exact_below: exact pairs unchanged, the others bounded below", "[collision][scene]") {
+  const Model model = testArm();
+  Data data(model);
+  CollisionScene scene(model);
+  addArmObstacles(scene);
+  std::mt19937 rng(11);
+  int bounded = 0, exact = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    Eigen::VectorXd q(model.nq());
+    for (int i = 0; i < model.nq(); ++i)
+      q[i] = std::uniform_real_distribution<double>(model.lowerLimits()[i], model.upperLimits()[i])(rng);
+    forwardKinematics(model, data, q);
+    scene.update(model, data);
+    const double threshold = 0.3, exact_below = 0.05;
+    const auto ref = scene.contactsBruteForce(threshold);  // exact narrow phase on every pair
+    std::vector<Contact> got;
+    scene.contacts(threshold, got, exact_below);
+    std::map<PairKey, const Contact*> by_key;
+    for (const Contact& c : got) by_key[keyOf(c)] = &c;
+    // every pair closer than the threshold is there; exact ones carry the exact distance
+    for (const Contact& r : ref) {
+      CAPTURE(trial, r.name_a, r.name_b, r.distance);
+      REQUIRE(by_key.count(keyOf(r)) == 1);
+      const Contact& c = *by_key[keyOf(r)];
+      if (c.exact) {
+        CHECK(c.distance == r.distance);
+        CHECK(c.point_a == r.point_a);
+        ++exact;
+      } else {
+        CHECK(c.distance >= exact_below);
+        CHECK(c.distance <= r.distance + 1e-12);
+        ++bounded;
+      }
+    }
+    // bound-only pairs may be farther than the threshold in truth; they still never claim more than the truth
+    for (const Contact& c : got) {
+      if (c.exact) continue;
+      const Contact e = scene.pairContact(data, c.link_a, c.geom_a, c.link_b, c.obstacle, c.geom_b);
+      CHECK(c.distance <= e.distance + 1e-12);
+      const Contact b = scene.pairContact(data, c.link_a, c.geom_a, c.link_b, c.obstacle, c.geom_b, exact_below);
+      CHECK_FALSE(b.exact);
+      CHECK(b.distance == c.distance);
+    }
+  }
+  CHECK(bounded > 100);
+  CHECK(exact > 100);
 }

@@ -419,16 +419,17 @@ class CollisionScene {
       if (it.link == i) r = std::max(r, it.origin.translation().norm() + it.radius);
     return r;
   }
-  /// @brief Brute-force reference: the narrow phase on every non-allowed geometry pair (no broad phase).
-  ///   For tests and benchmarks.
+  /// @brief Brute-force reference: the narrow phase on every non-allowed geometry pair whose bounding boxes are
+  ///   within the threshold (no broad phase, no separating-axis bound). For tests and benchmarks.
   /// @param threshold distance below which a pair is reported (m).
   /// @return the contacts, sorted like contacts().
   std::vector<Contact> contactsBruteForce(double threshold) {
     std::vector<Contact> out;
     for (size_t i = 0; i < link_objects_.size(); ++i) {
-      for (size_t j = i + 1; j < link_objects_.size(); ++j) pairCallback(link_objects_[i].get(), link_objects_[j].get(), threshold, out);
+      for (size_t j = i + 1; j < link_objects_.size(); ++j)
+        pairCallback(link_objects_[i].get(), link_objects_[j].get(), threshold, out, false, nullptr, kInf, false);
       for (size_t j = 0; j < obstacle_objects_.size(); ++j)
-        pairCallback(link_objects_[i].get(), obstacle_objects_[j].get(), threshold, out);
+        pairCallback(link_objects_[i].get(), obstacle_objects_[j].get(), threshold, out, false, nullptr, kInf, false);
     }
     std::sort(out.begin(), out.end(), [](const Contact& x, const Contact& y) {
       return std::make_tuple(x.link_a, x.link_b, x.obstacle, x.geom_a, x.geom_b) <
@@ -447,6 +448,8 @@ class CollisionScene {
     double radius = 0.0;
   };
   enum class Mode { All, First, Min };
+  static constexpr double kInf = std::numeric_limits<double>::infinity();
+
   struct Query {
     CollisionScene* scene;
     Mode mode;
@@ -497,7 +500,7 @@ class CollisionScene {
   // when a separating axis settles the pair, or inf if the pair is skipped.
   double pairCallback(fcl::CollisionObjectd* o1, fcl::CollisionObjectd* o2, double threshold,
                       std::vector<Contact>& out, bool self_only = false, int* narrow = nullptr,
-                      double exact_below = std::numeric_limits<double>::infinity()) {
+                      double exact_below = kInf, bool separating_axes = true) {
     const Item* i1 = static_cast<const Item*>(o1->getUserData());
     const Item* i2 = static_cast<const Item*>(o2->getUserData());
     if (i1->link < 0) {
@@ -521,7 +524,7 @@ class CollisionScene {
     if (aabb_distance > 0.0 && aabb_distance >= threshold) return std::numeric_limits<double>::infinity();
     // A separating-axis lower bound (a few support evaluations) settles most pairs whose AABBs overlap but whose
     // shapes are beyond the threshold (a mobile base's box against the arm above it) without the narrow phase.
-    const double lower = detail::separationLowerBound(*o1, *o2);
+    const double lower = separating_axes ? detail::separationLowerBound(*o1, *o2) : -kInf;
     if (lower > 0.0 && lower >= threshold) return lower;
     auto named = [&]() {
       Contact c;

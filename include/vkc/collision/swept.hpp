@@ -313,6 +313,11 @@ constexpr double kAdvancementQueryDistance = 0.2;
 /// Subtracted from every computed distance before it is used as a lower bound (m): covers the convergence
 /// tolerance of GJK (1e-9 m) with a wide margin.
 constexpr double kAdvancementMargin = 1e-4;
+/// Pairs whose separating-axis lower bound is at least this far apart (m) are tracked with that bound instead of
+/// their narrow-phase distance (CollisionScene::contacts() / pairContact() with `exact_below`): a lower bound is
+/// all the budgets need, and it costs a few support evaluations. Measured on 20 door starts (validation time per
+/// task): exact everywhere 14.9 ms, 0.01 m 7.8 ms, 0.03 m 6.9 ms, 0.08 m 8.5 ms.
+constexpr double kAdvancementExactBelow = 0.03;
 }  // namespace detail
 
 /// @brief Validation of a whole trajectory, exactly as dense as sampling every segment so that no geometry point
@@ -339,7 +344,9 @@ constexpr double kAdvancementMargin = 1e-4;
 /// (2) at a grid state, a pair that is not evaluated is free: its true distance is at least its true distance
 /// where it was last evaluated minus the bound accumulated since, i.e. \f$\ge (d_p - \delta) - (d_p - \epsilon) =
 /// \epsilon - \delta > 0\f$ where \f$\delta \ll \epsilon\f$ is the narrow phase's error on a separated pair (GJK
-/// tolerance 1e-9 m; closed forms are exact); a pair the last scene query did not report was at least
+/// tolerance 1e-9 m; closed forms are exact; a pair settled by its separating-axis bound, which is at least
+/// detail::kAdvancementExactBelow > 0, has $d_p$ = that bound <= its true distance, $\delta = 0$, and is
+/// separated at the state where it was bounded); a pair the last scene query did not report was at least
 /// \f$D - \delta\f$ away (its bounding boxes are at least D apart, or its computed distance is) and moved at most
 /// \f$D - \epsilon\f$; a pair at a positive distance is reported separated (GJK finds a positive distance), hence
 /// not colliding for any tolerance >= 0. Allowed pairs are skipped by both. So a grid state is found colliding iff
@@ -415,7 +422,7 @@ TrajectoryCheck validateTrajectory(const Model& model, Data& data, CollisionScen
     scene.update(model, data);
     ++r.states_checked;
     ++r.scene_queries;
-    scene.contacts(D, cs);
+    scene.contacts(D, cs, detail::kAdvancementExactBelow);
     for (const Contact& c : cs)
       if (c.distance < -tolerance) {
         report(k, s);
@@ -471,7 +478,8 @@ TrajectoryCheck validateTrajectory(const Model& model, Data& data, CollisionScen
     ++r.states_checked;
     for (Tracked& p : pairs) {
       if (p.steps != m) continue;
-      const Contact c = scene.pairContact(data, p.link_a, p.geom_a, p.link_b, p.obstacle, p.geom_b);
+      const Contact c =
+          scene.pairContact(data, p.link_a, p.geom_a, p.link_b, p.obstacle, p.geom_b, detail::kAdvancementExactBelow);
       ++r.pair_queries;
       if (c.distance < -tolerance) {
         report(k, s);
