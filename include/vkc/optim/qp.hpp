@@ -502,11 +502,12 @@ class QpSolver {
     for (Eigen::Index i = 0; i < m_; ++i)
       rho_diag_pos_[static_cast<std::size_t>(i)] = K_.outerIndexPtr()[n_ + i + 1] - 1;
     if (!same) {
-      ldlt_.analyzePattern(K_);
       analyzed_ = true;
       polish_analyzed_ = false;
-      ++symbolic_count_;
+      admm_analysis_pending_ = true;
     }
+    // The interior point factorizes its own reduced system: ADMM's ordering is computed when ADMM first needs it.
+    if (settings_.method == QpMethod::Admm) analyzeAdmm();
     if (settings_.method == QpMethod::Admm) {
       factorize();
     } else {
@@ -534,7 +535,15 @@ class QpSolver {
     else admm_stale_ = true;
   }
 
+  void analyzeAdmm() {
+    if (!admm_analysis_pending_) return;
+    ldlt_.analyzePattern(K_);
+    admm_analysis_pending_ = false;
+    ++symbolic_count_;
+  }
+
   bool factorize() {
+    analyzeAdmm();
     admm_stale_ = false;
     ldlt_.factorize(K_);
     ++numeric_count_;
@@ -653,6 +662,121 @@ class QpSolver {
     return true;
   }
 
+  // Reduced Newton system of the interior point. Rows that are not equalities and have at most one nonzero (bounds
+  // on one variable: the SCO's trust box and slack >= 0 rows) are eliminated: their W_i a_ij^2 goes onto the
+  // diagonal of P + sigma I and their right-hand side into the x rows, so the system is
+  // [[P + sigma I + A_b' W_b A_b, A_g'], [A_g, -W_g^-1]] over the general rows g only. It is stored permuted in a
+  // fill-reducing (AMD) order, so that each factorization works on it in place (no permuted copy); the ordering
+  // and the symbolic analysis are redone only when the pattern changes. Fills the values of P and A_g.
+  void ipmPrepare(const std::vector<char>& eq) {
+    const int n = static_cast<int>(n_), m = static_cast<int>(m_);
+    const int* Ao = A_.outerIndexPtr();
+    const int* Ai = A_.innerIndexPtr();
+    const double* Av = A_.valuePtr();
+    std::vector<int> cnt(static_cast<std::size_t>(m), 0);
+    ipm_fold_col_.assign(static_cast<std::size_t>(m), -1);
+    ipm_fold_a_.setZero(m);
+    for (int j = 0; j < n; ++j)
+      for (int k = Ao[j]; k < Ao[j + 1]; ++k) {
+        const std::size_t i = static_cast<std::size_t>(Ai[k]);
+        ++cnt[i];
+        ipm_fold_col_[i] = j;
+        ipm_fold_a_[Ai[k]] = Av[k];
+      }
+    ipm_gen_.clear();
+    ipm_gpos_.assign(static_cast<std::size_t>(m), -1);
+    for (int i = 0; i < m; ++i) {
+      const std::size_t k = static_cast<std::size_t>(i);
+      if (eq[k] || cnt[k] > 1) {
+        ipm_gpos_[k] = static_cast<int>(ipm_gen_.size());
+        ipm_gen_.push_back(i);
+        ipm_fold_col_[k] = -1;
+        ipm_fold_a_[i] = 0.0;
+      } else if (cnt[k] == 0) {
+        ipm_fold_col_[k] = -1;
+      }
+    }
+    const int mg = static_cast<int>(ipm_gen_.size()), N = n + mg;
+    const int nnz_p = static_cast<int>(Pu_.nonZeros());
+    // Unpermuted upper triangle; the values are codes naming the source of each entry: j < N the diagonal entry j,
+    // N + k the k-th stored entry of P, N + nnz(P) + k the k-th stored entry of A.
+    std::vector<detail::QpTriplet> trip;
+    trip.reserve(static_cast<std::size_t>(N + nnz_p + A_.nonZeros()));
+    for (int j = 0; j < N; ++j) trip.emplace_back(j, j, static_cast<double>(j));
+    for (int j = 0; j < n; ++j)
+      for (int k = Pu_.outerIndexPtr()[j]; k < Pu_.outerIndexPtr()[j + 1]; ++k)
+        if (Pu_.innerIndexPtr()[k] < j) trip.emplace_back(Pu_.innerIndexPtr()[k], j, static_cast<double>(N + k));
+    for (int j = 0; j < n; ++j)
+      for (int k = Ao[j]; k < Ao[j + 1]; ++k) {
+        const int g = ipm_gpos_[static_cast<std::size_t>(Ai[k])];
+        if (g >= 0) trip.emplace_back(j, n + g, static_cast<double>(N + nnz_p + k));
+      }
+    SpMat Kr(N, N);
+    Kr.setFromTriplets(trip.begin(), trip.end());
+    Kr.makeCompressed();
+    const bool same = ipm_analyzed_ && detail::qpSamePattern(Kr, ipm_pattern_) &&
+                      std::equal(Kr.valuePtr(), Kr.valuePtr() + Kr.nonZeros(), ipm_pattern_.valuePtr());
+    if (!same) {
+      Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> pinv;
+      {
+        const SpMat C = Kr.selfadjointView<Eigen::Upper>();
+        Eigen::AMDOrdering<int> amd;
+        amd(C, pinv);
+      }
+      ipm_perm_.resize(static_cast<std::size_t>(N));
+      if (pinv.size() == N) {
+        for (int k = 0; k < N; ++k) ipm_perm_[static_cast<std::size_t>(pinv.indices()[k])] = k;
+      } else {
+        for (int k = 0; k < N; ++k) ipm_perm_[static_cast<std::size_t>(k)] = k;
+      }
+      std::vector<detail::QpTriplet> tp;
+      tp.reserve(static_cast<std::size_t>(Kr.nonZeros()));
+      for (int j = 0; j < N; ++j)
+        for (SpMat::InnerIterator it(Kr, j); it; ++it) {
+          const int a = ipm_perm_[static_cast<std::size_t>(it.row())], b = ipm_perm_[static_cast<std::size_t>(j)];
+          tp.emplace_back(std::min(a, b), std::max(a, b), it.value());
+        }
+      ipm_Kp_.resize(N, N);
+      ipm_Kp_.setFromTriplets(tp.begin(), tp.end());
+      ipm_Kp_.makeCompressed();
+      ipm_diag_slot_.assign(static_cast<std::size_t>(N), -1);
+      ipm_p_slot_.assign(static_cast<std::size_t>(nnz_p), -1);
+      ipm_a_slot_.assign(static_cast<std::size_t>(A_.nonZeros()), -1);
+      for (int sl = 0; sl < static_cast<int>(ipm_Kp_.nonZeros()); ++sl) {
+        const int code = static_cast<int>(ipm_Kp_.valuePtr()[sl]);
+        if (code < N) ipm_diag_slot_[static_cast<std::size_t>(code)] = sl;
+        else if (code < N + nnz_p) ipm_p_slot_[static_cast<std::size_t>(code - N)] = sl;
+        else ipm_a_slot_[static_cast<std::size_t>(code - N - nnz_p)] = sl;
+      }
+      ipm_ldlt_.analyzePattern(ipm_Kp_);
+      ipm_pattern_ = std::move(Kr);
+      ipm_analyzed_ = true;
+      ++symbolic_count_;
+    }
+    // Values of P (its diagonal plus sigma into ipm_hdiag_) and of the general rows of A.
+    double* kv = ipm_Kp_.valuePtr();
+    ipm_hdiag_.setConstant(n, settings_.sigma);
+    for (int j = 0; j < n; ++j)
+      for (int k = Pu_.outerIndexPtr()[j]; k < Pu_.outerIndexPtr()[j + 1]; ++k) {
+        if (Pu_.innerIndexPtr()[k] == j) ipm_hdiag_[j] += Pu_.valuePtr()[k];
+        else if (Pu_.innerIndexPtr()[k] < j) kv[ipm_p_slot_[static_cast<std::size_t>(k)]] = Pu_.valuePtr()[k];
+      }
+    for (int k = 0; k < static_cast<int>(A_.nonZeros()); ++k) {
+      const int sl = ipm_a_slot_[static_cast<std::size_t>(k)];
+      if (sl >= 0) kv[sl] = Av[k];
+    }
+    ipm_rp_.resize(N);
+    ipm_sp_.resize(N);
+  }
+
+  // Solve the factorized reduced system for rhs (unpermuted order), in place.
+  void ipmSolveReduced(Eigen::VectorXd& v) {
+    const Eigen::Index N = v.size();
+    for (Eigen::Index k = 0; k < N; ++k) ipm_rp_[ipm_perm_[static_cast<std::size_t>(k)]] = v[k];
+    ipm_sp_ = ipm_ldlt_.solve(ipm_rp_);
+    for (Eigen::Index k = 0; k < N; ++k) v[k] = ipm_sp_[ipm_perm_[static_cast<std::size_t>(k)]];
+  }
+
   // Primal-dual interior point (Mehrotra predictor-corrector) in the scaled space. Rows with a finite lower bound
   // get a slack s_l = a_i'x - l_i >= 0 and multiplier lam_l >= 0, rows with a finite upper bound s_u = u_i - a_i'x,
   // lam_u; equality rows a multiplier y_e and a tiny regularization. The Newton system is
@@ -673,7 +797,10 @@ class QpSolver {
       if (eq[k]) b[i] = 0.5 * (l_[i] + u_[i]);
       ncomp += hl[k] + hu[k];
     }
-    ipm_K_ = K_;
+    ipmPrepare(eq);
+    const Eigen::Index N = n + static_cast<Eigen::Index>(ipm_gen_.size());
+    const std::vector<int>& gpos = ipm_gpos_;
+    const std::vector<int>& fcol = ipm_fold_col_;
     // Cold start at x = 0 with unit slacks and multipliers: an interior point gains little from the previous
     // solution (it lies on the boundary); every SCO subproblem tried converged in 10-20 iterations from here.
     Eigen::VectorXd x = Eigen::VectorXd::Zero(n), Ax = Eigen::VectorXd::Zero(m);
@@ -683,9 +810,9 @@ class QpSolver {
       if (hl[k]) sl[i] = std::max(Ax[i] - l_[i], 1.0), ll[i] = 1.0;
       if (hu[k]) su[i] = std::max(u_[i] - Ax[i], 1.0), lu[i] = 1.0;
     }
-    Eigen::VectorXd y(m), Px(n), Aty(n), rd(n), ru(m), rl(m), rhs(n + m), sol(n + m), t(m);
+    Eigen::VectorXd y(m), Px(n), Aty(n), rd(n), ru(m), rl(m), rhs(N), sol(N), t(m), hd(n);
     Eigen::VectorXd dx(n), dsl(m), dsu(m), dll(m), dlu(m), dye(m), dsl_a(m), dsu_a(m), dll_a(m), dlu_a(m);
-    Eigen::VectorXd rlc(m), ruc(m), dy(m), corr(n + m);
+    Eigen::VectorXd rlc(m), ruc(m), dy(m), corr(N);
     const Eigen::VectorXd Einv = E_.cwiseInverse(), Dinv = D_.cwiseInverse();
     const double cinv = 1.0 / c_;
     double w_max = 0.0;
@@ -695,21 +822,23 @@ class QpSolver {
       for (Eigen::Index i = 0; i < m; ++i) {
         const std::size_t k = static_cast<std::size_t>(i);
         if (eq[k]) {
-          rhs[n + i] = -(Ax[i] - b[i]);
+          rhs[n + gpos[k]] = -(Ax[i] - b[i]);
           continue;
         }
         double ci = 0.0;
         if (hu[k]) ci += ruc[i] / su[i] + lu[i] / su[i] * ru[i];
         if (hl[k]) ci += -rlc[i] / sl[i] + ll[i] / sl[i] * rl[i];
-        rhs[n + i] = -ci / W[i];
+        if (gpos[k] >= 0) rhs[n + gpos[k]] = -ci / W[i];
+        else if (fcol[k] >= 0) rhs[fcol[k]] -= ipm_fold_a_[i] * ci;  // folded bound row: A_b' W_b (-c / W)
       }
-      sol = ldlt_.solve(rhs);
+      sol = rhs;
+      ipmSolveReduced(sol);
       for (int refine = 0;; ++refine) {
         dx = sol.head(n);
         t = A_ * dx;
         for (Eigen::Index i = 0; i < m; ++i) {
           const std::size_t k = static_cast<std::size_t>(i);
-          dye[i] = eq[k] ? sol[n + i] : 0.0;
+          dye[i] = eq[k] ? sol[n + gpos[k]] : 0.0;
           dsu[i] = dlu[i] = dsl[i] = dll[i] = 0.0;
           if (hu[k]) {
             dsu[i] = -ru[i] - t[i];
@@ -725,12 +854,14 @@ class QpSolver {
         // Iterative refinement against the unregularized Newton equations: the multipliers of inequality rows are
         // exact functions of dx, so only the stationarity rows and the equality rows leave a residual.
         corr.head(n) = -rd - Pu_.selfadjointView<Eigen::Upper>() * dx - A_.transpose() * dy;
-        for (Eigen::Index i = 0; i < m; ++i)
-          corr[n + i] = eq[static_cast<std::size_t>(i)] ? -(Ax[i] - b[i]) - t[i] : 0.0;
+        for (Eigen::Index g = n; g < N; ++g) {
+          const Eigen::Index i = ipm_gen_[static_cast<std::size_t>(g - n)];
+          corr[g] = eq[static_cast<std::size_t>(i)] ? -(Ax[i] - b[i]) - t[i] : 0.0;
+        }
         if (corr.lpNorm<Eigen::Infinity>() <= 1e-9 * (1.0 + rhs.lpNorm<Eigen::Infinity>())) break;
-        sol.head(n) = dx;
-        sol.tail(m) = dye;
-        sol += ldlt_.solve(corr);
+        ipmSolveReduced(corr);
+        sol.head(n) = dx + corr.head(n);
+        for (Eigen::Index g = n; g < N; ++g) sol[g] = dye[ipm_gen_[static_cast<std::size_t>(g - n)]] + corr[g];
       }
     };
     auto maxStep = [&](const Eigen::VectorXd& v, const Eigen::VectorXd& dv, const std::vector<char>& has) {
@@ -788,29 +919,32 @@ class QpSolver {
         break;  // no progress for 8 iterations
       }
       const double mu = ncomp > 0 ? gap / static_cast<double>(ncomp) : 0.0;
-      // KKT values on the shared pattern.
+      // Diagonal values of the reduced KKT system.
       w_max = 0.0;
+      double* kv = ipm_Kp_.valuePtr();
+      hd = ipm_hdiag_;
       for (Eigen::Index i = 0; i < m; ++i) {
         const std::size_t k = static_cast<std::size_t>(i);
         double w = 0.0;
         if (eq[k]) {
-          ipm_K_.valuePtr()[rho_diag_pos_[k]] = -kEqReg;
+          kv[ipm_diag_slot_[static_cast<std::size_t>(n + gpos[k])]] = -kEqReg;
           continue;
         }
         if (hu[k]) w += lu[i] / su[i];
         if (hl[k]) w += ll[i] / sl[i];
         W[i] = std::clamp(w, kWMin, kWMax);
         w_max = std::max(w_max, W[i]);
-        ipm_K_.valuePtr()[rho_diag_pos_[k]] = -1.0 / W[i];
+        if (gpos[k] >= 0) kv[ipm_diag_slot_[static_cast<std::size_t>(n + gpos[k])]] = -1.0 / W[i];
+        else if (fcol[k] >= 0) hd[fcol[k]] += W[i] * ipm_fold_a_[i] * ipm_fold_a_[i];
       }
-      admm_stale_ = true;
-      ldlt_.factorize(ipm_K_);
+      for (Eigen::Index j = 0; j < n; ++j) kv[ipm_diag_slot_[static_cast<std::size_t>(j)]] = hd[j];
+      ipm_ldlt_.factorize(ipm_Kp_);
       ++numeric_count_;
       ++factorizations_in_solve_;
-      if (ldlt_.info() != Eigen::Success) return false;
+      if (ipm_ldlt_.info() != Eigen::Success) return false;
       {  // inertia (n positive pivots) or P is not positive semidefinite: let ADMM's factorization report it
         Eigen::Index pos = 0;
-        const Eigen::VectorXd& dd = ldlt_.vectorD();
+        const Eigen::VectorXd& dd = ipm_ldlt_.vectorD();
         for (Eigen::Index i = 0; i < dd.size(); ++i) pos += dd[i] > 0;
         if (pos != n) return false;
       }
@@ -956,10 +1090,23 @@ class QpSolver {
   std::vector<detail::QpRowType> type_;
   double rho_ = 0.1;
   Eigen::VectorXd rho_vec_, rho_inv_;
-  SpMat K_, ipm_K_;
+  SpMat K_;
   std::vector<int> rho_diag_pos_;
   Eigen::SimplicialLDLT<SpMat, Eigen::Upper, Eigen::AMDOrdering<int>> ldlt_, ldlt_polish_;
   bool analyzed_ = false, factor_ok_ = false, polish_analyzed_ = false, admm_stale_ = false;
+  bool admm_analysis_pending_ = false;
+  // Interior point's reduced KKT system (see ipmPrepare()).
+  using IpmLdlt = Eigen::SimplicialLDLT<SpMat, Eigen::Upper, Eigen::NaturalOrdering<int>>;
+  IpmLdlt ipm_ldlt_;
+  bool ipm_analyzed_ = false;
+  std::vector<int> ipm_gen_, ipm_gpos_, ipm_fold_col_;  // general rows; row -> general index (-1: folded);
+                                                        // column of each folded row (-1: not folded or empty)
+  SpMat ipm_pattern_;                           // unpermuted upper-triangular pattern of the reduced system
+  std::vector<int> ipm_perm_;                   // reduced index -> position in the fill-reducing order
+  SpMat ipm_Kp_;                                // permuted reduced KKT matrix (upper triangle)
+  std::vector<int> ipm_diag_slot_;              // slot of each diagonal entry (reduced, unpermuted index)
+  std::vector<int> ipm_p_slot_, ipm_a_slot_;    // slot of each P storage entry (-1: diagonal), each A entry (-1: folded)
+  Eigen::VectorXd ipm_hdiag_, ipm_fold_a_, ipm_rp_, ipm_sp_;
   std::string factor_error_;
   int symbolic_count_ = 0, numeric_count_ = 0, factorizations_in_solve_ = 0;
   Eigen::VectorXd x_, z_, y_, cert_;
