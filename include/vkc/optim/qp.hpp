@@ -786,121 +786,110 @@ class QpSolver {
     const Eigen::Index n = n_, m = m_;
     constexpr double kEqReg = 1e-8, kWMin = 1e-13, kWMax = 1e13, kFrac = 0.995;
     constexpr int kRefine = 1;
-    std::vector<char> hl(static_cast<std::size_t>(m)), hu(static_cast<std::size_t>(m)), eq(static_cast<std::size_t>(m));
-    Eigen::VectorXd b = Eigen::VectorXd::Zero(m);
-    Eigen::Index ncomp = 0;
+    std::vector<char> eq(static_cast<std::size_t>(m));
+    // Row data as arrays; a side without a finite bound has mask 0, slack 1 and multiplier 0, so that every update
+    // below is branch-free and leaves it inert.
+    Eigen::ArrayXd fu(m), fl(m), fe(m), uf(m), lf(m), b(m);
     for (Eigen::Index i = 0; i < m; ++i) {
       const std::size_t k = static_cast<std::size_t>(i);
       eq[k] = type_[k] == detail::QpRowType::Equality;
-      hl[k] = !eq[k] && std::isfinite(l_[i]);
-      hu[k] = !eq[k] && std::isfinite(u_[i]);
-      if (eq[k]) b[i] = 0.5 * (l_[i] + u_[i]);
-      ncomp += hl[k] + hu[k];
+      const bool hl = !eq[k] && std::isfinite(l_[i]), hu = !eq[k] && std::isfinite(u_[i]);
+      fe[i] = eq[k] ? 1.0 : 0.0;
+      fl[i] = hl ? 1.0 : 0.0;
+      fu[i] = hu ? 1.0 : 0.0;
+      lf[i] = hl ? l_[i] : 0.0;
+      uf[i] = hu ? u_[i] : 0.0;
+      b[i] = eq[k] ? 0.5 * (l_[i] + u_[i]) : 0.0;
     }
+    const double ncomp = fu.sum() + fl.sum();
     ipmPrepare(eq);
     const Eigen::Index N = n + static_cast<Eigen::Index>(ipm_gen_.size());
-    const std::vector<int>& gpos = ipm_gpos_;
-    const std::vector<int>& fcol = ipm_fold_col_;
+    const std::size_t mg = ipm_gen_.size();
+    std::vector<int> fold_rows;  // folded rows with one nonzero
+    for (Eigen::Index i = 0; i < m; ++i)
+      if (ipm_fold_col_[static_cast<std::size_t>(i)] >= 0) fold_rows.push_back(static_cast<int>(i));
     // Cold start at x = 0 with unit slacks and multipliers: an interior point gains little from the previous
     // solution (it lies on the boundary); every SCO subproblem tried converged in 10-20 iterations from here.
     Eigen::VectorXd x = Eigen::VectorXd::Zero(n), Ax = Eigen::VectorXd::Zero(m);
-    Eigen::VectorXd sl = Eigen::VectorXd::Zero(m), su = sl, ll = sl, lu = sl, ye = sl, W = sl;
-    for (Eigen::Index i = 0; i < m; ++i) {
-      const std::size_t k = static_cast<std::size_t>(i);
-      if (hl[k]) sl[i] = std::max(Ax[i] - l_[i], 1.0), ll[i] = 1.0;
-      if (hu[k]) su[i] = std::max(u_[i] - Ax[i], 1.0), lu[i] = 1.0;
-    }
-    Eigen::VectorXd y(m), Px(n), Aty(n), rd(n), ru(m), rl(m), rhs(N), sol(N), t(m), hd(n);
-    Eigen::VectorXd dx(n), dsl(m), dsu(m), dll(m), dlu(m), dye(m), dsl_a(m), dsu_a(m), dll_a(m), dlu_a(m);
-    Eigen::VectorXd rlc(m), ruc(m), dy(m), corr(N);
-    const Eigen::VectorXd Einv = E_.cwiseInverse(), Dinv = D_.cwiseInverse();
+    Eigen::ArrayXd sl = (fl > 0).select((Ax.array() - lf).max(1.0), 1.0), ll = fl;
+    Eigen::ArrayXd su = (fu > 0).select((uf - Ax.array()).max(1.0), 1.0), lu = fu;
+    Eigen::ArrayXd ye = Eigen::ArrayXd::Zero(m), W = Eigen::ArrayXd::Zero(m);
+    Eigen::VectorXd y(m), Px(n), Aty(n), rd(n), rhs(N), sol(N), t(m), hd(n), dx(n), dy(m), corr(N);
+    Eigen::ArrayXd ru(m), rl(m), rlc(m), ruc(m), ci(m), dsl(m), dsu(m), dll(m), dlu(m), dye(m);
+    Eigen::ArrayXd dsl_a(m), dsu_a(m), dll_a(m), dlu_a(m);
+    const Eigen::ArrayXd Einv = E_.cwiseInverse().array();
+    const Eigen::VectorXd Dinv = D_.cwiseInverse();
     const double cinv = 1.0 / c_;
+    const double q_norm = Dinv.cwiseProduct(q_).lpNorm<Eigen::Infinity>();
     double w_max = 0.0;
     // Newton direction for complementarity targets ruc (s_u lam_u row), rlc (s_l lam_l row).
     auto direction = [&]() {
+      ci = fu * (ruc / su + lu / su * ru) + fl * (-rlc / sl + ll / sl * rl);
       rhs.head(n) = -rd;
-      for (Eigen::Index i = 0; i < m; ++i) {
-        const std::size_t k = static_cast<std::size_t>(i);
-        if (eq[k]) {
-          rhs[n + gpos[k]] = -(Ax[i] - b[i]);
-          continue;
-        }
-        double ci = 0.0;
-        if (hu[k]) ci += ruc[i] / su[i] + lu[i] / su[i] * ru[i];
-        if (hl[k]) ci += -rlc[i] / sl[i] + ll[i] / sl[i] * rl[i];
-        if (gpos[k] >= 0) rhs[n + gpos[k]] = -ci / W[i];
-        else if (fcol[k] >= 0) rhs[fcol[k]] -= ipm_fold_a_[i] * ci;  // folded bound row: A_b' W_b (-c / W)
+      for (std::size_t g = 0; g < mg; ++g) {
+        const int i = ipm_gen_[g];
+        rhs[n + static_cast<Eigen::Index>(g)] = eq[static_cast<std::size_t>(i)] ? b[i] - Ax[i] : -ci[i] / W[i];
       }
+      for (const int i : fold_rows)  // folded bound row: A_b' W_b (-c / W)
+        rhs[ipm_fold_col_[static_cast<std::size_t>(i)]] -= ipm_fold_a_[i] * ci[i];
       sol = rhs;
       ipmSolveReduced(sol);
       for (int refine = 0;; ++refine) {
         dx = sol.head(n);
-        t = A_ * dx;
-        for (Eigen::Index i = 0; i < m; ++i) {
-          const std::size_t k = static_cast<std::size_t>(i);
-          dye[i] = eq[k] ? sol[n + gpos[k]] : 0.0;
-          dsu[i] = dlu[i] = dsl[i] = dll[i] = 0.0;
-          if (hu[k]) {
-            dsu[i] = -ru[i] - t[i];
-            dlu[i] = (ruc[i] - lu[i] * dsu[i]) / su[i];
-          }
-          if (hl[k]) {
-            dsl[i] = t[i] + rl[i];
-            dll[i] = (rlc[i] - ll[i] * dsl[i]) / sl[i];
-          }
-          dy[i] = eq[k] ? dye[i] : dlu[i] - dll[i];
+        t.noalias() = A_ * dx;
+        dye.setZero();
+        for (std::size_t g = 0; g < mg; ++g) {
+          const int i = ipm_gen_[g];
+          if (eq[static_cast<std::size_t>(i)]) dye[i] = sol[n + static_cast<Eigen::Index>(g)];
         }
+        dsu = fu * (-ru - t.array());
+        dlu = fu * (ruc - lu * dsu) / su;
+        dsl = fl * (t.array() + rl);
+        dll = fl * (rlc - ll * dsl) / sl;
+        dy = (dye + dlu - dll).matrix();
         if (refine == kRefine || w_max < 1e8) break;  // refine only when W is badly spread (near the solution)
         // Iterative refinement against the unregularized Newton equations: the multipliers of inequality rows are
         // exact functions of dx, so only the stationarity rows and the equality rows leave a residual.
         corr.head(n) = -rd - Pu_.selfadjointView<Eigen::Upper>() * dx - A_.transpose() * dy;
-        for (Eigen::Index g = n; g < N; ++g) {
-          const Eigen::Index i = ipm_gen_[static_cast<std::size_t>(g - n)];
-          corr[g] = eq[static_cast<std::size_t>(i)] ? -(Ax[i] - b[i]) - t[i] : 0.0;
+        for (std::size_t g = 0; g < mg; ++g) {
+          const int i = ipm_gen_[g];
+          corr[n + static_cast<Eigen::Index>(g)] = eq[static_cast<std::size_t>(i)] ? b[i] - Ax[i] - t[i] : 0.0;
         }
         if (corr.lpNorm<Eigen::Infinity>() <= 1e-9 * (1.0 + rhs.lpNorm<Eigen::Infinity>())) break;
         ipmSolveReduced(corr);
         sol.head(n) = dx + corr.head(n);
-        for (Eigen::Index g = n; g < N; ++g) sol[g] = dye[ipm_gen_[static_cast<std::size_t>(g - n)]] + corr[g];
+        for (std::size_t g = 0; g < mg; ++g)
+          sol[n + static_cast<Eigen::Index>(g)] = dye[ipm_gen_[g]] + corr[n + static_cast<Eigen::Index>(g)];
       }
     };
-    auto maxStep = [&](const Eigen::VectorXd& v, const Eigen::VectorXd& dv, const std::vector<char>& has) {
-      double a = 1.0;
-      for (Eigen::Index i = 0; i < m; ++i)
-        if (has[static_cast<std::size_t>(i)] && dv[i] < 0.0) a = std::min(a, -v[i] / dv[i]);
-      return a;
+    auto maxStep = [](const Eigen::ArrayXd& v, const Eigen::ArrayXd& dv) {
+      return (dv < 0.0).select(-v / dv, 1.0).minCoeff();  // inert sides have dv = 0
     };
     auto stepAll = [&]() {
-      return std::min({maxStep(sl, dsl, hl), maxStep(su, dsu, hu), maxStep(ll, dll, hl), maxStep(lu, dlu, hu)});
+      return std::min({1.0, maxStep(sl, dsl), maxStep(su, dsu), maxStep(ll, dll), maxStep(lu, dlu)});
     };
     bool converged = false;
     Residuals r, best_r;
     double best_score = std::numeric_limits<double>::infinity();
     int best_it = 0;
-    Eigen::VectorXd best_x, best_ll, best_lu, best_ye;
+    Eigen::VectorXd best_x;
+    Eigen::ArrayXd best_ll, best_lu, best_ye;
     int it = 0;
     for (it = 1; it <= settings_.ipm_max_iter; ++it) {
-      for (Eigen::Index i = 0; i < m; ++i) y[i] = eq[static_cast<std::size_t>(i)] ? ye[i] : lu[i] - ll[i];
-      Px = Pu_.selfadjointView<Eigen::Upper>() * x;
-      Aty = A_.transpose() * y;
+      y = (ye + lu - ll).matrix();
+      Px.noalias() = Pu_.selfadjointView<Eigen::Upper>() * x;
+      Aty.noalias() = A_.transpose() * y;
       rd = Px + q_ + Aty;
-      double gap = 0.0, prim = 0.0;
-      for (Eigen::Index i = 0; i < m; ++i) {
-        const std::size_t k = static_cast<std::size_t>(i);
-        ru[i] = hu[k] ? Ax[i] + su[i] - u_[i] : 0.0;
-        rl[i] = hl[k] ? Ax[i] - sl[i] - l_[i] : 0.0;
-        const double ri = eq[k] ? Ax[i] - b[i] : std::max(std::abs(ru[i]), std::abs(rl[i]));
-        prim = std::max(prim, Einv[i] * std::abs(ri));
-        if (hu[k]) gap += su[i] * lu[i];
-        if (hl[k]) gap += sl[i] * ll[i];
-      }
+      ru = fu * (Ax.array() + su - uf);
+      rl = fl * (Ax.array() - sl - lf);
+      const double prim = (Einv * ru.abs().max(rl.abs()).max((fe * (Ax.array() - b)).abs())).maxCoeff();
+      const double gap = (su * lu + sl * ll).sum();
       // Termination in unscaled units (the normalizers of residuals()).
       r.prim = prim;
-      r.prim_norm = Einv.cwiseProduct(Ax).lpNorm<Eigen::Infinity>();
+      r.prim_norm = (Einv * Ax.array()).abs().maxCoeff();
       r.dual = cinv * Dinv.cwiseProduct(rd).lpNorm<Eigen::Infinity>();
       r.dual_norm = cinv * std::max({Dinv.cwiseProduct(Px).lpNorm<Eigen::Infinity>(),
-                                     Dinv.cwiseProduct(Aty).lpNorm<Eigen::Infinity>(),
-                                     Dinv.cwiseProduct(q_).lpNorm<Eigen::Infinity>()});
+                                     Dinv.cwiseProduct(Aty).lpNorm<Eigen::Infinity>(), q_norm});
       r.eps_prim = settings_.eps_abs + settings_.eps_rel * r.prim_norm;
       r.eps_dual = settings_.eps_abs + settings_.eps_rel * r.dual_norm;
       const double obj = cinv * (0.5 * x.dot(Px) + q_.dot(x));
@@ -918,57 +907,37 @@ class QpSolver {
       } else if (it - best_it >= 8) {
         break;  // no progress for 8 iterations
       }
-      const double mu = ncomp > 0 ? gap / static_cast<double>(ncomp) : 0.0;
+      const double mu = ncomp > 0 ? gap / ncomp : 0.0;
       // Diagonal values of the reduced KKT system.
-      w_max = 0.0;
+      W = (lu / su + ll / sl).max(kWMin).min(kWMax);
+      w_max = (fe > 0).select(0.0, W).maxCoeff();
       double* kv = ipm_Kp_.valuePtr();
-      hd = ipm_hdiag_;
-      for (Eigen::Index i = 0; i < m; ++i) {
-        const std::size_t k = static_cast<std::size_t>(i);
-        double w = 0.0;
-        if (eq[k]) {
-          kv[ipm_diag_slot_[static_cast<std::size_t>(n + gpos[k])]] = -kEqReg;
-          continue;
-        }
-        if (hu[k]) w += lu[i] / su[i];
-        if (hl[k]) w += ll[i] / sl[i];
-        W[i] = std::clamp(w, kWMin, kWMax);
-        w_max = std::max(w_max, W[i]);
-        if (gpos[k] >= 0) kv[ipm_diag_slot_[static_cast<std::size_t>(n + gpos[k])]] = -1.0 / W[i];
-        else if (fcol[k] >= 0) hd[fcol[k]] += W[i] * ipm_fold_a_[i] * ipm_fold_a_[i];
+      for (std::size_t g = 0; g < mg; ++g) {
+        const int i = ipm_gen_[g];
+        kv[ipm_diag_slot_[static_cast<std::size_t>(n) + g]] = eq[static_cast<std::size_t>(i)] ? -kEqReg : -1.0 / W[i];
       }
+      hd = ipm_hdiag_;
+      for (const int i : fold_rows)
+        hd[ipm_fold_col_[static_cast<std::size_t>(i)]] += W[i] * ipm_fold_a_[i] * ipm_fold_a_[i];
       for (Eigen::Index j = 0; j < n; ++j) kv[ipm_diag_slot_[static_cast<std::size_t>(j)]] = hd[j];
       ipm_ldlt_.factorize(ipm_Kp_);
       ++numeric_count_;
       ++factorizations_in_solve_;
       if (ipm_ldlt_.info() != Eigen::Success) return false;
-      {  // inertia (n positive pivots) or P is not positive semidefinite: let ADMM's factorization report it
-        Eigen::Index pos = 0;
-        const Eigen::VectorXd& dd = ipm_ldlt_.vectorD();
-        for (Eigen::Index i = 0; i < dd.size(); ++i) pos += dd[i] > 0;
-        if (pos != n) return false;
-      }
+      // inertia (n positive pivots) or P is not positive semidefinite: let ADMM's factorization report it
+      if ((ipm_ldlt_.vectorD().array() > 0.0).count() != n) return false;
       // Predictor (affine scaling).
-      for (Eigen::Index i = 0; i < m; ++i) {
-        ruc[i] = -su[i] * lu[i];
-        rlc[i] = -sl[i] * ll[i];
-      }
+      ruc = -su * lu;
+      rlc = -sl * ll;
       direction();
       const double a_aff = stepAll();
-      double gap_aff = 0.0;
-      for (Eigen::Index i = 0; i < m; ++i) {
-        const std::size_t k = static_cast<std::size_t>(i);
-        if (hu[k]) gap_aff += (su[i] + a_aff * dsu[i]) * (lu[i] + a_aff * dlu[i]);
-        if (hl[k]) gap_aff += (sl[i] + a_aff * dsl[i]) * (ll[i] + a_aff * dll[i]);
-      }
-      const double mu_aff = ncomp > 0 ? gap_aff / static_cast<double>(ncomp) : 0.0;
+      const double gap_aff = ((su + a_aff * dsu) * (lu + a_aff * dlu) + (sl + a_aff * dsl) * (ll + a_aff * dll)).sum();
+      const double mu_aff = ncomp > 0 ? gap_aff / ncomp : 0.0;
       const double sig = mu > 0 ? std::pow(std::clamp(mu_aff / mu, 0.0, 1.0), 3) : 0.0;
       // Corrector with centering.
       dsl_a = dsl, dsu_a = dsu, dll_a = dll, dlu_a = dlu;
-      for (Eigen::Index i = 0; i < m; ++i) {
-        ruc[i] = sig * mu - su[i] * lu[i] - dsu_a[i] * dlu_a[i];
-        rlc[i] = sig * mu - sl[i] * ll[i] - dsl_a[i] * dll_a[i];
-      }
+      ruc = fu * (sig * mu - su * lu - dsu_a * dlu_a);
+      rlc = fl * (sig * mu - sl * ll - dsl_a * dll_a);
       direction();
       const double a = std::min(1.0, kFrac * stepAll());
       if (!(a > 1e-10) || !sol.allFinite()) return false;
@@ -978,7 +947,7 @@ class QpSolver {
       ll += a * dll;
       lu += a * dlu;
       ye += a * dye;
-      Ax = A_ * x;
+      Ax.noalias() = A_ * x;
     }
     if (!converged) {
       if (!(best_score <= settings_.inaccurate_factor)) return false;
@@ -991,7 +960,7 @@ class QpSolver {
       res.status = QpStatus::Solved;
       res.reason = "interior point: residuals and complementarity gap below tolerance";
     }
-    for (Eigen::Index i = 0; i < m; ++i) y[i] = eq[static_cast<std::size_t>(i)] ? ye[i] : lu[i] - ll[i];
+    y = (ye + lu - ll).matrix();
     x_ = x;
     y_ = y;
     z_ = Ax.cwiseMax(l_).cwiseMin(u_);
