@@ -68,10 +68,12 @@ class SceneContactSource {
   ///   evaluations per pair and segment; where a pair would need more, the guarantee is lost for it there.
   /// @param clock optional timing accumulator (may be null).
   /// @param lookahead extra distance beyond the threshold up to which pairs are queried to size the steps (m,
-  ///   >= 0): larger values make steps far from obstacles longer and queries slower.
+  ///   >= 0): larger values make steps far from obstacles longer and queries slower (pairs beyond the threshold
+  ///   are only bounded by separating axes, which is cheap). Measured, 20 door starts, collision time per task:
+  ///   0.1 m 23 ms, 0.3 m 18 ms, 0.5 m 18 ms.
   /// @throws vkc::InvalidArgument for a non-positive resolution, max_substeps < 1 or a negative lookahead.
   SceneContactSource(const CollisionScene& scene, double resolution = 0.02, int max_substeps = 32,
-                     std::shared_ptr<PlanningClock> clock = nullptr, double lookahead = 0.1)
+                     std::shared_ptr<PlanningClock> clock = nullptr, double lookahead = 0.3)
       : scene_(std::make_shared<CollisionScene>(scene)), resolution_(resolution), max_substeps_(max_substeps),
         lookahead_(lookahead), clock_(std::move(clock)) {
     check(std::isfinite(resolution) && resolution > 0.0, "SceneContactSource: resolution must be finite and > 0, got ",
