@@ -206,3 +206,114 @@ TEST_CASE("qp ipm: invalid interior-point settings are reported", "[qp][ipm]") {
   CHECK(r.x[0] == Approx(-1.0).margin(1e-6));
   CHECK(r.x[1] == Approx(1.0).margin(1e-6));
 }
+
+TEST_CASE("qp ipm: single-variable bound rows (folded into the x block) match tight ADMM and the KKT conditions",
+          "[qp][ipm]") {
+  // The SCO subproblem shape: general rows plus one bound row per variable (two-sided box, one-sided, equality,
+  // free), a duplicated bound on the same variable, a scaled bound row (coefficient != 1) and an empty row.
+  std::mt19937 rng(31);
+  std::uniform_real_distribution<double> ud(0.0, 1.0);
+  for (int trial = 0; trial < 6; ++trial) {
+    CAPTURE(trial);
+    const int n = 10 + 3 * trial, mg = 4 + trial;
+    vkc::QpProblem g = randomFeasibleQp(rng, n, mg, n / 2);
+    const int m = mg + n + 2;
+    Eigen::MatrixXd A = Eigen::MatrixXd::Zero(m, n);
+    A.topRows(mg) = Eigen::MatrixXd(g.A);
+    Eigen::VectorXd l(m), u(m);
+    l.head(mg) = g.l;
+    u.head(mg) = g.u;
+    for (int j = 0; j < n; ++j) {
+      const int i = mg + j;
+      const double scale = j % 4 == 3 ? 2.5 : 1.0;
+      A(i, j) = scale;
+      const double t = ud(rng);
+      if (t < 0.5) l[i] = -0.3 * scale, u[i] = 0.4 * scale;  // box
+      else if (t < 0.75) l[i] = -0.2 * scale, u[i] = kInf;   // one-sided
+      else if (t < 0.9) l[i] = -kInf, u[i] = 0.1 * scale;
+      else l[i] = -kInf, u[i] = kInf;                        // free
+    }
+    A(m - 2, 0) = -1.0;  // a second bound on x0: x0 >= -0.25
+    l[m - 2] = -kInf;
+    u[m - 2] = 0.25;
+    l[m - 1] = -1.0;  // empty row
+    u[m - 1] = 1.0;
+    vkc::QpProblem p{g.P, g.q * 5.0, A.sparseView(), l, u};
+    // The general rows of randomFeasibleQp are feasible at some x_f that may violate the box: keep feasibility by
+    // relaxing the general rows' bounds.
+    for (int i = 0; i < mg; ++i) {
+      if (std::isfinite(p.l[i]) && p.l[i] < p.u[i]) p.l[i] -= 10.0;
+      if (std::isfinite(p.u[i]) && p.l[i] < p.u[i]) p.u[i] += 10.0;
+      if (p.l[i] == p.u[i]) p.l[i] = p.u[i] = 0.0;  // equality rows through x = 0 (inside every box)
+    }
+    const vkc::QpResult r = vkc::solveQp(p, ipm());
+    REQUIRE(r.status == vkc::QpStatus::Solved);
+    checkKkt(p, r, 1e-6);
+    vkc::QpSettings tight;
+    tight.eps_abs = tight.eps_rel = 1e-10;
+    tight.max_iter = 200000;
+    tight.polish = true;
+    const vkc::QpResult ref = vkc::solveQp(p, tight);
+    REQUIRE(ref.status == vkc::QpStatus::Solved);
+    CHECK(r.objective == Approx(ref.objective).margin(1e-6));
+    CHECK((r.x - ref.x).lpNorm<Eigen::Infinity>() < 1e-4);
+    CHECK(r.x[0] >= -0.25 - 1e-6);
+  }
+}
+
+TEST_CASE("qp ipm: a bound row turning into an equality (new reduced pattern) matches a fresh solve", "[qp][ipm]") {
+  std::mt19937 rng(5);
+  const int n = 12, mg = 6;
+  vkc::QpProblem g = randomFeasibleQp(rng, n, mg, 6);
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(mg + n, n);
+  A.topRows(mg) = Eigen::MatrixXd(g.A);
+  A.bottomRows(n).setIdentity();
+  Eigen::VectorXd l(mg + n), u(mg + n);
+  for (int i = 0; i < mg; ++i) l[i] = -kInf, u[i] = kInf;  // free general rows: only the bounds act
+  l.tail(n).setConstant(-0.5);
+  u.tail(n).setConstant(0.5);
+  vkc::QpProblem p{g.P, g.q, A.sparseView(), l, u};
+  vkc::QpSolver solver;
+  REQUIRE(solver.setup(p, ipm()));
+  REQUIRE(solver.solve().status == vkc::QpStatus::Solved);
+  const int symbolic = solver.symbolicAnalyses();
+  p.l[mg + 3] = p.u[mg + 3] = 0.2;  // x3 = 0.2: the row leaves the folded set
+  REQUIRE(solver.updateBounds(p.l, p.u));
+  const vkc::QpResult r = solver.solve();
+  REQUIRE(r.status == vkc::QpStatus::Solved);
+  CHECK(solver.symbolicAnalyses() == symbolic + 1);
+  CHECK(r.x[3] == Approx(0.2).margin(1e-7));
+  const vkc::QpResult fresh = vkc::solveQp(p, ipm());
+  CHECK((r.x - fresh.x).lpNorm<Eigen::Infinity>() < 1e-8);
+  checkKkt(p, r, 1e-6);
+}
+
+TEST_CASE("qp ipm: the LDL' factorization with precomputed row patterns matches a dense solve", "[qp][ipm]") {
+  // Quasi-definite K = [[H, B'], [B, -C]] (H, C positive definite), sparse, upper triangle stored.
+  std::mt19937 rng(11);
+  const int n = 30, m = 20;
+  const Eigen::MatrixXd M = randomMatrix(rng, n, n, 0.1);
+  Eigen::MatrixXd K = Eigen::MatrixXd::Zero(n + m, n + m);
+  K.topLeftCorner(n, n) = M.transpose() * M + Eigen::MatrixXd::Identity(n, n);
+  const Eigen::MatrixXd B = randomMatrix(rng, m, n, 0.15);
+  K.bottomLeftCorner(m, n) = B;
+  K.topRightCorner(n, m) = B.transpose();
+  K.bottomRightCorner(m, m) = -0.1 * Eigen::MatrixXd::Identity(m, m);
+  vkc::detail::QpSpMat Ku = Eigen::MatrixXd(K.triangularView<Eigen::Upper>()).sparseView();
+  for (int j = 0; j < n + m; ++j) Ku.coeffRef(j, j) = K(j, j);  // every diagonal entry stored
+  Ku.makeCompressed();
+  vkc::detail::QpLdl ldl;
+  ldl.analyze(Ku);
+  for (int round = 0; round < 2; ++round) {  // refactorize with new values on the same pattern
+    if (round == 1) {
+      for (int j = 0; j < n; ++j) K(j, j) += 2.0, Ku.coeffRef(j, j) += 2.0;
+    }
+    REQUIRE(ldl.factorize(Ku));
+    CHECK(ldl.positivePivots() == n);
+    const Eigen::VectorXd b = randomMatrix(rng, n + m, 1, 1.0);
+    Eigen::VectorXd x = b;
+    ldl.solveInPlace(x);
+    const Eigen::VectorXd ref = K.fullPivLu().solve(b);
+    CHECK((x - ref).lpNorm<Eigen::Infinity>() < 1e-9 * (1.0 + ref.lpNorm<Eigen::Infinity>()));
+  }
+}

@@ -748,7 +748,7 @@ class QpSolver {
         else if (code < N + nnz_p) ipm_p_slot_[static_cast<std::size_t>(code - N)] = sl;
         else ipm_a_slot_[static_cast<std::size_t>(code - N - nnz_p)] = sl;
       }
-      ipm_ldlt_.analyzePattern(ipm_Kp_);
+      ipm_ldl_.analyze(ipm_Kp_);
       ipm_pattern_ = std::move(Kr);
       ipm_analyzed_ = true;
       ++symbolic_count_;
@@ -766,15 +766,14 @@ class QpSolver {
       if (sl >= 0) kv[sl] = Av[k];
     }
     ipm_rp_.resize(N);
-    ipm_sp_.resize(N);
   }
 
   // Solve the factorized reduced system for rhs (unpermuted order), in place.
   void ipmSolveReduced(Eigen::VectorXd& v) {
     const Eigen::Index N = v.size();
     for (Eigen::Index k = 0; k < N; ++k) ipm_rp_[ipm_perm_[static_cast<std::size_t>(k)]] = v[k];
-    ipm_sp_ = ipm_ldlt_.solve(ipm_rp_);
-    for (Eigen::Index k = 0; k < N; ++k) v[k] = ipm_sp_[ipm_perm_[static_cast<std::size_t>(k)]];
+    ipm_ldl_.solveInPlace(ipm_rp_);
+    for (Eigen::Index k = 0; k < N; ++k) v[k] = ipm_rp_[ipm_perm_[static_cast<std::size_t>(k)]];
   }
 
   // Primal-dual interior point (Mehrotra predictor-corrector) in the scaled space. Rows with a finite lower bound
@@ -808,11 +807,14 @@ class QpSolver {
     std::vector<int> fold_rows;  // folded rows with one nonzero
     for (Eigen::Index i = 0; i < m; ++i)
       if (ipm_fold_col_[static_cast<std::size_t>(i)] >= 0) fold_rows.push_back(static_cast<int>(i));
-    // Cold start at x = 0 with unit slacks and multipliers: an interior point gains little from the previous
-    // solution (it lies on the boundary); every SCO subproblem tried converged in 10-20 iterations from here.
+    // Cold start at x = 0 with unit multipliers and slacks max(a_i'x - l_i, kSlack0) (u_i - a_i'x likewise): an
+    // interior point gains little from the previous solution (it lies on the boundary). On 44 door-task SCO
+    // subproblems the floor 0.1 took 11.7 / 10.0 iterations (act / approach stage) where 1 took 12.4 / 11.4; smaller
+    // multipliers made some of them stall.
+    constexpr double kSlack0 = 0.1;
     Eigen::VectorXd x = Eigen::VectorXd::Zero(n), Ax = Eigen::VectorXd::Zero(m);
-    Eigen::ArrayXd sl = (fl > 0).select((Ax.array() - lf).max(1.0), 1.0), ll = fl;
-    Eigen::ArrayXd su = (fu > 0).select((uf - Ax.array()).max(1.0), 1.0), lu = fu;
+    Eigen::ArrayXd sl = (fl > 0).select((Ax.array() - lf).max(kSlack0), 1.0), ll = fl;
+    Eigen::ArrayXd su = (fu > 0).select((uf - Ax.array()).max(kSlack0), 1.0), lu = fu;
     Eigen::ArrayXd ye = Eigen::ArrayXd::Zero(m), W = Eigen::ArrayXd::Zero(m);
     Eigen::VectorXd y(m), Px(n), Aty(n), rd(n), rhs(N), sol(N), t(m), hd(n), dx(n), dy(m), corr(N);
     Eigen::ArrayXd ru(m), rl(m), rlc(m), ruc(m), ci(m), dsl(m), dsu(m), dll(m), dlu(m), dye(m);
@@ -920,12 +922,12 @@ class QpSolver {
       for (const int i : fold_rows)
         hd[ipm_fold_col_[static_cast<std::size_t>(i)]] += W[i] * ipm_fold_a_[i] * ipm_fold_a_[i];
       for (Eigen::Index j = 0; j < n; ++j) kv[ipm_diag_slot_[static_cast<std::size_t>(j)]] = hd[j];
-      ipm_ldlt_.factorize(ipm_Kp_);
+      const bool factored = ipm_ldl_.factorize(ipm_Kp_);
       ++numeric_count_;
       ++factorizations_in_solve_;
-      if (ipm_ldlt_.info() != Eigen::Success) return false;
+      if (!factored) return false;
       // inertia (n positive pivots) or P is not positive semidefinite: let ADMM's factorization report it
-      if ((ipm_ldlt_.vectorD().array() > 0.0).count() != n) return false;
+      if (ipm_ldl_.positivePivots() != n) return false;
       // Predictor (affine scaling).
       ruc = -su * lu;
       rlc = -sl * ll;
@@ -1065,8 +1067,7 @@ class QpSolver {
   bool analyzed_ = false, factor_ok_ = false, polish_analyzed_ = false, admm_stale_ = false;
   bool admm_analysis_pending_ = false;
   // Interior point's reduced KKT system (see ipmPrepare()).
-  using IpmLdlt = Eigen::SimplicialLDLT<SpMat, Eigen::Upper, Eigen::NaturalOrdering<int>>;
-  IpmLdlt ipm_ldlt_;
+  detail::QpLdl ipm_ldl_;
   bool ipm_analyzed_ = false;
   std::vector<int> ipm_gen_, ipm_gpos_, ipm_fold_col_;  // general rows; row -> general index (-1: folded);
                                                         // column of each folded row (-1: not folded or empty)
@@ -1075,7 +1076,7 @@ class QpSolver {
   SpMat ipm_Kp_;                                // permuted reduced KKT matrix (upper triangle)
   std::vector<int> ipm_diag_slot_;              // slot of each diagonal entry (reduced, unpermuted index)
   std::vector<int> ipm_p_slot_, ipm_a_slot_;    // slot of each P storage entry (-1: diagonal), each A entry (-1: folded)
-  Eigen::VectorXd ipm_hdiag_, ipm_fold_a_, ipm_rp_, ipm_sp_;
+  Eigen::VectorXd ipm_hdiag_, ipm_fold_a_, ipm_rp_;
   std::string factor_error_;
   int symbolic_count_ = 0, numeric_count_ = 0, factorizations_in_solve_ = 0;
   Eigen::VectorXd x_, z_, y_, cert_;
