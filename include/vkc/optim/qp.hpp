@@ -9,8 +9,9 @@
 /// analysis is reused while the sparsity pattern is unchanged.
 ///
 /// QpSettings::method = QpMethod::InteriorPoint selects a primal-dual interior-point method (Mehrotra
-/// predictor-corrector) instead, on the same KKT pattern: 10-20 factorizations give a solution accurate to the
-/// gap tolerance, where ADMM needs hundreds of iterations and on nearly-linear problems (the exact-penalty SCO
+/// predictor-corrector) instead, on a reduced KKT system (single-variable bound rows folded into the diagonal of
+/// the x block; its own fill-reducing order and LDL' factorization): 10-20 factorizations give a solution accurate
+/// to the gap tolerance, where ADMM needs hundreds of iterations and on nearly-linear problems (the exact-penalty SCO
 /// subproblems) stops far from the optimum at loose tolerances. When it does not converge (infeasible or unbounded
 /// data, non-convex P) solve() falls back to ADMM, whose certificates and statuses are returned.
 #pragma once
@@ -70,7 +71,7 @@ inline const char* toString(QpStatus status) {
 /// @brief Algorithm used by QpSolver::solve().
 enum class QpMethod {
   Admm,          ///< OSQP-style ADMM (cheap iterations, many of them; infeasibility certificates).
-  InteriorPoint  ///< primal-dual interior point (Mehrotra predictor-corrector) on the same KKT pattern; accurate in
+  InteriorPoint  ///< primal-dual interior point (Mehrotra predictor-corrector) on a reduced KKT system; accurate in
                  ///< a few tens of factorizations; falls back to ADMM when it does not converge.
 };
 
@@ -124,7 +125,7 @@ struct QpResult {
   std::string reason;          ///< human-readable explanation of the status.
   Eigen::VectorXd x;           ///< primal solution (or the normalized unbounded direction when DualInfeasible).
   Eigen::VectorXd y;           ///< dual solution, y > 0 on active upper bounds (or the certificate when PrimalInfeasible).
-  int iterations = 0;          ///< ADMM iterations performed.
+  int iterations = 0;          ///< iterations performed (interior-point iterations when it converged, else ADMM's).
   double primal_residual = std::numeric_limits<double>::infinity();  ///< \f$\|Ax - z\|_\infty\f$.
   double dual_residual = std::numeric_limits<double>::infinity();    ///< \f$\|Px + q + A^\top y\|_\infty\f$.
   double objective = std::numeric_limits<double>::quiet_NaN();       ///< \f$\tfrac12 x^\top P x + q^\top x\f$.
@@ -718,11 +719,10 @@ class QpSolver {
                       std::equal(Kr.valuePtr(), Kr.valuePtr() + Kr.nonZeros(), ipm_pattern_.valuePtr());
     if (!same) {
       Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> pinv;
-      {
-        const SpMat C = Kr.selfadjointView<Eigen::Upper>();
-        Eigen::AMDOrdering<int> amd;
-        amd(C, pinv);
-      }
+      // The self-adjoint overload orders the full symmetric pattern directly (the same ordering as
+      // SimplicialLDLT's, without its A + A' pattern pass).
+      Eigen::AMDOrdering<int> amd;
+      amd(Kr.selfadjointView<Eigen::Upper>(), pinv);
       ipm_perm_.resize(static_cast<std::size_t>(N));
       if (pinv.size() == N) {
         for (int k = 0; k < N; ++k) ipm_perm_[static_cast<std::size_t>(pinv.indices()[k])] = k;
@@ -779,8 +779,9 @@ class QpSolver {
   // Primal-dual interior point (Mehrotra predictor-corrector) in the scaled space. Rows with a finite lower bound
   // get a slack s_l = a_i'x - l_i >= 0 and multiplier lam_l >= 0, rows with a finite upper bound s_u = u_i - a_i'x,
   // lam_u; equality rows a multiplier y_e and a tiny regularization. The Newton system is
-  // [[P + sigma I, A'], [A, -W^-1]] with W_i = lam_u/s_u + lam_l/s_l: the ADMM KKT pattern with other diagonal
-  // values, so the symbolic analysis is shared. Returns false (iterates untouched) when it does not converge.
+  // [[P + sigma I, A'], [A, -W^-1]] with W_i = lam_u/s_u + lam_l/s_l, reduced by ipmPrepare() (single-variable
+  // inequality rows folded into the x block) and factorized by its own LDL' (detail::QpLdl), so ADMM's matrix and
+  // factorization stay untouched for the fallback. Returns false (iterates untouched) when it does not converge.
   bool solveIpm(QpResult& res) {
     const Eigen::Index n = n_, m = m_;
     constexpr double kEqReg = 1e-8, kWMin = 1e-13, kWMax = 1e13, kFrac = 0.995;
