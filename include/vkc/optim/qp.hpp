@@ -699,25 +699,31 @@ class QpSolver {
     }
     const int mg = static_cast<int>(ipm_gen_.size()), N = n + mg;
     const int nnz_p = static_cast<int>(Pu_.nonZeros());
-    // Unpermuted upper triangle; the values are codes naming the source of each entry: j < N the diagonal entry j,
-    // N + k the k-th stored entry of P, N + nnz(P) + k the k-th stored entry of A.
-    std::vector<detail::QpTriplet> trip;
-    trip.reserve(static_cast<std::size_t>(N + nnz_p + A_.nonZeros()));
-    for (int j = 0; j < N; ++j) trip.emplace_back(j, j, static_cast<double>(j));
-    for (int j = 0; j < n; ++j)
-      for (int k = Pu_.outerIndexPtr()[j]; k < Pu_.outerIndexPtr()[j + 1]; ++k)
-        if (Pu_.innerIndexPtr()[k] < j) trip.emplace_back(Pu_.innerIndexPtr()[k], j, static_cast<double>(N + k));
-    for (int j = 0; j < n; ++j)
-      for (int k = Ao[j]; k < Ao[j + 1]; ++k) {
-        const int g = ipm_gpos_[static_cast<std::size_t>(Ai[k])];
-        if (g >= 0) trip.emplace_back(j, n + g, static_cast<double>(N + nnz_p + k));
-      }
-    SpMat Kr(N, N);
-    Kr.setFromTriplets(trip.begin(), trip.end());
-    Kr.makeCompressed();
-    const bool same = ipm_analyzed_ && detail::qpSamePattern(Kr, ipm_pattern_) &&
-                      std::equal(Kr.valuePtr(), Kr.valuePtr() + Kr.nonZeros(), ipm_pattern_.valuePtr());
+    // The reduced pattern is a function of the patterns of P and A and of the general rows: compare those.
+    auto sameIdx = [](const std::vector<int>& v, const int* p, Eigen::Index size) {
+      return static_cast<Eigen::Index>(v.size()) == size && std::equal(v.begin(), v.end(), p);
+    };
+    const bool same = ipm_analyzed_ && ipm_gen_ == ipm_key_gen_ &&
+                      sameIdx(ipm_key_p_outer_, Pu_.outerIndexPtr(), n + 1) &&
+                      sameIdx(ipm_key_p_inner_, Pu_.innerIndexPtr(), nnz_p) &&
+                      sameIdx(ipm_key_a_outer_, Ao, n + 1) && sameIdx(ipm_key_a_inner_, Ai, A_.nonZeros());
     if (!same) {
+      // Unpermuted upper triangle; the values are codes naming the source of each entry: j < N the diagonal entry j,
+      // N + k the k-th stored entry of P, N + nnz(P) + k the k-th stored entry of A.
+      std::vector<detail::QpTriplet> trip;
+      trip.reserve(static_cast<std::size_t>(N + nnz_p + A_.nonZeros()));
+      for (int j = 0; j < N; ++j) trip.emplace_back(j, j, static_cast<double>(j));
+      for (int j = 0; j < n; ++j)
+        for (int k = Pu_.outerIndexPtr()[j]; k < Pu_.outerIndexPtr()[j + 1]; ++k)
+          if (Pu_.innerIndexPtr()[k] < j) trip.emplace_back(Pu_.innerIndexPtr()[k], j, static_cast<double>(N + k));
+      for (int j = 0; j < n; ++j)
+        for (int k = Ao[j]; k < Ao[j + 1]; ++k) {
+          const int g = ipm_gpos_[static_cast<std::size_t>(Ai[k])];
+          if (g >= 0) trip.emplace_back(j, n + g, static_cast<double>(N + nnz_p + k));
+        }
+      SpMat Kr(N, N);
+      Kr.setFromTriplets(trip.begin(), trip.end());
+      Kr.makeCompressed();
       Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> pinv;
       // The self-adjoint overload orders the full symmetric pattern directly (the same ordering as
       // SimplicialLDLT's, without its A + A' pattern pass).
@@ -749,7 +755,11 @@ class QpSolver {
         else ipm_a_slot_[static_cast<std::size_t>(code - N - nnz_p)] = sl;
       }
       ipm_ldl_.analyze(ipm_Kp_);
-      ipm_pattern_ = std::move(Kr);
+      ipm_key_gen_ = ipm_gen_;
+      ipm_key_p_outer_.assign(Pu_.outerIndexPtr(), Pu_.outerIndexPtr() + n + 1);
+      ipm_key_p_inner_.assign(Pu_.innerIndexPtr(), Pu_.innerIndexPtr() + nnz_p);
+      ipm_key_a_outer_.assign(Ao, Ao + n + 1);
+      ipm_key_a_inner_.assign(Ai, Ai + A_.nonZeros());
       ipm_analyzed_ = true;
       ++symbolic_count_;
     }
@@ -1072,7 +1082,8 @@ class QpSolver {
   bool ipm_analyzed_ = false;
   std::vector<int> ipm_gen_, ipm_gpos_, ipm_fold_col_;  // general rows; row -> general index (-1: folded);
                                                         // column of each folded row (-1: not folded or empty)
-  SpMat ipm_pattern_;                           // unpermuted upper-triangular pattern of the reduced system
+  std::vector<int> ipm_key_gen_, ipm_key_p_outer_, ipm_key_p_inner_, ipm_key_a_outer_, ipm_key_a_inner_;  // the
+                                                // general rows and P, A patterns of the analyzed reduced system
   std::vector<int> ipm_perm_;                   // reduced index -> position in the fill-reducing order
   SpMat ipm_Kp_;                                // permuted reduced KKT matrix (upper triangle)
   std::vector<int> ipm_diag_slot_;              // slot of each diagonal entry (reduced, unpermuted index)
