@@ -2,7 +2,8 @@
 // uniformly from each task's start region, its growth with T (15, 30, 60), and its growth with the number of
 // obstacles (door room plus 0, 8, 32 or 128 clutter boxes placed where they block nothing: behind the start region
 // and beyond the door's swing). Every plan is validated independently; the counters report the validated success
-// rate, the median time per task (both stages) and the mean time split per task.
+// rate, the median time per task (both stages, every try), the median of each stage's plan() call and the mean
+// time split per task.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -42,13 +43,15 @@ void runTask(benchmark::State& state, const vkc::Scene& scene, const std::string
     setups.push_back(vkc::setupTask(scene, task, s));
     setups.back().obstacles.insert(setups.back().obstacles.end(), extra.begin(), extra.end());
   }
-  std::vector<double> times;
+  std::vector<double> times, reach_times, act_times;  // per task (both stages) and per plan() call
   int success = 0;
   vkc::PlanTiming sum;
   for (auto _ : state) {
     for (const auto& setup : setups) {
       const vkc::TaskPlanResult r = vkc::planTask(setup, options);
       times.push_back(r.planning_time);
+      reach_times.push_back(r.reach.timing.total);
+      act_times.push_back(r.act.timing.total);
       success += r.status == vkc::PlanStatus::Success;
       for (const vkc::PlanResult* p : {&r.reach, &r.act}) {
         sum.ik += p->timing.ik;
@@ -61,12 +64,15 @@ void runTask(benchmark::State& state, const vkc::Scene& scene, const std::string
       }
     }
   }
-  std::sort(times.begin(), times.end());
+  for (auto* v : {&times, &reach_times, &act_times}) std::sort(v->begin(), v->end());
+  auto median = [](const std::vector<double>& v) { return v.empty() ? 0.0 : v[v.size() / 2]; };
   const double n = static_cast<double>(times.size());
   state.counters["starts"] = n;
   state.counters["obstacles"] = setups.empty() ? 0.0 : static_cast<double>(setups.front().obstacles.size());
   state.counters["success_rate"] = success / n;
-  state.counters["median_s"] = times.empty() ? 0.0 : times[times.size() / 2];
+  state.counters["median_s"] = median(times);
+  state.counters["reach_median_s"] = median(reach_times);  // one plan() call each (the last try's)
+  state.counters["act_median_s"] = median(act_times);
   double total = 0.0;
   for (double t : times) total += t;
   state.counters["mean_s"] = times.empty() ? 0.0 : total / n;

@@ -345,7 +345,7 @@ constexpr double kAdvancementExactBelow = 0.03;
 /// where it was last evaluated minus the bound accumulated since, i.e. \f$\ge (d_p - \delta) - (d_p - \epsilon) =
 /// \epsilon - \delta > 0\f$ where \f$\delta \ll \epsilon\f$ is the narrow phase's error on a separated pair (GJK
 /// tolerance 1e-9 m; closed forms are exact; a pair settled by its separating-axis bound, which is at least
-/// detail::kAdvancementExactBelow > 0, has $d_p$ = that bound <= its true distance, $\delta = 0$, and is
+/// detail::kAdvancementExactBelow > 0, has \f$d_p\f$ = that bound <= its true distance, \f$\delta = 0\f$, and is
 /// separated at the state where it was bounded); a pair the last scene query did not report was at least
 /// \f$D - \delta\f$ away (its bounding boxes are at least D apart, or its computed distance is) and moved at most
 /// \f$D - \epsilon\f$; a pair at a positive distance is reported separated (GJK finds a positive distance), hence
