@@ -74,6 +74,13 @@ TEST_CASE("planner: bad inputs give statuses naming the problem, never exception
     CHECK(plan(p, o).status == PlanStatus::InvalidProblem);
   }
   {
+    PlannerOptions bad = o;
+    bad.collision_tolerance_fraction = -0.1;
+    const PlanResult r = plan(miniProblem(), bad);
+    CHECK(r.status == PlanStatus::InvalidProblem);
+    CHECK(r.reason.find("collision_tolerance_fraction") != std::string::npos);
+  }
+  {
     PlanningProblem p = miniProblem();
     p.closed_chains[0].pose.translation().x() += 0.3;
     CHECK(plan(p, o).status == PlanStatus::StartViolatesClosedChain);

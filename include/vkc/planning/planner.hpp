@@ -8,6 +8,7 @@
 #include <chrono>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "vkc/collision/collision_scene.hpp"
@@ -262,6 +263,13 @@ inline PlanResult plan(const PlanningProblem& problem, const PlannerOptions& opt
     const int n = m.nq(), T = options.steps;
     res.joint_names = m.qNames();
     if (T < 3) return finish(PlanStatus::InvalidProblem, detail::cat("steps: expected T >= 3, got ", T));
+    for (const auto& [name, value] : {std::pair<const char*, double>{"closed_chain_tolerance_fraction",
+                                                                     options.closed_chain_tolerance_fraction},
+                                      {"pose_goal_tolerance_fraction", options.pose_goal_tolerance_fraction},
+                                      {"collision_tolerance_fraction", options.collision_tolerance_fraction}})
+      if (!(std::isfinite(value) && value > 0.0))
+        return finish(PlanStatus::InvalidProblem, detail::cat("options.", name, ": expected a finite value > 0, got ",
+                                                              value));
     if (problem.start.size() != n)
       return finish(PlanStatus::InvalidProblem,
                     detail::cat("start state has size ", problem.start.size(), ", expected the chain's nq = ", n));
