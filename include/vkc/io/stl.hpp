@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <locale>
 #include <memory>
@@ -20,6 +21,18 @@
 namespace vkc {
 
 namespace detail {
+
+/// Why `path` cannot be read as a regular file, or "" if it can be opened; never throws (error_code overloads).
+inline std::string fileProblem(const std::filesystem::path& path) {
+  std::error_code ec;
+  const std::filesystem::file_status st = std::filesystem::status(path, ec);
+  if (ec && ec != std::errc::no_such_file_or_directory)
+    return cat("file '", path.string(), "' cannot be accessed (", ec.message(), ")");
+  if (!std::filesystem::exists(st)) return cat("file '", path.string(), "' does not exist");
+  if (std::filesystem::is_directory(st)) return cat("'", path.string(), "' is a directory, expected a regular file");
+  if (!std::filesystem::is_regular_file(st)) return cat("'", path.string(), "' is not a regular file");
+  return "";
+}
 
 /// Hash of an exact vertex position (bit pattern), for merging the repeated corners of STL facets.
 struct StlVertexHash {
@@ -38,13 +51,23 @@ struct StlVertexHash {
 /// Collects facets, merges identical vertices, applies the scale and drops degenerate triangles.
 class StlBuilder {
  public:
-  StlBuilder(const std::string& name, const Eigen::Vector3d& scale) : name_(name), scale_(scale) {}
+  StlBuilder(const std::string& name, const Eigen::Vector3d& scale)
+      : name_(name), scale_(scale), mirror_((scale.array() < 0.0).count() % 2 == 1) {}  // prod() may under/overflow
   void facet(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c, std::size_t index) {
-    check(a.allFinite() && b.allFinite() && c.allFinite(), "STL '", name_, "': facet ", index,
-          " has a non-finite vertex coordinate");
-    Eigen::Vector3i t(vertex(a), vertex(b), vertex(c));
+    // Check after scaling: finite coordinates times a finite scale can overflow to infinity.
+    const Eigen::Vector3d sa = a.cwiseProduct(scale_), sb = b.cwiseProduct(scale_), sc = c.cwiseProduct(scale_);
+    if (!(a.allFinite() && b.allFinite() && c.allFinite()))
+      throw InvalidArgument(cat("STL '", name_, "': facet ", index, " has a non-finite vertex coordinate"));
+    if (!(sa.allFinite() && sb.allFinite() && sc.allFinite()))
+      throw InvalidArgument(cat("STL '", name_, "': facet ", index, " has a vertex coordinate that is not finite "
+                                "after scaling by [", scale_.transpose(), "] (expected finite scaled coordinates)"));
+    // One call per statement: the vertex numbering must not depend on the compiler's argument evaluation order.
+    Eigen::Vector3i t;
+    t[0] = vertex(sa);
+    t[1] = vertex(sb);
+    t[2] = vertex(sc);
     if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) return;  // degenerate (repeated corner)
-    if (scale_.prod() < 0.0) std::swap(t[1], t[2]);             // a mirroring scale flips the winding
+    if (mirror_) std::swap(t[1], t[2]);                          // a mirroring scale flips the winding
     mesh_->triangles.push_back(t);
   }
   std::shared_ptr<MeshData> finish(std::size_t facets) {
@@ -54,8 +77,7 @@ class StlBuilder {
   }
 
  private:
-  int vertex(const Eigen::Vector3d& p) {
-    const Eigen::Vector3d s = p.cwiseProduct(scale_);
+  int vertex(const Eigen::Vector3d& s) {  // s: already scaled
     const std::array<double, 3> key{s.x(), s.y(), s.z()};
     auto it = index_.find(key);
     if (it != index_.end()) return it->second;
@@ -66,6 +88,7 @@ class StlBuilder {
   }
   std::string name_;
   Eigen::Vector3d scale_;
+  bool mirror_;
   std::shared_ptr<MeshData> mesh_ = std::make_shared<MeshData>();
   std::unordered_map<std::array<double, 3>, int, StlVertexHash> index_;
 };
@@ -146,7 +169,7 @@ inline std::shared_ptr<MeshData> parseAsciiStl(const std::string& text, const st
 /// @param scale per-axis scale factors (non-zero, finite).
 /// @return the mesh (at least one triangle).
 /// @throws vkc::InvalidArgument naming the file for a zero/non-finite scale, truncated or malformed data,
-///   non-finite coordinates or a mesh without any usable triangle.
+///   coordinates that are not finite (before or after scaling) or a mesh without any usable triangle.
 inline std::shared_ptr<MeshData> parseStl(const std::string& bytes, const std::string& name,
                                           const Eigen::Vector3d& scale = Eigen::Vector3d::Ones()) {
   check(scale.allFinite() && (scale.array() != 0.0).all(), "STL '", name,
@@ -175,13 +198,17 @@ inline std::shared_ptr<MeshData> parseStl(const std::string& bytes, const std::s
 /// @param path the file path.
 /// @param scale per-axis scale factors (non-zero, finite).
 /// @return the mesh, see parseStl().
-/// @throws vkc::RuntimeError if the file cannot be read; vkc::InvalidArgument if its content is not valid STL.
+/// @throws vkc::RuntimeError naming the file if it does not exist, is a directory or another non-regular file, or
+///   cannot be read; vkc::InvalidArgument if its content is not valid STL.
 inline std::shared_ptr<MeshData> loadStl(const std::string& path,
                                          const Eigen::Vector3d& scale = Eigen::Vector3d::Ones()) {
+  const std::string problem = detail::fileProblem(std::filesystem::path(path));
+  if (!problem.empty()) throw RuntimeError(detail::cat("STL '", path, "': cannot open the file for reading: ", problem));
   std::ifstream file(path, std::ios::binary);
   if (!file) throw RuntimeError(detail::cat("STL '", path, "': cannot open the file for reading"));
   std::ostringstream content;
   content << file.rdbuf();
+  if (file.bad()) throw RuntimeError(detail::cat("STL '", path, "': reading the file failed"));
   return parseStl(content.str(), path, scale);
 }
 

@@ -8,7 +8,6 @@
 #include <cctype>
 #include <filesystem>
 #include <fstream>
-#include <iostream>
 #include <limits>
 #include <map>
 #include <memory>
@@ -33,14 +32,40 @@ struct UrdfOptions {
   /// (parseUrdf()).
   std::string base_dir;
   /// false: a mesh that is missing, unreadable or in an unsupported format (anything but STL) is an error naming
-  /// the link and the file. true: such a mesh is skipped with a warning on std::cerr (never silently).
+  /// the link and the file. true: such a mesh is skipped and a UrdfWarning naming the link and the file is recorded
+  /// in the UrdfLoadReport (pass one to the three-argument parseUrdf() or loadUrdf() to read it).
   bool skip_unsupported_meshes = false;
+  /// false: a malformed `<collision>` or `<visual>` element (no `<geometry>`, no or several shapes, an unsupported
+  /// shape, a missing required attribute such as a cylinder's `length` or a mesh's `filename`, or a size that is
+  /// zero or negative) is an error naming the link, the element and what is missing. true: the element is skipped
+  /// and a UrdfWarning is recorded in the UrdfLoadReport instead. Non-finite or malformed numbers stay errors.
+  bool skip_malformed_geometry = false;
   /// Read `<visual>` elements (false: only `<collision>` geometry is kept; visual meshes are often COLLADA).
   bool load_visuals = true;
   /// Velocity limit given to movable joints without `<limit>` (continuous joints) or with `velocity="0"`
   /// (common in real files for "not specified"); infinity means unlimited. URDF requires the `velocity` and
   /// `effort` attributes on every `<limit>`; a negative velocity is an error.
   double default_velocity_limit = std::numeric_limits<double>::infinity();
+};
+
+/// @brief Deepest element nesting parseUrdf() and loadUrdf() accept (`<robot>` is depth 1; a URDF needs about 5).
+///
+/// Deeper documents are refused with vkc::InvalidArgument before any XML parser runs, because the parsers recurse
+/// once per level and would overflow the stack.
+inline constexpr int kUrdfMaxElementDepth = 100;
+
+/// @brief Something parseUrdf() or loadUrdf() skipped or was told instead of refusing the file.
+struct UrdfWarning {
+  std::string link;     ///< the link concerned, or empty for a message about the whole document (urdfdom's)
+  std::string element;  ///< what was skipped: "collision #i" or "visual #i" (document index within the link), or
+                        ///< "urdfdom" for a message of urdfdom's parser
+  std::string message;  ///< the complete message: source, link, element, what was expected and what was given
+};
+
+/// @brief What a URDF load skipped (see UrdfOptions::skip_unsupported_meshes and
+/// UrdfOptions::skip_malformed_geometry) and what urdfdom warned about; vkc itself never prints.
+struct UrdfLoadReport {
+  std::vector<UrdfWarning> warnings;  ///< one entry per skipped element or urdfdom message, in document order
 };
 
 namespace detail {
@@ -56,18 +81,19 @@ inline Eigen::Isometry3d toIsometry(const urdf::Pose& p) {
 struct MeshLoader {
   const UrdfOptions& options;
   std::filesystem::path base_dir;
+  UrdfLoadReport& report;
   std::map<std::pair<std::string, std::string>, std::shared_ptr<const MeshData>> cache;
 
-  /// Returns false when the mesh is skipped (skip_unsupported_meshes), throws otherwise.
-  bool load(const urdf::Mesh& mesh, const std::string& where, Shape& shape) {
+  /// Returns false when the mesh is skipped (skip_unsupported_meshes, recorded in the report), throws otherwise.
+  bool load(const urdf::Mesh& mesh, const std::string& link, const std::string& element, const std::string& where,
+            Shape& shape) {
     std::string why;
     const std::filesystem::path path =
         resolveMeshUri(mesh.filename, options.package_paths, options.use_ros_package_path, base_dir, why);
     std::string ext = path.extension().string();
     std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
-    if (why.empty() && !std::filesystem::is_regular_file(path))
-      why = cat("file '", path.string(), "' does not exist");
-    else if (why.empty() && ext != ".stl")
+    if (why.empty()) why = fileProblem(path);
+    if (why.empty() && ext != ".stl")
       why = cat("format '", ext, "' is not supported (vkc reads STL meshes only)");
     const Eigen::Vector3d scale(mesh.scale.x, mesh.scale.y, mesh.scale.z);
     if (why.empty()) {
@@ -86,18 +112,26 @@ struct MeshLoader {
     const std::string message = cat(where, ": mesh '", mesh.filename, "': ", why);
     if (!options.skip_unsupported_meshes)
       throw RuntimeError(message + " (set UrdfOptions::skip_unsupported_meshes to skip such meshes)");
-    std::cerr << "vkc::parseUrdf: warning: skipping " << message << "\n";
+    report.warnings.push_back({link, element, "skipped " + message});
     return false;
   }
 };
 
+/// Convert urdfdom's collision or visual elements of one link; `doc_index[i]` is the document index of elements[i]
+/// among the link's elements of that kind (they differ when the pre-scan skipped malformed ones).
 template <typename UrdfGeometryElement>
-void convertGeometry(const std::vector<std::shared_ptr<UrdfGeometryElement>>& elements, const std::string& where,
+void convertGeometry(const std::vector<std::shared_ptr<UrdfGeometryElement>>& elements,
+                     const std::vector<int>& doc_index, const std::string& link, const std::string& where,
                      const char* kind, MeshLoader& meshes, std::vector<Geometry>& out) {
+  // The pre-scan checked every element urdfdom reads; if urdfdom still dropped one, refuse rather than lose it.
+  if (elements.size() != doc_index.size())
+    throw InvalidArgument(cat(where, ": urdfdom read ", elements.size(), " <", kind, "> element(s), expected ",
+                              doc_index.size(), " (an element was dropped by urdfdom)"));
   for (std::size_t i = 0; i < elements.size(); ++i) {
     const auto& e = elements[i];
-    if (!e || !e->geometry) continue;
-    const std::string here = cat(where, " ", kind, " #", i);
+    const std::string element = cat(kind, " #", doc_index[i]);
+    const std::string here = cat(where, " ", element);
+    if (!e || !e->geometry) throw InvalidArgument(cat(here, ": urdfdom returned no geometry for it"));
     Geometry g;
     g.name = e->name;
     g.origin = toIsometry(e->origin);
@@ -118,40 +152,50 @@ void convertGeometry(const std::vector<std::shared_ptr<UrdfGeometryElement>>& el
           break;
         }
         case urdf::Geometry::MESH: {
-          if (!meshes.load(static_cast<const urdf::Mesh&>(*e->geometry), here, g.shape)) continue;
+          if (!meshes.load(static_cast<const urdf::Mesh&>(*e->geometry), link, element, here, g.shape)) continue;
           break;
         }
         default:
           throw InvalidArgument("unknown geometry type");
       }
     } catch (const InvalidArgument& ex) {
-      throw InvalidArgument(cat(here, ": ", ex.what()));
+      const std::string message = cat(here, ": ", ex.what());
+      if (!meshes.options.skip_malformed_geometry)
+        throw InvalidArgument(message + " (set UrdfOptions::skip_malformed_geometry to skip such elements)");
+      meshes.report.warnings.push_back({link, element, message});
+      continue;
     }
     out.push_back(std::move(g));
   }
 }
 
 inline Model buildModelFromUrdf(const std::string& xml, const UrdfOptions& options, const std::string& source,
-                                const std::filesystem::path& default_base) {
-  const UrdfScan scan = scanUrdf(xml, source);
+                                const std::filesystem::path& default_base, UrdfLoadReport& report) {
+  report.warnings.clear();
+  UrdfScanOptions scan_options;
+  scan_options.max_depth = kUrdfMaxElementDepth;
+  scan_options.skip_malformed_geometry = options.skip_malformed_geometry;
+  const UrdfScan scan = scanUrdf(xml, source, scan_options);
+  for (const UrdfScanSkip& s : scan.skipped) report.warnings.push_back({s.link, s.element, "skipped " + s.message});
   urdf::ModelInterfaceSharedPtr urdf_model;
   std::string urdfdom_messages;
   {
     ConsoleCapture capture;
     try {
-      urdf_model = urdf::parseURDF(xml);
+      urdf_model = urdf::parseURDF(scan.rewritten_xml.empty() ? xml : scan.rewritten_xml);
     } catch (const std::exception& e) {
       urdfdom_messages = e.what();
     }
     if (!urdf_model && urdfdom_messages.empty()) urdfdom_messages = capture.messages();
     if (urdf_model && !capture.messages().empty())
-      std::cerr << "vkc::parseUrdf: " << source << ": urdfdom warned: " << capture.messages() << "\n";
+      report.warnings.push_back({"", "urdfdom", cat(source, ": urdfdom warned: ", capture.messages())});
   }
   if (!urdf_model)
     throw InvalidArgument(cat(source, ": urdfdom rejected the robot description: ",
                               urdfdom_messages.empty() ? std::string("(no message)") : urdfdom_messages));
 
-  MeshLoader meshes{options, options.base_dir.empty() ? default_base : std::filesystem::path(options.base_dir), {}};
+  MeshLoader meshes{options, options.base_dir.empty() ? default_base : std::filesystem::path(options.base_dir),
+                    report, {}};
   std::vector<LinkSpec> links;
   links.reserve(scan.links.size());
   for (const std::string& name : scan.links) {
@@ -162,11 +206,11 @@ inline Model buildModelFromUrdf(const std::string& xml, const UrdfOptions& optio
     const std::string where = cat(source, ": link '", name, "'");
     std::vector<urdf::CollisionSharedPtr> col = l->collision_array;
     if (col.empty() && l->collision) col.push_back(l->collision);
-    convertGeometry(col, where, "collision", meshes, spec.collision);
+    convertGeometry(col, scan.collision_index.at(name), name, where, "collision", meshes, spec.collision);
     if (options.load_visuals) {
       std::vector<urdf::VisualSharedPtr> vis = l->visual_array;
       if (vis.empty() && l->visual) vis.push_back(l->visual);
-      convertGeometry(vis, where, "visual", meshes, spec.visual);
+      convertGeometry(vis, scan.visual_index.at(name), name, where, "visual", meshes, spec.visual);
     }
     links.push_back(std::move(spec));
   }
@@ -189,8 +233,9 @@ inline Model buildModelFromUrdf(const std::string& xml, const UrdfOptions& optio
       default:
         throw InvalidArgument(cat(source, ": joint '", name, "': unsupported joint type"));
     }
-    if (spec.type == JointType::Fixed) spec.axis = Eigen::Vector3d::UnitX();
-    if (spec.type != JointType::Fixed && spec.axis.norm() < 1e-9) spec.axis = Eigen::Vector3d::UnitX();  // no <axis>
+    // A fixed joint's axis is unused; a movable joint without <axis xyz> gets the URDF default x. A given axis is
+    // kept as written (the Model normalizes it, robustly for any finite non-zero size).
+    if (spec.type == JointType::Fixed || scan.has_axis.count(name) == 0) spec.axis = Eigen::Vector3d::UnitX();
     spec.limits.velocity = options.default_velocity_limit;
     if (j->limits) {
       if (spec.type == JointType::Revolute || spec.type == JointType::Prismatic) {
@@ -223,32 +268,73 @@ inline Model buildModelFromUrdf(const std::string& xml, const UrdfOptions& optio
 /// Ignored: inertia, dynamics, safety controllers, calibration, materials, `<gazebo>` and `<transmission>`.
 /// A continuous joint needs no `<limit>`; a fixed joint may carry any axis or none.
 ///
-/// Refused with vkc::InvalidArgument (the message names the source and the offending link or joint):
-/// malformed XML, a missing `<robot>` element, no link, duplicate link or joint names, unknown parent or child
-/// links, a link with two parent joints, no root or several roots, unknown joint types, floating and planar
-/// joints (unsupported), mimic joints (unsupported), a revolute or prismatic joint without `<limit>`,
-/// lower > upper, a `<limit>` without effort or velocity, a negative velocity limit, a zero axis on a movable joint, and NaN, infinite or malformed
-/// numbers. Mesh problems raise vkc::RuntimeError (or a warning, see UrdfOptions::skip_unsupported_meshes).
+/// Refused with vkc::InvalidArgument (the message names the source and the offending link, joint or element,
+/// and says what was expected and what was given): malformed XML, elements nested deeper than
+/// kUrdfMaxElementDepth (checked before parsing), a missing `<robot>` element or a second top-level element, no
+/// link, duplicate link or joint names, unknown parent or child links, a link with two parent joints, no root or
+/// several roots, unknown joint types, floating and planar joints (unsupported), mimic joints (unsupported), a
+/// revolute or prismatic joint without `<limit>`, lower > upper, a `<limit>` without effort or velocity, a negative
+/// velocity or effort limit, an exactly zero axis on a movable joint (any finite non-zero axis is normalized, however
+/// small or large its entries), NaN, infinite or malformed numbers, and a malformed `<collision>` or `<visual>`
+/// element (or a warning, see UrdfOptions::skip_malformed_geometry). Mesh problems raise vkc::RuntimeError (or a
+/// warning, see UrdfOptions::skip_unsupported_meshes). Nothing is printed: warnings go to the UrdfLoadReport.
+/// @param xml the URDF document.
+/// @param options package paths, mesh base folder and defaults.
+/// @param[out] report cleared, then filled with one UrdfWarning per skipped element and per urdfdom message.
+/// @return the model, named after the `<robot name>`.
+inline Model parseUrdf(const std::string& xml, const UrdfOptions& options, UrdfLoadReport& report) {
+  std::error_code ec;
+  std::filesystem::path cwd = std::filesystem::current_path(ec);  // never throws; empty if the folder is gone
+  if (ec) cwd.clear();
+  return detail::buildModelFromUrdf(xml, options, "URDF string", cwd, report);
+}
+
+/// @brief Build a Model from URDF text, discarding the warnings (see the overload with a UrdfLoadReport).
+///
+/// Without a skip option in `options` a load either succeeds completely or throws, so nothing is lost; with
+/// UrdfOptions::skip_unsupported_meshes or UrdfOptions::skip_malformed_geometry, pass a UrdfLoadReport to the
+/// three-argument overload to learn what was skipped.
 /// @param xml the URDF document.
 /// @param options package paths, mesh base folder and defaults.
 /// @return the model, named after the `<robot name>`.
 inline Model parseUrdf(const std::string& xml, const UrdfOptions& options = {}) {
-  return detail::buildModelFromUrdf(xml, options, "URDF string", std::filesystem::current_path());
+  UrdfLoadReport report;
+  return parseUrdf(xml, options, report);
 }
 
 /// @brief Read a URDF file and build a Model from it (see parseUrdf() for what is read and refused).
 /// @param path the URDF file; relative mesh paths are resolved against its folder unless
 ///   UrdfOptions::base_dir is set.
 /// @param options package paths, mesh base folder and defaults.
+/// @param[out] report cleared, then filled with one UrdfWarning per skipped element and per urdfdom message.
 /// @return the model.
-/// @throws vkc::RuntimeError if the file cannot be read; vkc::InvalidArgument for invalid content.
-inline Model loadUrdf(const std::string& path, const UrdfOptions& options = {}) {
-  std::ifstream file(path);
+/// @throws vkc::RuntimeError naming the file if it does not exist, is a directory or another non-regular file, or
+///   cannot be read; vkc::InvalidArgument for invalid content.
+inline Model loadUrdf(const std::string& path, const UrdfOptions& options, UrdfLoadReport& report) {
+  const std::string problem = detail::fileProblem(std::filesystem::path(path));
+  if (!problem.empty()) throw RuntimeError(detail::cat("URDF '", path, "': cannot open the file for reading: ", problem));
+  std::ifstream file(path, std::ios::binary);
   if (!file) throw RuntimeError(detail::cat("URDF '", path, "': cannot open the file for reading"));
   std::ostringstream content;
   content << file.rdbuf();
-  const std::filesystem::path folder = std::filesystem::absolute(std::filesystem::path(path)).parent_path();
-  return detail::buildModelFromUrdf(content.str(), options, detail::cat("URDF '", path, "'"), folder);
+  if (file.bad()) throw RuntimeError(detail::cat("URDF '", path, "': reading the file failed"));
+  std::error_code ec;
+  std::filesystem::path folder = std::filesystem::absolute(std::filesystem::path(path), ec);
+  folder = ec ? std::filesystem::path(path).parent_path() : folder.parent_path();
+  return detail::buildModelFromUrdf(content.str(), options, detail::cat("URDF '", path, "'"), folder, report);
+}
+
+/// @brief Read a URDF file and build a Model from it, discarding the warnings (see the overload with a
+/// UrdfLoadReport, and parseUrdf()).
+/// @param path the URDF file; relative mesh paths are resolved against its folder unless
+///   UrdfOptions::base_dir is set.
+/// @param options package paths, mesh base folder and defaults.
+/// @return the model.
+/// @throws vkc::RuntimeError naming the file if it does not exist, is a directory or another non-regular file, or
+///   cannot be read; vkc::InvalidArgument for invalid content.
+inline Model loadUrdf(const std::string& path, const UrdfOptions& options = {}) {
+  UrdfLoadReport report;
+  return loadUrdf(path, options, report);
 }
 
 }  // namespace vkc

@@ -10,6 +10,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "vkc/core/detail/normalize.hpp"
 #include "vkc/core/exceptions.hpp"
 #include "vkc/core/se3.hpp"
 #include "vkc/model/detail/joint_kinematics.hpp"
@@ -103,7 +104,8 @@ class ModelTpl {
   /// @param links every link, in any order.
   /// @param joints every joint, in any order; each names existing parent and child links.
   /// @throws vkc::InvalidArgument for duplicate or unknown names, no or several roots, a link with two parents,
-  ///   a cycle, non-finite numbers, a zero axis on a movable joint, or lower > upper.
+  ///   a cycle, non-finite numbers, NaN limits, a negative effort limit, a velocity limit <= 0 on a movable
+  ///   joint, an exactly zero axis on a movable joint, or lower > upper.
   ModelTpl(std::string name, std::vector<LinkSpec> links, std::vector<JointSpec> joints) : name_(std::move(name)) {
     build(std::move(links), std::move(joints));
   }
@@ -326,21 +328,30 @@ class ModelTpl {
       auto c = in_index.find(js.child);
       check(c != in_index.end(), "joint '", js.name, "': unknown child link '", js.child, "'");
       check(p->second != c->second, "joint '", js.name, "': parent and child are the same link '", js.parent, "'");
-      check(parent_joint_of[c->second] < 0, "link '", js.child, "' has two parent joints: '",
-            joints[parent_joint_of[c->second]].name, "' and '", js.name, "'");
+      // Not check(): its message would index joints[] with -1 even when the check passes.
+      if (parent_joint_of[c->second] >= 0)
+        throw InvalidArgument(detail::cat("link '", js.child, "' has two parent joints: '",
+                                          joints[parent_joint_of[c->second]].name, "' and '", js.name, "'"));
       parent_joint_of[c->second] = j;
       child_joints[p->second].push_back(j);
       check(finiteTransform(js.origin), "joint '", js.name, "': origin is not finite");
       check(finiteTransform(js.post), "joint '", js.name, "': post-transform is not finite");
       const JointLimits& L = js.limits;
       check(!std::isnan(L.lower) && !std::isnan(L.upper) && !std::isnan(L.velocity) && !std::isnan(L.effort),
-            "joint '", js.name, "': limits contain NaN");
+            "joint '", js.name, "': limits contain NaN (expected numbers, got lower ", L.lower, ", upper ", L.upper,
+            ", velocity ", L.velocity, ", effort ", L.effort, ")");
+      check(L.effort >= 0.0, "joint '", js.name, "': effort limit must be >= 0, got ", L.effort);
       if (js.type != JointType::Fixed) {
-        check(js.axis.allFinite() && js.axis.norm() > 1e-9, "joint '", js.name,
-              "': axis has zero length or is not finite (expected a non-zero 3-vector, got [",
-              js.axis.transpose(), "])");
-        // Normalize, but leave an already unit axis alone so that cast() and rebuilt models keep it bit for bit.
-        if (std::abs(js.axis.squaredNorm() - 1.0) > 8.0 * std::numeric_limits<double>::epsilon()) js.axis.normalize();
+        // Normalize robustly (any finite non-zero axis, 1e-160 or 1e155 alike), but leave an already unit axis
+        // alone so that cast() and rebuilt models keep it bit for bit.
+        const double n2 = js.axis.squaredNorm();
+        if (!(std::abs(n2 - 1.0) <= 8.0 * std::numeric_limits<double>::epsilon())) {
+          Eigen::Vector3d unit;
+          check(detail::robustNormalize(js.axis, unit), "joint '", js.name,
+                "': axis has zero length or is not finite (expected a finite non-zero 3-vector, got [", js.axis.transpose(),
+                "])");
+          js.axis = unit;
+        }
         check(L.velocity > 0.0, "joint '", js.name, "': velocity limit must be > 0, got ", L.velocity);
       }
       if (js.type == JointType::Revolute || js.type == JointType::Prismatic) {
@@ -354,8 +365,10 @@ class ModelTpl {
     int root = -1;
     for (int i = 0; i < static_cast<int>(links.size()); ++i) {
       if (parent_joint_of[i] >= 0) continue;
-      check(root < 0, "model '", name_, "': several root links ('", links[root].name, "' and '", links[i].name,
-            "'); expected exactly one link without a parent joint");
+      // Not check(): its message would index links[] with -1 even when the check passes.
+      if (root >= 0)
+        throw InvalidArgument(detail::cat("model '", name_, "': several root links ('", links[root].name, "' and '",
+                                          links[i].name, "'); expected exactly one link without a parent joint"));
       root = i;
     }
     check(root >= 0, "model '", name_, "': no root link (the joints form a cycle)");

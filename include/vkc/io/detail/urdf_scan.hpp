@@ -5,6 +5,8 @@
 #include <console_bridge/console.h>
 #include <tinyxml.h>
 
+#include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -16,9 +18,23 @@
 #include <string>
 #include <vector>
 
+#include "vkc/core/detail/normalize.hpp"
 #include "vkc/core/exceptions.hpp"
 
 namespace vkc::detail {
+
+/// A `<collision>` or `<visual>` element the pre-scan removed (UrdfOptions::skip_malformed_geometry).
+struct UrdfScanSkip {
+  std::string link;     ///< the link it belonged to
+  std::string element;  ///< e.g. "collision #0" (document index among the link's elements of that kind)
+  std::string message;  ///< the full message: source, link, element, what was expected and what was given
+};
+
+/// How the pre-scan treats what it finds.
+struct UrdfScanOptions {
+  int max_depth = 100;                   ///< deepest element nesting accepted (checked before any parser runs)
+  bool skip_malformed_geometry = false;  ///< remove malformed <collision>/<visual> elements instead of throwing
+};
 
 /// What the pre-scan learns from the XML: names in document order and which attributes were given.
 struct UrdfScan {
@@ -27,7 +43,91 @@ struct UrdfScan {
   std::vector<std::string> joints;  ///< joint names in document order
   std::map<std::string, bool> has_velocity;  ///< joint -> <limit velocity=...> given
   std::map<std::string, bool> has_effort;    ///< joint -> <limit effort=...> given
+  std::set<std::string> has_axis;            ///< movable joints with <axis xyz=...> (the others get the default x)
+  /// link -> document indices of its <collision> elements that urdfdom will read (all, unless some were skipped)
+  std::map<std::string, std::vector<int>> collision_index;
+  /// link -> document indices of its <visual> elements that urdfdom will read
+  std::map<std::string, std::vector<int>> visual_index;
+  std::vector<UrdfScanSkip> skipped;  ///< elements removed under skip_malformed_geometry, in document order
+  /// The document to hand to urdfdom when elements were removed (empty: use the original text).
+  std::string rewritten_xml;
 };
+
+/// 1-based line number of byte offset `pos` in `text` (for messages).
+inline std::size_t lineOf(const std::string& text, std::size_t pos) {
+  return 1 + static_cast<std::size_t>(std::count(text.begin(), text.begin() + std::min(pos, text.size()), '\n'));
+}
+
+/// Reject a document whose elements nest deeper than `max_depth`, by one linear pass over the text and before any
+/// recursive parser (TinyXML here, urdfdom's parser later) sees it: both recurse once per nesting level and
+/// overflow the stack on deep input. Comments, CDATA sections, `<!...>` declarations and quoted attribute values
+/// are skipped as the parsers skip them; a processing instruction holding a '>' before its closing "?>" is refused
+/// because the parsers disagree on where it ends. Unterminated markup ends the scan (the parser reports it).
+inline void checkElementDepth(const std::string& xml, const std::string& source, int max_depth) {
+  const std::size_t n = xml.size(), npos = std::string::npos;
+  int depth = 0;
+  std::size_t i = 0;
+  while (i < n) {
+    const std::size_t lt = xml.find('<', i);
+    if (lt == npos || lt + 1 >= n) return;
+    std::size_t end;
+    if (xml.compare(lt, 4, "<!--") == 0) {
+      end = xml.find("-->", lt + 4);
+      if (end == npos) return;
+      i = end + 3;
+      continue;
+    }
+    if (xml.compare(lt, 9, "<![CDATA[") == 0) {
+      end = xml.find("]]>", lt + 9);
+      if (end == npos) return;
+      i = end + 3;
+      continue;
+    }
+    const char c = xml[lt + 1];
+    if (c == '?') {
+      end = xml.find('>', lt + 2);
+      if (end == npos) return;
+      if (xml[end - 1] != '?' && xml.find("?>", end) != npos)
+        throw InvalidArgument(cat(source, ": processing instruction at line ", lineOf(xml, lt),
+                                  " holds a '>' before its end '?>' (not supported: XML parsers disagree on where "
+                                  "it ends)"));
+      i = end + 1;
+      continue;
+    }
+    if (c == '!' || c == '/') {
+      end = xml.find('>', lt + 2);
+      if (end == npos) return;
+      if (c == '/' && depth > 0) --depth;
+      i = end + 1;
+      continue;
+    }
+    // A start tag: up to the '>' outside quoted attribute values.
+    char quote = 0;
+    std::size_t j = lt + 1;
+    for (; j < n; ++j) {
+      const char d = xml[j];
+      if (quote) {
+        if (d == quote) quote = 0;
+      } else if (d == '"' || d == '\'') {
+        quote = d;
+      } else if (d == '>') {
+        break;
+      }
+    }
+    if (j >= n) return;
+    if (xml[j - 1] != '/' && ++depth > max_depth) {
+      std::size_t name_end = lt + 1;
+      while (name_end < j && name_end - lt < 41 && !std::isspace(static_cast<unsigned char>(xml[name_end])) &&
+             xml[name_end] != '/')
+        ++name_end;
+      throw InvalidArgument(cat(source, ": elements nest deeper than the limit of ", max_depth,
+                                " levels (element <", xml.substr(lt + 1, name_end - lt - 1), "> at line ",
+                                lineOf(xml, lt), " is at depth ", depth,
+                                "); expected a shallow robot description (a URDF nests about 5 levels)"));
+    }
+    i = j + 1;
+  }
+}
 
 /// Parse whitespace-separated numbers; false if a token is not a number.
 inline bool parseNumbers(const std::string& text, std::vector<double>& out) {
@@ -47,8 +147,8 @@ inline bool parseNumbers(const std::string& text, std::vector<double>& out) {
   return true;
 }
 
-/// Check every numeric attribute vkc or urdfdom reads inside a <link> or <joint> element.
-inline void checkNumbers(const TiXmlElement* e, const std::string& owner, const std::string& source) {
+/// Check every numeric attribute vkc or urdfdom reads on one element.
+inline void checkElementNumbers(const TiXmlElement* e, const std::string& owner, const std::string& source) {
   static const std::map<std::string, int> kNumeric = {
       {"xyz", 3},      {"rpy", 3},       {"size", 3},      {"scale", 3},     {"radius", 1},
       {"length", 1},   {"lower", 1},     {"upper", 1},     {"velocity", 1},  {"effort", 1},
@@ -74,7 +174,59 @@ inline void checkNumbers(const TiXmlElement* e, const std::string& owner, const 
     check(static_cast<int>(values.size()) == count, where, ": expected ", count, " number(s), got ", values.size());
     for (double v : values) check(std::isfinite(v), where, ": expected finite numbers, got ", v);
   }
-  for (const TiXmlElement* c = e->FirstChildElement(); c; c = c->NextSiblingElement()) checkNumbers(c, owner, source);
+}
+
+/// Check every numeric attribute vkc or urdfdom reads inside a <link> or <joint> element and its descendants.
+/// Walks the subtree in document order without recursion (constant stack, any depth).
+inline void checkNumbers(const TiXmlElement* root, const std::string& owner, const std::string& source) {
+  const TiXmlElement* e = root;
+  while (e) {
+    checkElementNumbers(e, owner, source);
+    if (const TiXmlElement* child = e->FirstChildElement()) {
+      e = child;
+      continue;
+    }
+    // No child: the next sibling of e or of its nearest ancestor below root that has one.
+    while (e != root && !e->NextSiblingElement()) {
+      const TiXmlNode* parent = e->Parent();
+      e = parent ? parent->ToElement() : nullptr;
+      if (!e) return;
+    }
+    if (e == root) return;
+    e = e->NextSiblingElement();
+  }
+}
+
+/// What is wrong with a <collision> or <visual> element, or "" if urdfdom reads it completely (exactly one
+/// <geometry> holding exactly one box, cylinder, sphere or mesh with its required attributes). urdfdom itself drops
+/// such an element with only a console message, so vkc checks it first.
+inline std::string geometryProblem(const TiXmlElement* e) {
+  const TiXmlElement* g = e->FirstChildElement("geometry");
+  if (!g) return "has no <geometry> element (expected one holding a <box>, <cylinder>, <sphere> or <mesh>)";
+  if (g->NextSiblingElement("geometry")) return "has more than one <geometry> element (expected exactly one)";
+  const TiXmlElement* shape = g->FirstChildElement();
+  if (!shape) return "<geometry> is empty (expected one <box>, <cylinder>, <sphere> or <mesh>)";
+  if (const TiXmlElement* other = shape->NextSiblingElement())
+    return cat("<geometry> holds more than one shape (<", shape->ValueStr(), "> and <", other->ValueStr(),
+               ">; expected exactly one)");
+  const std::string type = shape->ValueStr();
+  auto missing = [&](const char* attribute, const char* expected) {
+    return cat("<", type, "> has no ", attribute, " attribute (expected ", expected, ")");
+  };
+  if (type == "box") return shape->Attribute("size") ? "" : missing("size", "size=\"x y z\"");
+  if (type == "sphere") return shape->Attribute("radius") ? "" : missing("radius", "radius=\"r\"");
+  if (type == "cylinder") {
+    if (!shape->Attribute("radius")) return missing("radius", "radius=\"r\" and length=\"l\"");
+    if (!shape->Attribute("length")) return missing("length", "radius=\"r\" and length=\"l\"");
+    return "";
+  }
+  if (type == "mesh") {
+    const char* file = shape->Attribute("filename");
+    if (!file) return missing("filename", "filename=\"path or package:// URI\"");
+    if (!*file) return "<mesh> has an empty filename (expected a path or package:// URI)";
+    return "";
+  }
+  return cat("<geometry> holds an unsupported shape <", type, "> (expected <box>, <cylinder>, <sphere> or <mesh>)");
 }
 
 inline std::vector<double> attributeNumbers(const TiXmlElement* e, const char* name) {
@@ -84,27 +236,51 @@ inline std::vector<double> attributeNumbers(const TiXmlElement* e, const char* n
 }
 
 /// The pre-scan: throws vkc::InvalidArgument with a precise message for every problem it knows.
-inline UrdfScan scanUrdf(const std::string& xml, const std::string& source) {
+inline UrdfScan scanUrdf(const std::string& xml, const std::string& source, const UrdfScanOptions& options = {}) {
+  checkElementDepth(xml, source, options.max_depth);
   TiXmlDocument doc;
   doc.Parse(xml.c_str());
   if (doc.Error())
     throw InvalidArgument(cat(source, ": malformed XML", doc.ErrorRow() > 0 ? cat(" at line ", doc.ErrorRow(), ", column ", doc.ErrorCol()) : std::string(),
                               ": ", doc.ErrorDesc()));
-  const TiXmlElement* robot = doc.RootElement();
+  TiXmlElement* robot = doc.RootElement();
   check(robot != nullptr, source, ": expected a <robot> element, got an empty document");
   check(robot->ValueStr() == "robot", source, ": expected the root element <robot>, got <", robot->ValueStr(), ">");
+  if (const TiXmlElement* second = robot->NextSiblingElement())
+    throw InvalidArgument(cat(source, ": a second top-level element <", second->ValueStr(), "> at line ", second->Row(),
+                              " after <robot> (expected exactly one <robot> element and nothing else at the top level)"));
   UrdfScan scan;
   scan.robot_name = robot->Attribute("name") ? robot->Attribute("name") : "";
   check(!scan.robot_name.empty(), source, ": <robot> has no name attribute");
 
   std::set<std::string> link_set;
   int k = 0;
-  for (const TiXmlElement* l = robot->FirstChildElement("link"); l; l = l->NextSiblingElement("link"), ++k) {
+  for (TiXmlElement* l = robot->FirstChildElement("link"); l; l = l->NextSiblingElement("link"), ++k) {
     const char* name = l->Attribute("name");
     check(name != nullptr && *name, source, ": link #", k, " (in document order) has no name attribute");
     check(link_set.insert(name).second, source, ": duplicate link name '", name, "' (link names must be unique)");
     scan.links.push_back(name);
     checkNumbers(l, cat("link '", name, "'"), source);
+    for (const char* kind : {"collision", "visual"}) {
+      std::vector<int>& kept = (kind[0] == 'c' ? scan.collision_index : scan.visual_index)[name];
+      int index = 0;
+      for (TiXmlElement* e = l->FirstChildElement(kind); e; ++index) {
+        TiXmlElement* next = e->NextSiblingElement(kind);
+        const std::string problem = geometryProblem(e);
+        if (problem.empty()) {
+          kept.push_back(index);
+        } else {
+          const std::string element = cat(kind, " #", index);
+          const std::string message = cat(source, ": link '", name, "' ", element, " (line ", e->Row(), "): ", problem);
+          if (!options.skip_malformed_geometry)
+            throw InvalidArgument(message + " (set UrdfOptions::skip_malformed_geometry to skip such elements and "
+                                            "record a warning in the UrdfLoadReport)");
+          scan.skipped.push_back({name, element, message});
+          l->RemoveChild(e);
+        }
+        e = next;
+      }
+    }
   }
   check(!scan.links.empty(), source, ": robot '", scan.robot_name, "' has no <link> (expected at least one)");
 
@@ -159,17 +335,20 @@ inline UrdfScan scanUrdf(const std::string& xml, const std::string& source) {
       check(limit->Attribute("velocity") != nullptr, who, ": <limit> has no velocity attribute (the URDF format requires "
             "effort and velocity on every <limit>; write velocity=\"0\" for UrdfOptions::default_velocity_limit)");
       const std::vector<double> vel = attributeNumbers(limit, "velocity");
-      if (movable && !vel.empty()) check(vel[0] >= 0.0, who, ": velocity limit must be >= 0, got ", vel[0]);
+      if (!vel.empty()) check(vel[0] >= 0.0, who, ": velocity limit must be >= 0, got ", vel[0]);
       scan.has_velocity[name] = !vel.empty() && vel[0] > 0.0;
       const std::vector<double> eff = attributeNumbers(limit, "effort");
+      if (!eff.empty()) check(eff[0] >= 0.0, who, ": effort limit must be >= 0, got ", eff[0]);
       scan.has_effort[name] = !eff.empty();
     }
     if (movable) {
       const TiXmlElement* axis = j->FirstChildElement("axis");
       if (axis && axis->Attribute("xyz")) {
         const std::vector<double> a = attributeNumbers(axis, "xyz");
-        check(a.size() == 3 && std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]) > 1e-9, who, " (", type,
+        Eigen::Vector3d unit;
+        check(a.size() == 3 && robustNormalize(Eigen::Vector3d(a[0], a[1], a[2]), unit), who, " (", type,
               "): axis has zero length (expected a non-zero 3-vector, got '", axis->Attribute("xyz"), "')");
+        scan.has_axis.insert(name);
       }
     }
   }
@@ -183,6 +362,12 @@ inline UrdfScan scanUrdf(const std::string& xml, const std::string& source) {
     if (roots.size() > 5) list += ", ...";
     throw InvalidArgument(cat(source, ": several root links (", roots.size(), "): ", list,
                               "; expected exactly one link that is no joint's child (the tree is disconnected)"));
+  }
+  if (!scan.skipped.empty()) {
+    TiXmlPrinter printer;
+    printer.SetStreamPrinting();
+    doc.Accept(&printer);
+    scan.rewritten_xml = printer.Str();
   }
   return scan;
 }
@@ -232,7 +417,8 @@ inline std::filesystem::path resolveMeshUri(const std::string& uri,
         std::string dir;
         while (std::getline(ss, dir, ':')) {
           if (dir.empty()) continue;
-          if (fs::exists(fs::path(dir) / pkg)) return fs::path(dir) / pkg / rel;
+          std::error_code ec;  // never throw (e.g. a name too long for the file system): just not found here
+          if (fs::exists(fs::path(dir) / pkg, ec)) return fs::path(dir) / pkg / rel;
           if (fs::path(dir).filename() == pkg) return fs::path(dir) / rel;
         }
       }
