@@ -1,0 +1,648 @@
+/// @file
+/// @brief Multi-step tasks as action sequences on ONE VKC: plan a list of actions (actions.hpp) on one VkcState
+/// that changes between them, join their motions into one trajectory in the robot's and the objects' own joint
+/// names, and validate the whole sequence independently.
+///
+/// Every action is planned from the user's one goal (a grasp, a placement, ONE joint value, a tool target); no
+/// intermediate base pose is given. An action is made of stages, each ONE trajectory optimization with ONE goal
+/// (Eqs. (1)-(7)) on the chain of the current VkcState:
+/// | action  | stages (goal of each)                                                                   |
+/// |---------|-----------------------------------------------------------------------------------------|
+/// | Grasp   | reach: the hand at the grasp (Cartesian, Eq. (3)); then attach()                         |
+/// | Pick    | reach (the object's support contact allowed), attach(), lift: the object `lift_height` up  |
+/// | Place   | carry: the object above its placement; lower: onto its support (that contact allowed); detach() |
+/// | Operate | reach (unless held), attach(), act: ONE joint value on the closed chain (Eq. (2)); detach() |
+/// | Use     | use: the held tool's tip at the target (contact tip-target allowed)                       |
+/// | Goto    | goto: the base in a region                                                               |
+/// The lift and the lowering are the only derived goals: a straight vertical offset of the object's own pose,
+/// so that the contact between a Free object and its support is allowed only next to the grasp (or release)
+/// instant and checked again everywhere else.
+/// @note The paper's claim (ii): multi-step tasks on a VKC without explicit intermediate goals (Sec. I, III, IV-B).
+#pragma once
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <chrono>
+#include <map>
+#include <optional>
+#include <set>
+#include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "vkc/graph/attach.hpp"
+#include "vkc/planning/actions.hpp"
+#include "vkc/planning/metrics.hpp"
+#include "vkc/planning/tasks.hpp"
+
+namespace vkc {
+
+/// @brief A scene prepared for action sequences: the robot and every object in one VkcState, the obstacles, the
+/// pairs that are always allowed, and each object's grasp and tool tip from the scene description.
+struct SequenceSetup {
+  bool ok = false;     ///< false if the start is unusable (reason says why)
+  std::string reason;  ///< why not
+  /// The scene at the start (state, robot, obstacles). Its `allowed_pairs` are the pairs allowed in EVERY stage:
+  /// the robot's disabled pairs and the contacts of resting Anchored objects (frames set in walls). Contacts of
+  /// Free objects with their supports are not among them: they are allowed only while such an object is picked.
+  TaskSetup scene;
+  std::map<std::string, GraspSpec> grasps;  ///< object name -> its grasp in the scene (objects that have one)
+  std::map<std::string, std::string> tips;  ///< tool name -> its tip link (own name), for Use
+};
+
+/// @brief Prepare a scene for action sequences, the robot's base_link at `base_start` (x, y, yaw).
+///
+/// Loads the robot and objects as setupTask() does (Free: graspable objects without joints; Anchored: the rest),
+/// then keeps only the always-allowed pairs (see SequenceSetup::scene).
+/// @param scene the scene description (e.g. arenaScene(1)).
+/// @param base_start base_link's (x, y, yaw).
+/// @return the setup (ok = false when the start is in collision).
+/// @throws vkc::InvalidArgument for a scene without tasks.
+inline SequenceSetup setupSequence(const Scene& scene, const Eigen::Vector3d& base_start) {
+  check(!scene.tasks.empty(), "setupSequence: scene '", scene.name, "' has no task to load it with");
+  SequenceSetup s;
+  s.scene = setupTask(scene, scene.tasks.front().name, base_start);
+  s.ok = s.scene.ok;
+  s.reason = s.scene.reason;
+  const VkcState& st = s.scene.state;
+  auto freeOwner = [&](const std::string& l) {
+    const VkcObject* o = st.linkOwner(l);
+    return o != nullptr && o->mount == BaseMount::Free;
+  };
+  auto gripper = [&](const std::string& l) {
+    const auto& g = s.scene.robot.gripper_links;
+    return std::find(g.begin(), g.end(), l) != g.end();
+  };
+  std::vector<std::pair<std::string, std::string>> kept;
+  for (const auto& pr : s.scene.allowed_pairs) {
+    const bool grip_object = (gripper(pr.first) && st.linkOwner(pr.second)) ||
+                             (gripper(pr.second) && st.linkOwner(pr.first));
+    if (!grip_object && !freeOwner(pr.first) && !freeOwner(pr.second)) kept.push_back(pr);
+  }
+  s.scene.allowed_pairs = kept;
+  s.scene.goals.clear();
+  for (const SceneObject& o : scene.objects) {
+    if (o.grasp) s.grasps[o.name] = *o.grasp;
+    if (!o.tip_link.empty()) s.tips[o.name] = o.tip_link;
+  }
+  return s;
+}
+
+/// @brief One planned stage of an action: ONE problem with ONE goal, its plan, and where it sits in the joined
+/// trajectory.
+struct StageResult {
+  std::string name;         ///< "reach", "lift", "carry", "lower", "act", "use" or "goto"
+  PlanningProblem problem;  ///< the problem that was planned (chain, goal, closed chains, allowed pairs)
+  PlanResult plan;          ///< the planner's result
+  VkcState start;           ///< the scene at the stage's start
+  int first_row = -1;       ///< first row of this stage in SequenceResult::trajectory (-1: not in it)
+  int last_row = -1;        ///< last row (the next stage's first row: the shared waypoint)
+};
+
+/// @brief One planned action.
+struct ActionResult {
+  Action action;                                   ///< the action
+  PlanStatus status = PlanStatus::InvalidProblem;  ///< Success only if every stage validated
+  std::string reason;                              ///< which stage failed and why
+  std::vector<StageResult> stages;                 ///< its stages, in order
+  VkcState end_state;                              ///< the scene after the action (after attach / detach)
+  PlanMetrics metrics;                             ///< Sec. IV-C metrics of its rows of the joined trajectory
+  int attempts = 0;                                ///< tries made (see planSequence())
+  double planning_time = 0.0;                      ///< seconds, every try
+};
+
+/// @brief What validateSequence() found.
+struct SequenceValidation {
+  bool valid = false;                    ///< every stage and every join holds
+  std::string reason;                    ///< the failed checks, one per line
+  std::vector<ValidationReport> stages;  ///< validatePlan() of each stage on its rows of the joined trajectory
+  std::vector<double> join_steps;        ///< per join: max |dq| over the steps into and out of the shared row
+  std::vector<double> join_accelerations;  ///< per join: max |q_{t-1} - 2 q_t + q_{t+1}| at the shared row
+  double max_join_gap = 0.0;             ///< largest |end of a stage - start of the next| (0: continuous)
+};
+
+/// @brief Result of planSequence().
+struct SequenceResult {
+  PlanStatus status = PlanStatus::InvalidProblem;  ///< Success only if every action and the sequence validated
+  std::string reason;            ///< names the failed action: "action 2 (place 'cup'): stage 'carry': ..."
+  std::vector<ActionResult> actions;  ///< the actions planned (up to and including a failed one)
+  Eigen::MatrixXd trajectory;    ///< every stage back to back (shared waypoints once), in `joint_names`
+  std::vector<std::string> joint_names;  ///< base joints, arm joints, then every object's movable joints
+  std::vector<JointRole> roles;  ///< role of each column
+  std::vector<int> joins;        ///< rows shared by two consecutive stages
+  SequenceValidation validation; ///< the independent check of the whole sequence
+  PlanMetrics metrics;           ///< Sec. IV-C metrics of the whole task
+  VkcState final_state;          ///< the scene after the last planned action
+  double planning_time = 0.0;    ///< seconds, the whole sequence
+};
+
+namespace detail {
+
+// The columns of a sequence: base, arm, then every object's movable joints (scene order).
+inline void sequenceColumns(const SequenceSetup& setup, std::vector<std::string>& names,
+                            std::vector<JointRole>& roles) {
+  names.clear();
+  roles.clear();
+  const VkcState& st = setup.scene.state;
+  for (const std::string& b : st.base_joints) names.push_back(b), roles.push_back(JointRole::Base);
+  for (const std::string& a : setup.scene.robot.arm_joints) names.push_back(a), roles.push_back(JointRole::Arm);
+  for (const VkcObject& o : st.objects)
+    for (const ObjectJointValue& j : objectJointValues(st, o.name))
+      names.push_back(j.combined_name), roles.push_back(JointRole::Object);
+}
+
+// The object links (or obstacle names) that touch `object`'s links within `threshold` at `state`, as pairs
+// (object link, other); the robot's links are not counted. Resting objects are one rigid body with the world, so
+// their pairs are disallowed first.
+inline std::vector<std::pair<std::string, std::string>> objectContacts(const TaskSetup& scene, const VkcState& state,
+                                                                       const std::string& object, double threshold) {
+  CollisionScene cs(state.model);
+  for (const auto& o : scene.obstacles) cs.addObstacle(o);
+  const VkcObject& obj = state.object(object);
+  for (const std::string& a : obj.links)
+    for (const VkcObject& other : state.objects)
+      if (other.name != object)
+        for (const std::string& b : other.links) cs.allowedCollisions().disallow(a, b);
+  Data d(state.model);
+  forwardKinematics(state.model, d, state.q);
+  cs.update(state.model, d);
+  std::vector<std::pair<std::string, std::string>> out;
+  for (const Contact& c : cs.contacts(threshold)) {
+    const bool a_in = obj.ownsLink(c.name_a), b_in = c.isSelfCollision() && obj.ownsLink(c.name_b);
+    if (a_in == b_in) continue;
+    const std::string& other = a_in ? c.name_b : c.name_a;
+    if (c.isSelfCollision() && state.linkOwner(other) == nullptr) continue;  // a robot link
+    out.push_back({a_in ? c.name_a : c.name_b, other});
+  }
+  return out;
+}
+
+// Every link of an object or the obstacle of that name (for allowed pairs).
+inline std::vector<std::string> thingLinks(const VkcState& state, const std::string& name) {
+  if (state.hasObject(name)) return state.object(name).links;
+  return {name};
+}
+
+// The TaskSetup the builders of tasks.hpp take, for one action on the current scene: the always-allowed pairs,
+// plus the gripper against the links of `object` and of every held object.
+inline TaskSetup actionView(const SequenceSetup& setup, const VkcState& state, const std::string& object,
+                            const std::optional<GraspSpec>& grasp) {
+  TaskSetup v = setup.scene;
+  v.state = state;
+  v.object = object;
+  v.goals.clear();
+  if (grasp) {
+    v.grasp_link = state.object(object).linkName(grasp->link);
+    v.T_grasp_ee = grasp->T_grasp_ee;
+  }
+  for (const VkcObject& o : state.objects)
+    if (o.name == object || o.attached)
+      for (const std::string& g : setup.scene.robot.gripper_links)
+        for (const std::string& l : o.links) v.allowed_pairs.push_back({g, l});
+  return v;
+}
+
+// The grasp an action uses: its own, else the scene's.
+inline std::optional<GraspSpec> actionGrasp(const SequenceSetup& setup, const Action& a) {
+  if (a.grasp) return a.grasp;
+  const auto it = setup.grasps.find(a.object);
+  if (it == setup.grasps.end()) return std::nullopt;
+  return it->second;
+}
+
+// The last row of a stage's full-model trajectory.
+inline Eigen::VectorXd lastModelQ(const PlanResult& p) {
+  return p.model_trajectory.row(p.model_trajectory.rows() - 1).transpose();
+}
+
+// A pose goal on `link` with per-component weights (Eq. (3)).
+inline PoseGoalSpec poseGoal(const std::string& link, const Eigen::Isometry3d& pose, const Vector6<double>& weights,
+                             double tolerance) {
+  PoseGoalSpec g;
+  g.link = link;
+  g.pose = pose;
+  g.weights = weights;
+  g.tolerance = tolerance;
+  return g;
+}
+
+// Weight of a region's axis: the goal tolerance spread over the half extent (|w e| <= tol iff |e| <= half).
+inline double regionWeight(double half_extent, double tolerance) {
+  return half_extent > 0 ? tolerance / half_extent : 1.0;
+}
+
+// The same pose moved by dz along world z.
+inline Eigen::Isometry3d raised(Eigen::Isometry3d T, double dz) {
+  T.translation().z() += dz;
+  return T;
+}
+
+}  // namespace detail
+
+/// @brief Check a sequence's bookkeeping before anything is planned: the objects exist, what is placed or used
+/// is held, what is picked is Free and what is operated Anchored, one object in the hand at a time, grasps and tips
+/// exist, the joints exist.
+/// @param setup the scene.
+/// @param actions the sequence.
+/// @return empty if the sequence is well formed, else the first problem, naming the action and the object, e.g.
+///   "action 2 (place 'cup'): 'cup' is not held (pick it first)".
+inline std::string checkSequence(const SequenceSetup& setup, const std::vector<Action>& actions) {
+  const VkcState& st = setup.scene.state;
+  std::string held;
+  for (const VkcObject& o : st.objects)
+    if (o.attached) held = o.name;
+  for (std::size_t k = 0; k < actions.size(); ++k) {
+    const Action& a = actions[k];
+    const std::string at = detail::cat("action ", k + 1, " (", describe(a), "): ");
+    if (a.kind == ActionKind::Goto) continue;
+    if (!st.hasObject(a.object)) {
+      std::string known;
+      for (const auto& o : st.objects) known += (known.empty() ? "'" : ", '") + o.name + "'";
+      return detail::cat(at, "no object named '", a.object, "' (objects: ", known, ")");
+    }
+    const VkcObject& o = st.object(a.object);
+    const bool grasps = a.kind == ActionKind::Grasp || a.kind == ActionKind::Pick ||
+                        (a.kind == ActionKind::Operate && held != a.object);
+    if (grasps && !held.empty() && held != a.object)
+      return detail::cat(at, "the hand already holds '", held, "' (place it first)");
+    if (grasps && held == a.object) return detail::cat(at, "'", a.object, "' is already held");
+    if (grasps && !detail::actionGrasp(setup, a)) return detail::cat(at, "object '", a.object, "' has no grasp");
+    if (grasps && !o.original.hasLink(detail::actionGrasp(setup, a)->link))
+      return detail::cat(at, "grasp link '", detail::actionGrasp(setup, a)->link, "' is not a link of '", a.object, "'");
+    switch (a.kind) {
+      case ActionKind::Grasp: held = a.object; break;
+      case ActionKind::Pick:
+        if (o.mount != BaseMount::Free)
+          return detail::cat(at, "'", a.object, "' is anchored to the scene (articulated furniture): use operate()");
+        if (!(a.lift_height > 0)) return detail::cat(at, "lift height must be > 0, got ", a.lift_height);
+        held = a.object;
+        break;
+      case ActionKind::Place:
+        if (held != a.object) return detail::cat(at, "'", a.object, "' is not held (pick it first)");
+        if (o.mount != BaseMount::Free)
+          return detail::cat(at, "'", a.object, "' is anchored to the scene: it cannot be placed elsewhere");
+        if (!a.placement.support.empty() && !st.hasObject(a.placement.support) &&
+            std::none_of(setup.scene.obstacles.begin(), setup.scene.obstacles.end(),
+                         [&](const StaticObstacle& ob) { return ob.name == a.placement.support; }))
+          return detail::cat(at, "unknown support '", a.placement.support, "' (not an object or obstacle)");
+        held.clear();
+        break;
+      case ActionKind::Operate: {
+        if (o.mount != BaseMount::Anchored)
+          return detail::cat(at, "'", a.object, "' is a free object without joints to operate: use pick()");
+        const auto js = objectJointValues(st, a.object);
+        if (std::none_of(js.begin(), js.end(), [&](const ObjectJointValue& j) { return j.joint == a.joint; }))
+          return detail::cat(at, "'", a.object, "' has no movable joint named '", a.joint, "'");
+        held = a.release ? "" : a.object;
+        break;
+      }
+      case ActionKind::Use:
+        if (held != a.object) return detail::cat(at, "tool '", a.object, "' is not held (pick it first)");
+        if (setup.tips.count(a.object) == 0) return detail::cat(at, "'", a.object, "' has no tip link");
+        if (!st.hasObject(a.target)) return detail::cat(at, "no target object named '", a.target, "'");
+        break;
+      case ActionKind::Goto: break;
+    }
+  }
+  return "";
+}
+
+namespace detail {
+
+// Plan one stage, record it; false (status and reason set) when it did not validate.
+inline bool runStage(ActionResult& r, const std::string& name, PlanningProblem problem, const VkcState& start,
+                     const PlannerOptions& options) {
+  StageResult s;
+  s.name = name;
+  s.start = start;
+  s.plan = plan(problem, options);
+  s.problem = std::move(problem);
+  const bool ok = s.plan.status == PlanStatus::Success;
+  if (!ok) {
+    r.status = s.plan.status;
+    r.reason = cat("stage '", name, "': ", s.plan.reason);
+  }
+  r.stages.push_back(std::move(s));
+  return ok;
+}
+
+// The reach stage (hand to the grasp, Eq. (3)) and the attach; `extra` pairs allowed during the reach.
+inline bool reachAndAttach(ActionResult& r, const SequenceSetup& setup, VkcState& state, const Action& a,
+                           const std::vector<std::pair<std::string, std::string>>& extra,
+                           const PlannerOptions& options) {
+  TaskSetup view = actionView(setup, state, a.object, actionGrasp(setup, a));
+  view.allowed_pairs.insert(view.allowed_pairs.end(), extra.begin(), extra.end());
+  if (!runStage(r, "reach", reachProblem(view), state, options)) return false;
+  state = graspedState(view, lastModelQ(r.stages.back().plan));
+  return true;
+}
+
+// Pick: reach with the object's support contacts allowed, attach, lift the object straight up with them still
+// allowed; afterwards no contact with the support may remain (later stages check the pair again).
+inline bool pickStages(ActionResult& r, const SequenceSetup& setup, VkcState& state, const Action& a,
+                       const PlannerOptions& first, const PlannerOptions& options) {
+  const auto support = objectContacts(setup.scene, state, a.object, 1e-3);
+  if (!reachAndAttach(r, setup, state, a, support, first)) return false;
+  TaskSetup view = actionView(setup, state, a.object, std::nullopt);
+  view.allowed_pairs.insert(view.allowed_pairs.end(), support.begin(), support.end());
+  const std::string grasp_link = state.object(a.object).grasp_link;
+  PlanningProblem lift = stageProblem(view, state, grasp_link);
+  lift.pose_goals.push_back(poseGoal(grasp_link, raised(state.linkPose(grasp_link), a.lift_height),
+                                     Vector6<double>::Ones(), 1e-2));
+  if (!runStage(r, "lift", std::move(lift), state, options)) return false;
+  state = state.withConfiguration(lastModelQ(r.stages.back().plan));
+  const auto still = objectContacts(setup.scene, state, a.object, 0.0);
+  if (!still.empty()) {
+    r.status = PlanStatus::NotConverged;
+    r.reason = cat("after the lift '", still.front().first, "' still touches '", still.front().second, "'");
+    return false;
+  }
+  return true;
+}
+
+// Place: carry the object's root above the placement (every pair checked), lower it onto the support (only the
+// object-support contact allowed), detach it; it must not sink into the support by more than 1 mm.
+inline bool placeStages(ActionResult& r, const SequenceSetup& setup, VkcState& state, const Action& a,
+                        const PlannerOptions& first, const PlannerOptions& options) {
+  const Placement& p = a.placement;
+  const std::string root = state.object(a.object).root_link;
+  Vector6<double> w = Vector6<double>::Ones();
+  w[0] = regionWeight(p.half_extent.x(), p.tolerance);
+  w[1] = regionWeight(p.half_extent.y(), p.tolerance);
+  if (p.free_yaw) w[5] = 0.0;
+  TaskSetup view = actionView(setup, state, a.object, std::nullopt);
+  PlanningProblem carry = stageProblem(view, state, root);
+  carry.pose_goals.push_back(poseGoal(root, raised(p.pose, p.approach_height), w, p.tolerance));
+  if (!runStage(r, "carry", std::move(carry), state, first)) return false;
+  state = state.withConfiguration(lastModelQ(r.stages.back().plan));
+  view = actionView(setup, state, a.object, std::nullopt);
+  if (!p.support.empty())
+    for (const std::string& l : state.object(a.object).links)
+      for (const std::string& s : thingLinks(state, p.support)) view.allowed_pairs.push_back({l, s});
+  PlanningProblem lower = stageProblem(view, state, root);
+  // aim 3 mm above the rest pose, 3 mm tolerance: the object ends resting within 0..6 mm of it, never below
+  lower.pose_goals.push_back(
+      poseGoal(root, raised(state.linkPose(root), 0.003 - p.approach_height), Vector6<double>::Ones(), 3e-3));
+  if (!runStage(r, "lower", std::move(lower), state, options)) return false;
+  state = detach(state.withConfiguration(lastModelQ(r.stages.back().plan)), a.object);
+  const auto sunk = objectContacts(setup.scene, state, a.object, -1e-3);
+  if (!sunk.empty()) {
+    r.status = PlanStatus::NotConverged;
+    r.reason = cat("placed '", sunk.front().first, "' penetrates '", sunk.front().second, "' by more than 1 mm");
+    return false;
+  }
+  return true;
+}
+
+// Operate: reach and attach unless held, then ONE joint goal on the closed chain (actProblem(), Eq. (2));
+// release the handle at the end if asked (the object rests at its new joint value).
+inline bool operateStages(ActionResult& r, const SequenceSetup& setup, VkcState& state, const Action& a,
+                          const PlannerOptions& first, const PlannerOptions& options) {
+  const bool held = state.object(a.object).attached;
+  if (!held && !reachAndAttach(r, setup, state, a, {}, first)) return false;
+  TaskSetup view = actionView(setup, state, a.object, std::nullopt);
+  view.goals = {{state.object(a.object).jointName(a.joint), a.value, a.joint_tolerance}};
+  if (!runStage(r, "act", actProblem(view, state), state, held ? first : options)) return false;
+  state = state.withConfiguration(lastModelQ(r.stages.back().plan));
+  if (a.release) state = detach(state, a.object);
+  return true;
+}
+
+// Use: the held tool's tip to the target (Eq. (3)); the tip (or the link that carries it, if the tip frame has no
+// geometry) may touch the target's links.
+inline bool useStage(ActionResult& r, const SequenceSetup& setup, VkcState& state, const Action& a,
+                     const PlannerOptions& first) {
+  const VkcObject& tool = state.object(a.object);
+  const std::string tip = tool.linkName(setup.tips.at(a.object));
+  int tip_body = state.model.linkIndex(tip);
+  if (state.model.link(tip_body).collision.empty() && state.model.parentLink(tip_body) >= 0)
+    tip_body = state.model.parentLink(tip_body);
+  TaskSetup view = actionView(setup, state, a.object, std::nullopt);
+  for (const std::string& l : state.object(a.target).links)
+    view.allowed_pairs.push_back({state.model.link(tip_body).name, l});
+  PlanningProblem p = stageProblem(view, state, tip);
+  const Eigen::Isometry3d T_target = state.linkPose(state.object(a.target).root_link);
+  p.pose_goals.push_back(
+      poseGoal(tip, T_target * a.tool_goal.T_target_tip, a.tool_goal.weights, a.tool_goal.tolerance));
+  if (!runStage(r, "use", std::move(p), state, first)) return false;
+  state = state.withConfiguration(lastModelQ(r.stages.back().plan));
+  return true;
+}
+
+// Goto: the base link into the region (x, y within the half extents, yaw held or free).
+inline bool gotoStage(ActionResult& r, const SequenceSetup& setup, VkcState& state, const Action& a,
+                      const PlannerOptions& first) {
+  const BaseRegion& g = a.region;
+  const std::string base = state.base_link;
+  const Eigen::Isometry3d T = planarPose(g.center.x(), g.center.y(), state.linkPose(base).translation().z(), g.yaw);
+  Vector6<double> w = Vector6<double>::Ones();
+  w[0] = regionWeight(g.half_extent.x(), g.tolerance);
+  w[1] = regionWeight(g.half_extent.y(), g.tolerance);
+  if (g.free_yaw) w[5] = 0.0;
+  PlanningProblem p = stageProblem(actionView(setup, state, "", std::nullopt), state, base);
+  p.pose_goals.push_back(poseGoal(base, T, w, g.tolerance));
+  if (!runStage(r, "goto", std::move(p), state, first)) return false;
+  state = state.withConfiguration(lastModelQ(r.stages.back().plan));
+  return true;
+}
+
+// One try of an action from `state`; `first` are the options of its first stage (retries vary its IK seed).
+inline ActionResult planActionOnce(const SequenceSetup& setup, const VkcState& start, const Action& a,
+                                   const PlannerOptions& first, const PlannerOptions& options) {
+  ActionResult r;
+  r.action = a;
+  VkcState state = start;
+  bool ok = false;
+  try {
+    switch (a.kind) {
+      case ActionKind::Grasp: ok = reachAndAttach(r, setup, state, a, {}, first); break;
+      case ActionKind::Pick: ok = pickStages(r, setup, state, a, first, options); break;
+      case ActionKind::Place: ok = placeStages(r, setup, state, a, first, options); break;
+      case ActionKind::Operate: ok = operateStages(r, setup, state, a, first, options); break;
+      case ActionKind::Use: ok = useStage(r, setup, state, a, first); break;
+      case ActionKind::Goto: ok = gotoStage(r, setup, state, a, first); break;
+    }
+  } catch (const std::exception& e) {
+    r.status = PlanStatus::InvalidProblem;
+    r.reason = e.what();
+  }
+  if (ok) r.status = PlanStatus::Success, r.reason.clear();
+  r.end_state = state;
+  return r;
+}
+
+}  // namespace detail
+
+/// @brief Plan one action from a scene state, with retries.
+///
+/// Multiple initializations as in planTask(): when a try fails (any stage), the whole action is planned again
+/// with its first stage's goal configuration drawn from other IK seeds (seed + 7919 k, the unperturbed seed
+/// skipped), up to `attempts` tries, while less than `options.time_limit` has passed since the action started.
+/// Bad input (InvalidProblem) is not retried.
+/// @param setup the scene (obstacles, always-allowed pairs, grasps, tips).
+/// @param state the scene at the action's start.
+/// @param action the action (checked by checkSequence() beforehand).
+/// @param options planner settings of every stage.
+/// @param attempts largest number of tries (>= 1).
+/// @return the stages of the last try, the scene after the action, the status.
+inline ActionResult planAction(const SequenceSetup& setup, const VkcState& state, const Action& action,
+                               const PlannerOptions& options = {}, int attempts = 2) {
+  const auto t0 = std::chrono::steady_clock::now();
+  ActionResult r;
+  std::string earlier;
+  PlannerOptions first = options;
+  int k = 0;
+  for (; k < std::max(1, attempts); ++k) {
+    if (k > 0 && detail::secondsSince(t0) >= options.time_limit) break;  // no retry after the time limit
+    if (k > 0) {
+      first.ik.seed = options.ik.seed + 7919u * static_cast<unsigned>(k);
+      first.ik.try_unperturbed_seed = false;
+    }
+    r = detail::planActionOnce(setup, state, action, first, options);
+    if (r.status == PlanStatus::Success || r.status == PlanStatus::InvalidProblem) {
+      ++k;
+      break;
+    }
+    earlier += detail::cat("try ", k + 1, ": ", r.reason, "\n");
+  }
+  r.attempts = k;
+  r.planning_time = detail::secondsSince(t0);
+  if (r.status != PlanStatus::Success && !earlier.empty()) r.reason = earlier;
+  return r;
+}
+
+/// @brief Check a joined sequence independently of the optimizer: every stage's rows of the JOINED trajectory
+/// (mapped back onto that stage's chain by joint name) against that stage's problem with validatePlan()
+/// (collision, limits of Eqs. (4), (5), closed chains of Eq. (2), the goal of Eq. (3)), and continuity at every
+/// join (the shared row is the end of one stage and the start of the next; the steps into and out of it respect
+/// the velocity limit).
+///
+/// The acceleration at a join is reported (`join_accelerations`), not checked: each stage is its own optimization
+/// and its end velocity is free, so at a grasp or release instant the motion may change its speed abruptly.
+/// @param result a planned sequence.
+/// @param options the planner settings it was planned with (velocity and acceleration limits, tolerances).
+/// @return the report; valid only if every check holds.
+inline SequenceValidation validateSequence(const SequenceResult& result, const PlannerOptions& options = {}) {
+  SequenceValidation v;
+  std::ostringstream why;
+  ValidationOptions vopt = options.validation;
+  vopt.velocity_limit = options.velocity_limit;
+  vopt.acceleration_limit = options.acceleration_limit;
+  const Eigen::MatrixXd& X = result.trajectory;
+  std::vector<const StageResult*> stages;
+  for (const ActionResult& a : result.actions)
+    for (const StageResult& s : a.stages)
+      if (s.first_row >= 0) stages.push_back(&s);
+  for (std::size_t k = 0; k < stages.size(); ++k) {
+    const StageResult& s = *stages[k];
+    const Chain& chain = s.problem.chain;
+    Eigen::MatrixXd traj(s.last_row - s.first_row + 1, chain.nq());
+    for (int t = s.first_row; t <= s.last_row; ++t) {
+      Eigen::VectorXd q = s.start.q;
+      for (std::size_t c = 0; c < result.joint_names.size(); ++c)
+        if (s.start.model.hasJoint(result.joint_names[c]) &&
+            s.start.model.jointQIndex(s.start.model.jointIndex(result.joint_names[c])) >= 0)
+          q[s.start.model.qIndex(result.joint_names[c])] = X(t, static_cast<Eigen::Index>(c));
+      traj.row(t - s.first_row) = chain.fromModelQ(q).transpose();
+    }
+    for (const std::string& j : chain.joint_names)
+      if (std::find(result.joint_names.begin(), result.joint_names.end(), j) == result.joint_names.end())
+        why << "stage " << k + 1 << " ('" << s.name << "'): chain joint '" << j << "' is not a column\n";
+    CollisionScene scene = makeCollisionScene(s.problem);
+    v.stages.push_back(validatePlan(s.problem, traj, scene, vopt));
+    if (!v.stages.back().valid) why << "stage " << k + 1 << " ('" << s.name << "'): " << v.stages.back().reason;
+    if (k == 0) continue;
+    // the join: the previous stage's own last waypoint is this stage's start, and the steps around it are bounded
+    const StageResult& p = *stages[k - 1];
+    const int j = s.first_row;
+    const Eigen::MatrixXd prev_end = detail::gatherColumns(result.joint_names, p.plan.model_trajectory.bottomRows(1),
+                                                           p.plan.model_joint_names);
+    v.max_join_gap = std::max(v.max_join_gap, (prev_end.row(0) - X.row(j)).cwiseAbs().maxCoeff());
+    double step = 0.0, acc = 0.0;
+    if (j >= 1) step = std::max(step, (X.row(j) - X.row(j - 1)).cwiseAbs().maxCoeff());
+    if (j + 1 < X.rows()) step = std::max(step, (X.row(j + 1) - X.row(j)).cwiseAbs().maxCoeff());
+    if (j >= 1 && j + 1 < X.rows()) acc = (X.row(j - 1) - 2 * X.row(j) + X.row(j + 1)).cwiseAbs().maxCoeff();
+    v.join_steps.push_back(step);
+    v.join_accelerations.push_back(acc);
+    if (step > options.velocity_limit + vopt.motion_tolerance)
+      why << "join at row " << j << ": step " << step << " above the velocity limit " << options.velocity_limit << "\n";
+  }
+  if (v.max_join_gap > 1e-9) why << "the stages do not join: gap " << v.max_join_gap << "\n";
+  if (stages.empty()) why << "no planned stage\n";
+  v.reason = why.str();
+  v.valid = v.reason.empty();
+  return v;
+}
+
+namespace detail {
+
+// Append an action's stages to the joined trajectory (shared waypoints once) and record their rows.
+inline void appendStages(SequenceResult& res, ActionResult& a) {
+  for (StageResult& s : a.stages) {
+    if (s.plan.model_trajectory.rows() == 0) continue;
+    const Eigen::MatrixXd seg = gatherColumns(res.joint_names, s.plan.model_trajectory, s.plan.model_joint_names);
+    const bool first = res.trajectory.rows() == 0;
+    if (!first) res.joins.push_back(static_cast<int>(res.trajectory.rows()) - 1);
+    res.trajectory = joinStages(res.trajectory, seg);
+    s.last_row = static_cast<int>(res.trajectory.rows()) - 1;
+    s.first_row = s.last_row - static_cast<int>(seg.rows()) + 1;
+  }
+  int lo = -1, hi = -1;
+  for (const StageResult& s : a.stages)
+    if (s.first_row >= 0) hi = s.last_row, lo = lo < 0 ? s.first_row : lo;
+  if (lo >= 0)
+    a.metrics = computeMetrics(res.trajectory.middleRows(lo, hi - lo + 1), res.roles,
+                               a.status == PlanStatus::Success, a.planning_time);
+}
+
+}  // namespace detail
+
+/// @brief Plan a multi-step task: the actions one after the other on one VKC that changes between them.
+///
+/// Steps: checkSequence() (a malformed sequence gives InvalidProblem naming the action, nothing is planned);
+/// then every action with planAction() from the scene the previous one left (an object picked stays in the hand,
+/// an object placed or a door released stays where it is, part of the scene, for every later action); the stages
+/// are joined into one trajectory in the robot's and the objects' own joint names; validateSequence() checks the
+/// whole. A failed action ends the sequence: its status, a reason naming it ("action 2 (place 'cup'): stage
+/// 'carry': ..."), and the rows planned so far (never presented as success). Never throws.
+/// @param setup the scene (from setupSequence()).
+/// @param actions the task.
+/// @param options planner settings of every stage.
+/// @param action_attempts tries per action (see planAction()).
+/// @return per-action results, the joined trajectory, its validation and the Sec. IV-C metrics.
+inline SequenceResult planSequence(const SequenceSetup& setup, const std::vector<Action>& actions,
+                                   const PlannerOptions& options = {}, int action_attempts = 2) {
+  const auto t0 = std::chrono::steady_clock::now();
+  SequenceResult res;
+  res.final_state = setup.scene.state;
+  auto done = [&](PlanStatus s, std::string why) {
+    res.status = s;
+    res.reason = std::move(why);
+    res.planning_time = detail::secondsSince(t0);
+    res.metrics = res.trajectory.rows() > 0
+                      ? computeMetrics(res.trajectory, res.roles, s == PlanStatus::Success, res.planning_time)
+                      : PlanMetrics{};
+    return res;
+  };
+  if (!setup.ok) return done(PlanStatus::StartInCollision, setup.reason);
+  if (actions.empty()) return done(PlanStatus::InvalidProblem, "the sequence has no action");
+  const std::string bad = checkSequence(setup, actions);
+  if (!bad.empty()) return done(PlanStatus::InvalidProblem, bad);
+  detail::sequenceColumns(setup, res.joint_names, res.roles);
+  for (std::size_t k = 0; k < actions.size(); ++k) {
+    ActionResult a = planAction(setup, res.final_state, actions[k], options, action_attempts);
+    detail::appendStages(res, a);
+    const bool ok = a.status == PlanStatus::Success;
+    const PlanStatus status = a.status;
+    const std::string why = detail::cat("action ", k + 1, " (", describe(actions[k]), "): ", a.reason);
+    if (ok) res.final_state = a.end_state;
+    res.actions.push_back(std::move(a));
+    if (!ok) return done(status, why);
+  }
+  res.validation = validateSequence(res, options);
+  if (!res.validation.valid) return done(PlanStatus::NotConverged, "sequence validation: " + res.validation.reason);
+  return done(PlanStatus::Success, "");
+}
+
+}  // namespace vkc
