@@ -65,13 +65,31 @@ downstream_check() {
     "$build/downstream/vkc_downstream"
 }
 
+# check_test_count BUILD_DIR WITH_TUTORIALS: CTest must list one entry per test module that has sources
+# (tests/CMakeLists.txt's VKC_TEST_MODULES) plus, if WITH_TUTORIALS is 1, one per tutorial; fewer means a
+# configuration left tests out, and a test step that runs nothing must not pass.
+check_test_count() {
+  local build=$1 with_tutorials=$2 expected=0 m
+  for m in $(sed -n 's/^set(VKC_TEST_MODULES \(.*\))$/\1/p' "$here/tests/CMakeLists.txt"); do
+    compgen -G "$here/tests/$m/*.cpp" >/dev/null && expected=$((expected + 1))
+  done
+  if [ "$with_tutorials" = 1 ]; then
+    expected=$((expected + $(compgen -G "$here/tutorials/[0-9][0-9]_*.cpp" | wc -l)))
+  fi
+  local listed
+  listed=$(ctest --test-dir "$build" -N | sed -n 's/^Total Tests: *//p')
+  echo "    CTest lists ${listed:-0} tests; the project defines ${expected}"
+  [ "${listed:-0}" -ge "$expected" ] && [ "$expected" -gt 0 ]
+}
+
 case "$mode" in
   demo)
     build="$here/build/release"
     mkdir -p "$build"
     step "install Debian packages" install_packages
-    step "configure (Release)" configure "$build" -DCMAKE_BUILD_TYPE=Release -DVKC_BUILD_TESTS=OFF \
-      -DVKC_BUILD_BENCHMARKS=OFF -DVKC_BUILD_DOCS=OFF
+    # Only the options the demo relies on: the rest of build/release (tests, benchmarks, docs) is left as the
+    # test command set it, so demo and test share one build folder and run in any order.
+    step "configure (Release)" configure "$build" -DCMAKE_BUILD_TYPE=Release -DVKC_BUILD_TUTORIALS=ON
     demo=$(sed -n 's/^# *demo: *//p' "$here/tutorials/DEMO" | head -1)
     step "build the demo (tutorial_${demo})" cmake --build "$build" --target "tutorial_${demo}" -j "$jobs"
     out="$here/vkc_output/${demo}"
@@ -86,14 +104,18 @@ case "$mode" in
       step "configure (ASan + UBSan)" configure "$build" -DCMAKE_BUILD_TYPE=Sanitize -DCMAKE_CXX_FLAGS_SANITIZE="-O1" -DVKC_SANITIZE=ON \
         -DVKC_BUILD_TUTORIALS=OFF -DVKC_BUILD_BENCHMARKS=OFF -DVKC_BUILD_DOCS=OFF
       step "build the tests (ASan + UBSan)" cmake --build "$build" -j "$jobs"
+      step "check that CTest has every test the project defines" check_test_count "$build" 0
       step "run the tests (ASan + UBSan)" env ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
-        UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 ctest --test-dir "$build" --output-on-failure
+        UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 ctest --test-dir "$build" --output-on-failure \
+        --no-tests=error
     else
       build="$here/build/release"
       mkdir -p "$build"
-      step "configure (Release)" configure "$build" -DCMAKE_BUILD_TYPE=Release
+      step "configure (Release)" configure "$build" -DCMAKE_BUILD_TYPE=Release -DVKC_SANITIZE=OFF \
+        -DVKC_BUILD_TESTS=ON -DVKC_BUILD_TUTORIALS=ON -DVKC_BUILD_BENCHMARKS=ON -DVKC_BUILD_DOCS=ON
       step "build tests, tutorials and benchmarks" cmake --build "$build" -j "$jobs"
-      step "run the tests and tutorials (CTest)" ctest --test-dir "$build" --output-on-failure
+      step "check that CTest has every test the project defines" check_test_count "$build" 1
+      step "run the tests and tutorials (CTest)" ctest --test-dir "$build" --output-on-failure --no-tests=error
       step "build the API docs (Doxygen, zero warnings)" cmake --build "$build" --target docs
       step "downstream find_package(vkc) project" downstream_check "$build"
     fi
