@@ -8,13 +8,17 @@ target_link_libraries(vkc_catch_main PUBLIC Catch2::Catch2 vkc_dev_flags)
 
 include(${PROJECT_SOURCE_DIR}/cmake/VkcKdl.cmake)
 
-set(VKC_TEST_MODULES core model kinematics graph collision optim search models planning)
+set(VKC_TEST_MODULES core model io kinematics graph collision optim search models planning)
 foreach(module IN LISTS VKC_TEST_MODULES)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*.cpp)
   if(NOT sources)
     continue()
   endif()
   add_executable(test_${module} ${sources} $<TARGET_OBJECTS:vkc_catch_main>)
+  # One translation unit per module (a unity build): the header-only library is parsed, and its inline
+  # functions compiled, once per test executable instead of once per test file.
+  set_target_properties(test_${module} PROPERTIES UNITY_BUILD ${VKC_UNITY_TESTS} UNITY_BUILD_MODE BATCH
+                                                  UNITY_BUILD_BATCH_SIZE 0)
   target_link_libraries(test_${module} PRIVATE vkc::vkc vkc_dev_flags Catch2::Catch2)
   target_compile_definitions(test_${module} PRIVATE VKC_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
   # catch_discover_tests would run every binary at build time; one CTest entry per module is enough.
