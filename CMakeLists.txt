@@ -13,7 +13,7 @@ option(VKC_BUILD_TESTS "Build the Catch2 test suite" ${VKC_TOP_LEVEL})
 option(VKC_BUILD_TUTORIALS "Build the tutorials" ${VKC_TOP_LEVEL})
 option(VKC_BUILD_BENCHMARKS "Build the Google Benchmark programs" ${VKC_TOP_LEVEL})
 option(VKC_BUILD_DOCS "Add the 'docs' target (Doxygen, warnings are errors)" ${VKC_TOP_LEVEL})
-option(VKC_UNITY_TESTS "Compile each test executable as one translation unit (faster builds)" ON)
+option(VKC_UNITY_TESTS "Compile each test executable as one translation unit (faster clean builds; scripts/vkc.sh sets it)" OFF)
 option(VKC_SANITIZE "Build tests/tutorials with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)

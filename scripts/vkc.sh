@@ -101,7 +101,7 @@ case "$mode" in
     if [ $sanitize -eq 1 ]; then
       build="$here/build/sanitize"
       mkdir -p "$build"
-      step "configure (ASan + UBSan)" configure "$build" -DCMAKE_BUILD_TYPE=Sanitize -DCMAKE_CXX_FLAGS_SANITIZE="-O1" -DVKC_SANITIZE=ON \
+      step "configure (ASan + UBSan)" configure "$build" -DCMAKE_BUILD_TYPE=Sanitize -DCMAKE_CXX_FLAGS_SANITIZE="-O1" -DVKC_SANITIZE=ON -DVKC_UNITY_TESTS=ON \
         -DVKC_BUILD_TUTORIALS=OFF -DVKC_BUILD_BENCHMARKS=OFF -DVKC_BUILD_DOCS=OFF
       step "build the tests (ASan + UBSan)" cmake --build "$build" -j "$jobs"
       step "check that CTest has every test the project defines" check_test_count "$build" 0
@@ -112,7 +112,8 @@ case "$mode" in
       build="$here/build/release"
       mkdir -p "$build"
       step "configure (Release)" configure "$build" -DCMAKE_BUILD_TYPE=Release -DVKC_SANITIZE=OFF \
-        -DVKC_BUILD_TESTS=ON -DVKC_BUILD_TUTORIALS=ON -DVKC_BUILD_BENCHMARKS=ON -DVKC_BUILD_DOCS=ON
+        -DVKC_BUILD_TESTS=ON -DVKC_BUILD_TUTORIALS=ON -DVKC_BUILD_BENCHMARKS=ON -DVKC_BUILD_DOCS=ON \
+        -DVKC_UNITY_TESTS=ON
       step "build tests, tutorials and benchmarks" cmake --build "$build" -j "$jobs"
       step "check that CTest has every test the project defines" check_test_count "$build" 1
       step "run the tests and tutorials (CTest)" ctest --test-dir "$build" --output-on-failure --no-tests=error
