@@ -106,7 +106,7 @@ case "$mode" in
       step "build the tests (ASan + UBSan)" cmake --build "$build" -j "$jobs"
       step "check that CTest has every test the project defines" check_test_count "$build" 0
       step "run the tests (ASan + UBSan)" env ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
-        UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 ctest --test-dir "$build" --output-on-failure \
+        UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 ctest --test-dir "$build" -j "$jobs" --output-on-failure \
         --no-tests=error
     else
       build="$here/build/release"
@@ -116,7 +116,7 @@ case "$mode" in
         -DVKC_UNITY_TESTS=ON
       step "build tests, tutorials and benchmarks" cmake --build "$build" -j "$jobs"
       step "check that CTest has every test the project defines" check_test_count "$build" 1
-      step "run the tests and tutorials (CTest)" ctest --test-dir "$build" --output-on-failure --no-tests=error
+      step "run the tests and tutorials (CTest)" ctest --test-dir "$build" -j "$jobs" --output-on-failure --no-tests=error
       step "build the API docs (Doxygen, zero warnings)" cmake --build "$build" --target docs
       step "downstream find_package(vkc) project" downstream_check "$build"
     fi
