@@ -306,9 +306,19 @@ TEST_CASE("URDF: meshes are found, loaded, shared, or refused with the link and 
                           Contains("missing.stl' does not exist"));
   vkc::UrdfOptions skip;
   skip.skip_unsupported_meshes = true;
-  const vkc::Model skipped = vkc::loadUrdf(broken_urdf.string(), skip);  // prints two warnings
+  vkc::UrdfLoadReport report;
+  const vkc::Model skipped = vkc::loadUrdf(broken_urdf.string(), skip, report);  // two warnings, nothing printed
   REQUIRE(skipped.link(0).collision.size() == 1);
   REQUIRE(skipped.link(0).collision[0].shape.type == vkc::ShapeType::Box);
+  REQUIRE(report.warnings.size() == 2);
+  REQUIRE(report.warnings[0].link == "arm/l1");
+  REQUIRE(report.warnings[0].element == "collision #0");
+  REQUIRE_THAT(report.warnings[0].message, Contains("skipped URDF '") &&
+                                               Contains("link 'arm/l1' collision #0: mesh 'meshes/missing.stl': file '") &&
+                                               Contains("missing.stl' does not exist"));
+  REQUIRE(report.warnings[1].element == "collision #1");
+  REQUIRE_THAT(report.warnings[1].message, Contains("mesh 'meshes/cube.dae': format '.dae' is not supported"));
+  REQUIRE(vkc::loadUrdf(broken_urdf.string(), skip).link(0).collision.size() == 1);  // the report is optional
   const std::string dae = "<link name=\"l\"><visual><geometry><mesh filename=\"meshes/cube.dae\"/></geometry>"
                           "</visual></link>";
   vkc::UrdfOptions base;

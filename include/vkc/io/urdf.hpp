@@ -65,7 +65,10 @@ struct UrdfWarning {
 /// @brief What a URDF load skipped (see UrdfOptions::skip_unsupported_meshes and
 /// UrdfOptions::skip_malformed_geometry) and what urdfdom warned about; vkc itself never prints.
 struct UrdfLoadReport {
-  std::vector<UrdfWarning> warnings;  ///< one entry per skipped element or urdfdom message, in document order
+  /// One entry per skipped element or urdfdom message: first the elements the pre-scan skipped (malformed
+  /// `<collision>`/`<visual>`), then urdfdom's messages, then what the conversion skipped (meshes that cannot be
+  /// loaded, invalid sizes), each group in document order.
+  std::vector<UrdfWarning> warnings;
 };
 
 namespace detail {
