@@ -91,6 +91,10 @@ struct Action {
   double joint_tolerance = 0.05;       ///< Operate: goal tolerance of Eq. (3) (the authors' 0.05)
   bool release = true;                 ///< Operate: let go of the handle at the end (the object rests again)
   double lift_height = 0.1;            ///< Pick: how far the object is lifted straight up off its support (m)
+  /// Place, and Operate with `release`: after letting go, the hand backs off this far along its approach axis
+  /// (-z of the end effector) with only the gripper–object contact allowed (m; 0: no retreat, the next action
+  /// then starts with the fingers at the object).
+  double retreat_distance = 0.1;
   std::string target;                  ///< Use: the target object
   ToolGoal tool_goal;                  ///< Use: where the tip goes relative to the target
   BaseRegion region;                   ///< Goto: where the base goes

@@ -10,13 +10,14 @@
 /// |---------|-----------------------------------------------------------------------------------------|
 /// | Grasp   | reach: the hand at the grasp (Cartesian, Eq. (3)); then attach()                         |
 /// | Pick    | reach (the object's support contact allowed), attach(), lift: the object `lift_height` up  |
-/// | Place   | carry: the object above its placement; lower: onto its support (that contact allowed); detach() |
-/// | Operate | reach (unless held), attach(), act: ONE joint value on the closed chain (Eq. (2)); detach() |
+/// | Place   | carry: the object above its placement; lower: onto its support (that contact allowed); detach(); retreat |
+/// | Operate | reach (unless held), attach(), act: ONE joint value on the closed chain (Eq. (2)); detach(); retreat |
 /// | Use     | use: the held tool's tip at the target (contact tip-target allowed)                       |
 /// | Goto    | goto: the base in a region                                                               |
-/// The lift and the lowering are the only derived goals: a straight vertical offset of the object's own pose,
-/// so that the contact between a Free object and its support is allowed only next to the grasp (or release)
-/// instant and checked again everywhere else.
+/// The lift, the lowering and the retreat (the hand backing off along its approach axis after a release) are the
+/// only derived goals: short straight offsets of the object's or the hand's own pose, so that the contact between
+/// a Free object and its support, and between the fingers and a released object, is allowed only next to the
+/// grasp or release instant and checked again everywhere else.
 /// @note The paper's claim (ii): multi-step tasks on a VKC without explicit intermediate goals (Sec. I, III, IV-B).
 #pragma once
 
@@ -92,7 +93,7 @@ inline SequenceSetup setupSequence(const Scene& scene, const Eigen::Vector3d& ba
 /// @brief One planned stage of an action: ONE problem with ONE goal, its plan, and where it sits in the joined
 /// trajectory.
 struct StageResult {
-  std::string name;         ///< "reach", "lift", "carry", "lower", "act", "use" or "goto"
+  std::string name;         ///< "reach", "lift", "carry", "lower", "act", "retreat", "use" or "goto"
   PlanningProblem problem;  ///< the problem that was planned (chain, goal, closed chains, allowed pairs)
   PlanResult plan;          ///< the planner's result
   VkcState start;           ///< the scene at the stage's start
@@ -262,6 +263,8 @@ inline std::string checkSequence(const SequenceSetup& setup, const std::vector<A
       return detail::cat(at, "no object named '", a.object, "' (objects: ", known, ")");
     }
     const VkcObject& o = st.object(a.object);
+    if (a.kind == ActionKind::Pick && o.mount != BaseMount::Free)
+      return detail::cat(at, "'", a.object, "' is anchored to the scene (articulated furniture): use operate()");
     const bool grasps = a.kind == ActionKind::Grasp || a.kind == ActionKind::Pick ||
                         (a.kind == ActionKind::Operate && held != a.object);
     if (grasps && !held.empty() && held != a.object)
@@ -273,8 +276,6 @@ inline std::string checkSequence(const SequenceSetup& setup, const std::vector<A
     switch (a.kind) {
       case ActionKind::Grasp: held = a.object; break;
       case ActionKind::Pick:
-        if (o.mount != BaseMount::Free)
-          return detail::cat(at, "'", a.object, "' is anchored to the scene (articulated furniture): use operate()");
         if (!(a.lift_height > 0)) return detail::cat(at, "lift height must be > 0, got ", a.lift_height);
         held = a.object;
         break;
@@ -338,6 +339,21 @@ inline bool reachAndAttach(ActionResult& r, const SequenceSetup& setup, VkcState
   return true;
 }
 
+// Retreat after a release: the hand backs off `distance` along its approach axis (-z of ee_link), the gripper
+// allowed to touch only the released object; later stages check that pair again.
+inline bool retreatStage(ActionResult& r, const SequenceSetup& setup, VkcState& state, const std::string& object,
+                         double distance, const PlannerOptions& options) {
+  if (distance <= 0) return true;
+  const std::string ee = setup.scene.robot.ee_link;
+  TaskSetup view = actionView(setup, state, object, std::nullopt);  // the gripper against `object` is allowed
+  PlanningProblem p = stageProblem(view, state, ee);
+  p.pose_goals.push_back(poseGoal(ee, state.linkPose(ee) * Eigen::Translation3d(0.0, 0.0, -distance),
+                                  Vector6<double>::Ones(), 1e-2));
+  if (!runStage(r, "retreat", std::move(p), state, options)) return false;
+  state = state.withConfiguration(lastModelQ(r.stages.back().plan));
+  return true;
+}
+
 // Pick: reach with the object's support contacts allowed, attach, lift the object straight up with them still
 // allowed; afterwards no contact with the support may remain (later stages check the pair again).
 inline bool pickStages(ActionResult& r, const SequenceSetup& setup, VkcState& state, const Action& a,
@@ -392,7 +408,7 @@ inline bool placeStages(ActionResult& r, const SequenceSetup& setup, VkcState& s
     r.reason = cat("placed '", sunk.front().first, "' penetrates '", sunk.front().second, "' by more than 1 mm");
     return false;
   }
-  return true;
+  return retreatStage(r, setup, state, a.object, a.retreat_distance, options);
 }
 
 // Operate: reach and attach unless held, then ONE joint goal on the closed chain (actProblem(), Eq. (2));
@@ -405,8 +421,9 @@ inline bool operateStages(ActionResult& r, const SequenceSetup& setup, VkcState&
   view.goals = {{state.object(a.object).jointName(a.joint), a.value, a.joint_tolerance}};
   if (!runStage(r, "act", actProblem(view, state), state, held ? first : options)) return false;
   state = state.withConfiguration(lastModelQ(r.stages.back().plan));
-  if (a.release) state = detach(state, a.object);
-  return true;
+  if (!a.release) return true;
+  state = detach(state, a.object);
+  return retreatStage(r, setup, state, a.object, a.retreat_distance, options);
 }
 
 // Use: the held tool's tip to the target (Eq. (3)); the tip (or the link that carries it, if the tip frame has no
@@ -508,7 +525,7 @@ inline ActionResult planAction(const SequenceSetup& setup, const VkcState& state
   }
   r.attempts = k;
   r.planning_time = detail::secondsSince(t0);
-  if (r.status != PlanStatus::Success && !earlier.empty()) r.reason = earlier;
+  if (r.status != PlanStatus::Success && k > 1) r.reason = earlier;  // every try's reason
   return r;
 }
 
