@@ -48,8 +48,10 @@ enum class QpStatus {
   PrimalInfeasible,  ///< a primal infeasibility certificate was found (returned in QpResult::y).
   DualInfeasible,    ///< a dual infeasibility certificate (unbounded direction) was found (in QpResult::x).
   MaxIterations,     ///< iteration limit reached without convergence.
-  NonConvex,         ///< the KKT matrix has the wrong inertia: P is not positive semidefinite.
-  InvalidInput       ///< the data or the settings are malformed; QpResult::reason names the item.
+  NonConvex,         ///< P is not positive semidefinite (QpResult::reason names the failing diagonal entry or
+                     ///< pivot), or the KKT matrix has the wrong inertia.
+  InvalidInput,      ///< the data or the settings are malformed; QpResult::reason names the item.
+  TimeLimit          ///< QpSettings::time_limit reached before convergence (QpResult::x holds the last iterate).
 };
 
 /// @brief Human-readable name of a QP status.
@@ -64,6 +66,7 @@ inline const char* toString(QpStatus status) {
     case QpStatus::MaxIterations: return "MaxIterations";
     case QpStatus::NonConvex: return "NonConvex";
     case QpStatus::InvalidInput: return "InvalidInput";
+    case QpStatus::TimeLimit: return "TimeLimit";
   }
   return "Unknown";
 }
@@ -117,7 +120,60 @@ struct QpSettings {
   /// Interior point: besides the residual tests, exit only when the complementarity gap \f$\sum_i s_i\lambda_i\f$
   /// (unscaled) is below ipm_gap_tolerance \f$(1 + |f|)\f$, f the objective value (> 0).
   double ipm_gap_tolerance = 1e-6;
+  /// Wall-time limit of one solve() call in seconds (> 0; +infinity: none). ADMM reads the clock every
+  /// kQpTimeCheckInterval iterations, the interior point once per iteration; setup and updates are not counted.
+  double time_limit = std::numeric_limits<double>::infinity();
 };
+
+/// @brief ADMM iterations between two clock readings when QpSettings::time_limit is finite.
+inline constexpr int kQpTimeCheckInterval = 8;
+
+/// @brief Check every field of a QpSettings.
+///
+/// Rules: rho, sigma, polish_delta, ipm_gap_tolerance finite and > 0; alpha in (0, 2); eps_abs, eps_rel finite and
+/// >= 0, not both 0; eps_prim_inf, eps_dual_inf finite and > 0; max_iter, check_termination, adaptive_rho_interval,
+/// polish_passes, ipm_max_iter >= 1; scaling_iterations, polish_refine_iter >= 0; adaptive_rho_tolerance,
+/// rho_eq_factor, inaccurate_factor finite and >= 1; 0 < rho_min <= rho_max (rho_max may be +infinity); method one
+/// of the QpMethod values; time_limit > 0 (+infinity allowed). QpSolver::setup() applies the same test.
+/// @param settings the settings to check.
+/// @param prefix prepended to the field name in the message (e.g. "options.sco.qp.").
+/// @return an empty string when every field is valid, otherwise `<prefix><field>: expected ..., got <value>` for
+///   the first invalid field.
+inline std::string validateQpSettings(const QpSettings& settings, const std::string& prefix = "settings.") {
+  const QpSettings& s = settings;
+  auto bad = [&](const char* name, double v, const char* expected) {
+    return detail::cat(prefix, name, ": expected ", expected, ", got ", v);
+  };
+  auto posFinite = [](double v) { return v > 0 && std::isfinite(v); };
+  auto nonNegFinite = [](double v) { return v >= 0 && std::isfinite(v); };
+  auto atLeastOne = [](double v) { return v >= 1 && std::isfinite(v); };
+  if (!posFinite(s.rho)) return bad("rho", s.rho, "a finite value > 0");
+  if (!posFinite(s.sigma)) return bad("sigma", s.sigma, "a finite value > 0");
+  if (!(s.alpha > 0 && s.alpha < 2)) return bad("alpha", s.alpha, "a value in (0, 2)");
+  if (!nonNegFinite(s.eps_abs)) return bad("eps_abs", s.eps_abs, "a finite value >= 0");
+  if (!nonNegFinite(s.eps_rel)) return bad("eps_rel", s.eps_rel, "a finite value >= 0");
+  if (s.eps_abs == 0 && s.eps_rel == 0) return bad("eps_abs", s.eps_abs, "eps_abs or eps_rel > 0");
+  if (!posFinite(s.eps_prim_inf)) return bad("eps_prim_inf", s.eps_prim_inf, "a finite value > 0");
+  if (!posFinite(s.eps_dual_inf)) return bad("eps_dual_inf", s.eps_dual_inf, "a finite value > 0");
+  if (s.max_iter < 1) return bad("max_iter", s.max_iter, ">= 1");
+  if (s.check_termination < 1) return bad("check_termination", s.check_termination, ">= 1");
+  if (s.adaptive_rho_interval < 1) return bad("adaptive_rho_interval", s.adaptive_rho_interval, ">= 1");
+  if (!atLeastOne(s.adaptive_rho_tolerance))
+    return bad("adaptive_rho_tolerance", s.adaptive_rho_tolerance, "a finite value >= 1");
+  if (!(s.rho_min > 0 && s.rho_min <= s.rho_max)) return bad("rho_min", s.rho_min, "0 < rho_min <= rho_max");
+  if (!atLeastOne(s.rho_eq_factor)) return bad("rho_eq_factor", s.rho_eq_factor, "a finite value >= 1");
+  if (s.scaling_iterations < 0) return bad("scaling_iterations", s.scaling_iterations, ">= 0");
+  if (!posFinite(s.polish_delta)) return bad("polish_delta", s.polish_delta, "a finite value > 0");
+  if (s.polish_refine_iter < 0) return bad("polish_refine_iter", s.polish_refine_iter, ">= 0");
+  if (s.polish_passes < 1) return bad("polish_passes", s.polish_passes, ">= 1");
+  if (!atLeastOne(s.inaccurate_factor)) return bad("inaccurate_factor", s.inaccurate_factor, "a finite value >= 1");
+  if (s.method != QpMethod::Admm && s.method != QpMethod::InteriorPoint)
+    return bad("method", static_cast<int>(s.method), "QpMethod::Admm (0) or QpMethod::InteriorPoint (1)");
+  if (s.ipm_max_iter < 1) return bad("ipm_max_iter", s.ipm_max_iter, ">= 1");
+  if (!posFinite(s.ipm_gap_tolerance)) return bad("ipm_gap_tolerance", s.ipm_gap_tolerance, "a finite value > 0");
+  if (!(s.time_limit > 0)) return bad("time_limit", s.time_limit, "a value > 0 in seconds (+infinity: no limit)");
+  return {};
+}
 
 /// @brief Result of a QP solve (all quantities in the original, unscaled units).
 struct QpResult {
@@ -146,6 +202,8 @@ class QpSolver {
   /// @param problem the QP data.
   /// @param settings solver settings.
   /// @return true on success; false when the input is invalid (see lastError(); solve() then returns InvalidInput).
+  ///   P is tested for positive semidefiniteness here (one sparse LDL' of P, skipped when P is diagonally dominant or
+  ///   unchanged since the last test); an indefinite P makes solve() return QpStatus::NonConvex naming the pivot.
   bool setup(const QpProblem& problem, const QpSettings& settings = QpSettings()) {
     settings_ = settings;
     have_iterate_ = false;
@@ -158,6 +216,7 @@ class QpSolver {
     m_ = problem.A.rows();
     P_in_ = problem.P.triangularView<Eigen::Upper>();
     P_in_.makeCompressed();
+    psd_error_ = psd_.check(P_in_);
     A_in_ = problem.A;
     A_in_.makeCompressed();
     q_in_ = problem.q;
@@ -222,6 +281,7 @@ class QpSolver {
     if (!bad.empty()) return fail(bad);
     P_in_ = P.triangularView<Eigen::Upper>();
     P_in_.makeCompressed();
+    psd_error_ = psd_.check(P_in_);
     A_in_ = A;
     A_in_.makeCompressed();
     rescale();
@@ -251,6 +311,11 @@ class QpSolver {
       return res;
     }
     factorizations_in_solve_ = 0;
+    if (!psd_error_.empty()) {
+      res.status = QpStatus::NonConvex;
+      res.reason = psd_error_;
+      return res;
+    }
     if (!factor_ok_) {
       res.status = QpStatus::NonConvex;
       res.reason = factor_error_;
@@ -263,7 +328,7 @@ class QpSolver {
     }
     warm_pending_ = false;
     have_iterate_ = true;
-    if (settings_.method == QpMethod::InteriorPoint && m_ > 0 && solveIpm(res)) {
+    if (settings_.method == QpMethod::InteriorPoint && m_ > 0 && solveIpm(res, t0)) {
       res.solve_time = secondsSince(t0);
       return res;
     }
@@ -279,6 +344,7 @@ class QpSolver {
     Eigen::VectorXd rhs(n_ + m_), sol(n_ + m_), x_prev(n_), z_prev(m_), y_prev(m_), zt(m_), ztr(m_);
     Residuals r;
     QpStatus status = QpStatus::MaxIterations;
+    const bool timed = std::isfinite(settings_.time_limit);
     int iter = 0;
     for (iter = 1; iter <= settings_.max_iter; ++iter) {
       const bool check = (iter % settings_.check_termination == 0) || iter == settings_.max_iter;
@@ -295,6 +361,11 @@ class QpSolver {
       z_ = (ztr + rho_inv_.cwiseProduct(y_)).cwiseMax(l_).cwiseMin(u_);
       y_ += rho_vec_.cwiseProduct(ztr - z_);
 
+      if (timed && iter % kQpTimeCheckInterval == 0 && secondsSince(t0) > settings_.time_limit) {
+        status = QpStatus::TimeLimit;
+        r = residuals(x_, z_, y_);
+        break;
+      }
       if (!check) continue;
       r = residuals(x_, z_, y_);
       if (r.prim <= r.eps_prim && r.dual <= r.eps_dual) {
@@ -349,6 +420,10 @@ class QpSolver {
         res.solve_time = secondsSince(t0);
         res.factorizations = factorizations_in_solve_;
         return res;
+      case QpStatus::TimeLimit:
+        res.reason = detail::cat("time limit ", settings_.time_limit, " s reached after ", res.iterations,
+                                 " ADMM iterations (primal residual ", r.prim, ", dual residual ", r.dual, ")");
+        break;
       default:
         if (r.prim <= settings_.inaccurate_factor * r.eps_prim && r.dual <= settings_.inaccurate_factor * r.eps_dual) {
           res.status = QpStatus::SolvedInaccurate;
@@ -393,6 +468,15 @@ class QpSolver {
     res.factorizations = factorizations_in_solve_;
     res.solve_time = secondsSince(t0);
     return res;
+  }
+
+  /// @brief Change QpSettings::time_limit for the next solves (nothing else is redone).
+  /// @param seconds the wall-time limit of one solve() call, > 0 (+infinity: none).
+  /// @return true on success; false (limit unchanged) when seconds is not > 0 or is NaN.
+  bool setTimeLimit(double seconds) {
+    if (!(seconds > 0)) return false;
+    settings_.time_limit = seconds;
+    return true;
   }
 
   /// @brief The reason of the last failed setup/update, or an empty string.
@@ -443,33 +527,8 @@ class QpSolver {
   }
 
   bool validateSettings() {
-    const QpSettings& s = settings_;
-    auto bad = [&](const char* name, double v, const char* expected) {
-      return fail(detail::cat("settings.", name, ": expected ", expected, ", got ", v));
-    };
-    if (!(s.rho > 0) || !std::isfinite(s.rho)) return bad("rho", s.rho, "a finite value > 0");
-    if (!(s.sigma > 0) || !std::isfinite(s.sigma)) return bad("sigma", s.sigma, "a finite value > 0");
-    if (!(s.alpha > 0 && s.alpha < 2)) return bad("alpha", s.alpha, "a value in (0, 2)");
-    if (!(s.eps_abs >= 0)) return bad("eps_abs", s.eps_abs, ">= 0");
-    if (!(s.eps_rel >= 0)) return bad("eps_rel", s.eps_rel, ">= 0");
-    if (s.eps_abs == 0 && s.eps_rel == 0) return bad("eps_abs", s.eps_abs, "eps_abs or eps_rel > 0");
-    if (!(s.eps_prim_inf > 0)) return bad("eps_prim_inf", s.eps_prim_inf, "> 0");
-    if (!(s.eps_dual_inf > 0)) return bad("eps_dual_inf", s.eps_dual_inf, "> 0");
-    if (s.max_iter < 1) return bad("max_iter", s.max_iter, ">= 1");
-    if (s.check_termination < 1) return bad("check_termination", s.check_termination, ">= 1");
-    if (s.adaptive_rho_interval < 1) return bad("adaptive_rho_interval", s.adaptive_rho_interval, ">= 1");
-    if (!(s.adaptive_rho_tolerance >= 1)) return bad("adaptive_rho_tolerance", s.adaptive_rho_tolerance, ">= 1");
-    if (!(s.rho_min > 0 && s.rho_min <= s.rho_max)) return bad("rho_min", s.rho_min, "0 < rho_min <= rho_max");
-    if (!(s.rho_eq_factor >= 1)) return bad("rho_eq_factor", s.rho_eq_factor, ">= 1");
-    if (s.scaling_iterations < 0) return bad("scaling_iterations", s.scaling_iterations, ">= 0");
-    if (!(s.polish_delta > 0)) return bad("polish_delta", s.polish_delta, "> 0");
-    if (s.polish_refine_iter < 0) return bad("polish_refine_iter", s.polish_refine_iter, ">= 0");
-    if (s.polish_passes < 1) return bad("polish_passes", s.polish_passes, ">= 1");
-    if (!(s.inaccurate_factor >= 1)) return bad("inaccurate_factor", s.inaccurate_factor, ">= 1");
-    if (s.ipm_max_iter < 1) return bad("ipm_max_iter", s.ipm_max_iter, ">= 1");
-    if (!(s.ipm_gap_tolerance > 0) || !std::isfinite(s.ipm_gap_tolerance))
-      return bad("ipm_gap_tolerance", s.ipm_gap_tolerance, "a finite value > 0");
-    return true;
+    const std::string bad = validateQpSettings(settings_);
+    return bad.empty() ? true : fail(bad);
   }
 
   // rebuild() keeping the current iterate (in unscaled units) for warm starting.
@@ -792,7 +851,7 @@ class QpSolver {
   // [[P + sigma I, A'], [A, -W^-1]] with W_i = lam_u/s_u + lam_l/s_l, reduced by ipmPrepare() (single-variable
   // inequality rows folded into the x block) and factorized by its own LDL' (detail::QpLdl), so ADMM's matrix and
   // factorization stay untouched for the fallback. Returns false (iterates untouched) when it does not converge.
-  bool solveIpm(QpResult& res) {
+  bool solveIpm(QpResult& res, std::chrono::steady_clock::time_point t0) {
     const Eigen::Index n = n_, m = m_;
     constexpr double kEqReg = 1e-8, kWMin = 1e-13, kWMax = 1e13, kFrac = 0.995;
     constexpr int kRefine = 1;
@@ -882,6 +941,7 @@ class QpSolver {
       return std::min({1.0, maxStep(sl, dsl), maxStep(su, dsu), maxStep(ll, dll), maxStep(lu, dlu)});
     };
     bool converged = false;
+    const bool timed = std::isfinite(settings_.time_limit);
     Residuals r, best_r;
     double best_score = std::numeric_limits<double>::infinity();
     int best_it = 0;
@@ -911,6 +971,10 @@ class QpSolver {
       if (score <= 1.0) {
         converged = true;
         break;
+      }
+      if (timed && secondsSince(t0) > settings_.time_limit) {
+        ipmTimeLimit(res, x, y, r, it - 1);
+        return true;
       }
       // Keep the best iterate: near the solution the Newton systems get ill-conditioned and a step can undo progress.
       if (score < best_score) {
@@ -986,6 +1050,23 @@ class QpSolver {
     res.objective = cinv * (0.5 * x_.dot(Pu_.selfadjointView<Eigen::Upper>() * x_) + q_.dot(x_));
     res.factorizations = factorizations_in_solve_;
     return true;
+  }
+
+  // Interior point stopped by the time limit: report its current iterate (scaled x, y) without touching the
+  // solver's iterates (an interior iterate is a poor warm start for ADMM).
+  void ipmTimeLimit(QpResult& res, const Eigen::VectorXd& x, const Eigen::VectorXd& y, const Residuals& r,
+                    int iterations) {
+    res.status = QpStatus::TimeLimit;
+    res.reason = detail::cat("time limit ", settings_.time_limit, " s reached after ", iterations,
+                             " interior-point iterations (primal residual ", r.prim, ", dual residual ", r.dual, ")");
+    res.iterations = iterations;
+    res.primal_residual = r.prim;
+    res.dual_residual = r.dual;
+    res.rho = rho_;
+    res.x = D_.cwiseProduct(x);
+    res.y = E_.cwiseProduct(y) / c_;
+    res.objective = (0.5 * x.dot(Pu_.selfadjointView<Eigen::Upper>() * x) + q_.dot(x)) / c_;
+    res.factorizations = factorizations_in_solve_;
   }
 
   // Solve the equality-constrained QP on the guessed active set (scaled space), then refine the guess a few
@@ -1090,6 +1171,8 @@ class QpSolver {
   std::vector<int> ipm_p_slot_, ipm_a_slot_;    // slot of each P storage entry (-1: diagonal), each A entry (-1: folded)
   Eigen::VectorXd ipm_hdiag_, ipm_fold_a_, ipm_rp_;
   std::string factor_error_;
+  detail::QpPsdCheck psd_;   // P >= 0 test, cached per matrix
+  std::string psd_error_;    // its verdict for the loaded P ("" = PSD)
   int symbolic_count_ = 0, numeric_count_ = 0, factorizations_in_solve_ = 0;
   Eigen::VectorXd x_, z_, y_, cert_;
   bool have_iterate_ = false, warm_pending_ = false;

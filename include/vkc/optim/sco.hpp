@@ -344,7 +344,9 @@ struct ScoSettings {
   /// \f$\Delta\f$: when the QP step lies well inside the box, shrinking \f$\Delta\f$ alone returns the same rejected
   /// step several times (measured on the door task: up to 10 identical re-solves). Not in TrajOpt.
   bool shrink_from_step = true;
-  double max_time = std::numeric_limits<double>::infinity();  ///< wall-time limit in seconds.
+  /// Wall-time limit of solveSco() in seconds. Each QP solve gets the time left as its QpSettings::time_limit (or
+  /// qp.time_limit when smaller), so a single QP cannot overrun it.
+  double max_time = std::numeric_limits<double>::infinity();
   QpSettings qp = defaultQp();            ///< settings of the inner QP solves (see defaultQp()).
   std::function<void(const ScoIterationRecord&)> callback;  ///< optional, called after every QP solve.
   bool record_iterates = false;  ///< store every trial point in ScoIterationRecord::x (for plots and debugging).
@@ -618,8 +620,9 @@ class ScoEngine {
   // Solve the QP with trust box delta; x_new receives x0 + the step clamped into the box. With `soc` (the
   // constraint values at a rejected trial point x0 + d), the rows of every constraint term whose row count matches
   // are shifted to values(x0 + d) - J d: the second-order correction, same matrices, only new bounds.
-  QpResult solveBox(double delta, Eigen::VectorXd& x_new, const std::vector<Eigen::VectorXd>* soc = nullptr,
-                    const Eigen::VectorXd* d_trial = nullptr) {
+  // time_left (s) caps the QP's own time limit, so one QP cannot overrun ScoSettings::max_time.
+  QpResult solveBox(double delta, double time_left, Eigen::VectorXd& x_new,
+                    const std::vector<Eigen::VectorXd>* soc = nullptr, const Eigen::VectorXd* d_trial = nullptr) {
     l_ = l_base_;
     u_ = u_base_;
     if (soc) {
@@ -639,6 +642,7 @@ class ScoEngine {
       r.status = QpStatus::InvalidInput;
       r.reason = qp_.lastError();
     } else {
+      qp_.setTimeLimit(std::max(std::min(s_.qp.time_limit, time_left), 1e-9));
       r = qp_.solve();
     }
     res_.qp_time += scoSeconds(tq);
@@ -733,35 +737,51 @@ class ScoEngine {
   bool qp_ready_ = false;
 };
 
-inline std::string scoValidateSettings(const ScoSettings& s) {
-  auto bad = [](const char* name, double v, const char* expected) {
-    return detail::cat("settings.", name, ": expected ", expected, ", got ", v);
+}  // namespace detail
+
+/// @brief Check every field of a ScoSettings, including its QP settings (validateQpSettings() with prefix
+///   `<prefix>qp.`).
+///
+/// Rules: improve_ratio_threshold in (0, 1); 0 < min_trust_box_size <= initial_trust_box_size <=
+/// max_trust_box_size < infinity; min_approx_improve finite and >= 0; min_approx_improve_frac a number (-infinity
+/// allowed); max_iter, max_merit_coeff_increases, max_qp_failures >= 1; trust_shrink_ratio in (0, 1);
+/// trust_expand_ratio finite and >= 1; cnt_tolerance finite and >= 0; merit_coeff_increase_ratio finite and > 1;
+/// feasible_improve_frac in [0, 1); max_time > 0 (+infinity allowed). solveSco() applies the same test.
+/// @param settings the settings to check.
+/// @param prefix prepended to the field name in the message (e.g. "options.sco.").
+/// @return an empty string when every field is valid, otherwise `<prefix><field>: expected ..., got <value>` for
+///   the first invalid field.
+inline std::string validateScoSettings(const ScoSettings& settings, const std::string& prefix = "settings.") {
+  const ScoSettings& s = settings;
+  auto bad = [&](const char* name, double v, const char* expected) {
+    return detail::cat(prefix, name, ": expected ", expected, ", got ", v);
   };
   if (!(s.improve_ratio_threshold > 0 && s.improve_ratio_threshold < 1))
     return bad("improve_ratio_threshold", s.improve_ratio_threshold, "a value in (0, 1)");
   if (!(s.min_trust_box_size > 0)) return bad("min_trust_box_size", s.min_trust_box_size, "> 0");
   if (!(s.initial_trust_box_size >= s.min_trust_box_size))
     return bad("initial_trust_box_size", s.initial_trust_box_size, ">= min_trust_box_size");
-  if (!(s.max_trust_box_size >= s.initial_trust_box_size))
-    return bad("max_trust_box_size", s.max_trust_box_size, ">= initial_trust_box_size");
+  if (!(s.max_trust_box_size >= s.initial_trust_box_size) || !std::isfinite(s.max_trust_box_size))
+    return bad("max_trust_box_size", s.max_trust_box_size, "a finite value >= initial_trust_box_size");
   if (!(s.trust_shrink_ratio > 0 && s.trust_shrink_ratio < 1))
     return bad("trust_shrink_ratio", s.trust_shrink_ratio, "a value in (0, 1)");
-  if (!(s.trust_expand_ratio >= 1)) return bad("trust_expand_ratio", s.trust_expand_ratio, ">= 1");
-  if (!(s.min_approx_improve >= 0)) return bad("min_approx_improve", s.min_approx_improve, ">= 0");
+  if (!(s.trust_expand_ratio >= 1) || !std::isfinite(s.trust_expand_ratio))
+    return bad("trust_expand_ratio", s.trust_expand_ratio, "a finite value >= 1");
+  if (!(s.min_approx_improve >= 0) || !std::isfinite(s.min_approx_improve))
+    return bad("min_approx_improve", s.min_approx_improve, "a finite value >= 0");
   if (std::isnan(s.min_approx_improve_frac)) return bad("min_approx_improve_frac", s.min_approx_improve_frac, "a number");
   if (s.max_iter < 1) return bad("max_iter", s.max_iter, ">= 1");
-  if (!(s.cnt_tolerance >= 0)) return bad("cnt_tolerance", s.cnt_tolerance, ">= 0");
+  if (!(s.cnt_tolerance >= 0) || !std::isfinite(s.cnt_tolerance))
+    return bad("cnt_tolerance", s.cnt_tolerance, "a finite value >= 0");
   if (s.max_merit_coeff_increases < 1) return bad("max_merit_coeff_increases", s.max_merit_coeff_increases, ">= 1");
-  if (!(s.merit_coeff_increase_ratio > 1))
-    return bad("merit_coeff_increase_ratio", s.merit_coeff_increase_ratio, "> 1");
+  if (!(s.merit_coeff_increase_ratio > 1) || !std::isfinite(s.merit_coeff_increase_ratio))
+    return bad("merit_coeff_increase_ratio", s.merit_coeff_increase_ratio, "a finite value > 1");
   if (s.max_qp_failures < 1) return bad("max_qp_failures", s.max_qp_failures, ">= 1");
   if (!(s.feasible_improve_frac >= 0 && s.feasible_improve_frac < 1))
     return bad("feasible_improve_frac", s.feasible_improve_frac, "a value in [0, 1)");
-  if (!(s.max_time > 0)) return bad("max_time", s.max_time, "> 0");
-  return {};
+  if (!(s.max_time > 0)) return bad("max_time", s.max_time, "a value > 0 in seconds (+infinity: no limit)");
+  return validateQpSettings(s.qp, prefix + "qp.");
 }
-
-}  // namespace detail
 
 /// @brief Minimize a ScoProblem from x0 by penalty SQP with a trust region (TrajOpt's BasicTrustRegionSQP).
 ///
@@ -785,7 +805,7 @@ inline ScoResult solveSco(const ScoProblem& problem, const Eigen::VectorXd& x0, 
   if (n == 0) return finish(ScoStatus::InvalidInput, "problem: expected setVariables() to be called, got no variables");
   if (x0.size() != n) return finish(ScoStatus::InvalidInput, detail::cat("x0: expected size ", n, ", got ", x0.size()));
   if (!x0.allFinite()) return finish(ScoStatus::InvalidInput, "x0: expected finite values, got NaN or infinity");
-  if (std::string bad = detail::scoValidateSettings(settings); !bad.empty())
+  if (std::string bad = validateScoSettings(settings); !bad.empty())
     return finish(ScoStatus::InvalidInput, bad);
 
   const auto& cnts = problem.constraints();
@@ -845,7 +865,7 @@ inline ScoResult solveSco(const ScoProblem& problem, const Eigen::VectorXd& x0, 
           return finish(ScoStatus::TimeLimit, detail::cat("time limit ", settings.max_time, " s exceeded"));
         }
         Eigen::VectorXd x_new;
-        const QpResult qr = eng.solveBox(delta, x_new);
+        const QpResult qr = eng.solveBox(delta, settings.max_time - detail::scoSeconds(t_start), x_new);
         ScoIterationRecord rec;
         rec.iteration = res.iterations;
         rec.penalty_iteration = pass;
@@ -858,6 +878,11 @@ inline ScoResult solveSco(const ScoProblem& problem, const Eigen::VectorXd& x0, 
           rec.worst_violation = cur.worst_all;
           res.history.push_back(rec);
           if (settings.callback) settings.callback(rec);
+          if (qr.status == QpStatus::TimeLimit && detail::scoSeconds(t_start) >= settings.max_time) {
+            store(cur);
+            return finish(ScoStatus::TimeLimit, detail::cat("time limit ", settings.max_time,
+                                                            " s exceeded during a QP solve (", qr.reason, ")"));
+          }
           if (++qp_failures >= settings.max_qp_failures) {
             store(cur);
             return finish(ScoStatus::QpFailure, detail::cat(qp_failures, " consecutive QP failures, last: ",
@@ -895,7 +920,8 @@ inline ScoResult solveSco(const ScoProblem& problem, const Eigen::VectorXd& x0, 
           // Second-order correction: re-solve with the constraint rows shifted by the curvature seen at x_new.
           const Eigen::VectorXd d_trial = x_new - x;
           Eigen::VectorXd x_soc;
-          const QpResult qs = eng.solveBox(delta, x_soc, &np.cnt_values, &d_trial);
+          const QpResult qs =
+              eng.solveBox(delta, settings.max_time - detail::scoSeconds(t_start), x_soc, &np.cnt_values, &d_trial);
           ScoIterationRecord rs = rec;
           rs.second_order_correction = true;
           rs.qp_status = qs.status;

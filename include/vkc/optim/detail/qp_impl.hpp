@@ -247,6 +247,91 @@ inline bool qpSamePattern(const QpSpMat& a, const QpSpMat& b) {
          std::equal(a.innerIndexPtr(), a.innerIndexPtr() + a.nonZeros(), b.innerIndexPtr());
 }
 
+/// Positive-semidefiniteness test of the cost Hessian, given by its upper triangle (compressed).
+///
+/// The KKT inertia that ADMM and the interior point check is the inertia of \f$P + \sigma I + A^\top R A\f$
+/// (R the penalty or barrier weights), which is positive definite for many indefinite P; so P is tested on its own:
+/// 1. a diagonal entry below \f$-\tau s\f$ (s = largest |P_ij|, \f$\tau\f$ = kTol) is an immediate failure;
+/// 2. a diagonally dominant P (every \f$P_{jj} \ge \sum_{i \ne j} |P_{ij}|\f$) passes without factorization;
+/// 3. otherwise \f$\tilde P = S P S + 2\tau I\f$ with the Jacobi scaling \f$S_{jj} = P_{jj}^{-1/2}\f$ (\f$s^{-1/2}\f$
+///    for diagonal entries below \f$\tau s\f$) is factorized by a sparse LDL' (AMD order; symbolic analysis once
+///    per pattern) and every pivot must be positive: P passes when its scaled smallest eigenvalue is above about
+///    \f$-2\tau\f$, so rounding errors in a PSD P are tolerated.
+/// The last verdict is cached: checking the same matrix again (same pattern and values) costs one comparison.
+class QpPsdCheck {
+ public:
+  /// Relative tolerance \f$\tau\f$ of the test.
+  static constexpr double kTol = 1e-8;
+
+  /// Test Pu (upper triangle of P); returns an empty string when P is PSD, else a reason naming the failing
+  /// diagonal entry or pivot (by variable index).
+  std::string check(const QpSpMat& Pu) {
+    if (have_key_ && qpSamePattern(Pu, key_) &&
+        std::equal(Pu.valuePtr(), Pu.valuePtr() + Pu.nonZeros(), key_.valuePtr()))
+      return verdict_;
+    key_ = Pu;
+    have_key_ = true;
+    verdict_ = compute(Pu);
+    return verdict_;
+  }
+
+ private:
+  std::string compute(const QpSpMat& Pu) {
+    const Eigen::Index n = Pu.cols();
+    Eigen::VectorXd diag = Eigen::VectorXd::Zero(n), off = Eigen::VectorXd::Zero(n);
+    double scale = 0.0;
+    for (int j = 0; j < Pu.outerSize(); ++j)
+      for (QpSpMat::InnerIterator it(Pu, j); it; ++it) {
+        const double a = std::abs(it.value());
+        scale = std::max(scale, a);
+        if (it.row() == j) {
+          diag[j] = it.value();
+        } else if (it.row() < j) {
+          off[j] += a;
+          off[it.row()] += a;
+        }
+      }
+    if (scale == 0.0) return {};
+    std::ostringstream os;
+    for (Eigen::Index j = 0; j < n; ++j)
+      if (diag[j] < -kTol * scale) {
+        os << "P(" << j << "," << j << ") = " << diag[j]
+           << ": a negative diagonal entry, P is not positive semidefinite";
+        return os.str();
+      }
+    if ((diag.array() >= off.array()).all()) return {};  // diagonally dominant (Gershgorin)
+    Eigen::VectorXd d(n);
+    for (Eigen::Index j = 0; j < n; ++j) d[j] = 1.0 / std::sqrt(diag[j] > kTol * scale ? diag[j] : scale);
+    QpSpMat S = Pu;
+    for (int j = 0; j < S.outerSize(); ++j)
+      for (QpSpMat::InnerIterator it(S, j); it; ++it) it.valueRef() *= d[it.row()] * d[j];
+    if (!analyzed_ || !qpSamePattern(S, pattern_)) {
+      ldlt_.setShift(2.0 * kTol);
+      ldlt_.analyzePattern(S);
+      pattern_ = S;
+      analyzed_ = true;
+    }
+    ldlt_.factorize(S);
+    const Eigen::VectorXd& D = ldlt_.vectorD();
+    const auto& pinv = ldlt_.permutationPinv().indices();
+    // On a zero pivot Eigen stops with D(k) = 0 there: the first non-positive entry is always a computed one.
+    for (Eigen::Index k = 0; k < n; ++k) {
+      if (D[k] > 0.0) continue;
+      const Eigen::Index var = pinv.size() == n ? pinv[k] : k;
+      os << "P is not positive semidefinite: pivot " << k << " (variable " << var << ", P(" << var << "," << var
+         << ") = " << diag[var] << ") of the LDL' factorization of the Jacobi-scaled P + " << 2.0 * kTol
+         << " I is " << D[k] << " (expected > 0)";
+      return os.str();
+    }
+    return {};
+  }
+
+  Eigen::SimplicialLDLT<QpSpMat, Eigen::Upper, Eigen::AMDOrdering<int>> ldlt_;
+  QpSpMat key_, pattern_;
+  bool have_key_ = false, analyzed_ = false;
+  std::string verdict_;
+};
+
 /// Sparse LDL' factorization of a symmetric quasi-definite matrix given by its upper triangle and already in its
 /// elimination order (the up-looking algorithm of Davis's LDL, as in Eigen::SimplicialLDLT). analyze() computes the
 /// elimination tree and, unlike Eigen, the row patterns of L and the slot of every entry once, so that factorize()
