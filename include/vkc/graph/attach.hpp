@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "vkc/core/detail/normalize.hpp"
 #include "vkc/core/exceptions.hpp"
 #include "vkc/graph/detail/tree_edit.hpp"
 #include "vkc/graph/reroot.hpp"
@@ -66,7 +67,9 @@ inline std::vector<JointSpec> originalJointsRenamed(const VkcObject& o) {
 /// @param joint the virtual joint (fixed, revolute or prismatic about an axis of the grasp frame) and its name.
 /// @return the new scene with the object attached; q keeps every joint value (by name), the virtual joint at 0.
 /// @throws vkc::InvalidArgument for an unknown object or ee link, a grasp link not in the object, an object that
-///   is already attached, an ee link that hangs from the object itself, or a clashing virtual joint name.
+///   is already attached, an ee link that hangs from the object itself, a clashing virtual joint name, or a
+///   movable virtual joint whose axis is zero or not finite (any other axis is normalized, however large or small
+///   its entries).
 inline VkcState attach(const VkcState& state, const std::string& ee_link, const std::string& object,
                        const std::string& grasp_link,
                        const std::optional<Eigen::Isometry3d>& T_ee_grasp = std::nullopt,
@@ -82,8 +85,10 @@ inline VkcState attach(const VkcState& state, const std::string& ee_link, const 
   const int ee = M.linkIndex(ee_link), root = M.linkIndex(o.root_link), g = M.linkIndex(grasp);
   check(!M.isAncestor(root, ee), "attach: cannot attach object '", object, "' to link '", ee_link,
         "': that link belongs to or hangs from the object itself (it would close a loop)");
-  check(joint.type == JointType::Fixed || (joint.axis.allFinite() && joint.axis.norm() > 1e-9), "attach: object '",
-        object, "': virtual joint axis has zero length (expected a non-zero 3-vector)");
+  // Normalized by its largest entry first (detail::robustNormalize): an axis such as (0, 0, 1e200) is valid.
+  Eigen::Vector3d unit_axis = Eigen::Vector3d::UnitZ();
+  check(joint.type == JointType::Fixed || detail::robustNormalize(joint.axis, unit_axis), "attach: object '", object,
+        "': virtual joint axis: expected a finite non-zero 3-vector, got [", joint.axis.transpose(), "]");
   const std::string jname = joint.name.empty() ? object + "_attach" : joint.name;
   check(!M.hasJoint(jname), "attach: object '", object, "': virtual joint name '", jname, "' is already used");
   if (T_ee_grasp) check(T_ee_grasp->matrix().allFinite(), "attach: object '", object, "': T_ee_grasp is not finite");
@@ -103,7 +108,7 @@ inline VkcState attach(const VkcState& state, const std::string& ee_link, const 
   vj.parent = ee_link;
   vj.child = grasp;
   vj.origin = T;
-  vj.axis = joint.type == JointType::Fixed ? Eigen::Vector3d::UnitZ() : joint.axis.normalized();
+  vj.axis = unit_axis;
   vj.limits = joint.limits;
   joints.push_back(vj);
 

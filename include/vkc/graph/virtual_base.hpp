@@ -34,6 +34,30 @@ struct VirtualBaseOptions {
   double z_offset = 0.0;  ///< height of the base link frame above the world frame (m)
 };
 
+namespace detail {
+
+/// The joints of a virtual base at the root of a model, or an empty list: the root link and the next two links carry
+/// no geometry and have one child each, and the three joints below the root are prismatic along x, prismatic along
+/// y and revolute (or continuous) about z, in that order (the structure addVirtualBase() builds, under any names).
+inline std::vector<std::string> virtualBaseJoints(const Model& model) {
+  const Eigen::Vector3d axes[3] = {Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ()};
+  std::vector<std::string> names;
+  int link = model.rootLink();
+  for (int k = 0; k < 3; ++k) {
+    const LinkSpec& l = model.link(link);
+    if (!l.collision.empty() || !l.visual.empty() || model.childLinks(link).size() != 1) return {};
+    link = model.childLinks(link)[0];
+    const JointSpec& j = model.joint(model.parentJoint(link));
+    const bool type_ok = k < 2 ? j.type == JointType::Prismatic
+                               : (j.type == JointType::Revolute || j.type == JointType::Continuous);
+    if (!type_ok || !(std::abs(j.axis.dot(axes[k])) > 1.0 - 1e-9)) return {};
+    names.push_back(j.name);
+  }
+  return names;
+}
+
+}  // namespace detail
+
 /// @brief The robot on a virtual planar base: world --x--> --y--> --yaw--> base_link --> rest of the robot.
 ///
 /// The world pose of `base_link` is \f$\mathrm{Trans}(x, y, z_{off})\,\mathrm{Rot}_z(\psi)\f$ for base joint
@@ -45,10 +69,15 @@ struct VirtualBaseOptions {
 /// @param base_link the link that moves on the ground plane (e.g. "base_link").
 /// @param options names, limits and height of the virtual base.
 /// @return the new model, rooted at `options.world_link`, with the robot's name.
-/// @throws vkc::InvalidArgument if `base_link` is unknown, or a virtual base name clashes with a robot
-///   link/joint name.
+/// @throws vkc::InvalidArgument if `base_link` is unknown, if the robot already has a virtual base (its root is
+///   followed by prismatic x, prismatic y and revolute z joints on geometry-free links, whatever their names: a
+///   second base would stack three more joints), or if a virtual base name clashes with a robot link/joint name.
 inline Model addVirtualBase(const Model& robot, const std::string& base_link,
                             const VirtualBaseOptions& options = VirtualBaseOptions{}) {
+  if (const std::vector<std::string> vb = detail::virtualBaseJoints(robot); !vb.empty())
+    check(false, "addVirtualBase: robot '", robot.name(), "' already has a virtual base (joints '", vb[0], "', '",
+          vb[1], "', '", vb[2], "' below its root link '", robot.link(robot.rootLink()).name,
+          "'); add the virtual base only once");
   check(robot.hasLink(base_link), "addVirtualBase: robot '", robot.name(), "' has no link named '", base_link,
         "' (the base link)");
   for (const std::string* n : {&options.world_link, &options.x_link, &options.y_link})

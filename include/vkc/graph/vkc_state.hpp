@@ -8,6 +8,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <cmath>
 #include <string>
 #include <utility>
 #include <vector>
@@ -207,12 +208,20 @@ struct VkcState {
   }
   /// @brief The same scene with one joint moved.
   /// @param joint_name joint name in the combined model.
-  /// @param value the new value.
+  /// @param value the new value: finite and within the joint's position limits (inclusive; continuous joints
+  ///   have none).
   /// @return the new state.
-  /// @throws vkc::InvalidArgument if there is no such movable joint.
+  /// @throws vkc::InvalidArgument naming the joint if there is no such movable joint, or naming the joint, the
+  ///   value and the limits if the value is not finite or lies outside the limits.
   VkcState withJointValue(const std::string& joint_name, double value) const {
+    const int i = model.qIndex(joint_name);
+    check(std::isfinite(value), "VkcState::withJointValue: joint '", joint_name, "': expected a finite value, got ",
+          value);
+    const double lo = model.lowerLimits()[i], hi = model.upperLimits()[i];
+    check(value >= lo && value <= hi, "VkcState::withJointValue: joint '", joint_name, "': value ", value,
+          " is outside its limits [", lo, ", ", hi, "]");
     VkcState s = *this;
-    s.q[model.qIndex(joint_name)] = value;
+    s.q[i] = value;
     return s;
   }
   /// @brief World pose of a link at the current q.
