@@ -142,6 +142,12 @@ TEST_CASE("bad input D3: 100,000 elements nested inside <robot> are refused befo
   for (int i = 0; i < 500; ++i) hidden += "<e note=\"a > b\"/>";
   hidden += "</link></robot>";
   REQUIRE(vkc::parseUrdf(hidden).link(0).name == "a");
+  // A quote in markup that no parser takes for an element does not hide the elements after it.
+  REQUIRE_THROWS_WITH(vkc::parseUrdf(robot("<link name=\"a\"><1 \">" + nested(200) + "\"</link>")),
+                      Contains("elements nest deeper than the limit of 100 levels"));
+  REQUIRE_THROWS_MATCHES(vkc::parseUrdf(robot("<link name=\"a\"><:e/></link>")), vkc::InvalidArgument,
+                         Catch::Matchers::Message("URDF string: element name starting with ':' at line 1 (not "
+                                                  "supported: XML parsers disagree on whether it is an element)"));
   // A processing instruction whose end the parsers could read differently is refused.
   REQUIRE_THROWS_MATCHES(vkc::parseUrdf("<?pi a > b ?>" + robot("<link name=\"a\"/>")), vkc::InvalidArgument,
                          Catch::Matchers::Message("URDF string: processing instruction at line 1 holds a '>' before "
@@ -171,8 +177,8 @@ TEST_CASE("bad input D4: a mesh name too long for the file system is a RuntimeEr
                                                Contains("File name too long"));
   // The same through loadStl and a package path: RuntimeError, never std::filesystem::filesystem_error.
   REQUIRE_THROWS_MATCHES(vkc::loadStl("/tmp/" + mesh), vkc::RuntimeError,
-                         Catch::Matchers::Message("STL '/tmp/" + mesh + "': cannot open the file for reading: file '/tmp/" +
-                                                  mesh + "' cannot be accessed (File name too long)"));
+                         Catch::Matchers::Message("STL '/tmp/" + mesh + "': cannot open the file for reading: file "
+                                                  "'/tmp/" + mesh + "' cannot be accessed (File name too long)"));
 }
 
 TEST_CASE("bad input D5/D12: huge and tiny axes are normalized, only an exactly zero axis is refused",

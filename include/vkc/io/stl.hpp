@@ -203,7 +203,8 @@ inline std::shared_ptr<MeshData> parseStl(const std::string& bytes, const std::s
 inline std::shared_ptr<MeshData> loadStl(const std::string& path,
                                          const Eigen::Vector3d& scale = Eigen::Vector3d::Ones()) {
   const std::string problem = detail::fileProblem(std::filesystem::path(path));
-  if (!problem.empty()) throw RuntimeError(detail::cat("STL '", path, "': cannot open the file for reading: ", problem));
+  if (!problem.empty())
+    throw RuntimeError(detail::cat("STL '", path, "': cannot open the file for reading: ", problem));
   std::ifstream file(path, std::ios::binary);
   if (!file) throw RuntimeError(detail::cat("STL '", path, "': cannot open the file for reading"));
   std::ostringstream content;

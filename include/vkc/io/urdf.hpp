@@ -315,7 +315,8 @@ inline Model parseUrdf(const std::string& xml, const UrdfOptions& options = {}) 
 ///   cannot be read; vkc::InvalidArgument for invalid content.
 inline Model loadUrdf(const std::string& path, const UrdfOptions& options, UrdfLoadReport& report) {
   const std::string problem = detail::fileProblem(std::filesystem::path(path));
-  if (!problem.empty()) throw RuntimeError(detail::cat("URDF '", path, "': cannot open the file for reading: ", problem));
+  if (!problem.empty())
+    throw RuntimeError(detail::cat("URDF '", path, "': cannot open the file for reading: ", problem));
   std::ifstream file(path, std::ios::binary);
   if (!file) throw RuntimeError(detail::cat("URDF '", path, "': cannot open the file for reading"));
   std::ostringstream content;

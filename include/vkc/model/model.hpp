@@ -348,8 +348,8 @@ class ModelTpl {
         if (!(std::abs(n2 - 1.0) <= 8.0 * std::numeric_limits<double>::epsilon())) {
           Eigen::Vector3d unit;
           check(detail::robustNormalize(js.axis, unit), "joint '", js.name,
-                "': axis has zero length or is not finite (expected a finite non-zero 3-vector, got [", js.axis.transpose(),
-                "])");
+                "': axis has zero length or is not finite (expected a finite non-zero 3-vector, got [",
+                js.axis.transpose(), "])");
           js.axis = unit;
         }
         check(L.velocity > 0.0, "joint '", js.name, "': velocity limit must be > 0, got ", L.velocity);

@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -61,8 +62,9 @@ inline std::size_t lineOf(const std::string& text, std::size_t pos) {
 /// Reject a document whose elements nest deeper than `max_depth`, by one linear pass over the text and before any
 /// recursive parser (TinyXML here, urdfdom's parser later) sees it: both recurse once per nesting level and
 /// overflow the stack on deep input. Comments, CDATA sections, `<!...>` declarations and quoted attribute values
-/// are skipped as the parsers skip them; a processing instruction holding a '>' before its closing "?>" is refused
-/// because the parsers disagree on where it ends. Unterminated markup ends the scan (the parser reports it).
+/// are skipped as the parsers skip them; a processing instruction holding a '>' before its closing "?>", and a tag
+/// name starting with ':' or DEL, are refused because the parsers disagree on them. Unterminated markup ends the scan
+/// (the parser reports it).
 inline void checkElementDepth(const std::string& xml, const std::string& source, int max_depth) {
   const std::size_t n = xml.size(), npos = std::string::npos;
   int depth = 0;
@@ -98,6 +100,17 @@ inline void checkElementDepth(const std::string& xml, const std::string& source,
       end = xml.find('>', lt + 2);
       if (end == npos) return;
       if (c == '/' && depth > 0) --depth;
+      i = end + 1;
+      continue;
+    }
+    const unsigned char u = static_cast<unsigned char>(c);
+    if (c == ':' || u == 0x7f)
+      throw InvalidArgument(cat(source, ": element name starting with '", c == ':' ? ":" : "\\x7f", "' at line ",
+                                lineOf(xml, lt), " (not supported: XML parsers disagree on whether it is an element)"));
+    if (!((u >= 'a' && u <= 'z') || (u >= 'A' && u <= 'Z') || c == '_' || u >= 0x80)) {
+      // No element for either parser (TinyXML: unknown markup up to the first '>'; tinyxml2: an error).
+      end = xml.find('>', lt + 1);
+      if (end == npos) return;
       i = end + 1;
       continue;
     }
@@ -247,8 +260,9 @@ inline UrdfScan scanUrdf(const std::string& xml, const std::string& source, cons
   check(robot != nullptr, source, ": expected a <robot> element, got an empty document");
   check(robot->ValueStr() == "robot", source, ": expected the root element <robot>, got <", robot->ValueStr(), ">");
   if (const TiXmlElement* second = robot->NextSiblingElement())
-    throw InvalidArgument(cat(source, ": a second top-level element <", second->ValueStr(), "> at line ", second->Row(),
-                              " after <robot> (expected exactly one <robot> element and nothing else at the top level)"));
+    throw InvalidArgument(cat(source, ": a second top-level element <", second->ValueStr(), "> at line ",
+                              second->Row(), " after <robot> (expected exactly one <robot> element and nothing else "
+                              "at the top level)"));
   UrdfScan scan;
   scan.robot_name = robot->Attribute("name") ? robot->Attribute("name") : "";
   check(!scan.robot_name.empty(), source, ": <robot> has no name attribute");
