@@ -2,6 +2,7 @@
 /// @brief Swept (continuous) collision checks between two states and a dense trajectory validator.
 #pragma once
 
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -304,6 +305,9 @@ struct TrajectoryCheck {
   int scene_queries = 0;           ///< of those, states where the whole scene was queried (validateTrajectory())
   int pair_queries = 0;            ///< single geometry pairs re-evaluated at the other states (validateTrajectory())
   std::string reason;              ///< human-readable summary ("collision between 'a' and 'b' ..." or "collision free")
+  /// The deadline of validateTrajectory() passed before the check finished: `collision_free` is then false
+  /// (nothing was proven) and `step` is the segment reached.
+  bool timed_out = false;
 };
 
 namespace detail {
@@ -358,12 +362,15 @@ constexpr double kAdvancementExactBelow = 0.03;
 /// @param trajectory T x nq, one waypoint per row (T >= 1).
 /// @param max_step largest motion per grid step (m), default 1 cm.
 /// @param tolerance penetration depth tolerated (m, >= 0).
+/// @param deadline once the steady clock passes it the check stops, not collision free, with `timed_out` set
+///   (read at every evaluated state; the default, the latest time point, means none).
 /// @return where the first collision is, if any, and the numbers of states, scene queries and pair re-evaluations.
 /// @throws vkc::InvalidArgument for a wrong number of columns, an empty or non-finite trajectory.
 template <typename Derived>
-TrajectoryCheck validateTrajectory(const Model& model, Data& data, CollisionScene& scene,
-                                   const Eigen::MatrixBase<Derived>& trajectory, double max_step = 0.01,
-                                   double tolerance = 0.0) {
+TrajectoryCheck validateTrajectory(
+    const Model& model, Data& data, CollisionScene& scene, const Eigen::MatrixBase<Derived>& trajectory,
+    double max_step = 0.01, double tolerance = 0.0,
+    std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max()) {
   check(trajectory.cols() == model.nq(), "validateTrajectory: trajectory has ", trajectory.cols(),
         " columns, expected nq = ", model.nq());
   check(trajectory.rows() >= 1, "validateTrajectory: trajectory has no waypoints");
@@ -438,7 +445,16 @@ TrajectoryCheck validateTrajectory(const Model& model, Data& data, CollisionScen
   int k = 0, s = 0;  // current grid state: segment k, sub-step s (k == T - 1: the last waypoint)
   stateAt(k, s);
   if (fullCheck(k, s)) return r;
+  const bool timed = deadline != std::chrono::steady_clock::time_point::max();
   while (k < T - 1) {
+    if (timed && std::chrono::steady_clock::now() >= deadline) {
+      r.collision_free = false;
+      r.timed_out = true;
+      r.step = k;
+      r.fraction = static_cast<double>(s) / N[k];
+      r.reason = detail::cat("time limit reached at step ", k, " of ", T - 1, " before the collision check finished");
+      return r;
+    }
     // largest number m of grid steps from (k, s) within every budget
     long m = std::numeric_limits<long>::max();
     for (Tracked& p : pairs) {

@@ -5,6 +5,7 @@
 
 #include <Eigen/Cholesky>
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -22,18 +23,20 @@ enum class IkStatus {
   Converged,      ///< the weighted pose error is below IkOptions::tolerance
   MaxIterations,  ///< every attempt used up its iterations; the best attempt was still improving
   NotReached,     ///< every attempt stalled in a local minimum above the tolerance (target likely unreachable)
-  InvalidInput    ///< the inputs are unusable (wrong sizes, non-finite values, nothing can move); see the reason
+  InvalidInput,   ///< the inputs are unusable (wrong sizes, non-finite values, nothing can move); see the reason
+  TimeLimit       ///< IkOptions::deadline passed before an attempt converged (q: the best configuration so far)
 };
 
 /// @brief Name of an IK status, for messages.
 /// @param status the status.
-/// @return "Converged", "MaxIterations", "NotReached" or "InvalidInput".
+/// @return "Converged", "MaxIterations", "NotReached", "InvalidInput" or "TimeLimit".
 inline const char* toString(IkStatus status) {
   switch (status) {
     case IkStatus::Converged: return "Converged";
     case IkStatus::MaxIterations: return "MaxIterations";
     case IkStatus::NotReached: return "NotReached";
     case IkStatus::InvalidInput: return "InvalidInput";
+    case IkStatus::TimeLimit: return "TimeLimit";
   }
   return "unknown";
 }
@@ -63,6 +66,9 @@ struct IkOptions {
   /// Restarts draw joints with finite limits uniformly within them, and unbounded joints uniformly in
   /// [seed - random_range, seed + random_range].
   double random_range = M_PI;
+  /// Wall-clock deadline (steady clock): once it has passed, the solve stops after the current iteration with
+  /// IkStatus::TimeLimit. The default (the latest time point) means none, and the clock is then never read.
+  std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max();
 };
 
 /// @brief Outcome of solveIk().
@@ -102,7 +108,11 @@ struct IkProblem {
   }
 };
 
-enum class IkAttemptEnd { Converged, Stalled, OutOfIterations };
+enum class IkAttemptEnd { Converged, Stalled, OutOfIterations, TimedOut };
+
+inline bool ikPastDeadline(const IkOptions& o) {
+  return o.deadline != std::chrono::steady_clock::time_point::max() && std::chrono::steady_clock::now() >= o.deadline;
+}
 
 /// One Levenberg-Marquardt descent with an active set for the joint limits.
 inline IkAttemptEnd ikAttempt(IkProblem& P, Eigen::VectorXd& q, double& residual, int& iterations) {
@@ -123,6 +133,7 @@ inline IkAttemptEnd ikAttempt(IkProblem& P, Eigen::VectorXd& q, double& residual
   while (true) {
     if (residual <= o.tolerance) return IkAttemptEnd::Converged;
     if (used >= o.max_iterations) return IkAttemptEnd::OutOfIterations;
+    if (ikPastDeadline(o)) return IkAttemptEnd::TimedOut;
     g.noalias() = P.J_err.transpose() * P.e_w;  // gradient of 0.5 |W e|^2
     H.noalias() = P.J_err.transpose() * P.J_err;
     for (int k = 0; k < n; ++k) {
@@ -171,6 +182,7 @@ inline IkAttemptEnd ikAttempt(IkProblem& P, Eigen::VectorXd& q, double& residual
         P.e_w = e_saved;
         lambda *= 4.0;
         if (lambda > 1e10) return IkAttemptEnd::Stalled;
+        if (ikPastDeadline(o)) return IkAttemptEnd::TimedOut;
       }
       if (used >= o.max_iterations)
         return residual <= o.tolerance ? IkAttemptEnd::Converged : IkAttemptEnd::OutOfIterations;
@@ -190,7 +202,8 @@ inline IkAttemptEnd ikAttempt(IkProblem& P, Eigen::VectorXd& q, double& residual
 /// The damping adapts (divided by 3 after a successful step, multiplied by 4 after a failed one). An attempt
 /// ends when the error is below the tolerance, when it stalls (no descent possible: a local minimum) or after
 /// `max_iterations`; then up to `max_restarts` attempts start from random configurations drawn with
-/// `std::mt19937(options.seed)`. The best configuration over all attempts is returned.
+/// `std::mt19937(options.seed)`. The best configuration over all attempts is returned. Once `options.deadline`
+/// has passed the solve stops (IkStatus::TimeLimit, checked every iteration).
 ///
 /// Never throws on bad input: wrong sizes, non-finite values, a bad link index, invalid weights or a mask that
 /// frees no joint moving the link give IkStatus::InvalidInput with a reason naming the problem.
@@ -275,12 +288,20 @@ inline IkResult solveIk(const Model& model, Data& data, int link_index, const Ei
     }
     result.restarts = attempt;
     if (end == detail::IkAttemptEnd::Converged) break;
+    if (end == detail::IkAttemptEnd::TimedOut || detail::ikPastDeadline(options)) {
+      best_end = detail::IkAttemptEnd::TimedOut;
+      break;
+    }
   }
   result.q = best_q;
   result.residual = best_residual;
   forwardKinematics(model, data, best_q);
   if (best_end == detail::IkAttemptEnd::Converged) {
     result.status = IkStatus::Converged;
+  } else if (best_end == detail::IkAttemptEnd::TimedOut) {
+    result.status = IkStatus::TimeLimit;
+    result.reason = detail::cat("solveIk: the deadline passed after ", result.iterations, " iterations (",
+                                result.restarts + 1, " attempts); best weighted error ", best_residual);
   } else if (best_end == detail::IkAttemptEnd::OutOfIterations) {
     result.status = IkStatus::MaxIterations;
     result.reason = detail::cat("solveIk: no attempt reached the tolerance ", options.tolerance, " within ",

@@ -10,7 +10,9 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -48,7 +50,38 @@ struct BaselineOptions {
   double acceleration_limit = 0.3; ///< per-step acceleration limit of the validation (Eq. (5)), as the planner's
   ValidationOptions validation;   ///< tolerances of validatePlan() (velocity / acceleration limits from above)
   unsigned int seed = 5;          ///< seed of the arm-seed perturbations
+  /// Wall-time limit (s; +infinity: none) of planBaselineReach() and planBaselineAct() each, and of
+  /// planTaskBaseline() as a whole; past it they return PlanStatus::TimeLimit.
+  double time_limit = 10.0;
 };
+
+/// @brief Check every field of BaselineOptions (the grid, IK and validation parts with validateGridOptions(),
+///   validateGoalIkOptions() and validateValidationOptions()).
+///
+/// Rules: steps in [3, kMaxPlanSteps]; arm_ik_seeds in [1, 1000]; arm_seed_noise finite and >= 0; nudge in (0, 1];
+/// max_nudges in [0, 1000]; velocity_limit and acceleration_limit (Eq. (5)) finite and > 0; time_limit > 0
+/// (+infinity: none).
+/// @param options the options.
+/// @return empty when valid, else `options.<field>: expected ..., got <value>` for the first invalid field.
+inline std::string validateBaselineOptions(const BaselineOptions& options) {
+  const BaselineOptions& o = options;
+  auto bad = [](const char* name, double v, const char* expected) {
+    return detail::cat("options.", name, ": expected ", expected, ", got ", v);
+  };
+  if (o.steps < 3 || o.steps > kMaxPlanSteps) return bad("steps", o.steps, "T in [3, 10000]");
+  if (o.arm_ik_seeds < 1 || o.arm_ik_seeds > 1000) return bad("arm_ik_seeds", o.arm_ik_seeds, "a count in [1, 1000]");
+  if (!(o.arm_seed_noise >= 0.0 && std::isfinite(o.arm_seed_noise)))
+    return bad("arm_seed_noise", o.arm_seed_noise, "a finite value >= 0 (rad)");
+  if (!(o.nudge > 0.0 && o.nudge <= 1.0)) return bad("nudge", o.nudge, "a fraction in (0, 1]");
+  if (o.max_nudges < 0 || o.max_nudges > 1000) return bad("max_nudges", o.max_nudges, "a count in [0, 1000]");
+  if (!(o.time_limit > 0.0)) return bad("time_limit", o.time_limit, "a value > 0 in seconds (+infinity: no limit)");
+  if (std::string e = validateGridOptions(o.grid, "options.grid."); !e.empty()) return e;
+  if (std::string e = validateGoalIkOptions(o.ik, "options.ik."); !e.empty()) return e;
+  ValidationOptions v = o.validation;
+  v.velocity_limit = o.velocity_limit;  // as the baselines use them
+  v.acceleration_limit = o.acceleration_limit;
+  return validateValidationOptions(v, "options.validation.");
+}
 
 /// @brief Result of one baseline stage.
 struct BaselineResult {
@@ -85,13 +118,22 @@ inline BaselineResult baselineFinish(const PlanningProblem& problem, std::chrono
   return r;
 }
 
+// The input checks of both stages: options and problem (InvalidProblem), steps.
+inline std::string baselineInputError(const PlanningProblem& problem, const BaselineOptions& options) {
+  if (std::string e = validateBaselineOptions(options); !e.empty()) return e;
+  return validatePlanningProblem(problem);
+}
+
 // Validate the finished trajectory with the planner's validatePlan() (the options' motion limits) and finish.
 inline BaselineResult baselineJudge(const PlanningProblem& problem, CollisionScene& scene, const BaselineOptions& o,
                                     std::chrono::steady_clock::time_point t0, BaselineResult& r) {
   ValidationOptions v = o.validation;
   v.velocity_limit = o.velocity_limit;
   v.acceleration_limit = o.acceleration_limit;
-  r.validation = validatePlan(problem, r.trajectory, scene, v);
+  r.validation = validatePlan(problem, r.trajectory, scene, v,
+                              deadlineAfter(t0, o.time_limit + std::min(1.0, 0.1 * o.time_limit)));
+  if (!r.validation.valid && secondsSince(t0) >= o.time_limit)
+    return baselineFinish(problem, t0, PlanStatus::TimeLimit, r.reason + "validation: " + r.validation.reason, r);
   if (!r.validation.valid)
     return baselineFinish(problem, t0, PlanStatus::NotConverged,
                           r.reason + "validation failed:\n" + r.validation.reason, r);
@@ -115,13 +157,16 @@ inline BaselineResult planBaselineReach(const PlanningProblem& problem, const Ba
   try {
     if (problem.pose_goals.empty())
       return done(PlanStatus::InvalidProblem, "baseline reach: expected a pose goal (the hand at the handle)");
-    if (options.steps < 3)
-      return done(PlanStatus::InvalidProblem, detail::cat("steps: expected >= 3, got ", options.steps));
+    if (std::string e = detail::baselineInputError(problem, options); !e.empty())
+      return done(PlanStatus::InvalidProblem, e);
+    const auto deadline = detail::deadlineAfter(t0, options.time_limit);
     CollisionScene scene = makeCollisionScene(problem);
-    const GoalConfigurationResult g = goalConfiguration(problem, scene, options.ik);
+    const GoalConfigurationResult g = goalConfiguration(problem, scene, options.ik, deadline);
+    if (g.timed_out) return done(PlanStatus::TimeLimit, "reach base pose: " + g.reason);
     if (!g.found) return done(PlanStatus::GoalUnreachable, "reach base pose: " + g.reason);
     r.goal_configuration = g.q;
     const AStarInitResult a = astarInitialization(problem, g.q, options.steps, options.grid);
+    if (detail::pastDeadline(deadline)) return done(PlanStatus::TimeLimit, "time limit reached after the A* base path");
     r.trajectory = a.trajectory;
     r.base_path = a.base_path;
     r.steps_feasible = a.found;
@@ -157,7 +202,6 @@ inline BaselineResult planBaselineAct(const PlanningProblem& problem, BaselineMe
   try {
     const Model& m = problem.model;
     const int n = m.nq(), T = options.steps;
-    if (T < 3) return done(PlanStatus::InvalidProblem, detail::cat("steps: expected >= 3, got ", T));
     if (problem.closed_chains.empty())
       return done(PlanStatus::InvalidProblem, "baseline act: expected a closed chain (the object's fixed root)");
     if (problem.joint_goals.size() != 1)
@@ -166,9 +210,9 @@ inline BaselineResult planBaselineAct(const PlanningProblem& problem, BaselineMe
     const JointGoalSpec& goal = problem.joint_goals.front();
     if (!m.hasJoint(goal.joint) || m.jointQIndex(m.jointIndex(goal.joint)) < 0)
       return done(PlanStatus::GoalJointNotInChain, detail::cat("goal joint '", goal.joint, "' is not in the chain"));
-    if (problem.start.size() != n)
-      return done(PlanStatus::InvalidProblem,
-                  detail::cat("start state has size ", problem.start.size(), ", expected the chain's nq = ", n));
+    if (std::string e = detail::baselineInputError(problem, options); !e.empty())
+      return done(PlanStatus::InvalidProblem, e);
+    const auto deadline = detail::deadlineAfter(t0, options.time_limit);
     const int gi = m.qIndex(goal.joint);
     const std::vector<JointRole> roles = jointRoles(problem);
     std::vector<bool> arm_mask(n, false);
@@ -185,7 +229,8 @@ inline BaselineResult planBaselineAct(const PlanningProblem& problem, BaselineMe
       return scene.isColliding(0.0);
     };
     // 1.-2. the "open" base pose and the base path
-    const GoalConfigurationResult g = goalConfiguration(problem, scene, options.ik);
+    const GoalConfigurationResult g = goalConfiguration(problem, scene, options.ik, deadline);
+    if (g.timed_out) return done(PlanStatus::TimeLimit, "open base pose: " + g.reason);
     if (!g.found) return done(PlanStatus::GoalUnreachable, "open base pose: " + g.reason);
     r.goal_configuration = g.q;
     const AStarInitResult a = astarInitialization(problem, g.q, T, options.grid);
@@ -198,6 +243,7 @@ inline BaselineResult planBaselineAct(const PlanningProblem& problem, BaselineMe
     ik.tolerance = 1e-5;
     ik.max_iterations = 100;
     ik.max_restarts = 0;
+    ik.deadline = deadline;
     const int frame = m.linkIndex(problem.closed_chains.front().link);
     const Eigen::Isometry3d& target = problem.closed_chains.front().pose;
     std::mt19937 rng(options.seed);
@@ -221,6 +267,8 @@ inline BaselineResult planBaselineAct(const PlanningProblem& problem, BaselineMe
     };
     const double start_value = problem.start[gi];
     for (int t = 1; t < T; ++t) {
+      if (detail::pastDeadline(deadline))
+        return done(PlanStatus::TimeLimit, detail::cat(r.reason, toString(method), ": time limit reached at waypoint ", t));
       Eigen::VectorXd q = prev;
       for (int i = 0; i < n; ++i)
         if (roles[i] == JointRole::Base) q[i] = a.trajectory(t, i);
@@ -271,7 +319,8 @@ struct BaselineTaskResult {
 
 /// @brief A Sec. IV-C task by a baseline: planBaselineReach(), attach, planBaselineAct().
 ///
-/// The same setup, goal, validation and trajectory layout as planTask(), so the metrics compare directly.
+/// The same setup, goal, validation and trajectory layout as planTask(), so the metrics compare directly. Both
+/// stages together keep `options.time_limit` (PlanStatus::TimeLimit).
 /// @param setup the task (from setupTask()).
 /// @param method B1 or B2.
 /// @param options settings.
@@ -288,13 +337,20 @@ inline BaselineTaskResult planTaskBaseline(const TaskSetup& setup, BaselineMetho
     return r;
   };
   if (!setup.ok) return done(PlanStatus::StartInCollision, setup.reason);
+  if (std::string e = validateBaselineOptions(options); !e.empty()) return done(PlanStatus::InvalidProblem, e);
   try {
+    const auto deadline = detail::deadlineAfter(t0, options.time_limit);
+    BaselineOptions stage = options;
+    auto cut = [&]() {  // each stage within what is left of the task's time limit
+      stage.time_limit = std::min(options.time_limit, std::max(detail::secondsUntil(deadline), 1e-6));
+      return stage;
+    };
     detail::taskColumns(setup, r.joint_names, r.roles);
-    r.reach = planBaselineReach(reachProblem(setup), options);
+    r.reach = planBaselineReach(reachProblem(setup), cut());
     r.trajectory = detail::gatherColumns(r.joint_names, r.reach.model_trajectory, r.reach.model_joint_names);
     if (r.reach.status != PlanStatus::Success) return done(r.reach.status, "reach stage: " + r.reach.reason);
     r.grasped = graspedState(setup, r.reach.model_trajectory.row(r.reach.model_trajectory.rows() - 1).transpose());
-    r.act = planBaselineAct(actProblem(setup, r.grasped), method, options);
+    r.act = planBaselineAct(actProblem(setup, r.grasped), method, cut());
     r.trajectory = detail::joinStages(
         r.trajectory, detail::gatherColumns(r.joint_names, r.act.model_trajectory, r.act.model_joint_names));
     if (r.act.status != PlanStatus::Success) return done(r.act.status, "act stage: " + r.act.reason);

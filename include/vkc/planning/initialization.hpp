@@ -59,6 +59,29 @@ struct GridOptions {
   double z_max = 0.6;             ///< obstacle parts above this height are ignored (the base passes under)
 };
 
+/// @brief Check every field of GridOptions.
+///
+/// Rules: resolution finite and in [0.01, 10] m (finer grids over a room cost more than the optimization they
+/// initialize; the paper uses 0.1 m); footprint_radius and margin finite and >= 0; z_min and z_max finite with
+/// z_min <= z_max.
+/// @param options the options.
+/// @param prefix prepended to the field name in the message (e.g. "options.grid.").
+/// @return empty when valid, else `<prefix><field>: expected ..., got <value>` for the first invalid field.
+inline std::string validateGridOptions(const GridOptions& options, const std::string& prefix = "grid.") {
+  auto bad = [&](const char* name, double v, const char* expected) {
+    return detail::cat(prefix, name, ": expected ", expected, ", got ", v);
+  };
+  if (!(options.resolution >= 0.01 && options.resolution <= 10.0))
+    return bad("resolution", options.resolution, "a cell side in [0.01, 10] m");
+  if (!(options.footprint_radius >= 0.0 && std::isfinite(options.footprint_radius)))
+    return bad("footprint_radius", options.footprint_radius, "a finite value >= 0");
+  if (!(options.margin >= 0.0 && std::isfinite(options.margin))) return bad("margin", options.margin, "a finite value >= 0");
+  if (!std::isfinite(options.z_min)) return bad("z_min", options.z_min, "a finite value");
+  if (!(std::isfinite(options.z_max) && options.z_max >= options.z_min))
+    return bad("z_max", options.z_max, "a finite value >= z_min");
+  return {};
+}
+
 namespace detail {
 
 inline std::vector<Eigen::Vector2d> convexHull2(std::vector<Eigen::Vector2d> p) {
@@ -235,6 +258,31 @@ struct GoalIkOptions {
   bool try_unperturbed_seed = true;
 };
 
+/// @brief Check every field of GoalIkOptions.
+///
+/// Rules: max_attempts in [1, 100000]; keep_solutions >= 1; base_radius, arm_noise (a standard deviation) and
+/// penetration_tolerance finite and >= 0; tolerance finite and > 0 (it becomes IkOptions::tolerance, which
+/// solveIk() requires > 0).
+/// @param options the options.
+/// @param prefix prepended to the field name in the message (e.g. "options.ik.").
+/// @return empty when valid, else `<prefix><field>: expected ..., got <value>` for the first invalid field.
+inline std::string validateGoalIkOptions(const GoalIkOptions& options, const std::string& prefix = "ik.") {
+  auto bad = [&](const char* name, double v, const char* expected) {
+    return detail::cat(prefix, name, ": expected ", expected, ", got ", v);
+  };
+  auto nonNegFinite = [](double v) { return v >= 0.0 && std::isfinite(v); };
+  if (options.max_attempts < 1 || options.max_attempts > 100000)
+    return bad("max_attempts", options.max_attempts, "a count in [1, 100000]");
+  if (options.keep_solutions < 1) return bad("keep_solutions", options.keep_solutions, ">= 1");
+  if (!nonNegFinite(options.base_radius)) return bad("base_radius", options.base_radius, "a finite value >= 0");
+  if (!nonNegFinite(options.arm_noise)) return bad("arm_noise", options.arm_noise, "a finite value >= 0 (rad)");
+  if (!(options.tolerance > 0.0 && std::isfinite(options.tolerance)))
+    return bad("tolerance", options.tolerance, "a finite value > 0");
+  if (!nonNegFinite(options.penetration_tolerance))
+    return bad("penetration_tolerance", options.penetration_tolerance, "a finite value >= 0 (m)");
+  return {};
+}
+
 /// @brief Result of goalConfiguration().
 struct GoalConfigurationResult {
   bool found = false;   ///< a collision-free configuration satisfying the goal was found
@@ -242,6 +290,7 @@ struct GoalConfigurationResult {
   Eigen::VectorXd q;    ///< the configuration (the best attempt when not found)
   int attempts = 0;     ///< IK attempts made
   double time = 0.0;    ///< seconds spent
+  bool timed_out = false;  ///< the deadline passed before the search finished (`found` is then false)
 };
 
 /// @brief A goal configuration: joint goals set, the closed chain (or else the first pose goal) reached by
@@ -253,9 +302,11 @@ struct GoalConfigurationResult {
 /// @param problem the problem.
 /// @param scene its collision scene (updated in place).
 /// @param options attempts, seeds, tolerances.
+/// @param deadline the search stops once the steady clock passes it (`timed_out`; checked at every IK iteration).
 /// @return the configuration and whether it is valid.
-inline GoalConfigurationResult goalConfiguration(const PlanningProblem& problem, CollisionScene& scene,
-                                                 const GoalIkOptions& options = {}) {
+inline GoalConfigurationResult goalConfiguration(
+    const PlanningProblem& problem, CollisionScene& scene, const GoalIkOptions& options = {},
+    std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max()) {
   const auto t0 = std::chrono::steady_clock::now();
   const Model& m = problem.model;
   GoalConfigurationResult res;
@@ -272,6 +323,12 @@ inline GoalConfigurationResult goalConfiguration(const PlanningProblem& problem,
     scene.update(m, data);
     return !scene.isColliding(options.penetration_tolerance);
   };
+  auto timedOut = [&]() {
+    res.timed_out = true;
+    res.reason = detail::cat("time limit reached after ", res.attempts, " IK attempts");
+    res.time = detail::secondsSince(t0);
+    return res;
+  };
   int link = -1;
   Eigen::Isometry3d target = Eigen::Isometry3d::Identity();
   IkOptions ik;
@@ -279,6 +336,7 @@ inline GoalConfigurationResult goalConfiguration(const PlanningProblem& problem,
   ik.tolerance = options.tolerance;
   ik.max_restarts = 0;
   ik.max_iterations = 150;
+  ik.deadline = deadline;
   if (!problem.closed_chains.empty()) {
     link = m.linkIndex(problem.closed_chains.front().link);
     target = problem.closed_chains.front().pose;
@@ -290,7 +348,13 @@ inline GoalConfigurationResult goalConfiguration(const PlanningProblem& problem,
   if (link < 0) {
     res.q = seed;
     res.found = collisionFree(seed);
-    if (!res.found) res.reason = "the start with the goal joint values set is in collision";
+    if (!res.found) {  // not the start (checked before): the goal configuration = start + goal joint values
+      const std::vector<Contact> cs = scene.contacts(-options.penetration_tolerance);
+      res.reason = cs.empty() ? std::string("the goal configuration (the start with the goal joint values set) is in collision")
+                              : detail::cat("the goal configuration (the start with the goal joint values set) is in "
+                                            "collision: '", cs.front().name_a, "' and '", cs.front().name_b,
+                                            "' penetrate by ", -cs.front().distance, " m");
+    }
     res.time = detail::secondsSince(t0);
     return res;
   }
@@ -308,6 +372,7 @@ inline GoalConfigurationResult goalConfiguration(const PlanningProblem& problem,
   double best_residual = std::numeric_limits<double>::infinity();
   res.q = seed;
   for (int a = 0; a < options.max_attempts && static_cast<int>(solutions.size()) < options.keep_solutions; ++a) {
+    if (detail::pastDeadline(deadline)) return timedOut();
     Eigen::VectorXd s = seed;
     if (a > 0 || !options.try_unperturbed_seed) {
       for (int i = 0; i < m.nq(); ++i) {
@@ -326,6 +391,7 @@ inline GoalConfigurationResult goalConfiguration(const PlanningProblem& problem,
     }
     const IkResult r = solveIk(m, data, link, target, s, ik);
     ++res.attempts;
+    if (r.status == IkStatus::TimeLimit) return timedOut();
     if (r.status != IkStatus::Converged) {
       if (r.residual < best_residual) best_residual = r.residual, res.q = r.q;
       continue;
@@ -362,10 +428,12 @@ inline GoalConfigurationResult goalConfiguration(const PlanningProblem& problem,
 /// @param problem the problem (model, closed chains, joint goals, limits).
 /// @param trajectory T x n initial trajectory, changed in place.
 /// @param max_change largest correction of one joint at one waypoint (rad or m, > 0).
+/// @param deadline once the steady clock passes it, the remaining waypoints are left as they are.
 /// @return the number of waypoints moved onto the closed chain.
 /// @throws vkc::InvalidArgument for a trajectory with the wrong number of columns or max_change <= 0.
 inline int projectOntoClosedChain(const PlanningProblem& problem, Eigen::MatrixXd& trajectory,
-                                  double max_change = 1.0) {
+                                  double max_change = 1.0,
+                                  std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max()) {
   const Model& m = problem.model;
   check(trajectory.cols() == m.nq(), "projectOntoClosedChain: trajectory has ", trajectory.cols(),
         " columns, expected the chain's nq = ", m.nq());
@@ -380,11 +448,12 @@ inline int projectOntoClosedChain(const PlanningProblem& problem, Eigen::MatrixX
   ik.tolerance = 1e-6;
   ik.max_iterations = 60;
   ik.max_restarts = 0;
+  ik.deadline = deadline;
   const int link = m.linkIndex(cc.link);
   Data data(m);
   Eigen::VectorXd correction = Eigen::VectorXd::Zero(m.nq());
   int moved = 0;
-  for (int t = 1; t < trajectory.rows(); ++t) {
+  for (int t = 1; t < trajectory.rows() && !detail::pastDeadline(deadline); ++t) {
     const Eigen::VectorXd row = trajectory.row(t).transpose();
     Eigen::VectorXd seed = row + correction;
     seed = seed.cwiseMax(m.lowerLimits()).cwiseMin(m.upperLimits());

@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 #include <array>
 #include <chrono>
+#include <cmath>
 #include <memory>
 #include <string>
 #include <utility>
@@ -150,6 +151,70 @@ struct PlannerOptions {
   }
 };
 
+/// Largest T accepted by plan() (PlannerOptions::steps; the paper uses 30).
+inline constexpr int kMaxPlanSteps = 10000;
+/// Largest PlannerOptions::collision_max_substeps accepted by plan(): the contact source's sampling of one segment
+/// is bounded by twice this per pair (SceneContactSource), so larger values only buy unbounded work.
+inline constexpr int kMaxCollisionSubsteps = 4096;
+
+/// @brief Check every field of PlannerOptions, including its SCO/QP settings (validateScoSettings()), its A*
+///   grid (validateGridOptions()), its goal IK (validateGoalIkOptions()) and its validation tolerances
+///   (validateValidationOptions(); its velocity and acceleration limits are the planner's, copied by plan()).
+///
+/// Rules: steps (T) in [3, kMaxPlanSteps]; init one of the InitMethod values; the weights of Eq. (1)
+/// (velocity_weight, base_velocity_weight, acceleration_weight) finite and >= 0; the limits of Eq. (5)
+/// (velocity_limit, acceleration_limit) finite and > 0; safety_distance (\f$d_{safe}\f$ of Eqs. (6), (7)) finite
+/// and > 0; collision_buffer finite and >= 0; collision_resolution finite and > 0; collision_max_substeps in
+/// [1, kMaxCollisionSubsteps]; the four initial penalties finite and > 0; goal_attraction_weight finite and >= 0;
+/// the three `*_tolerance_fraction` in (0, 1]; start_penetration_tolerance and closed_chain_start_tolerance finite
+/// and >= 0; attempts in [1, 1000]; time_limit > 0 (+infinity: no limit).
+/// @param options the options.
+/// @return empty when valid, else `options.<field>: expected ..., got <value>` for the first invalid field.
+inline std::string validatePlannerOptions(const PlannerOptions& options) {
+  const PlannerOptions& o = options;
+  auto bad = [](const char* name, double v, const char* expected) {
+    return detail::cat("options.", name, ": expected ", expected, ", got ", v);
+  };
+  auto posFinite = [](double v) { return v > 0.0 && std::isfinite(v); };
+  auto nonNegFinite = [](double v) { return v >= 0.0 && std::isfinite(v); };
+  if (o.steps < 3 || o.steps > kMaxPlanSteps) return bad("steps", o.steps, "T in [3, 10000]");
+  if (o.init != InitMethod::Stationary && o.init != InitMethod::Interpolated && o.init != InitMethod::AStar)
+    return bad("init", static_cast<int>(o.init), "InitMethod::Stationary (0), Interpolated (1) or AStar (2)");
+  for (const auto& [name, v] : {std::pair<const char*, double>{"velocity_weight", o.velocity_weight},
+                                {"base_velocity_weight", o.base_velocity_weight},
+                                {"acceleration_weight", o.acceleration_weight},
+                                {"collision_buffer", o.collision_buffer},
+                                {"goal_attraction_weight", o.goal_attraction_weight},
+                                {"start_penetration_tolerance", o.start_penetration_tolerance},
+                                {"closed_chain_start_tolerance", o.closed_chain_start_tolerance}})
+    if (!nonNegFinite(v)) return bad(name, v, "a finite value >= 0");
+  for (const auto& [name, v] : {std::pair<const char*, double>{"velocity_limit", o.velocity_limit},
+                                {"acceleration_limit", o.acceleration_limit},
+                                {"safety_distance", o.safety_distance},
+                                {"collision_resolution", o.collision_resolution},
+                                {"collision_penalty", o.collision_penalty},
+                                {"closed_chain_penalty", o.closed_chain_penalty},
+                                {"joint_goal_penalty", o.joint_goal_penalty},
+                                {"pose_goal_penalty", o.pose_goal_penalty}})
+    if (!posFinite(v)) return bad(name, v, "a finite value > 0");
+  for (const auto& [name, v] : {std::pair<const char*, double>{"closed_chain_tolerance_fraction",
+                                                               o.closed_chain_tolerance_fraction},
+                                {"pose_goal_tolerance_fraction", o.pose_goal_tolerance_fraction},
+                                {"collision_tolerance_fraction", o.collision_tolerance_fraction}})
+    if (!(v > 0.0 && v <= 1.0)) return bad(name, v, "a fraction in (0, 1]");
+  if (o.collision_max_substeps < 1 || o.collision_max_substeps > kMaxCollisionSubsteps)
+    return bad("collision_max_substeps", o.collision_max_substeps, "a count in [1, 4096]");
+  if (o.attempts < 1 || o.attempts > 1000) return bad("attempts", o.attempts, "a count in [1, 1000]");
+  if (!(o.time_limit > 0.0)) return bad("time_limit", o.time_limit, "a value > 0 in seconds (+infinity: no limit)");
+  if (std::string e = validateScoSettings(o.sco, "options.sco."); !e.empty()) return e;
+  if (std::string e = validateGridOptions(o.grid, "options.grid."); !e.empty()) return e;
+  if (std::string e = validateGoalIkOptions(o.ik, "options.ik."); !e.empty()) return e;
+  ValidationOptions v = o.validation;
+  v.velocity_limit = o.velocity_limit;  // as plan() uses them
+  v.acceleration_limit = o.acceleration_limit;
+  return validateValidationOptions(v, "options.validation.");
+}
+
 /// @brief Wall time of a plan() call, split by activity (seconds).
 struct PlanTiming {
   double total = 0.0;       ///< everything
@@ -236,15 +301,86 @@ inline Eigen::SparseMatrix<double> toSparse(const LinearTerm& lt, int n) {
 
 }  // namespace detail
 
+namespace detail {
+
+/// A failed input check: the status plan() returns and why (status Success: the check passed).
+struct PlanCheck {
+  PlanStatus status = PlanStatus::Success;  ///< outcome of the check
+  std::string reason;                       ///< why it failed
+};
+
+/// The checks of plan() before anything is computed: options, problem, sizes, goal joints and their limits.
+inline PlanCheck checkPlanInput(const PlanningProblem& problem, const PlannerOptions& options) {
+  const Model& m = problem.model;
+  if (std::string e = validatePlannerOptions(options); !e.empty()) return {PlanStatus::InvalidProblem, e};
+  for (std::size_t i = 0; i < problem.joint_goals.size(); ++i) {
+    const JointGoalSpec& g = problem.joint_goals[i];
+    if (!m.hasJoint(g.joint) || m.jointQIndex(m.jointIndex(g.joint)) < 0)
+      return {PlanStatus::GoalJointNotInChain,
+              cat("joint_goals[", i, "]: goal joint '", g.joint, "' is not a movable joint of the chain '", m.name(), "'")};
+  }
+  if (std::string e = validatePlanningProblem(problem); !e.empty()) return {PlanStatus::InvalidProblem, e};
+  const double variables = static_cast<double>(options.steps) * m.nq();
+  if (variables > 5e5)
+    return {PlanStatus::InvalidProblem, cat("options.steps: T = ", options.steps, " x nq = ", m.nq(), " gives ",
+                                            variables, " variables, expected at most 5e5")};
+  for (const JointGoalSpec& g : problem.joint_goals) {  // finite tolerance (validated): no limit is bypassed
+    const int qi = m.qIndex(g.joint);
+    if (g.value + g.tolerance < m.lowerLimits()[qi] || g.value - g.tolerance > m.upperLimits()[qi])
+      return {PlanStatus::GoalUnreachable, cat("goal joint '", g.joint, "': value ", g.value, " is outside its limits [",
+                                               m.lowerLimits()[qi], ", ", m.upperLimits()[qi], "]")};
+  }
+  return {};
+}
+
+/// The checks of the start state (Eqs. (2), (4), (6)): limits, closed chains, collisions; `scene` is left at it.
+inline PlanCheck checkStart(const PlanningProblem& problem, const PlannerOptions& options, CollisionScene& scene) {
+  const Model& m = problem.model;
+  for (int i = 0; i < m.nq(); ++i)
+    if (problem.start[i] < m.lowerLimits()[i] - 1e-9 || problem.start[i] > m.upperLimits()[i] + 1e-9)
+      return {PlanStatus::StartOutsideLimits,
+              cat("start: joint '", m.qNames()[i], "' = ", problem.start[i], " is outside its limits [",
+                  m.lowerLimits()[i], ", ", m.upperLimits()[i], "]")};
+  Data data(m);
+  forwardKinematics(m, data, problem.start);
+  for (const ClosedChainSpec& c : problem.closed_chains) {
+    const double e = poseError<double>(c.pose, data.link_poses[m.linkIndex(c.link)])
+                         .cwiseAbs()
+                         .maxCoeff<Eigen::PropagateNaN>();
+    if (!(e <= options.closed_chain_start_tolerance))  // a NaN error fails too
+      return {PlanStatus::StartViolatesClosedChain,
+              cat("start: closed-chain link '", c.link, "' is ", e, " off its fixed pose")};
+  }
+  scene.update(m, data);
+  const std::vector<Contact> cs = scene.contacts(-options.start_penetration_tolerance);
+  if (!cs.empty())
+    return {PlanStatus::StartInCollision, cat("start: '", cs.front().name_a, "' and '", cs.front().name_b,
+                                              "' penetrate by ", -cs.front().distance, " m")};
+  return {};
+}
+
+/// Whether an SCO run left the initialization untouched without converging (QP failures or the time limit before
+/// any accepted step): its x is the initial trajectory, which must not pass for an optimized plan.
+inline bool scoDidNotOptimize(const ScoResult& r) {
+  return r.accepted_steps == 0 && (r.status == ScoStatus::QpFailure || r.status == ScoStatus::TimeLimit);
+}
+
+}  // namespace detail
+
 /// @brief Plan a trajectory on the VKC from the problem's start to its goal.
 ///
-/// Steps: check the problem (start size, limits, closed chain, collision; goal joints in the chain and inside
-/// their limits); find a goal configuration by IK (Interpolated and A* inits); build the initial trajectory; build
+/// Steps: check the options (validatePlannerOptions()) and the problem (validatePlanningProblem(); goal joints
+/// in the chain and inside their limits); check the start (limits, closed chain, collision); find a goal
+/// configuration by IK (Interpolated and A* inits); build the initial trajectory; build
 /// the SCO problem — cost Eq. (1), joint limits Eq. (4) as bounds with \f$q_1\f$ fixed, velocity and acceleration
 /// limits Eq. (5) as hard linear rows, closed chain Eq. (2), goals Eq. (3) and collisions Eqs. (6), (7) as
 /// \f$\ell_1\f$-penalized constraints — and solve it; validate the result with validatePlan(). On a failed
-/// validation, retry with the next goal configuration (up to `attempts`). Never throws: bad input gives
-/// PlanStatus::InvalidProblem with the reason; iteration and time limits always apply.
+/// validation, retry with the next goal configuration (up to `attempts`). An SCO run that stopped on QP failures
+/// or the time limit before accepting any step never gives Success (its result is the unoptimized
+/// initialization). Never throws: bad input gives PlanStatus::InvalidProblem with the reason naming the option or
+/// item; iteration and time limits always apply: the IK, the closed-chain projection, the optimizer's collision
+/// sampling, the QP solves and the validation all read the clock, so plan() returns PlanStatus::TimeLimit soon
+/// after `time_limit` (the validation of a finished optimization may use 10 % more, at most 1 s).
 /// @note Implements the planner of Sec. II and IV of the paper (Eqs. (1)-(7)).
 /// @param problem the problem.
 /// @param options settings.
@@ -262,61 +398,14 @@ inline PlanResult plan(const PlanningProblem& problem, const PlannerOptions& opt
     const Model& m = problem.model;
     const int n = m.nq(), T = options.steps;
     res.joint_names = m.qNames();
-    if (T < 3) return finish(PlanStatus::InvalidProblem, detail::cat("steps: expected T >= 3, got ", T));
-    for (const auto& [name, value] : {std::pair<const char*, double>{"closed_chain_tolerance_fraction",
-                                                                     options.closed_chain_tolerance_fraction},
-                                      {"pose_goal_tolerance_fraction", options.pose_goal_tolerance_fraction},
-                                      {"collision_tolerance_fraction", options.collision_tolerance_fraction}})
-      if (!(std::isfinite(value) && value > 0.0))
-        return finish(PlanStatus::InvalidProblem, detail::cat("options.", name, ": expected a finite value > 0, got ",
-                                                              value));
-    if (problem.start.size() != n)
-      return finish(PlanStatus::InvalidProblem,
-                    detail::cat("start state has size ", problem.start.size(), ", expected the chain's nq = ", n));
-    if (!problem.start.allFinite()) return finish(PlanStatus::InvalidProblem, "start state is not finite");
-    for (const JointGoalSpec& g : problem.joint_goals) {
-      if (!m.hasJoint(g.joint) || m.jointQIndex(m.jointIndex(g.joint)) < 0)
-        return finish(PlanStatus::GoalJointNotInChain,
-                      detail::cat("goal joint '", g.joint, "' is not a movable joint of the chain '", m.name(), "'"));
-      const int qi = m.qIndex(g.joint);
-      if (!std::isfinite(g.value) || !(g.tolerance >= 0))
-        return finish(PlanStatus::InvalidProblem, detail::cat("goal joint '", g.joint, "': value ", g.value,
-                                                              " / tolerance ", g.tolerance, " invalid"));
-      if (g.value + g.tolerance < m.lowerLimits()[qi] || g.value - g.tolerance > m.upperLimits()[qi])
-        return finish(PlanStatus::GoalUnreachable,
-                      detail::cat("goal joint '", g.joint, "': value ", g.value, " is outside its limits [",
-                                  m.lowerLimits()[qi], ", ", m.upperLimits()[qi], "]"));
-    }
-    for (const PoseGoalSpec& g : problem.pose_goals)
-      if (!m.hasLink(g.link))
-        return finish(PlanStatus::InvalidProblem, detail::cat("pose goal link '", g.link, "' is not in the chain"));
-    for (const ClosedChainSpec& c : problem.closed_chains)
-      if (!m.hasLink(c.link))
-        return finish(PlanStatus::InvalidProblem, detail::cat("closed-chain link '", c.link, "' is not in the chain"));
-    if (problem.joint_goals.empty() && problem.pose_goals.empty())
-      return finish(PlanStatus::InvalidProblem, "the problem has no goal (expected a joint or a pose goal)");
-    for (int i = 0; i < n; ++i)
-      if (problem.start[i] < m.lowerLimits()[i] - 1e-9 || problem.start[i] > m.upperLimits()[i] + 1e-9)
-        return finish(PlanStatus::StartOutsideLimits,
-                      detail::cat("start: joint '", res.joint_names[i], "' = ", problem.start[i],
-                                  " is outside its limits [", m.lowerLimits()[i], ", ", m.upperLimits()[i], "]"));
-    Data data(m);
-    forwardKinematics(m, data, problem.start);
-    for (const ClosedChainSpec& c : problem.closed_chains) {
-      const double e = poseError<double>(c.pose, data.link_poses[m.linkIndex(c.link)]).cwiseAbs().maxCoeff();
-      if (e > options.closed_chain_start_tolerance)
-        return finish(PlanStatus::StartViolatesClosedChain,
-                      detail::cat("start: closed-chain link '", c.link, "' is ", e, " off its fixed pose"));
-    }
+    if (detail::PlanCheck c = detail::checkPlanInput(problem, options); c.status != PlanStatus::Success)
+      return finish(c.status, c.reason);
+    const auto deadline = detail::deadlineAfter(t_start, options.time_limit);
+    const auto validation_deadline =
+        detail::deadlineAfter(t_start, options.time_limit + std::min(1.0, 0.1 * options.time_limit));
     CollisionScene scene = makeCollisionScene(problem);
-    scene.update(m, data);
-    {
-      const std::vector<Contact> cs = scene.contacts(-options.start_penetration_tolerance);
-      if (!cs.empty())
-        return finish(PlanStatus::StartInCollision,
-                      detail::cat("start: '", cs.front().name_a, "' and '", cs.front().name_b, "' penetrate by ",
-                                  -cs.front().distance, " m"));
-    }
+    if (detail::PlanCheck c = detail::checkStart(problem, options, scene); c.status != PlanStatus::Success)
+      return finish(c.status, c.reason);
 
     const TrajectoryLayout layout{T, n};
     const std::vector<JointRole> roles = jointRoles(problem);
@@ -349,8 +438,9 @@ inline PlanResult plan(const PlanningProblem& problem, const PlannerOptions& opt
       if (options.init == InitMethod::Stationary) {
         init = stationaryInitialization(problem.start, T);
       } else {
-        const GoalConfigurationResult goal = goalConfiguration(problem, scene, ikopt);
+        const GoalConfigurationResult goal = goalConfiguration(problem, scene, ikopt, deadline);
         res.timing.ik += goal.time;
+        if (goal.timed_out) return finish(PlanStatus::TimeLimit, "goal configuration: " + goal.reason);
         ikopt.seed += 1000;                  // the next attempt draws other seeds ...
         ikopt.try_unperturbed_seed = false;  // ... and none that repeats this attempt's goal configuration
         if (!goal.found) {
@@ -378,10 +468,13 @@ inline PlanResult plan(const PlanningProblem& problem, const PlannerOptions& opt
         for (int j = 0; j < n; ++j) init(t, j) = std::clamp(init(t, j), lb[t * n + j], ub[t * n + j]);
       if (options.project_closed_chain_init && !problem.closed_chains.empty()) {
         const auto tp = std::chrono::steady_clock::now();
-        projectOntoClosedChain(problem, init);
+        projectOntoClosedChain(problem, init, 1.0, deadline);
         res.timing.ik += detail::secondsSince(tp);
       }
       res.initial_trajectory = init;
+      if (detail::pastDeadline(deadline))
+        return finish(PlanStatus::TimeLimit, res.reason + "time limit reached while initializing (attempt " +
+                                                 std::to_string(attempt + 1) + ")");
 
       // the SCO problem
       const int N = layout.size();
@@ -420,6 +513,7 @@ inline PlanResult plan(const PlanningProblem& problem, const PlannerOptions& opt
         sp.addConstraint(std::move(t));
       }
       SceneContactSource contacts(scene, options.collision_resolution, options.collision_max_substeps, clock);
+      contacts.setDeadline(deadline);
       auto coll = std::make_shared<CollisionTerm>(m, layout, contacts, options.safety_distance,
                                                   options.collision_buffer);
       ScoConstraintTerm ct = detail::wrapTerm(coll, options.collision_penalty, N, nullptr);
@@ -434,9 +528,19 @@ inline PlanResult plan(const PlanningProblem& problem, const PlannerOptions& opt
       (void)kin_before;
       if (res.sco.status == ScoStatus::InvalidInput)
         return finish(PlanStatus::InvalidProblem, "SCO: " + res.sco.reason);
+      if (res.sco.status == ScoStatus::QpFailure && res.sco.reason.find("QP setup failed") != std::string::npos)
+        return finish(PlanStatus::InvalidProblem, "SCO (check options.sco.qp): " + res.sco.reason);
       res.trajectory = unflatten(res.sco.x, layout);
+      if (detail::scoDidNotOptimize(res.sco)) {  // x is the initialization: never a Success
+        res.reason += detail::cat("attempt ", attempt + 1, ": SCO ", toString(res.sco.status),
+                                  " before any accepted step (", res.sco.reason, "); ");
+        if (res.sco.status == ScoStatus::TimeLimit || detail::pastDeadline(deadline))
+          return finish(PlanStatus::TimeLimit, res.reason);
+        if (attempt + 1 < attempts) continue;
+        return finish(PlanStatus::NotConverged, res.reason);
+      }
       const auto tv = std::chrono::steady_clock::now();
-      res.validation = validatePlan(problem, res.trajectory, scene, vopt);
+      res.validation = validatePlan(problem, res.trajectory, scene, vopt, validation_deadline);
       res.timing.validation += detail::secondsSince(tv);
       res.worst_violation = res.validation.worst;
       res.timing.kinematics = clock->kinematics;
@@ -460,6 +564,8 @@ inline PlanResult plan(const PlanningProblem& problem, const PlannerOptions& opt
                                                           res.sco.reason, "); validation failed:\n",
                                                           res.validation.reason));
     return finish(PlanStatus::Success, res.reason);
+  } catch (const detail::PlanningTimeLimit& e) {
+    return finish(PlanStatus::TimeLimit, res.reason + e.what());
   } catch (const std::exception& e) {
     return finish(PlanStatus::InvalidProblem, e.what());
   }

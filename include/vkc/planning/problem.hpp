@@ -4,6 +4,7 @@
 #pragma once
 
 #include <Eigen/Geometry>
+#include <cmath>
 #include <limits>
 #include <string>
 #include <utility>
@@ -59,6 +60,86 @@ struct PlanningProblem {
   Chain chain;                                  ///< the graph chain (empty if built by hand)
   std::vector<std::string> model_joint_names;   ///< names of the full scene model's q (empty if built by hand)
 };
+
+namespace detail {
+
+// "" if T is a finite rigid transform (rotation orthonormal with det +1 within 1e-6), else what is wrong.
+inline std::string rigidTransformError(const Eigen::Isometry3d& T) {
+  if (!T.matrix().allFinite()) return "expected finite values, got NaN or infinity";
+  const Eigen::Matrix3d R = T.linear();
+  const double e = (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
+  if (!(e <= 1e-6)) return cat("expected an orthonormal rotation, got |R'R - I| = ", e, " (> 1e-6)");
+  if (!(R.determinant() > 0)) return "expected a rotation, got a reflection (det R < 0)";
+  return {};
+}
+
+}  // namespace detail
+
+/// @brief Check a planning problem before planning: sizes, finiteness, names and goal semantics.
+///
+/// Rules: the model has at least one movable joint (nq >= 1: the trajectory has variables); `start` has size nq
+/// and finite entries; there is at least one goal. Joint goals (Eq. (3)): a movable joint of the model, a finite
+/// value and a finite tolerance >= 0; two goals on the same joint must overlap (|g_1 - g_2| <= tol_1 + tol_2),
+/// else they conflict. Pose goals (Eq. (3)): a link of the model, a finite pose whose rotation is orthonormal
+/// within 1e-6 with determinant +1, weights finite and >= 0, not all zero, a tolerance finite and > 0 (0 cannot
+/// be met by an iterative solve). Closed chains (Eq. (2)): a link of the model and a pose like a pose goal's.
+/// Obstacles (Eq. (6)): a pose like a pose goal's. `roles`: empty or one per q entry.
+/// Limits, the closed chain and collisions at the start are not checked here (plan() gives them their own
+/// statuses).
+/// @param problem the problem.
+/// @return empty when valid, else `<item>: <what is wrong>` with the item named as in the struct (e.g.
+///   `pose_goals[0].weights`), and the joint or link.
+inline std::string validatePlanningProblem(const PlanningProblem& problem) {
+  using detail::cat;
+  const Model& m = problem.model;
+  const int n = m.nq();
+  if (n < 1) return cat("model: '", m.name(), "' has no movable joint (nq = 0); expected at least one to plan for");
+  if (problem.start.size() != n)
+    return cat("start: has size ", problem.start.size(), ", expected the chain's nq = ", n);
+  if (!problem.start.allFinite()) return "start: expected finite values, got NaN or infinity";
+  if (problem.joint_goals.empty() && problem.pose_goals.empty())
+    return "joint_goals, pose_goals: the problem has no goal (expected a joint or a pose goal)";
+  if (!problem.roles.empty() && static_cast<int>(problem.roles.size()) != n)
+    return cat("roles: has ", problem.roles.size(), " entries, expected none or nq = ", n);
+  for (std::size_t i = 0; i < problem.joint_goals.size(); ++i) {
+    const JointGoalSpec& g = problem.joint_goals[i];
+    const std::string item = cat("joint_goals[", i, "]");
+    if (!m.hasJoint(g.joint) || m.jointQIndex(m.jointIndex(g.joint)) < 0)
+      return cat(item, ".joint: '", g.joint, "' is not a movable joint of the chain '", m.name(), "'");
+    if (!std::isfinite(g.value)) return cat(item, ".value: expected a finite value, got ", g.value, " (joint '", g.joint, "')");
+    if (!(g.tolerance >= 0.0 && std::isfinite(g.tolerance)))
+      return cat(item, ".tolerance: expected a finite value >= 0, got ", g.tolerance, " (joint '", g.joint, "')");
+    for (std::size_t k = 0; k < i; ++k) {
+      const JointGoalSpec& h = problem.joint_goals[k];
+      if (h.joint == g.joint && !(std::abs(h.value - g.value) <= h.tolerance + g.tolerance))
+        return cat(item, ": conflicting goals for joint '", g.joint, "': ", g.value, " +- ", g.tolerance,
+                   " here and ", h.value, " +- ", h.tolerance, " in joint_goals[", k, "] (no value meets both)");
+    }
+  }
+  for (std::size_t i = 0; i < problem.pose_goals.size(); ++i) {
+    const PoseGoalSpec& g = problem.pose_goals[i];
+    const std::string item = cat("pose_goals[", i, "]");
+    if (!m.hasLink(g.link)) return cat(item, ".link: '", g.link, "' is not in the chain");
+    if (std::string e = detail::rigidTransformError(g.pose); !e.empty())
+      return cat(item, ".pose: ", e, " (link '", g.link, "')");
+    if (!g.weights.allFinite() || (g.weights.array() < 0.0).any() || !(g.weights.maxCoeff() > 0.0))
+      return cat(item, ".weights: expected finite values >= 0, not all zero, got [", g.weights.transpose(),
+                 "] (link '", g.link, "')");
+    if (!(g.tolerance > 0.0 && std::isfinite(g.tolerance)))
+      return cat(item, ".tolerance: expected a finite value > 0, got ", g.tolerance, " (link '", g.link, "')");
+  }
+  for (std::size_t i = 0; i < problem.closed_chains.size(); ++i) {
+    const ClosedChainSpec& c = problem.closed_chains[i];
+    const std::string item = cat("closed_chains[", i, "]");
+    if (!m.hasLink(c.link)) return cat(item, ".link: '", c.link, "' is not in the chain");
+    if (std::string e = detail::rigidTransformError(c.pose); !e.empty())
+      return cat(item, ".pose: ", e, " (link '", c.link, "')");
+  }
+  for (std::size_t i = 0; i < problem.obstacles.size(); ++i)
+    if (std::string e = detail::rigidTransformError(problem.obstacles[i].pose); !e.empty())
+      return cat("obstacles[", i, "].pose: ", e, " (obstacle '", problem.obstacles[i].name, "')");
+  return {};
+}
 
 /// @brief A model with every movable joint outside `keep` frozen (turned fixed) at its value in `q_model`.
 ///

@@ -83,11 +83,17 @@ class SceneContactSource {
           lookahead);
   }
 
+  /// @brief Set a wall-clock deadline: operator() throws the planner's time-limit exception (a std::runtime_error) once the steady clock has passed
+  ///   it (checked at every sample), so the planner's time limit holds whatever `resolution` and `max_substeps` are.
+  /// @param deadline the deadline (the latest time point, the default, means none).
+  void setDeadline(std::chrono::steady_clock::time_point deadline) { deadline_ = deadline; }
+
   /// @brief The contacts of a trajectory closer than `threshold`.
   /// @param model the chain model the scene was built for.
   /// @param trajectory T x n trajectory.
   /// @param threshold distance of interest (m).
   /// @return the contacts, one per (segment, pair), each at the pair's closest sample of the segment.
+  /// @throws std::runtime_error (the planner's time-limit exception) when the deadline of setDeadline() passes.
   std::vector<TrajectoryContact> operator()(const Model& model, const Eigen::MatrixXd& trajectory,
                                             double threshold) const {
     if (!data_ || static_cast<int>(data_->link_poses.size()) != model.nlinks()) {
@@ -183,6 +189,8 @@ class SceneContactSource {
       assignRates(t);
     };
     auto stateAt = [&](int t, double a) {
+      if (detail::pastDeadline(deadline_))
+        throw detail::PlanningTimeLimit(detail::cat("the collision sampling of the optimizer (segment ", t, " of ", T, ")"));
       q = trajectory.row(t).transpose();
       if (a > 0.0) q = (1.0 - a) * q + a * trajectory.row(t + 1).transpose();
       const auto t0 = std::chrono::steady_clock::now();
@@ -345,6 +353,7 @@ class SceneContactSource {
   int max_substeps_;
   double lookahead_;
   std::shared_ptr<PlanningClock> clock_;
+  std::chrono::steady_clock::time_point deadline_ = std::chrono::steady_clock::time_point::max();
   mutable std::shared_ptr<Data> data_;
   mutable std::shared_ptr<Data> probe_;
   mutable std::vector<int> geom_offset_;  // first geometry of each link in centres_ / radii_ / motion_

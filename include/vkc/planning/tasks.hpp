@@ -251,9 +251,10 @@ inline Eigen::MatrixXd joinStages(const Eigen::MatrixXd& a, const Eigen::MatrixX
   return out;
 }
 
-/// One try of planTask(): both stages with the given options (reach options may differ from the act options).
-inline TaskPlanResult planTaskOnce(const TaskSetup& setup, const PlannerOptions& reach_options,
-                                   const PlannerOptions& options) {
+/// One try of planTask(): both stages with the given options (reach options may differ from the act options);
+/// each stage's time limit is cut to what is left before `deadline`.
+inline TaskPlanResult planTaskOnce(const TaskSetup& setup, PlannerOptions reach_options, PlannerOptions options,
+                                   std::chrono::steady_clock::time_point deadline) {
   TaskPlanResult r;
   const auto t0 = std::chrono::steady_clock::now();
   auto done = [&](PlanStatus s, std::string why) {
@@ -262,11 +263,17 @@ inline TaskPlanResult planTaskOnce(const TaskSetup& setup, const PlannerOptions&
     r.planning_time = detail::secondsSince(t0);
     return r;
   };
+  auto cut = [&](PlannerOptions& o) {  // the stage's own limit, within the task's
+    const double left = secondsUntil(deadline);
+    if (left < o.time_limit) o.time_limit = std::max(left, 1e-6);
+  };
   // stage 1: reach
+  cut(reach_options);
   r.reach = plan(reachProblem(setup), reach_options);
   if (r.reach.status != PlanStatus::Success) return done(r.reach.status, "reach stage: " + r.reach.reason);
   // stage 2: attach at the actual hand pose and act
   r.grasped = graspedState(setup, r.reach.model_trajectory.row(r.reach.model_trajectory.rows() - 1).transpose());
+  cut(options);
   r.act = plan(actProblem(setup, r.grasped), options);
   // combined trajectory in robot + object joint names
   taskColumns(setup, r.joint_names, r.roles);
@@ -282,11 +289,14 @@ inline TaskPlanResult planTaskOnce(const TaskSetup& setup, const PlannerOptions&
 ///
 /// Multiple initializations (TrajOpt's multi-init): when a try fails (either stage), the whole task is planned
 /// again with the reach stage's goal configuration drawn from other IK seeds (a different base placement at the
-/// handle), up to `task_attempts` tries; a retry starts only while less than `options.time_limit` has passed (each
-/// stage's plan() keeps its own `time_limit`). Only failed tries cost extra time; `planning_time` counts every try.
+/// handle), up to `task_attempts` tries; a retry starts only while less than `options.time_limit` has passed, and
+/// every stage's plan() gets at most the time left of `options.time_limit` counted from the call, so the whole task
+/// ends within the time limit (plus plan()'s bounded overshoot) with PlanStatus::TimeLimit. Only failed tries cost
+/// extra time; `planning_time` counts every try. Bad options or a bad problem end the task with the first stage's
+/// PlanStatus::InvalidProblem (no retry).
 /// @param setup the task (from setupTask()).
 /// @param options planner settings for both stages.
-/// @param task_attempts largest number of tries (>= 1).
+/// @param task_attempts largest number of tries (in [1, 1000]; else InvalidProblem naming `task_attempts`).
 /// @return both stages of the last try, the combined motion and the status.
 inline TaskPlanResult planTask(const TaskSetup& setup, const PlannerOptions& options = {}, int task_attempts = 2) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -296,6 +306,15 @@ inline TaskPlanResult planTask(const TaskSetup& setup, const PlannerOptions& opt
     r.reason = setup.reason;
     return r;
   }
+  if (task_attempts < 1 || task_attempts > 1000) {
+    r.reason = detail::cat("task_attempts: expected a count in [1, 1000], got ", task_attempts);
+    return r;  // status InvalidProblem
+  }
+  if (std::string e = validatePlannerOptions(options); !e.empty()) {
+    r.reason = e;
+    return r;
+  }
+  const auto deadline = detail::deadlineAfter(t0, options.time_limit);
   std::string earlier;
   PlannerOptions reach_options = options, act_options = options;
   for (int k = 0; k < std::max(1, task_attempts); ++k) {
@@ -304,9 +323,10 @@ inline TaskPlanResult planTask(const TaskSetup& setup, const PlannerOptions& opt
       reach_options.ik.seed = options.ik.seed + 7919u * static_cast<unsigned>(k);
       reach_options.ik.try_unperturbed_seed = false;
     }
-    r = detail::planTaskOnce(setup, reach_options, act_options);
+    r = detail::planTaskOnce(setup, reach_options, act_options, deadline);
     if (r.status == PlanStatus::Success || r.status == PlanStatus::InvalidProblem) break;
     earlier += detail::cat("try ", k + 1, ": ", r.reason, "\n");
+    if (r.status == PlanStatus::TimeLimit) break;  // no time left for another try
   }
   r.planning_time = detail::secondsSince(t0);
   if (r.status != PlanStatus::Success && !earlier.empty()) r.reason = earlier;

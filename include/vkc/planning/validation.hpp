@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <sstream>
 #include <string>
@@ -31,6 +32,38 @@ struct ValidationOptions {
   double goal_tolerance_slack = 1e-6;    ///< added to each joint goal's tolerance
 };
 
+/// @brief Check every field of ValidationOptions.
+///
+/// Rules: collision_step finite and in [1e-4, 1] m (finer steps multiply the states of the dense check of
+/// Eqs. (6), (7)); velocity_limit and acceleration_limit (Eq. (5)) and closed_chain_tolerance (Eq. (2)) finite and
+/// > 0; penetration_tolerance, limit_tolerance, motion_tolerance and goal_tolerance_slack finite and >= 0.
+/// @param options the options.
+/// @param prefix prepended to the field name in the message (e.g. "options.validation.").
+/// @return empty when valid, else `<prefix><field>: expected ..., got <value>` for the first invalid field.
+inline std::string validateValidationOptions(const ValidationOptions& options,
+                                             const std::string& prefix = "validation.") {
+  auto bad = [&](const char* name, double v, const char* expected) {
+    return detail::cat(prefix, name, ": expected ", expected, ", got ", v);
+  };
+  auto posFinite = [](double v) { return v > 0.0 && std::isfinite(v); };
+  auto nonNegFinite = [](double v) { return v >= 0.0 && std::isfinite(v); };
+  if (!(options.collision_step >= 1e-4 && options.collision_step <= 1.0))
+    return bad("collision_step", options.collision_step, "a step in [1e-4, 1] m");
+  if (!nonNegFinite(options.penetration_tolerance))
+    return bad("penetration_tolerance", options.penetration_tolerance, "a finite value >= 0");
+  if (!nonNegFinite(options.limit_tolerance)) return bad("limit_tolerance", options.limit_tolerance, "a finite value >= 0");
+  if (!posFinite(options.velocity_limit)) return bad("velocity_limit", options.velocity_limit, "a finite value > 0");
+  if (!posFinite(options.acceleration_limit))
+    return bad("acceleration_limit", options.acceleration_limit, "a finite value > 0");
+  if (!nonNegFinite(options.motion_tolerance))
+    return bad("motion_tolerance", options.motion_tolerance, "a finite value >= 0");
+  if (!posFinite(options.closed_chain_tolerance))
+    return bad("closed_chain_tolerance", options.closed_chain_tolerance, "a finite value > 0");
+  if (!nonNegFinite(options.goal_tolerance_slack))
+    return bad("goal_tolerance_slack", options.goal_tolerance_slack, "a finite value >= 0");
+  return {};
+}
+
 /// @brief What validatePlan() found.
 struct ValidationReport {
   bool valid = false;  ///< every check holds
@@ -55,10 +88,15 @@ struct ValidationReport {
 /// @param problem the problem (model, goals, closed chains).
 /// @param trajectory T x n trajectory.
 /// @param scene the problem's collision scene (updated in place).
+/// A NaN error counts as a violation (NaN is the worst value of its type).
 /// @param options tolerances.
+/// @param deadline the collision check stops once the steady clock passes it (the report is then invalid, its
+///   reason says so).
 /// @return the report.
-inline ValidationReport validatePlan(const PlanningProblem& problem, const Eigen::MatrixXd& trajectory,
-                                           CollisionScene& scene, const ValidationOptions& options = {}) {
+inline ValidationReport validatePlan(
+    const PlanningProblem& problem, const Eigen::MatrixXd& trajectory, CollisionScene& scene,
+    const ValidationOptions& options = {},
+    std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max()) {
   const Model& m = problem.model;
   check(trajectory.cols() == m.nq() && trajectory.rows() >= 1, "validatePlan: trajectory is ",
         trajectory.rows(), " x ", trajectory.cols(), ", expected T x ", m.nq());
@@ -66,29 +104,36 @@ inline ValidationReport validatePlan(const PlanningProblem& problem, const Eigen
   std::ostringstream why;
   auto& worst = rep.worst;
   auto at = [](ConstraintType t) { return static_cast<int>(t); };
+  // worst = max(worst, e) that keeps a NaN (std::max drops it: NaN > x is false) ...
+  auto worsen = [&](ConstraintType t, double e) {
+    double& w = worst[at(t)];
+    if (!(e <= w)) w = e;
+  };
+  // ... and a limit test that fails on it
+  auto exceeds = [&](ConstraintType t, double limit) { return !(worst[at(t)] <= limit); };
   const int T = static_cast<int>(trajectory.rows()), n = m.nq();
   // Eq. (4)
   for (int t = 0; t < T; ++t)
     for (int j = 0; j < n; ++j) {
-      const double e = std::max(m.lowerLimits()[j] - trajectory(t, j), trajectory(t, j) - m.upperLimits()[j]);
-      if (e > worst[at(ConstraintType::JointLimit)]) worst[at(ConstraintType::JointLimit)] = e;
+      worsen(ConstraintType::JointLimit,
+            std::max(m.lowerLimits()[j] - trajectory(t, j), trajectory(t, j) - m.upperLimits()[j]));
     }
-  if (worst[at(ConstraintType::JointLimit)] > options.limit_tolerance)
+  if (exceeds(ConstraintType::JointLimit, options.limit_tolerance))
     why << "joint limits exceeded by " << worst[at(ConstraintType::JointLimit)] << "\n";
   // Eq. (5)
   for (int t = 0; t + 1 < T; ++t)
     for (int j = 0; j < n; ++j) {
       const double v = std::abs(trajectory(t + 1, j) - trajectory(t, j)) - options.velocity_limit;
-      worst[at(ConstraintType::Velocity)] = std::max(worst[at(ConstraintType::Velocity)], v);
+      worsen(ConstraintType::Velocity, v);
       if (t >= 1) {
         const double a = std::abs(trajectory(t - 1, j) - 2 * trajectory(t, j) + trajectory(t + 1, j)) -
                          options.acceleration_limit;
-        worst[at(ConstraintType::Acceleration)] = std::max(worst[at(ConstraintType::Acceleration)], a);
+        worsen(ConstraintType::Acceleration, a);
       }
     }
-  if (worst[at(ConstraintType::Velocity)] > options.motion_tolerance)
+  if (exceeds(ConstraintType::Velocity, options.motion_tolerance))
     why << "velocity limit exceeded by " << worst[at(ConstraintType::Velocity)] << "\n";
-  if (worst[at(ConstraintType::Acceleration)] > options.motion_tolerance)
+  if (exceeds(ConstraintType::Acceleration, options.motion_tolerance))
     why << "acceleration limit exceeded by " << worst[at(ConstraintType::Acceleration)] << "\n";
   // Eqs. (2), (3)
   Data data(m);
@@ -96,30 +141,30 @@ inline ValidationReport validatePlan(const PlanningProblem& problem, const Eigen
     const int l = m.linkIndex(c.link);
     for (int t = 0; t < T; ++t) {
       forwardKinematics(m, data, trajectory.row(t).transpose());
-      const double e = poseError<double>(c.pose, data.link_poses[l]).cwiseAbs().maxCoeff();
-      worst[at(ConstraintType::ClosedChain)] = std::max(worst[at(ConstraintType::ClosedChain)], e);
+      const double e = poseError<double>(c.pose, data.link_poses[l]).cwiseAbs().maxCoeff<Eigen::PropagateNaN>();
+      worsen(ConstraintType::ClosedChain, e);
     }
   }
-  if (worst[at(ConstraintType::ClosedChain)] > options.closed_chain_tolerance)
+  if (exceeds(ConstraintType::ClosedChain, options.closed_chain_tolerance))
     why << "closed-chain error " << worst[at(ConstraintType::ClosedChain)] << " above "
         << options.closed_chain_tolerance << "\n";
   for (const JointGoalSpec& g : problem.joint_goals) {
     const double e = std::abs(trajectory(T - 1, m.qIndex(g.joint)) - g.value) - g.tolerance;
-    worst[at(ConstraintType::JointGoal)] = std::max(worst[at(ConstraintType::JointGoal)], e);
-    if (e > options.goal_tolerance_slack)
+    worsen(ConstraintType::JointGoal, e);
+    if (!(e <= options.goal_tolerance_slack))
       why << "joint goal '" << g.joint << "' missed: " << trajectory(T - 1, m.qIndex(g.joint)) << " vs " << g.value
           << " +- " << g.tolerance << "\n";
   }
   for (const PoseGoalSpec& g : problem.pose_goals) {
     forwardKinematics(m, data, trajectory.row(T - 1).transpose());
     const Vector6<double> e = poseError<double>(g.pose, data.link_poses[m.linkIndex(g.link)]);
-    const double err = (g.weights.cwiseProduct(e)).cwiseAbs().maxCoeff() - g.tolerance;
-    worst[at(ConstraintType::PoseGoal)] = std::max(worst[at(ConstraintType::PoseGoal)], err);
-    if (err > 0) why << "pose goal '" << g.link << "' missed by " << err << "\n";
+    const double err = (g.weights.cwiseProduct(e)).cwiseAbs().maxCoeff<Eigen::PropagateNaN>() - g.tolerance;
+    worsen(ConstraintType::PoseGoal, err);
+    if (!(err <= 0)) why << "pose goal '" << g.link << "' missed by " << err << "\n";
   }
   // Eqs. (6), (7): the collision module's validator (as dense as every geometry point moving <= collision_step)
   const TrajectoryCheck tc =
-      validateTrajectory(m, data, scene, trajectory, options.collision_step, options.penetration_tolerance);
+      validateTrajectory(m, data, scene, trajectory, options.collision_step, options.penetration_tolerance, deadline);
   rep.checked_states = tc.states_checked;
   if (!tc.collision_free) {
     rep.collision_step = tc.step;
