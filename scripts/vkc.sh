@@ -3,7 +3,7 @@
 #   demo              run the main demo, writing its results and pictures to vkc_output/
 #   test              run the whole test suite: every Catch2 test and tutorial via CTest, the Doxygen docs
 #                     with zero warnings, and a downstream project built against the installed package
-#   test --sanitize   the Catch2 tests once more, built with AddressSanitizer + UndefinedBehaviorSanitizer
+#   test --sanitize   the Catch2 tests once more, built by clang with AddressSanitizer + UndefinedBehaviorSanitizer
 # Idempotent; run as root or as a user with sudo. Every step names itself; the first failing one stops the
 # script with a non-zero exit code and its name.
 set -euo pipefail
@@ -28,7 +28,7 @@ step() {  # step NAME COMMAND...: run, and on failure say which step failed
 }
 
 packages=(build-essential cmake pkg-config libeigen3-dev libfcl-dev libccd-dev liburdfdom-dev catch2 doxygen
-          graphviz liborocos-kdl-dev libkdl-parser-dev libbenchmark-dev)
+          graphviz liborocos-kdl-dev libkdl-parser-dev libbenchmark-dev clang libclang-rt-14-dev)
 
 install_packages() {
   local missing=()
@@ -99,9 +99,12 @@ case "$mode" in
   test)
     step "install Debian packages" install_packages
     if [ $sanitize -eq 1 ]; then
-      build="$here/build/sanitize"
+      build="$here/build/sanitize-clang"
       mkdir -p "$build"
-      step "configure (ASan + UBSan)" configure "$build" -DCMAKE_BUILD_TYPE=Sanitize -DCMAKE_CXX_FLAGS_SANITIZE="-O1" -DVKC_SANITIZE=ON -DVKC_UNITY_TESTS=ON \
+      # clang: its ASan + UBSan build of the tests compiles about 3x faster than g++'s (measured on the
+      # collision tests), and the tests then run under a second compiler.
+      step "configure (ASan + UBSan, clang)" configure "$build" -DCMAKE_CXX_COMPILER=clang++ \
+        -DCMAKE_BUILD_TYPE=Sanitize -DCMAKE_CXX_FLAGS_SANITIZE="-O1" -DVKC_SANITIZE=ON -DVKC_UNITY_TESTS=ON \
         -DVKC_BUILD_TESTS=ON -DVKC_BUILD_TUTORIALS=OFF -DVKC_BUILD_BENCHMARKS=OFF -DVKC_BUILD_DOCS=OFF
       step "build the tests (ASan + UBSan)" cmake --build "$build" -j "$jobs"
       step "check that CTest has every test the project defines" check_test_count "$build" 0
