@@ -11,7 +11,7 @@ set -euo pipefail
 
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 seconds=${1:-60}
-jobs=${VKC_JOBS:-1}
+jobs=${VKC_JOBS:-$(nproc)}
 build="${here}/build/fuzz"
 case "${seconds}" in (''|*[!0-9]*) echo "fuzz.sh: SECONDS_EACH must be a whole number, got '${seconds}'" >&2; exit 2;; esac
 
