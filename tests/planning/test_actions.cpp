@@ -95,7 +95,8 @@ TEST_CASE("actions: a malformed sequence names the action and the object, nothin
        "action 3 (place 'stick'): 'stick' is not held"},
       {{pick("small_table")}, "action 1 (pick 'small_table'): 'small_table' is anchored"},
       {{pick("stick"), pick("target_cube")}, "action 2 (pick 'target_cube'): the hand already holds 'stick'"},
-      {{use("stick", "target_cube", stickOnCube())}, "action 1 (use 'stick' on 'target_cube'): tool 'stick' is not held"},
+      {{use("stick", "target_cube", stickOnCube())},
+       "action 1 (use 'stick' on 'target_cube'): tool 'stick' is not held"},
       {{pick("target_cube"), use("target_cube", "stick", stickOnCube())}, "'target_cube' has no tip link"},
       {{operate("stick", "x", 1.0)}, "action 1 (operate 'stick' (x = 1)): 'stick' is a free object"},
   };
@@ -230,7 +231,8 @@ TEST_CASE("actions: the door as grasp + operate gives planTask()'s motion on the
   const PlannerOptions options = untimedOptions();
   const TaskPlanResult task = planTask(setupTask(scene, "open_door", start), options);
   REQUIRE(task.status == PlanStatus::Success);
-  const SequenceSetup setup = setupSequence(scene, start);
+  SequenceSetup setup = setupSequence(scene, start);
+  setup.objects_in_grid = false;  // planTask()'s A* grid holds the obstacles only (the door is a model link)
   for (const std::vector<Action>& actions : {std::vector<Action>{grasp("door"), operate("door", "door_hinge", 1.5)},
                                              std::vector<Action>{operate("door", "door_hinge", 1.5)}}) {
     const SequenceResult r = planSequence(setup, actions, options);

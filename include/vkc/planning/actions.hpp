@@ -45,10 +45,11 @@ inline const char* toString(ActionKind kind) {
 
 /// @brief Where a placed object's root link must end up: a pose, or a region on a surface with free yaw.
 ///
-/// The goal of the carry is the object's root at `pose` raised by `approach_height`, with the error of Eq. (3)
-/// weighted per component: x and y are free within `half_extent` of the pose (in the pose's frame), the yaw is
-/// free when `free_yaw` is set, height, roll and pitch are held. The object is then lowered straight down by
-/// `approach_height` onto `support`, the only thing it may touch while it is lowered.
+/// The goal of the carry is the object's root at `pose` raised by `approach_height` (Eq. (3)); the yaw is free
+/// when `free_yaw` is set. With a region (`half_extent` not zero) the planner picks the pose in the region: poses
+/// on a 0.1 m grid over it (at most 7 x 7), nearest to the object first, the first with a collision-free goal
+/// configuration. The object is then lowered straight down by `approach_height` onto `support`, the only thing
+/// it may touch while it is lowered.
 struct Placement {
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  ///< world pose of the object's root, resting
   Eigen::Vector2d half_extent = Eigen::Vector2d::Zero();   ///< region half sizes in x, y of `pose` (0: exact)

@@ -6,14 +6,14 @@
 /// Every action is planned from the user's one goal (a grasp, a placement, ONE joint value, a tool target); no
 /// intermediate base pose is given. An action is made of stages, each ONE trajectory optimization with ONE goal
 /// (Eqs. (1)-(7)) on the chain of the current VkcState:
-/// | action  | stages (goal of each)                                                                   |
-/// |---------|-----------------------------------------------------------------------------------------|
-/// | Grasp   | reach: the hand at the grasp (Cartesian, Eq. (3)); then attach()                         |
-/// | Pick    | reach (the object's support contact allowed), attach(), lift: the object `lift_height` up  |
-/// | Place   | carry: the object above its placement; lower: onto its support (that contact allowed); detach(); retreat |
-/// | Operate | reach (unless held), attach(), act: ONE joint value on the closed chain (Eq. (2)); detach(); retreat |
-/// | Use     | use: the held tool's tip at the target (contact tip-target allowed)                       |
-/// | Goto    | goto: the base in a region                                                               |
+/// - Grasp: reach (the hand at the grasp, a Cartesian goal of Eq. (3)), then attach();
+/// - Pick: reach (the object's support contact allowed), attach(), lift (the object `lift_height` straight up);
+/// - Place: carry (the object above its placement), lower (onto its support, that contact allowed), detach(),
+///   retreat (the hand backs off along its approach axis);
+/// - Operate: reach (unless held), attach(), act (ONE joint value on the closed chain of Eq. (2)), detach(), retreat;
+/// - Use: use (the held tool's tip at the target, contact tip–target allowed);
+/// - Goto: goto (the base in a region).
+///
 /// The lift, the lowering and the retreat (the hand backing off along its approach axis after a release) are the
 /// only derived goals: short straight offsets of the object's or the hand's own pose, so that the contact between
 /// a Free object and its support, and between the fingers and a released object, is allowed only next to the
@@ -50,6 +50,12 @@ struct SequenceSetup {
   TaskSetup scene;
   std::map<std::string, GraspSpec> grasps;  ///< object name -> its grasp in the scene (objects that have one)
   std::map<std::string, std::string> tips;  ///< tool name -> its tip link (own name), for Use
+  /// Show the resting objects (furniture, placed objects) to the A* initialization: every stage's problem gets a
+  /// copy of each resting object link as an obstacle that only the occupancy grid sees (every pair with it is
+  /// allowed, so collision checking is unchanged). astarInitialization() builds its grid from the problem's
+  /// obstacles only, and objects are links of the scene model, not obstacles: without this the base path of the
+  /// A* initialization runs straight through tables. false reproduces planTask()'s problems exactly.
+  bool objects_in_grid = true;
 };
 
 /// @brief Prepare a scene for action sequences, the robot's base_link at `base_start` (x, y, yaw).
@@ -272,7 +278,8 @@ inline std::string checkSequence(const SequenceSetup& setup, const std::vector<A
     if (grasps && held == a.object) return detail::cat(at, "'", a.object, "' is already held");
     if (grasps && !detail::actionGrasp(setup, a)) return detail::cat(at, "object '", a.object, "' has no grasp");
     if (grasps && !o.original.hasLink(detail::actionGrasp(setup, a)->link))
-      return detail::cat(at, "grasp link '", detail::actionGrasp(setup, a)->link, "' is not a link of '", a.object, "'");
+      return detail::cat(at, "grasp link '", detail::actionGrasp(setup, a)->link, "' is not a link of '", a.object,
+                         "'");
     switch (a.kind) {
       case ActionKind::Grasp: held = a.object; break;
       case ActionKind::Pick:
@@ -311,9 +318,27 @@ inline std::string checkSequence(const SequenceSetup& setup, const std::vector<A
 
 namespace detail {
 
+// Every resting object link with geometry, at its pose in `state`, as an obstacle only the A* grid sees: each
+// pair of it with a model link is allowed (see SequenceSetup::objects_in_grid).
+inline void addGridOnlyObstacles(PlanningProblem& p, const VkcState& state) {
+  Data d(state.model);
+  forwardKinematics(state.model, d, state.q);
+  for (const VkcObject& o : state.objects) {
+    if (o.attached) continue;
+    for (const std::string& l : o.links) {
+      const int li = state.model.linkIndex(l);
+      if (state.model.link(li).collision.empty()) continue;
+      const StaticObstacle ob{l + "@grid", d.link_poses[li], state.model.link(li).collision};
+      for (const LinkSpec& ml : p.model.links()) p.allowed_pairs.push_back({ml.name, ob.name});
+      p.obstacles.push_back(ob);
+    }
+  }
+}
+
 // Plan one stage, record it; false (status and reason set) when it did not validate.
 inline bool runStage(ActionResult& r, const std::string& name, PlanningProblem problem, const VkcState& start,
-                     const PlannerOptions& options) {
+                     const PlannerOptions& options, bool objects_in_grid) {
+  if (objects_in_grid) addGridOnlyObstacles(problem, start);
   StageResult s;
   s.name = name;
   s.start = start;
@@ -334,7 +359,7 @@ inline bool reachAndAttach(ActionResult& r, const SequenceSetup& setup, VkcState
                            const PlannerOptions& options) {
   TaskSetup view = actionView(setup, state, a.object, actionGrasp(setup, a));
   view.allowed_pairs.insert(view.allowed_pairs.end(), extra.begin(), extra.end());
-  if (!runStage(r, "reach", reachProblem(view), state, options)) return false;
+  if (!runStage(r, "reach", reachProblem(view), state, options, setup.objects_in_grid)) return false;
   state = graspedState(view, lastModelQ(r.stages.back().plan));
   return true;
 }
@@ -349,7 +374,7 @@ inline bool retreatStage(ActionResult& r, const SequenceSetup& setup, VkcState& 
   PlanningProblem p = stageProblem(view, state, ee);
   p.pose_goals.push_back(poseGoal(ee, state.linkPose(ee) * Eigen::Translation3d(0.0, 0.0, -distance),
                                   Vector6<double>::Ones(), 1e-2));
-  if (!runStage(r, "retreat", std::move(p), state, options)) return false;
+  if (!runStage(r, "retreat", std::move(p), state, options, setup.objects_in_grid)) return false;
   state = state.withConfiguration(lastModelQ(r.stages.back().plan));
   return true;
 }
@@ -366,7 +391,7 @@ inline bool pickStages(ActionResult& r, const SequenceSetup& setup, VkcState& st
   PlanningProblem lift = stageProblem(view, state, grasp_link);
   lift.pose_goals.push_back(poseGoal(grasp_link, raised(state.linkPose(grasp_link), a.lift_height),
                                      Vector6<double>::Ones(), 1e-2));
-  if (!runStage(r, "lift", std::move(lift), state, options)) return false;
+  if (!runStage(r, "lift", std::move(lift), state, options, setup.objects_in_grid)) return false;
   state = state.withConfiguration(lastModelQ(r.stages.back().plan));
   const auto still = objectContacts(setup.scene, state, a.object, 0.0);
   if (!still.empty()) {
@@ -377,6 +402,35 @@ inline bool pickStages(ActionResult& r, const SequenceSetup& setup, VkcState& st
   return true;
 }
 
+// The carry goal of a Place: the placement raised by its approach height. For a region (half extents) the
+// candidate poses on a 0.1 m grid over the region (at most 7 x 7) are tried nearest to the object first (at most
+// 12), and the first with a collision-free goal configuration (goalConfiguration(), the IK the planner starts from)
+// is taken: a weighted pose goal alone would pull the object to the region's centre, which may be out of reach
+// (the middle of a dining table). std::nullopt if no candidate has one.
+inline std::optional<Eigen::Isometry3d> carryGoal(const PlanningProblem& carry, const Action& a,
+                                                  const Eigen::Vector3d& from, const PlannerOptions& options) {
+  const Placement& p = a.placement;
+  const int nx = std::min(3, static_cast<int>(p.half_extent.x() / 0.1)),
+            ny = std::min(3, static_cast<int>(p.half_extent.y() / 0.1));
+  std::vector<Eigen::Isometry3d> candidates;
+  for (int i = -nx; i <= nx; ++i)
+    for (int j = -ny; j <= ny; ++j)
+      candidates.push_back(raised(p.pose * Eigen::Translation3d(i * p.half_extent.x() / std::max(nx, 1),
+                                                                 j * p.half_extent.y() / std::max(ny, 1), 0.0),
+                                  p.approach_height));
+  if (candidates.size() == 1) return candidates.front();
+  std::stable_sort(candidates.begin(), candidates.end(), [&](const Eigen::Isometry3d& x, const Eigen::Isometry3d& y) {
+    return (x.translation() - from).head<2>().norm() < (y.translation() - from).head<2>().norm();
+  });
+  for (std::size_t k = 0; k < candidates.size() && k < 12; ++k) {
+    PlanningProblem test = carry;
+    test.pose_goals.front().pose = candidates[k];
+    CollisionScene scene = makeCollisionScene(test);
+    if (goalConfiguration(test, scene, options.ik).found) return candidates[k];
+  }
+  return std::nullopt;
+}
+
 // Place: carry the object's root above the placement (every pair checked), lower it onto the support (only the
 // object-support contact allowed), detach it; it must not sink into the support by more than 1 mm.
 inline bool placeStages(ActionResult& r, const SequenceSetup& setup, VkcState& state, const Action& a,
@@ -384,13 +438,18 @@ inline bool placeStages(ActionResult& r, const SequenceSetup& setup, VkcState& s
   const Placement& p = a.placement;
   const std::string root = state.object(a.object).root_link;
   Vector6<double> w = Vector6<double>::Ones();
-  w[0] = regionWeight(p.half_extent.x(), p.tolerance);
-  w[1] = regionWeight(p.half_extent.y(), p.tolerance);
   if (p.free_yaw) w[5] = 0.0;
   TaskSetup view = actionView(setup, state, a.object, std::nullopt);
   PlanningProblem carry = stageProblem(view, state, root);
   carry.pose_goals.push_back(poseGoal(root, raised(p.pose, p.approach_height), w, p.tolerance));
-  if (!runStage(r, "carry", std::move(carry), state, first)) return false;
+  const std::optional<Eigen::Isometry3d> goal = carryGoal(carry, a, state.linkPose(root).translation(), first);
+  if (!goal) {
+    r.status = PlanStatus::GoalUnreachable;
+    r.reason = "stage 'carry': no pose of the placement region has a collision-free goal configuration";
+    return false;
+  }
+  carry.pose_goals.front().pose = *goal;
+  if (!runStage(r, "carry", std::move(carry), state, first, setup.objects_in_grid)) return false;
   state = state.withConfiguration(lastModelQ(r.stages.back().plan));
   view = actionView(setup, state, a.object, std::nullopt);
   if (!p.support.empty())
@@ -400,7 +459,7 @@ inline bool placeStages(ActionResult& r, const SequenceSetup& setup, VkcState& s
   // aim 3 mm above the rest pose, 3 mm tolerance: the object ends resting within 0..6 mm of it, never below
   lower.pose_goals.push_back(
       poseGoal(root, raised(state.linkPose(root), 0.003 - p.approach_height), Vector6<double>::Ones(), 3e-3));
-  if (!runStage(r, "lower", std::move(lower), state, options)) return false;
+  if (!runStage(r, "lower", std::move(lower), state, options, setup.objects_in_grid)) return false;
   state = detach(state.withConfiguration(lastModelQ(r.stages.back().plan)), a.object);
   const auto sunk = objectContacts(setup.scene, state, a.object, -1e-3);
   if (!sunk.empty()) {
@@ -419,7 +478,8 @@ inline bool operateStages(ActionResult& r, const SequenceSetup& setup, VkcState&
   if (!held && !reachAndAttach(r, setup, state, a, {}, first)) return false;
   TaskSetup view = actionView(setup, state, a.object, std::nullopt);
   view.goals = {{state.object(a.object).jointName(a.joint), a.value, a.joint_tolerance}};
-  if (!runStage(r, "act", actProblem(view, state), state, held ? first : options)) return false;
+  const PlannerOptions& act_options = held ? first : options;
+  if (!runStage(r, "act", actProblem(view, state), state, act_options, setup.objects_in_grid)) return false;
   state = state.withConfiguration(lastModelQ(r.stages.back().plan));
   if (!a.release) return true;
   state = detach(state, a.object);
@@ -442,7 +502,7 @@ inline bool useStage(ActionResult& r, const SequenceSetup& setup, VkcState& stat
   const Eigen::Isometry3d T_target = state.linkPose(state.object(a.target).root_link);
   p.pose_goals.push_back(
       poseGoal(tip, T_target * a.tool_goal.T_target_tip, a.tool_goal.weights, a.tool_goal.tolerance));
-  if (!runStage(r, "use", std::move(p), state, first)) return false;
+  if (!runStage(r, "use", std::move(p), state, first, setup.objects_in_grid)) return false;
   state = state.withConfiguration(lastModelQ(r.stages.back().plan));
   return true;
 }
@@ -459,7 +519,7 @@ inline bool gotoStage(ActionResult& r, const SequenceSetup& setup, VkcState& sta
   if (g.free_yaw) w[5] = 0.0;
   PlanningProblem p = stageProblem(actionView(setup, state, "", std::nullopt), state, base);
   p.pose_goals.push_back(poseGoal(base, T, w, g.tolerance));
-  if (!runStage(r, "goto", std::move(p), state, first)) return false;
+  if (!runStage(r, "goto", std::move(p), state, first, setup.objects_in_grid)) return false;
   state = state.withConfiguration(lastModelQ(r.stages.back().plan));
   return true;
 }
@@ -646,18 +706,22 @@ inline SequenceResult planSequence(const SequenceSetup& setup, const std::vector
   if (actions.empty()) return done(PlanStatus::InvalidProblem, "the sequence has no action");
   const std::string bad = checkSequence(setup, actions);
   if (!bad.empty()) return done(PlanStatus::InvalidProblem, bad);
-  detail::sequenceColumns(setup, res.joint_names, res.roles);
-  for (std::size_t k = 0; k < actions.size(); ++k) {
-    ActionResult a = planAction(setup, res.final_state, actions[k], options, action_attempts);
-    detail::appendStages(res, a);
-    const bool ok = a.status == PlanStatus::Success;
-    const PlanStatus status = a.status;
-    const std::string why = detail::cat("action ", k + 1, " (", describe(actions[k]), "): ", a.reason);
-    if (ok) res.final_state = a.end_state;
-    res.actions.push_back(std::move(a));
-    if (!ok) return done(status, why);
+  try {
+    detail::sequenceColumns(setup, res.joint_names, res.roles);
+    for (std::size_t k = 0; k < actions.size(); ++k) {
+      ActionResult a = planAction(setup, res.final_state, actions[k], options, action_attempts);
+      detail::appendStages(res, a);
+      const bool ok = a.status == PlanStatus::Success;
+      const PlanStatus status = a.status;
+      const std::string why = detail::cat("action ", k + 1, " (", describe(actions[k]), "): ", a.reason);
+      if (ok) res.final_state = a.end_state;
+      res.actions.push_back(std::move(a));
+      if (!ok) return done(status, why);
+    }
+    res.validation = validateSequence(res, options);
+  } catch (const std::exception& e) {
+    return done(PlanStatus::InvalidProblem, detail::cat("sequence: ", e.what()));
   }
-  res.validation = validateSequence(res, options);
   if (!res.validation.valid) return done(PlanStatus::NotConverged, "sequence validation: " + res.validation.reason);
   return done(PlanStatus::Success, "");
 }
