@@ -4,20 +4,16 @@
 #include <random>
 
 #include "../common/ur5e.hpp"
+#include "kinematics_helpers.hpp"
 #include "vkc/io/urdf.hpp"
 #include "vkc/kinematics/inverse_kinematics.hpp"
 
 using Catch::Contains;
 using vkc::IkStatus;
 
-namespace {
+using vkc_test::randomQ;
 
-Eigen::VectorXd randomQ(const vkc::Model& m, std::mt19937& rng) {
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  Eigen::VectorXd q(m.nq());
-  for (int i = 0; i < m.nq(); ++i) q[i] = m.lowerLimits()[i] + (m.upperLimits()[i] - m.lowerLimits()[i]) * u(rng);
-  return q;
-}
+namespace {
 
 // Independent check of a result: FK at result.q, pose error against the target, limits.
 void checkSolution(const vkc::Model& m, int tip, const Eigen::Isometry3d& target, const vkc::IkResult& r,

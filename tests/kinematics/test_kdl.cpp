@@ -9,28 +9,17 @@
 
 #include "../common/random_model.hpp"
 #include "../common/ur5e.hpp"
+#include "kinematics_helpers.hpp"
 #include "kdl_oracle.hpp"
 #include "vkc/io/urdf.hpp"
 #include "vkc/kinematics/jacobian.hpp"
 
+using vkc_test::maxAbs;
+using vkc_test::randomQ;
+
 namespace {
 
-Eigen::VectorXd randomQ(const vkc::Model& m, std::mt19937& rng) {
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  Eigen::VectorXd q(m.nq());
-  for (int i = 0; i < m.nq(); ++i) {
-    const double lo = std::isfinite(m.lowerLimits()[i]) ? m.lowerLimits()[i] : -M_PI;
-    const double hi = std::isfinite(m.upperLimits()[i]) ? m.upperLimits()[i] : M_PI;
-    q[i] = lo + (hi - lo) * u(rng);
-  }
-  return q;
-}
 
-// Largest absolute entry; 0 for an empty matrix (Eigen's maxCoeff() is undefined on empty matrices).
-template <typename D>
-double maxAbs(const Eigen::MatrixBase<D>& m) {
-  return m.size() == 0 ? 0.0 : m.cwiseAbs().maxCoeff();
-}
 
 // Compare FK of every link and the Jacobian of every link (at its origin and at an offset point) with KDL.
 void compareWithKdl(const vkc::Model& m, const std::string& urdf, std::mt19937& rng, int samples, double tol) {

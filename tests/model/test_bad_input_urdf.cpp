@@ -10,9 +10,12 @@
 #include "vkc/core/detail/normalize.hpp"
 #include "vkc/io/stl.hpp"
 #include "vkc/io/urdf.hpp"
+#include "urdf_test_helpers.hpp"
 
 using Catch::Contains;
 namespace fs = std::filesystem;
+using vkc_test::robot;
+using vkc_test::TempDir;
 
 namespace {
 
@@ -27,8 +30,6 @@ vkc::JointSpec spec(const std::string& name, vkc::JointType type, const std::str
   j.child = child;
   return j;
 }
-
-std::string robot(const std::string& body) { return "<robot name=\"r\">" + body + "</robot>"; }
 
 std::string twoLinks(const std::string& joint_extra,
                      const std::string& limit = "<limit lower=\"-1\" upper=\"1\" effort=\"1\" velocity=\"1\"/>",
@@ -59,21 +60,6 @@ WhatMatcher<StringMatcher> what(StringMatcher m) {
   return WhatMatcher<StringMatcher>(std::move(m));
 }
 
-// A temporary folder removed at the end of the test.
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    std::random_device rd;
-    path = fs::temp_directory_path() / ("vkc_test_bad_input_" + std::to_string(rd()));
-    fs::create_directories(path);
-  }
-  ~TempDir() { fs::remove_all(path); }
-  fs::path write(const std::string& name, const std::string& content) const {
-    const fs::path p = path / name;
-    std::ofstream(p, std::ios::binary) << content;
-    return p;
-  }
-};
 
 }  // namespace
 

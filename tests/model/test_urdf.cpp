@@ -11,13 +11,14 @@
 #include "../common/ur5e.hpp"
 #include "vkc/io/stl.hpp"
 #include "vkc/io/urdf.hpp"
+#include "urdf_test_helpers.hpp"
 
 using Catch::Contains;
 namespace fs = std::filesystem;
+using vkc_test::robot;
+using vkc_test::TempDir;
 
 namespace {
-
-std::string robot(const std::string& body) { return "<robot name=\"r\">" + body + "</robot>"; }
 
 std::string revolute(const std::string& name, const std::string& parent, const std::string& child,
                      const std::string& extra = "<limit lower=\"-1\" upper=\"1\" velocity=\"1\" effort=\"1\"/>") {
@@ -25,22 +26,6 @@ std::string revolute(const std::string& name, const std::string& parent, const s
          "\"/><axis xyz=\"0 0 1\"/>" + extra + "</joint>";
 }
 
-// A temporary folder removed at the end of the test.
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    std::random_device rd;
-    path = fs::temp_directory_path() / ("vkc_test_urdf_" + std::to_string(rd()));
-    fs::create_directories(path);
-  }
-  ~TempDir() { fs::remove_all(path); }
-  fs::path write(const std::string& name, const std::string& content) const {
-    const fs::path p = path / name;
-    fs::create_directories(p.parent_path());
-    std::ofstream(p, std::ios::binary) << content;
-    return p;
-  }
-};
 
 // A binary STL of a unit tetrahedron (4 facets).
 std::string binaryTetra(const std::string& header = "binary tetra") {

@@ -20,6 +20,13 @@
 
 namespace vkc::testing {
 
+/// q with the named joints set and every other joint at 0.
+inline Eigen::VectorXd config(const Model& m, const std::map<std::string, double>& values) {
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(m.nq());
+  for (const auto& [j, v] : values) q[m.qIndex(j)] = v;
+  return q;
+}
+
 /// World-axis-aligned bounding box of one primitive placed at `pose` (exact for boxes, cylinders, spheres).
 inline Eigen::AlignedBox3d worldAabb(const Shape& s, const Eigen::Isometry3d& pose) {
   const Eigen::Matrix3d R = pose.linear();

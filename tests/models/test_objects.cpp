@@ -37,12 +37,7 @@ Eigen::Isometry3d linkPose(const Model& m, const Eigen::VectorXd& q, const std::
   return d.link_poses[m.linkIndex(link)];
 }
 
-/// q with named joints set.
-Eigen::VectorXd config(const Model& m, const std::map<std::string, double>& values) {
-  Eigen::VectorXd q = Eigen::VectorXd::Zero(m.nq());
-  for (const auto& [j, v] : values) q[m.qIndex(j)] = v;
-  return q;
-}
+using testing::config;
 
 /// Bounding box of a link's collision geometry at q.
 Eigen::AlignedBox3d linkBox(const Model& m, const Eigen::VectorXd& q, const std::string& link) {

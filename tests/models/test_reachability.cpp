@@ -18,11 +18,7 @@ using namespace vkc;
 
 namespace {
 
-Eigen::VectorXd config(const Model& m, const std::map<std::string, double>& values) {
-  Eigen::VectorXd q = Eigen::VectorXd::Zero(m.nq());
-  for (const auto& [j, v] : values) q[m.qIndex(j)] = v;
-  return q;
-}
+using testing::config;
 
 /// Scene geometry with one object's joints overridden; also returns that object's grasp pose in the world.
 std::vector<testing::PlacedGeometry> sceneAt(const Scene& s, const std::string& object,

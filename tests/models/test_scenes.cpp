@@ -20,11 +20,7 @@ std::vector<Scene> allScenes() {
   return {arenaScene(1), arenaScene(2), arenaScene(3), doorRoomScene(), drawerRoomScene(), householdScene()};
 }
 
-Eigen::VectorXd config(const Model& m, const std::map<std::string, double>& values) {
-  Eigen::VectorXd q = Eigen::VectorXd::Zero(m.nq());
-  for (const auto& [j, v] : values) q[m.qIndex(j)] = v;
-  return q;
-}
+using testing::config;
 
 /// Every collision primitive of a scene: objects at their initial (or overridden) joint values, and obstacles.
 std::vector<testing::PlacedGeometry> sceneGeometry(const Scene& s,

@@ -7,11 +7,12 @@
 #include <random>
 #include <vector>
 
+#include "search_test_oracles.hpp"
 #include "vkc/search/astar.hpp"
 
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
+using vkc_test::kInf;
 
 struct Edge {
   int to;
