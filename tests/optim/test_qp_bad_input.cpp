@@ -19,7 +19,7 @@
 namespace {
 
 using SpMat = Eigen::SparseMatrix<double>;
-constexpr double kInf = std::numeric_limits<double>::infinity();
+using vkc::testing::kInf;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 vkc::QpSettings method(vkc::QpMethod m) {

@@ -1,6 +1,7 @@
 // Tests of the SCO solver (vkc/optim/sco.hpp) on classic NLPs and small trajectory / arm problems.
 #include <catch2/catch.hpp>
 
+#include "qp_test_helpers.hpp"
 #include "vkc/optim/sco.hpp"
 
 #include <Eigen/Dense>
@@ -13,7 +14,7 @@
 namespace {
 
 using SpMat = Eigen::SparseMatrix<double>;
-constexpr double kInf = std::numeric_limits<double>::infinity();
+using vkc::testing::kInf;
 
 vkc::ScoLinearization denseLin(const Eigen::VectorXd& v, const Eigen::MatrixXd& J) {
   vkc::ScoLinearization L;
