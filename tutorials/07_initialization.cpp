@@ -1,8 +1,9 @@
 // Tutorial 07: how the initial trajectory decides success (Sec. IV-B, Fig. 3 of the paper).
 // In the arena of Fig. 3 the robot drives to a stick, picks it up (the VKC changes: the stick joins the chain as a
-// tool) and touches a red cube with the stick's tip, in three scenarios of increasing clutter. Each stage is one
-// trajectory optimization initialized Stationary, Interpolated or A*-based; a run succeeds when both planned stages
-// pass the independent validation.
+// tool) and touches a red cube with the stick's tip, in three scenarios of increasing clutter. The task is two
+// actions on one VKC (task_plan.hpp): pick the stick (its stages: reach the grasp, attach, lift it off its table)
+// and use it (the tip to the cube). Every stage is one trajectory optimization initialized Stationary, Interpolated
+// or A*-based; a run succeeds when every stage and the joined sequence pass the independent validation.
 //
 // Usage: tutorial_07_initialization [output folder] [starts per scenario, default 2]
 #include <cstdio>
@@ -12,55 +13,30 @@
 #include <string>
 #include <vector>
 
-#include "vkc/planning/tasks.hpp"
+#include "vkc/planning/task_plan.hpp"
 #include "vkc/viz/svg.hpp"
 
 namespace {
 
-struct StickRun {
-  vkc::PlanStatus status = vkc::PlanStatus::InvalidProblem;
-  std::string reason;
-  vkc::PlanResult reach, tool;  // stage 1: to the stick; stage 3: the stick's tip to the cube
-  double time = 0.0;
-};
-
-// Stage 1 reach the stick, stage 2 pick it up (attach: the stick becomes part of the VKC, its tip the chain's
-// tip), stage 3 touch the cube with the tip: the tip 3 cm in front of the cube's -y face (toward the start region)
-// and 3 cm above its centre (the 0.1 m stick then clears the pedestal the cube stands on),
-// the stick level and pointing at the cube, its roll free.
-StickRun runStick(const vkc::Scene& scene, const vkc::TaskSetup& setup, const vkc::PlannerOptions& options) {
-  StickRun run;
-  run.reach = vkc::plan(vkc::reachProblem(setup), options);
-  run.time = run.reach.timing.total;
-  if (run.reach.status != vkc::PlanStatus::Success) {
-    run.status = run.reach.status;
-    run.reason = "reach the stick: " + run.reach.reason;
-    return run;
-  }
-  const vkc::VkcState grasped = vkc::graspedState(
-      setup, run.reach.model_trajectory.row(run.reach.model_trajectory.rows() - 1).transpose());
+// Pick the stick, then use it: the tip 3 cm in front of the cube's -y face (toward the start region) and 3 cm
+// above its centre (the 0.1 m stick then clears the pedestal the cube stands on), the stick level and pointing at
+// the cube (world +y), its roll about its own axis free. One try per action: the study is about the initialization.
+vkc::SequenceResult runStick(const vkc::Scene& scene, const Eigen::Vector3d& start,
+                             const vkc::PlannerOptions& options) {
+  vkc::ToolGoal tip;
+  tip.T_target_tip.translation() = Eigen::Vector3d(0.0, -0.08, 0.03);
+  tip.weights << 1, 1, 1, 1, 0, 1;
   const vkc::SceneTask& task = vkc::sceneTask(scene, "stick_to_cube");
-  std::string tip_link;  // the stick's functional point, from the scene description
-  for (const vkc::SceneObject& o : scene.objects)
-    if (o.name == task.object) tip_link = o.tip_link;
-  const std::string tip = grasped.object(task.object).linkName(tip_link);
-  vkc::PlanningProblem tool = vkc::stageProblem(setup, grasped, tip);
-  vkc::PoseGoalSpec g;
-  g.link = tip;
-  const Eigen::Vector3d cube = grasped.linkPose(grasped.object(task.target).root_link).translation();
-  g.pose = Eigen::Isometry3d(Eigen::Translation3d(cube + Eigen::Vector3d(0.0, -0.08, 0.03)));
-  // the stick's long axis (its y) level and pointing at the cube (world +y); its roll about that axis is free
-  g.weights << 1, 1, 1, 1, 0, 1;
-  g.tolerance = 1e-2;
-  tool.pose_goals.push_back(g);
-  run.tool = vkc::plan(tool, options);
-  run.time += run.tool.timing.total;
-  run.status = run.tool.status;
-  run.reason = run.tool.status == vkc::PlanStatus::Success ? "" : "touch the cube: " + run.tool.reason;
-  return run;
+  return vkc::planSequence(vkc::setupSequence(scene, start),
+                           {vkc::pick(task.object), vkc::use(task.object, task.target, tip)}, options, 1);
 }
 
-void addBasePath(vkc::TopDownSvg& svg, const vkc::PlanResult& r, const char* color) {
+// The status of action k of a run ("-" if it was not planned).
+const char* actionStatus(const vkc::SequenceResult& r, std::size_t k) {
+  return k < r.actions.size() ? vkc::toString(r.actions[k].status) : "-";
+}
+
+void addBasePath(vkc::TopDownSvg& svg, const vkc::SequenceResult& r, const char* color) {
   std::vector<Eigen::Vector2d> p;
   for (int t = 0; t < r.trajectory.rows(); ++t) p.emplace_back(r.trajectory(t, 0), r.trajectory(t, 1));
   svg.addPath(p, {color, "none", 1.0, 1.5});
@@ -73,7 +49,7 @@ int main(int argc, char** argv) {
   const int count = argc > 2 ? std::max(1, std::atoi(argv[2])) : 2;
   std::filesystem::create_directories(out);
   std::ofstream csv(out / "runs.csv");
-  csv << "scenario,start_x,start_y,start_yaw,init,success,reach_status,tool_status,planning_time\n";
+  csv << "scenario,start_x,start_y,start_yaw,init,success,pick_status,use_status,planning_time\n";
   const vkc::InitMethod methods[3] = {vkc::InitMethod::Stationary, vkc::InitMethod::Interpolated,
                                       vkc::InitMethod::AStar};
   const char* colors[3] = {"#d62728", "#2ca02c", "#1f77b4"};
@@ -87,28 +63,24 @@ int main(int argc, char** argv) {
     vkc::TopDownSvg svg(40.0);
     bool drawn = false;
     for (const Eigen::Vector3d& start : vkc::sampleStarts(scene, "stick_to_cube", count, 3)) {
-      const vkc::TaskSetup setup = vkc::setupTask(scene, "stick_to_cube", start);
       std::printf("  start (%5.2f, %5.2f, %5.2f):", start.x(), start.y(), start.z());
-      if (!drawn) svg.addObstacles(setup.obstacles, {"#555555", "#bbbbbb", 1.0, 1.0});
+      if (!drawn)
+        svg.addObstacles(vkc::setupTask(scene, "stick_to_cube", start).obstacles, {"#555555", "#bbbbbb", 1.0, 1.0});
       std::vector<std::string> why;  // the first line of each failure's reason
       for (int k = 0; k < 3; ++k) {
         vkc::PlannerOptions options;
         options.init = methods[k];
         options.time_limit = 5.0;  // per stage; a failing initialization ends in limits, not a long search
-        const StickRun r = runStick(scene, setup, options);
+        const vkc::SequenceResult r = runStick(scene, start, options);
         const bool ok = r.status == vkc::PlanStatus::Success;
         ++runs[sc - 1][k];
         success[sc - 1][k] += ok;
-        std::printf("  %s %s (%.2f s)", vkc::toString(methods[k]), ok ? "ok  " : "FAIL", r.time);
+        std::printf("  %s %s (%.2f s)", vkc::toString(methods[k]), ok ? "ok  " : "FAIL", r.planning_time);
         csv << sc << "," << start.x() << "," << start.y() << "," << start.z() << "," << vkc::toString(methods[k])
-            << "," << ok << "," << vkc::toString(r.reach.status) << "," << vkc::toString(r.tool.status) << ","
-            << r.time << "\n";
+            << "," << ok << "," << actionStatus(r, 0) << "," << actionStatus(r, 1) << "," << r.planning_time << "\n";
         if (!ok) why.push_back(std::string(vkc::toString(methods[k])) + " failed: " +
                                r.reason.substr(0, std::min<std::size_t>(r.reason.find('\n'), 160)));
-        if (!drawn) {
-          addBasePath(svg, r.reach, colors[k]);
-          addBasePath(svg, r.tool, colors[k]);
-        }
+        if (!drawn) addBasePath(svg, r, colors[k]);
       }
       std::printf("\n");
       for (const auto& w : why) std::printf("      %s\n", w.c_str());

@@ -46,7 +46,8 @@ struct SequenceSetup {
   std::string reason;  ///< why not
   /// The scene at the start (state, robot, obstacles). Its `allowed_pairs` are the pairs allowed in EVERY stage:
   /// the robot's disabled pairs and the contacts of resting Anchored objects (frames set in walls). Contacts of
-  /// Free objects with their supports are not among them: they are allowed only while such an object is picked.
+  /// Free objects with their supports are not among them: each stage allows the contacts of the Free objects that
+  /// rest at its start, and a picked object's contacts only until its lift ends.
   TaskSetup scene;
   std::map<std::string, GraspSpec> grasps;  ///< object name -> its grasp in the scene (objects that have one)
   std::map<std::string, std::string> tips;  ///< tool name -> its tip link (own name), for Use
@@ -192,7 +193,9 @@ inline std::vector<std::string> thingLinks(const VkcState& state, const std::str
 }
 
 // The TaskSetup the builders of tasks.hpp take, for one action on the current scene: the always-allowed pairs,
-// plus the gripper against the links of `object` and of every held object.
+// the gripper against the links of `object` and of every held object, and the current contacts of every resting
+// Free object (a cube on its pedestal: both static, the pair cannot change; a constant violation of the safety
+// distance would only stall the optimizer). A held object's contacts are not among them: they are checked.
 inline TaskSetup actionView(const SequenceSetup& setup, const VkcState& state, const std::string& object,
                             const std::optional<GraspSpec>& grasp) {
   TaskSetup v = setup.scene;
@@ -203,10 +206,13 @@ inline TaskSetup actionView(const SequenceSetup& setup, const VkcState& state, c
     v.grasp_link = state.object(object).linkName(grasp->link);
     v.T_grasp_ee = grasp->T_grasp_ee;
   }
-  for (const VkcObject& o : state.objects)
+  for (const VkcObject& o : state.objects) {
     if (o.name == object || o.attached)
       for (const std::string& g : setup.scene.robot.gripper_links)
         for (const std::string& l : o.links) v.allowed_pairs.push_back({g, l});
+    if (o.mount == BaseMount::Free && !o.attached)
+      for (const auto& pr : objectContacts(setup.scene, state, o.name, 1e-3)) v.allowed_pairs.push_back(pr);
+  }
   return v;
 }
 
