@@ -80,8 +80,9 @@ cat >"${seeds}/urdf/all_geometry.urdf" <<'URDF'
 URDF
 
 # ---------------------------------------------------------------- run
-status=0
-for target in urdf stl; do
+# fuzz_one TARGET: replay earlier findings of TARGET, then fuzz it; exit status 1 on any finding.
+fuzz_one() {
+  local target=$1 status=0 exe prefix log old before after rc a
   exe="${build}/fuzz_${target}"
   prefix="${build}/artifacts/${target}-"
   log="${build}/fuzz_${target}.log"
@@ -115,6 +116,18 @@ for target in urdf stl; do
   else
     say "fuzz_${target}: no finding"
   fi
+  return "${status}"
+}
+
+# The two targets run side by side (one core each).
+pids=()
+for target in urdf stl; do
+  fuzz_one "${target}" &
+  pids+=($!)
+done
+status=0
+for pid in "${pids[@]}"; do
+  wait "${pid}" || status=1
 done
 [ "${status}" -eq 0 ] || die "findings above"
 say "done, no findings"
