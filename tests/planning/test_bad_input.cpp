@@ -322,10 +322,10 @@ TEST_CASE("bad input D9: planTask and the baselines keep their time limit", "[pl
     const Scene drawer = drawerRoomScene();
     const TaskSetup drawer_setup = setupTask(drawer, "open_drawer", Eigen::Vector3d(0.5, 2.5, 0.0));
     REQUIRE(drawer_setup.ok);
-    BaselineOptions o;
-    o.steps = 5000;
+    BaselineOptions o;  // 10000 waypoints of arm IK and a 0.1 mm validation step take far longer than 0.05 s
+    o.steps = kMaxPlanSteps;
     o.validation.collision_step = 1e-4;
-    o.time_limit = 0.3;
+    o.time_limit = 0.05;
     const auto t0 = std::chrono::steady_clock::now();
     const BaselineTaskResult r = planTaskBaseline(drawer_setup, BaselineMethod::B2, o);
     const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -333,4 +333,19 @@ TEST_CASE("bad input D9: planTask and the baselines keep their time limit", "[pl
     CHECK(took < 3.0);
     CHECK(r.status == PlanStatus::TimeLimit);
   }
+}
+
+TEST_CASE("bad input: a goal configuration in collision is reported as such, not as the start",
+          "[planning][bad_input]") {
+  PlanningProblem p = miniProblem();
+  p.joint_goals = {{"base_x", 1.0, 0.05}};  // the base sphere (r 0.3) would end inside the pillar
+  p.obstacles.push_back({"pillar", Eigen::Isometry3d(Eigen::Translation3d(1.0, 0.0, 0.1)),
+                         {Geometry{Shape::box(0.2, 0.2, 0.2), Eigen::Isometry3d::Identity(), "pillar"}}});
+  PlannerOptions o = fastOptions();
+  o.init = InitMethod::Interpolated;
+  const PlanResult r = plan(p, o);
+  CAPTURE(toString(r.status), r.reason);
+  CHECK(r.status == PlanStatus::GoalUnreachable);
+  CHECK(r.reason.find("goal configuration") != std::string::npos);
+  CHECK(r.reason.find("pillar") != std::string::npos);
 }
