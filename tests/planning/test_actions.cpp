@@ -151,6 +151,21 @@ TEST_CASE("actions: the stick study of Sec. IV-B as pick + use validates from th
   CHECK(r.actions[1].metrics.base_effort > 5.0);
 }
 
+TEST_CASE("actions: the stick study validates in the cluttered scenarios 2 and 3 (A* through the gap)",
+          "[planning][actions]") {
+  for (int scenario : {2, 3}) {
+    const Scene scene = arenaScene(scenario);
+    const SequenceResult r = planSequence(setupSequence(scene, scene.start.nominal),
+                                          {pick("stick"), use("stick", "target_cube", stickOnCube())},
+                                          untimedOptions());
+    CAPTURE(scenario, r.reason);
+    CHECK(r.status == PlanStatus::Success);
+    CHECK(r.validation.valid);
+    CHECK(r.validation.stages.size() == 3);
+    CHECK(r.trajectory.rows() == 3 * 30 - 2);
+  }
+}
+
 TEST_CASE("actions: the joined trajectory is continuous at the joins, in the scene's own joint names",
           "[planning][actions]") {
   const SequenceResult& r = stickRun();
