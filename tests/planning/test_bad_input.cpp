@@ -21,7 +21,7 @@ const double kNaN = std::numeric_limits<double>::quiet_NaN();
 const double kInf = std::numeric_limits<double>::infinity();
 
 // The mini VKC with a joint goal, no closed chain (fast: Stationary init unless a test asks for another).
-PlanningProblem miniProblem() {
+PlanningProblem miniJointGoalProblem() {
   PlanningProblem p;
   p.model = testing::miniVkc();
   p.start = Eigen::VectorXd::Zero(p.model.nq());
@@ -50,7 +50,7 @@ PlannerOptions fastOptions() {
 // plan() on the edited mini problem and options; the status must be `expected` and the reason name `item`.
 void expectStatus(const std::function<void(PlanningProblem&, PlannerOptions&)>& edit, PlanStatus expected,
                   const std::string& item) {
-  PlanningProblem p = miniProblem();
+  PlanningProblem p = miniJointGoalProblem();
   PlannerOptions o = fastOptions();
   edit(p, o);
   const PlanResult r = plan(p, o);
@@ -66,7 +66,7 @@ void expectInvalid(const std::function<void(PlanningProblem&, PlannerOptions&)>&
 }  // namespace
 
 TEST_CASE("bad input: the mini problem plans as is (the edits below are what breaks it)", "[planning][bad_input]") {
-  const PlanResult r = plan(miniProblem(), fastOptions());
+  const PlanResult r = plan(miniJointGoalProblem(), fastOptions());
   CAPTURE(r.reason);
   CHECK(r.status == PlanStatus::Success);
 }
@@ -126,7 +126,7 @@ TEST_CASE("bad input D9: joint goals", "[planning][bad_input]") {
     }, "conflicting goals for joint 'shoulder'");
   }
   SECTION("overlapping goals on one joint are fine") {
-    PlanningProblem p = miniProblem();
+    PlanningProblem p = miniJointGoalProblem();
     p.joint_goals.push_back({"shoulder", 1.02, 0.05});
     const PlanResult r = plan(p, fastOptions());
     CAPTURE(r.reason);
@@ -205,9 +205,10 @@ TEST_CASE("bad input D9: planner options are checked up front, by name", "[plann
       {"options.validation.collision_step", [](PlannerOptions& o) { o.validation.collision_step = 1e-12; }},
       {"options.validation.closed_chain_tolerance", [](PlannerOptions& o) { o.validation.closed_chain_tolerance = -1; }},
   };
-  for (const auto& [item, edit] : cases) {
-    CAPTURE(item);
-    expectInvalid([&edit](PlanningProblem&, PlannerOptions& o) { edit(o); }, item);
+  for (const auto& c : cases) {
+    const auto& edit = c.second;  // a named reference: C++17 lambdas cannot capture structured bindings
+    CAPTURE(c.first);
+    expectInvalid([&edit](PlanningProblem&, PlannerOptions& o) { edit(o); }, c.first);
   }
   CHECK(validatePlannerOptions(PlannerOptions{}).empty());
 }
@@ -283,7 +284,7 @@ TEST_CASE("bad input D9: plan() returns within its time limit whatever the optio
        }},
   };
   for (const Case& c : cases) {
-    PlanningProblem p = miniProblem();
+    PlanningProblem p = miniJointGoalProblem();
     c.edit(p);
     PlannerOptions o;
     o.init = c.init;
@@ -337,7 +338,7 @@ TEST_CASE("bad input D9: planTask and the baselines keep their time limit", "[pl
 
 TEST_CASE("bad input: a goal configuration in collision is reported as such, not as the start",
           "[planning][bad_input]") {
-  PlanningProblem p = miniProblem();
+  PlanningProblem p = miniJointGoalProblem();
   p.joint_goals = {{"base_x", 1.0, 0.05}};  // the base sphere (r 0.3) would end inside the pillar
   p.obstacles.push_back({"pillar", Eigen::Isometry3d(Eigen::Translation3d(1.0, 0.0, 0.1)),
                          {Geometry{Shape::box(0.2, 0.2, 0.2), Eigen::Isometry3d::Identity(), "pillar"}}});
