@@ -568,16 +568,17 @@ inline ActionResult planActionOnce(const SequenceSetup& setup, const VkcState& s
 /// @param action the action (checked by checkSequence() beforehand).
 /// @param options planner settings of every stage.
 /// @param attempts largest number of tries (>= 1).
+/// @param first_try index of the first try (its IK seed is seed + 7919 first_try; 0: the unperturbed seed too).
 /// @return the stages of the last try, the scene after the action, the status.
 inline ActionResult planAction(const SequenceSetup& setup, const VkcState& state, const Action& action,
-                               const PlannerOptions& options = {}, int attempts = 2) {
+                               const PlannerOptions& options = {}, int attempts = 2, int first_try = 0) {
   const auto t0 = std::chrono::steady_clock::now();
   ActionResult r;
   std::string earlier;
   PlannerOptions first = options;
-  int k = 0;
-  for (; k < std::max(1, attempts); ++k) {
-    if (k > 0 && detail::secondsSince(t0) >= options.time_limit) break;  // no retry after the time limit
+  int k = first_try;
+  for (; k < first_try + std::max(1, attempts); ++k) {
+    if (k > first_try && detail::secondsSince(t0) >= options.time_limit) break;  // no retry after the time limit
     if (k > 0) {
       first.ik.seed = options.ik.seed + 7919u * static_cast<unsigned>(k);
       first.ik.try_unperturbed_seed = false;
@@ -589,9 +590,9 @@ inline ActionResult planAction(const SequenceSetup& setup, const VkcState& state
     }
     earlier += detail::cat("try ", k + 1, ": ", r.reason, "\n");
   }
-  r.attempts = k;
+  r.attempts = k - first_try;
   r.planning_time = detail::secondsSince(t0);
-  if (r.status != PlanStatus::Success && k > 1) r.reason = earlier;  // every try's reason
+  if (r.status != PlanStatus::Success && r.attempts > 1) r.reason = earlier;  // every try's reason
   return r;
 }
 
@@ -679,12 +680,43 @@ inline void appendStages(SequenceResult& res, ActionResult& a) {
                                a.status == PlanStatus::Success, a.planning_time);
 }
 
+// A Grasp and the action it serves (operate the grasped handle, place or use the grasped object), retried
+// together as planTask() retries its reach and act stages: try t plans the grasp with IK seed + 7919 t, then the
+// next action once. Returns the results of the last try (the second empty if the grasp failed).
+inline std::pair<ActionResult, ActionResult> planGraspUnit(const SequenceSetup& setup, const VkcState& state,
+                                                           const Action& grasp_action, const Action& next,
+                                                           const PlannerOptions& options, int attempts) {
+  const auto t0 = std::chrono::steady_clock::now();
+  std::pair<ActionResult, ActionResult> r;
+  for (int t = 0; t < std::max(1, attempts); ++t) {
+    if (t > 0 && secondsSince(t0) >= options.time_limit) break;  // no retry after the time limit
+    r.first = planAction(setup, state, grasp_action, options, 1, t);
+    r.second = ActionResult{};
+    if (r.first.status == PlanStatus::InvalidProblem) break;
+    if (r.first.status != PlanStatus::Success) continue;
+    r.second = planAction(setup, r.first.end_state, next, options, 1, 0);
+    if (r.second.status == PlanStatus::Success || r.second.status == PlanStatus::InvalidProblem) break;
+  }
+  return r;
+}
+
+// Record a planned action in the sequence; false (status and reason of `res` set by the caller) if it failed.
+inline bool recordAction(SequenceResult& res, ActionResult a, std::size_t index, std::string& why) {
+  appendStages(res, a);
+  const bool ok = a.status == PlanStatus::Success;
+  why = cat("action ", index + 1, " (", describe(a.action), "): ", a.reason);
+  if (ok) res.final_state = a.end_state;
+  res.actions.push_back(std::move(a));
+  return ok;
+}
+
 }  // namespace detail
 
 /// @brief Plan a multi-step task: the actions one after the other on one VKC that changes between them.
 ///
 /// Steps: checkSequence() (a malformed sequence gives InvalidProblem naming the action, nothing is planned);
 /// then every action with planAction() from the scene the previous one left (an object picked stays in the hand,
+/// a grasp() and the action after it are retried together, as planTask() retries its reach and act stages,
 /// an object placed or a door released stays where it is, part of the scene, for every later action); the stages
 /// are joined into one trajectory in the robot's and the objects' own joint names; validateSequence() checks the
 /// whole. A failed action ends the sequence: its status, a reason naming it ("action 2 (place 'cup'): stage
@@ -714,15 +746,19 @@ inline SequenceResult planSequence(const SequenceSetup& setup, const std::vector
   if (!bad.empty()) return done(PlanStatus::InvalidProblem, bad);
   try {
     detail::sequenceColumns(setup, res.joint_names, res.roles);
+    std::string why;
     for (std::size_t k = 0; k < actions.size(); ++k) {
+      if (actions[k].kind == ActionKind::Grasp && k + 1 < actions.size()) {  // retried with the action it serves
+        auto [g, next] = detail::planGraspUnit(setup, res.final_state, actions[k], actions[k + 1], options,
+                                               action_attempts);
+        const PlanStatus gs = g.status, ns = next.status;
+        if (!detail::recordAction(res, std::move(g), k, why)) return done(gs, why);
+        if (!detail::recordAction(res, std::move(next), ++k, why)) return done(ns, why);
+        continue;
+      }
       ActionResult a = planAction(setup, res.final_state, actions[k], options, action_attempts);
-      detail::appendStages(res, a);
-      const bool ok = a.status == PlanStatus::Success;
       const PlanStatus status = a.status;
-      const std::string why = detail::cat("action ", k + 1, " (", describe(actions[k]), "): ", a.reason);
-      if (ok) res.final_state = a.end_state;
-      res.actions.push_back(std::move(a));
-      if (!ok) return done(status, why);
+      if (!detail::recordAction(res, std::move(a), k, why)) return done(status, why);
     }
     res.validation = validateSequence(res, options);
   } catch (const std::exception& e) {
