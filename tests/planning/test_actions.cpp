@@ -242,34 +242,45 @@ TEST_CASE("actions: a placed object stays where it was placed through later acti
 
 TEST_CASE("actions: the door as grasp + operate gives planTask()'s motion on the same seed", "[planning][actions]") {
   const Scene scene = doorRoomScene();
-  const Eigen::Vector3d start(3.5, 0.0, 0.0);
   const PlannerOptions options = untimedOptions();
-  const TaskPlanResult task = planTask(setupTask(scene, "open_door", start), options);
-  REQUIRE(task.status == PlanStatus::Success);
-  SequenceSetup setup = setupSequence(scene, start);
-  setup.objects_in_grid = false;  // planTask()'s A* grid holds the obstacles only (the door is a model link)
-  for (const std::vector<Action>& actions : {std::vector<Action>{grasp("door"), operate("door", "door_hinge", 1.5)},
-                                             std::vector<Action>{operate("door", "door_hinge", 1.5)}}) {
-    const SequenceResult r = planSequence(setup, actions, options);
-    CAPTURE(actions.size(), r.reason);
-    REQUIRE(r.status == PlanStatus::Success);
-    CHECK(r.validation.valid);
-    // planTask's reach and act are the sequence's first two stages, bit for bit; the retreat follows
-    REQUIRE(r.trajectory.rows() == task.trajectory.rows() + 29);
-    for (std::size_t c = 0; c < task.joint_names.size(); ++c) {
-      const auto it = std::find(r.joint_names.begin(), r.joint_names.end(), task.joint_names[c]);
-      REQUIRE(it != r.joint_names.end());
-      CHECK(r.trajectory.topRows(task.trajectory.rows()).col(it - r.joint_names.begin()) ==
-            task.trajectory.col(static_cast<Eigen::Index>(c)));
+  // the nominal start and 20 seeded ones; on some of them planTask() needs its second try (another base placement
+  // at the handle), which the sequence must reproduce too
+  std::vector<Eigen::Vector3d> starts = {Eigen::Vector3d(3.5, 0.0, 0.0)};
+  for (const Eigen::Vector3d& s : sampleStarts(scene, "open_door", 20, 7)) starts.push_back(s);
+  int retried = 0;
+  for (const Eigen::Vector3d& start : starts) {
+    const TaskPlanResult task = planTask(setupTask(scene, "open_door", start), options);
+    CAPTURE(start.transpose(), task.reason);
+    REQUIRE(task.status == PlanStatus::Success);
+    retried += task.reason.find("after failed tries") != std::string::npos;
+    SequenceSetup setup = setupSequence(scene, start);
+    setup.objects_in_grid = false;  // planTask()'s A* grid holds the obstacles only (the door is a model link)
+    for (const std::vector<Action>& actions :
+         {std::vector<Action>{grasp("door"), operate("door", "door_hinge", 1.5)},
+          std::vector<Action>{operate("door", "door_hinge", 1.5)}}) {
+      const SequenceResult r = planSequence(setup, actions, options);
+      CAPTURE(actions.size(), r.reason);
+      REQUIRE(r.status == PlanStatus::Success);
+      CHECK(r.validation.valid);
+      // planTask's reach and act are the sequence's first two stages, bit for bit; the retreat follows
+      REQUIRE(r.trajectory.rows() == task.trajectory.rows() + 29);
+      for (std::size_t c = 0; c < task.joint_names.size(); ++c) {
+        const auto it = std::find(r.joint_names.begin(), r.joint_names.end(), task.joint_names[c]);
+        REQUIRE(it != r.joint_names.end());
+        CHECK(r.trajectory.topRows(task.trajectory.rows()).col(it - r.joint_names.begin()) ==
+              task.trajectory.col(static_cast<Eigen::Index>(c)));
+      }
+      CHECK(r.actions.back().stages.back().name == "retreat");
+      // released, the door stays at its angle; its frame is re-anchored where the act left it, within the
+      // closed-chain tolerance of Eq. (2), not exactly
+      CHECK_FALSE(r.final_state.object("door").attached);
+      CHECK(std::abs(r.final_state.jointValue("door_hinge") - 1.5) <= 0.05 + 1e-6);
+      CHECK((r.final_state.linkPose("door_frame").translation() -
+             setup.scene.state.linkPose("door_frame").translation())
+                .norm() < 1e-2);
     }
-    CHECK(r.actions.back().stages.back().name == "retreat");
-    // released, the door stays at its angle and in its frame
-    CHECK_FALSE(r.final_state.object("door").attached);
-    CHECK(std::abs(r.final_state.jointValue("door_hinge") - 1.5) <= 0.05 + 1e-6);
-    // re-anchored where the act left it: within the closed-chain tolerance of Eq. (2), not exactly
-    CHECK((r.final_state.linkPose("door_frame").translation() - setup.scene.state.linkPose("door_frame").translation())
-              .norm() < 1e-2);
   }
+  CHECK(retried >= 1);
 }
 
 TEST_CASE("actions: a failing action ends the sequence with a status naming it, never a success",
