@@ -55,6 +55,14 @@ configure() {  # configure BUILD_DIR EXTRA_ARGS...
     { cat "$dir.configure.log" >&2; return 1; }
 }
 
+wait_downstream() {  # wait_downstream PID BUILD_DIR: the background downstream check's result, its log on failure
+  local rc=0
+  wait "$1" || rc=$?
+  [ $rc -eq 0 ] || cat "$2/downstream.log" >&2
+  tail -n 1 "$2/downstream.log"
+  return $rc
+}
+
 downstream_check() {
   local build=$1
   rm -rf "$build/install" "$build/downstream"
@@ -117,11 +125,18 @@ case "$mode" in
       step "configure (Release)" configure "$build" -DCMAKE_BUILD_TYPE=Release -DVKC_SANITIZE=OFF \
         -DVKC_BUILD_TESTS=ON -DVKC_BUILD_TUTORIALS=ON -DVKC_BUILD_BENCHMARKS=ON -DVKC_BUILD_DOCS=ON \
         -DVKC_UNITY_TESTS=ON
+      # The downstream project needs only the installed headers (vkc is header-only), so it is installed and built
+      # beside the main build: its single translation unit would otherwise leave a core idle at the end.
+      echo "==> vkc: downstream find_package(vkc) project (in the background, log: $build/downstream.log)"
+      downstream_start=$SECONDS
+      downstream_check "$build" >"$build/downstream.log" 2>&1 &
+      downstream_pid=$!
       step "build tests, tutorials and benchmarks" cmake --build "$build" -j "$jobs"
       step "check that CTest has every test the project defines" check_test_count "$build" 1
       step "run the tests and tutorials (CTest)" ctest --test-dir "$build" -j "$jobs" --output-on-failure --no-tests=error
       step "build the API docs (Doxygen, zero warnings)" cmake --build "$build" --target docs
-      step "downstream find_package(vkc) project" downstream_check "$build"
+      step "downstream find_package(vkc) project (wait for it)" wait_downstream "$downstream_pid" "$build"
+      echo "    (downstream, from its start: $((SECONDS - downstream_start)) s)"
     fi
     echo "vkc: all test steps passed"
     ;;
