@@ -8,6 +8,12 @@ target_link_libraries(vkc_catch_main PUBLIC Catch2::Catch2 vkc_dev_flags)
 
 include(${PROJECT_SOURCE_DIR}/cmake/VkcKdl.cmake)
 
+# Test cases tagged [slow] repeat, on many starts, what other cases check once; the sanitizer pass (about 15x slower)
+# skips them, the Release pass runs everything.
+if(VKC_SANITIZE)
+  set(VKC_TEST_FILTER "~[slow]")
+endif()
+
 set(VKC_TEST_MODULES core model io kinematics graph collision optim search models planning)
 foreach(module IN LISTS VKC_TEST_MODULES)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*.cpp)
@@ -22,7 +28,7 @@ foreach(module IN LISTS VKC_TEST_MODULES)
   target_link_libraries(test_${module} PRIVATE vkc::vkc vkc_dev_flags Catch2::Catch2)
   target_compile_definitions(test_${module} PRIVATE VKC_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
   # catch_discover_tests would run every binary at build time; one CTest entry per module is enough.
-  add_test(NAME ${module} COMMAND test_${module} --order decl)
+  add_test(NAME ${module} COMMAND test_${module} --order decl ${VKC_TEST_FILTER})
 endforeach()
 
 # KDL is a test oracle only (FK and Jacobians).

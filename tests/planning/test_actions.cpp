@@ -240,7 +240,10 @@ TEST_CASE("actions: a placed object stays where it was placed through later acti
   CHECK(std::abs(base_end.y() - 3.0) <= 0.3 + 1e-6);
 }
 
-TEST_CASE("actions: the door as grasp + operate gives planTask()'s motion on the same seed", "[planning][actions]") {
+// [slow]: 21 starts planned three ways (8 s in Release, about 2 min under ASan); the sanitizer pass skips it
+// (tests/CMakeLists.txt), the Release pass runs it.
+TEST_CASE("actions: the door as grasp + operate gives planTask()'s motion on the same seed",
+          "[planning][actions][slow]") {
   const Scene scene = doorRoomScene();
   const PlannerOptions options = untimedOptions();
   // the nominal start and 20 seeded ones; on some of them planTask() needs its second try (another base placement
