@@ -845,211 +845,289 @@ class QpSolver {
     for (Eigen::Index k = 0; k < N; ++k) v[k] = ipm_rp_[ipm_perm_[static_cast<std::size_t>(k)]];
   }
 
-  // Primal-dual interior point (Mehrotra predictor-corrector) in the scaled space. Rows with a finite lower bound
-  // get a slack s_l = a_i'x - l_i >= 0 and multiplier lam_l >= 0, rows with a finite upper bound s_u = u_i - a_i'x,
-  // lam_u; equality rows a multiplier y_e and a tiny regularization. The Newton system is
-  // [[P + sigma I, A'], [A, -W^-1]] with W_i = lam_u/s_u + lam_l/s_l, reduced by ipmPrepare() (single-variable
-  // inequality rows folded into the x block) and factorized by its own LDL' (detail::QpLdl), so ADMM's matrix and
-  // factorization stay untouched for the fallback. Returns false (iterates untouched) when it does not converge.
-  bool solveIpm(QpResult& res, std::chrono::steady_clock::time_point t0) {
-    const Eigen::Index n = n_, m = m_;
-    constexpr double kEqReg = 1e-8, kWMin = 1e-13, kWMax = 1e13, kFrac = 0.995;
-    constexpr int kRefine = 1;
-    std::vector<char> eq(static_cast<std::size_t>(m));
-    // Row data as arrays; a side without a finite bound has mask 0, slack 1 and multiplier 0, so that every update
-    // below is branch-free and leaves it inert.
-    Eigen::ArrayXd fu(m), fl(m), fe(m), uf(m), lf(m), b(m);
-    for (Eigen::Index i = 0; i < m; ++i) {
-      const std::size_t k = static_cast<std::size_t>(i);
-      eq[k] = type_[k] == detail::QpRowType::Equality;
-      const bool hl = !eq[k] && std::isfinite(l_[i]), hu = !eq[k] && std::isfinite(u_[i]);
-      fe[i] = eq[k] ? 1.0 : 0.0;
-      fl[i] = hl ? 1.0 : 0.0;
-      fu[i] = hu ? 1.0 : 0.0;
-      lf[i] = hl ? l_[i] : 0.0;
-      uf[i] = hu ? u_[i] : 0.0;
-      b[i] = eq[k] ? 0.5 * (l_[i] + u_[i]) : 0.0;
-    }
-    const double ncomp = fu.sum() + fl.sum();
-    ipmPrepare(eq);
-    const Eigen::Index N = n + static_cast<Eigen::Index>(ipm_gen_.size());
-    const std::size_t mg = ipm_gen_.size();
-    std::vector<int> fold_rows;  // folded rows with one nonzero
-    for (Eigen::Index i = 0; i < m; ++i)
-      if (ipm_fold_col_[static_cast<std::size_t>(i)] >= 0) fold_rows.push_back(static_cast<int>(i));
-    // Cold start at x = 0 with unit multipliers and slacks max(a_i'x - l_i, kSlack0) (u_i - a_i'x likewise): an
-    // interior point gains little from the previous solution (it lies on the boundary). On 44 door-task SCO
-    // subproblems the floor 0.1 took 11.7 / 10.0 iterations (act / approach stage) where 1 took 12.4 / 11.4; smaller
-    // multipliers made some of them stall.
-    constexpr double kSlack0 = 0.1;
-    Eigen::VectorXd x = Eigen::VectorXd::Zero(n), Ax = Eigen::VectorXd::Zero(m);
-    Eigen::ArrayXd sl = (fl > 0).select((Ax.array() - lf).max(kSlack0), 1.0), ll = fl;
-    Eigen::ArrayXd su = (fu > 0).select((uf - Ax.array()).max(kSlack0), 1.0), lu = fu;
-    Eigen::ArrayXd ye = Eigen::ArrayXd::Zero(m), W = Eigen::ArrayXd::Zero(m);
-    Eigen::VectorXd y(m), Px(n), Aty(n), rd(n), rhs(N), sol(N), t(m), hd(n), dx(n), dy(m), corr(N);
-    Eigen::ArrayXd ru(m), rl(m), rlc(m), ruc(m), ci(m), dsl(m), dsu(m), dll(m), dlu(m), dye(m);
-    Eigen::ArrayXd dsl_a(m), dsu_a(m), dll_a(m), dlu_a(m);
-    const Eigen::ArrayXd Einv = E_.cwiseInverse().array();
-    const Eigen::VectorXd Dinv = D_.cwiseInverse();
-    const double cinv = 1.0 / c_;
-    const double q_norm = Dinv.cwiseProduct(q_).lpNorm<Eigen::Infinity>();
-    double w_max = 0.0;
-    // Newton direction for complementarity targets ruc (s_u lam_u row), rlc (s_l lam_l row).
-    auto direction = [&]() {
-      ci = fu * (ruc / su + lu / su * ru) + fl * (-rlc / sl + ll / sl * rl);
-      rhs.head(n) = -rd;
-      for (std::size_t g = 0; g < mg; ++g) {
-        const int i = ipm_gen_[g];
-        rhs[n + static_cast<Eigen::Index>(g)] = eq[static_cast<std::size_t>(i)] ? b[i] - Ax[i] : -ci[i] / W[i];
-      }
-      for (const int i : fold_rows)  // folded bound row: A_b' W_b (-c / W)
-        rhs[ipm_fold_col_[static_cast<std::size_t>(i)]] -= ipm_fold_a_[i] * ci[i];
-      sol = rhs;
-      ipmSolveReduced(sol);
-      for (int refine = 0;; ++refine) {
-        dx = sol.head(n);
-        t.noalias() = A_ * dx;
-        dye.setZero();
-        for (std::size_t g = 0; g < mg; ++g) {
-          const int i = ipm_gen_[g];
-          if (eq[static_cast<std::size_t>(i)]) dye[i] = sol[n + static_cast<Eigen::Index>(g)];
-        }
-        dsu = fu * (-ru - t.array());
-        dlu = fu * (ruc - lu * dsu) / su;
-        dsl = fl * (t.array() + rl);
-        dll = fl * (rlc - ll * dsl) / sl;
-        dy = (dye + dlu - dll).matrix();
-        if (refine == kRefine || w_max < 1e8) break;  // refine only when W is badly spread (near the solution)
-        // Iterative refinement against the unregularized Newton equations: the multipliers of inequality rows are
-        // exact functions of dx, so only the stationarity rows and the equality rows leave a residual.
-        corr.head(n) = -rd - Pu_.selfadjointView<Eigen::Upper>() * dx - A_.transpose() * dy;
-        for (std::size_t g = 0; g < mg; ++g) {
-          const int i = ipm_gen_[g];
-          corr[n + static_cast<Eigen::Index>(g)] = eq[static_cast<std::size_t>(i)] ? b[i] - Ax[i] - t[i] : 0.0;
-        }
-        if (corr.lpNorm<Eigen::Infinity>() <= 1e-9 * (1.0 + rhs.lpNorm<Eigen::Infinity>())) break;
-        ipmSolveReduced(corr);
-        sol.head(n) = dx + corr.head(n);
-        for (std::size_t g = 0; g < mg; ++g)
-          sol[n + static_cast<Eigen::Index>(g)] = dye[ipm_gen_[g]] + corr[n + static_cast<Eigen::Index>(g)];
-      }
-    };
-    auto maxStep = [](const Eigen::ArrayXd& v, const Eigen::ArrayXd& dv) {
-      return (dv < 0.0).select(-v / dv, 1.0).minCoeff();  // inert sides have dv = 0
-    };
-    auto stepAll = [&]() {
-      return std::min({1.0, maxStep(sl, dsl), maxStep(su, dsu), maxStep(ll, dll), maxStep(lu, dlu)});
-    };
-    bool converged = false;
-    const bool timed = std::isfinite(settings_.time_limit);
-    Residuals r, best_r;
+  // Working arrays of one interior-point solve (scaled space). Rows with a finite lower bound get a slack
+  // s_l = a_i'x - l_i >= 0 and a multiplier lam_l >= 0, rows with a finite upper bound s_u = u_i - a_i'x and lam_u;
+  // equality rows a multiplier y_e. A side without a finite bound has mask 0, slack 1 and multiplier 0, so that
+  // every update is branch-free and leaves it inert.
+  struct IpmIterate {
+    static constexpr double kEqReg = 1e-8;   // regularization of the equality rows' diagonal
+    static constexpr double kWMin = 1e-13;   // clamp of the barrier weights W_i
+    static constexpr double kWMax = 1e13;
+    static constexpr double kFrac = 0.995;   // fraction of the step to the boundary taken
+    static constexpr int kRefine = 1;        // iterative-refinement passes of a Newton solve
+    // Floor of the initial slacks: an interior point gains little from the previous solution (it lies on the
+    // boundary), so every solve starts cold from x = 0 with unit multipliers and slacks at least this.
+    static constexpr double kSlack0 = 0.1;
+
+    std::vector<char> eq;                 // row i is an equality
+    Eigen::ArrayXd fu, fl, fe, uf, lf, b;  // masks of the upper / lower / equality sides, finite bounds, equality rhs
+    double ncomp = 0.0;                   // number of complementarity pairs
+    Eigen::Index N = 0;                   // size of the reduced Newton system
+    std::size_t mg = 0;                   // number of general (unfolded) rows
+    std::vector<int> fold_rows;           // folded rows with one nonzero
+    Eigen::VectorXd x, Ax;
+    Eigen::ArrayXd sl, ll, su, lu, ye, W;
+    Eigen::VectorXd y, Px, Aty, rd, rhs, sol, t, hd, dx, dy, corr;
+    Eigen::ArrayXd ru, rl, rlc, ruc, ci, dsl, dsu, dll, dlu, dye;
+    Eigen::ArrayXd dsl_a, dsu_a, dll_a, dlu_a;
+    Eigen::ArrayXd Einv;
+    Eigen::VectorXd Dinv;
+    double cinv = 1.0, q_norm = 0.0, w_max = 0.0, gap = 0.0;
+    // best iterate so far (near the solution the Newton systems get ill-conditioned and a step can undo progress)
+    Residuals best_r;
     double best_score = std::numeric_limits<double>::infinity();
     int best_it = 0;
     Eigen::VectorXd best_x;
     Eigen::ArrayXd best_ll, best_lu, best_ye;
+  };
+
+  // Primal-dual interior point (Mehrotra predictor-corrector) in the scaled space; see IpmIterate for the slacks and
+  // multipliers. The Newton system is [[P + sigma I, A'], [A, -W^-1]] with W_i = lam_u/s_u + lam_l/s_l, reduced by
+  // ipmPrepare() (single-variable inequality rows folded into the x block) and factorized by its own LDL'
+  // (detail::QpLdl), so ADMM's matrix and factorization stay untouched for the fallback. Per iteration: residuals
+  // and termination test, keep the best iterate, factorize the Newton system, predictor-corrector step. Returns
+  // false (iterates untouched) when it does not converge.
+  bool solveIpm(QpResult& res, std::chrono::steady_clock::time_point t0) {
+    IpmIterate w;
+    ipmSplitRows(w);
+    ipmPrepare(w.eq);
+    ipmColdStart(w);
+    bool converged = false;
+    const bool timed = std::isfinite(settings_.time_limit);
+    Residuals r;
     int it = 0;
     for (it = 1; it <= settings_.ipm_max_iter; ++it) {
-      y = (ye + lu - ll).matrix();
-      Px.noalias() = Pu_.selfadjointView<Eigen::Upper>() * x;
-      Aty.noalias() = A_.transpose() * y;
-      rd = Px + q_ + Aty;
-      ru = fu * (Ax.array() + su - uf);
-      rl = fl * (Ax.array() - sl - lf);
-      const double prim = (Einv * ru.abs().max(rl.abs()).max((fe * (Ax.array() - b)).abs())).maxCoeff();
-      const double gap = (su * lu + sl * ll).sum();
-      // Termination in unscaled units (the normalizers of residuals()).
-      r.prim = prim;
-      r.prim_norm = (Einv * Ax.array()).abs().maxCoeff();
-      r.dual = cinv * Dinv.cwiseProduct(rd).lpNorm<Eigen::Infinity>();
-      r.dual_norm = cinv * std::max({Dinv.cwiseProduct(Px).lpNorm<Eigen::Infinity>(),
-                                     Dinv.cwiseProduct(Aty).lpNorm<Eigen::Infinity>(), q_norm});
-      r.eps_prim = settings_.eps_abs + settings_.eps_rel * r.prim_norm;
-      r.eps_dual = settings_.eps_abs + settings_.eps_rel * r.dual_norm;
-      const double obj = cinv * (0.5 * x.dot(Px) + q_.dot(x));
-      const double score = std::max({r.prim / std::max(r.eps_prim, 1e-300), r.dual / std::max(r.eps_dual, 1e-300),
-                                     cinv * gap / (settings_.ipm_gap_tolerance * (1.0 + std::abs(obj)))});
+      const double score = ipmResiduals(w, r);
       if (score <= 1.0) {
         converged = true;
         break;
       }
       if (timed && secondsSince(t0) > settings_.time_limit) {
-        ipmTimeLimit(res, x, y, r, it - 1);
+        ipmTimeLimit(res, w.x, w.y, r, it - 1);
         return true;
       }
-      // Keep the best iterate: near the solution the Newton systems get ill-conditioned and a step can undo progress.
-      if (score < best_score) {
-        best_score = score;
-        best_it = it;
-        best_x = x, best_ll = ll, best_lu = lu, best_ye = ye, best_r = r;
-      } else if (it - best_it >= 8) {
-        break;  // no progress for 8 iterations
-      }
-      const double mu = ncomp > 0 ? gap / ncomp : 0.0;
-      // Diagonal values of the reduced KKT system.
-      W = (lu / su + ll / sl).max(kWMin).min(kWMax);
-      w_max = (fe > 0).select(0.0, W).maxCoeff();
-      double* kv = ipm_Kp_.valuePtr();
-      for (std::size_t g = 0; g < mg; ++g) {
-        const int i = ipm_gen_[g];
-        kv[ipm_diag_slot_[static_cast<std::size_t>(n) + g]] = eq[static_cast<std::size_t>(i)] ? -kEqReg : -1.0 / W[i];
-      }
-      hd = ipm_hdiag_;
-      for (const int i : fold_rows)
-        hd[ipm_fold_col_[static_cast<std::size_t>(i)]] += W[i] * ipm_fold_a_[i] * ipm_fold_a_[i];
-      for (Eigen::Index j = 0; j < n; ++j) kv[ipm_diag_slot_[static_cast<std::size_t>(j)]] = hd[j];
-      const bool factored = ipm_ldl_.factorize(ipm_Kp_);
-      ++numeric_count_;
-      ++factorizations_in_solve_;
-      if (!factored) return false;
-      // inertia (n positive pivots) or P is not positive semidefinite: let ADMM's factorization report it
-      if (ipm_ldl_.positivePivots() != n) return false;
-      // Predictor (affine scaling).
-      ruc = -su * lu;
-      rlc = -sl * ll;
-      direction();
-      const double a_aff = stepAll();
-      const double gap_aff = ((su + a_aff * dsu) * (lu + a_aff * dlu) + (sl + a_aff * dsl) * (ll + a_aff * dll)).sum();
-      const double mu_aff = ncomp > 0 ? gap_aff / ncomp : 0.0;
-      const double sig = mu > 0 ? std::pow(std::clamp(mu_aff / mu, 0.0, 1.0), 3) : 0.0;
-      // Corrector with centering.
-      dsl_a = dsl, dsu_a = dsu, dll_a = dll, dlu_a = dlu;
-      ruc = fu * (sig * mu - su * lu - dsu_a * dlu_a);
-      rlc = fl * (sig * mu - sl * ll - dsl_a * dll_a);
-      direction();
-      const double a = std::min(1.0, kFrac * stepAll());
-      if (!(a > 1e-10) || !sol.allFinite()) return false;
-      x += a * dx;
-      sl += a * dsl;
-      su += a * dsu;
-      ll += a * dll;
-      lu += a * dlu;
-      ye += a * dye;
-      Ax.noalias() = A_ * x;
+      if (!ipmKeepBest(w, r, score, it)) break;  // no progress for 8 iterations
+      if (!ipmFactorizeNewtonSystem(w)) return false;
+      if (!ipmPredictorCorrectorStep(w)) return false;
     }
-    if (!converged) {
-      if (!(best_score <= settings_.inaccurate_factor)) return false;
-      x = best_x, ll = best_ll, lu = best_lu, ye = best_ye, r = best_r;
-      Ax = A_ * x;
-      res.status = QpStatus::SolvedInaccurate;
-      res.reason = detail::cat("interior point: stalled or iteration limit ", settings_.ipm_max_iter,
-                               " reached; residuals and gap within ", settings_.inaccurate_factor, "x the tolerances");
-    } else {
+    if (converged) {
       res.status = QpStatus::Solved;
       res.reason = "interior point: residuals and complementarity gap below tolerance";
+    } else if (!ipmRestoreBest(res, w, r)) {
+      return false;
     }
-    y = (ye + lu - ll).matrix();
-    x_ = x;
-    y_ = y;
-    z_ = Ax.cwiseMax(l_).cwiseMin(u_);
+    ipmStoreSolution(res, w, r, it);
+    return true;
+  }
+
+  // Row data of the interior point as arrays: side masks, finite bounds, equality right-hand sides.
+  void ipmSplitRows(IpmIterate& w) const {
+    const Eigen::Index m = m_;
+    w.eq.assign(static_cast<std::size_t>(m), 0);
+    w.fu.resize(m), w.fl.resize(m), w.fe.resize(m), w.uf.resize(m), w.lf.resize(m), w.b.resize(m);
+    for (Eigen::Index i = 0; i < m; ++i) {
+      const std::size_t k = static_cast<std::size_t>(i);
+      w.eq[k] = type_[k] == detail::QpRowType::Equality;
+      const bool hl = !w.eq[k] && std::isfinite(l_[i]), hu = !w.eq[k] && std::isfinite(u_[i]);
+      w.fe[i] = w.eq[k] ? 1.0 : 0.0;
+      w.fl[i] = hl ? 1.0 : 0.0;
+      w.fu[i] = hu ? 1.0 : 0.0;
+      w.lf[i] = hl ? l_[i] : 0.0;
+      w.uf[i] = hu ? u_[i] : 0.0;
+      w.b[i] = w.eq[k] ? 0.5 * (l_[i] + u_[i]) : 0.0;
+    }
+    w.ncomp = w.fu.sum() + w.fl.sum();
+  }
+
+  // Cold start at x = 0 with unit multipliers and slacks max(a_i'x - l_i, kSlack0) (u_i - a_i'x likewise); sizes the
+  // work arrays (after ipmPrepare(), which fixes the reduced system's size).
+  void ipmColdStart(IpmIterate& w) const {
+    const Eigen::Index n = n_, m = m_;
+    w.N = n + static_cast<Eigen::Index>(ipm_gen_.size());
+    w.mg = ipm_gen_.size();
+    for (Eigen::Index i = 0; i < m; ++i)
+      if (ipm_fold_col_[static_cast<std::size_t>(i)] >= 0) w.fold_rows.push_back(static_cast<int>(i));
+    const Eigen::Index N = w.N;
+    w.x = Eigen::VectorXd::Zero(n), w.Ax = Eigen::VectorXd::Zero(m);
+    w.sl = (w.fl > 0).select((w.Ax.array() - w.lf).max(IpmIterate::kSlack0), 1.0), w.ll = w.fl;
+    w.su = (w.fu > 0).select((w.uf - w.Ax.array()).max(IpmIterate::kSlack0), 1.0), w.lu = w.fu;
+    w.ye = Eigen::ArrayXd::Zero(m), w.W = Eigen::ArrayXd::Zero(m);
+    w.y.resize(m), w.Px.resize(n), w.Aty.resize(n), w.rd.resize(n), w.rhs.resize(N), w.sol.resize(N), w.t.resize(m);
+    w.hd.resize(n), w.dx.resize(n), w.dy.resize(m), w.corr.resize(N);
+    for (Eigen::ArrayXd* a : {&w.ru, &w.rl, &w.rlc, &w.ruc, &w.ci, &w.dsl, &w.dsu, &w.dll, &w.dlu, &w.dye, &w.dsl_a,
+                              &w.dsu_a, &w.dll_a, &w.dlu_a})
+      a->resize(m);
+    w.Einv = E_.cwiseInverse().array();
+    w.Dinv = D_.cwiseInverse();
+    w.cinv = 1.0 / c_;
+    w.q_norm = w.Dinv.cwiseProduct(q_).lpNorm<Eigen::Infinity>();
+  }
+
+  // Residuals and complementarity gap at the current iterate, in unscaled units (the normalizers of residuals());
+  // returns the termination score (<= 1: converged).
+  double ipmResiduals(IpmIterate& w, Residuals& r) const {
+    w.y = (w.ye + w.lu - w.ll).matrix();
+    w.Px.noalias() = Pu_.selfadjointView<Eigen::Upper>() * w.x;
+    w.Aty.noalias() = A_.transpose() * w.y;
+    w.rd = w.Px + q_ + w.Aty;
+    w.ru = w.fu * (w.Ax.array() + w.su - w.uf);
+    w.rl = w.fl * (w.Ax.array() - w.sl - w.lf);
+    const double prim = (w.Einv * w.ru.abs().max(w.rl.abs()).max((w.fe * (w.Ax.array() - w.b)).abs())).maxCoeff();
+    w.gap = (w.su * w.lu + w.sl * w.ll).sum();
+    r.prim = prim;
+    r.prim_norm = (w.Einv * w.Ax.array()).abs().maxCoeff();
+    r.dual = w.cinv * w.Dinv.cwiseProduct(w.rd).lpNorm<Eigen::Infinity>();
+    r.dual_norm = w.cinv * std::max({w.Dinv.cwiseProduct(w.Px).lpNorm<Eigen::Infinity>(),
+                                     w.Dinv.cwiseProduct(w.Aty).lpNorm<Eigen::Infinity>(), w.q_norm});
+    r.eps_prim = settings_.eps_abs + settings_.eps_rel * r.prim_norm;
+    r.eps_dual = settings_.eps_abs + settings_.eps_rel * r.dual_norm;
+    const double obj = w.cinv * (0.5 * w.x.dot(w.Px) + q_.dot(w.x));
+    return std::max({r.prim / std::max(r.eps_prim, 1e-300), r.dual / std::max(r.eps_dual, 1e-300),
+                     w.cinv * w.gap / (settings_.ipm_gap_tolerance * (1.0 + std::abs(obj)))});
+  }
+
+  // Remember the iterate when its score is the best so far; false when the best is 8 iterations old (stalled).
+  static bool ipmKeepBest(IpmIterate& w, const Residuals& r, double score, int it) {
+    if (score < w.best_score) {
+      w.best_score = score;
+      w.best_it = it;
+      w.best_x = w.x, w.best_ll = w.ll, w.best_lu = w.lu, w.best_ye = w.ye, w.best_r = r;
+    } else if (it - w.best_it >= 8) {
+      return false;
+    }
+    return true;
+  }
+
+  // Diagonal values of the reduced Newton system from the barrier weights W, then its LDL' factorization; false
+  // when it fails or the inertia is wrong (not n positive pivots: P is not positive semidefinite, and ADMM's
+  // factorization will report it).
+  bool ipmFactorizeNewtonSystem(IpmIterate& w) {
+    const Eigen::Index n = n_;
+    w.W = (w.lu / w.su + w.ll / w.sl).max(IpmIterate::kWMin).min(IpmIterate::kWMax);
+    w.w_max = (w.fe > 0).select(0.0, w.W).maxCoeff();
+    double* kv = ipm_Kp_.valuePtr();
+    for (std::size_t g = 0; g < w.mg; ++g) {
+      const int i = ipm_gen_[g];
+      kv[ipm_diag_slot_[static_cast<std::size_t>(n) + g]] =
+          w.eq[static_cast<std::size_t>(i)] ? -IpmIterate::kEqReg : -1.0 / w.W[i];
+    }
+    w.hd = ipm_hdiag_;
+    for (const int i : w.fold_rows)
+      w.hd[ipm_fold_col_[static_cast<std::size_t>(i)]] += w.W[i] * ipm_fold_a_[i] * ipm_fold_a_[i];
+    for (Eigen::Index j = 0; j < n; ++j) kv[ipm_diag_slot_[static_cast<std::size_t>(j)]] = w.hd[j];
+    const bool factored = ipm_ldl_.factorize(ipm_Kp_);
+    ++numeric_count_;
+    ++factorizations_in_solve_;
+    if (!factored) return false;
+    return ipm_ldl_.positivePivots() == n;
+  }
+
+  // Mehrotra's step: an affine-scaling predictor gives the centering sigma = (mu_aff / mu)^3, the corrector aims at
+  // sigma mu with the predictor's second-order term, and the iterate moves kFrac of the way to the boundary.
+  // False when the step vanishes or is not finite.
+  bool ipmPredictorCorrectorStep(IpmIterate& w) {
+    const double mu = w.ncomp > 0 ? w.gap / w.ncomp : 0.0;
+    w.ruc = -w.su * w.lu;
+    w.rlc = -w.sl * w.ll;
+    ipmNewtonDirection(w);
+    const double a_aff = ipmStepToBoundary(w);
+    const double gap_aff = ((w.su + a_aff * w.dsu) * (w.lu + a_aff * w.dlu) + (w.sl + a_aff * w.dsl) * (w.ll + a_aff * w.dll)).sum();
+    const double mu_aff = w.ncomp > 0 ? gap_aff / w.ncomp : 0.0;
+    const double sig = mu > 0 ? std::pow(std::clamp(mu_aff / mu, 0.0, 1.0), 3) : 0.0;
+    w.dsl_a = w.dsl, w.dsu_a = w.dsu, w.dll_a = w.dll, w.dlu_a = w.dlu;
+    w.ruc = w.fu * (sig * mu - w.su * w.lu - w.dsu_a * w.dlu_a);
+    w.rlc = w.fl * (sig * mu - w.sl * w.ll - w.dsl_a * w.dll_a);
+    ipmNewtonDirection(w);
+    const double a = std::min(1.0, IpmIterate::kFrac * ipmStepToBoundary(w));
+    if (!(a > 1e-10) || !w.sol.allFinite()) return false;
+    w.x += a * w.dx;
+    w.sl += a * w.dsl;
+    w.su += a * w.dsu;
+    w.ll += a * w.dll;
+    w.lu += a * w.dlu;
+    w.ye += a * w.dye;
+    w.Ax.noalias() = A_ * w.x;
+    return true;
+  }
+
+  // Newton direction for the complementarity targets ruc (s_u lam_u rows) and rlc (s_l lam_l rows): solve the
+  // reduced system, recover the slack and multiplier steps, and refine once against the unregularized equations
+  // when W is badly spread (near the solution).
+  void ipmNewtonDirection(IpmIterate& w) {
+    const Eigen::Index n = n_;
+    w.ci = w.fu * (w.ruc / w.su + w.lu / w.su * w.ru) + w.fl * (-w.rlc / w.sl + w.ll / w.sl * w.rl);
+    w.rhs.head(n) = -w.rd;
+    for (std::size_t g = 0; g < w.mg; ++g) {
+      const int i = ipm_gen_[g];
+      w.rhs[n + static_cast<Eigen::Index>(g)] = w.eq[static_cast<std::size_t>(i)] ? w.b[i] - w.Ax[i] : -w.ci[i] / w.W[i];
+    }
+    for (const int i : w.fold_rows)  // folded bound row: A_b' W_b (-c / W)
+      w.rhs[ipm_fold_col_[static_cast<std::size_t>(i)]] -= ipm_fold_a_[i] * w.ci[i];
+    w.sol = w.rhs;
+    ipmSolveReduced(w.sol);
+    for (int refine = 0;; ++refine) {
+      w.dx = w.sol.head(n);
+      w.t.noalias() = A_ * w.dx;
+      w.dye.setZero();
+      for (std::size_t g = 0; g < w.mg; ++g) {
+        const int i = ipm_gen_[g];
+        if (w.eq[static_cast<std::size_t>(i)]) w.dye[i] = w.sol[n + static_cast<Eigen::Index>(g)];
+      }
+      w.dsu = w.fu * (-w.ru - w.t.array());
+      w.dlu = w.fu * (w.ruc - w.lu * w.dsu) / w.su;
+      w.dsl = w.fl * (w.t.array() + w.rl);
+      w.dll = w.fl * (w.rlc - w.ll * w.dsl) / w.sl;
+      w.dy = (w.dye + w.dlu - w.dll).matrix();
+      if (refine == IpmIterate::kRefine || w.w_max < 1e8) break;
+      // Iterative refinement: the multipliers of inequality rows are exact functions of dx, so only the
+      // stationarity rows and the equality rows leave a residual.
+      w.corr.head(n) = -w.rd - Pu_.selfadjointView<Eigen::Upper>() * w.dx - A_.transpose() * w.dy;
+      for (std::size_t g = 0; g < w.mg; ++g) {
+        const int i = ipm_gen_[g];
+        w.corr[n + static_cast<Eigen::Index>(g)] = w.eq[static_cast<std::size_t>(i)] ? w.b[i] - w.Ax[i] - w.t[i] : 0.0;
+      }
+      if (w.corr.lpNorm<Eigen::Infinity>() <= 1e-9 * (1.0 + w.rhs.lpNorm<Eigen::Infinity>())) break;
+      ipmSolveReduced(w.corr);
+      w.sol.head(n) = w.dx + w.corr.head(n);
+      for (std::size_t g = 0; g < w.mg; ++g)
+        w.sol[n + static_cast<Eigen::Index>(g)] = w.dye[ipm_gen_[g]] + w.corr[n + static_cast<Eigen::Index>(g)];
+    }
+  }
+
+  // Largest step in (0, 1] that keeps every slack and multiplier non-negative (inert sides have a zero step).
+  static double ipmStepToBoundary(const IpmIterate& w) {
+    auto maxStep = [](const Eigen::ArrayXd& v, const Eigen::ArrayXd& dv) {
+      return (dv < 0.0).select(-v / dv, 1.0).minCoeff();
+    };
+    return std::min({1.0, maxStep(w.sl, w.dsl), maxStep(w.su, w.dsu), maxStep(w.ll, w.dll), maxStep(w.lu, w.dlu)});
+  }
+
+  // Not converged: fall back to the best iterate when its score is within inaccurate_factor (SolvedInaccurate);
+  // false otherwise.
+  bool ipmRestoreBest(QpResult& res, IpmIterate& w, Residuals& r) const {
+    if (!(w.best_score <= settings_.inaccurate_factor)) return false;
+    w.x = w.best_x, w.ll = w.best_ll, w.lu = w.best_lu, w.ye = w.best_ye, r = w.best_r;
+    w.Ax = A_ * w.x;
+    res.status = QpStatus::SolvedInaccurate;
+    res.reason = detail::cat("interior point: stalled or iteration limit ", settings_.ipm_max_iter,
+                             " reached; residuals and gap within ", settings_.inaccurate_factor, "x the tolerances");
+    return true;
+  }
+
+  // Adopt the interior point's solution as the solver's iterate (x, y, z = Pi(Ax)) and report it unscaled.
+  void ipmStoreSolution(QpResult& res, IpmIterate& w, const Residuals& r, int it) {
+    w.y = (w.ye + w.lu - w.ll).matrix();
+    x_ = w.x;
+    y_ = w.y;
+    z_ = w.Ax.cwiseMax(l_).cwiseMin(u_);
     res.iterations = std::min(it, settings_.ipm_max_iter);
     res.primal_residual = r.prim;
     res.dual_residual = r.dual;
     res.rho = rho_;
     res.x = D_.cwiseProduct(x_);
-    res.y = E_.cwiseProduct(y_) * cinv;
-    res.objective = cinv * (0.5 * x_.dot(Pu_.selfadjointView<Eigen::Upper>() * x_) + q_.dot(x_));
+    res.y = E_.cwiseProduct(y_) * w.cinv;
+    res.objective = w.cinv * (0.5 * x_.dot(Pu_.selfadjointView<Eigen::Upper>() * x_) + q_.dot(x_));
     res.factorizations = factorizations_in_solve_;
-    return true;
   }
 
   // Interior point stopped by the time limit: report its current iterate (scaled x, y) without touching the
