@@ -301,33 +301,16 @@ class QpSolver {
   }
 
   /// @brief Run ADMM from the warm start (or the previous solution, or zero) until a termination criterion holds.
+  ///
+  /// With QpMethod::InteriorPoint (and m > 0) the interior point runs first and ADMM only when it does not
+  /// converge. ADMM: iterate (OSQP's steps), check termination, certificates and \f$\rho\f$ every
+  /// check_termination iterations, name the outcome, then polish when asked.
   /// @return the result; never throws.
   QpResult solve() {
     const auto t0 = std::chrono::steady_clock::now();
     QpResult res;
-    if (!valid_) {
-      res.status = QpStatus::InvalidInput;
-      res.reason = error_.empty() ? "solver not set up" : error_;
-      return res;
-    }
-    factorizations_in_solve_ = 0;
-    if (!psd_error_.empty()) {
-      res.status = QpStatus::NonConvex;
-      res.reason = psd_error_;
-      return res;
-    }
-    if (!factor_ok_) {
-      res.status = QpStatus::NonConvex;
-      res.reason = factor_error_;
-      return res;
-    }
-    if (!(warm_pending_ || (settings_.warm_start && have_iterate_))) {
-      x_.setZero(n_);
-      z_.setZero(m_);
-      y_.setZero(m_);
-    }
-    warm_pending_ = false;
-    have_iterate_ = true;
+    if (refuseToSolve(res)) return res;
+    startIterate();
     if (settings_.method == QpMethod::InteriorPoint && m_ > 0 && solveIpm(res, t0)) {
       res.solve_time = secondsSince(t0);
       return res;
@@ -339,128 +322,22 @@ class QpSolver {
       res.solve_time = secondsSince(t0);
       return res;
     }
-
-    const double alpha = settings_.alpha, sigma = settings_.sigma;
-    Eigen::VectorXd rhs(n_ + m_), sol(n_ + m_), x_prev(n_), z_prev(m_), y_prev(m_), zt(m_), ztr(m_);
     Residuals r;
-    QpStatus status = QpStatus::MaxIterations;
-    const bool timed = std::isfinite(settings_.time_limit);
     int iter = 0;
-    for (iter = 1; iter <= settings_.max_iter; ++iter) {
-      const bool check = (iter % settings_.check_termination == 0) || iter == settings_.max_iter;
-      x_prev = x_;
-      z_prev = z_;
-      if (check) y_prev = y_;
-      rhs.head(n_) = sigma * x_prev - q_;
-      rhs.tail(m_) = z_prev - rho_inv_.cwiseProduct(y_);
-      sol = ldlt_.solve(rhs);
-      // x-update with relaxation; z-tilde from nu.
-      zt = z_prev + rho_inv_.cwiseProduct(sol.tail(m_) - y_);
-      x_ = alpha * sol.head(n_) + (1.0 - alpha) * x_prev;
-      ztr = alpha * zt + (1.0 - alpha) * z_prev;
-      z_ = (ztr + rho_inv_.cwiseProduct(y_)).cwiseMax(l_).cwiseMin(u_);
-      y_ += rho_vec_.cwiseProduct(ztr - z_);
-
-      if (timed && iter % kQpTimeCheckInterval == 0 && secondsSince(t0) > settings_.time_limit) {
-        status = QpStatus::TimeLimit;
-        r = residuals(x_, z_, y_);
-        break;
-      }
-      if (!check) continue;
-      r = residuals(x_, z_, y_);
-      if (r.prim <= r.eps_prim && r.dual <= r.eps_dual) {
-        status = QpStatus::Solved;
-        break;
-      }
-      if (m_ > 0 && primalInfeasible(y_ - y_prev)) {
-        status = QpStatus::PrimalInfeasible;
-        break;
-      }
-      if (dualInfeasible(x_ - x_prev)) {
-        status = QpStatus::DualInfeasible;
-        break;
-      }
-      if (settings_.adaptive_rho && iter % settings_.adaptive_rho_interval == 0 && iter < settings_.max_iter &&
-          m_ > 0) {
-        if (!adaptRho(r)) {
-          status = QpStatus::NonConvex;
-          break;
-        }
-      }
-    }
+    const QpStatus status = admmIterate(t0, r, iter);
     res.iterations = std::min(iter, settings_.max_iter);
     res.rho = rho_;
     res.status = status;
-    switch (status) {
-      case QpStatus::Solved:
-        res.reason = "primal and dual residuals below tolerance";
-        break;
-      case QpStatus::PrimalInfeasible:
-        res.reason = "primal infeasibility certificate found (y holds it)";
-        res.x = D_.cwiseProduct(x_);
-        res.y = cert_;
-        res.primal_residual = r.prim;
-        res.dual_residual = r.dual;
-        res.solve_time = secondsSince(t0);
-        res.factorizations = factorizations_in_solve_;
-        have_iterate_ = false;  // the iterates diverge; do not warm start from them
-        return res;
-      case QpStatus::DualInfeasible:
-        res.reason = "dual infeasibility certificate found: the objective is unbounded below along x";
-        res.x = cert_;
-        res.y = E_.cwiseProduct(y_) / c_;
-        res.primal_residual = r.prim;
-        res.dual_residual = r.dual;
-        res.solve_time = secondsSince(t0);
-        res.factorizations = factorizations_in_solve_;
-        have_iterate_ = false;
-        return res;
-      case QpStatus::NonConvex:
-        res.reason = factor_error_;
-        res.solve_time = secondsSince(t0);
-        res.factorizations = factorizations_in_solve_;
-        return res;
-      case QpStatus::TimeLimit:
-        res.reason = detail::cat("time limit ", settings_.time_limit, " s reached after ", res.iterations,
-                                 " ADMM iterations (primal residual ", r.prim, ", dual residual ", r.dual, ")");
-        break;
-      default:
-        if (r.prim <= settings_.inaccurate_factor * r.eps_prim && r.dual <= settings_.inaccurate_factor * r.eps_dual) {
-          res.status = QpStatus::SolvedInaccurate;
-          res.reason = detail::cat("iteration limit ", settings_.max_iter,
-                                   " reached; residuals within ", settings_.inaccurate_factor, "x the tolerances");
-        } else {
-          res.reason = detail::cat("iteration limit ", settings_.max_iter, " reached (primal residual ", r.prim,
-                                   ", dual residual ", r.dual, ")");
-        }
-        break;
+    if (admmReportStatus(res, r)) {  // a certificate or a factorization failure: nothing to polish
+      res.solve_time = secondsSince(t0);
+      res.factorizations = factorizations_in_solve_;
+      return res;
     }
     res.primal_residual = r.prim;
     res.dual_residual = r.dual;
     Eigen::VectorXd xs = x_, ys = y_;
-    if (settings_.polish && (status == QpStatus::Solved || res.status == QpStatus::SolvedInaccurate)) {
-      Eigen::VectorXd xp, zp, yp;
-      Residuals rp;
-      // Accept the polished point when it meets the tolerances and its worst normalized residual is no larger
-      // than the ADMM point's.
-      auto worst = [](const Residuals& q) {
-        return std::max(q.prim / std::max(q.eps_prim, 1e-300), q.dual / std::max(q.eps_dual, 1e-300));
-      };
-      if (polish(xp, zp, yp, rp) && (rp.prim <= rp.eps_prim && rp.dual <= rp.eps_dual) && worst(rp) <= worst(r)) {
-        xs = xp;
-        ys = yp;
-        x_ = xp;
-        z_ = zp;
-        y_ = yp;
-        res.primal_residual = rp.prim;
-        res.dual_residual = rp.dual;
-        res.polished = true;
-        if (res.status == QpStatus::SolvedInaccurate) {
-          res.status = QpStatus::Solved;
-          res.reason = "solved after polishing";
-        }
-      }
-    }
+    if (settings_.polish && (status == QpStatus::Solved || res.status == QpStatus::SolvedInaccurate))
+      polishIfBetter(res, r, xs, ys);
     res.x = D_.cwiseProduct(xs);
     res.y = E_.cwiseProduct(ys) / c_;
     const Eigen::VectorXd Px = Pu_.selfadjointView<Eigen::Upper>() * xs;
@@ -510,6 +387,148 @@ class QpSolver {
 
   static double secondsSince(std::chrono::steady_clock::time_point t0) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+
+  // solve() cannot start (not set up, P not positive semidefinite, KKT factorization failed): fill res and say so.
+  bool refuseToSolve(QpResult& res) {
+    if (!valid_) {
+      res.status = QpStatus::InvalidInput;
+      res.reason = error_.empty() ? "solver not set up" : error_;
+      return true;
+    }
+    factorizations_in_solve_ = 0;
+    if (!psd_error_.empty()) {
+      res.status = QpStatus::NonConvex;
+      res.reason = psd_error_;
+      return true;
+    }
+    if (!factor_ok_) {
+      res.status = QpStatus::NonConvex;
+      res.reason = factor_error_;
+      return true;
+    }
+    return false;
+  }
+
+  // The starting iterate of solve(): the pending warm start, else the previous solution (warm_start), else zero.
+  void startIterate() {
+    if (!(warm_pending_ || (settings_.warm_start && have_iterate_))) {
+      x_.setZero(n_);
+      z_.setZero(m_);
+      y_.setZero(m_);
+    }
+    warm_pending_ = false;
+    have_iterate_ = true;
+  }
+
+  // ADMM iterations until a termination criterion holds; r holds the last residuals, iter the last iteration.
+  QpStatus admmIterate(std::chrono::steady_clock::time_point t0, Residuals& r, int& iter) {
+    Eigen::VectorXd rhs(n_ + m_), sol(n_ + m_), x_prev(n_), z_prev(m_), y_prev(m_), zt(m_), ztr(m_);
+    const bool timed = std::isfinite(settings_.time_limit);
+    for (iter = 1; iter <= settings_.max_iter; ++iter) {
+      const bool check = (iter % settings_.check_termination == 0) || iter == settings_.max_iter;
+      x_prev = x_;
+      z_prev = z_;
+      if (check) y_prev = y_;
+      admmStep(x_prev, z_prev, rhs, sol, zt, ztr);
+      if (timed && iter % kQpTimeCheckInterval == 0 && secondsSince(t0) > settings_.time_limit) {
+        r = residuals(x_, z_, y_);
+        return QpStatus::TimeLimit;
+      }
+      if (!check) continue;
+      r = residuals(x_, z_, y_);
+      if (r.prim <= r.eps_prim && r.dual <= r.eps_dual) return QpStatus::Solved;
+      if (m_ > 0 && primalInfeasible(y_ - y_prev)) return QpStatus::PrimalInfeasible;
+      if (dualInfeasible(x_ - x_prev)) return QpStatus::DualInfeasible;
+      if (settings_.adaptive_rho && iter % settings_.adaptive_rho_interval == 0 && iter < settings_.max_iter &&
+          m_ > 0) {
+        if (!adaptRho(r)) return QpStatus::NonConvex;
+      }
+    }
+    return QpStatus::MaxIterations;
+  }
+
+  // One ADMM iteration (the design note's steps 1-5): solve the KKT system, x-update with relaxation, z-tilde from
+  // nu, project z onto [l, u], dual update. rhs, sol, zt, ztr are work vectors.
+  void admmStep(const Eigen::VectorXd& x_prev, const Eigen::VectorXd& z_prev, Eigen::VectorXd& rhs,
+                Eigen::VectorXd& sol, Eigen::VectorXd& zt, Eigen::VectorXd& ztr) {
+    const double alpha = settings_.alpha, sigma = settings_.sigma;
+    rhs.head(n_) = sigma * x_prev - q_;
+    rhs.tail(m_) = z_prev - rho_inv_.cwiseProduct(y_);
+    sol = ldlt_.solve(rhs);
+    zt = z_prev + rho_inv_.cwiseProduct(sol.tail(m_) - y_);
+    x_ = alpha * sol.head(n_) + (1.0 - alpha) * x_prev;
+    ztr = alpha * zt + (1.0 - alpha) * z_prev;
+    z_ = (ztr + rho_inv_.cwiseProduct(y_)).cwiseMax(l_).cwiseMin(u_);
+    y_ += rho_vec_.cwiseProduct(ztr - z_);
+  }
+
+  // The reason of res.status after ADMM (MaxIterations becomes SolvedInaccurate when the residuals are within
+  // inaccurate_factor of the tolerances). Returns true when the result is final: an infeasibility certificate
+  // (x or y holds it) or a factorization failure.
+  bool admmReportStatus(QpResult& res, const Residuals& r) {
+    switch (res.status) {
+      case QpStatus::Solved:
+        res.reason = "primal and dual residuals below tolerance";
+        return false;
+      case QpStatus::PrimalInfeasible:
+        res.reason = "primal infeasibility certificate found (y holds it)";
+        res.x = D_.cwiseProduct(x_);
+        res.y = cert_;
+        res.primal_residual = r.prim;
+        res.dual_residual = r.dual;
+        have_iterate_ = false;  // the iterates diverge; do not warm start from them
+        return true;
+      case QpStatus::DualInfeasible:
+        res.reason = "dual infeasibility certificate found: the objective is unbounded below along x";
+        res.x = cert_;
+        res.y = E_.cwiseProduct(y_) / c_;
+        res.primal_residual = r.prim;
+        res.dual_residual = r.dual;
+        have_iterate_ = false;
+        return true;
+      case QpStatus::NonConvex:
+        res.reason = factor_error_;
+        return true;
+      case QpStatus::TimeLimit:
+        res.reason = detail::cat("time limit ", settings_.time_limit, " s reached after ", res.iterations,
+                                 " ADMM iterations (primal residual ", r.prim, ", dual residual ", r.dual, ")");
+        return false;
+      default:
+        if (r.prim <= settings_.inaccurate_factor * r.eps_prim && r.dual <= settings_.inaccurate_factor * r.eps_dual) {
+          res.status = QpStatus::SolvedInaccurate;
+          res.reason = detail::cat("iteration limit ", settings_.max_iter,
+                                   " reached; residuals within ", settings_.inaccurate_factor, "x the tolerances");
+        } else {
+          res.reason = detail::cat("iteration limit ", settings_.max_iter, " reached (primal residual ", r.prim,
+                                   ", dual residual ", r.dual, ")");
+        }
+        return false;
+    }
+  }
+
+  // Polish the ADMM point and adopt the polished one (as solution xs, ys and as the solver's iterate) when it meets
+  // the tolerances and its worst normalized residual is no larger than the ADMM point's.
+  void polishIfBetter(QpResult& res, const Residuals& r, Eigen::VectorXd& xs, Eigen::VectorXd& ys) {
+    Eigen::VectorXd xp, zp, yp;
+    Residuals rp;
+    auto worst = [](const Residuals& q) {
+      return std::max(q.prim / std::max(q.eps_prim, 1e-300), q.dual / std::max(q.eps_dual, 1e-300));
+    };
+    if (polish(xp, zp, yp, rp) && (rp.prim <= rp.eps_prim && rp.dual <= rp.eps_dual) && worst(rp) <= worst(r)) {
+      xs = xp;
+      ys = yp;
+      x_ = xp;
+      z_ = zp;
+      y_ = yp;
+      res.primal_residual = rp.prim;
+      res.dual_residual = rp.dual;
+      res.polished = true;
+      if (res.status == QpStatus::SolvedInaccurate) {
+        res.status = QpStatus::Solved;
+        res.reason = "solved after polishing";
+      }
+    }
   }
 
   bool ready() {
