@@ -748,6 +748,14 @@ class QpSolver {
   // fill-reducing (AMD) order, so that each factorization works on it in place (no permuted copy); the ordering
   // and the symbolic analysis are redone only when the pattern changes. Fills the values of P and A_g.
   void ipmPrepare(const std::vector<char>& eq) {
+    ipmSplitFoldedRows(eq);
+    if (!ipmPatternUnchanged()) ipmAnalyzePattern();
+    ipmFillValues();
+  }
+
+  // Which rows are folded into the x block (ipm_fold_col_, ipm_fold_a_: their one column and entry) and which are
+  // general (ipm_gen_, ipm_gpos_).
+  void ipmSplitFoldedRows(const std::vector<char>& eq) {
     const int n = static_cast<int>(n_), m = static_cast<int>(m_);
     const int* Ao = A_.outerIndexPtr();
     const int* Ai = A_.innerIndexPtr();
@@ -775,73 +783,89 @@ class QpSolver {
         ipm_fold_col_[k] = -1;
       }
     }
-    const int mg = static_cast<int>(ipm_gen_.size()), N = n + mg;
-    const int nnz_p = static_cast<int>(Pu_.nonZeros());
-    // The reduced pattern is a function of the patterns of P and A and of the general rows: compare those.
+  }
+
+  // The reduced pattern is a function of the patterns of P and A and of the general rows: true when those are the
+  // ones last analyzed.
+  bool ipmPatternUnchanged() const {
+    const Eigen::Index n = n_;
     auto sameIdx = [](const std::vector<int>& v, const int* p, Eigen::Index size) {
       return static_cast<Eigen::Index>(v.size()) == size && std::equal(v.begin(), v.end(), p);
     };
-    const bool same = ipm_analyzed_ && ipm_gen_ == ipm_key_gen_ &&
-                      sameIdx(ipm_key_p_outer_, Pu_.outerIndexPtr(), n + 1) &&
-                      sameIdx(ipm_key_p_inner_, Pu_.innerIndexPtr(), nnz_p) &&
-                      sameIdx(ipm_key_a_outer_, Ao, n + 1) && sameIdx(ipm_key_a_inner_, Ai, A_.nonZeros());
-    if (!same) {
-      // Unpermuted upper triangle; the values are codes naming the source of each entry: j < N the diagonal entry j,
-      // N + k the k-th stored entry of P, N + nnz(P) + k the k-th stored entry of A.
-      std::vector<detail::QpTriplet> trip;
-      trip.reserve(static_cast<std::size_t>(N + nnz_p + A_.nonZeros()));
-      for (int j = 0; j < N; ++j) trip.emplace_back(j, j, static_cast<double>(j));
-      for (int j = 0; j < n; ++j)
-        for (int k = Pu_.outerIndexPtr()[j]; k < Pu_.outerIndexPtr()[j + 1]; ++k)
-          if (Pu_.innerIndexPtr()[k] < j) trip.emplace_back(Pu_.innerIndexPtr()[k], j, static_cast<double>(N + k));
-      for (int j = 0; j < n; ++j)
-        for (int k = Ao[j]; k < Ao[j + 1]; ++k) {
-          const int g = ipm_gpos_[static_cast<std::size_t>(Ai[k])];
-          if (g >= 0) trip.emplace_back(j, n + g, static_cast<double>(N + nnz_p + k));
-        }
-      SpMat Kr(N, N);
-      Kr.setFromTriplets(trip.begin(), trip.end());
-      Kr.makeCompressed();
-      Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> pinv;
-      // The self-adjoint overload orders the full symmetric pattern directly (the same ordering as
-      // SimplicialLDLT's, without its A + A' pattern pass).
-      Eigen::AMDOrdering<int> amd;
-      amd(Kr.selfadjointView<Eigen::Upper>(), pinv);
-      ipm_perm_.resize(static_cast<std::size_t>(N));
-      if (pinv.size() == N) {
-        for (int k = 0; k < N; ++k) ipm_perm_[static_cast<std::size_t>(pinv.indices()[k])] = k;
-      } else {
-        for (int k = 0; k < N; ++k) ipm_perm_[static_cast<std::size_t>(k)] = k;
+    return ipm_analyzed_ && ipm_gen_ == ipm_key_gen_ && sameIdx(ipm_key_p_outer_, Pu_.outerIndexPtr(), n + 1) &&
+           sameIdx(ipm_key_p_inner_, Pu_.innerIndexPtr(), Pu_.nonZeros()) &&
+           sameIdx(ipm_key_a_outer_, A_.outerIndexPtr(), n + 1) &&
+           sameIdx(ipm_key_a_inner_, A_.innerIndexPtr(), A_.nonZeros());
+  }
+
+  // New pattern: build the reduced upper triangle, order it (AMD), store it permuted with the slot of every source
+  // entry (diagonal, P, A), and redo the symbolic analysis.
+  void ipmAnalyzePattern() {
+    const int n = static_cast<int>(n_);
+    const int* Ao = A_.outerIndexPtr();
+    const int* Ai = A_.innerIndexPtr();
+    const int mg = static_cast<int>(ipm_gen_.size()), N = n + mg;
+    const int nnz_p = static_cast<int>(Pu_.nonZeros());
+    // Unpermuted upper triangle; the values are codes naming the source of each entry: j < N the diagonal entry j,
+    // N + k the k-th stored entry of P, N + nnz(P) + k the k-th stored entry of A.
+    std::vector<detail::QpTriplet> trip;
+    trip.reserve(static_cast<std::size_t>(N + nnz_p + A_.nonZeros()));
+    for (int j = 0; j < N; ++j) trip.emplace_back(j, j, static_cast<double>(j));
+    for (int j = 0; j < n; ++j)
+      for (int k = Pu_.outerIndexPtr()[j]; k < Pu_.outerIndexPtr()[j + 1]; ++k)
+        if (Pu_.innerIndexPtr()[k] < j) trip.emplace_back(Pu_.innerIndexPtr()[k], j, static_cast<double>(N + k));
+    for (int j = 0; j < n; ++j)
+      for (int k = Ao[j]; k < Ao[j + 1]; ++k) {
+        const int g = ipm_gpos_[static_cast<std::size_t>(Ai[k])];
+        if (g >= 0) trip.emplace_back(j, n + g, static_cast<double>(N + nnz_p + k));
       }
-      std::vector<detail::QpTriplet> tp;
-      tp.reserve(static_cast<std::size_t>(Kr.nonZeros()));
-      for (int j = 0; j < N; ++j)
-        for (SpMat::InnerIterator it(Kr, j); it; ++it) {
-          const int a = ipm_perm_[static_cast<std::size_t>(it.row())], b = ipm_perm_[static_cast<std::size_t>(j)];
-          tp.emplace_back(std::min(a, b), std::max(a, b), it.value());
-        }
-      ipm_Kp_.resize(N, N);
-      ipm_Kp_.setFromTriplets(tp.begin(), tp.end());
-      ipm_Kp_.makeCompressed();
-      ipm_diag_slot_.assign(static_cast<std::size_t>(N), -1);
-      ipm_p_slot_.assign(static_cast<std::size_t>(nnz_p), -1);
-      ipm_a_slot_.assign(static_cast<std::size_t>(A_.nonZeros()), -1);
-      for (int sl = 0; sl < static_cast<int>(ipm_Kp_.nonZeros()); ++sl) {
-        const int code = static_cast<int>(ipm_Kp_.valuePtr()[sl]);
-        if (code < N) ipm_diag_slot_[static_cast<std::size_t>(code)] = sl;
-        else if (code < N + nnz_p) ipm_p_slot_[static_cast<std::size_t>(code - N)] = sl;
-        else ipm_a_slot_[static_cast<std::size_t>(code - N - nnz_p)] = sl;
-      }
-      ipm_ldl_.analyze(ipm_Kp_);
-      ipm_key_gen_ = ipm_gen_;
-      ipm_key_p_outer_.assign(Pu_.outerIndexPtr(), Pu_.outerIndexPtr() + n + 1);
-      ipm_key_p_inner_.assign(Pu_.innerIndexPtr(), Pu_.innerIndexPtr() + nnz_p);
-      ipm_key_a_outer_.assign(Ao, Ao + n + 1);
-      ipm_key_a_inner_.assign(Ai, Ai + A_.nonZeros());
-      ipm_analyzed_ = true;
-      ++symbolic_count_;
+    SpMat Kr(N, N);
+    Kr.setFromTriplets(trip.begin(), trip.end());
+    Kr.makeCompressed();
+    Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> pinv;
+    // The self-adjoint overload orders the full symmetric pattern directly (the same ordering as
+    // SimplicialLDLT's, without its A + A' pattern pass).
+    Eigen::AMDOrdering<int> amd;
+    amd(Kr.selfadjointView<Eigen::Upper>(), pinv);
+    ipm_perm_.resize(static_cast<std::size_t>(N));
+    if (pinv.size() == N) {
+      for (int k = 0; k < N; ++k) ipm_perm_[static_cast<std::size_t>(pinv.indices()[k])] = k;
+    } else {
+      for (int k = 0; k < N; ++k) ipm_perm_[static_cast<std::size_t>(k)] = k;
     }
-    // Values of P (its diagonal plus sigma into ipm_hdiag_) and of the general rows of A.
+    std::vector<detail::QpTriplet> tp;
+    tp.reserve(static_cast<std::size_t>(Kr.nonZeros()));
+    for (int j = 0; j < N; ++j)
+      for (SpMat::InnerIterator it(Kr, j); it; ++it) {
+        const int a = ipm_perm_[static_cast<std::size_t>(it.row())], b = ipm_perm_[static_cast<std::size_t>(j)];
+        tp.emplace_back(std::min(a, b), std::max(a, b), it.value());
+      }
+    ipm_Kp_.resize(N, N);
+    ipm_Kp_.setFromTriplets(tp.begin(), tp.end());
+    ipm_Kp_.makeCompressed();
+    ipm_diag_slot_.assign(static_cast<std::size_t>(N), -1);
+    ipm_p_slot_.assign(static_cast<std::size_t>(nnz_p), -1);
+    ipm_a_slot_.assign(static_cast<std::size_t>(A_.nonZeros()), -1);
+    for (int sl = 0; sl < static_cast<int>(ipm_Kp_.nonZeros()); ++sl) {
+      const int code = static_cast<int>(ipm_Kp_.valuePtr()[sl]);
+      if (code < N) ipm_diag_slot_[static_cast<std::size_t>(code)] = sl;
+      else if (code < N + nnz_p) ipm_p_slot_[static_cast<std::size_t>(code - N)] = sl;
+      else ipm_a_slot_[static_cast<std::size_t>(code - N - nnz_p)] = sl;
+    }
+    ipm_ldl_.analyze(ipm_Kp_);
+    ipm_key_gen_ = ipm_gen_;
+    ipm_key_p_outer_.assign(Pu_.outerIndexPtr(), Pu_.outerIndexPtr() + n + 1);
+    ipm_key_p_inner_.assign(Pu_.innerIndexPtr(), Pu_.innerIndexPtr() + nnz_p);
+    ipm_key_a_outer_.assign(Ao, Ao + n + 1);
+    ipm_key_a_inner_.assign(Ai, Ai + A_.nonZeros());
+    ipm_analyzed_ = true;
+    ++symbolic_count_;
+  }
+
+  // Values of P (its diagonal plus sigma into ipm_hdiag_) and of the general rows of A into the permuted system.
+  void ipmFillValues() {
+    const int n = static_cast<int>(n_);
+    const double* Av = A_.valuePtr();
     double* kv = ipm_Kp_.valuePtr();
     ipm_hdiag_.setConstant(n, settings_.sigma);
     for (int j = 0; j < n; ++j)
@@ -853,7 +877,7 @@ class QpSolver {
       const int sl = ipm_a_slot_[static_cast<std::size_t>(k)];
       if (sl >= 0) kv[sl] = Av[k];
     }
-    ipm_rp_.resize(N);
+    ipm_rp_.resize(static_cast<Eigen::Index>(n) + static_cast<Eigen::Index>(ipm_gen_.size()));
   }
 
   // Solve the factorized reduced system for rhs (unpermuted order), in place.
