@@ -783,6 +783,295 @@ inline std::string validateScoSettings(const ScoSettings& settings, const std::s
   return validateQpSettings(s.qp, prefix + "qp.");
 }
 
+namespace detail {
+
+/// What one trust-region loop of solveSco() ended with.
+enum class ScoStepOutcome {
+  Accepted,        ///< a step was accepted: relinearize and iterate again
+  LevelConverged,  ///< the model predicts too little improvement, or the trust box fell below its minimum
+  Stopped          ///< solveSco() ends (time limit, QP failures, bad callbacks); the result holds why
+};
+
+// The penalty SQP of solveSco() (TrajOpt's BasicTrustRegionSQP, /work/shared/design/sco-and-qp.md): penalty passes,
+// each a sequence of SQP iterations (convexify once, then the trust-region loop), then the penalty adjustment.
+class ScoDriver {
+ public:
+  ScoDriver(const ScoProblem& problem, const ScoSettings& settings, ScoResult& res,
+            std::chrono::steady_clock::time_point t_start)
+      : p_(problem), s_(settings), res_(res), t_start_(t_start), cnts_(problem.constraints()), eng_(problem, settings, res) {}
+
+  // Run from x0 (already validated) and return the result.
+  ScoResult run(const Eigen::VectorXd& x0) {
+    initPenalties();
+    x_ = x0.cwiseMax(p_.lowerBounds()).cwiseMin(p_.upperBounds());  // step 1: clamp x0 into the bounds
+    cur_ = eng_.evaluate(x_);
+    if (!cur_.ok) return finish(ScoStatus::InvalidInput, detail::cat("at the initial point: ", cur_.error));
+    store();
+    delta_ = s_.initial_trust_box_size;
+    for (int pass = 0; pass < s_.max_merit_coeff_increases; ++pass) {
+      res_.penalty_iterations = pass + 1;
+      if (!penaltyPass(pass)) return std::move(res_);
+      store();
+      if (cnts_.empty() || feasible(cur_))
+        return finish(ScoStatus::Converged,
+                      detail::cat("converged: every constraint term within its tolerance (worst violation ",
+                                  cur_.worst_all, ") after ", res_.iterations, " SQP iterations"));
+      if (pass + 1 == s_.max_merit_coeff_increases) break;
+      increasePenalties();
+      store();
+    }
+    return finish(ScoStatus::PenaltyLimit,
+                  detail::cat("constraints still violated after ", s_.max_merit_coeff_increases,
+                              " penalty passes (worst violation ", cur_.worst_all,
+                              "; terms over their tolerance: ", violatedTermNames(), ")"));
+  }
+
+ private:
+  // Set the result's status and reason; the result is final.
+  ScoResult finish(ScoStatus status, std::string why) {
+    stop(status, std::move(why));
+    return std::move(res_);
+  }
+
+  // Record that solveSco() ends with `status`; returns false (for "stop" returns).
+  bool stop(ScoStatus status, std::string why) {
+    res_.status = status;
+    res_.reason = std::move(why);
+    res_.total_time = scoSeconds(t_start_);
+    return false;
+  }
+
+  // Initial penalty coefficients mu and per-term convergence tolerances.
+  void initPenalties() {
+    mu_.resize(static_cast<Eigen::Index>(cnts_.size()));
+    for (std::size_t k = 0; k < cnts_.size(); ++k) mu_[static_cast<Eigen::Index>(k)] = cnts_[k].initial_penalty;
+    res_.penalty_coefficients = mu_;
+    tol_.resize(mu_.size());
+    for (std::size_t k = 0; k < cnts_.size(); ++k)
+      tol_[static_cast<Eigen::Index>(k)] = cnts_[k].tolerance >= 0.0 ? cnts_[k].tolerance : s_.cnt_tolerance;
+  }
+
+  bool feasible(const ScoPoint& pt) const { return (pt.worst.array() < tol_.array()).all(); }
+
+  // The current point x with its evaluation becomes the result's best point.
+  void store() {
+    res_.x = x_;
+    res_.cost = cur_.cost;
+    res_.merit = cur_.merit(mu_);
+    res_.worst_violation = cur_.worst_all;
+    res_.cost_values = cur_.cost_values;
+    res_.constraint_violations = cur_.worst;
+    res_.penalty_coefficients = mu_;
+  }
+
+  // Step 2: SQP iterations at fixed penalties until the level converges; false when solveSco() stops.
+  bool penaltyPass(int pass) {
+    for (int it = 0;; ++it) {
+      if (it >= s_.max_iter) {
+        store();
+        return stop(ScoStatus::IterationLimit,
+                    detail::cat("SQP iteration limit ", s_.max_iter, " reached in penalty pass ", pass,
+                                " (worst violation ", cur_.worst_all, ")"));
+      }
+      if (!convexifyIfNeeded()) return false;
+      ++res_.iterations;
+      const ScoStepOutcome outcome = trustRegionLoop(pass);
+      if (outcome == ScoStepOutcome::Stopped) return false;
+      if (outcome == ScoStepOutcome::LevelConverged) return true;
+    }
+  }
+
+  // Convexify at x after an accepted step (or at the start); after a penalty increase only the slack costs change.
+  bool convexifyIfNeeded() {
+    if (need_convexify_) {
+      if (std::string err = eng_.convexify(x_, mu_); !err.empty()) {
+        store();
+        return stop(err.rfind("QP", 0) == 0 ? ScoStatus::QpFailure : ScoStatus::InvalidInput, err);
+      }
+      need_convexify_ = false;
+      penalties_changed_ = false;
+    } else if (penalties_changed_) {
+      eng_.updatePenalties(mu_);
+      penalties_changed_ = false;
+    }
+    return true;
+  }
+
+  // The trust-region loop of one convexification: solve the QP in the box, compare the model's and the true
+  // improvement of the merit, then accept (expand the box) or shrink and re-solve without relinearizing.
+  ScoStepOutcome trustRegionLoop(int pass) {
+    const double old_merit = cur_.merit(mu_);
+    int qp_failures = 0;
+    while (delta_ >= s_.min_trust_box_size) {
+      if (scoSeconds(t_start_) > s_.max_time) {
+        store();
+        stop(ScoStatus::TimeLimit, detail::cat("time limit ", s_.max_time, " s exceeded"));
+        return ScoStepOutcome::Stopped;
+      }
+      Eigen::VectorXd x_new;
+      const QpResult qr = eng_.solveBox(delta_, s_.max_time - scoSeconds(t_start_), x_new);
+      ScoIterationRecord rec;
+      rec.iteration = res_.iterations;
+      rec.penalty_iteration = pass;
+      rec.merit = old_merit;
+      rec.trust_radius = delta_;
+      rec.qp_status = qr.status;
+      rec.qp_iterations = qr.iterations;
+      if (qr.status != QpStatus::Solved && qr.status != QpStatus::SolvedInaccurate) {
+        if (!shrinkAfterQpFailure(rec, qr, qp_failures)) return ScoStepOutcome::Stopped;
+        continue;
+      }
+      qp_failures = 0;
+      ScoPoint best;
+      bool accepted = false;
+      double approx = 0.0;
+      if (judgeStep(rec, old_merit, x_new, best, accepted, approx)) return ScoStepOutcome::LevelConverged;
+      if (!accepted && s_.second_order_correction && best.ok && !cnts_.empty())
+        accepted = secondOrderCorrection(rec, old_merit, approx, x_new, best);
+      if (!accepted) {
+        // Shrink from the step actually taken: a box much larger than the step would take several re-solves
+        // that return the same rejected point.
+        const double step = s_.shrink_from_step ? (x_new - x_).lpNorm<Eigen::Infinity>() : delta_;
+        delta_ = std::min(delta_, step) * s_.trust_shrink_ratio;
+        continue;
+      }
+      acceptStep(x_new, best);
+      return ScoStepOutcome::Accepted;
+    }
+    return ScoStepOutcome::LevelConverged;
+  }
+
+  // A QP failed: record it, stop on the time limit or after max_qp_failures in a row, else shrink the box.
+  bool shrinkAfterQpFailure(ScoIterationRecord& rec, const QpResult& qr, int& qp_failures) {
+    rec.model_merit = rec.ratio = std::numeric_limits<double>::quiet_NaN();
+    rec.worst_violation = cur_.worst_all;
+    record(rec);
+    if (qr.status == QpStatus::TimeLimit && scoSeconds(t_start_) >= s_.max_time) {
+      store();
+      return stop(ScoStatus::TimeLimit,
+                  detail::cat("time limit ", s_.max_time, " s exceeded during a QP solve (", qr.reason, ")"));
+    }
+    if (++qp_failures >= s_.max_qp_failures) {
+      store();
+      return stop(ScoStatus::QpFailure, detail::cat(qp_failures, " consecutive QP failures, last: ",
+                                                    toString(qr.status), " (", qr.reason, ")"));
+    }
+    delta_ *= s_.trust_shrink_ratio;
+    return true;
+  }
+
+  // Model improvement (old merit - model merit at x_new) against the true one: the level converges when the
+  // predicted improvement is too small (returns true); otherwise `accepted` says whether the ratio passes.
+  // `best` receives the evaluation at x_new, `approx` the predicted improvement.
+  bool judgeStep(ScoIterationRecord& rec, double old_merit, const Eigen::VectorXd& x_new, ScoPoint& best,
+                 bool& accepted, double& approx) {
+    if (s_.record_iterates) rec.x = x_new;
+    const double model = eng_.modelMerit(x_new, mu_);
+    best = eng_.evaluate(x_new);
+    const double new_merit = best.merit(mu_);
+    approx = old_merit - model;
+    const double exact = old_merit - new_merit;
+    rec.model_merit = model;
+    rec.model_improvement = approx;
+    rec.exact_improvement = exact;
+    rec.ratio = approx != 0.0 ? exact / approx : 0.0;
+    rec.worst_violation = best.ok ? best.worst_all : std::numeric_limits<double>::infinity();
+    const double approx_frac = approx / std::max(std::abs(old_merit), 1e-12);
+    const bool converged = approx < s_.min_approx_improve || approx_frac < s_.min_approx_improve_frac ||
+                           (approx_frac < s_.feasible_improve_frac && feasible(cur_));
+    accepted = !converged && exact >= 0.0 && rec.ratio >= s_.improve_ratio_threshold;
+    rec.accepted = accepted;
+    record(rec);
+    return converged;
+  }
+
+  // Second-order correction of a rejected step: re-solve with the constraint rows shifted by the curvature seen at
+  // x_new (`trial`, the evaluation there). True when the corrected step is accepted (x_new and `trial` then hold it).
+  bool secondOrderCorrection(const ScoIterationRecord& rec, double old_merit, double approx, Eigen::VectorXd& x_new,
+                             ScoPoint& trial) {
+    const Eigen::VectorXd d_trial = x_new - x_;
+    Eigen::VectorXd x_soc;
+    const QpResult qs = eng_.solveBox(delta_, s_.max_time - scoSeconds(t_start_), x_soc, &trial.cnt_values, &d_trial);
+    ScoIterationRecord rs = rec;
+    rs.second_order_correction = true;
+    rs.qp_status = qs.status;
+    rs.qp_iterations = qs.iterations;
+    rs.accepted = false;
+    rs.x.resize(0);
+    if (qs.status == QpStatus::Solved || qs.status == QpStatus::SolvedInaccurate) {
+      if (s_.record_iterates) rs.x = x_soc;
+      const ScoPoint sp = eng_.evaluate(x_soc);
+      rs.model_merit = eng_.modelMerit(x_soc, mu_);
+      rs.exact_improvement = old_merit - sp.merit(mu_);
+      rs.ratio = rs.exact_improvement / approx;  // against the improvement predicted for the original step
+      rs.worst_violation = sp.ok ? sp.worst_all : std::numeric_limits<double>::infinity();
+      if (rs.exact_improvement >= 0.0 && rs.ratio >= s_.improve_ratio_threshold) {
+        rs.accepted = true;
+        x_new = x_soc;
+        trial = sp;
+      }
+    }
+    record(rs);
+    return rs.accepted;
+  }
+
+  // Move to the accepted point, expand the trust box, relinearize next.
+  void acceptStep(const Eigen::VectorXd& x_new, const ScoPoint& best) {
+    x_ = x_new;
+    cur_ = best;
+    ++res_.accepted_steps;
+    store();
+    delta_ = std::min(delta_ * s_.trust_expand_ratio, s_.max_trust_box_size);
+    need_convexify_ = true;
+  }
+
+  // Step 3: multiply the penalty of the violated terms (or of all) and reset the trust box to at least
+  // 1.5 min_trust_box_size / trust_shrink_ratio.
+  void increasePenalties() {
+    for (std::size_t k = 0; k < cnts_.size(); ++k) {
+      const Eigen::Index kk = static_cast<Eigen::Index>(k);
+      if (!s_.inflate_only_violated || cur_.worst[kk] >= tol_[kk]) mu_[kk] *= s_.merit_coeff_increase_ratio;
+    }
+    penalties_changed_ = true;
+    delta_ = std::max(delta_, s_.min_trust_box_size / s_.trust_shrink_ratio * 1.5);
+  }
+
+  // 'a', 'b' for the constraint terms over their tolerance at the current point.
+  std::string violatedTermNames() const {
+    std::string names;
+    for (Eigen::Index k = 0; k < cur_.worst.size(); ++k)
+      if (cur_.worst[k] >= tol_[k]) names += (names.empty() ? "'" : ", '") + cnts_[static_cast<std::size_t>(k)].name + "'";
+    return names;
+  }
+
+  void record(const ScoIterationRecord& rec) {
+    res_.history.push_back(rec);
+    if (s_.callback) s_.callback(rec);
+  }
+
+  const ScoProblem& p_;
+  const ScoSettings& s_;
+  ScoResult& res_;
+  std::chrono::steady_clock::time_point t_start_;
+  const std::vector<ScoConstraintTerm>& cnts_;
+  ScoEngine eng_;
+  Eigen::VectorXd mu_, tol_, x_;
+  ScoPoint cur_;
+  double delta_ = 0.0;
+  bool need_convexify_ = true, penalties_changed_ = false;
+};
+
+// The first problem with solveSco()'s input (variables declared, x0's size and values, settings), or "".
+inline std::string scoInputError(const ScoProblem& problem, const Eigen::VectorXd& x0, const ScoSettings& settings) {
+  const Eigen::Index n = problem.numVariables();
+  if (n == 0) return "problem: expected setVariables() to be called, got no variables";
+  if (x0.size() != n) return detail::cat("x0: expected size ", n, ", got ", x0.size());
+  if (!x0.allFinite()) return "x0: expected finite values, got NaN or infinity";
+  return validateScoSettings(settings);
+}
+
+}  // namespace detail
+
 /// @brief Minimize a ScoProblem from x0 by penalty SQP with a trust region (TrajOpt's BasicTrustRegionSQP).
 ///
 /// x0 is first clamped into [lb, ub]. Every QP solve is recorded in ScoResult::history and passed to
@@ -795,197 +1084,14 @@ inline std::string validateScoSettings(const ScoSettings& settings, const std::s
 inline ScoResult solveSco(const ScoProblem& problem, const Eigen::VectorXd& x0, const ScoSettings& settings = {}) {
   const auto t_start = std::chrono::steady_clock::now();
   ScoResult res;
-  auto finish = [&](ScoStatus st, std::string why) -> ScoResult {
-    res.status = st;
-    res.reason = std::move(why);
+  if (std::string bad = detail::scoInputError(problem, x0, settings); !bad.empty()) {
+    res.status = ScoStatus::InvalidInput;
+    res.reason = std::move(bad);
     res.total_time = detail::scoSeconds(t_start);
-    return std::move(res);
-  };
-  const Eigen::Index n = problem.numVariables();
-  if (n == 0) return finish(ScoStatus::InvalidInput, "problem: expected setVariables() to be called, got no variables");
-  if (x0.size() != n) return finish(ScoStatus::InvalidInput, detail::cat("x0: expected size ", n, ", got ", x0.size()));
-  if (!x0.allFinite()) return finish(ScoStatus::InvalidInput, "x0: expected finite values, got NaN or infinity");
-  if (std::string bad = validateScoSettings(settings); !bad.empty())
-    return finish(ScoStatus::InvalidInput, bad);
-
-  const auto& cnts = problem.constraints();
-  Eigen::VectorXd mu(static_cast<Eigen::Index>(cnts.size()));
-  for (std::size_t k = 0; k < cnts.size(); ++k) mu[static_cast<Eigen::Index>(k)] = cnts[k].initial_penalty;
-  res.penalty_coefficients = mu;
-
-  Eigen::VectorXd tol(mu.size());  // per-term convergence tolerance
-  for (std::size_t k = 0; k < cnts.size(); ++k)
-    tol[static_cast<Eigen::Index>(k)] = cnts[k].tolerance >= 0.0 ? cnts[k].tolerance : settings.cnt_tolerance;
-  auto feasible = [&](const detail::ScoPoint& pt) { return (pt.worst.array() < tol.array()).all(); };
-
-  Eigen::VectorXd x = x0.cwiseMax(problem.lowerBounds()).cwiseMin(problem.upperBounds());
-  detail::ScoEngine eng(problem, settings, res);
-  detail::ScoPoint cur = eng.evaluate(x);
-  auto store = [&](const detail::ScoPoint& pt) {
-    res.x = x;
-    res.cost = pt.cost;
-    res.merit = pt.merit(mu);
-    res.worst_violation = pt.worst_all;
-    res.cost_values = pt.cost_values;
-    res.constraint_violations = pt.worst;
-    res.penalty_coefficients = mu;
-  };
-  if (!cur.ok) return finish(ScoStatus::InvalidInput, detail::cat("at the initial point: ", cur.error));
-  store(cur);
-
-  double delta = settings.initial_trust_box_size;
-  bool need_convexify = true, penalties_changed = false;
-  for (int pass = 0; pass < settings.max_merit_coeff_increases; ++pass) {
-    res.penalty_iterations = pass + 1;
-    for (int it = 0;; ++it) {
-      if (it >= settings.max_iter) {
-        store(cur);
-        return finish(ScoStatus::IterationLimit,
-                      detail::cat("SQP iteration limit ", settings.max_iter, " reached in penalty pass ", pass,
-                                  " (worst violation ", cur.worst_all, ")"));
-      }
-      if (need_convexify) {
-        if (std::string err = eng.convexify(x, mu); !err.empty()) {
-          store(cur);
-          return finish(err.rfind("QP", 0) == 0 ? ScoStatus::QpFailure : ScoStatus::InvalidInput, err);
-        }
-        need_convexify = false;
-        penalties_changed = false;
-      } else if (penalties_changed) {
-        eng.updatePenalties(mu);
-        penalties_changed = false;
-      }
-      ++res.iterations;
-      const double old_merit = cur.merit(mu);
-      int qp_failures = 0;
-      bool accepted = false, converged = false;
-      while (delta >= settings.min_trust_box_size) {
-        if (detail::scoSeconds(t_start) > settings.max_time) {
-          store(cur);
-          return finish(ScoStatus::TimeLimit, detail::cat("time limit ", settings.max_time, " s exceeded"));
-        }
-        Eigen::VectorXd x_new;
-        const QpResult qr = eng.solveBox(delta, settings.max_time - detail::scoSeconds(t_start), x_new);
-        ScoIterationRecord rec;
-        rec.iteration = res.iterations;
-        rec.penalty_iteration = pass;
-        rec.merit = old_merit;
-        rec.trust_radius = delta;
-        rec.qp_status = qr.status;
-        rec.qp_iterations = qr.iterations;
-        if (qr.status != QpStatus::Solved && qr.status != QpStatus::SolvedInaccurate) {
-          rec.model_merit = rec.ratio = std::numeric_limits<double>::quiet_NaN();
-          rec.worst_violation = cur.worst_all;
-          res.history.push_back(rec);
-          if (settings.callback) settings.callback(rec);
-          if (qr.status == QpStatus::TimeLimit && detail::scoSeconds(t_start) >= settings.max_time) {
-            store(cur);
-            return finish(ScoStatus::TimeLimit, detail::cat("time limit ", settings.max_time,
-                                                            " s exceeded during a QP solve (", qr.reason, ")"));
-          }
-          if (++qp_failures >= settings.max_qp_failures) {
-            store(cur);
-            return finish(ScoStatus::QpFailure, detail::cat(qp_failures, " consecutive QP failures, last: ",
-                                                            toString(qr.status), " (", qr.reason, ")"));
-          }
-          delta *= settings.trust_shrink_ratio;
-          continue;
-        }
-        qp_failures = 0;
-        if (settings.record_iterates) rec.x = x_new;
-        const double model = eng.modelMerit(x_new, mu);
-        const detail::ScoPoint np = eng.evaluate(x_new);
-        const double new_merit = np.merit(mu);
-        const double approx = old_merit - model, exact = old_merit - new_merit;
-        rec.model_merit = model;
-        rec.model_improvement = approx;
-        rec.exact_improvement = exact;
-        rec.ratio = approx != 0.0 ? exact / approx : 0.0;
-        rec.worst_violation = np.ok ? np.worst_all : std::numeric_limits<double>::infinity();
-        detail::ScoPoint best = np;
-        const double approx_frac = approx / std::max(std::abs(old_merit), 1e-12);
-        if (approx < settings.min_approx_improve || approx_frac < settings.min_approx_improve_frac ||
-            (approx_frac < settings.feasible_improve_frac && feasible(cur))) {
-          converged = true;
-        } else if (!(exact >= 0.0) || !(rec.ratio >= settings.improve_ratio_threshold)) {
-          accepted = false;
-        } else {
-          accepted = true;
-        }
-        rec.accepted = accepted;
-        res.history.push_back(rec);
-        if (settings.callback) settings.callback(rec);
-        if (converged) break;
-        if (!accepted && settings.second_order_correction && np.ok && !cnts.empty()) {
-          // Second-order correction: re-solve with the constraint rows shifted by the curvature seen at x_new.
-          const Eigen::VectorXd d_trial = x_new - x;
-          Eigen::VectorXd x_soc;
-          const QpResult qs =
-              eng.solveBox(delta, settings.max_time - detail::scoSeconds(t_start), x_soc, &np.cnt_values, &d_trial);
-          ScoIterationRecord rs = rec;
-          rs.second_order_correction = true;
-          rs.qp_status = qs.status;
-          rs.qp_iterations = qs.iterations;
-          rs.accepted = false;
-          rs.x.resize(0);
-          if (qs.status == QpStatus::Solved || qs.status == QpStatus::SolvedInaccurate) {
-            if (settings.record_iterates) rs.x = x_soc;
-            const detail::ScoPoint sp = eng.evaluate(x_soc);
-            rs.model_merit = eng.modelMerit(x_soc, mu);
-            rs.exact_improvement = old_merit - sp.merit(mu);
-            rs.ratio = rs.exact_improvement / approx;  // against the improvement predicted for the original step
-            rs.worst_violation = sp.ok ? sp.worst_all : std::numeric_limits<double>::infinity();
-            if (rs.exact_improvement >= 0.0 && rs.ratio >= settings.improve_ratio_threshold) {
-              rs.accepted = accepted = true;
-              x_new = x_soc;
-              best = sp;
-            }
-          }
-          res.history.push_back(rs);
-          if (settings.callback) settings.callback(rs);
-        }
-        if (!accepted) {
-          // Shrink from the step actually taken: a box much larger than the step would take several re-solves
-          // that return the same rejected point.
-          const double step = settings.shrink_from_step ? (x_new - x).lpNorm<Eigen::Infinity>() : delta;
-          delta = std::min(delta, step) * settings.trust_shrink_ratio;
-          continue;
-        }
-        {
-          x = x_new;
-          cur = best;
-          ++res.accepted_steps;
-          store(cur);
-          delta = std::min(delta * settings.trust_expand_ratio, settings.max_trust_box_size);
-          need_convexify = true;
-          break;
-        }
-      }
-      if (!accepted) break;  // converged at this penalty level (small model improvement or small trust box)
-    }
-    // Penalty adjustment.
-    store(cur);
-    if (cnts.empty() || feasible(cur))
-      return finish(ScoStatus::Converged,
-                    detail::cat("converged: every constraint term within its tolerance (worst violation ",
-                                cur.worst_all, ") after ", res.iterations, " SQP iterations"));
-    if (pass + 1 == settings.max_merit_coeff_increases) break;
-    for (std::size_t k = 0; k < cnts.size(); ++k) {
-      const Eigen::Index kk = static_cast<Eigen::Index>(k);
-      if (!settings.inflate_only_violated || cur.worst[kk] >= tol[kk])
-        mu[kk] *= settings.merit_coeff_increase_ratio;
-    }
-    penalties_changed = true;
-    delta = std::max(delta, settings.min_trust_box_size / settings.trust_shrink_ratio * 1.5);
-    store(cur);
+    return res;
   }
-  std::string worst_name;
-  for (Eigen::Index k = 0; k < cur.worst.size(); ++k)
-    if (cur.worst[k] >= tol[k]) worst_name += (worst_name.empty() ? "'" : ", '") + cnts[static_cast<std::size_t>(k)].name + "'";
-  return finish(ScoStatus::PenaltyLimit,
-                detail::cat("constraints still violated after ", settings.max_merit_coeff_increases,
-                            " penalty passes (worst violation ", cur.worst_all,
-                            "; terms over their tolerance: ", worst_name, ")"));
+  detail::ScoDriver sqp(problem, settings, res, t_start);
+  return sqp.run(x0);
 }
 
 }  // namespace vkc
