@@ -379,125 +379,70 @@ struct GridPathResult {
   std::size_t expansions = 0;  ///< A* node expansions (jump points expanded, with jump point search).
 };
 
-/// @brief Shortest grid path between two world points with A* (octile heuristic for 8-, Manhattan for
-/// 4-connectivity, both consistent), reusing `workspace`.
-///
-/// Search the grid as given: pass the INFLATED grid (inflate()) to plan for a robot of non-zero size.
-/// A path never leaves the grid (outside cells are occupied) and never cuts a corner.
-/// @note Provides the A*-based base-path initialization of Sec. IV-B (the authors' A* returned a partial path
-/// when no path existed; this one reports NoPath and an empty path).
-/// @param grid the (inflated) occupancy grid.
-/// @param start start point (m), finite.
-/// @param goal goal point (m), finite.
-/// @param options connectivity and expansion limit.
-/// @param workspace A* memory reused between calls.
-/// @return status with reason, world path, cells, cost (m) and expansions.
-/// @throws vkc::InvalidArgument if start or goal is not finite.
-inline GridPathResult planGridPath(const OccupancyGrid& grid, const Eigen::Vector2d& start, const Eigen::Vector2d& goal,
-                                   const GridPathOptions& options, AStarWorkspace& workspace) {
-  check(start.allFinite(), "planGridPath: start must be finite, got (", start.x(), ", ", start.y(), ")");
-  check(goal.allFinite(), "planGridPath: goal must be finite, got (", goal.x(), ", ", goal.y(), ")");
-  GridPathResult result;
-  const GridCell sc = grid.worldToCell(start), gc = grid.worldToCell(goal);
-  const auto where = [](const Eigen::Vector2d& p, const GridCell& c) {
-    return detail::cat("(", p.x(), ", ", p.y(), ") in cell (", c.x, ", ", c.y, ")");
-  };
-  if (!grid.contains(sc)) {
-    result.status = GridPathStatus::StartOutsideGrid;
-    result.reason = detail::cat("planGridPath: start ", where(start, sc), " is outside the ", grid.width(), " x ",
-                                grid.height(), " grid");
-    return result;
-  }
-  if (!grid.contains(gc)) {
-    result.status = GridPathStatus::GoalOutsideGrid;
-    result.reason = detail::cat("planGridPath: goal ", where(goal, gc), " is outside the ", grid.width(), " x ",
-                                grid.height(), " grid");
-    return result;
-  }
-  if (grid.isOccupied(sc)) {
-    result.status = GridPathStatus::StartOccupied;
-    result.reason = detail::cat("planGridPath: start ", where(start, sc), " is occupied");
-    return result;
-  }
-  if (grid.isOccupied(gc)) {
-    result.status = GridPathStatus::GoalOccupied;
-    result.reason = detail::cat("planGridPath: goal ", where(goal, gc), " is occupied");
-    return result;
-  }
+namespace detail {
 
-  const int w = grid.width(), h = grid.height();
-  const std::uint8_t* occ = grid.data().data();
-  // Costs in exact integer units (held in doubles): an edge move costs 2^32, a diagonal round(sqrt(2) 2^32).
-  // Sums stay exact integers, so equal-cost paths tie exactly (the tie rule works and a consistent heuristic
-  // never reopens a node because of rounding); the rounding of sqrt(2) (relative 1e-10) can only matter
-  // between paths whose true costs differ by less than about 1e-10 of their length.
-  constexpr double kOrth = 4294967296.0;
-  const double kDiag = std::round(std::sqrt(2.0) * kOrth);
-  const bool eight = options.connectivity == Connectivity::Eight;
-  const int goal_x = gc.x, goal_y = gc.y;
-  const auto freeCell = [&](int x, int y) { return x >= 0 && y >= 0 && x < w && y < h && occ[y * w + x] == 0; };
-  // Row of a linear index without an integer division (the hot loop does one per generated node):
-  // (u + 0.5) / w is at least 0.5 / w away from an integer, far above the rounding of the product.
-  const double inv_w = 1.0 / static_cast<double>(w);
-  const auto rowOf = [inv_w](int u) { return static_cast<int>((static_cast<double>(u) + 0.5) * inv_w); };
-  auto neighbours = [&](int u, auto&& visit) {
-    const int y = rowOf(u), x = u - y * w;
+// The free cells of an occupancy grid as an A* graph over linear indices y * width + x: 4- or 8-connected moves
+// without corner cutting, or jump point search (8-connected, no corner cutting), with the octile / Manhattan
+// heuristic.
+//
+// Costs are exact integer units (held in doubles): an edge move costs 2^32, a diagonal round(sqrt(2) 2^32). Sums
+// stay exact integers, so equal-cost paths tie exactly (the tie rule works and a consistent heuristic never reopens
+// a node because of rounding); the rounding of sqrt(2) (relative 1e-10) can only matter between paths whose true
+// costs differ by less than about 1e-10 of their length.
+class GridSearchGraph {
+ public:
+  static constexpr double kOrth = 4294967296.0;
+
+  GridSearchGraph(const OccupancyGrid& grid, const GridCell& goal, bool eight, const AStarWorkspace& workspace)
+      : w_(grid.width()),
+        h_(grid.height()),
+        occ_(grid.data().data()),
+        kDiag_(std::round(std::sqrt(2.0) * kOrth)),
+        eight_(eight),
+        goal_x_(goal.x),
+        goal_y_(goal.y),
+        goal_index_(goal.y * grid.width() + goal.x),
+        inv_w_(1.0 / static_cast<double>(grid.width())),
+        workspace_(workspace) {}
+
+  int goalIndex() const { return goal_index_; }
+
+  // Plain A* successors: the free 4-neighbours, then (8-connected) the diagonals whose two sides are free.
+  template <typename Visit>
+  void neighbours(int u, Visit&& visit) const {
+    const int y = rowOf(u), x = u - y * w_;
     const bool e = freeCell(x + 1, y), n = freeCell(x, y + 1), wst = freeCell(x - 1, y), s = freeCell(x, y - 1);
     if (e) visit(u + 1, kOrth);
-    if (n) visit(u + w, kOrth);
+    if (n) visit(u + w_, kOrth);
     if (wst) visit(u - 1, kOrth);
-    if (s) visit(u - w, kOrth);
-    if (!eight) return;
-    if (e && n && freeCell(x + 1, y + 1)) visit(u + w + 1, kDiag);
-    if (wst && n && freeCell(x - 1, y + 1)) visit(u + w - 1, kDiag);
-    if (wst && s && freeCell(x - 1, y - 1)) visit(u - w - 1, kDiag);
-    if (e && s && freeCell(x + 1, y - 1)) visit(u - w + 1, kDiag);
-  };
-  // Jump point search (8-connected, no corner cutting): successors of a node are the jump points reached by
-  // straight or diagonal runs in the directions left after pruning by the incoming direction.
-  const int goal_index = gc.y * w + gc.x;
-  const auto jumpStraight = [&](int x, int y, int dx, int dy) -> int {  // exactly one of dx, dy is non-zero
-    for (;;) {
-      x += dx;
-      y += dy;
-      if (!freeCell(x, y)) return -1;
-      const int i = y * w + x;
-      if (i == goal_index) return i;
-      if (dx != 0) {
-        if ((freeCell(x, y - 1) && !freeCell(x - dx, y - 1)) || (freeCell(x, y + 1) && !freeCell(x - dx, y + 1))) return i;
-      } else {
-        if ((freeCell(x - 1, y) && !freeCell(x - 1, y - dy)) || (freeCell(x + 1, y) && !freeCell(x + 1, y - dy))) return i;
-      }
-    }
-  };
-  const auto jumpDiagonal = [&](int x, int y, int dx, int dy) -> int {
-    for (;;) {
-      if (!freeCell(x + dx, y) || !freeCell(x, y + dy)) return -1;  // no corner cutting
-      x += dx;
-      y += dy;
-      if (!freeCell(x, y)) return -1;
-      const int i = y * w + x;
-      if (i == goal_index) return i;
-      if (jumpStraight(x, y, dx, 0) >= 0 || jumpStraight(x, y, 0, dy) >= 0) return i;
-    }
-  };
-  auto jpsNeighbours = [&](int u, auto&& visit) {
-    const int y = rowOf(u), x = u - y * w;
+    if (s) visit(u - w_, kOrth);
+    if (!eight_) return;
+    if (e && n && freeCell(x + 1, y + 1)) visit(u + w_ + 1, kDiag_);
+    if (wst && n && freeCell(x - 1, y + 1)) visit(u + w_ - 1, kDiag_);
+    if (wst && s && freeCell(x - 1, y - 1)) visit(u - w_ - 1, kDiag_);
+    if (e && s && freeCell(x + 1, y - 1)) visit(u - w_ + 1, kDiag_);
+  }
+
+  // Jump point search successors: the jump points reached by straight or diagonal runs in the directions left
+  // after pruning by the incoming direction (every direction from the start).
+  template <typename Visit>
+  void jumpPointNeighbours(int u, Visit&& visit) const {
+    const int y = rowOf(u), x = u - y * w_;
     const auto emit = [&](int dx, int dy) {
       const int j = (dx != 0 && dy != 0) ? jumpDiagonal(x, y, dx, dy) : jumpStraight(x, y, dx, dy);
       if (j < 0) return;
       const int jy = rowOf(j);
-      const int steps = std::max(std::abs(j - jy * w - x), std::abs(jy - y));
-      visit(j, steps * ((dx != 0 && dy != 0) ? kDiag : kOrth));
+      const int steps = std::max(std::abs(j - jy * w_ - x), std::abs(jy - y));
+      visit(j, steps * ((dx != 0 && dy != 0) ? kDiag_ : kOrth));
     };
-    const int p = workspace.parentOf(u);
+    const int p = workspace_.parentOf(u);
     if (p < 0) {  // the start: every direction
       for (int dy = -1; dy <= 1; ++dy)
         for (int dx = -1; dx <= 1; ++dx)
           if (dx != 0 || dy != 0) emit(dx, dy);
       return;
     }
-    const int py = rowOf(p), px = p - py * w;
+    const int py = rowOf(p), px = p - py * w_;
     const int dx = (x > px) - (x < px), dy = (y > py) - (y < py);
     if (dx != 0 && dy != 0) {
       emit(0, dy);
@@ -518,34 +463,104 @@ inline GridPathResult planGridPath(const OccupancyGrid& grid, const Eigen::Vecto
       if (right) emit(1, 0);
       if (left) emit(-1, 0);
     }
-  };
-  auto heuristic = [&](int v) {
+  }
+
+  // Octile (8-connected) or Manhattan (4-connected) distance to the goal in cost units: consistent.
+  double heuristic(int v) const {
     const int vy = rowOf(v);
-    const int dx = std::abs(v - vy * w - goal_x), dy = std::abs(vy - goal_y);
-    if (!eight) return kOrth * (dx + dy);
-    return kOrth * std::max(dx, dy) + (kDiag - kOrth) * std::min(dx, dy);
+    const int dx = std::abs(v - vy * w_ - goal_x_), dy = std::abs(vy - goal_y_);
+    if (!eight_) return kOrth * (dx + dy);
+    return kOrth * std::max(dx, dy) + (kDiag_ - kOrth) * std::min(dx, dy);
+  }
+
+ private:
+  bool freeCell(int x, int y) const { return x >= 0 && y >= 0 && x < w_ && y < h_ && occ_[y * w_ + x] == 0; }
+
+  // Row of a linear index without an integer division (the hot loop does one per generated node):
+  // (u + 0.5) / w is at least 0.5 / w away from an integer, far above the rounding of the product.
+  int rowOf(int u) const { return static_cast<int>((static_cast<double>(u) + 0.5) * inv_w_); }
+
+  // First jump point along a straight run (exactly one of dx, dy non-zero): the goal or a cell with a forced
+  // neighbour; -1 when the run hits an occupied cell.
+  int jumpStraight(int x, int y, int dx, int dy) const {
+    for (;;) {
+      x += dx;
+      y += dy;
+      if (!freeCell(x, y)) return -1;
+      const int i = y * w_ + x;
+      if (i == goal_index_) return i;
+      if (dx != 0) {
+        if ((freeCell(x, y - 1) && !freeCell(x - dx, y - 1)) || (freeCell(x, y + 1) && !freeCell(x - dx, y + 1))) return i;
+      } else {
+        if ((freeCell(x - 1, y) && !freeCell(x - 1, y - dy)) || (freeCell(x + 1, y) && !freeCell(x + 1, y - dy))) return i;
+      }
+    }
+  }
+
+  // First jump point along a diagonal run: the goal or a cell from which a straight run finds one; -1 when the run
+  // is blocked (no corner cutting).
+  int jumpDiagonal(int x, int y, int dx, int dy) const {
+    for (;;) {
+      if (!freeCell(x + dx, y) || !freeCell(x, y + dy)) return -1;  // no corner cutting
+      x += dx;
+      y += dy;
+      if (!freeCell(x, y)) return -1;
+      const int i = y * w_ + x;
+      if (i == goal_index_) return i;
+      if (jumpStraight(x, y, dx, 0) >= 0 || jumpStraight(x, y, 0, dy) >= 0) return i;
+    }
+  }
+
+  int w_, h_;
+  const std::uint8_t* occ_;
+  double kDiag_;
+  bool eight_;
+  int goal_x_, goal_y_, goal_index_;
+  double inv_w_;
+  const AStarWorkspace& workspace_;
+};
+
+// planGridPath()'s end-point checks: fills result (status and reason) and returns false when the start or the goal
+// is outside the grid or occupied.
+inline bool gridPathEndpointsValid(const OccupancyGrid& grid, const Eigen::Vector2d& start, const Eigen::Vector2d& goal,
+                                   GridPathResult& result) {
+  const GridCell sc = grid.worldToCell(start), gc = grid.worldToCell(goal);
+  const auto where = [](const Eigen::Vector2d& p, const GridCell& c) {
+    return detail::cat("(", p.x(), ", ", p.y(), ") in cell (", c.x, ", ", c.y, ")");
   };
-  SearchOptions so;
-  so.max_expansions = options.max_expansions;
-  const bool jps = eight && options.jump_point_search;
-  const SearchResult sr = jps ? astar(grid.numCells(), sc.y * w + sc.x, goal_index, jpsNeighbours, heuristic, workspace, so)
-                              : astar(grid.numCells(), sc.y * w + sc.x, goal_index, neighbours, heuristic, workspace, so);
-  result.expansions = sr.expanded;
-  if (sr.status == SearchStatus::NoPath) {
-    result.status = GridPathStatus::NoPath;
-    result.reason = detail::cat("planGridPath: no path from start ", where(start, sc), " to goal ", where(goal, gc),
-                                " (", sr.expanded, " cells expanded)");
-    return result;
+  if (!grid.contains(sc)) {
+    result.status = GridPathStatus::StartOutsideGrid;
+    result.reason = detail::cat("planGridPath: start ", where(start, sc), " is outside the ", grid.width(), " x ",
+                                grid.height(), " grid");
+    return false;
   }
-  if (sr.status != SearchStatus::Found) {  // ExpansionLimit (InvalidInput cannot happen on a well-formed grid)
-    result.status = GridPathStatus::ExpansionLimit;
-    result.reason = detail::cat("planGridPath: ", sr.reason);
-    return result;
+  if (!grid.contains(gc)) {
+    result.status = GridPathStatus::GoalOutsideGrid;
+    result.reason = detail::cat("planGridPath: goal ", where(goal, gc), " is outside the ", grid.width(), " x ",
+                                grid.height(), " grid");
+    return false;
   }
-  result.status = GridPathStatus::Found;
-  result.cells.reserve(sr.path.size());
-  for (std::size_t k = 0; k < sr.path.size(); ++k) {
-    const GridCell c{sr.path[k] % w, sr.path[k] / w};
+  if (grid.isOccupied(sc)) {
+    result.status = GridPathStatus::StartOccupied;
+    result.reason = detail::cat("planGridPath: start ", where(start, sc), " is occupied");
+    return false;
+  }
+  if (grid.isOccupied(gc)) {
+    result.status = GridPathStatus::GoalOccupied;
+    result.reason = detail::cat("planGridPath: goal ", where(goal, gc), " is occupied");
+    return false;
+  }
+  return true;
+}
+
+// The A* node path as grid cells, filling in the straight runs between consecutive nodes (jump points); then its
+// cost (m) and the world path: exact start, intermediate cell centres, exact goal.
+inline void gridPathFromNodes(const OccupancyGrid& grid, const std::vector<int>& nodes, const Eigen::Vector2d& start,
+                              const Eigen::Vector2d& goal, GridPathResult& result) {
+  const int w = grid.width();
+  result.cells.reserve(nodes.size());
+  for (std::size_t k = 0; k < nodes.size(); ++k) {
+    const GridCell c{nodes[k] % w, nodes[k] / w};
     if (k > 0) {  // fill in the straight run from the previous node (a single step without jump points)
       GridCell p = result.cells.back();
       const int dx = (c.x > p.x) - (c.x < p.x), dy = (c.y > p.y) - (c.y < p.y);
@@ -560,10 +575,63 @@ inline GridPathResult planGridPath(const OccupancyGrid& grid, const Eigen::Vecto
   for (std::size_t i = 1; i < result.cells.size(); ++i)
     ++((result.cells[i].x != result.cells[i - 1].x && result.cells[i].y != result.cells[i - 1].y) ? n_diag : n_orth);
   result.cost = grid.resolution() * (static_cast<double>(n_orth) + std::sqrt(2.0) * static_cast<double>(n_diag));
-  result.path.reserve(sr.path.size());
+  result.path.reserve(nodes.size());
   result.path.push_back(start);
   for (std::size_t i = 1; i + 1 < result.cells.size(); ++i) result.path.push_back(grid.cellCenter(result.cells[i]));
   if (result.cells.size() > 1 || goal != start) result.path.push_back(goal);
+}
+
+}  // namespace detail
+
+/// @brief Shortest grid path between two world points with A* (octile heuristic for 8-, Manhattan for
+/// 4-connectivity, both consistent), reusing `workspace`.
+///
+/// Search the grid as given: pass the INFLATED grid (inflate()) to plan for a robot of non-zero size.
+/// A path never leaves the grid (outside cells are occupied) and never cuts a corner.
+/// @note Provides the A*-based base-path initialization of Sec. IV-B (the authors' A* returned a partial path
+/// when no path existed; this one reports NoPath and an empty path).
+/// @param grid the (inflated) occupancy grid.
+/// @param start start point (m), finite.
+/// @param goal goal point (m), finite.
+/// @param options connectivity and expansion limit.
+/// @param workspace A* memory reused between calls.
+/// @return status with reason, world path, cells, cost (m) and expansions.
+/// @throws vkc::InvalidArgument if start or goal is not finite.
+inline GridPathResult planGridPath(const OccupancyGrid& grid, const Eigen::Vector2d& start, const Eigen::Vector2d& goal,
+                                   const GridPathOptions& options, AStarWorkspace& workspace) {
+  check(start.allFinite(), "planGridPath: start must be finite, got (", start.x(), ", ", start.y(), ")");
+  check(goal.allFinite(), "planGridPath: goal must be finite, got (", goal.x(), ", ", goal.y(), ")");
+  GridPathResult result;
+  if (!detail::gridPathEndpointsValid(grid, start, goal, result)) return result;
+  const GridCell sc = grid.worldToCell(start), gc = grid.worldToCell(goal);
+  const bool eight = options.connectivity == Connectivity::Eight;
+  const detail::GridSearchGraph graph(grid, gc, eight, workspace);
+  auto neighbours = [&graph](int u, auto&& visit) { graph.neighbours(u, visit); };
+  auto jpsNeighbours = [&graph](int u, auto&& visit) { graph.jumpPointNeighbours(u, visit); };
+  auto heuristic = [&graph](int v) { return graph.heuristic(v); };
+  SearchOptions so;
+  so.max_expansions = options.max_expansions;
+  const int s = sc.y * grid.width() + sc.x;
+  const SearchResult sr = eight && options.jump_point_search
+                              ? astar(grid.numCells(), s, graph.goalIndex(), jpsNeighbours, heuristic, workspace, so)
+                              : astar(grid.numCells(), s, graph.goalIndex(), neighbours, heuristic, workspace, so);
+  result.expansions = sr.expanded;
+  if (sr.status == SearchStatus::NoPath) {
+    const auto where = [](const Eigen::Vector2d& p, const GridCell& c) {
+      return detail::cat("(", p.x(), ", ", p.y(), ") in cell (", c.x, ", ", c.y, ")");
+    };
+    result.status = GridPathStatus::NoPath;
+    result.reason = detail::cat("planGridPath: no path from start ", where(start, sc), " to goal ", where(goal, gc),
+                                " (", sr.expanded, " cells expanded)");
+    return result;
+  }
+  if (sr.status != SearchStatus::Found) {  // ExpansionLimit (InvalidInput cannot happen on a well-formed grid)
+    result.status = GridPathStatus::ExpansionLimit;
+    result.reason = detail::cat("planGridPath: ", sr.reason);
+    return result;
+  }
+  result.status = GridPathStatus::Found;
+  detail::gridPathFromNodes(grid, sr.path, start, goal, result);
   return result;
 }
 
