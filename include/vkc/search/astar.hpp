@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <limits>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "vkc/core/exceptions.hpp"
@@ -59,6 +60,11 @@ struct SearchOptions {
 
 class AStarWorkspace;
 
+namespace detail {
+template <typename Heuristic>
+class AStarSearch;
+}  // namespace detail
+
 // Declared here (the workspace befriends it), documented and defined below.
 template <typename Neighbours, typename Heuristic>
 SearchResult astar(int num_nodes, int start, int goal, Neighbours&& neighbours, Heuristic&& heuristic,
@@ -93,6 +99,8 @@ class AStarWorkspace {
   };
   template <typename N, typename H>
   friend SearchResult astar(int, int, int, N&&, H&&, AStarWorkspace&, const SearchOptions&);
+  template <typename H>
+  friend class detail::AStarSearch;
 
   struct Node {
     double g;             // best known cost from the start
@@ -116,6 +124,145 @@ class AStarWorkspace {
   std::vector<Entry> heap_;
   std::uint32_t generation_ = 0;
 };
+
+namespace detail {
+
+// One A* query over a prepared AStarWorkspace: the open list (a binary heap of (f, g, node) entries with lazy
+// deletion), the closed set, and edge relaxation. A broken graph (neighbour out of range, bad cost or heuristic) is
+// recorded by relax() (first problem only) and reported by astar() after that expansion.
+template <typename Heuristic>
+class AStarSearch {
+ public:
+  using Entry = AStarWorkspace::Entry;
+  using Node = AStarWorkspace::Node;
+
+  AStarSearch(AStarWorkspace& ws, int num_nodes, Heuristic& heuristic)
+      : nodes_(ws.nodes_.data()), heap_(ws.heap_), gen_(ws.generation_), num_nodes_(num_nodes), heuristic_(heuristic) {}
+
+  // Open the start node with g = 0; false (reason filled) when its heuristic is not a finite value >= 0.
+  bool openStart(int start, SearchResult& result) {
+    const double h_start = heuristic_(start);
+    if (!(h_start >= 0.0 && h_start <= kMax)) {
+      result.reason = detail::cat("astar: heuristic(", start, ") = ", h_start, ", expected a finite value >= 0");
+      return false;
+    }
+    nodes_[start] = Node{0.0, -1, gen_, 0u};
+    heap_.push_back(Entry{h_start, 0.0, start});
+    return true;
+  }
+
+  // Remove and return the open node popped first (lowest f, then highest g, then lowest index), skipping stale
+  // entries; -1 when the open list is empty.
+  int popBest() {
+    while (!heap_.empty()) {
+      std::pop_heap(heap_.begin(), heap_.end(), Later{});
+      const Entry top = heap_.back();
+      heap_.pop_back();
+      const int u = top.node;
+      if (nodes_[u].closed || top.g > nodes_[u].g) continue;  // stale entry (lazy deletion)
+      return u;
+    }
+    return -1;
+  }
+
+  // Close u: the node whose edges relax() receives next.
+  void close(int u) {
+    nodes_[u].closed = 1u;
+    current_ = u;
+    current_g_ = nodes_[u].g;
+  }
+
+  // Edge current -> v of the given cost: on a strict improvement of g(v), set its parent and (re)open it.
+  void relax(int v, double cost) {
+    if (static_cast<unsigned>(v) >= static_cast<unsigned>(num_nodes_) || !(cost >= 0.0 && cost <= kMax)) {
+      if (broken_ == Broken::None) {
+        broken_ = static_cast<unsigned>(v) >= static_cast<unsigned>(num_nodes_) ? Broken::Neighbour : Broken::Cost;
+        bad_node_ = v;
+        bad_value_ = cost;
+      }
+      return;
+    }
+    Node& n = nodes_[v];
+    if (n.stamp != gen_) n = Node{kInf, -1, gen_, 0u};
+    const double g_new = current_g_ + cost;
+    if (!(g_new < n.g)) return;  // only strict improvements change a parent: deterministic
+    const double h = heuristic_(v);
+    if (!(h >= 0.0 && h <= kMax)) {
+      if (broken_ == Broken::None) {
+        broken_ = Broken::BadHeuristic;
+        bad_node_ = v;
+        bad_value_ = h;
+      }
+      return;
+    }
+    n.g = g_new;
+    n.parent = current_;
+    n.closed = 0u;  // reopen (only happens with an inconsistent heuristic)
+    heap_.push_back(Entry{g_new + h, g_new, v});
+    std::push_heap(heap_.begin(), heap_.end(), Later{});
+  }
+
+  // Found: cost and path start..goal by following the parents back from the goal.
+  void tracePath(int goal, SearchResult& result) const {
+    result.status = SearchStatus::Found;
+    result.cost = nodes_[goal].g;
+    for (int v = goal; v != -1; v = nodes_[v].parent) {
+      result.path.push_back(v);
+      if (result.path.size() > static_cast<std::size_t>(num_nodes_)) break;  // cannot happen; never loop forever
+    }
+    std::reverse(result.path.begin(), result.path.end());
+  }
+
+  // After expanding u: false when relax() saw a broken graph (result then says what).
+  bool graphValid(int u, SearchResult& result) const {
+    if (broken_ == Broken::None) return true;
+    result.status = SearchStatus::InvalidInput;
+    if (broken_ == Broken::Neighbour)
+      result.reason = detail::cat("astar: neighbour ", bad_node_, " of node ", u, " is outside [0, ", num_nodes_, ")");
+    else if (broken_ == Broken::Cost)
+      result.reason = detail::cat("astar: edge ", u, " -> ", bad_node_, " has cost ", bad_value_,
+                                  ", expected a finite value >= 0");
+    else
+      result.reason = detail::cat("astar: heuristic(", bad_node_, ") = ", bad_value_, ", expected a finite value >= 0");
+    return false;
+  }
+
+ private:
+  static constexpr double kInf = std::numeric_limits<double>::infinity();
+  static constexpr double kMax = std::numeric_limits<double>::max();
+  enum class Broken { None, Neighbour, Cost, BadHeuristic };
+
+  // "a is popped after b": higher f, or equal f and lower g, or equal f and g and higher index.
+  struct Later {
+    bool operator()(const Entry& a, const Entry& b) const {
+      if (a.f != b.f) return a.f > b.f;
+      if (a.g != b.g) return a.g < b.g;
+      return a.node > b.node;
+    }
+  };
+
+  Node* nodes_;
+  std::vector<Entry>& heap_;
+  std::uint32_t gen_;
+  int num_nodes_;
+  Heuristic& heuristic_;
+  Broken broken_ = Broken::None;
+  int bad_node_ = -1;
+  double bad_value_ = 0.0;
+  int current_ = -1;
+  double current_g_ = 0.0;
+};
+
+// astar()'s query checks: the reason when num_nodes, start or goal is invalid, else "".
+inline std::string astarQueryError(int num_nodes, int start, int goal) {
+  if (num_nodes <= 0) return detail::cat("astar: num_nodes must be positive, got ", num_nodes);
+  if (start < 0 || start >= num_nodes)
+    return detail::cat("astar: start node ", start, " is outside [0, ", num_nodes, ")");
+  if (goal < 0 || goal >= num_nodes) return detail::cat("astar: goal node ", goal, " is outside [0, ", num_nodes, ")");
+  return {};
+}
+
+}  // namespace detail
 
 /// @brief A* search from `start` to `goal` on an implicit graph, reusing `workspace`.
 ///
@@ -154,94 +301,16 @@ class AStarWorkspace {
 template <typename Neighbours, typename Heuristic>
 SearchResult astar(int num_nodes, int start, int goal, Neighbours&& neighbours, Heuristic&& heuristic,
                    AStarWorkspace& workspace, const SearchOptions& options) {
-  using Entry = AStarWorkspace::Entry;
   SearchResult result;
-  if (num_nodes <= 0) {
-    result.reason = detail::cat("astar: num_nodes must be positive, got ", num_nodes);
-    return result;
-  }
-  if (start < 0 || start >= num_nodes) {
-    result.reason = detail::cat("astar: start node ", start, " is outside [0, ", num_nodes, ")");
-    return result;
-  }
-  if (goal < 0 || goal >= num_nodes) {
-    result.reason = detail::cat("astar: goal node ", goal, " is outside [0, ", num_nodes, ")");
-    return result;
-  }
-
-  AStarWorkspace& ws = workspace;
-  ws.prepare(num_nodes);
-  const std::uint32_t gen = ws.generation_;
-  constexpr double kInf = std::numeric_limits<double>::infinity();
-  constexpr double kMax = std::numeric_limits<double>::max();
-  AStarWorkspace::Node* nodes = ws.nodes_.data();
-  std::vector<Entry>& heap = ws.heap_;
-
-  // "a is popped after b": higher f, or equal f and lower g, or equal f and g and higher index.
-  const auto later = [](const Entry& a, const Entry& b) {
-    if (a.f != b.f) return a.f > b.f;
-    if (a.g != b.g) return a.g < b.g;
-    return a.node > b.node;
-  };
-
-  const double h_start = heuristic(start);
-  if (!(h_start >= 0.0 && h_start <= kMax)) {
-    result.reason = detail::cat("astar: heuristic(", start, ") = ", h_start, ", expected a finite value >= 0");
-    return result;
-  }
-  nodes[start] = AStarWorkspace::Node{0.0, -1, gen, 0u};
-  heap.push_back(Entry{h_start, 0.0, start});
-
-  // A broken graph is recorded by the visitor (first problem only) and reported after that expansion.
-  enum class Broken { None, Neighbour, Cost, BadHeuristic } broken = Broken::None;
-  int bad_node = -1;
-  double bad_value = 0.0;
-  int current = -1;
-  double current_g = 0.0;
-  const auto visit = [&](int v, double cost) {
-    if (static_cast<unsigned>(v) >= static_cast<unsigned>(num_nodes) || !(cost >= 0.0 && cost <= kMax)) {
-      if (broken == Broken::None) {
-        broken = static_cast<unsigned>(v) >= static_cast<unsigned>(num_nodes) ? Broken::Neighbour : Broken::Cost;
-        bad_node = v;
-        bad_value = cost;
-      }
-      return;
-    }
-    AStarWorkspace::Node& n = nodes[v];
-    if (n.stamp != gen) n = AStarWorkspace::Node{kInf, -1, gen, 0u};
-    const double g_new = current_g + cost;
-    if (!(g_new < n.g)) return;  // only strict improvements change a parent: deterministic
-    const double h = heuristic(v);
-    if (!(h >= 0.0 && h <= kMax)) {
-      if (broken == Broken::None) {
-        broken = Broken::BadHeuristic;
-        bad_node = v;
-        bad_value = h;
-      }
-      return;
-    }
-    n.g = g_new;
-    n.parent = current;
-    n.closed = 0u;  // reopen (only happens with an inconsistent heuristic)
-    heap.push_back(Entry{g_new + h, g_new, v});
-    std::push_heap(heap.begin(), heap.end(), later);
-  };
-
-  while (!heap.empty()) {
-    std::pop_heap(heap.begin(), heap.end(), later);
-    const Entry top = heap.back();
-    heap.pop_back();
-    const int u = top.node;
-    if (nodes[u].closed || top.g > nodes[u].g) continue;  // stale entry (lazy deletion)
-
-    if (u == goal) {
-      result.status = SearchStatus::Found;
-      result.cost = nodes[u].g;
-      for (int v = goal; v != -1; v = nodes[v].parent) {
-        result.path.push_back(v);
-        if (result.path.size() > static_cast<std::size_t>(num_nodes)) break;  // cannot happen; never loop forever
-      }
-      std::reverse(result.path.begin(), result.path.end());
+  result.reason = detail::astarQueryError(num_nodes, start, goal);
+  if (!result.reason.empty()) return result;
+  workspace.prepare(num_nodes);
+  detail::AStarSearch<std::remove_reference_t<Heuristic>> search(workspace, num_nodes, heuristic);
+  if (!search.openStart(start, result)) return result;
+  const auto visit = [&search](int v, double cost) { search.relax(v, cost); };
+  for (int u = search.popBest(); u >= 0; u = search.popBest()) {
+    if (u == goal) {  // the goal test on popping, so the cost is optimal
+      search.tracePath(goal, result);
       return result;
     }
     if (options.max_expansions != 0 && result.expanded >= options.max_expansions) {
@@ -249,22 +318,10 @@ SearchResult astar(int num_nodes, int start, int goal, Neighbours&& neighbours, 
       result.reason = detail::cat("astar: expansion limit of ", options.max_expansions, " reached before the goal");
       return result;
     }
-    nodes[u].closed = 1u;
+    search.close(u);
     ++result.expanded;
-    current = u;
-    current_g = nodes[u].g;
     neighbours(u, visit);
-    if (broken != Broken::None) {
-      result.status = SearchStatus::InvalidInput;
-      if (broken == Broken::Neighbour)
-        result.reason = detail::cat("astar: neighbour ", bad_node, " of node ", u, " is outside [0, ", num_nodes, ")");
-      else if (broken == Broken::Cost)
-        result.reason = detail::cat("astar: edge ", u, " -> ", bad_node, " has cost ", bad_value,
-                                    ", expected a finite value >= 0");
-      else
-        result.reason = detail::cat("astar: heuristic(", bad_node, ") = ", bad_value, ", expected a finite value >= 0");
-      return result;
-    }
+    if (!search.graphValid(u, result)) return result;
   }
   result.status = SearchStatus::NoPath;
   result.reason = detail::cat("astar: goal node ", goal, " is not reachable from start node ", start, " (",
