@@ -324,6 +324,207 @@ constexpr double kAdvancementMargin = 1e-4;
 constexpr double kAdvancementExactBelow = 0.03;
 }  // namespace detail
 
+namespace detail {
+
+// validateTrajectory()'s walk over the dense grid of states (segment k, sub-step s; k == T - 1: the last waypoint)
+// by conservative advancement: a scene query sets a distance budget per close pair (and one for all the others),
+// each grid step charges every budget with its pair's motion bound, and only states where a budget runs out are
+// evaluated, for the pairs whose budget ran out (or by a new scene query when the others' budget did).
+template <typename Derived>
+class AdvancementWalk {
+ public:
+  AdvancementWalk(const Model& model, Data& data, CollisionScene& scene, const Eigen::MatrixBase<Derived>& trajectory,
+                  double max_step, double tolerance)
+      : model_(model),
+        data_(data),
+        scene_(scene),
+        traj_(trajectory),
+        T_(static_cast<int>(trajectory.rows())),
+        N_(gridSteps(model, scene, trajectory, max_step)),
+        tolerance_(tolerance),
+        bounds_(model, scene),
+        q_(model.nq()) {}
+
+  TrajectoryCheck run(std::chrono::steady_clock::time_point deadline) {
+    int k = 0, s = 0;
+    stateAt(k, s);
+    if (sceneQuery(k, s)) return r_;
+    const bool timed = deadline != std::chrono::steady_clock::time_point::max();
+    while (k < T_ - 1) {
+      if (timed && std::chrono::steady_clock::now() >= deadline) {
+        reportTimeOut(k, s);
+        return r_;
+      }
+      const long m = stepsWithinBudgets();
+      const long left = N_[k] - s;  // grid steps to the next waypoint (k + 1, 0)
+      if (m >= left) {              // every state up to and including the next waypoint is free
+        charge(left);
+        ++k;
+        s = 0;
+        setCosts(k);
+        continue;  // at k == T - 1 the last waypoint is free too
+      }
+      // states s + 1 .. s + m are free; the next one is due for the pairs whose budget ends there
+      charge(m + 1);
+      const int seg = k;
+      s += static_cast<int>(m) + 1;
+      if (s == N_[k]) {
+        ++k;
+        s = 0;
+      }
+      stateAt(k, s);
+      if (pairs_.back().steps == m) {  // the budget of the unreported pairs ran out
+        if (sceneQuery(k, s)) return r_;
+        continue;
+      }
+      if (k != seg) setCosts(k);
+      if (reevaluateDuePairs(k, s, m)) return r_;
+    }
+    r_.reason = "collision free";
+    return r_;
+  }
+
+ private:
+  struct Tracked {
+    int link_a, geom_a, link_b, obstacle, geom_b;
+    double budget, used, cost;  // distance budget (m), bound accumulated since evaluated, bound per grid step
+    long steps;                 // grid steps left within the budget
+  };
+
+  // N_k = sweptSubsteps() of every segment.
+  static std::vector<int> gridSteps(const Model& model, const CollisionScene& scene,
+                                    const Eigen::MatrixBase<Derived>& trajectory, double max_step) {
+    const int T = static_cast<int>(trajectory.rows());
+    std::vector<int> N(std::max(0, T - 1));
+    for (int k = 0; k + 1 < T; ++k)
+      N[k] = sweptSubsteps(model, scene, trajectory.row(k).transpose(), trajectory.row(k + 1).transpose(), max_step);
+    return N;
+  }
+
+  // q = the grid state (k, s), by the dense check's expression: bit-identical states.
+  void stateAt(int k, int s) {
+    if (k == T_ - 1) {
+      q_ = traj_.row(T_ - 1).transpose();
+      return;
+    }
+    const double t = static_cast<double>(s) / N_[k];
+    const Eigen::VectorXd a = traj_.row(k).transpose(), b = traj_.row(k + 1).transpose();
+    q_ = (1.0 - t) * a + t * b;
+  }
+
+  // q is colliding: report the deepest pair, as the dense check reports it.
+  void reportCollision(int k, int s) {
+    const double t = k == T_ - 1 ? 0.0 : static_cast<double>(s) / N_[k];
+    scene_.update(model_, data_);
+    scene_.contacts(-tolerance_, cs_);
+    r_.collision_free = false;
+    r_.step = k;
+    r_.fraction = t;
+    r_.q = q_;
+    for (const Contact& c : cs_)
+      if (!r_.contact || c.distance < r_.contact->distance) r_.contact = c;
+    if (r_.contact)
+      r_.reason = detail::cat("collision between '", r_.contact->name_a, "' and '", r_.contact->name_b,
+                              "' (distance ", r_.contact->distance, " m) at step ", k, ", fraction ", t);
+    else
+      r_.reason = detail::cat("collision at step ", k, ", fraction ", t);
+  }
+
+  void reportTimeOut(int k, int s) {
+    r_.collision_free = false;
+    r_.timed_out = true;
+    r_.step = k;
+    r_.fraction = static_cast<double>(s) / N_[k];
+    r_.reason = detail::cat("time limit reached at step ", k, " of ", T_ - 1, " before the collision check finished");
+  }
+
+  // Motion bound per grid step of every tracked pair on segment k.
+  void setCosts(int k) {
+    if (k >= T_ - 1) return;
+    bounds_.setSegment(model_, traj_.row(k).transpose(), traj_.row(k + 1).transpose());
+    for (Tracked& p : pairs_)
+      p.cost = (p.link_a < 0 ? bounds_.maxPairBound() : bounds_.pairBound(p.link_a, p.link_b)) / N_[k];
+  }
+
+  // A scene query at the grid state (k, s) (q): new budgets for the pairs closer than D and one for all the others;
+  // true on a collision.
+  bool sceneQuery(int k, int s) {
+    const double D = kAdvancementQueryDistance, eps = kAdvancementMargin;
+    forwardKinematics(model_, data_, q_);
+    scene_.update(model_, data_);
+    ++r_.states_checked;
+    ++r_.scene_queries;
+    scene_.contacts(D, cs_, kAdvancementExactBelow);
+    for (const Contact& c : cs_)
+      if (c.distance < -tolerance_) {
+        reportCollision(k, s);
+        return true;
+      }
+    pairs_.clear();
+    for (const Contact& c : cs_)
+      pairs_.push_back(Tracked{c.link_a, c.geom_a, c.link_b, c.obstacle, c.geom_b, c.distance - eps, 0.0, 0.0, 0});
+    pairs_.push_back(Tracked{-1, -1, -1, -1, -1, D - eps, 0.0, 0.0, 0});
+    setCosts(k);
+    return false;
+  }
+
+  // Largest number m of grid steps from the current state within every budget (each pair's own count in `steps`).
+  long stepsWithinBudgets() {
+    long m = std::numeric_limits<long>::max();
+    for (Tracked& p : pairs_) {
+      p.steps = std::numeric_limits<long>::max();
+      if (p.cost > 0.0) {
+        const double room = p.budget - p.used;
+        long mi = room < p.cost ? 0 : static_cast<long>(std::min(std::floor(room / p.cost), 1e15));
+        while (mi > 0 && p.used + static_cast<double>(mi) * p.cost > p.budget) --mi;
+        p.steps = mi;
+      }
+      m = std::min(m, p.steps);
+    }
+    return m;
+  }
+
+  // Charge every budget with `steps` grid steps of motion.
+  void charge(long steps) {
+    for (Tracked& p : pairs_) p.used += static_cast<double>(steps) * p.cost;
+  }
+
+  // At the grid state (k, s) (q), re-evaluate the pairs whose budget ran out after m free steps (restarting their
+  // budgets); true on a collision.
+  bool reevaluateDuePairs(int k, int s, long m) {
+    forwardKinematics(model_, data_, q_);
+    ++r_.states_checked;
+    for (Tracked& p : pairs_) {
+      if (p.steps != m) continue;
+      const Contact c =
+          scene_.pairContact(data_, p.link_a, p.geom_a, p.link_b, p.obstacle, p.geom_b, kAdvancementExactBelow);
+      ++r_.pair_queries;
+      if (c.distance < -tolerance_) {
+        reportCollision(k, s);
+        return true;
+      }
+      p.budget = c.distance - kAdvancementMargin;
+      p.used = 0.0;
+    }
+    return false;
+  }
+
+  const Model& model_;
+  Data& data_;
+  CollisionScene& scene_;
+  const Eigen::MatrixBase<Derived>& traj_;
+  int T_;
+  std::vector<int> N_;
+  double tolerance_;
+  PairMotionBounds bounds_;
+  std::vector<Tracked> pairs_;  // the pairs closer than D at the last scene query; the last entry: all others
+  std::vector<Contact> cs_;
+  Eigen::VectorXd q_;
+  TrajectoryCheck r_;
+};
+
+}  // namespace detail
+
 /// @brief Validation of a whole trajectory, exactly as dense as sampling every segment so that no geometry point
 ///   moves more than max_step between checks, but evaluating only what conservative advancement cannot prove
 ///   free; stops at the first state in collision.
@@ -375,138 +576,10 @@ TrajectoryCheck validateTrajectory(
         " columns, expected nq = ", model.nq());
   check(trajectory.rows() >= 1, "validateTrajectory: trajectory has no waypoints");
   check(tolerance >= 0.0, "validateTrajectory: tolerance must be >= 0, got ", tolerance);
-  TrajectoryCheck r;
-  const int T = static_cast<int>(trajectory.rows());
-  for (int k = 0; k < T; ++k)
+  for (int k = 0; k < static_cast<int>(trajectory.rows()); ++k)
     model.checkConfiguration(trajectory.row(k).transpose(), detail::cat("trajectory row ", k));
-  std::vector<int> N(std::max(0, T - 1));
-  for (int k = 0; k + 1 < T; ++k)
-    N[k] = sweptSubsteps(model, scene, trajectory.row(k).transpose(), trajectory.row(k + 1).transpose(), max_step);
-  const double D = detail::kAdvancementQueryDistance, eps = detail::kAdvancementMargin;
-  PairMotionBounds bounds(model, scene);
-  struct Tracked {
-    int link_a, geom_a, link_b, obstacle, geom_b;
-    double budget, used, cost;  // distance budget (m), bound accumulated since evaluated, bound per grid step
-    long steps;                 // grid steps left within the budget
-  };
-  std::vector<Tracked> pairs;  // the pairs closer than D at the last scene query; the last entry: all others
-  std::vector<Contact> cs;
-  Eigen::VectorXd q(model.nq());
-  auto stateAt = [&](int k, int s) {
-    if (k == T - 1) {
-      q = trajectory.row(T - 1).transpose();
-      return;
-    }
-    const double t = static_cast<double>(s) / N[k];
-    const Eigen::VectorXd a = trajectory.row(k).transpose(), b = trajectory.row(k + 1).transpose();
-    q = (1.0 - t) * a + t * b;  // the dense check's expression: bit-identical states
-  };
-  auto report = [&](int k, int s) {  // q is colliding: the deepest pair, as the dense check reports it
-    const double t = k == T - 1 ? 0.0 : static_cast<double>(s) / N[k];
-    scene.update(model, data);
-    scene.contacts(-tolerance, cs);
-    r.collision_free = false;
-    r.step = k;
-    r.fraction = t;
-    r.q = q;
-    for (const Contact& c : cs)
-      if (!r.contact || c.distance < r.contact->distance) r.contact = c;
-    if (r.contact)
-      r.reason = detail::cat("collision between '", r.contact->name_a, "' and '", r.contact->name_b, "' (distance ",
-                             r.contact->distance, " m) at step ", k, ", fraction ", t);
-    else
-      r.reason = detail::cat("collision at step ", k, ", fraction ", t);
-  };
-  auto setCosts = [&](int k) {
-    if (k >= T - 1) return;
-    bounds.setSegment(model, trajectory.row(k).transpose(), trajectory.row(k + 1).transpose());
-    for (Tracked& p : pairs)
-      p.cost = (p.link_a < 0 ? bounds.maxPairBound() : bounds.pairBound(p.link_a, p.link_b)) / N[k];
-  };
-  // a scene query at (k, s): returns true on a collision
-  auto fullCheck = [&](int k, int s) {
-    forwardKinematics(model, data, q);
-    scene.update(model, data);
-    ++r.states_checked;
-    ++r.scene_queries;
-    scene.contacts(D, cs, detail::kAdvancementExactBelow);
-    for (const Contact& c : cs)
-      if (c.distance < -tolerance) {
-        report(k, s);
-        return true;
-      }
-    pairs.clear();
-    for (const Contact& c : cs)
-      pairs.push_back(Tracked{c.link_a, c.geom_a, c.link_b, c.obstacle, c.geom_b, c.distance - eps, 0.0, 0.0, 0});
-    pairs.push_back(Tracked{-1, -1, -1, -1, -1, D - eps, 0.0, 0.0, 0});
-    setCosts(k);
-    return false;
-  };
-  int k = 0, s = 0;  // current grid state: segment k, sub-step s (k == T - 1: the last waypoint)
-  stateAt(k, s);
-  if (fullCheck(k, s)) return r;
-  const bool timed = deadline != std::chrono::steady_clock::time_point::max();
-  while (k < T - 1) {
-    if (timed && std::chrono::steady_clock::now() >= deadline) {
-      r.collision_free = false;
-      r.timed_out = true;
-      r.step = k;
-      r.fraction = static_cast<double>(s) / N[k];
-      r.reason = detail::cat("time limit reached at step ", k, " of ", T - 1, " before the collision check finished");
-      return r;
-    }
-    // largest number m of grid steps from (k, s) within every budget
-    long m = std::numeric_limits<long>::max();
-    for (Tracked& p : pairs) {
-      p.steps = std::numeric_limits<long>::max();
-      if (p.cost > 0.0) {
-        const double room = p.budget - p.used;
-        long mi = room < p.cost ? 0 : static_cast<long>(std::min(std::floor(room / p.cost), 1e15));
-        while (mi > 0 && p.used + static_cast<double>(mi) * p.cost > p.budget) --mi;
-        p.steps = mi;
-      }
-      m = std::min(m, p.steps);
-    }
-    const long left = N[k] - s;  // grid steps to the next waypoint (k + 1, 0)
-    if (m >= left) {             // every state up to and including the next waypoint is free
-      for (Tracked& p : pairs) p.used += static_cast<double>(left) * p.cost;
-      ++k;
-      s = 0;
-      setCosts(k);
-      continue;  // at k == T - 1 the last waypoint is free too
-    }
-    // states s + 1 .. s + m are free; the next one is due for the pairs whose budget ends there
-    for (Tracked& p : pairs) p.used += static_cast<double>(m + 1) * p.cost;
-    const int seg = k;
-    s += static_cast<int>(m) + 1;
-    if (s == N[k]) {
-      ++k;
-      s = 0;
-    }
-    stateAt(k, s);
-    const bool far_due = pairs.back().steps == m;
-    if (far_due) {
-      if (fullCheck(k, s)) return r;
-      continue;
-    }
-    if (k != seg) setCosts(k);
-    forwardKinematics(model, data, q);
-    ++r.states_checked;
-    for (Tracked& p : pairs) {
-      if (p.steps != m) continue;
-      const Contact c =
-          scene.pairContact(data, p.link_a, p.geom_a, p.link_b, p.obstacle, p.geom_b, detail::kAdvancementExactBelow);
-      ++r.pair_queries;
-      if (c.distance < -tolerance) {
-        report(k, s);
-        return r;
-      }
-      p.budget = c.distance - eps;
-      p.used = 0.0;
-    }
-  }
-  r.reason = "collision free";
-  return r;
+  detail::AdvancementWalk<Derived> walk(model, data, scene, trajectory, max_step, tolerance);
+  return walk.run(deadline);
 }
 
 }  // namespace vkc
