@@ -308,17 +308,43 @@ class ModelTpl {
 
   static bool finiteTransform(const Eigen::Isometry3d& T) { return T.matrix().allFinite(); }
 
+  // Check the specs and build the model: index the links by name, check and connect the joints, find the root,
+  // order the links depth-first from it, store links and joints in that order, then cache the per-joint
+  // kinematics and the limits.
   void build(std::vector<LinkSpec> links, std::vector<JointSpec> joints) {
     check(!links.empty(), "model '", name_, "': expected at least one link, got none");
+    std::unordered_map<std::string, int> in_index = indexLinkNames(links);
+    std::vector<int> parent_joint_of(links.size(), -1);
+    std::vector<std::vector<int>> child_joints(links.size());
+    connectJoints(joints, in_index, parent_joint_of, child_joints);
+    const int root = findRoot(links, parent_joint_of);
+    const std::vector<int> order = depthFirstOrder(links, joints, root, in_index, child_joints);
+    links_.clear();
+    joints_.clear();
+    for (int k = 0; k < static_cast<int>(order.size()); ++k) {
+      links_.push_back(std::move(links[order[k]]));
+      if (k > 0) joints_.push_back(std::move(joints[parent_joint_of[order[k]]]));
+    }
+    cacheJointKinematics();
+    cacheLimits();
+  }
+
+  // Link name -> input index; every name non-empty and unique.
+  std::unordered_map<std::string, int> indexLinkNames(const std::vector<LinkSpec>& links) const {
     std::unordered_map<std::string, int> in_index;
     for (int i = 0; i < static_cast<int>(links.size()); ++i) {
       check(!links[i].name.empty(), "model '", name_, "': link ", i, " has an empty name");
       check(in_index.emplace(links[i].name, i).second, "model '", name_, "': duplicate link name '", links[i].name,
             "'");
     }
+    return in_index;
+  }
+
+  // Check every joint (unique non-empty name, known and distinct parent and child, one parent joint per link, its
+  // own data) and record the parent joint of each link and the child joints of each link, in input order.
+  void connectJoints(std::vector<JointSpec>& joints, const std::unordered_map<std::string, int>& in_index,
+                     std::vector<int>& parent_joint_of, std::vector<std::vector<int>>& child_joints) const {
     std::unordered_map<std::string, int> joint_names;
-    std::vector<int> parent_joint_of(links.size(), -1);
-    std::vector<std::vector<int>> child_joints(links.size());
     for (int j = 0; j < static_cast<int>(joints.size()); ++j) {
       JointSpec& js = joints[j];
       check(!js.name.empty(), "model '", name_, "': joint ", j, " has an empty name");
@@ -334,34 +360,45 @@ class ModelTpl {
                                           joints[parent_joint_of[c->second]].name, "' and '", js.name, "'"));
       parent_joint_of[c->second] = j;
       child_joints[p->second].push_back(j);
-      check(finiteTransform(js.origin), "joint '", js.name, "': origin is not finite");
-      check(finiteTransform(js.post), "joint '", js.name, "': post-transform is not finite");
-      const JointLimits& L = js.limits;
-      check(!std::isnan(L.lower) && !std::isnan(L.upper) && !std::isnan(L.velocity) && !std::isnan(L.effort),
-            "joint '", js.name, "': limits contain NaN (expected numbers, got lower ", L.lower, ", upper ", L.upper,
-            ", velocity ", L.velocity, ", effort ", L.effort, ")");
-      check(L.effort >= 0.0, "joint '", js.name, "': effort limit must be >= 0, got ", L.effort);
-      if (js.type != JointType::Fixed) {
-        // Normalize robustly (any finite non-zero axis, 1e-160 or 1e155 alike), but leave an already unit axis
-        // alone so that cast() and rebuilt models keep it bit for bit.
-        const double n2 = js.axis.squaredNorm();
-        if (!(std::abs(n2 - 1.0) <= 8.0 * std::numeric_limits<double>::epsilon())) {
-          Eigen::Vector3d unit;
-          check(detail::robustNormalize(js.axis, unit), "joint '", js.name,
-                "': axis has zero length or is not finite (expected a finite non-zero 3-vector, got [",
-                js.axis.transpose(), "])");
-          js.axis = unit;
-        }
-        check(L.velocity > 0.0, "joint '", js.name, "': velocity limit must be > 0, got ", L.velocity);
-      }
-      if (js.type == JointType::Revolute || js.type == JointType::Prismatic) {
-        check(L.lower <= L.upper, "joint '", js.name, "': lower limit ", L.lower, " is above upper limit ", L.upper);
-      }
-      if (js.type == JointType::Continuous) {
-        js.limits.lower = -std::numeric_limits<double>::infinity();
-        js.limits.upper = std::numeric_limits<double>::infinity();
-      }
+      checkJointData(js);
     }
+  }
+
+  // A joint's transforms, limits and axis: finite origin and post-transform, limits without NaN, effort >= 0,
+  // velocity > 0 and a unit axis (normalized) unless fixed, lower <= upper for revolute and prismatic joints;
+  // continuous joints get infinite limits.
+  static void checkJointData(JointSpec& js) {
+    check(finiteTransform(js.origin), "joint '", js.name, "': origin is not finite");
+    check(finiteTransform(js.post), "joint '", js.name, "': post-transform is not finite");
+    const JointLimits& L = js.limits;
+    check(!std::isnan(L.lower) && !std::isnan(L.upper) && !std::isnan(L.velocity) && !std::isnan(L.effort),
+          "joint '", js.name, "': limits contain NaN (expected numbers, got lower ", L.lower, ", upper ", L.upper,
+          ", velocity ", L.velocity, ", effort ", L.effort, ")");
+    check(L.effort >= 0.0, "joint '", js.name, "': effort limit must be >= 0, got ", L.effort);
+    if (js.type != JointType::Fixed) {
+      // Normalize robustly (any finite non-zero axis, 1e-160 or 1e155 alike), but leave an already unit axis
+      // alone so that cast() and rebuilt models keep it bit for bit.
+      const double n2 = js.axis.squaredNorm();
+      if (!(std::abs(n2 - 1.0) <= 8.0 * std::numeric_limits<double>::epsilon())) {
+        Eigen::Vector3d unit;
+        check(detail::robustNormalize(js.axis, unit), "joint '", js.name,
+              "': axis has zero length or is not finite (expected a finite non-zero 3-vector, got [",
+              js.axis.transpose(), "])");
+        js.axis = unit;
+      }
+      check(L.velocity > 0.0, "joint '", js.name, "': velocity limit must be > 0, got ", L.velocity);
+    }
+    if (js.type == JointType::Revolute || js.type == JointType::Prismatic) {
+      check(L.lower <= L.upper, "joint '", js.name, "': lower limit ", L.lower, " is above upper limit ", L.upper);
+    }
+    if (js.type == JointType::Continuous) {
+      js.limits.lower = -std::numeric_limits<double>::infinity();
+      js.limits.upper = std::numeric_limits<double>::infinity();
+    }
+  }
+
+  // The one link without a parent joint.
+  int findRoot(const std::vector<LinkSpec>& links, const std::vector<int>& parent_joint_of) const {
     int root = -1;
     for (int i = 0; i < static_cast<int>(links.size()); ++i) {
       if (parent_joint_of[i] >= 0) continue;
@@ -372,28 +409,31 @@ class ModelTpl {
       root = i;
     }
     check(root >= 0, "model '", name_, "': no root link (the joints form a cycle)");
+    return root;
+  }
 
-    // Depth-first preorder from the root, children in the order their joints were given.
-    std::vector<int> order;  // input link indices in topological order
+  // Input link indices in depth-first preorder from the root, children in the order their joints were given;
+  // every link must be reached.
+  std::vector<int> depthFirstOrder(const std::vector<LinkSpec>& links, const std::vector<JointSpec>& joints, int root,
+                                   const std::unordered_map<std::string, int>& in_index,
+                                   const std::vector<std::vector<int>>& child_joints) const {
+    std::vector<int> order;
     std::vector<int> stack{root};
     while (!stack.empty()) {
       const int l = stack.back();
       stack.pop_back();
       order.push_back(l);
       const auto& cj = child_joints[l];
-      for (auto it = cj.rbegin(); it != cj.rend(); ++it) stack.push_back(in_index[joints[*it].child]);
+      for (auto it = cj.rbegin(); it != cj.rend(); ++it) stack.push_back(in_index.at(joints[*it].child));
     }
     check(order.size() == links.size(), "model '", name_, "': ", links.size() - order.size(),
           " link(s) are not connected to the root '", links[root].name, "' (a cycle or a separate tree)");
+    return order;
+  }
 
-    std::vector<int> new_index(links.size());
-    for (int k = 0; k < static_cast<int>(order.size()); ++k) new_index[order[k]] = k;
-    links_.clear();
-    joints_.clear();
-    for (int k = 0; k < static_cast<int>(order.size()); ++k) {
-      links_.push_back(std::move(links[order[k]]));
-      if (k > 0) joints_.push_back(std::move(joints[parent_joint_of[order[k]]]));
-    }
+  // Name indices, tree structure, configuration indices and the per-joint kinematic constants of the ordered
+  // links_ and joints_ (joint j is the parent joint of link j + 1).
+  void cacheJointKinematics() {
     const int n = static_cast<int>(links_.size());
     link_index_.clear();
     joint_index_.clear();
@@ -434,6 +474,10 @@ class ModelTpl {
       k.type = js.type;
       k.has_post = has_post_[j] != 0;
     }
+  }
+
+  // Position and velocity limits per configuration entry.
+  void cacheLimits() {
     const int nq_ = nq();
     lower_.resize(nq_);
     upper_.resize(nq_);
