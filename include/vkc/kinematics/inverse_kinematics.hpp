@@ -190,6 +190,80 @@ inline IkAttemptEnd ikAttempt(IkProblem& P, Eigen::VectorXd& q, double& residual
   }
 }
 
+/// The first problem with solveIk()'s input, or "" (see solveIk() for the rules).
+inline std::string ikInputError(const Model& model, const Data& data, int link_index, const Eigen::Isometry3d& target,
+                                const Eigen::Ref<const Eigen::VectorXd>& q_seed, const IkOptions& options) {
+  const int nq = model.nq();
+  if (link_index < 0 || link_index >= model.nlinks())
+    return detail::cat("link index ", link_index, " out of range [0, ", model.nlinks(), ")");
+  if (q_seed.size() != nq) return detail::cat("seed has size ", q_seed.size(), ", expected nq = ", nq);
+  if (!q_seed.allFinite()) return "seed has non-finite entries";
+  if (!target.matrix().allFinite()) return "target pose is not finite";
+  if (static_cast<int>(data.link_poses.size()) != model.nlinks() || data.q.size() != nq)
+    return detail::cat("data was made for another model (", data.link_poses.size(), " links, model '", model.name(),
+                       "' has ", model.nlinks(), ")");
+  if (!options.tool.matrix().allFinite()) return "tool frame is not finite";
+  if (!options.weights.allFinite() || (options.weights.array() < 0.0).any() || options.weights.maxCoeff() <= 0.0)
+    return detail::cat("weights must be finite, >= 0 and not all zero, got [", options.weights.transpose(), "]");
+  if (!(options.tolerance > 0.0)) return detail::cat("tolerance must be > 0, got ", options.tolerance);
+  if (options.max_iterations < 1 || options.max_restarts < 0)
+    return detail::cat("max_iterations must be >= 1 and max_restarts >= 0, got ", options.max_iterations, " and ",
+                       options.max_restarts);
+  if (!options.mask.empty() && static_cast<int>(options.mask.size()) != nq)
+    return detail::cat("mask has size ", options.mask.size(), ", expected nq = ", nq, " (or empty)");
+  if (!(options.max_step > 0.0) || !(options.random_range > 0.0) || !(options.initial_damping > 0.0))
+    return "max_step, random_range and initial_damping must be > 0";
+  return {};
+}
+
+/// Configuration indices of the joints between the root and the link that the mask frees, ascending.
+inline std::vector<int> ikFreeJoints(const Model& model, int link_index, const std::vector<bool>& mask) {
+  std::vector<int> free;
+  for (int k = link_index; k > 0; k = model.parentLink(k)) {
+    const int qi = model.jointQIndex(k - 1);
+    if (qi >= 0 && (mask.empty() || mask[qi])) free.push_back(qi);
+  }
+  std::sort(free.begin(), free.end());
+  return free;
+}
+
+/// A restart's start: the free joints drawn uniformly within their limits (unbounded joints within
+/// seed +- random_range), the others at the seed.
+inline Eigen::VectorXd ikRandomStart(const IkProblem& P, const Eigen::VectorXd& seed, std::mt19937& rng,
+                                     std::uniform_real_distribution<double>& unit) {
+  const Eigen::VectorXd& lo = P.model.lowerLimits();
+  const Eigen::VectorXd& hi = P.model.upperLimits();
+  Eigen::VectorXd q = seed;
+  for (int i : P.free) {
+    const double a = std::isfinite(lo[i]) ? lo[i] : seed[i] - P.options.random_range;
+    const double b = std::isfinite(hi[i]) ? hi[i] : seed[i] + P.options.random_range;
+    q[i] = a + (b - a) * unit(rng);
+  }
+  return q;
+}
+
+/// The status and reason of solveIk() from how the best attempt ended.
+inline void ikReportOutcome(IkResult& result, IkAttemptEnd best_end, const IkOptions& options) {
+  const double best_residual = result.residual;
+  if (best_end == IkAttemptEnd::Converged) {
+    result.status = IkStatus::Converged;
+  } else if (best_end == IkAttemptEnd::TimedOut) {
+    result.status = IkStatus::TimeLimit;
+    result.reason = detail::cat("solveIk: the deadline passed after ", result.iterations, " iterations (",
+                                result.restarts + 1, " attempts); best weighted error ", best_residual);
+  } else if (best_end == IkAttemptEnd::OutOfIterations) {
+    result.status = IkStatus::MaxIterations;
+    result.reason = detail::cat("solveIk: no attempt reached the tolerance ", options.tolerance, " within ",
+                                options.max_iterations, " iterations (", options.max_restarts + 1,
+                                " attempts); best weighted error ", best_residual);
+  } else {
+    result.status = IkStatus::NotReached;
+    result.reason = detail::cat("solveIk: every attempt (", options.max_restarts + 1,
+                                ") stalled above the tolerance ", options.tolerance, "; best weighted error ",
+                                best_residual, " (target likely out of reach or blocked by joint limits)");
+  }
+}
+
 }  // namespace detail
 
 /// @brief Solve for a configuration that puts a link's tool frame at a target pose.
@@ -226,34 +300,11 @@ inline IkResult solveIk(const Model& model, Data& data, int link_index, const Ei
     result.reason = "solveIk: " + std::move(why);
     return result;
   };
+  if (std::string why = detail::ikInputError(model, data, link_index, target, q_seed, options); !why.empty())
+    return invalid(std::move(why));
   const int nq = model.nq();
-  if (link_index < 0 || link_index >= model.nlinks())
-    return invalid(detail::cat("link index ", link_index, " out of range [0, ", model.nlinks(), ")"));
-  if (q_seed.size() != nq) return invalid(detail::cat("seed has size ", q_seed.size(), ", expected nq = ", nq));
-  if (!q_seed.allFinite()) return invalid("seed has non-finite entries");
-  if (!target.matrix().allFinite()) return invalid("target pose is not finite");
-  if (static_cast<int>(data.link_poses.size()) != model.nlinks() || data.q.size() != nq)
-    return invalid(detail::cat("data was made for another model (", data.link_poses.size(), " links, model '",
-                               model.name(), "' has ", model.nlinks(), ")"));
-  if (!options.tool.matrix().allFinite()) return invalid("tool frame is not finite");
-  if (!options.weights.allFinite() || (options.weights.array() < 0.0).any() || options.weights.maxCoeff() <= 0.0)
-    return invalid(detail::cat("weights must be finite, >= 0 and not all zero, got [", options.weights.transpose(),
-                               "]"));
-  if (!(options.tolerance > 0.0)) return invalid(detail::cat("tolerance must be > 0, got ", options.tolerance));
-  if (options.max_iterations < 1 || options.max_restarts < 0)
-    return invalid(detail::cat("max_iterations must be >= 1 and max_restarts >= 0, got ", options.max_iterations,
-                               " and ", options.max_restarts));
-  if (!options.mask.empty() && static_cast<int>(options.mask.size()) != nq)
-    return invalid(detail::cat("mask has size ", options.mask.size(), ", expected nq = ", nq, " (or empty)"));
-  if (!(options.max_step > 0.0) || !(options.random_range > 0.0) || !(options.initial_damping > 0.0))
-    return invalid("max_step, random_range and initial_damping must be > 0");
-
   detail::IkProblem P{model, data, link_index, target, options, {}, {}, {}, {}};
-  for (int k = link_index; k > 0; k = model.parentLink(k)) {
-    const int qi = model.jointQIndex(k - 1);
-    if (qi >= 0 && (options.mask.empty() || options.mask[qi])) P.free.push_back(qi);
-  }
-  std::sort(P.free.begin(), P.free.end());
+  P.free = detail::ikFreeJoints(model, link_index, options.mask);
   if (P.free.empty())
     return invalid(detail::cat("no free joint moves link '", model.link(link_index).name,
                                "' (check the mask and the link)"));
@@ -266,19 +317,11 @@ inline IkResult solveIk(const Model& model, Data& data, int link_index, const Ei
   for (int i = 0; i < nq; ++i) seed[i] = std::min(hi[i], std::max(lo[i], seed[i]));
   std::mt19937 rng(options.seed);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
-
   double best_residual = std::numeric_limits<double>::infinity();
   Eigen::VectorXd best_q = seed;
   detail::IkAttemptEnd best_end = detail::IkAttemptEnd::Stalled;
-  for (int attempt = 0; attempt <= options.max_restarts; ++attempt) {
-    Eigen::VectorXd q = seed;
-    if (attempt > 0) {
-      for (int i : P.free) {
-        const double a = std::isfinite(lo[i]) ? lo[i] : seed[i] - options.random_range;
-        const double b = std::isfinite(hi[i]) ? hi[i] : seed[i] + options.random_range;
-        q[i] = a + (b - a) * unit(rng);
-      }
-    }
+  for (int attempt = 0; attempt <= options.max_restarts; ++attempt) {  // the seed, then random restarts
+    Eigen::VectorXd q = attempt > 0 ? detail::ikRandomStart(P, seed, rng, unit) : seed;
     double residual = 0.0;
     const detail::IkAttemptEnd end = detail::ikAttempt(P, q, residual, result.iterations);
     if (residual < best_residual) {
@@ -296,23 +339,7 @@ inline IkResult solveIk(const Model& model, Data& data, int link_index, const Ei
   result.q = best_q;
   result.residual = best_residual;
   forwardKinematics(model, data, best_q);
-  if (best_end == detail::IkAttemptEnd::Converged) {
-    result.status = IkStatus::Converged;
-  } else if (best_end == detail::IkAttemptEnd::TimedOut) {
-    result.status = IkStatus::TimeLimit;
-    result.reason = detail::cat("solveIk: the deadline passed after ", result.iterations, " iterations (",
-                                result.restarts + 1, " attempts); best weighted error ", best_residual);
-  } else if (best_end == detail::IkAttemptEnd::OutOfIterations) {
-    result.status = IkStatus::MaxIterations;
-    result.reason = detail::cat("solveIk: no attempt reached the tolerance ", options.tolerance, " within ",
-                                options.max_iterations, " iterations (", options.max_restarts + 1,
-                                " attempts); best weighted error ", best_residual);
-  } else {
-    result.status = IkStatus::NotReached;
-    result.reason = detail::cat("solveIk: every attempt (", options.max_restarts + 1,
-                                ") stalled above the tolerance ", options.tolerance, "; best weighted error ",
-                                best_residual, " (target likely out of reach or blocked by joint limits)");
-  }
+  detail::ikReportOutcome(result, best_end, options);
   return result;
 }
 
