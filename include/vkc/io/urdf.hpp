@@ -172,14 +172,10 @@ void convertGeometry(const std::vector<std::shared_ptr<UrdfGeometryElement>>& el
   }
 }
 
-inline Model buildModelFromUrdf(const std::string& xml, const UrdfOptions& options, const std::string& source,
-                                const std::filesystem::path& default_base, UrdfLoadReport& report) {
-  report.warnings.clear();
-  UrdfScanOptions scan_options;
-  scan_options.max_depth = kUrdfMaxElementDepth;
-  scan_options.skip_malformed_geometry = options.skip_malformed_geometry;
-  const UrdfScan scan = scanUrdf(xml, source, scan_options);
-  for (const UrdfScanSkip& s : scan.skipped) report.warnings.push_back({s.link, s.element, "skipped " + s.message});
+// urdfdom's model of the (rewritten) URDF text; its warnings go into the report, a rejection throws with its
+// messages.
+inline urdf::ModelInterfaceSharedPtr parseWithUrdfdom(const std::string& xml, const UrdfScan& scan,
+                                                      const std::string& source, UrdfLoadReport& report) {
   urdf::ModelInterfaceSharedPtr urdf_model;
   std::string urdfdom_messages;
   {
@@ -196,62 +192,85 @@ inline Model buildModelFromUrdf(const std::string& xml, const UrdfOptions& optio
   if (!urdf_model)
     throw InvalidArgument(cat(source, ": urdfdom rejected the robot description: ",
                               urdfdom_messages.empty() ? std::string("(no message)") : urdfdom_messages));
+  return urdf_model;
+}
 
+// The LinkSpec of a URDF link: its collision geometry and (with UrdfOptions::load_visuals) its visual geometry.
+inline LinkSpec linkSpecFromUrdf(const urdf::ModelInterface& urdf_model, const std::string& name, const UrdfScan& scan,
+                                 const UrdfOptions& options, const std::string& source, MeshLoader& meshes) {
+  const urdf::LinkConstSharedPtr l = urdf_model.getLink(name);
+  check(l != nullptr, source, ": link '", name, "' vanished in urdfdom");
+  LinkSpec spec;
+  spec.name = name;
+  const std::string where = cat(source, ": link '", name, "'");
+  std::vector<urdf::CollisionSharedPtr> col = l->collision_array;
+  if (col.empty() && l->collision) col.push_back(l->collision);
+  convertGeometry(col, scan.collision_index.at(name), name, where, "collision", meshes, spec.collision);
+  if (options.load_visuals) {
+    std::vector<urdf::VisualSharedPtr> vis = l->visual_array;
+    if (vis.empty() && l->visual) vis.push_back(l->visual);
+    convertGeometry(vis, scan.visual_index.at(name), name, where, "visual", meshes, spec.visual);
+  }
+  return spec;
+}
+
+// The JointSpec of a URDF joint: type, frames, axis (URDF default x when not given) and the limits the text gives
+// (velocity UrdfOptions::default_velocity_limit when it gives none).
+inline JointSpec jointSpecFromUrdf(const urdf::ModelInterface& urdf_model, const std::string& name,
+                                   const UrdfScan& scan, const UrdfOptions& options, const std::string& source) {
+  const urdf::JointConstSharedPtr j = urdf_model.getJoint(name);
+  check(j != nullptr, source, ": joint '", name, "' vanished in urdfdom");
+  JointSpec spec;
+  spec.name = name;
+  spec.parent = j->parent_link_name;
+  spec.child = j->child_link_name;
+  spec.origin = toIsometry(j->parent_to_joint_origin_transform);
+  spec.axis = Eigen::Vector3d(j->axis.x, j->axis.y, j->axis.z);
+  switch (j->type) {
+    case urdf::Joint::REVOLUTE: spec.type = JointType::Revolute; break;
+    case urdf::Joint::CONTINUOUS: spec.type = JointType::Continuous; break;
+    case urdf::Joint::PRISMATIC: spec.type = JointType::Prismatic; break;
+    case urdf::Joint::FIXED: spec.type = JointType::Fixed; break;
+    default:
+      throw InvalidArgument(cat(source, ": joint '", name, "': unsupported joint type"));
+  }
+  // A fixed joint's axis is unused; a movable joint without <axis xyz> gets the URDF default x. A given axis is
+  // kept as written (the Model normalizes it, robustly for any finite non-zero size).
+  if (spec.type == JointType::Fixed || scan.has_axis.count(name) == 0) spec.axis = Eigen::Vector3d::UnitX();
+  spec.limits.velocity = options.default_velocity_limit;
+  if (j->limits) {
+    if (spec.type == JointType::Revolute || spec.type == JointType::Prismatic) {
+      spec.limits.lower = j->limits->lower;
+      spec.limits.upper = j->limits->upper;
+    }
+    auto v = scan.has_velocity.find(name);
+    if (v != scan.has_velocity.end() && v->second) spec.limits.velocity = j->limits->velocity;
+    auto e = scan.has_effort.find(name);
+    if (e != scan.has_effort.end() && e->second) spec.limits.effort = j->limits->effort;
+  }
+  return spec;
+}
+
+// Scan the text (our own checks, skipped elements), parse it with urdfdom, convert links and joints in document
+// order, build the Model; errors name the source.
+inline Model buildModelFromUrdf(const std::string& xml, const UrdfOptions& options, const std::string& source,
+                                const std::filesystem::path& default_base, UrdfLoadReport& report) {
+  report.warnings.clear();
+  UrdfScanOptions scan_options;
+  scan_options.max_depth = kUrdfMaxElementDepth;
+  scan_options.skip_malformed_geometry = options.skip_malformed_geometry;
+  const UrdfScan scan = scanUrdf(xml, source, scan_options);
+  for (const UrdfScanSkip& s : scan.skipped) report.warnings.push_back({s.link, s.element, "skipped " + s.message});
+  const urdf::ModelInterfaceSharedPtr urdf_model = parseWithUrdfdom(xml, scan, source, report);
   MeshLoader meshes{options, options.base_dir.empty() ? default_base : std::filesystem::path(options.base_dir),
                     report, {}};
   std::vector<LinkSpec> links;
   links.reserve(scan.links.size());
-  for (const std::string& name : scan.links) {
-    const urdf::LinkConstSharedPtr l = urdf_model->getLink(name);
-    check(l != nullptr, source, ": link '", name, "' vanished in urdfdom");
-    LinkSpec spec;
-    spec.name = name;
-    const std::string where = cat(source, ": link '", name, "'");
-    std::vector<urdf::CollisionSharedPtr> col = l->collision_array;
-    if (col.empty() && l->collision) col.push_back(l->collision);
-    convertGeometry(col, scan.collision_index.at(name), name, where, "collision", meshes, spec.collision);
-    if (options.load_visuals) {
-      std::vector<urdf::VisualSharedPtr> vis = l->visual_array;
-      if (vis.empty() && l->visual) vis.push_back(l->visual);
-      convertGeometry(vis, scan.visual_index.at(name), name, where, "visual", meshes, spec.visual);
-    }
-    links.push_back(std::move(spec));
-  }
+  for (const std::string& name : scan.links)
+    links.push_back(linkSpecFromUrdf(*urdf_model, name, scan, options, source, meshes));
   std::vector<JointSpec> joints;
   joints.reserve(scan.joints.size());
-  for (const std::string& name : scan.joints) {
-    const urdf::JointConstSharedPtr j = urdf_model->getJoint(name);
-    check(j != nullptr, source, ": joint '", name, "' vanished in urdfdom");
-    JointSpec spec;
-    spec.name = name;
-    spec.parent = j->parent_link_name;
-    spec.child = j->child_link_name;
-    spec.origin = toIsometry(j->parent_to_joint_origin_transform);
-    spec.axis = Eigen::Vector3d(j->axis.x, j->axis.y, j->axis.z);
-    switch (j->type) {
-      case urdf::Joint::REVOLUTE: spec.type = JointType::Revolute; break;
-      case urdf::Joint::CONTINUOUS: spec.type = JointType::Continuous; break;
-      case urdf::Joint::PRISMATIC: spec.type = JointType::Prismatic; break;
-      case urdf::Joint::FIXED: spec.type = JointType::Fixed; break;
-      default:
-        throw InvalidArgument(cat(source, ": joint '", name, "': unsupported joint type"));
-    }
-    // A fixed joint's axis is unused; a movable joint without <axis xyz> gets the URDF default x. A given axis is
-    // kept as written (the Model normalizes it, robustly for any finite non-zero size).
-    if (spec.type == JointType::Fixed || scan.has_axis.count(name) == 0) spec.axis = Eigen::Vector3d::UnitX();
-    spec.limits.velocity = options.default_velocity_limit;
-    if (j->limits) {
-      if (spec.type == JointType::Revolute || spec.type == JointType::Prismatic) {
-        spec.limits.lower = j->limits->lower;
-        spec.limits.upper = j->limits->upper;
-      }
-      auto v = scan.has_velocity.find(name);
-      if (v != scan.has_velocity.end() && v->second) spec.limits.velocity = j->limits->velocity;
-      auto e = scan.has_effort.find(name);
-      if (e != scan.has_effort.end() && e->second) spec.limits.effort = j->limits->effort;
-    }
-    joints.push_back(std::move(spec));
-  }
+  for (const std::string& name : scan.joints) joints.push_back(jointSpecFromUrdf(*urdf_model, name, scan, options, source));
   try {
     return Model(scan.robot_name, std::move(links), std::move(joints));
   } catch (const InvalidArgument& e) {
