@@ -312,15 +312,16 @@ struct TrajectoryCheck {
 
 namespace detail {
 /// Distance up to which validateTrajectory() asks the scene for pair distances (m): pairs farther than this are
-/// culled by the broad phase and bounded by it. Measured on the door and drawer tasks (0.1 .. 0.4 m: within 10%).
+/// culled by the broad phase and bounded by it. Only the speed depends on it (the result is the dense check's);
+/// larger values mean fewer scene queries but more tracked pairs.
 constexpr double kAdvancementQueryDistance = 0.2;
 /// Subtracted from every computed distance before it is used as a lower bound (m): covers the convergence
 /// tolerance of GJK (1e-9 m) with a wide margin.
 constexpr double kAdvancementMargin = 1e-4;
 /// Pairs whose separating-axis lower bound is at least this far apart (m) are tracked with that bound instead of
 /// their narrow-phase distance (CollisionScene::contacts() / pairContact() with `exact_below`): a lower bound is
-/// all the budgets need, and it costs a few support evaluations. Measured on 20 door starts (validation time per
-/// task): exact everywhere 14.9 ms, 0.01 m 7.8 ms, 0.03 m 6.9 ms, 0.08 m 8.5 ms.
+/// all the budgets need, and it costs a few support evaluations. Only the speed depends on it; 0 computes every
+/// distance exactly.
 constexpr double kAdvancementExactBelow = 0.03;
 }  // namespace detail
 
