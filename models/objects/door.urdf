@@ -18,6 +18,11 @@
     positive = lever pressed down (unlatch). The lever points from the spindle toward the hinge (+y).
   - lever: neck cylinder r 0.012 x 0.06, lever bar 0.02 x 0.13 x 0.02 at 0.06..0.08 from the panel face.
 
+  LATCH (URDF has no element for it; declared in vkc::doorInfo().latches, see include/vkc/planning/latch.hpp):
+  "door_latch": door_hinge may leave its closed value 0 by at most 0.01 rad (play) only while door_handle_joint
+  is pressed down past 0.5 rad (direction +1: open when the lever >= 0.5). Convention for vkc objects: a latch
+  couples a "latched" joint and a "key" joint of one object, both named in the object's own joint names.
+
   GRASP. Graspable link `door_handle`. T_grasp_ee (pose of the robot's ee_link in door_handle):
       translation (-0.07, 0.07, 0): on the lever, 0.07 m from the spindle;
       rotation columns x_ee = +y, y_ee = +z, z_ee = +x  (matrix [[0 0 1] [1 0 0] [0 1 0]], rpy (pi/2, 0, pi/2)):

@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "vkc/core/exceptions.hpp"
+#include "vkc/planning/latch.hpp"
 
 namespace vkc {
 
@@ -152,6 +153,9 @@ struct ObjectInfo {
   /// Joint values the object is used at when a scene does not say otherwise (joints not listed: 0 = closed);
   /// e.g. the dishwasher's door is open, so that its rack can come out.
   std::map<std::string, double> initial_joint_values;
+  /// Couplings between two of its joints, in its own joint names (latch.hpp): the door's hinge is held until
+  /// its lever is turned.
+  std::vector<JointLatch> latches;
   std::string description;          ///< one sentence: what it is and where it comes from
 };
 
@@ -202,7 +206,9 @@ inline RobotInfo huskyUr5eInfo() {
   return r;
 }
 
-/// @brief The Sec. IV-C door (`objects/door.urdf`): 1.1 m opening, hinge [0, pi/2], lever handle [-pi/2, pi/2].
+/// @brief The Sec. IV-C door (`objects/door.urdf`): 1.1 m opening, hinge [0, pi/2], lever handle [-pi/2, pi/2],
+/// and the latch of the paper's "rotating the doorknob and pushing to open a door (two revolute joints)":
+/// `door_hinge` stays within 0.01 rad of closed until `door_handle_joint` is pressed down past 0.5 rad.
 /// @return its description.
 inline ObjectInfo doorInfo() {
   ObjectInfo o;
@@ -215,6 +221,9 @@ inline ObjectInfo doorInfo() {
                                            Eigen::Vector3d::UnitX()),
                       "on the lever 0.07 m from the spindle, approaching the door along +x, fingers closing "
                       "vertically"};
+  // the latch: the bolt holds the hinge within 0.01 rad (about 5 mm of play at the free edge) until the lever is
+  // pressed 0.5 rad (29 deg, within the 30-45 deg throw of common lever handles)
+  o.latches = {JointLatch{"door_latch", "door_hinge", "door_handle_joint", 0.0, 0.01, 0.5, +1}};
   o.description = "hinged door 1.09 x 0.05 x 2.0 in a frame with a 1.1 m clear opening; lever handle at 0.95 m";
   return o;
 }

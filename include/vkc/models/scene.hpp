@@ -46,6 +46,7 @@ struct SceneObject {
   std::map<std::string, double> initial_joint_values;     ///< joints not listed start at 0 (closed)
   std::optional<GraspSpec> grasp; ///< grasp link + \f$T_{grasp,ee}\f$ if the robot may hold it
   std::string tip_link;           ///< a tool's functional frame (the stick's tip), empty if none
+  std::vector<JointLatch> latches; ///< couplings between its joints (ObjectInfo::latches), in its own joint names
 };
 
 /// @brief A static obstacle: a primitive at a world pose (walls, counters, box obstacles).
@@ -127,6 +128,7 @@ inline SceneObject sceneObjectFrom(const ObjectInfo& info, const std::string& na
   for (const auto& [joint, value] : initial) o.initial_joint_values[joint] = value;
   o.grasp = info.grasp;
   o.tip_link = info.tip_link;
+  o.latches = info.latches;
   return o;
 }
 

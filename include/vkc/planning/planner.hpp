@@ -4,6 +4,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cmath>
@@ -47,7 +48,7 @@ enum class PlanStatus {
   Success,                   ///< the trajectory passed validatePlan()
   InvalidProblem,            ///< malformed problem (sizes, NaN, unknown names): see the reason
   GoalJointNotInChain,       ///< a joint goal names a joint that is not a movable chain joint
-  StartOutsideLimits,        ///< the start violates a joint limit
+  StartOutsideLimits,        ///< the start violates a joint limit or a joint latch (latch.hpp)
   StartInCollision,          ///< the start penetrates an obstacle or itself
   StartViolatesClosedChain,  ///< the start does not satisfy the closed chain of Eq. (2)
   GoalUnreachable,           ///< a goal value outside the limits, or no collision-free goal configuration by IK
@@ -93,6 +94,15 @@ struct PlannerOptions {
   double closed_chain_penalty = 10.0;  ///< initial \f$\mu\f$ of the closed chain (authors: weight 10)
   double joint_goal_penalty = 100.0;   ///< initial \f$\mu\f$ of joint goals (authors: 100)
   double pose_goal_penalty = 10.0;     ///< initial \f$\mu\f$ of pose goals (authors: 10)
+  /// Initial \f$\mu\f$ of the joint latches (LatchTerm): as the joint goals', whose value it competes with (the
+  /// door angle pulls the hinge open, the latch holds it until the lever is turned).
+  double latch_penalty = 100.0;
+  /// How far past its unlatch value the planner turns a latch's key when the goal opens the latched joint
+  /// (rad or m): the key's value in the goal configuration and in the initial schedule
+  /// (scheduleLatchInitialization()), so that the optimizer starts with the latch released by a margin.
+  double latch_key_margin = 0.1;
+  /// Largest key change per waypoint in the initial latch schedule (rad or m; scheduleLatchInitialization()).
+  double latch_key_step = 0.25;
   /// Weight w of the soft pull of the last waypoint toward the IK goal configuration \f$q_g\f$ (Interpolated and
   /// A* inits): cost \f$w\,\|q_T - q_g\|^2\f$ added to Eq. (1). The goal constraints of Eq. (3) decide what the last
   /// waypoint must satisfy; this term only chooses among the configurations that satisfy them (for a Cartesian goal
@@ -165,7 +175,8 @@ inline constexpr int kMaxCollisionSubsteps = 4096;
 /// (velocity_weight, base_velocity_weight, acceleration_weight) finite and >= 0; the limits of Eq. (5)
 /// (velocity_limit, acceleration_limit) finite and > 0; safety_distance (\f$d_{safe}\f$ of Eqs. (6), (7)) finite
 /// and > 0; collision_buffer finite and >= 0; collision_resolution finite and > 0; collision_max_substeps in
-/// [1, kMaxCollisionSubsteps]; the four initial penalties finite and > 0; goal_attraction_weight finite and >= 0;
+/// [1, kMaxCollisionSubsteps]; the five initial penalties and latch_key_step finite and > 0; goal_attraction_weight
+/// and latch_key_margin finite and >= 0;
 /// the three `*_tolerance_fraction` in (0, 1]; start_penetration_tolerance and closed_chain_start_tolerance finite
 /// and >= 0; attempts in [1, 1000]; time_limit > 0 (+infinity: no limit).
 /// @param options the options.
@@ -185,6 +196,7 @@ inline std::string validatePlannerOptions(const PlannerOptions& options) {
                                 {"acceleration_weight", o.acceleration_weight},
                                 {"collision_buffer", o.collision_buffer},
                                 {"goal_attraction_weight", o.goal_attraction_weight},
+                                {"latch_key_margin", o.latch_key_margin},
                                 {"start_penetration_tolerance", o.start_penetration_tolerance},
                                 {"closed_chain_start_tolerance", o.closed_chain_start_tolerance}})
     if (!nonNegFinite(v)) return bad(name, v, "a finite value >= 0");
@@ -195,7 +207,9 @@ inline std::string validatePlannerOptions(const PlannerOptions& options) {
                                 {"collision_penalty", o.collision_penalty},
                                 {"closed_chain_penalty", o.closed_chain_penalty},
                                 {"joint_goal_penalty", o.joint_goal_penalty},
-                                {"pose_goal_penalty", o.pose_goal_penalty}})
+                                {"pose_goal_penalty", o.pose_goal_penalty},
+                                {"latch_penalty", o.latch_penalty},
+                                {"latch_key_step", o.latch_key_step}})
     if (!posFinite(v)) return bad(name, v, "a finite value > 0");
   for (const auto& [name, v] : {std::pair<const char*, double>{"closed_chain_tolerance_fraction",
                                                                o.closed_chain_tolerance_fraction},
@@ -341,6 +355,14 @@ inline PlanCheck checkStart(const PlanningProblem& problem, const PlannerOptions
       return {PlanStatus::StartOutsideLimits,
               cat("start: joint '", m.qNames()[i], "' = ", problem.start[i], " is outside its limits [",
                   m.lowerLimits()[i], ", ", m.upperLimits()[i], "]")};
+  for (const JointLatch& l : problem.latches) {
+    const double h = problem.start[m.qIndex(l.latched_joint)], k = problem.start[m.qIndex(l.key_joint)];
+    if (!(latchBranches(l, h, k).value() <= options.validation.latch_tolerance))
+      return {PlanStatus::StartOutsideLimits,
+              cat("start: latch '", l.name, "': '", l.latched_joint, "' = ", h, " is more than its play ", l.play,
+                  " from its closed value ", l.closed_value, " while '", l.key_joint, "' = ", k,
+                  " is not past its unlatch value ", l.unlatch_angle)};
+  }
   Data data(m);
   forwardKinematics(m, data, problem.start);
   for (const ClosedChainSpec& c : problem.closed_chains) {
@@ -371,10 +393,12 @@ inline bool scoDidNotOptimize(const ScoResult& r) {
 ///
 /// Steps: check the options (validatePlannerOptions()) and the problem (validatePlanningProblem(); goal joints
 /// in the chain and inside their limits); check the start (limits, closed chain, collision); find a goal
-/// configuration by IK (Interpolated and A* inits); build the initial trajectory; build
+/// configuration by IK (Interpolated and A* inits; a latch whose latched joint the goal opens has its key held
+/// `latch_key_margin` past its unlatch value there); build the initial trajectory (for such a latch, rescheduled by
+/// scheduleLatchInitialization(): the key turns first, then the latched joint moves); build
 /// the SCO problem — cost Eq. (1), joint limits Eq. (4) as bounds with \f$q_1\f$ fixed, velocity and acceleration
-/// limits Eq. (5) as hard linear rows, closed chain Eq. (2), goals Eq. (3) and collisions Eqs. (6), (7) as
-/// \f$\ell_1\f$-penalized constraints — and solve it; validate the result with validatePlan(). On a failed
+/// limits Eq. (5) as hard linear rows, closed chain Eq. (2), goals Eq. (3), collisions Eqs. (6), (7) and the
+/// problem's joint latches (LatchTerm, swept rows) as \f$\ell_1\f$-penalized constraints — and solve it; validate the result with validatePlan(). On a failed
 /// validation, retry with the next goal configuration (up to `attempts`). An SCO run that stopped on QP failures
 /// or the time limit before accepting any step never gives Success (its result is the unoptimized
 /// initialization). Never throws: bad input gives PlanStatus::InvalidProblem with the reason naming the option or
@@ -426,6 +450,25 @@ inline PlanResult plan(const PlanningProblem& problem, const PlannerOptions& opt
     vopt.velocity_limit = options.velocity_limit;
     vopt.acceleration_limit = options.acceleration_limit;
 
+    // Latches whose latched joint the goal opens: the key is turned past its unlatch value in the goal
+    // configuration and in the initial schedule; `held` is the problem with those keys as extra held joints (the
+    // goal IK and the closed-chain projection keep every goal joint at its value).
+    std::vector<std::pair<JointLatch, double>> opened;  // latch, key target
+    for (const JointLatch& l : problem.latches)
+      for (const JointGoalSpec& g : problem.joint_goals)
+        if (g.joint == l.latched_joint && std::abs(g.value - l.closed_value) - g.tolerance > l.play) {
+          const int ki = m.qIndex(l.key_joint);
+          opened.push_back({l, std::clamp(l.unlatch_angle + l.direction * options.latch_key_margin, m.lowerLimits()[ki],
+                                          m.upperLimits()[ki])});
+          break;
+        }
+    PlanningProblem held_copy;
+    if (!opened.empty()) {
+      held_copy = problem;
+      for (const auto& [l, key] : opened) held_copy.joint_goals.push_back({l.key_joint, key, 0.0});
+    }
+    const PlanningProblem& held = opened.empty() ? problem : held_copy;
+
     auto clock = std::make_shared<PlanningClock>();
     GoalIkOptions ikopt = options.ik;
     const int attempts = std::max(1, options.attempts);
@@ -438,7 +481,7 @@ inline PlanResult plan(const PlanningProblem& problem, const PlannerOptions& opt
       if (options.init == InitMethod::Stationary) {
         init = stationaryInitialization(problem.start, T);
       } else {
-        const GoalConfigurationResult goal = goalConfiguration(problem, scene, ikopt, deadline);
+        const GoalConfigurationResult goal = goalConfiguration(held, scene, ikopt, deadline);
         res.timing.ik += goal.time;
         if (goal.timed_out) return finish(PlanStatus::TimeLimit, "goal configuration: " + goal.reason);
         ikopt.seed += 1000;                  // the next attempt draws other seeds ...
@@ -466,9 +509,11 @@ inline PlanResult plan(const PlanningProblem& problem, const PlannerOptions& opt
       }
       for (int t = 0; t < T; ++t)
         for (int j = 0; j < n; ++j) init(t, j) = std::clamp(init(t, j), lb[t * n + j], ub[t * n + j]);
+      for (const auto& [l, key] : opened)  // the key turned before the latched joint moves
+        scheduleLatchInitialization(l, m, init, key, options.latch_key_step);
       if (options.project_closed_chain_init && !problem.closed_chains.empty()) {
         const auto tp = std::chrono::steady_clock::now();
-        projectOntoClosedChain(problem, init, 1.0, deadline);
+        projectOntoClosedChain(held, init, 1.0, deadline);
         res.timing.ik += detail::secondsSince(tp);
       }
       res.initial_trajectory = init;
@@ -510,6 +555,12 @@ inline PlanResult plan(const PlanningProblem& problem, const PlannerOptions& opt
             std::shared_ptr<NonlinearTerm>(poseGoalTerm(m, layout, g.link, g.pose, g.weights)),
             options.pose_goal_penalty, N, &clock->kinematics);
         t.tolerance = options.pose_goal_tolerance_fraction * g.tolerance;
+        sp.addConstraint(std::move(t));
+      }
+      for (const JointLatch& l : problem.latches) {
+        ScoConstraintTerm t = detail::wrapTerm(std::make_shared<LatchTerm>(m, layout, l, true), options.latch_penalty,
+                                               N, nullptr);
+        t.tolerance = 0.5 * vopt.latch_tolerance;
         sp.addConstraint(std::move(t));
       }
       SceneContactSource contacts(scene, options.collision_resolution, options.collision_max_substeps, clock);

@@ -17,6 +17,7 @@
 #include "vkc/graph/vkc_state.hpp"
 #include "vkc/kinematics/forward_kinematics.hpp"
 #include "vkc/model/model.hpp"
+#include "vkc/planning/latch.hpp"
 
 namespace vkc {
 
@@ -54,6 +55,9 @@ struct PlanningProblem {
   std::vector<ClosedChainSpec> closed_chains;   ///< closed-chain links (Eq. (2))
   std::vector<StaticObstacle> obstacles;        ///< static obstacles (Eq. (6))
   std::vector<std::pair<std::string, std::string>> allowed_pairs;  ///< link/obstacle name pairs never checked
+  /// Joint latches between two chain joints (latch.hpp), e.g. the door's hinge held until its lever is turned;
+  /// problemFromVkcState() keeps the scene latches whose two joints are both on the chain.
+  std::vector<JointLatch> latches;
   std::vector<JointRole> roles;                 ///< role of every q entry (empty: derived from base_joints)
   std::vector<std::string> base_joints = {"base_x", "base_y", "base_yaw"};  ///< virtual base joint names
   // Mapping back to the scene (filled by problemFromVkcState()):
@@ -83,7 +87,8 @@ inline std::string rigidTransformError(const Eigen::Isometry3d& T) {
 /// else they conflict. Pose goals (Eq. (3)): a link of the model, a finite pose whose rotation is orthonormal
 /// within 1e-6 with determinant +1, weights finite and >= 0, not all zero, a tolerance finite and > 0 (0 cannot
 /// be met by an iterative solve). Closed chains (Eq. (2)): a link of the model and a pose like a pose goal's.
-/// Obstacles (Eq. (6)): a pose like a pose goal's. `roles`: empty or one per q entry.
+/// Obstacles (Eq. (6)): a pose like a pose goal's. `roles`: empty or one per q entry. Latches: as
+/// validateJointLatch() with the chain as the model (`latches[i].key_joint`, ...).
 /// Limits, the closed chain and collisions at the start are not checked here (plan() gives them their own
 /// statuses).
 /// @param problem the problem.
@@ -138,6 +143,8 @@ inline std::string validatePlanningProblem(const PlanningProblem& problem) {
   for (std::size_t i = 0; i < problem.obstacles.size(); ++i)
     if (std::string e = detail::rigidTransformError(problem.obstacles[i].pose); !e.empty())
       return cat("obstacles[", i, "].pose: ", e, " (obstacle '", problem.obstacles[i].name, "')");
+  for (std::size_t i = 0; i < problem.latches.size(); ++i)
+    if (std::string e = validateJointLatch(problem.latches[i], m, cat("latches[", i, "]")); !e.empty()) return e;
   return {};
 }
 
@@ -172,14 +179,43 @@ inline Model freezeJoints(const Model& model, const Eigen::VectorXd& q_model, co
 /// frozen at the scene's configuration, and every closed chain of the chain's objects is held (Eq. (2)).
 ///
 /// Goals are left empty (add them to the result). Roles come from the chain.
+///
+/// Latches (latch.hpp), given in the scene model's joint names: a latch whose two joints are both on the chain
+/// goes into `latches` (the optimizer and the validation enforce it). A latch whose latched joint is on the chain
+/// but whose key joint is frozen off it cannot be released in this problem: if the key is not past its unlatch
+/// value and the latched joint starts within its play, the latched joint's limits become
+/// [closed - play, closed + play] (intersected with its own), so no chain can push a latched door open. Latches
+/// whose latched joint is frozen are dropped (they constrain nothing here).
 /// @param state the scene after attach() (e.g. the robot holding the door handle).
 /// @param tip_link the chain's tip (for an Anchored object: its old root, e.g. the door frame).
+/// @param latches the scene's latches (e.g. TaskSetup::latches), in `state.model`'s joint names.
 /// @return the problem, start = the scene's chain configuration.
-/// @throws vkc::InvalidArgument for an unknown tip link.
-inline PlanningProblem problemFromVkcState(const VkcState& state, const std::string& tip_link) {
+/// @throws vkc::InvalidArgument for an unknown tip link, or for a latch that validateJointLatch() refuses
+///   against the scene model (the message names `latches[i]`, the field and the joint).
+inline PlanningProblem problemFromVkcState(const VkcState& state, const std::string& tip_link,
+                                           const std::vector<JointLatch>& latches = {}) {
   PlanningProblem p;
   p.chain = extractChain(state, tip_link);
   p.model = freezeJoints(state.model, state.q, p.chain.joints);
+  std::vector<JointSpec> limited;  // the chain's joints, if a frozen key locks a latched joint
+  for (std::size_t i = 0; i < latches.size(); ++i) {
+    const JointLatch& l = latches[i];
+    if (std::string e = validateJointLatch(l, state.model, detail::cat("latches[", i, "]")); !e.empty())
+      throw InvalidArgument("problemFromVkcState: " + e);
+    auto movable = [&](const std::string& j) { return p.model.jointQIndex(p.model.jointIndex(j)) >= 0; };
+    if (!movable(l.latched_joint)) continue;
+    if (movable(l.key_joint)) {
+      p.latches.push_back(l);
+      continue;
+    }
+    const LatchBranches b = latchBranches(l, state.jointValue(l.latched_joint), state.jointValue(l.key_joint));
+    if (b.key <= 0.0 || b.latched > 0.0) continue;  // released, or already open: nothing to lock
+    if (limited.empty()) limited = p.model.joints();
+    JointLimits& lim = limited[p.model.jointIndex(l.latched_joint)].limits;
+    lim.lower = std::max(lim.lower, l.closed_value - l.play);
+    lim.upper = std::min(lim.upper, l.closed_value + l.play);
+  }
+  if (!limited.empty()) p.model = Model(p.model.name(), p.model.links(), std::move(limited));
   p.start = p.chain.fromModelQ(state.q);
   p.roles = p.chain.roles;
   p.base_joints = state.base_joints;

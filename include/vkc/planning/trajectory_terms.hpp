@@ -23,6 +23,7 @@
 #include <limits>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "vkc/core/exceptions.hpp"
@@ -31,6 +32,7 @@
 #include "vkc/kinematics/jacobian.hpp"
 #include "vkc/model/data.hpp"
 #include "vkc/model/model.hpp"
+#include "vkc/planning/latch.hpp"
 
 namespace vkc {
 
@@ -92,7 +94,8 @@ enum class ConstraintType {
   JointLimit,    ///< Eq. (4): position limits
   Velocity,      ///< Eq. (5): per-step velocity limit
   Acceleration,  ///< Eq. (5): per-step acceleration limit
-  Collision      ///< Eqs. (6), (7): signed distance at least the safety distance
+  Collision,     ///< Eqs. (6), (7): signed distance at least the safety distance
+  Latch          ///< a joint latch of an object (latch.hpp): the door opens only with its lever turned
 };
 
 /// @brief Name of a constraint type.
@@ -107,12 +110,13 @@ inline const char* toString(ConstraintType type) {
     case ConstraintType::Velocity: return "velocity";
     case ConstraintType::Acceleration: return "acceleration";
     case ConstraintType::Collision: return "collision";
+    case ConstraintType::Latch: return "latch";
   }
   return "unknown";
 }
 
 /// @brief Number of constraint types (for arrays indexed by ConstraintType).
-inline constexpr int kNumConstraintTypes = 7;
+inline constexpr int kNumConstraintTypes = 8;
 
 /// @brief Values of a term at X and their Jacobian with respect to X.
 struct TermLinearization {
@@ -640,6 +644,103 @@ class CollisionTerm : public NonlinearTerm {
   mutable bool cache_valid_ = false;
   mutable Eigen::VectorXd cache_x_;
   mutable std::vector<TrajectoryContact> cache_contacts_;
+};
+
+/// @brief A joint latch (latch.hpp) as inequality rows \f$g \le 0\f$ of the trajectory optimization.
+///
+/// Waypoint rows (`swept` = false): \f$g_t = \min(a_t, b_t)\f$ for t = 1..T, with the branches a, b of
+/// latchBranches(). Swept rows (`swept` = true, what plan() uses): for every segment t = 1..T-1
+/// \f[ g_{t,t+1} = \min\big(\max(a_t, a_{t+1}),\ \max(b_t, b_{t+1})\big) \le 0, \f]
+/// i.e. both ends closed, or both ends with the key past its unlatch value. Each of the two sets
+/// \f$\{a \le 0\}\f$ (a convex band around the closed value) and \f$\{b \le 0\}\f$ (a half-space) is convex, and
+/// the motion between waypoints is the straight line in joint space (validatePlan() checks that line), so a
+/// segment whose two ends are in the same set stays in it: the swept rows guarantee the latch along the whole
+/// interpolated motion, and they imply the waypoint rows (each waypoint ends a segment). They ask for one waypoint
+/// with the key turned and the latched joint still closed between the two phases, which a trajectory of T = 30
+/// waypoints has room for.
+///
+/// Linearization: the gradient of the active piece (the smaller branch of the min; ties go to the key branch,
+/// so the optimizer turns the key rather than pushing the goal joint back; within a max, the larger end). Both
+/// branches are linear in q wherever \f$h \ne h_{closed}\f$ (and \f$|h - h_{closed}|\f$ is given the slope +1 at
+/// \f$h = h_{closed}\f$, the opening direction of the shipped objects), so for waypoint rows the linear model of the
+/// chosen branch is an upper bound of the exact min: the \f$\ell_1\f$ penalty of SCO never predicts more decrease
+/// than it gets from this term, and the trust region only has to handle the branch switch. A smooth variant
+/// (a soft-min) would change the feasible set by its smoothing width and gain nothing in a penalty method whose
+/// other rows (collision hinges) are just as piecewise.
+class LatchTerm : public NonlinearTerm {
+ public:
+  /// @brief Build the term.
+  /// @param model the chain (to resolve the joint names).
+  /// @param layout the trajectory layout.
+  /// @param latch the latch, in the chain's joint names.
+  /// @param swept segment rows (true) or waypoint rows (false).
+  /// @throws vkc::InvalidArgument naming the field for a latch that validateJointLatch() refuses.
+  LatchTerm(const Model& model, const TrajectoryLayout& layout, JointLatch latch, bool swept = true)
+      : layout_(layout), latch_(std::move(latch)), swept_(swept) {
+    if (std::string e = validateJointLatch(latch_, model, "latch"); !e.empty()) throw InvalidArgument("LatchTerm: " + e);
+    check(layout.dof == model.nq(), "LatchTerm: layout has ", layout.dof, " DoF, chain has ", model.nq());
+    check(layout.steps >= 2, "LatchTerm: expected at least 2 waypoints, got ", layout.steps);
+    hi_ = model.qIndex(latch_.latched_joint);
+    ki_ = model.qIndex(latch_.key_joint);
+    name_ = "latch:" + latch_.name;
+  }
+  /// @copydoc NonlinearTerm::name
+  const std::string& name() const override { return name_; }
+  /// @copydoc NonlinearTerm::type
+  ConstraintType type() const override { return ConstraintType::Latch; }
+  /// @copydoc NonlinearTerm::isEquality
+  bool isEquality() const override { return false; }
+  /// @copydoc NonlinearTerm::evaluate
+  Eigen::VectorXd evaluate(const Eigen::VectorXd& X) override { return compute(X, nullptr); }
+  /// @copydoc NonlinearTerm::linearize
+  TermLinearization linearize(const Eigen::VectorXd& X) override {
+    TermLinearization lin;
+    lin.values = compute(X, &lin.jacobian);
+    return lin;
+  }
+  /// @brief The latch (chain joint names).
+  /// @return the latch.
+  const JointLatch& latch() const { return latch_; }
+
+ private:
+  // the value and the (variable index, slope) of one branch at waypoint t
+  struct Piece {
+    double value;
+    int column;
+    double slope;
+  };
+  Piece latchedPiece(const Eigen::VectorXd& X, int t) const {
+    const double h = X[layout_.index(t, hi_)];
+    return {std::abs(h - latch_.closed_value) - latch_.play, layout_.index(t, hi_),
+            h >= latch_.closed_value ? 1.0 : -1.0};
+  }
+  Piece keyPiece(const Eigen::VectorXd& X, int t) const {
+    return {latch_.direction * (latch_.unlatch_angle - X[layout_.index(t, ki_)]), layout_.index(t, ki_),
+            -static_cast<double>(latch_.direction)};
+  }
+  Eigen::VectorXd compute(const Eigen::VectorXd& X, Triplets* jac) const {
+    layout_.checkVector(X, name_);
+    const int rows = swept_ ? layout_.steps - 1 : layout_.steps;
+    Eigen::VectorXd v(rows);
+    for (int r = 0; r < rows; ++r) {
+      Piece a = latchedPiece(X, r), b = keyPiece(X, r);
+      if (swept_) {  // the larger end of each branch
+        const Piece a1 = latchedPiece(X, r + 1), b1 = keyPiece(X, r + 1);
+        if (a1.value >= a.value) a = a1;
+        if (b1.value >= b.value) b = b1;
+      }
+      const Piece& p = b.value <= a.value ? b : a;
+      v[r] = p.value;
+      if (jac) jac->emplace_back(r, p.column, p.slope);
+    }
+    return v;
+  }
+
+  TrajectoryLayout layout_;
+  JointLatch latch_;
+  bool swept_ = true;
+  int hi_ = 0, ki_ = 0;
+  std::string name_;
 };
 
 }  // namespace vkc

@@ -7,6 +7,7 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -30,11 +31,16 @@ struct ValidationOptions {
   double motion_tolerance = 1e-4;        ///< allowed excess over the velocity / acceleration limits
   double closed_chain_tolerance = 1e-2;  ///< largest closed-chain pose-error component at a waypoint (m, rad)
   double goal_tolerance_slack = 1e-6;    ///< added to each joint goal's tolerance
+  /// Largest latch value g (latch.hpp) accepted at any checked state (rad or m, the joints' unit). The
+  /// interpolated motion is sampled so that neither latch joint moves more than this between samples, so a
+  /// passed check bounds g by twice this along the whole motion.
+  double latch_tolerance = 1e-3;
 };
 
 /// @brief Check every field of ValidationOptions.
 ///
-/// Rules: collision_step finite and in [1e-4, 1] m (finer steps multiply the states of the dense check of
+/// Rules: latch_tolerance in [1e-6, 1] (a finer one multiplies the samples of the latch check); collision_step
+/// finite and in [1e-4, 1] m (finer steps multiply the states of the dense check of
 /// Eqs. (6), (7)); velocity_limit and acceleration_limit (Eq. (5)) and closed_chain_tolerance (Eq. (2)) finite and
 /// > 0; penetration_tolerance, limit_tolerance, motion_tolerance and goal_tolerance_slack finite and >= 0.
 /// @param options the options.
@@ -61,6 +67,8 @@ inline std::string validateValidationOptions(const ValidationOptions& options,
     return bad("closed_chain_tolerance", options.closed_chain_tolerance, "a finite value > 0");
   if (!nonNegFinite(options.goal_tolerance_slack))
     return bad("goal_tolerance_slack", options.goal_tolerance_slack, "a finite value >= 0");
+  if (!(options.latch_tolerance >= 1e-6 && options.latch_tolerance <= 1.0))
+    return bad("latch_tolerance", options.latch_tolerance, "a value in [1e-6, 1] (rad or m)");
   return {};
 }
 
@@ -84,7 +92,10 @@ struct ValidationReport {
 /// Collision: the collision module's validateTrajectory(): the result of checking every segment so that no geometry
 /// point moves more than `collision_step` between checked states (allowed-collision matrix applied), obtained by
 /// conservative advancement (only the states and pairs that distance bounds cannot prove free are evaluated). Closed chains are checked
-/// at the waypoints. Success means all checks hold.
+/// at the waypoints. Latches (latch.hpp): the value g is checked at every waypoint and at substeps of the straight
+/// joint-space motion between them, so dense that neither latch joint moves more than `latch_tolerance` between
+/// two samples; the first violation is reported by the latch's name, with the state and both joint values.
+/// Success means all checks hold.
 /// @param problem the problem (model, goals, closed chains).
 /// @param trajectory T x n trajectory.
 /// @param scene the problem's collision scene (updated in place).
@@ -161,6 +172,38 @@ inline ValidationReport validatePlan(
     const double err = (g.weights.cwiseProduct(e)).cwiseAbs().maxCoeff<Eigen::PropagateNaN>() - g.tolerance;
     worsen(ConstraintType::PoseGoal, err);
     if (!(err <= 0)) why << "pose goal '" << g.link << "' missed by " << err << "\n";
+  }
+  // joint latches, at every waypoint and at substeps of each segment
+  for (const JointLatch& l : problem.latches) {
+    const int hi = m.qIndex(l.latched_joint), ki = m.qIndex(l.key_joint);
+    double worst_g = -std::numeric_limits<double>::infinity();
+    int worst_t = 0;
+    double worst_f = 0.0;
+    for (int t = 0; t < T; ++t) {
+      const int subs = t + 1 < T ? static_cast<int>(std::min(
+                                       1e5, std::ceil(std::max(std::abs(trajectory(t + 1, hi) - trajectory(t, hi)),
+                                                               std::abs(trajectory(t + 1, ki) - trajectory(t, ki))) /
+                                                      options.latch_tolerance)))
+                                 : 1;
+      for (int s = 0; s < std::max(1, subs); ++s) {
+        const double f = t + 1 < T ? static_cast<double>(s) / std::max(1, subs) : 0.0;
+        const double h = t + 1 < T ? (1 - f) * trajectory(t, hi) + f * trajectory(t + 1, hi) : trajectory(t, hi);
+        const double k = t + 1 < T ? (1 - f) * trajectory(t, ki) + f * trajectory(t + 1, ki) : trajectory(t, ki);
+        const double g = latchBranches(l, h, k).value();
+        if (!(g <= worst_g)) worst_g = g, worst_t = t, worst_f = f;  // a NaN is the worst
+      }
+    }
+    worsen(ConstraintType::Latch, worst_g);
+    if (!(worst_g <= options.latch_tolerance)) {
+      const double f = worst_f, h = (worst_t + 1 < T ? (1 - f) * trajectory(worst_t, hi) + f * trajectory(worst_t + 1, hi)
+                                                     : trajectory(worst_t, hi));
+      const double k = worst_t + 1 < T ? (1 - f) * trajectory(worst_t, ki) + f * trajectory(worst_t + 1, ki)
+                                       : trajectory(worst_t, ki);
+      why << "latch '" << l.name << "' violated by " << worst_g << " (tolerance " << options.latch_tolerance
+          << ") at waypoint " << worst_t << " + " << f << " toward the next: '" << l.latched_joint << "' = " << h
+          << " is more than its play " << l.play << " from its closed value " << l.closed_value << " while '"
+          << l.key_joint << "' = " << k << " is not past its unlatch value " << l.unlatch_angle << "\n";
+    }
   }
   // Eqs. (6), (7): the collision module's validator (as dense as every geometry point moving <= collision_step)
   const TrajectoryCheck tc =
