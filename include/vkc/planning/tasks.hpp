@@ -35,6 +35,7 @@ struct TaskSetup {
   std::vector<JointGoalSpec> goals;                  ///< the task's ONE goal (object joint values)
   std::vector<StaticObstacle> obstacles;             ///< walls, tables
   std::vector<std::pair<std::string, std::string>> allowed_pairs;  ///< pairs never checked
+  std::vector<JointLatch> latches;  ///< every scene object's joint latches, in the scene model's joint names
 };
 
 /// @brief Build the task: load the robot and the objects, place the base at `base_start` (x, y, yaw) with the
@@ -47,7 +48,9 @@ struct TaskSetup {
 /// @param scene the scene description (e.g. doorRoomScene()).
 /// @param task_name the task (e.g. "open_door").
 /// @param base_start base_link's (x, y, yaw).
+/// Each object's joint latches (SceneObject::latches) are checked against its model and kept in `latches`.
 /// @return the setup (ok = false when the start is in collision).
+/// @throws vkc::InvalidArgument naming the scene object and `latches[i]` for a latch its model refuses.
 inline TaskSetup setupTask(const Scene& scene, const std::string& task_name, const Eigen::Vector3d& base_start) {
   TaskSetup s;
   s.robot = huskyUr5eInfo();
@@ -74,6 +77,11 @@ inline TaskSetup setupTask(const Scene& scene, const std::string& task_name, con
     opt.q = m.neutralConfiguration();
     for (const auto& kv : o.initial_joint_values) opt.q[m.qIndex(kv.first)] = kv.second;
     s.state = addObject(s.state, o.name, m, o.pose, opt);
+    for (std::size_t i = 0; i < o.latches.size(); ++i) {
+      if (std::string e = validateJointLatch(o.latches[i], m, detail::cat("latches[", i, "]")); !e.empty())
+        throw InvalidArgument(detail::cat("setupTask: scene object '", o.name, "': ", e));
+      s.latches.push_back(prefixedLatch(o.latches[i], s.state.object(o.name).prefix));
+    }
     if (o.name == s.object) {
       check(o.grasp.has_value(), "setupTask: object '", o.name, "' has no grasp");
       s.grasp_link = o.grasp->link;
@@ -148,14 +156,15 @@ inline std::vector<Eigen::Vector3d> sampleStarts(const Scene& scene, const std::
   return out;
 }
 
-/// @brief The planning problem of one stage: the chain to `tip_link` of `state` with the task's obstacles and
-/// allowed pairs (unknown link names in the allowed pairs are skipped).
+/// @brief The planning problem of one stage: the chain to `tip_link` of `state` with the task's obstacles,
+/// allowed pairs (unknown link names in the allowed pairs are skipped) and the latches on the chain
+/// (problemFromVkcState()).
 /// @param setup the task.
 /// @param state the scene at the stage's start.
 /// @param tip_link the chain's tip.
 /// @return the problem, without goals.
 inline PlanningProblem stageProblem(const TaskSetup& setup, const VkcState& state, const std::string& tip_link) {
-  PlanningProblem p = problemFromVkcState(state, tip_link);
+  PlanningProblem p = problemFromVkcState(state, tip_link, setup.latches);
   p.obstacles = setup.obstacles;
   std::vector<std::string> obstacle_names;
   for (const auto& o : setup.obstacles) obstacle_names.push_back(o.name);
