@@ -469,143 +469,16 @@ class ScoEngine {
     return pt;
   }
 
-  // Linearize every term at x0 and assemble the QP (all but the trust-box bounds). Returns an error or "".
+  // Linearize every term at x0 and assemble the QP (all but the trust-box bounds): linearize and check the terms,
+  // lay out the slacks, build the convex cost and the rows, load the QP. Returns an error or "".
   std::string convexify(const Eigen::VectorXd& x0, const Eigen::VectorXd& mu) {
     x0_ = x0;
-    const auto& costs = p_.costs();
-    const auto& cnts = p_.constraints();
-    cost_lin_.resize(costs.size());
-    cnt_lin_.resize(cnts.size());
-    const auto t0 = std::chrono::steady_clock::now();
-    for (std::size_t k = 0; k < costs.size(); ++k) cost_lin_[k] = costs[k].linearize(x0);
-    for (std::size_t k = 0; k < cnts.size(); ++k) cnt_lin_[k] = cnts[k].linearize(x0);
-    res_.callback_time += scoSeconds(t0);
-    auto checkLin = [&](const ScoLinearization& L, const std::string& name) -> std::string {
-      if (L.jacobian.rows() != L.values.size() || L.jacobian.cols() != n_)
-        return detail::cat("term '", name, "': linearize: expected a ", L.values.size(), "x", n_,
-                           " Jacobian (values rows x n), got ", L.jacobian.rows(), "x", L.jacobian.cols());
-      if (!L.values.allFinite() || !scoAllFinite(L.jacobian))
-        return detail::cat("term '", name, "': linearize returned non-finite values or Jacobian entries");
-      return {};
-    };
-    for (std::size_t k = 0; k < costs.size(); ++k)
-      if (std::string e = checkLin(cost_lin_[k], costs[k].name); !e.empty()) return e;
-    for (std::size_t k = 0; k < cnts.size(); ++k)
-      if (std::string e = checkLin(cnt_lin_[k], cnts[k].name); !e.empty()) return e;
-
-    // Slack layout.
-    Eigen::Index s = 0;
-    cost_slack_.assign(costs.size(), 0);
-    cnt_slack_.assign(cnts.size(), 0);
-    for (std::size_t k = 0; k < costs.size(); ++k) {
-      cost_slack_[k] = n_ + s;
-      const Eigen::Index r = cost_lin_[k].values.size();
-      if (costs[k].kind == ScoCostKind::AbsoluteError) s += 2 * r;
-      else if (costs[k].kind == ScoCostKind::Hinge) s += r;
-    }
-    for (std::size_t k = 0; k < cnts.size(); ++k) {
-      cnt_slack_[k] = n_ + s;
-      const Eigen::Index r = cnt_lin_[k].values.size();
-      s += cnts[k].kind == ScoConstraintKind::Equality ? 2 * r : r;
-    }
-    ns_ = s;
-    const Eigen::Index nv = n_ + s;
-
-    // The QP variables are the step d = x - x0 and the slacks: all row constants are then residuals, which keeps
-    // the QP's relative tolerances meaningful. Cost: quadratic terms + Gauss-Newton terms in d.
-    ScoSpMat P = Pq_;
-    Eigen::VectorXd q = Eigen::VectorXd::Zero(nv);
-    q.head(n_) = Pq_ * x0 + qq_;
-    for (std::size_t k = 0; k < costs.size(); ++k) {
-      if (costs[k].kind != ScoCostKind::SquaredError || costs[k].weight == 0.0) continue;
-      const ScoLinearization& L = cost_lin_[k];
-      const double w = costs[k].weight;
-      const ScoSpMat JtJ = ScoSpMat(L.jacobian.transpose()) * L.jacobian;
-      P += 2.0 * w * JtJ;
-      // w |r0 + J d|^2
-      q.head(n_) += 2.0 * w * (L.jacobian.transpose() * L.values);
-    }
-    P.conservativeResize(nv, nv);
-    P.makeCompressed();
-    fillSlackCosts(mu, q);
-
-    // Rows: [trust box on x (n)] [slacks >= 0 (s)] [linear] [penalty rows].
-    std::vector<Eigen::Triplet<double>> tr;
-    Eigen::Index rows = 0;
-    std::vector<double> lo, hi;
-    for (Eigen::Index i = 0; i < nv; ++i) tr.emplace_back(static_cast<int>(i), static_cast<int>(i), 1.0);
-    rows = nv;
-    lo.assign(static_cast<std::size_t>(nv), 0.0);
-    hi.assign(static_cast<std::size_t>(nv), std::numeric_limits<double>::infinity());
-    for (const ScoLinearConstraint& c : p_.linearConstraints()) {
-      for (int j = 0; j < c.A.outerSize(); ++j)
-        for (Eigen::SparseMatrix<double>::InnerIterator it(c.A, j); it; ++it)
-          tr.emplace_back(static_cast<int>(rows + it.row()), j, it.value());
-      const Eigen::VectorXd Ax0 = c.A * x0;
-      for (Eigen::Index i = 0; i < c.A.rows(); ++i) {
-        lo.push_back(c.l[i] - Ax0[i]);
-        hi.push_back(c.u[i] - Ax0[i]);
-      }
-      rows += c.A.rows();
-    }
-    auto addPenaltyRows = [&](const ScoLinearization& L, Eigen::Index slack0, bool two) {
-      const Eigen::VectorXd rhs = -L.values;  // J d + slacks  (=|<=)  -r0
-      for (int j = 0; j < L.jacobian.outerSize(); ++j)
-        for (Eigen::SparseMatrix<double>::InnerIterator it(L.jacobian, j); it; ++it)
-          tr.emplace_back(static_cast<int>(rows + it.row()), j, it.value());
-      for (Eigen::Index i = 0; i < L.values.size(); ++i) {
-        if (two) {
-          tr.emplace_back(static_cast<int>(rows + i), static_cast<int>(slack0 + 2 * i), 1.0);       // n
-          tr.emplace_back(static_cast<int>(rows + i), static_cast<int>(slack0 + 2 * i + 1), -1.0);  // p
-          lo.push_back(rhs[i]);
-        } else {
-          tr.emplace_back(static_cast<int>(rows + i), static_cast<int>(slack0 + i), -1.0);
-          lo.push_back(-std::numeric_limits<double>::infinity());
-        }
-        hi.push_back(rhs[i]);
-      }
-      rows += L.values.size();
-    };
-    for (std::size_t k = 0; k < costs.size(); ++k)
-      if (costs[k].kind != ScoCostKind::SquaredError)
-        addPenaltyRows(cost_lin_[k], cost_slack_[k], costs[k].kind == ScoCostKind::AbsoluteError);
-    cnt_row_.assign(cnts.size(), 0);
-    for (std::size_t k = 0; k < cnts.size(); ++k) {
-      cnt_row_[k] = rows;
-      addPenaltyRows(cnt_lin_[k], cnt_slack_[k], cnts[k].kind == ScoConstraintKind::Equality);
-    }
-
+    if (std::string e = linearizeTerms(x0); !e.empty()) return e;
+    const Eigen::Index nv = layoutSlacks();
     QpProblem qp;
-    qp.P = P;
-    qp.q = q;
-    qp.A.resize(rows, nv);
-    qp.A.setFromTriplets(tr.begin(), tr.end());
-    qp.A.makeCompressed();
-    qp.l = Eigen::Map<const Eigen::VectorXd>(lo.data(), static_cast<Eigen::Index>(lo.size()));
-    qp.u = Eigen::Map<const Eigen::VectorXd>(hi.data(), static_cast<Eigen::Index>(hi.size()));
-    setBox(qp.l, qp.u, s_.initial_trust_box_size);
-
-    // Load into the QP solver: reuse the symbolic analysis / warm start when the shape is unchanged.
-    const auto tq = std::chrono::steady_clock::now();
-    bool ok;
-    const bool same_shape = qp_ready_ && qp_.numVariables() == nv && qp_.numConstraints() == rows;
-    if (same_shape && s_.qp.method == QpMethod::InteriorPoint) {
-      ok = qp_.setup(qp, s_.qp);  // fresh scaling; the symbolic analysis is kept when the KKT pattern is unchanged
-    } else if (same_shape) {
-      ok = qp_.updateLinearCost(qp.q) && qp_.updateMatrices(qp.P, qp.A) && qp_.updateBounds(qp.l, qp.u);
-    } else {
-      ok = qp_.setup(qp, s_.qp);
-      if (ok) qp_.warmStart(initialGuess(), Eigen::VectorXd::Zero(rows));
-    }
-    res_.qp_time += scoSeconds(tq);
-    qp_ready_ = ok;
-    l_base_ = qp.l;
-    u_base_ = qp.u;
-    l_ = std::move(qp.l);
-    u_ = std::move(qp.u);
-    q_ = std::move(qp.q);
-    if (!ok) return detail::cat("QP setup failed: ", qp_.lastError());
-    return {};
+    convexCost(x0, mu, nv, qp);
+    qpRows(x0, nv, qp);
+    return loadQp(qp);
   }
 
   // Penalty coefficients changed: only the slack costs change.
@@ -672,6 +545,163 @@ class ScoEngine {
   }
 
  private:
+  // Linearizations of every cost and constraint term at x0 (timed as callbacks), with their sizes and values
+  // checked; returns an error naming the term, or "".
+  std::string linearizeTerms(const Eigen::VectorXd& x0) {
+    const auto& costs = p_.costs();
+    const auto& cnts = p_.constraints();
+    cost_lin_.resize(costs.size());
+    cnt_lin_.resize(cnts.size());
+    const auto t0 = std::chrono::steady_clock::now();
+    for (std::size_t k = 0; k < costs.size(); ++k) cost_lin_[k] = costs[k].linearize(x0);
+    for (std::size_t k = 0; k < cnts.size(); ++k) cnt_lin_[k] = cnts[k].linearize(x0);
+    res_.callback_time += scoSeconds(t0);
+    auto checkLin = [&](const ScoLinearization& L, const std::string& name) -> std::string {
+      if (L.jacobian.rows() != L.values.size() || L.jacobian.cols() != n_)
+        return detail::cat("term '", name, "': linearize: expected a ", L.values.size(), "x", n_,
+                           " Jacobian (values rows x n), got ", L.jacobian.rows(), "x", L.jacobian.cols());
+      if (!L.values.allFinite() || !scoAllFinite(L.jacobian))
+        return detail::cat("term '", name, "': linearize returned non-finite values or Jacobian entries");
+      return {};
+    };
+    for (std::size_t k = 0; k < costs.size(); ++k)
+      if (std::string e = checkLin(cost_lin_[k], costs[k].name); !e.empty()) return e;
+    for (std::size_t k = 0; k < cnts.size(); ++k)
+      if (std::string e = checkLin(cnt_lin_[k], cnts[k].name); !e.empty()) return e;
+    return {};
+  }
+
+  // Slack layout after the n step variables: two per row of an absolute-error cost or an equality constraint, one
+  // per row of a hinge cost or an inequality. Returns the number of QP variables.
+  Eigen::Index layoutSlacks() {
+    const auto& costs = p_.costs();
+    const auto& cnts = p_.constraints();
+    Eigen::Index s = 0;
+    cost_slack_.assign(costs.size(), 0);
+    cnt_slack_.assign(cnts.size(), 0);
+    for (std::size_t k = 0; k < costs.size(); ++k) {
+      cost_slack_[k] = n_ + s;
+      const Eigen::Index r = cost_lin_[k].values.size();
+      if (costs[k].kind == ScoCostKind::AbsoluteError) s += 2 * r;
+      else if (costs[k].kind == ScoCostKind::Hinge) s += r;
+    }
+    for (std::size_t k = 0; k < cnts.size(); ++k) {
+      cnt_slack_[k] = n_ + s;
+      const Eigen::Index r = cnt_lin_[k].values.size();
+      s += cnts[k].kind == ScoConstraintKind::Equality ? 2 * r : r;
+    }
+    ns_ = s;
+    return n_ + s;
+  }
+
+  // The QP's cost. Its variables are the step d = x - x0 and the slacks: all row constants are then residuals,
+  // which keeps the QP's relative tolerances meaningful. Cost: quadratic terms + Gauss-Newton terms in d + the
+  // slack costs (weights and penalties mu).
+  void convexCost(const Eigen::VectorXd& x0, const Eigen::VectorXd& mu, Eigen::Index nv, QpProblem& qp) const {
+    const auto& costs = p_.costs();
+    ScoSpMat P = Pq_;
+    Eigen::VectorXd q = Eigen::VectorXd::Zero(nv);
+    q.head(n_) = Pq_ * x0 + qq_;
+    for (std::size_t k = 0; k < costs.size(); ++k) {
+      if (costs[k].kind != ScoCostKind::SquaredError || costs[k].weight == 0.0) continue;
+      const ScoLinearization& L = cost_lin_[k];
+      const double w = costs[k].weight;
+      const ScoSpMat JtJ = ScoSpMat(L.jacobian.transpose()) * L.jacobian;
+      P += 2.0 * w * JtJ;
+      // w |r0 + J d|^2
+      q.head(n_) += 2.0 * w * (L.jacobian.transpose() * L.values);
+    }
+    P.conservativeResize(nv, nv);
+    P.makeCompressed();
+    fillSlackCosts(mu, q);
+    qp.P = P;
+    qp.q = q;
+  }
+
+  // The QP's rows: [trust box on x (n)] [slacks >= 0 (s)] [linear] [penalty rows of the non-quadratic costs and of
+  // the constraints]; the box rows get the initial trust box.
+  void qpRows(const Eigen::VectorXd& x0, Eigen::Index nv, QpProblem& qp) {
+    const auto& costs = p_.costs();
+    const auto& cnts = p_.constraints();
+    std::vector<Eigen::Triplet<double>> tr;
+    Eigen::Index rows = 0;
+    std::vector<double> lo, hi;
+    for (Eigen::Index i = 0; i < nv; ++i) tr.emplace_back(static_cast<int>(i), static_cast<int>(i), 1.0);
+    rows = nv;
+    lo.assign(static_cast<std::size_t>(nv), 0.0);
+    hi.assign(static_cast<std::size_t>(nv), std::numeric_limits<double>::infinity());
+    for (const ScoLinearConstraint& c : p_.linearConstraints()) {
+      for (int j = 0; j < c.A.outerSize(); ++j)
+        for (Eigen::SparseMatrix<double>::InnerIterator it(c.A, j); it; ++it)
+          tr.emplace_back(static_cast<int>(rows + it.row()), j, it.value());
+      const Eigen::VectorXd Ax0 = c.A * x0;
+      for (Eigen::Index i = 0; i < c.A.rows(); ++i) {
+        lo.push_back(c.l[i] - Ax0[i]);
+        hi.push_back(c.u[i] - Ax0[i]);
+      }
+      rows += c.A.rows();
+    }
+    auto addPenaltyRows = [&](const ScoLinearization& L, Eigen::Index slack0, bool two) {
+      const Eigen::VectorXd rhs = -L.values;  // J d + slacks  (=|<=)  -r0
+      for (int j = 0; j < L.jacobian.outerSize(); ++j)
+        for (Eigen::SparseMatrix<double>::InnerIterator it(L.jacobian, j); it; ++it)
+          tr.emplace_back(static_cast<int>(rows + it.row()), j, it.value());
+      for (Eigen::Index i = 0; i < L.values.size(); ++i) {
+        if (two) {
+          tr.emplace_back(static_cast<int>(rows + i), static_cast<int>(slack0 + 2 * i), 1.0);       // n
+          tr.emplace_back(static_cast<int>(rows + i), static_cast<int>(slack0 + 2 * i + 1), -1.0);  // p
+          lo.push_back(rhs[i]);
+        } else {
+          tr.emplace_back(static_cast<int>(rows + i), static_cast<int>(slack0 + i), -1.0);
+          lo.push_back(-std::numeric_limits<double>::infinity());
+        }
+        hi.push_back(rhs[i]);
+      }
+      rows += L.values.size();
+    };
+    for (std::size_t k = 0; k < costs.size(); ++k)
+      if (costs[k].kind != ScoCostKind::SquaredError)
+        addPenaltyRows(cost_lin_[k], cost_slack_[k], costs[k].kind == ScoCostKind::AbsoluteError);
+    cnt_row_.assign(cnts.size(), 0);
+    for (std::size_t k = 0; k < cnts.size(); ++k) {
+      cnt_row_[k] = rows;
+      addPenaltyRows(cnt_lin_[k], cnt_slack_[k], cnts[k].kind == ScoConstraintKind::Equality);
+    }
+    qp.A.resize(rows, nv);
+    qp.A.setFromTriplets(tr.begin(), tr.end());
+    qp.A.makeCompressed();
+    qp.l = Eigen::Map<const Eigen::VectorXd>(lo.data(), static_cast<Eigen::Index>(lo.size()));
+    qp.u = Eigen::Map<const Eigen::VectorXd>(hi.data(), static_cast<Eigen::Index>(hi.size()));
+    setBox(qp.l, qp.u, s_.initial_trust_box_size);
+  }
+
+  // Load the QP into the solver: with the interior point a fresh setup (the symbolic analysis is kept when the
+  // KKT pattern is unchanged); with ADMM data updates when the shape is unchanged (factorization pattern and warm
+  // start reused), else a setup warm-started at step 0. Keeps the bounds for the trust-box re-solves.
+  std::string loadQp(QpProblem& qp) {
+    const Eigen::Index nv = qp.A.cols(), rows = qp.A.rows();
+    const auto tq = std::chrono::steady_clock::now();
+    bool ok;
+    const bool same_shape = qp_ready_ && qp_.numVariables() == nv && qp_.numConstraints() == rows;
+    if (same_shape && s_.qp.method == QpMethod::InteriorPoint) {
+      ok = qp_.setup(qp, s_.qp);
+    } else if (same_shape) {
+      ok = qp_.updateLinearCost(qp.q) && qp_.updateMatrices(qp.P, qp.A) && qp_.updateBounds(qp.l, qp.u);
+    } else {
+      ok = qp_.setup(qp, s_.qp);
+      if (ok) qp_.warmStart(initialGuess(), Eigen::VectorXd::Zero(rows));
+    }
+    res_.qp_time += scoSeconds(tq);
+    qp_ready_ = ok;
+    l_base_ = qp.l;
+    u_base_ = qp.u;
+    l_ = std::move(qp.l);
+    u_ = std::move(qp.u);
+    q_ = std::move(qp.q);
+    if (!ok) return detail::cat("QP setup failed: ", qp_.lastError());
+    return {};
+  }
+
   void fillSlackCosts(const Eigen::VectorXd& mu, Eigen::VectorXd& q) const {
     const auto& costs = p_.costs();
     const auto& cnts = p_.constraints();
