@@ -15,9 +15,9 @@
 /// Reference: Schulman et al., "Motion planning with sequential convex optimization and convex collision checking",
 /// IJRR 2014 (Sec. 3); used by the paper's planner for Eqs. (1)-(7).
 ///
-/// Two deviations from TrajOpt, both measured on the tests: the QP is written in the step \f$d = x - x_0\f$ (its
-/// row constants are then residuals, so the QP tolerances stay meaningful), and a rejected step gets one
-/// second-order correction (ScoSettings::second_order_correction; HS71: 18 instead of 179 SQP iterations).
+/// Two deviations from TrajOpt: the QP is written in the step \f$d = x - x_0\f$ (its row constants are then
+/// residuals, so the QP tolerances stay meaningful), and a rejected step gets one second-order correction
+/// (ScoSettings::second_order_correction, against the Maratos effect).
 ///
 /// Usage:
 /// @code
@@ -333,16 +333,16 @@ struct ScoSettings {
   bool inflate_only_violated = true;      ///< inflate only the violated terms (false: all constraint terms).
   int max_qp_failures = 3;                ///< consecutive QP failures (with shrinking box) before QpFailure.
   /// When the current point already meets every term's tolerance, a penalty level also converges once the
-  /// predicted improvement falls below this fraction of the merit (0 disables; not in TrajOpt). Near a feasible
-  /// optimum with contacts coming and going the model keeps predicting ~1 % gains that the true merit does not
-  /// show, and the trust box then shrinks over many rejected QPs for a gain below that fraction.
+  /// predicted improvement falls below this fraction of the merit (0 disables; not in TrajOpt). Raise it (the
+  /// planner uses 0.03) when, near a feasible optimum with contacts coming and going, the model keeps predicting
+  /// small gains the true merit does not show and the trust box shrinks over many rejected QPs.
   double feasible_improve_frac = 0.0;
   /// When a step is rejected, re-solve once with the constraint rows shifted by the values at the trial point
   /// (a second-order correction against the Maratos effect; same factorization, new bounds only). Not in TrajOpt.
   bool second_order_correction = true;
   /// After a rejected step the trust box shrinks from \f$\min(\Delta, \|x_{new} - x_0\|_\infty)\f$ instead of
   /// \f$\Delta\f$: when the QP step lies well inside the box, shrinking \f$\Delta\f$ alone returns the same rejected
-  /// step several times (measured on the door task: up to 10 identical re-solves). Not in TrajOpt.
+  /// step several times. Turn off for TrajOpt's reference loop. Not in TrajOpt.
   bool shrink_from_step = true;
   /// Wall-time limit of solveSco() in seconds. Each QP solve gets the time left as its QpSettings::time_limit (or
   /// qp.time_limit when smaller), so a single QP cannot overrun it.
@@ -353,9 +353,9 @@ struct ScoSettings {
 
   /// @brief QP settings used by default inside SCO: the interior-point method (QpMethod::InteriorPoint) with
   /// tolerances 1e-4 (TrajOpt's eps_abs). The subproblems are nearly linear (exact l1 penalties with large
-  /// coefficients, a small smoothness cost): measured on 44 QPs of the door task, ADMM at the planner's tolerance
-  /// 3e-3 stopped more than 1e-2 away from the optimum in 34 of them (polishing rescued 10), the interior point in
-  /// none, in 10-17 factorizations each. Polishing and warm start apply to the ADMM fallback.
+  /// coefficients, a small smoothness cost), where ADMM at a loose tolerance can stop far from the optimum and the
+  /// interior point does not. Polishing and warm start apply to the ADMM fallback. Use QpMethod::Admm for large,
+  /// well-conditioned subproblems where many cheap iterations beat a few factorizations.
   /// @return the settings.
   static QpSettings defaultQp() {
     QpSettings s;
