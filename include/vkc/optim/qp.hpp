@@ -93,14 +93,14 @@ struct QpProblem {
 
 /// @brief Settings of the ADMM QP solver; defaults follow OSQP.
 struct QpSettings {
-  double rho = 0.1;                    ///< initial ADMM step \f$\rho\f$ for inequality rows.
-  double sigma = 1e-6;                 ///< regularization \f$\sigma\f$ of the x-block.
-  double alpha = 1.6;                  ///< relaxation parameter, in (0, 2).
-  double eps_abs = 1e-3;               ///< absolute tolerance on the primal and dual residuals.
+  double rho = 0.1;                    ///< initial ADMM step \f$\rho\f$ for inequality rows (adaptive_rho retunes it).
+  double sigma = 1e-6;                 ///< regularization \f$\sigma\f$ of the x-block (keeps the KKT quasi-definite).
+  double alpha = 1.6;                  ///< relaxation parameter, in (0, 2); 1 turns relaxation off.
+  double eps_abs = 1e-3;               ///< absolute tolerance on the primal and dual residuals (lower it for accuracy).
   double eps_rel = 1e-3;               ///< relative tolerance on the primal and dual residuals.
-  double eps_prim_inf = 1e-4;          ///< tolerance of the primal infeasibility certificate.
+  double eps_prim_inf = 1e-4;          ///< tolerance of the primal infeasibility certificate (raise it to detect sooner).
   double eps_dual_inf = 1e-4;          ///< tolerance of the dual infeasibility certificate.
-  int max_iter = 4000;                 ///< maximum number of ADMM iterations per solve.
+  int max_iter = 4000;                 ///< maximum number of ADMM iterations per solve (raise it on MaxIterations).
   int check_termination = 25;          ///< residuals and certificates are checked every this many iterations.
   bool adaptive_rho = true;            ///< adapt \f$\rho\f$ from the ratio of the residuals.
   int adaptive_rho_interval = 25;      ///< iterations between \f$\rho\f$ updates (multiple of check_termination is best).
@@ -108,14 +108,19 @@ struct QpSettings {
   double rho_min = 1e-6;               ///< smallest \f$\rho\f$ (also used for free rows).
   double rho_max = 1e6;                ///< largest \f$\rho\f$.
   double rho_eq_factor = 1e3;          ///< equality rows use rho_eq_factor times \f$\rho\f$.
-  int scaling_iterations = 10;         ///< passes of Ruiz equilibration (0 disables scaling).
-  bool warm_start = true;              ///< start each solve from the previous solution (else from zero).
-  bool polish = false;                 ///< polish the solution by solving the KKT system on the guessed active set.
+  int scaling_iterations = 10;         ///< passes of Ruiz equilibration (0 disables scaling; more for badly scaled data).
+  /// Start each solve from the previous solution (else from zero); turn off when successive problems are unrelated.
+  bool warm_start = true;
+  /// Polish the solution by solving the KKT system on the guessed active set; turn on when an accurate solution or
+  /// active set matters (one factorization per pass).
+  bool polish = false;
   double polish_delta = 1e-6;          ///< regularization of the polishing KKT system.
   int polish_refine_iter = 3;          ///< iterative-refinement steps of the polishing solve.
   int polish_passes = 8;               ///< active-set corrections of the polishing guess (1 = OSQP's single solve).
   double inaccurate_factor = 10.0;     ///< SolvedInaccurate when residuals are within this factor of the tolerances.
-  QpMethod method = QpMethod::Admm;    ///< algorithm of solve().
+  /// Algorithm of solve(): QpMethod::InteriorPoint for nearly linear or ill-conditioned problems that need accurate
+  /// solutions, QpMethod::Admm for large well-conditioned ones and cheap warm-started re-solves.
+  QpMethod method = QpMethod::Admm;
   int ipm_max_iter = 60;               ///< iteration limit of the interior-point method (before the ADMM fallback).
   /// Interior point: besides the residual tests, exit only when the complementarity gap \f$\sum_i s_i\lambda_i\f$
   /// (unscaled) is below ipm_gap_tolerance \f$(1 + |f|)\f$, f the objective value (> 0).
