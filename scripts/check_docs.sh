@@ -6,7 +6,7 @@
 # any tutorial_*.html or md_*.html in the folder. For each page, Chromium loads it from file:// (no network needed:
 # MathJax is the local copy in html/mathjax), runs its scripts and dumps the DOM. The check fails, naming the page
 # and the text, when
-#   - the visible text (scripts and styles removed) still holds raw TeX delimiters: \( \[ $$ or Doxygen's \f$ \f[,
+#   - the visible text (scripts, styles and code removed) still holds raw TeX delimiters: \( \[ $$ or Doxygen's \f$ \f[,
 #     or a raw <tt> (backticks in a heading);
 #   - MathJax reports an error (a formula it could not typeset, a file it could not load);
 #   - the page has formulas but MathJax typeset fewer of them than the page holds.
@@ -43,6 +43,8 @@ ls "$html"/tutorial_*.html >/dev/null 2>&1 ||
   die "no tutorial_*.html page in $html (a tutorial page needs a {#tutorial_NN} label)"
 
 failures=0 checked=0 formulas_total=0
+strip_code='s/<script\b.*?<\/script>//gis; s/<code\b.*?<\/code>//gis; s/<pre\b.*?<\/pre>//gis'
+
 fail() { echo "FAIL $1: $2" >&2; failures=$((failures + 1)); }
 
 for page in $pages; do
@@ -63,14 +65,15 @@ for page in $pages; do
   # Formulas the page holds (Doxygen writes \f$..\f$ as \(..\) and \f[..\f] as \[..\]) and those MathJax typeset:
   # its HTML-CSS output is one element with id="MathJax-Element-N-Frame" per formula. (tex2jax alone, without the
   # TeX input or the output loaded, would only move each formula into a <script type="math/tex"> and a preview.)
-  held=$(grep -o -F -e '\(' -e '\[' "$html/$page" | wc -l)
+  # Like MathJax's tex2jax, code (<code>, <pre>) is not looked at: a page may show the delimiters as code.
+  held=$(perl -0777 -pe "$strip_code" "$html/$page" | grep -o -F -e '\(' -e '\[' | wc -l)
   typeset=$(grep -o 'id="MathJax-Element-[0-9]*-Frame"' "$dom" | wc -l)
   preview=$(grep -o '<span class="MathJax_Preview"[^>]*>[^<][^<]*' "$dom" | head -1 | sed 's/.*>//' | cut -c1-100)
   [ -z "$preview" ] || fail "$page" "MathJax left a formula as its TeX preview (not typeset): $preview"
   formulas_total=$((formulas_total + held))
 
   # The visible text: scripts, styles and tags removed, the common entities decoded.
-  perl -0777 -pe 's/<script\b.*?<\/script>//gis; s/<style\b.*?<\/style>//gis; s/<[^>]*>//g;
+  perl -0777 -pe "$strip_code"'; s/<style\b.*?<\/style>//gis; s/<[^>]*>//g;
                   s/&lt;/</g; s/&gt;/>/g; s/&quot;/"/g; s/&#39;/\x27/g; s/&nbsp;/ /g; s/&amp;/&/g' \
     "$dom" >"$tmp/text"
   bad=$(grep -n -F -e '\(' -e '\[' -e '$$' -e '\f$' -e '\f[' -e '<tt>' "$tmp/text" | head -3 | cut -c1-160)
@@ -97,6 +100,7 @@ perl -0777 -e '
   my (%seen, $body, $n);
   for my $f (@files) {
     open(my $fh, "<", "$html/$f") or next; my $t = <$fh>;
+    $t =~ s/<script\b.*?<\/script>//gis; $t =~ s/<code\b.*?<\/code>//gis; $t =~ s/<pre\b.*?<\/pre>//gis;
     while ($t =~ /(\\\((.*?)\\\)|\\\[(.*?)\\\])/gs) {
       next if $seen{$1}++;
       $n++; $body .= "<div class=\"f\" id=\"f$n\" title=\"$f\">$1</div>\n";
