@@ -1,5 +1,5 @@
-// The planner on the paper's Sec. IV-C tasks with the Husky+UR5e: door (push open to 1.5 rad) and drawer (pull
-// 0.6 m), each from seeded starts; success means the INDEPENDENT validation passed.
+// The planner on the paper's Sec. IV-C tasks with the Husky+UR5e: door (turn the lever past its latch and push open
+// to 1.5 rad) and drawer (pull 0.6 m), each from seeded starts; success means the INDEPENDENT validation passed.
 #include <catch2/catch.hpp>
 
 #include "vkc/planning/metrics.hpp"
@@ -38,6 +38,16 @@ void checkTask(const Scene& scene, const std::string& task, const Eigen::Vector3
   }
   for (int t = 0; t + 1 < r.trajectory.rows(); ++t)
     CHECK((r.trajectory.row(t + 1) - r.trajectory.row(t)).cwiseAbs().maxCoeff() <= 0.5 + 1e-4);
+  // a latched object (the door, latch.hpp): its key is past the unlatch value wherever the latched joint is open
+  for (const JointLatch& l : setup.latches) {
+    const auto h = std::find(r.joint_names.begin(), r.joint_names.end(), l.latched_joint);
+    const auto k = std::find(r.joint_names.begin(), r.joint_names.end(), l.key_joint);
+    REQUIRE(h != r.joint_names.end());
+    REQUIRE(k != r.joint_names.end());
+    for (int t = 0; t < r.trajectory.rows(); ++t)
+      CHECK(latchBranches(l, r.trajectory(t, h - r.joint_names.begin()), r.trajectory(t, k - r.joint_names.begin()))
+                .value() <= 1e-3);
+  }
   const PlanMetrics m = computeMetrics(r.trajectory, r.roles, true, r.planning_time);
   CHECK(m.base_effort > 0.0);
   CHECK(m.arm_effort > 0.0);
@@ -47,6 +57,7 @@ void checkTask(const Scene& scene, const std::string& task, const Eigen::Vector3
 
 TEST_CASE("tasks: push the door open to 1.5 rad from seeded starts (Sec. IV-C)", "[planning][tasks]") {
   const Scene scene = doorRoomScene();
+  REQUIRE(setupTask(scene, "open_door", Eigen::Vector3d(3.5, 0.0, 0.0)).latches.size() == 1);  // the lever's latch
   // (4.19, -3.0, 0.69): from beside the wall; without the goal attraction the reach stage ended with the base
   // beside the door and the act stage failed.
   for (const Eigen::Vector3d& start :

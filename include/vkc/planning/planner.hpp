@@ -94,9 +94,11 @@ struct PlannerOptions {
   double closed_chain_penalty = 10.0;  ///< initial \f$\mu\f$ of the closed chain (authors: weight 10)
   double joint_goal_penalty = 100.0;   ///< initial \f$\mu\f$ of joint goals (authors: 100)
   double pose_goal_penalty = 10.0;     ///< initial \f$\mu\f$ of pose goals (authors: 10)
-  /// Initial \f$\mu\f$ of the joint latches (LatchTerm): as the joint goals', whose value it competes with (the
-  /// door angle pulls the hinge open, the latch holds it until the lever is turned).
-  double latch_penalty = 100.0;
+  /// Initial \f$\mu\f$ of the joint latches (LatchTerm), like the closed chain's and the collisions': the
+  /// initialization already turns the key first (scheduleLatchInitialization()), so the term only has to keep it
+  /// turned; a larger \f$\mu\f$ (the joint goals' 100) makes the first QPs hold the key harder than the closed
+  /// chain lets the hand follow and costs QP solves, with the same success on the door.
+  double latch_penalty = 10.0;
   /// How far past its unlatch value the planner turns a latch's key when the goal opens the latched joint
   /// (rad or m): the key's value in the goal configuration and in the initial schedule
   /// (scheduleLatchInitialization()), so that the optimizer starts with the latch released by a margin.
