@@ -318,18 +318,26 @@ struct ScoIterationRecord {
 
 /// @brief Settings of solveSco(); defaults are TrajOpt's reference values.
 struct ScoSettings {
-  double improve_ratio_threshold = 0.25;  ///< accept a step when exact / predicted improvement >= this.
-  double min_trust_box_size = 1e-4;       ///< a penalty level converges when the trust box falls below this.
-  double min_approx_improve = 1e-4;       ///< a penalty level converges when the predicted improvement is below this.
+  /// Accept a step when exact / predicted improvement >= this, in (0, 1); lower it to accept more steps on a model
+  /// that predicts poorly.
+  double improve_ratio_threshold = 0.25;
+  /// A penalty level converges when the trust box half-width falls below this (in the variables' units); raise it
+  /// to stop sooner where that precision is not needed.
+  double min_trust_box_size = 1e-4;
+  /// A penalty level converges when the predicted merit improvement is below this (merit units); raise it to stop
+  /// sooner, lower it for a tighter optimum.
+  double min_approx_improve = 1e-4;
   double min_approx_improve_frac = -std::numeric_limits<double>::infinity();  ///< ... or below this fraction of the merit.
-  int max_iter = 50;                      ///< SQP iterations (convexifications) per penalty pass.
+  int max_iter = 50;                      ///< SQP iterations (convexifications) per penalty pass (IterationLimit after).
   double trust_shrink_ratio = 0.1;        ///< trust box factor after a rejected step, in (0, 1).
   double trust_expand_ratio = 1.5;        ///< trust box factor after an accepted step, >= 1.
   double initial_trust_box_size = 0.1;    ///< initial trust box half-width \f$\Delta\f$.
   double max_trust_box_size = 1e3;        ///< upper limit of \f$\Delta\f$.
-  double cnt_tolerance = 1e-4;            ///< largest allowed constraint violation at convergence.
-  int max_merit_coeff_increases = 5;      ///< number of penalty passes.
-  double merit_coeff_increase_ratio = 10; ///< factor applied to the coefficients of violated terms.
+  /// Largest allowed constraint violation at convergence (the constraint's units); a term's own
+  /// ScoConstraintTerm::tolerance overrides it.
+  double cnt_tolerance = 1e-4;
+  int max_merit_coeff_increases = 5;      ///< number of penalty passes (PenaltyLimit after; raise it if still violated).
+  double merit_coeff_increase_ratio = 10; ///< factor applied to the coefficients of violated terms, > 1.
   bool inflate_only_violated = true;      ///< inflate only the violated terms (false: all constraint terms).
   int max_qp_failures = 3;                ///< consecutive QP failures (with shrinking box) before QpFailure.
   /// When the current point already meets every term's tolerance, a penalty level also converges once the
