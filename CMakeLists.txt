@@ -79,31 +79,36 @@ if(VKC_BUILD_DOCS)
   # moved anywhere. scripts/check_docs.sh checks the rendering in headless Chromium.
   find_path(VKC_MATHJAX_DIR MathJax.js PATHS /usr/share/javascript/mathjax NO_DEFAULT_PATH
             DOC "MathJax 2.7 folder (Debian: libjs-mathjax)")
-  if(NOT VKC_MATHJAX_DIR)
-    message(FATAL_ERROR
-            "VKC_BUILD_DOCS: MathJax 2.7 not found (install Debian's libjs-mathjax, or set VKC_MATHJAX_DIR)")
-  endif()
   set(_vkc_html ${CMAKE_CURRENT_BINARY_DIR}/docs/html)
-  set(_vkc_mj_out ${VKC_MATHJAX_DIR}/jax/output/HTML-CSS)
-  add_custom_target(docs
-    COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_CURRENT_BINARY_DIR}/docs
-    COMMAND ${CMAKE_COMMAND} -E env VKC_DOCS_OUT=${CMAKE_CURRENT_BINARY_DIR}/docs
-            ${DOXYGEN_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/Doxyfile
-    COMMAND ${CMAKE_COMMAND} -E rm -rf ${_vkc_html}/mathjax
-    COMMAND ${CMAKE_COMMAND} -E copy ${VKC_MATHJAX_DIR}/MathJax.js ${_vkc_html}/mathjax/MathJax.js
-    COMMAND ${CMAKE_COMMAND} -E copy_directory ${VKC_MATHJAX_DIR}/extensions ${_vkc_html}/mathjax/extensions
-    COMMAND ${CMAKE_COMMAND} -E copy_directory ${VKC_MATHJAX_DIR}/jax/input/TeX ${_vkc_html}/mathjax/jax/input/TeX
-    COMMAND ${CMAKE_COMMAND} -E copy_directory ${VKC_MATHJAX_DIR}/jax/element ${_vkc_html}/mathjax/jax/element
-    COMMAND ${CMAKE_COMMAND} -E make_directory ${_vkc_html}/mathjax/jax/output/HTML-CSS
-    COMMAND ${CMAKE_COMMAND} -E copy ${_vkc_mj_out}/config.js ${_vkc_mj_out}/jax.js ${_vkc_mj_out}/imageFonts.js
-            ${_vkc_html}/mathjax/jax/output/HTML-CSS/
-    COMMAND ${CMAKE_COMMAND} -E copy_directory ${_vkc_mj_out}/autoload ${_vkc_html}/mathjax/jax/output/HTML-CSS/autoload
-    COMMAND ${CMAKE_COMMAND} -E copy_directory ${_vkc_mj_out}/fonts/TeX
-            ${_vkc_html}/mathjax/jax/output/HTML-CSS/fonts/TeX
-    COMMAND ${CMAKE_COMMAND} -E copy_directory ${VKC_MATHJAX_DIR}/fonts/HTML-CSS/TeX/woff
-            ${_vkc_html}/mathjax/fonts/HTML-CSS/TeX/woff
-    COMMAND ${CMAKE_COMMAND} -E copy_directory ${VKC_MATHJAX_DIR}/localization/en ${_vkc_html}/mathjax/localization/en
-    WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
-    COMMENT "Doxygen API docs (warnings fail the build) -> ${_vkc_html}"
-    VERBATIM)
+  if(NOT VKC_MATHJAX_DIR)
+    # Only the docs need MathJax: configuring and building everything else still works without it.
+    add_custom_target(docs
+      COMMAND ${CMAKE_COMMAND} -E echo
+              "docs: MathJax 2.7 not found (install Debian's libjs-mathjax, or set VKC_MATHJAX_DIR), so no docs"
+      COMMAND ${CMAKE_COMMAND} -E false
+      VERBATIM)
+  else()
+    set(_mj ${VKC_MATHJAX_DIR})
+    set(_mj_out ${VKC_MATHJAX_DIR}/jax/output/HTML-CSS)
+    set(_to ${_vkc_html}/mathjax)
+    add_custom_target(docs
+      COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_CURRENT_BINARY_DIR}/docs
+      COMMAND ${CMAKE_COMMAND} -E env VKC_DOCS_OUT=${CMAKE_CURRENT_BINARY_DIR}/docs
+              ${DOXYGEN_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/Doxyfile
+      COMMAND ${CMAKE_COMMAND} -E rm -rf ${_to}
+      COMMAND ${CMAKE_COMMAND} -E make_directory ${_to}/jax/output/HTML-CSS
+      COMMAND ${CMAKE_COMMAND} -E copy ${_mj}/MathJax.js ${_to}/
+      COMMAND ${CMAKE_COMMAND} -E copy_directory ${_mj}/extensions ${_to}/extensions
+      COMMAND ${CMAKE_COMMAND} -E copy_directory ${_mj}/jax/input/TeX ${_to}/jax/input/TeX
+      COMMAND ${CMAKE_COMMAND} -E copy_directory ${_mj}/jax/element ${_to}/jax/element
+      COMMAND ${CMAKE_COMMAND} -E copy ${_mj_out}/config.js ${_mj_out}/jax.js ${_mj_out}/imageFonts.js
+              ${_to}/jax/output/HTML-CSS/
+      COMMAND ${CMAKE_COMMAND} -E copy_directory ${_mj_out}/autoload ${_to}/jax/output/HTML-CSS/autoload
+      COMMAND ${CMAKE_COMMAND} -E copy_directory ${_mj_out}/fonts/TeX ${_to}/jax/output/HTML-CSS/fonts/TeX
+      COMMAND ${CMAKE_COMMAND} -E copy_directory ${_mj}/fonts/HTML-CSS/TeX/woff ${_to}/fonts/HTML-CSS/TeX/woff
+      COMMAND ${CMAKE_COMMAND} -E copy_directory ${_mj}/localization/en ${_to}/localization/en
+      WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
+      COMMENT "Doxygen API docs (warnings fail the build) -> ${_vkc_html}"
+      VERBATIM)
+  endif()
 endif()
