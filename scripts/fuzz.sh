@@ -119,13 +119,17 @@ fuzz_one() {
   return "${status}"
 }
 
-# The two targets run side by side (one core each).
+# The two targets run side by side (one core each), or one after the other with VKC_JOBS=1.
 pids=()
-for target in urdf stl; do
-  fuzz_one "${target}" &
-  pids+=($!)
-done
 status=0
+for target in urdf stl; do
+  if [ "${jobs}" -ge 2 ]; then
+    fuzz_one "${target}" &
+    pids+=($!)
+  else
+    fuzz_one "${target}" || status=1
+  fi
+done
 for pid in "${pids[@]}"; do
   wait "${pid}" || status=1
 done

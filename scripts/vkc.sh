@@ -2,8 +2,11 @@
 # vkc quick start: install what is missing (Debian 12 packages), configure, build, and then
 #   demo              run the main demo, writing its results and pictures to vkc_output/
 #   test              run the whole test suite: every Catch2 test and tutorial via CTest, the Doxygen docs
-#                     with zero warnings, and a downstream project built against the installed package
+#                     with zero warnings and their offline rendering (headless Chromium), and a downstream project
+#                     built against the installed package (benchmarks: see bench)
 #   test --sanitize   the Catch2 tests once more, built by clang with AddressSanitizer + UndefinedBehaviorSanitizer
+#   bench [REGEX]     build the Google Benchmark programs (Release) and run them (only the benchmarks matching REGEX)
+#   bench --check     check that every benchmark program compiles (clang -fsyntax-only: no code generated, fast)
 # Idempotent; run as root or as a user with sudo. Every step names itself; the first failing one stops the
 # script with a non-zero exit code and its name.
 set -euo pipefail
@@ -12,6 +15,7 @@ here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 mode=${1:-}
 sanitize=0
 [ "${2:-}" = "--sanitize" ] && sanitize=1
+bench_arg=${2:-}
 jobs=${VKC_JOBS:-$(nproc)}
 
 step() {  # step NAME COMMAND...: run, and on failure say which step failed
@@ -28,7 +32,7 @@ step() {  # step NAME COMMAND...: run, and on failure say which step failed
 }
 
 packages=(build-essential cmake pkg-config libeigen3-dev libfcl-dev libccd-dev liburdfdom-dev catch2 doxygen
-          graphviz liborocos-kdl-dev libkdl-parser-dev libbenchmark-dev clang libclang-rt-14-dev)
+          graphviz liborocos-kdl-dev libkdl-parser-dev libbenchmark-dev clang libclang-rt-14-dev libjs-mathjax chromium)
 
 install_packages() {
   local missing=()
@@ -90,6 +94,32 @@ check_test_count() {
   [ "${listed:-0}" -ge "$expected" ] && [ "$expected" -gt 0 ]
 }
 
+# syntax_check COMPILE_COMMANDS SOURCE_PREFIX: run every compile command whose source path contains SOURCE_PREFIX
+# again with -fsyntax-only (no object written), two at a time; fails naming each source that does not compile.
+syntax_check() {
+  local db=$1 prefix=$2 n=0 failed=0
+  local -a cmds=() files=()
+  while IFS=$'\t' read -r dir cmd file; do
+    [[ "$file" == *"$prefix"* ]] || continue
+    cmds+=("cd '$dir' && ${cmd/ -o / -fsyntax-only -o }"); files+=("$file")
+  done < <(python3 -c 'import json,sys
+for e in json.load(open(sys.argv[1])): print(e["directory"], e["command"], e["file"], sep="\t")' "$db")
+  [ ${#cmds[@]} -gt 0 ] || { echo "no compile command matches ${prefix} in ${db}" >&2; return 1; }
+  local -a pids=()
+  for i in "${!cmds[@]}"; do
+    bash -c "${cmds[$i]}" & pids+=($!)
+    if [ ${#pids[@]} -ge "$jobs" ] || [ "$i" -eq $((${#cmds[@]} - 1)) ]; then
+      for j in "${!pids[@]}"; do
+        local k=$((i - ${#pids[@]} + 1 + j))
+        if wait "${pids[$j]}"; then n=$((n + 1)); else echo "does not compile: ${files[$k]}" >&2; failed=1; fi
+      done
+      pids=()
+    fi
+  done
+  echo "    ${n} of ${#cmds[@]} benchmark sources compile"
+  return $failed
+}
+
 case "$mode" in
   demo)
     build="$here/build/release"
@@ -123,7 +153,7 @@ case "$mode" in
       build="$here/build/release"
       mkdir -p "$build"
       step "configure (Release)" configure "$build" -DCMAKE_BUILD_TYPE=Release -DVKC_SANITIZE=OFF \
-        -DVKC_BUILD_TESTS=ON -DVKC_BUILD_TUTORIALS=ON -DVKC_BUILD_BENCHMARKS=ON -DVKC_BUILD_DOCS=ON \
+        -DVKC_BUILD_TESTS=ON -DVKC_BUILD_TUTORIALS=ON -DVKC_BUILD_BENCHMARKS=OFF -DVKC_BUILD_DOCS=ON \
         -DVKC_UNITY_TESTS=ON
       # The downstream project needs only the installed headers (vkc is header-only), so it is installed and built
       # beside the main build: its single translation unit would otherwise leave a core idle at the end.
@@ -131,17 +161,45 @@ case "$mode" in
       downstream_start=$SECONDS
       downstream_check "$build" >"$build/downstream.log" 2>&1 &
       downstream_pid=$!
-      step "build tests, tutorials and benchmarks" cmake --build "$build" -j "$jobs"
+      step "build tests and tutorials" cmake --build "$build" -j "$jobs"
       step "check that CTest has every test the project defines" check_test_count "$build" 1
       step "run the tests and tutorials (CTest)" ctest --test-dir "$build" -j "$jobs" --output-on-failure --no-tests=error
       step "build the API docs (Doxygen, zero warnings)" cmake --build "$build" --target docs
+      step "check the docs render offline (headless Chromium: every formula typeset)" \
+        "$here/scripts/check_docs.sh" "$build/docs/html"
       step "downstream find_package(vkc) project (wait for it)" wait_downstream "$downstream_pid" "$build"
       echo "    (downstream, from its start: $((SECONDS - downstream_start)) s)"
     fi
     echo "vkc: all test steps passed"
     ;;
+  bench)
+    step "install Debian packages" install_packages
+    if [ "$bench_arg" = "--check" ]; then
+      # Every benchmark translation unit through clang's front end only (parse, templates, semantics): it proves the
+      # programs still compile against the library, for a fraction of an optimized build. Link and run: `bench`.
+      build="$here/build/bench-check"
+      mkdir -p "$build"
+      step "configure (benchmarks, clang, compile commands)" configure "$build" -DCMAKE_CXX_COMPILER=clang++ \
+        -DCMAKE_BUILD_TYPE=Release -DCMAKE_EXPORT_COMPILE_COMMANDS=ON -DVKC_BUILD_BENCHMARKS=ON \
+        -DVKC_BUILD_TESTS=OFF -DVKC_BUILD_TUTORIALS=OFF -DVKC_BUILD_DOCS=OFF
+      step "compile every benchmark (clang -fsyntax-only)" syntax_check "$build/compile_commands.json" benchmarks/bench_
+    else
+      build="$here/build/release"
+      mkdir -p "$build"
+      # Only the options the benchmarks rely on; tests, tutorials and docs stay as the other commands set them.
+      step "configure (Release, benchmarks)" configure "$build" -DCMAKE_BUILD_TYPE=Release -DVKC_SANITIZE=OFF \
+        -DVKC_BUILD_BENCHMARKS=ON
+      targets=()
+      for f in "$here"/benchmarks/bench_*.cpp; do targets+=("$(basename "$f" .cpp)"); done
+      step "build the benchmarks (${targets[*]})" cmake --build "$build" -j "$jobs" --target "${targets[@]}"
+      for t in "${targets[@]}"; do
+        step "run ${t}" "$build/benchmarks/${t}" ${bench_arg:+--benchmark_filter="$bench_arg"}
+      done
+    fi
+    echo "vkc: all bench steps passed"
+    ;;
   *)
-    echo "usage: $0 demo | test [--sanitize]" >&2
+    echo "usage: $0 demo | test [--sanitize] | bench [--check | REGEX]" >&2
     exit 2
     ;;
 esac

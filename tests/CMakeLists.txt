@@ -14,7 +14,9 @@ if(VKC_SANITIZE)
   set(VKC_TEST_FILTER "~[slow]")
 endif()
 
-set(VKC_TEST_MODULES core model io kinematics graph collision optim search models planning)
+# Longest to compile first: make starts targets in this order, so the big translation units do not end the build alone
+# on one core.
+set(VKC_TEST_MODULES planning models collision optim kinematics graph model io search core)
 foreach(module IN LISTS VKC_TEST_MODULES)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*.cpp)
   if(NOT sources)

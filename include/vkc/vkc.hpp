@@ -52,6 +52,7 @@
 #include "vkc/planning/actions.hpp"
 #include "vkc/planning/baselines.hpp"
 #include "vkc/planning/initialization.hpp"
+#include "vkc/planning/latch.hpp"
 #include "vkc/planning/metrics.hpp"
 #include "vkc/planning/planner.hpp"
 #include "vkc/planning/problem.hpp"

@@ -1,12 +1,11 @@
-// The umbrella header compiles on its own and lists every public header (everything under include/vkc/
-// outside detail/ folders).
+// The umbrella header lists every public header (everything under include/vkc/ outside detail/ folders).
+// That it compiles on its own is checked by the downstream project (tests/downstream/main.cpp), which includes it
+// from the installed package: including it here too would cost every test build the whole library's parse.
 #include <catch2/catch.hpp>
 
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-
-#include "vkc/vkc.hpp"
 
 TEST_CASE("vkc/vkc.hpp includes every public header", "[core][umbrella]") {
   namespace fs = std::filesystem;
