@@ -77,13 +77,13 @@ downstream_check() {
     "$build/downstream/vkc_downstream"
 }
 
-# check_test_count BUILD_DIR WITH_TUTORIALS: CTest must list one entry per test module that has sources
+# check_test_count BUILD_DIR WITH_TUTORIALS: CTest must list one entry per test file of the test modules
 # (tests/CMakeLists.txt's VKC_TEST_MODULES) plus, if WITH_TUTORIALS is 1, one per tutorial; fewer means a
 # configuration left tests out, and a test step that runs nothing must not pass.
 check_test_count() {
   local build=$1 with_tutorials=$2 expected=0 m
   for m in $(sed -n 's/^set(VKC_TEST_MODULES \(.*\))$/\1/p' "$here/tests/CMakeLists.txt"); do
-    compgen -G "$here/tests/$m/*.cpp" >/dev/null && expected=$((expected + 1))
+    expected=$((expected + $(compgen -G "$here/tests/$m/*.cpp" | wc -l || true)))
   done
   if [ "$with_tutorials" = 1 ]; then
     expected=$((expected + $(compgen -G "$here/tutorials/[0-9][0-9]_*.cpp" | wc -l)))
@@ -120,6 +120,11 @@ for e in json.load(open(sys.argv[1])): print(e["directory"], e["command"], e["fi
   return $failed
 }
 
+# build/release, shared by demo, test and bench: Release at -O2. CMake's default Release is -O3, which compiles this
+# header-only library about 10% slower; without fast-math both give the same floating-point results (tutorial 05's
+# door and drawer trajectories were byte-identical).
+release=(-DCMAKE_BUILD_TYPE=Release "-DCMAKE_CXX_FLAGS_RELEASE=-O2 -DNDEBUG")
+
 case "$mode" in
   demo)
     build="$here/build/release"
@@ -127,7 +132,7 @@ case "$mode" in
     step "install Debian packages" install_packages
     # Only the options the demo relies on: the rest of build/release (tests, benchmarks, docs) is left as the
     # test command set it, so demo and test share one build folder and run in any order.
-    step "configure (Release)" configure "$build" -DCMAKE_BUILD_TYPE=Release -DVKC_BUILD_TUTORIALS=ON
+    step "configure (Release)" configure "$build" "${release[@]}" -DVKC_BUILD_TUTORIALS=ON
     demo=$(sed -n 's/^# *demo: *//p' "$here/tutorials/DEMO" | head -1)
     step "build the demo (tutorial_${demo})" cmake --build "$build" --target "tutorial_${demo}" -j "$jobs"
     out="$here/vkc_output/${demo}"
@@ -152,7 +157,7 @@ case "$mode" in
     else
       build="$here/build/release"
       mkdir -p "$build"
-      step "configure (Release)" configure "$build" -DCMAKE_BUILD_TYPE=Release -DVKC_SANITIZE=OFF \
+      step "configure (Release)" configure "$build" "${release[@]}" -DVKC_SANITIZE=OFF \
         -DVKC_BUILD_TESTS=ON -DVKC_BUILD_TUTORIALS=ON -DVKC_BUILD_BENCHMARKS=OFF -DVKC_BUILD_DOCS=ON \
         -DVKC_UNITY_TESTS=ON
       # The downstream project needs only the installed headers (vkc is header-only), so it is installed and built
@@ -187,7 +192,7 @@ case "$mode" in
       build="$here/build/release"
       mkdir -p "$build"
       # Only the options the benchmarks rely on; tests, tutorials and docs stay as the other commands set them.
-      step "configure (Release, benchmarks)" configure "$build" -DCMAKE_BUILD_TYPE=Release -DVKC_SANITIZE=OFF \
+      step "configure (Release, benchmarks)" configure "$build" "${release[@]}" -DVKC_SANITIZE=OFF \
         -DVKC_BUILD_BENCHMARKS=ON
       targets=()
       for f in "$here"/benchmarks/bench_*.cpp; do targets+=("$(basename "$f" .cpp)"); done

@@ -29,8 +29,14 @@ foreach(module IN LISTS VKC_TEST_MODULES)
                                                   UNITY_BUILD_BATCH_SIZE 0)
   target_link_libraries(test_${module} PRIVATE vkc::vkc vkc_dev_flags Catch2::Catch2)
   target_compile_definitions(test_${module} PRIVATE VKC_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
-  # catch_discover_tests would run every binary at build time; one CTest entry per module is enough.
-  add_test(NAME ${module} COMMAND test_${module} --order decl ${VKC_TEST_FILTER})
+  # One CTest entry per test file (Catch2 tags each case with its file name), so that `ctest -j` spreads a module's
+  # long files over the cores; --warn NoTests fails an entry that matches no test case. (catch_discover_tests would
+  # run every binary at build time.)
+  foreach(source IN LISTS sources)
+    get_filename_component(stem ${source} NAME_WE)
+    add_test(NAME ${module}/${stem}
+             COMMAND test_${module} "[#${stem}]${VKC_TEST_FILTER}" --filenames-as-tags --warn NoTests --order decl)
+  endforeach()
 endforeach()
 
 # KDL is a test oracle only (FK and Jacobians).
