@@ -36,7 +36,7 @@ Eigen::MatrixXd latchFiniteDifferences(F&& f, const Eigen::VectorXd& X, double h
   return J;
 }
 
-Eigen::MatrixXd denseJacobian(const Triplets& t, int rows, int cols) {
+Eigen::MatrixXd latchDenseJacobian(const Triplets& t, int rows, int cols) {
   Eigen::MatrixXd J = Eigen::MatrixXd::Zero(rows, cols);
   for (const auto& e : t) J(e.row(), e.col()) += e.value();
   return J;
@@ -46,7 +46,7 @@ Eigen::MatrixXd denseJacobian(const Triplets& t, int rows, int cols) {
 JointLatch miniLatch() { return JointLatch{"mini_latch", "hinge", "handle", 0.0, 0.01, 0.5, +1}; }
 
 // Column of a named joint in a task trajectory.
-Eigen::Index column(const std::vector<std::string>& names, const std::string& joint) {
+Eigen::Index latchColumn(const std::vector<std::string>& names, const std::string& joint) {
   const auto it = std::find(names.begin(), names.end(), joint);
   REQUIRE(it != names.end());
   return it - names.begin();
@@ -116,7 +116,7 @@ TEST_CASE("latch term: waypoint and swept rows and their Jacobians vs central fi
       }
       const TermLinearization lin = term.linearize(X);
       CHECK((lin.values - v).cwiseAbs().maxCoeff() == 0.0);
-      const Eigen::MatrixXd J = denseJacobian(lin.jacobian, static_cast<int>(v.size()), layout.size());
+      const Eigen::MatrixXd J = latchDenseJacobian(lin.jacobian, static_cast<int>(v.size()), layout.size());
       const Eigen::MatrixXd Jfd = latchFiniteDifferences([&](const Eigen::VectorXd& x) { return term.evaluate(x); }, X);
       CAPTURE(trial, swept);
       // random values are never at a kink (a tie of two pieces) within the 1e-6 step
@@ -299,7 +299,8 @@ TEST_CASE("latch: the door task plans the lever turn from its one goal (planTask
   REQUIRE(task.status == PlanStatus::Success);
   CHECK(task.act.validation.valid);
   CHECK(task.act.worst_violation[static_cast<int>(ConstraintType::Latch)] <= 1e-3);
-  const Eigen::Index hinge = column(task.joint_names, "door_hinge"), lever = column(task.joint_names, "door_handle_joint");
+  const Eigen::Index hinge = latchColumn(task.joint_names, "door_hinge");
+  const Eigen::Index lever = latchColumn(task.joint_names, "door_handle_joint");
   CHECK(std::abs(task.trajectory(task.trajectory.rows() - 1, hinge) - 1.5) <= 0.05 + 1e-6);
   checkLeverTurnedFirst(task.trajectory, hinge, lever);
   SequenceSetup setup = setupSequence(scene, start);
@@ -309,7 +310,8 @@ TEST_CASE("latch: the door task plans the lever turn from its one goal (planTask
   REQUIRE(seq.status == PlanStatus::Success);
   CHECK(seq.validation.valid);
   REQUIRE(seq.trajectory.rows() >= task.trajectory.rows());
-  const Eigen::Index sh = column(seq.joint_names, "door_hinge"), sl = column(seq.joint_names, "door_handle_joint");
+  const Eigen::Index sh = latchColumn(seq.joint_names, "door_hinge");
+  const Eigen::Index sl = latchColumn(seq.joint_names, "door_handle_joint");
   CHECK(seq.trajectory.topRows(task.trajectory.rows()).col(sh) == task.trajectory.col(hinge));
   CHECK(seq.trajectory.topRows(task.trajectory.rows()).col(sl) == task.trajectory.col(lever));
   checkLeverTurnedFirst(seq.trajectory, sh, sl);

@@ -147,7 +147,8 @@ inline bool scheduleLatchInitialization(const JointLatch& latch, const Model& mo
   const int hi = model.qIndex(latch.latched_joint), ki = model.qIndex(latch.key_joint);
   bool ok = true;
   for (int t = 0; t + 1 < T && ok; ++t)
-    ok = latchSegmentValue(latch, trajectory(t, hi), trajectory(t, ki), trajectory(t + 1, hi), trajectory(t + 1, ki)) <= 0.0;
+    ok = latchSegmentValue(latch, trajectory(t, hi), trajectory(t, ki), trajectory(t + 1, hi),
+                           trajectory(t + 1, ki)) <= 0.0;
   if (ok || T < 3) return false;
   const double kt = std::clamp(key_target, model.lowerLimits()[ki], model.upperLimits()[ki]);
   const double k0 = trajectory(0, ki);

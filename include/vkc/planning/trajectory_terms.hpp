@@ -677,7 +677,8 @@ class LatchTerm : public NonlinearTerm {
   /// @throws vkc::InvalidArgument naming the field for a latch that validateJointLatch() refuses.
   LatchTerm(const Model& model, const TrajectoryLayout& layout, JointLatch latch, bool swept = true)
       : layout_(layout), latch_(std::move(latch)), swept_(swept) {
-    if (std::string e = validateJointLatch(latch_, model, "latch"); !e.empty()) throw InvalidArgument("LatchTerm: " + e);
+    if (std::string e = validateJointLatch(latch_, model, "latch"); !e.empty())
+      throw InvalidArgument("LatchTerm: " + e);
     check(layout.dof == model.nq(), "LatchTerm: layout has ", layout.dof, " DoF, chain has ", model.nq());
     check(layout.steps >= 2, "LatchTerm: expected at least 2 waypoints, got ", layout.steps);
     hi_ = model.qIndex(latch_.latched_joint);

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cmath>
@@ -176,34 +177,32 @@ inline ValidationReport validatePlan(
   // joint latches, at every waypoint and at substeps of each segment
   for (const JointLatch& l : problem.latches) {
     const int hi = m.qIndex(l.latched_joint), ki = m.qIndex(l.key_joint);
-    double worst_g = -std::numeric_limits<double>::infinity();
+    auto at_state = [&](int t, double f, int j) {  // joint j at fraction f of segment t (f = 0: waypoint t)
+      return f > 0.0 ? (1 - f) * trajectory(t, j) + f * trajectory(t + 1, j) : trajectory(t, j);
+    };
+    double worst_g = -std::numeric_limits<double>::infinity(), worst_f = 0.0;
     int worst_t = 0;
-    double worst_f = 0.0;
     for (int t = 0; t < T; ++t) {
-      const int subs = t + 1 < T ? static_cast<int>(std::min(
-                                       1e5, std::ceil(std::max(std::abs(trajectory(t + 1, hi) - trajectory(t, hi)),
-                                                               std::abs(trajectory(t + 1, ki) - trajectory(t, ki))) /
-                                                      options.latch_tolerance)))
-                                 : 1;
-      for (int s = 0; s < std::max(1, subs); ++s) {
-        const double f = t + 1 < T ? static_cast<double>(s) / std::max(1, subs) : 0.0;
-        const double h = t + 1 < T ? (1 - f) * trajectory(t, hi) + f * trajectory(t + 1, hi) : trajectory(t, hi);
-        const double k = t + 1 < T ? (1 - f) * trajectory(t, ki) + f * trajectory(t + 1, ki) : trajectory(t, ki);
-        const double g = latchBranches(l, h, k).value();
+      int subs = 1;
+      if (t + 1 < T) {
+        const double move = std::max(std::abs(trajectory(t + 1, hi) - trajectory(t, hi)),
+                                     std::abs(trajectory(t + 1, ki) - trajectory(t, ki)));
+        const double c = std::ceil(move / options.latch_tolerance);
+        subs = c >= 1.0 ? static_cast<int>(std::min(c, 1e5)) : 1;  // a NaN motion: the waypoint only
+      }
+      for (int s = 0; s < subs; ++s) {
+        const double f = static_cast<double>(s) / subs;
+        const double g = latchBranches(l, at_state(t, f, hi), at_state(t, f, ki)).value();
         if (!(g <= worst_g)) worst_g = g, worst_t = t, worst_f = f;  // a NaN is the worst
       }
     }
     worsen(ConstraintType::Latch, worst_g);
-    if (!(worst_g <= options.latch_tolerance)) {
-      const double f = worst_f, h = (worst_t + 1 < T ? (1 - f) * trajectory(worst_t, hi) + f * trajectory(worst_t + 1, hi)
-                                                     : trajectory(worst_t, hi));
-      const double k = worst_t + 1 < T ? (1 - f) * trajectory(worst_t, ki) + f * trajectory(worst_t + 1, ki)
-                                       : trajectory(worst_t, ki);
+    if (!(worst_g <= options.latch_tolerance))
       why << "latch '" << l.name << "' violated by " << worst_g << " (tolerance " << options.latch_tolerance
-          << ") at waypoint " << worst_t << " + " << f << " toward the next: '" << l.latched_joint << "' = " << h
-          << " is more than its play " << l.play << " from its closed value " << l.closed_value << " while '"
-          << l.key_joint << "' = " << k << " is not past its unlatch value " << l.unlatch_angle << "\n";
-    }
+          << ") at waypoint " << worst_t << " + " << worst_f << " toward the next: '" << l.latched_joint
+          << "' = " << at_state(worst_t, worst_f, hi) << " is more than its play " << l.play
+          << " from its closed value " << l.closed_value << " while '" << l.key_joint << "' = "
+          << at_state(worst_t, worst_f, ki) << " is not past its unlatch value " << l.unlatch_angle << "\n";
   }
   // Eqs. (6), (7): the collision module's validator (as dense as every geometry point moving <= collision_step)
   const TrajectoryCheck tc =
