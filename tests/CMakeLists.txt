@@ -14,6 +14,24 @@ if(VKC_SANITIZE)
   set(VKC_TEST_FILTER "~[slow]")
 endif()
 
+# With clang, the test executables share one precompiled header holding Catch2 and the whole library, its templates
+# instantiated once (-fpch-instantiate-templates, added by CMake for clang): each module then compiles 15-20% faster
+# under the sanitizers. g++'s precompiled headers were measured to save nothing here (its cost is instantiation).
+if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  set(VKC_TEST_PCH_DEFAULT ON)
+else()
+  set(VKC_TEST_PCH_DEFAULT OFF)
+endif()
+option(VKC_TEST_PCH "Test executables share a precompiled header of Catch2 and vkc (useful with clang)"
+       ${VKC_TEST_PCH_DEFAULT})
+if(VKC_TEST_PCH)
+  file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/vkc_test_pch.cpp "// holds the tests' precompiled header\n")
+  add_library(vkc_test_pch OBJECT ${CMAKE_CURRENT_BINARY_DIR}/vkc_test_pch.cpp)
+  target_link_libraries(vkc_test_pch PRIVATE vkc::vkc vkc_dev_flags Catch2::Catch2)
+  target_compile_definitions(vkc_test_pch PRIVATE VKC_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  target_precompile_headers(vkc_test_pch PRIVATE <catch2/catch.hpp> <vkc/vkc.hpp>)
+endif()
+
 # Longest to compile first: make starts targets in this order, so the big translation units do not end the build alone
 # on one core.
 set(VKC_TEST_MODULES planning models collision optim kinematics graph model io search core)
@@ -29,6 +47,9 @@ foreach(module IN LISTS VKC_TEST_MODULES)
                                                   UNITY_BUILD_BATCH_SIZE 0)
   target_link_libraries(test_${module} PRIVATE vkc::vkc vkc_dev_flags Catch2::Catch2)
   target_compile_definitions(test_${module} PRIVATE VKC_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  if(VKC_TEST_PCH)
+    target_precompile_headers(test_${module} REUSE_FROM vkc_test_pch)
+  endif()
   # One CTest entry per test file (Catch2 tags each case with its file name), so that `ctest -j` spreads a module's
   # long files over the cores; --warn NoTests fails an entry that matches no test case. (catch_discover_tests would
   # run every binary at build time.)
