@@ -15,6 +15,7 @@ option(VKC_BUILD_BENCHMARKS "Build the Google Benchmark programs" ${VKC_TOP_LEVE
 option(VKC_BUILD_DOCS "Add the 'docs' target (Doxygen, warnings are errors)" ${VKC_TOP_LEVEL})
 option(VKC_UNITY_TESTS "Compile each test executable as one translation unit (faster clean builds; scripts/vkc.sh sets it)" OFF)
 option(VKC_SANITIZE "Build tests/tutorials with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(VKC_WERROR "Warnings are errors in everything vkc builds itself (tests, tutorials, benchmarks)" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -56,6 +57,9 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/vkcConfig.cmake ${CMAKE_CURRENT_BINARY
 # Flags shared by everything vkc builds itself (never imposed on users of vkc::vkc).
 add_library(vkc_dev_flags INTERFACE)
 target_compile_options(vkc_dev_flags INTERFACE -Wall -Wextra -Wpedantic)
+if(VKC_WERROR)
+  target_compile_options(vkc_dev_flags INTERFACE -Werror)
+endif()
 target_compile_definitions(vkc_dev_flags INTERFACE VKC_MODELS_DIR="${VKC_SOURCE_MODELS_DIR}")
 if(VKC_SANITIZE)
   target_compile_options(vkc_dev_flags INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)

@@ -13,6 +13,11 @@ foreach(source IN LISTS sources)
   target_link_libraries(${stem} PRIVATE vkc::vkc vkc_dev_flags benchmark::benchmark)
   target_compile_options(${stem} PRIVATE -march=native)
   target_compile_definitions(${stem} PRIVATE EIGEN_MAX_ALIGN_BYTES=16)
+  # g++ 12 with AVX-512 warns of '__Y' (maybe) used uninitialized inside its own avx512fintrin.h, inlined from Eigen's
+  # packet max: a false positive of the compiler's headers, not of vkc's code.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    target_compile_options(${stem} PRIVATE -Wno-maybe-uninitialized -Wno-uninitialized)
+  endif()
 endforeach()
 # KDL is the speed reference of the kinematics benchmark.
 if(TARGET bench_kinematics)

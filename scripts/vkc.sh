@@ -123,7 +123,7 @@ for e in json.load(open(sys.argv[1])): print(e["directory"], e["command"], e["fi
 # build/release, shared by demo, test and bench: Release at -O2. CMake's default Release is -O3, which compiles this
 # header-only library about 10% slower; without fast-math both give the same floating-point results (tutorial 05's
 # door and drawer trajectories were byte-identical).
-release=(-DCMAKE_BUILD_TYPE=Release "-DCMAKE_CXX_FLAGS_RELEASE=-O2 -DNDEBUG")
+release=(-DCMAKE_BUILD_TYPE=Release "-DCMAKE_CXX_FLAGS_RELEASE=-O2 -DNDEBUG" -DVKC_WERROR=ON)
 
 case "$mode" in
   demo)
@@ -147,7 +147,7 @@ case "$mode" in
       # clang: its ASan + UBSan build of the tests compiles about 3x faster than g++'s (measured on the
       # collision tests), and the tests then run under a second compiler.
       step "configure (ASan + UBSan, clang)" configure "$build" -DCMAKE_CXX_COMPILER=clang++ \
-        -DCMAKE_BUILD_TYPE=Sanitize -DCMAKE_CXX_FLAGS_SANITIZE="-O1" -DVKC_SANITIZE=ON -DVKC_UNITY_TESTS=ON \
+        -DCMAKE_BUILD_TYPE=Sanitize -DCMAKE_CXX_FLAGS_SANITIZE="-O1" -DVKC_SANITIZE=ON -DVKC_WERROR=ON -DVKC_UNITY_TESTS=ON \
         -DVKC_BUILD_TESTS=ON -DVKC_BUILD_TUTORIALS=OFF -DVKC_BUILD_BENCHMARKS=OFF -DVKC_BUILD_DOCS=OFF
       step "build the tests (ASan + UBSan)" cmake --build "$build" -j "$jobs"
       step "check that CTest has every test the project defines" check_test_count "$build" 0
@@ -185,7 +185,7 @@ case "$mode" in
       build="$here/build/bench-check"
       mkdir -p "$build"
       step "configure (benchmarks, clang, compile commands)" configure "$build" -DCMAKE_CXX_COMPILER=clang++ \
-        -DCMAKE_BUILD_TYPE=Release -DCMAKE_EXPORT_COMPILE_COMMANDS=ON -DVKC_BUILD_BENCHMARKS=ON \
+        -DCMAKE_BUILD_TYPE=Release -DCMAKE_EXPORT_COMPILE_COMMANDS=ON -DVKC_BUILD_BENCHMARKS=ON -DVKC_WERROR=ON \
         -DVKC_BUILD_TESTS=OFF -DVKC_BUILD_TUTORIALS=OFF -DVKC_BUILD_DOCS=OFF
       step "compile every benchmark (clang -fsyntax-only)" syntax_check "$build/compile_commands.json" benchmarks/bench_
     else

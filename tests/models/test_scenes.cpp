@@ -93,7 +93,7 @@ TEST_CASE("every scene's objects load and its names, joints, grasps and goals ar
         CHECK(v > m.lowerLimits()[qi]);
         CHECK(v <= m.upperLimits()[qi]);
       }
-      CHECK(&sceneTask(s, t.name) != nullptr);
+      CHECK(sceneTask(s, t.name).name == t.name);
     }
     CHECK_THROWS_AS(sceneObject(s, "nothing"), InvalidArgument);
     CHECK_THROWS_AS(sceneTask(s, "nothing"), InvalidArgument);

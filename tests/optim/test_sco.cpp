@@ -292,10 +292,10 @@ TEST_CASE("sco: 2-D point trajectory around a circular obstacle (rows vary)", "[
   hinge.kind = vkc::ScoCostKind::Hinge;
   hinge.weight = 100.0;
   hinge.evaluate = obs.evaluate;
-  hinge.linearize = [rows, n](const Eigen::VectorXd& x) {
+  hinge.linearize = [rows, cols = n](const Eigen::VectorXd& x) {
     std::vector<Eigen::Triplet<double>> tr;
     Eigen::VectorXd v = rows(x, &tr);
-    return vkc::ScoLinearization::fromTriplets(v, tr, n);
+    return vkc::ScoLinearization::fromTriplets(v, tr, cols);
   };
   ph.addCost(hinge);
   const vkc::ScoResult rh = vkc::solveSco(ph, x0, s);
