@@ -327,36 +327,45 @@ inline Scene drawerRoomScene(const std::string& models_dir = "") {
 /// door (clear opening 0.754 m = 1.1 x the robot's 0.6851 m width) centred at y = 3.0, opening east.
 /// \verbatim
 ///  y=6 +-------------------------------+---------------------------------+
-///      |[LD] low drawer (corner)       |                          fridge |F|
-///      |                               |       fridge start     (7.74, 5)|F|
-///      |       [coffee table]  start 1 |       x 5.8..6.6                |
-///      |        (2.2, 4.6)   x 3.4..3.8|                                 |
+///      |[LD] low drawer (corner)       |                      [fridge]   |
+///      |                               |                   (7.4, 5.25)   |
+///      |       [coffee table]  start 1 |                  start 5        |
+///      |        (2.2, 4.6)   x 3.4..3.8|                  x 6.6..7.6     |
 ///      | start 3                       D narrow door (4.5, 3)            |
 ///      |       [dining table]  start 2 D opens east                      |
-///      |        (1.6, 2.6)  x 3.0..3.6 |       [======= island =======]  |
-///      |           [chair] start 6     |start 4                          |
-///      | [cabinet]         x 3.1..3.8  |      [counter][DW][counter]     |
+///      |        (1.6, 2.85) x 3.0..3.6 |       [======= island =======]  |
+///      |  start 6  [chair]             |start 4                          |
+///      | [cabinet]                     |              [DW][counter]      |
 ///  y=0 +-------------------------------+---------------------------------+
 ///     x=0                            x=4.5                             x=8.5
 /// \endverbatim
 /// Objects (root poses; see catalogue.hpp for each root frame):
-/// - coffee_table at (2.2, 4.6), top at 0.45; target_cube (task 1's object) on it at (2.2, 4.6, 0.5);
-/// - dining_table at (1.6, 2.6), top 1.4 x 0.9 at 0.75 (task 1 places the cube on it);
+/// - coffee_table at (2.2, 4.6), top 1.0 x 0.5 at 0.45; target_cube (task 1's object) on it at (2.45, 4.6, 0.5),
+///   toward the table's east end, within reach from the start side (the paper: an object sampled on the table,
+///   "reachable by the robot"); at the table's centre the robot has to park with its bumper under the table
+///   top to reach it;
+/// - dining_table at (1.6, 2.85), top 1.4 x 0.9 at 0.75 (task 1 places the cube anywhere on it): 0.95 m from the
+///   coffee table, leaving room in front of the cabinet for its start region;
 /// - narrow_door at (4.5, 3.0), yaw 0, hinge at (4.52, 3.372);
 /// - low_drawer_cabinet in the north-west corner at (0.30, 5.49), yaw -pi/2 (facing -y), drawer at 0.45 m;
-/// - dishwasher against the south wall at (6.6, 0.62), yaw pi/2 (facing +y), between counters, its door
-///   starting OPEN (pi/2) and lying on y 0.62..1.34: with the island 1.28 m away the corridor beside the open
-///   door is 0.56 m, narrower than the robot, so the robot must stand beside the door and pull the rack
-///   toward its side;
-/// - fridge against the east wall at (7.74, 5.0), yaw pi (facing -x), hinge at (7.74, 5.3);
+/// - dishwasher against the south wall at (6.6, 0.62), yaw pi/2 (facing +y), at the west end of the counter,
+///   its door starting OPEN (pi/2) and lying on y 0.62..1.34: with the island 1.28 m away the corridor beside
+///   the open door is 0.56 m, narrower than the robot, so the robot stands west of the dishwasher (x < 6.3),
+///   beside its open door, and pulls the rack out to its side (with a counter also west of the dishwasher no base
+///   pose reaches the handle collision-free);
+/// - fridge against the north wall at (7.4, 5.25), yaw -pi/2 (facing -y), hinge at (7.1, 5.25) on its west edge:
+///   the door swings south-west into the open kitchen, its handle side facing west, toward the room, so there is
+///   room to pull it (the paper: the baselines "perform well in the pulling action, likely due to the empty space
+///   for the furniture doors to swing");
 /// - cabinet against the south wall at (1.0, 0.62), yaw pi/2 (facing +y), hinge at (1.45, 0.62) on its east
 ///   edge, its 0.9 m door sweeping the quarter disc north-WEST of the hinge (closed it points west, open it
 ///   points north with its handle side facing east, toward the room); the chair at (2.2, 1.5) stands east of
 ///   the hinge, outside that sweep (so the door can open fully) but where the robot's base would stand to pull
 ///   the handle near the goal, so the robot must work around it (the paper: "the chair ... will block the
-///   robot's movement");
-/// Obstacles: the walls, counter_west (x 5.6..6.28), counter_east (x 6.92..7.8), both y 0..0.62, 0.9 high, and
-/// the kitchen island x 5.6..7.6, y 1.9..2.5, 0.9 high.
+///   robot's movement"). The robot starts in front of the cabinet, west of the chair (from east of it, the way to
+///   the closed handle leads through 0.63-0.75 m gaps beside the chair);
+/// Obstacles: the walls, counter_east (x 6.92..7.8, y 0..0.62, 0.9 high), and the kitchen island x 5.6..7.6,
+/// y 1.9..2.5, 0.9 high.
 /// @param models_dir the models folder; empty means modelsDirectory().
 /// @return the scene "household" with the tasks pick_place, open_narrow_door, open_low_drawer,
 ///   pull_dishwasher_rack, open_fridge, open_cabinet (the paper's order), each with its own start region.
@@ -373,15 +382,14 @@ inline Scene householdScene(const std::string& models_dir = "") {
   // Interior wall at x = 4.5 around the narrow door's frame (|y - 3| <= 0.477).
   s.obstacles.push_back(detail::boxObstacle("wall_interior_south", {4.5, 1.2615, 1.1}, {0.1, 2.523, 2.2}));
   s.obstacles.push_back(detail::boxObstacle("wall_interior_north", {4.5, 4.7385, 1.1}, {0.1, 2.523, 2.2}));
-  s.obstacles.push_back(detail::boxObstacle("counter_west", {5.94, 0.31, 0.45}, {0.68, 0.62, 0.9}));
   s.obstacles.push_back(detail::boxObstacle("counter_east", {7.36, 0.31, 0.45}, {0.88, 0.62, 0.9}));
   s.obstacles.push_back(detail::boxObstacle("kitchen_island", {6.6, 2.2, 0.45}, {2.0, 0.6, 0.9}));
 
   s.objects.push_back(detail::sceneObjectFrom(coffeeTableInfo(), "coffee_table", planarPose(2.2, 4.6, 0.0, 0.0),
                                               dir));
-  s.objects.push_back(detail::sceneObjectFrom(targetCubeInfo(), "target_cube", planarPose(2.2, 4.6, 0.5, 0.0),
+  s.objects.push_back(detail::sceneObjectFrom(targetCubeInfo(), "target_cube", planarPose(2.45, 4.6, 0.5, 0.0),
                                               dir));
-  s.objects.push_back(detail::sceneObjectFrom(diningTableInfo(), "dining_table", planarPose(1.6, 2.6, 0.0, 0.0),
+  s.objects.push_back(detail::sceneObjectFrom(diningTableInfo(), "dining_table", planarPose(1.6, 2.85, 0.0, 0.0),
                                               dir));
   s.objects.push_back(detail::sceneObjectFrom(narrowDoorInfo(), "narrow_door", planarPose(4.5, 3.0, 0.0, 0.0),
                                               dir));
@@ -390,7 +398,7 @@ inline Scene householdScene(const std::string& models_dir = "") {
   s.objects.push_back(detail::sceneObjectFrom(dishwasherInfo(), "dishwasher", planarPose(6.6, 0.62, 0.0, kPi / 2),
                                               dir));  // door open (the catalogue's initial value)
   s.objects.push_back(
-      detail::sceneObjectFrom(fridgeInfo(), "fridge", planarPose(7.74, 5.0, 0.0, kPi), dir));
+      detail::sceneObjectFrom(fridgeInfo(), "fridge", planarPose(7.4, 5.25, 0.0, -kPi / 2), dir));
   s.objects.push_back(
       detail::sceneObjectFrom(cabinetInfo(), "cabinet", planarPose(1.0, 0.62, 0.0, kPi / 2), dir));
   s.objects.push_back(
@@ -420,18 +428,18 @@ inline Scene householdScene(const std::string& models_dir = "") {
   task("open_low_drawer",
        "Sec. IV-D task 3: open the low drawer in the corner (a backward motion, but the handle is at 0.45 m)",
        "low_drawer_cabinet", {{"low_drawer_joint", 0.3}}, "",
-       detail::startRegion(0.6, 1.1, 3.8, 4.3, kPi / 2 - kPi / 6, kPi / 2 + kPi / 6, {0.85, 4.05, kPi / 2}));
+       detail::startRegion(0.6, 1.1, 3.92, 4.3, kPi / 2 - kPi / 6, kPi / 2 + kPi / 6, {0.85, 4.1, kPi / 2}));
   task("pull_dishwasher_rack",
        "Sec. IV-D task 4: pull out the dishwasher's rack in a confined corridor; the open door keeps the robot to "
        "the side, so it manipulates sideways",
        "dishwasher", {{"dishwasher_rack_joint", 0.4}}, "",
        detail::startRegion(5.2, 5.6, 1.1, 1.4, -0.1, 0.1, {5.4, 1.25, 0.0}));
   task("open_fridge", "Sec. IV-D task 5: pull the refrigerator's door open", "fridge", {{"fridge_door_joint", 1.5}},
-       "", detail::startRegion(5.8, 6.6, 4.0, 4.8, -kPi / 6, kPi / 6, {6.2, 4.4, 0.0}));
+       "", detail::startRegion(6.6, 7.6, 3.7, 4.2, kPi / 2 - kPi / 6, kPi / 2 + kPi / 6, {7.1, 3.95, kPi / 2}));
   task("open_cabinet",
        "Sec. IV-D task 6: pull the cabinet's large door open; the chair blocks where the robot would stand",
        "cabinet", {{"cabinet_door_joint", 1.3}}, "",
-       detail::startRegion(3.1, 3.8, 0.7, 1.4, kPi - kPi / 6, kPi + kPi / 6, {3.45, 1.05, kPi}));
+       detail::startRegion(0.6, 1.35, 1.5, 1.75, -kPi / 2 - kPi / 6, -kPi / 2 + kPi / 6, {1.0, 1.62, -kPi / 2}));
   detail::sceneTaskByName(s, "open_narrow_door").base_goal = Eigen::Vector3d(5.6, 3.0, 0.0);
   s.start = s.tasks.front().start;
   return s;

@@ -56,7 +56,9 @@ struct GridOptions {
   double footprint_radius = 0.5;  ///< disc radius of the base footprint used to inflate (the authors' 0.5 m)
   double margin = 1.5;            ///< extra extent around start, goal and obstacles (m)
   double z_min = 0.0;             ///< obstacle parts below this height are ignored (m)
-  double z_max = 0.6;             ///< obstacle parts above this height are ignored (the base passes under)
+  /// Obstacle parts above this height are ignored (m): the robot passes under them. The tucked Husky+UR5e is
+  /// 1.1 m high (its forearm), so a table top at 0.75 m blocks it although the base alone would pass under.
+  double z_max = 1.1;
 };
 
 /// @brief Check every field of GridOptions.
@@ -252,6 +254,18 @@ struct GoalIkOptions {
   double arm_noise = 0.6;         ///< std. dev. of arm-joint seed noise (rad)
   double tolerance = 1e-4;        ///< IK tolerance (weighted pose error norm)
   double penetration_tolerance = 0.0;  ///< a solution with deeper penetration than this is rejected (m)
+  /// A solution must keep at least this distance to everything it may collide with (m; 0: touching is enough).
+  /// Set it to the planner's \f$d_{safe}\f$ (Eqs. (6), (7)) so that a stage ends, and the next one starts, where
+  /// the collision constraint can hold: a goal configuration closer than \f$d_{safe}\f$ to a table leaves the
+  /// optimizer a constant violation it can only trade against the other constraints. Only used when positive.
+  double clearance = 0.0;
+  /// Extra attempts made only when the `max_attempts` seeds above gave no collision-free solution: the base seeded
+  /// on a ring of radius [0.45, 1.05] m around the target, facing it, or turned by +-pi/2 so the arm reaches to the
+  /// side, the arm at the start's values plus noise; every other one is solved with the base held at the seed
+  /// (the arm alone reaches the goal). The start- and target-centred seeds rarely land in a narrow free region
+  /// beside a handle (a rack beside an open dishwasher door), and whole-chain IK from any seed tends to pull the
+  /// base under a low table to reach an object on it; these seeds do not. 0 disables them.
+  int facing_attempts = 60;
   unsigned int seed = 1;          ///< seed of the std::mt19937 drawing the seeds
   /// Also try the unperturbed seed (the start with the goal joints set) first. The planner's retries turn this off:
   /// the unperturbed seed converges to the same configuration every time, so a retry would repeat the failed run.
@@ -261,7 +275,7 @@ struct GoalIkOptions {
 /// @brief Check every field of GoalIkOptions.
 ///
 /// Rules: max_attempts in [1, 100000]; keep_solutions >= 1; base_radius, arm_noise (a standard deviation) and
-/// penetration_tolerance finite and >= 0; tolerance finite and > 0 (it becomes IkOptions::tolerance, which
+/// penetration_tolerance and clearance finite and >= 0; facing_attempts in [0, 100000]; tolerance finite and > 0 (it becomes IkOptions::tolerance, which
 /// solveIk() requires > 0).
 /// @param options the options.
 /// @param prefix prepended to the field name in the message (e.g. "options.ik.").
@@ -280,6 +294,9 @@ inline std::string validateGoalIkOptions(const GoalIkOptions& options, const std
     return bad("tolerance", options.tolerance, "a finite value > 0");
   if (!nonNegFinite(options.penetration_tolerance))
     return bad("penetration_tolerance", options.penetration_tolerance, "a finite value >= 0 (m)");
+  if (!nonNegFinite(options.clearance)) return bad("clearance", options.clearance, "a finite value >= 0 (m)");
+  if (options.facing_attempts < 0 || options.facing_attempts > 100000)
+    return bad("facing_attempts", options.facing_attempts, "a count in [0, 100000]");
   return {};
 }
 
@@ -321,6 +338,7 @@ inline GoalConfigurationResult goalConfiguration(
   auto collisionFree = [&](const Eigen::VectorXd& q) {
     forwardKinematics(m, data, q);
     scene.update(m, data);
+    if (options.clearance > 0.0) return !scene.isColliding(-options.clearance);
     return !scene.isColliding(options.penetration_tolerance);
   };
   auto timedOut = [&]() {
@@ -371,10 +389,30 @@ inline GoalConfigurationResult goalConfiguration(
   std::vector<Eigen::VectorXd> solutions;
   double best_residual = std::numeric_limits<double>::infinity();
   res.q = seed;
-  for (int a = 0; a < options.max_attempts && static_cast<int>(solutions.size()) < options.keep_solutions; ++a) {
+  const int total = options.max_attempts + (ix >= 0 ? options.facing_attempts : 0);
+  IkOptions ik_fixed_base = ik;
+  if (ix >= 0) ik_fixed_base.mask[ix] = ik_fixed_base.mask[iy] = ik_fixed_base.mask[iyaw] = false;
+  for (int a = 0; a < total && static_cast<int>(solutions.size()) < options.keep_solutions; ++a) {
     if (detail::pastDeadline(deadline)) return timedOut();
+    if (a == options.max_attempts && !solutions.empty()) break;  // the facing seeds are a fallback only
     Eigen::VectorXd s = seed;
-    if (a > 0 || !options.try_unperturbed_seed) {
+    if (a >= options.max_attempts) {
+      // the base on a ring around the target, facing it or turned sideways, the arm near its start values
+      const Eigen::Vector2d c = target.translation().head<2>();
+      const double phi = M_PI * U(rng), r = 0.75 + 0.3 * U(rng);
+      s[ix] = c.x() + r * std::cos(phi);
+      s[iy] = c.y() + r * std::sin(phi);
+      const double turn = (a % 3 == 0) ? 0.0 : (a % 3 == 1 ? M_PI / 2 : -M_PI / 2);
+      double yaw = std::atan2(-std::sin(phi), -std::cos(phi)) + turn + 0.3 * U(rng);
+      while (yaw - seed[iyaw] > M_PI) yaw -= 2 * M_PI;
+      while (yaw - seed[iyaw] < -M_PI) yaw += 2 * M_PI;
+      s[iyaw] = yaw;
+      for (int i = 0; i < m.nq(); ++i) {
+        if (mask[i] && (roles[i] == JointRole::Arm || roles[i] == JointRole::Other))
+          s[i] = seed[i] + 0.5 * options.arm_noise * N(rng);
+        s[i] = std::clamp(s[i], m.lowerLimits()[i], m.upperLimits()[i]);
+      }
+    } else if (a > 0 || !options.try_unperturbed_seed) {
       for (int i = 0; i < m.nq(); ++i) {
         if (!mask[i]) continue;
         if (i == ix || i == iy) {
@@ -389,7 +427,10 @@ inline GoalConfigurationResult goalConfiguration(
         s[i] = std::clamp(s[i], m.lowerLimits()[i], m.upperLimits()[i]);
       }
     }
-    const IkResult r = solveIk(m, data, link, target, s, ik);
+    // every other facing seed keeps the base where it was put (the arm alone reaches): whole-chain IK from a seed
+    // beside a low table drags the base under it
+    const bool fixed_base = a >= options.max_attempts && a % 2 == 0;
+    const IkResult r = solveIk(m, data, link, target, s, fixed_base ? ik_fixed_base : ik);
     ++res.attempts;
     if (r.status == IkStatus::TimeLimit) return timedOut();
     if (r.status != IkStatus::Converged) {

@@ -33,6 +33,8 @@
 #include <vector>
 
 #include "vkc/graph/attach.hpp"
+#include "vkc/io/urdf.hpp"
+#include "vkc/models/scene.hpp"
 #include "vkc/planning/actions.hpp"
 #include "vkc/planning/metrics.hpp"
 #include "vkc/planning/tasks.hpp"
@@ -680,7 +682,7 @@ inline void appendStages(SequenceResult& res, ActionResult& a) {
                                a.status == PlanStatus::Success, a.planning_time);
 }
 
-// A Grasp and the action it serves (operate the grasped handle, place or use the grasped object), retried
+// A Grasp (or a Pick) and the action it serves (operate the grasped handle, place or use the object), retried
 // together as planTask() retries its reach and act stages: try t plans the grasp with IK seed + 7919 t, then the
 // next action once. Returns the results of the last try (the second empty if the grasp failed).
 inline std::pair<ActionResult, ActionResult> planGraspUnit(const SequenceSetup& setup, const VkcState& state,
@@ -712,11 +714,99 @@ inline bool recordAction(SequenceResult& res, ActionResult a, std::size_t index,
 
 }  // namespace detail
 
+/// @brief The world-aligned bounding box of a scene object's collision geometry, at its initial joint values.
+/// @param object the scene object (its URDF is loaded).
+/// @return the box (empty if the object has no collision geometry).
+inline Eigen::AlignedBox3d sceneObjectBounds(const SceneObject& object) {
+  const Model m = loadUrdf(object.urdf);
+  Eigen::VectorXd q = m.neutralConfiguration();
+  for (const auto& [joint, value] : object.initial_joint_values) q[m.qIndex(joint)] = value;
+  Data d(m);
+  forwardKinematics(m, d, q);
+  Eigen::AlignedBox3d box;
+  for (int l = 0; l < static_cast<int>(m.links().size()); ++l)
+    for (const Geometry& g : m.link(l).collision) {
+      const Eigen::Isometry3d T = object.pose * d.link_poses[l] * g.origin;
+      const Shape& sh = g.shape;
+      if (sh.type == ShapeType::Box) {
+        for (int i = 0; i < 8; ++i)
+          box.extend(T * Eigen::Vector3d((i & 1 ? 0.5 : -0.5) * sh.size.x(), (i & 2 ? 0.5 : -0.5) * sh.size.y(),
+                                         (i & 4 ? 0.5 : -0.5) * sh.size.z()));
+      } else if (sh.type == ShapeType::Mesh) {
+        for (const Eigen::Vector3d& v : sh.mesh->vertices) box.extend(T * v);
+      } else {  // sphere, cylinder, capsule: the box of a sphere of their circumradius
+        const double r = sh.radius + 0.5 * sh.length;
+        box.extend(T.translation() - Eigen::Vector3d::Constant(r));
+        box.extend(T.translation() + Eigen::Vector3d::Constant(r));
+      }
+    }
+  return box;
+}
+
+/// @brief A placement of `object` on the top of `support`, anywhere on it with free yaw: the region is the top's
+/// bounding box shrunk by `margin` on every side, the object resting on the top face with its current attitude.
+///
+/// This is what "place it on the dining table" means without a hand-given pose: Place picks the reachable pose
+/// of the region (see Placement).
+/// @param scene the scene.
+/// @param object the object to place (a Free object of the scene).
+/// @param support the object it goes on (its highest collision face is the top).
+/// @param margin distance kept from the top's edges (m, >= 0).
+/// @return the placement.
+/// @throws vkc::InvalidArgument naming the object or support if either is unknown or has no geometry.
+inline Placement placementOn(const Scene& scene, const std::string& object, const std::string& support,
+                             double margin = 0.15) {
+  check(margin >= 0.0, "placementOn: margin must be >= 0, got ", margin);
+  const SceneObject& o = sceneObject(scene, object);
+  const SceneObject& s = sceneObject(scene, support);
+  const Eigen::AlignedBox3d ob = sceneObjectBounds(o), sb = sceneObjectBounds(s);
+  check(!ob.isEmpty(), "placementOn: object '", object, "' has no collision geometry");
+  check(!sb.isEmpty(), "placementOn: support '", support, "' has no collision geometry");
+  Placement p;
+  p.pose = o.pose;
+  p.pose.translation() = Eigen::Vector3d(sb.center().x(), sb.center().y(),
+                                         sb.max().z() + (o.pose.translation().z() - ob.min().z()));
+  p.half_extent = (0.5 * sb.sizes().head<2>().array() - margin).max(0.0).matrix();
+  p.free_yaw = true;
+  p.support = support;
+  return p;
+}
+
+/// @brief The actions of a scene task as the paper states it, with no intermediate goal: an articulated object's
+/// task is operate() to its ONE joint goal (then goTo() its base goal, if it has one: the narrow door's "pass
+/// through"); a task with a target on which a Free object goes is pick() then place() anywhere on the target
+/// (placementOn()).
+/// @param scene the scene.
+/// @param task_name the task (e.g. "open_fridge", "pick_place").
+/// @return the actions, for planSequence().
+/// @throws vkc::InvalidArgument naming the task if it is neither shape.
+inline std::vector<Action> sceneTaskActions(const Scene& scene, const std::string& task_name) {
+  const SceneTask& t = sceneTask(scene, task_name);
+  std::vector<Action> acts;
+  if (!t.joint_goals.empty()) {
+    check(t.joint_goals.size() == 1, "sceneTaskActions: task '", task_name, "' has ", t.joint_goals.size(),
+          " joint goals; an operate action takes ONE");
+    acts.push_back(operate(t.object, t.joint_goals.begin()->first, t.joint_goals.begin()->second));
+    if (t.base_goal) {
+      BaseRegion g;
+      g.center = t.base_goal->head<2>();
+      g.half_extent = Eigen::Vector2d(0.2, 0.2);
+      g.yaw = t.base_goal->z();
+      acts.push_back(goTo(g));
+    }
+    return acts;
+  }
+  check(!t.target.empty(), "sceneTaskActions: task '", task_name, "' has neither a joint goal nor a target");
+  return {pick(t.object), place(t.object, placementOn(scene, t.object, t.target))};
+}
+
 /// @brief Plan a multi-step task: the actions one after the other on one VKC that changes between them.
 ///
 /// Steps: checkSequence() (a malformed sequence gives InvalidProblem naming the action, nothing is planned);
 /// then every action with planAction() from the scene the previous one left (an object picked stays in the hand,
-/// a grasp() and the action after it are retried together, as planTask() retries its reach and act stages,
+/// a grasp() and the action after it are retried together, as planTask() retries its reach and act stages, and so
+/// are a pick() and the place() or use() after it: where the hand took the object decides whether the carry can
+/// leave the support, e.g. a base parked with its bumper under a low table,
 /// an object placed or a door released stays where it is, part of the scene, for every later action); the stages
 /// are joined into one trajectory in the robot's and the objects' own joint names; validateSequence() checks the
 /// whole. A failed action ends the sequence: its status, a reason naming it ("action 2 (place 'cup'): stage
@@ -748,7 +838,11 @@ inline SequenceResult planSequence(const SequenceSetup& setup, const std::vector
     detail::sequenceColumns(setup, res.joint_names, res.roles);
     std::string why;
     for (std::size_t k = 0; k < actions.size(); ++k) {
-      if (actions[k].kind == ActionKind::Grasp && k + 1 < actions.size()) {  // retried with the action it serves
+      const bool unit = k + 1 < actions.size() &&
+                        (actions[k].kind == ActionKind::Grasp ||
+                         (actions[k].kind == ActionKind::Pick &&
+                          (actions[k + 1].kind == ActionKind::Place || actions[k + 1].kind == ActionKind::Use)));
+      if (unit) {  // retried with the action it serves
         auto [g, next] = detail::planGraspUnit(setup, res.final_state, actions[k], actions[k + 1], options,
                                                action_attempts);
         const PlanStatus gs = g.status, ns = next.status;
