@@ -3,13 +3,15 @@
 // obstacles (door room plus 0, 8, 32 or 128 clutter boxes placed where they block nothing: behind the start region
 // and beyond the door's swing). Every plan is validated independently; the counters report the validated success
 // rate, the median time per task (both stages, every try), the median of each stage's plan() call and the mean
-// time split per task.
+// time split per task. The six household tasks of Sec. IV-D run as action sequences (planSequence() of
+// sceneTaskActions(), validated by validateSequence()): success over seeded starts and the median time per task.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
 #include <random>
 #include <vector>
 
+#include "vkc/planning/task_plan.hpp"
 #include "vkc/planning/tasks.hpp"
 
 namespace {
@@ -90,8 +92,40 @@ void BM_PlanDoorClutter(benchmark::State& state) {
   runTask(state, vkc::doorRoomScene(), "open_door", static_cast<int>(state.range(1)));
 }
 
+// One Sec. IV-D household task (index into householdScene().tasks) as an action sequence from kStarts seeded
+// starts: validated success rate, median and mean time per task (every action, every try).
+void BM_Household(benchmark::State& state) {
+  const vkc::Scene scene = vkc::householdScene();
+  const vkc::SceneTask& task = scene.tasks.at(static_cast<std::size_t>(state.range(0)));
+  state.SetLabel(task.name);
+  const std::vector<Eigen::Vector3d> starts = vkc::sampleStarts(scene, task.name, kStarts, 42);
+  const std::vector<vkc::Action> actions = vkc::sceneTaskActions(scene, task.name);
+  std::vector<vkc::SequenceSetup> setups;
+  for (const Eigen::Vector3d& s : starts) setups.push_back(vkc::setupSequence(scene, s));
+  double success = 0.0, total = 0.0;
+  std::vector<double> times;
+  for (auto _ : state) {
+    success = 0.0;
+    total = 0.0;
+    times.clear();
+    for (const vkc::SequenceSetup& setup : setups) {
+      const vkc::SequenceResult r = vkc::planSequence(setup, actions);
+      success += r.status == vkc::PlanStatus::Success;
+      times.push_back(r.planning_time);
+      total += r.planning_time;
+    }
+  }
+  const double n = std::max<std::size_t>(1, setups.size());
+  state.counters["starts"] = static_cast<double>(setups.size());
+  state.counters["success_rate"] = success / n;
+  std::sort(times.begin(), times.end());
+  state.counters["median_s"] = times.empty() ? 0.0 : times[times.size() / 2];
+  state.counters["mean_s"] = total / n;
+}
+
 }  // namespace
 
+BENCHMARK(BM_Household)->DenseRange(0, 5)->Iterations(1)->Unit(benchmark::kSecond);
 BENCHMARK(BM_PlanDoor)->Arg(30)->Arg(15)->Arg(60)->Iterations(1)->Unit(benchmark::kSecond);
 BENCHMARK(BM_PlanDrawer)->Arg(30)->Arg(15)->Arg(60)->Iterations(1)->Unit(benchmark::kSecond);
 BENCHMARK(BM_PlanDoorClutter)
