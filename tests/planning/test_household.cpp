@@ -86,12 +86,12 @@ TEST_CASE("household: a goal configuration keeps the requested clearance to the 
   CHECK(validateGoalIkOptions(ik).find("clearance") != std::string::npos);
 }
 
-TEST_CASE("household: the fridge, the cabinet behind the chair and the low drawer plan and validate from their "
-          "nominal starts",
+TEST_CASE("household: the low drawer, the dishwasher rack, the fridge and the cabinet behind the chair plan and "
+          "validate from their nominal starts",
           "[planning][household]") {
   const Scene s = householdScene();
   const PlannerOptions options = householdOptions();
-  for (const char* name : {"open_fridge", "open_cabinet", "open_low_drawer"}) {
+  for (const char* name : {"open_low_drawer", "pull_dishwasher_rack", "open_fridge", "open_cabinet"}) {
     const SceneTask& t = sceneTask(s, name);
     const SequenceSetup setup = setupSequence(s, t.start.nominal);
     REQUIRE(setup.ok);
@@ -108,5 +108,40 @@ TEST_CASE("household: the fridge, the cabinet behind the chair and the low drawe
     CHECK_FALSE(r.final_state.object(t.object).attached);  // released, resting at its new value
     CHECK(r.metrics.base_effort > 0.0);
     CHECK(r.metrics.arm_effort > 0.0);
+  }
+}
+
+TEST_CASE("household: pick the cube off the coffee table and place it on the dining table, no intermediate pose",
+          "[planning][household]") {
+  const Scene s = householdScene();
+  const PlannerOptions options = householdOptions();
+  const SequenceSetup setup = setupSequence(s, sceneTask(s, "pick_place").start.nominal);
+  const SequenceResult r = planSequence(setup, sceneTaskActions(s, "pick_place"), options);
+  CAPTURE(r.reason);
+  REQUIRE(r.status == PlanStatus::Success);
+  CHECK(validateSequence(r, options).valid);
+  // the cube rests on the dining table's top (0.75 m, edge 0.1: its centre at 0.80 to within the 0..6 mm of the
+  // lowering), inside the table's outline, released, and it stays there through the retreat
+  const Eigen::Vector3d placed = r.actions[1].end_state.linkPose("target_cube").translation();
+  const Eigen::Vector3d table = sceneObject(s, "dining_table").pose.translation();
+  CHECK(placed.z() == Approx(0.80).margin(0.007));
+  CHECK(std::abs(placed.x() - table.x()) <= 0.55 + 1e-2);
+  CHECK(std::abs(placed.y() - table.y()) <= 0.30 + 1e-2);
+  CHECK_FALSE(r.final_state.object("target_cube").attached);
+  CHECK((r.final_state.linkPose("target_cube").translation() - placed).norm() < 1e-12);
+  CHECK(r.validation.max_join_gap < 1e-9);
+}
+
+TEST_CASE("household: five of the six tasks succeed from 10 seeded starts each", "[planning][household][slow]") {
+  const Scene s = householdScene();
+  const PlannerOptions options = householdOptions();
+  for (const char* name : {"pick_place", "open_low_drawer", "pull_dishwasher_rack", "open_fridge", "open_cabinet"}) {
+    int ok = 0;
+    const std::vector<Eigen::Vector3d> starts = sampleStarts(s, name, 10, 14);
+    REQUIRE(starts.size() == 10);
+    for (const Eigen::Vector3d& st : starts)
+      ok += planSequence(setupSequence(s, st), sceneTaskActions(s, name), options).status == PlanStatus::Success;
+    CAPTURE(name);
+    CHECK(ok >= 9);
   }
 }
