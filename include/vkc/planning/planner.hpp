@@ -389,6 +389,277 @@ inline bool scoDidNotOptimize(const ScoResult& r) {
   return r.accepted_steps == 0 && (r.status == ScoStatus::QpFailure || r.status == ScoStatus::TimeLimit);
 }
 
+/// The latches whose latched joint the goal opens, each with the key value held in the goal configuration and in
+/// the initial schedule: `latch_key_margin` past its unlatch value, clamped to the key's limits (rad or m).
+inline std::vector<std::pair<JointLatch, double>> latchesOpenedByGoal(const PlanningProblem& problem,
+                                                                      const PlannerOptions& options) {
+  const Model& m = problem.model;
+  std::vector<std::pair<JointLatch, double>> opened;  // latch, key target
+  for (const JointLatch& l : problem.latches)
+    for (const JointGoalSpec& g : problem.joint_goals)
+      if (g.joint == l.latched_joint && std::abs(g.value - l.closed_value) - g.tolerance > l.play) {
+        const int ki = m.qIndex(l.key_joint);
+        opened.push_back({l, std::clamp(l.unlatch_angle + l.direction * options.latch_key_margin, m.lowerLimits()[ki],
+                                        m.upperLimits()[ki])});
+        break;
+      }
+  return opened;
+}
+
+/// The problem with each opened latch's key as an extra joint goal held at its target (the goal IK and the
+/// closed-chain projection keep every goal joint at its value).
+inline PlanningProblem withHeldLatchKeys(const PlanningProblem& problem,
+                                         const std::vector<std::pair<JointLatch, double>>& opened) {
+  PlanningProblem held = problem;
+  for (const auto& [l, key] : opened) held.joint_goals.push_back({l.key_joint, key, 0.0});
+  return held;
+}
+
+/// The smoothness cost of Eq. (1): `velocity_weight` per joint (`base_velocity_weight` on the first two base
+/// joints) and `acceleration_weight`.
+inline SmoothnessCost smoothnessCostOf(const PlanningProblem& problem, const PlannerOptions& options,
+                                       const TrajectoryLayout& layout) {
+  const Model& m = problem.model;
+  const int n = m.nq();
+  Eigen::VectorXd wv = Eigen::VectorXd::Constant(n, options.velocity_weight);
+  for (std::size_t b = 0; b < problem.base_joints.size() && b < 2; ++b)
+    if (m.hasJoint(problem.base_joints[b])) wv[m.qIndex(problem.base_joints[b])] = options.base_velocity_weight;
+  return SmoothnessCost(layout, wv, Eigen::VectorXd::Constant(n, options.acceleration_weight));
+}
+
+/// The hard linear rows of the per-step velocity and acceleration limits of Eq. (5).
+struct MotionLimitRows {
+  LinearTerm velocity;      ///< |q_{t+1} - q_t| <= velocity limit
+  LinearTerm acceleration;  ///< |q_{t-1} - 2 q_t + q_{t+1}| <= acceleration limit
+};
+
+/// The rows of Eq. (5). The QP meets its rows only to its tolerance, so the limits shrink by that much margin
+/// (at most 10 %): the validated limits stay the user's (a row met to 1e-3 would otherwise fail the 1e-4
+/// validation).
+inline MotionLimitRows motionLimitRows(const PlannerOptions& options, const TrajectoryLayout& layout, int n) {
+  const double row_margin = 2.0 * (options.sco.qp.eps_abs + options.sco.qp.eps_rel);
+  auto shrunk = [&](double limit) { return limit - std::min(row_margin, 0.1 * limit); };
+  return {velocityLimits(layout, Eigen::VectorXd::Constant(n, shrunk(options.velocity_limit))),
+          accelerationLimits(layout, Eigen::VectorXd::Constant(n, shrunk(options.acceleration_limit)))};
+}
+
+/// The tolerances of the final check: `options.validation` with the planner's motion limits of Eq. (5).
+inline ValidationOptions plannerValidationOptions(const PlannerOptions& options) {
+  ValidationOptions vopt = options.validation;
+  vopt.velocity_limit = options.velocity_limit;
+  vopt.acceleration_limit = options.acceleration_limit;
+  return vopt;
+}
+
+/// What plan() fixes before its attempts; the steps of one attempt read it.
+struct PlanContext {
+  const PlanningProblem& problem;  ///< the problem as given (the SCO problem and the validation)
+  const PlanningProblem& held;     ///< the problem with opened latches' keys held (goal IK, projection)
+  const PlannerOptions& options;   ///< settings
+  const TrajectoryLayout& layout;  ///< T x n variables
+  const Eigen::VectorXd& lb;       ///< lower bounds of Eq. (4), q_1 fixed
+  const Eigen::VectorXd& ub;       ///< upper bounds of Eq. (4), q_1 fixed
+  const SmoothnessCost& cost;      ///< Eq. (1)
+  const MotionLimitRows& motion;   ///< Eq. (5)
+  const ValidationOptions& vopt;   ///< tolerances of the final check
+  const std::vector<std::pair<JointLatch, double>>& opened;  ///< latches the goal opens, key targets
+  CollisionScene& scene;                                     ///< the problem's collision scene
+  const std::shared_ptr<PlanningClock>& clock;               ///< time in kinematics and collision queries
+  std::chrono::steady_clock::time_point t_start;             ///< when plan() started
+  std::chrono::steady_clock::time_point deadline;            ///< t_start + time_limit
+  std::chrono::steady_clock::time_point validation_deadline;  ///< deadline + 10 % (at most 1 s)
+};
+
+/// What a step of an attempt of plan() decided: go on, try the next attempt, stop with a status, or accept the
+/// plan (validated).
+struct AttemptStep {
+  enum Kind { Proceed, Retry, Stop, Accept } kind = Proceed;  ///< what plan() does next
+  PlanStatus status = PlanStatus::Success;                    ///< for Stop: the status returned
+  std::string reason;                                         ///< for Stop: the reason returned
+};
+
+/// Step 1 of an attempt: the goal configuration by IK (Interpolated and A* inits; the next attempt draws other
+/// seeds) and the initial trajectory toward it (A* base path, straight interpolation, or stationary).
+inline AttemptStep goalAndInitialTrajectory(const PlanContext& c, int attempt, GoalIkOptions& ikopt, PlanResult& res,
+                                            Eigen::MatrixXd& init) {
+  const PlannerOptions& options = c.options;
+  const int T = options.steps, attempts = std::max(1, options.attempts);
+  if (options.init == InitMethod::Stationary) {
+    init = stationaryInitialization(c.problem.start, T);
+    return {};
+  }
+  const GoalConfigurationResult goal = goalConfiguration(c.held, c.scene, ikopt, c.deadline);
+  res.timing.ik += goal.time;
+  if (goal.timed_out) return {AttemptStep::Stop, PlanStatus::TimeLimit, "goal configuration: " + goal.reason};
+  ikopt.seed += 1000;                  // the next attempt draws other seeds ...
+  ikopt.try_unperturbed_seed = false;  // ... and none that repeats this attempt's goal configuration
+  if (!goal.found) {
+    if (attempt + 1 < attempts) return {AttemptStep::Retry, PlanStatus::Success, ""};
+    return {AttemptStep::Stop, PlanStatus::GoalUnreachable, "goal configuration: " + goal.reason};
+  }
+  res.goal_configuration = goal.q;
+  if (options.init == InitMethod::AStar) {
+    const AStarInitResult a = astarInitialization(c.problem, goal.q, T, options.grid);
+    res.timing.astar += a.time;
+    init = a.trajectory;  // interpolated if A* found no path (reason kept below)
+    res.base_path = a.base_path;
+    if (!a.found) res.reason = a.reason + " (fell back to interpolation); ";
+  } else {
+    init = interpolatedInitialization(c.problem.start, goal.q, T);
+  }
+  return {};
+}
+
+/// Step 2 of an attempt: fit the initial trajectory to the constraints it can meet directly: a stationary one aims
+/// its joint goals (Eq. (3)) linearly, every entry is clamped to the bounds (Eq. (4)), an opened latch's key turns
+/// before its latched joint moves (scheduleLatchInitialization()), and the waypoints are projected onto the
+/// closed chain (Eq. (2), if `project_closed_chain_init`).
+inline void fitInitialTrajectory(const PlanContext& c, Eigen::MatrixXd& init, PlanResult& res) {
+  const PlanningProblem& problem = c.problem;
+  const PlannerOptions& options = c.options;
+  const Model& m = problem.model;
+  const int n = m.nq(), T = options.steps;
+  for (const JointGoalSpec& g : problem.joint_goals) {  // aim the last waypoint at the goal values
+    const int qi = m.qIndex(g.joint);
+    for (int t = 1; t < T; ++t)
+      if (options.init == InitMethod::Stationary)
+        init(t, qi) = problem.start[qi] + (g.value - problem.start[qi]) * t / (T - 1.0);
+  }
+  for (int t = 0; t < T; ++t)
+    for (int j = 0; j < n; ++j) init(t, j) = std::clamp(init(t, j), c.lb[t * n + j], c.ub[t * n + j]);
+  for (const auto& [l, key] : c.opened)  // the key turned before the latched joint moves
+    scheduleLatchInitialization(l, m, init, key, options.latch_key_step);
+  if (options.project_closed_chain_init && !problem.closed_chains.empty()) {
+    const auto tp = std::chrono::steady_clock::now();
+    projectOntoClosedChain(c.held, init, 1.0, c.deadline);
+    res.timing.ik += secondsSince(tp);
+  }
+}
+
+/// The costs of the SCO problem: the smoothness of Eq. (1) and, if `goal_attraction_weight` > 0 and a goal
+/// configuration q_g is known, w ||q_T - q_g||^2.
+inline void addCosts(const PlanContext& c, const Eigen::VectorXd& goal_configuration, ScoProblem& sp) {
+  const int N = c.layout.size(), T = c.layout.steps, n = c.layout.dof;
+  sp.addQuadraticCost(c.cost.hessian(), Eigen::VectorXd::Zero(N), 0.0, "smoothness");
+  if (c.options.goal_attraction_weight > 0.0 && goal_configuration.size() == n) {
+    // w ||q_T - q_g||^2 = 1/2 q_T' (2w I) q_T - 2w q_g' q_T + w ||q_g||^2
+    const double w = c.options.goal_attraction_weight;
+    Triplets pt;
+    Eigen::VectorXd qa = Eigen::VectorXd::Zero(N);
+    for (int j = 0; j < n; ++j) {
+      pt.emplace_back(c.layout.index(T - 1, j), c.layout.index(T - 1, j), 2.0 * w);
+      qa[c.layout.index(T - 1, j)] = -2.0 * w * goal_configuration[j];
+    }
+    Eigen::SparseMatrix<double> Pa(N, N);
+    Pa.setFromTriplets(pt.begin(), pt.end());
+    sp.addQuadraticCost(Pa, qa, w * goal_configuration.squaredNorm(), "goal_attraction");
+  }
+}
+
+/// The constraints of the SCO problem: velocity and acceleration limits (Eq. (5)) as hard linear rows; closed
+/// chains (Eq. (2)), joint and pose goals (Eq. (3)), joint latches (LatchTerm) and collisions (Eqs. (6), (7),
+/// sampled by SceneContactSource until `deadline`) as l1-penalized constraints.
+inline void addConstraints(const PlanContext& c, ScoProblem& sp) {
+  const PlanningProblem& problem = c.problem;
+  const PlannerOptions& options = c.options;
+  const Model& m = problem.model;
+  const TrajectoryLayout& layout = c.layout;
+  const int N = layout.size();
+  const LinearTerm& vel = c.motion.velocity;
+  const LinearTerm& acc = c.motion.acceleration;
+  if (vel.rows() > 0) sp.addLinearConstraint(toSparse(vel, N), vel.lower(), vel.upper(), vel.name());
+  if (acc.rows() > 0) sp.addLinearConstraint(toSparse(acc, N), acc.lower(), acc.upper(), acc.name());
+  for (const ClosedChainSpec& cc : problem.closed_chains) {
+    ScoConstraintTerm t = wrapTerm(std::shared_ptr<NonlinearTerm>(closedChainTerm(m, layout, cc.link, cc.pose)),
+                                   options.closed_chain_penalty, N, &c.clock->kinematics);
+    t.tolerance = options.closed_chain_tolerance_fraction * c.vopt.closed_chain_tolerance;
+    sp.addConstraint(std::move(t));
+  }
+  for (const JointGoalSpec& g : problem.joint_goals)
+    sp.addConstraint(wrapLinearSoft(jointGoal(m, layout, g.joint, g.value, g.tolerance), options.joint_goal_penalty, N));
+  for (const PoseGoalSpec& g : problem.pose_goals) {
+    ScoConstraintTerm t = wrapTerm(std::shared_ptr<NonlinearTerm>(poseGoalTerm(m, layout, g.link, g.pose, g.weights)),
+                                   options.pose_goal_penalty, N, &c.clock->kinematics);
+    t.tolerance = options.pose_goal_tolerance_fraction * g.tolerance;
+    sp.addConstraint(std::move(t));
+  }
+  for (const JointLatch& l : problem.latches) {
+    ScoConstraintTerm t = wrapTerm(std::make_shared<LatchTerm>(m, layout, l, true), options.latch_penalty, N, nullptr);
+    t.tolerance = 0.5 * c.vopt.latch_tolerance;
+    sp.addConstraint(std::move(t));
+  }
+  SceneContactSource contacts(c.scene, options.collision_resolution, options.collision_max_substeps, c.clock);
+  contacts.setDeadline(c.deadline);
+  auto coll = std::make_shared<CollisionTerm>(m, layout, contacts, options.safety_distance, options.collision_buffer);
+  ScoConstraintTerm ct = wrapTerm(coll, options.collision_penalty, N, nullptr);
+  ct.tolerance = options.collision_tolerance_fraction * options.safety_distance;
+  sp.addConstraint(std::move(ct));
+}
+
+/// Step 3 of an attempt: the SCO problem over the bounds of Eq. (4) (q_1 fixed), its costs and constraints.
+inline ScoProblem scoProblem(const PlanContext& c, const Eigen::VectorXd& goal_configuration) {
+  ScoProblem sp;
+  sp.setVariables(c.layout.size(), c.lb, c.ub);
+  addCosts(c, goal_configuration, sp);
+  addConstraints(c, sp);
+  return sp;
+}
+
+/// Step 4 of an attempt: solve the SCO problem from the initial trajectory within what is left of `time_limit`.
+inline void solveScoProblem(const PlanContext& c, const ScoProblem& sp, const Eigen::MatrixXd& init, PlanResult& res) {
+  ScoSettings ss = c.options.sco;
+  ss.max_time = std::min(ss.max_time, std::max(1e-3, c.options.time_limit - secondsSince(c.t_start)));
+  res.sco = solveSco(sp, flatten(init), ss);
+  res.timing.qp += res.sco.qp_time;
+}
+
+/// Step 5 of an attempt: judge the SCO run. Bad input or a failed QP setup stops with InvalidProblem; a run that
+/// never accepted a step (its x is the initialization) is retried or stops, never a Success.
+inline AttemptStep judgeScoRun(const PlanContext& c, int attempt, PlanResult& res) {
+  const int attempts = std::max(1, c.options.attempts);
+  if (res.sco.status == ScoStatus::InvalidInput)
+    return {AttemptStep::Stop, PlanStatus::InvalidProblem, "SCO: " + res.sco.reason};
+  if (res.sco.status == ScoStatus::QpFailure && res.sco.reason.find("QP setup failed") != std::string::npos)
+    return {AttemptStep::Stop, PlanStatus::InvalidProblem, "SCO (check options.sco.qp): " + res.sco.reason};
+  res.trajectory = unflatten(res.sco.x, c.layout);
+  if (scoDidNotOptimize(res.sco)) {  // x is the initialization: never a Success
+    res.reason += cat("attempt ", attempt + 1, ": SCO ", toString(res.sco.status), " before any accepted step (",
+                      res.sco.reason, "); ");
+    if (res.sco.status == ScoStatus::TimeLimit || pastDeadline(c.deadline))
+      return {AttemptStep::Stop, PlanStatus::TimeLimit, res.reason};
+    if (attempt + 1 < attempts) return {AttemptStep::Retry, PlanStatus::Success, ""};
+    return {AttemptStep::Stop, PlanStatus::NotConverged, res.reason};
+  }
+  return {};
+}
+
+/// Step 6 of an attempt: validate the optimized trajectory with validatePlan() (Eqs. (2)-(7)); a valid one is
+/// accepted, an invalid one noted in the reason and retried, unless the time limit is reached.
+inline AttemptStep validateAttempt(const PlanContext& c, int attempt, PlanResult& res) {
+  const auto tv = std::chrono::steady_clock::now();
+  res.validation = validatePlan(c.problem, res.trajectory, c.scene, c.vopt, c.validation_deadline);
+  res.timing.validation += secondsSince(tv);
+  res.worst_violation = res.validation.worst;
+  res.timing.kinematics = c.clock->kinematics;
+  res.timing.collision = c.clock->collision;
+  if (res.validation.valid) return {AttemptStep::Accept, PlanStatus::Success, ""};
+  res.reason += cat("attempt ", attempt + 1, " (SCO ", toString(res.sco.status), ") failed validation: ",
+                    res.validation.reason, "; ");
+  if (res.sco.status == ScoStatus::TimeLimit || secondsSince(c.t_start) >= c.options.time_limit)
+    return {AttemptStep::Stop, PlanStatus::TimeLimit,
+            cat(res.reason, "SCO ", toString(res.sco.status), "; validation failed:\n", res.validation.reason)};
+  return {};
+}
+
+/// The trajectory in the full scene model's joints (when the chain maps onto it).
+inline void fillModelTrajectory(const PlanningProblem& problem, int T, PlanResult& res) {
+  if (problem.chain.nq() != problem.model.nq() || problem.model_joint_names.empty()) return;
+  res.model_joint_names = problem.model_joint_names;
+  res.model_trajectory.resize(T, problem.chain.q_passive.size());
+  for (int t = 0; t < T; ++t)
+    res.model_trajectory.row(t) = problem.chain.toModelQ(res.trajectory.row(t).transpose()).transpose();
+}
+
 }  // namespace detail
 
 /// @brief Plan a trajectory on the VKC from the problem's start to its goal.
@@ -433,185 +704,45 @@ inline PlanResult plan(const PlanningProblem& problem, const PlannerOptions& opt
     if (detail::PlanCheck c = detail::checkStart(problem, options, scene); c.status != PlanStatus::Success)
       return finish(c.status, c.reason);
 
+    // what every attempt shares: cost Eq. (1), rows Eq. (5), bounds Eq. (4), latches the goal opens
     const TrajectoryLayout layout{T, n};
-    const std::vector<JointRole> roles = jointRoles(problem);
-    Eigen::VectorXd wv = Eigen::VectorXd::Constant(n, options.velocity_weight);
-    for (std::size_t b = 0; b < problem.base_joints.size() && b < 2; ++b)
-      if (m.hasJoint(problem.base_joints[b])) wv[m.qIndex(problem.base_joints[b])] = options.base_velocity_weight;
-    const SmoothnessCost cost(layout, wv, Eigen::VectorXd::Constant(n, options.acceleration_weight));
-    // The QP meets its rows only to its tolerance, so the hard rows of Eq. (5) get that much margin: the validated
-    // limits are the user's (a row met to 1e-3 would otherwise fail the 1e-4 validation).
-    const double row_margin = 2.0 * (options.sco.qp.eps_abs + options.sco.qp.eps_rel);
-    auto shrunk = [&](double limit) { return limit - std::min(row_margin, 0.1 * limit); };
-    const LinearTerm vel = velocityLimits(layout, Eigen::VectorXd::Constant(n, shrunk(options.velocity_limit)));
-    const LinearTerm acc =
-        accelerationLimits(layout, Eigen::VectorXd::Constant(n, shrunk(options.acceleration_limit)));
+    const SmoothnessCost cost = detail::smoothnessCostOf(problem, options, layout);
+    const detail::MotionLimitRows motion = detail::motionLimitRows(options, layout, n);
     Eigen::VectorXd lb, ub;
     variableBounds(m, problem.start, T, lb, ub);
-    ValidationOptions vopt = options.validation;
-    vopt.velocity_limit = options.velocity_limit;
-    vopt.acceleration_limit = options.acceleration_limit;
-
-    // Latches whose latched joint the goal opens: the key is turned past its unlatch value in the goal
-    // configuration and in the initial schedule; `held` is the problem with those keys as extra held joints (the
-    // goal IK and the closed-chain projection keep every goal joint at its value).
-    std::vector<std::pair<JointLatch, double>> opened;  // latch, key target
-    for (const JointLatch& l : problem.latches)
-      for (const JointGoalSpec& g : problem.joint_goals)
-        if (g.joint == l.latched_joint && std::abs(g.value - l.closed_value) - g.tolerance > l.play) {
-          const int ki = m.qIndex(l.key_joint);
-          opened.push_back({l, std::clamp(l.unlatch_angle + l.direction * options.latch_key_margin, m.lowerLimits()[ki],
-                                          m.upperLimits()[ki])});
-          break;
-        }
+    const ValidationOptions vopt = detail::plannerValidationOptions(options);
+    const std::vector<std::pair<JointLatch, double>> opened = detail::latchesOpenedByGoal(problem, options);
     PlanningProblem held_copy;
-    if (!opened.empty()) {
-      held_copy = problem;
-      for (const auto& [l, key] : opened) held_copy.joint_goals.push_back({l.key_joint, key, 0.0});
-    }
+    if (!opened.empty()) held_copy = detail::withHeldLatchKeys(problem, opened);
     const PlanningProblem& held = opened.empty() ? problem : held_copy;
+    const auto clock = std::make_shared<PlanningClock>();
+    const detail::PlanContext ctx{problem, held, options, layout, lb,    ub,      cost,    motion,
+                                  vopt,    opened, scene, clock,  t_start, deadline, validation_deadline};
 
-    auto clock = std::make_shared<PlanningClock>();
     GoalIkOptions ikopt = options.ik;
     const int attempts = std::max(1, options.attempts);
     for (int attempt = 0; attempt < attempts; ++attempt) {
       res.attempts = attempt + 1;
-      const double remaining = options.time_limit - detail::secondsSince(t_start);
-      if (remaining <= 0) return finish(PlanStatus::TimeLimit, "time limit reached before the optimization");
-      // goal configuration and initial trajectory
+      if (options.time_limit - detail::secondsSince(t_start) <= 0)
+        return finish(PlanStatus::TimeLimit, "time limit reached before the optimization");
       Eigen::MatrixXd init;
-      if (options.init == InitMethod::Stationary) {
-        init = stationaryInitialization(problem.start, T);
-      } else {
-        const GoalConfigurationResult goal = goalConfiguration(held, scene, ikopt, deadline);
-        res.timing.ik += goal.time;
-        if (goal.timed_out) return finish(PlanStatus::TimeLimit, "goal configuration: " + goal.reason);
-        ikopt.seed += 1000;                  // the next attempt draws other seeds ...
-        ikopt.try_unperturbed_seed = false;  // ... and none that repeats this attempt's goal configuration
-        if (!goal.found) {
-          if (attempt + 1 < attempts) continue;
-          return finish(PlanStatus::GoalUnreachable, "goal configuration: " + goal.reason);
-        }
-        res.goal_configuration = goal.q;
-        if (options.init == InitMethod::AStar) {
-          const AStarInitResult a = astarInitialization(problem, goal.q, T, options.grid);
-          res.timing.astar += a.time;
-          init = a.trajectory;  // interpolated if A* found no path (reason kept below)
-          res.base_path = a.base_path;
-          if (!a.found) res.reason = a.reason + " (fell back to interpolation); ";
-        } else {
-          init = interpolatedInitialization(problem.start, goal.q, T);
-        }
-      }
-      for (const JointGoalSpec& g : problem.joint_goals) {  // aim the last waypoint at the goal values
-        const int qi = m.qIndex(g.joint);
-        for (int t = 1; t < T; ++t)
-          if (options.init == InitMethod::Stationary)
-            init(t, qi) = problem.start[qi] + (g.value - problem.start[qi]) * t / (T - 1.0);
-      }
-      for (int t = 0; t < T; ++t)
-        for (int j = 0; j < n; ++j) init(t, j) = std::clamp(init(t, j), lb[t * n + j], ub[t * n + j]);
-      for (const auto& [l, key] : opened)  // the key turned before the latched joint moves
-        scheduleLatchInitialization(l, m, init, key, options.latch_key_step);
-      if (options.project_closed_chain_init && !problem.closed_chains.empty()) {
-        const auto tp = std::chrono::steady_clock::now();
-        projectOntoClosedChain(held, init, 1.0, deadline);
-        res.timing.ik += detail::secondsSince(tp);
-      }
+      detail::AttemptStep step = detail::goalAndInitialTrajectory(ctx, attempt, ikopt, res, init);
+      if (step.kind == detail::AttemptStep::Retry) continue;
+      if (step.kind == detail::AttemptStep::Stop) return finish(step.status, step.reason);
+      detail::fitInitialTrajectory(ctx, init, res);
       res.initial_trajectory = init;
       if (detail::pastDeadline(deadline))
         return finish(PlanStatus::TimeLimit, res.reason + "time limit reached while initializing (attempt " +
                                                  std::to_string(attempt + 1) + ")");
-
-      // the SCO problem
-      const int N = layout.size();
-      ScoProblem sp;
-      sp.setVariables(N, lb, ub);
-      sp.addQuadraticCost(cost.hessian(), Eigen::VectorXd::Zero(N), 0.0, "smoothness");
-      if (options.goal_attraction_weight > 0.0 && res.goal_configuration.size() == n) {
-        // w ||q_T - q_g||^2 = 1/2 q_T' (2w I) q_T - 2w q_g' q_T + w ||q_g||^2
-        const double w = options.goal_attraction_weight;
-        Triplets pt;
-        Eigen::VectorXd qa = Eigen::VectorXd::Zero(N);
-        for (int j = 0; j < n; ++j) {
-          pt.emplace_back(layout.index(T - 1, j), layout.index(T - 1, j), 2.0 * w);
-          qa[layout.index(T - 1, j)] = -2.0 * w * res.goal_configuration[j];
-        }
-        Eigen::SparseMatrix<double> Pa(N, N);
-        Pa.setFromTriplets(pt.begin(), pt.end());
-        sp.addQuadraticCost(Pa, qa, w * res.goal_configuration.squaredNorm(), "goal_attraction");
-      }
-      if (vel.rows() > 0) sp.addLinearConstraint(detail::toSparse(vel, N), vel.lower(), vel.upper(), vel.name());
-      if (acc.rows() > 0) sp.addLinearConstraint(detail::toSparse(acc, N), acc.lower(), acc.upper(), acc.name());
-      for (const ClosedChainSpec& c : problem.closed_chains) {
-        ScoConstraintTerm t = detail::wrapTerm(std::shared_ptr<NonlinearTerm>(closedChainTerm(m, layout, c.link, c.pose)),
-                                               options.closed_chain_penalty, N, &clock->kinematics);
-        t.tolerance = options.closed_chain_tolerance_fraction * vopt.closed_chain_tolerance;
-        sp.addConstraint(std::move(t));
-      }
-      for (const JointGoalSpec& g : problem.joint_goals)
-        sp.addConstraint(detail::wrapLinearSoft(jointGoal(m, layout, g.joint, g.value, g.tolerance),
-                                                options.joint_goal_penalty, N));
-      for (const PoseGoalSpec& g : problem.pose_goals) {
-        ScoConstraintTerm t = detail::wrapTerm(
-            std::shared_ptr<NonlinearTerm>(poseGoalTerm(m, layout, g.link, g.pose, g.weights)),
-            options.pose_goal_penalty, N, &clock->kinematics);
-        t.tolerance = options.pose_goal_tolerance_fraction * g.tolerance;
-        sp.addConstraint(std::move(t));
-      }
-      for (const JointLatch& l : problem.latches) {
-        ScoConstraintTerm t = detail::wrapTerm(std::make_shared<LatchTerm>(m, layout, l, true), options.latch_penalty,
-                                               N, nullptr);
-        t.tolerance = 0.5 * vopt.latch_tolerance;
-        sp.addConstraint(std::move(t));
-      }
-      SceneContactSource contacts(scene, options.collision_resolution, options.collision_max_substeps, clock);
-      contacts.setDeadline(deadline);
-      auto coll = std::make_shared<CollisionTerm>(m, layout, contacts, options.safety_distance,
-                                                  options.collision_buffer);
-      ScoConstraintTerm ct = detail::wrapTerm(coll, options.collision_penalty, N, nullptr);
-      ct.tolerance = options.collision_tolerance_fraction * options.safety_distance;
-      sp.addConstraint(std::move(ct));
-      ScoSettings ss = options.sco;
-      ss.max_time = std::min(ss.max_time, std::max(1e-3, options.time_limit - detail::secondsSince(t_start)));
-      const double coll_before = clock->collision, kin_before = clock->kinematics;
-      res.sco = solveSco(sp, flatten(init), ss);
-      res.timing.qp += res.sco.qp_time;
-      (void)coll_before;
-      (void)kin_before;
-      if (res.sco.status == ScoStatus::InvalidInput)
-        return finish(PlanStatus::InvalidProblem, "SCO: " + res.sco.reason);
-      if (res.sco.status == ScoStatus::QpFailure && res.sco.reason.find("QP setup failed") != std::string::npos)
-        return finish(PlanStatus::InvalidProblem, "SCO (check options.sco.qp): " + res.sco.reason);
-      res.trajectory = unflatten(res.sco.x, layout);
-      if (detail::scoDidNotOptimize(res.sco)) {  // x is the initialization: never a Success
-        res.reason += detail::cat("attempt ", attempt + 1, ": SCO ", toString(res.sco.status),
-                                  " before any accepted step (", res.sco.reason, "); ");
-        if (res.sco.status == ScoStatus::TimeLimit || detail::pastDeadline(deadline))
-          return finish(PlanStatus::TimeLimit, res.reason);
-        if (attempt + 1 < attempts) continue;
-        return finish(PlanStatus::NotConverged, res.reason);
-      }
-      const auto tv = std::chrono::steady_clock::now();
-      res.validation = validatePlan(problem, res.trajectory, scene, vopt, validation_deadline);
-      res.timing.validation += detail::secondsSince(tv);
-      res.worst_violation = res.validation.worst;
-      res.timing.kinematics = clock->kinematics;
-      res.timing.collision = clock->collision;
-      if (res.validation.valid) break;
-      res.reason += detail::cat("attempt ", attempt + 1, " (SCO ", toString(res.sco.status), ") failed validation: ",
-                                res.validation.reason, "; ");
-      if (res.sco.status == ScoStatus::TimeLimit ||
-          detail::secondsSince(t_start) >= options.time_limit)
-        return finish(PlanStatus::TimeLimit, detail::cat(res.reason, "SCO ", toString(res.sco.status),
-                                                         "; validation failed:\n", res.validation.reason));
+      detail::solveScoProblem(ctx, detail::scoProblem(ctx, res.goal_configuration), init, res);
+      step = detail::judgeScoRun(ctx, attempt, res);
+      if (step.kind == detail::AttemptStep::Retry) continue;
+      if (step.kind == detail::AttemptStep::Stop) return finish(step.status, step.reason);
+      step = detail::validateAttempt(ctx, attempt, res);
+      if (step.kind == detail::AttemptStep::Accept) break;
+      if (step.kind == detail::AttemptStep::Stop) return finish(step.status, step.reason);
     }
-    if (problem.chain.nq() == n && !problem.model_joint_names.empty()) {
-      res.model_joint_names = problem.model_joint_names;
-      res.model_trajectory.resize(T, problem.chain.q_passive.size());
-      for (int t = 0; t < T; ++t)
-        res.model_trajectory.row(t) = problem.chain.toModelQ(res.trajectory.row(t).transpose()).transpose();
-    }
+    detail::fillModelTrajectory(problem, T, res);
     if (!res.validation.valid)
       return finish(PlanStatus::NotConverged, detail::cat(res.reason, "SCO ", toString(res.sco.status), " (",
                                                           res.sco.reason, "); validation failed:\n",
