@@ -96,189 +96,38 @@ class SceneContactSource {
   /// @throws std::runtime_error (the planner's time-limit exception) when the deadline of setDeadline() passes.
   std::vector<TrajectoryContact> operator()(const Model& model, const Eigen::MatrixXd& trajectory,
                                             double threshold) const {
-    if (!data_ || static_cast<int>(data_->link_poses.size()) != model.nlinks()) {
-      data_ = std::make_shared<Data>(model);
-      probe_ = std::make_shared<Data>(model);
-      geom_offset_.assign(model.nlinks() + 1, 0);
-      centres_.clear();
-      radii_.clear();
-      for (int l = 0; l < model.nlinks(); ++l) {
-        geom_offset_[l + 1] = geom_offset_[l] + static_cast<int>(model.link(l).collision.size());
-        for (const Geometry& g : model.link(l).collision) {
-          centres_.push_back(g.origin.translation());
-          radii_.push_back(detail::boundingRadius(g.shape));
-        }
-      }
-      motion_.assign(centres_.size(), 0.0);
-      link_motion_.assign(model.nlinks(), 0.0);
-      self_pairs_.clear();
-      obstacle_links_.clear();
-      const AllowedCollisionMatrix& acm = scene_->allowedCollisions();
-      for (int a = 0; a < model.nlinks(); ++a) {
-        if (!scene_->hasCollisionGeometry(a)) continue;
-        for (int o = 0; o < scene_->nobstacles(); ++o)
-          if (!acm.linkObstacleAllowed(a, o)) {
-            obstacle_links_.push_back(a);
-            break;
-          }
-        for (int b = a + 1; b < model.nlinks(); ++b)
-          if (scene_->hasCollisionGeometry(b) && !acm.linksAllowed(a, b)) self_pairs_.emplace_back(a, b);
-      }
-      // lowest common ancestors: a link-link pair's distance only changes with the joints below it
-      relative_index_.clear();
-      relative_.clear();
-      self_pair_rel_.clear();
-      auto lca = [&](int a, int b) {
-        while (a != b) (a > b ? a : b) = model.parentLink(a > b ? a : b);  // parents have smaller indices
-        return a;
-      };
-      auto relIndex = [&](int l, int c) {
-        auto it = relative_index_.find({l, c});
-        if (it != relative_index_.end()) return it->second;
-        const int k = static_cast<int>(relative_.size());
-        relative_.emplace_back(l, c);
-        relative_index_[{l, c}] = k;
-        return k;
-      };
-      for (const auto& [a, b] : self_pairs_) {
-        const int c = lca(a, b);
-        self_pair_rel_[{a, b}] = {relIndex(a, c), relIndex(b, c)};
-      }
-      relative_motion_.assign(relative_.size(), 0.0);
-    }
-    std::vector<TrajectoryContact> out;
-    const int T = static_cast<int>(trajectory.rows());
-    const double query = threshold + lookahead_, half = 0.5 * resolution_, min_step = 1.0 / max_substeps_;
-    using Key = std::tuple<int, int, int, int, int>;
-    struct Tracked {
-      Contact c;         // the pair (indices) and its last distance
-      double allowance;  // motion allowed from its last evaluation to the next one (m)
-      double used;       // motion since its last evaluation (m)
-      double rate;       // its motion per unit fraction on the current segment (m)
-    };
-    std::map<Key, TrajectoryContact> best;  // the current segment's closest samples
-    std::vector<Tracked> pairs;             // the pairs of the last scene query; pairs[0]: all the others
-    Eigen::VectorXd q(model.nq());
-    auto record = [&](const Contact& c, int t, double a) {
-      if (!(c.distance < threshold)) return;
-      const Key key{c.link_a, c.link_b, c.obstacle, c.geom_a, c.geom_b};
-      auto it = best.find(key);
-      if (it != best.end() && it->second.distance <= c.distance) return;
-      TrajectoryContact tc;
-      tc.step = t;
-      tc.fraction = a;
-      tc.link_a = c.link_a;
-      tc.link_b = c.link_b;
-      tc.point_a = c.point_a;
-      tc.point_b = c.point_b;
-      tc.normal = c.normal;
-      tc.distance = c.distance;
-      best[key] = tc;
-    };
-    auto allowance = [&](double d) { return std::max(resolution_, d - threshold + half); };
-    double far = 0.0;  // motion estimate of the pairs not tracked, per unit fraction of the current segment
-    auto assignRates = [&](int t) {
-      pairs[0].rate = far;
-      for (size_t i = 1; i < pairs.size(); ++i)
-        pairs[i].rate = t + 1 >= T ? 0.0
-                        : pairs[i].c.link_b >= 0 ? selfPairMotion(pairs[i].c.link_a, pairs[i].c.link_b)
-                                                 : geometryMotion(pairs[i].c.link_a, pairs[i].c.geom_a);
-    };
-    auto setRates = [&](int t) {
-      far = t + 1 < T ? estimateMotion(model, trajectory, t) : 0.0;
-      assignRates(t);
-    };
-    auto stateAt = [&](int t, double a) {
-      if (detail::pastDeadline(deadline_))
-        throw detail::PlanningTimeLimit(detail::cat("the collision sampling of the optimizer (segment ", t, " of ", T, ")"));
-      q = trajectory.row(t).transpose();
-      if (a > 0.0) q = (1.0 - a) * q + a * trajectory.row(t + 1).transpose();
-      const auto t0 = std::chrono::steady_clock::now();
-      forwardKinematics(model, *data_, q);
-      if (clock_) clock_->kinematics += detail::secondsSince(t0);
-      ++samples_;
-    };
-    auto sceneQuery = [&](int t, double a) {
-      stateAt(t, a);
-      const auto t0 = std::chrono::steady_clock::now();
-      scene_->update(model, *data_);
-      scene_->contacts(query, buffer_, threshold);  // pairs beyond the threshold only size steps: bounds do
-      ++scene_queries_;
-      pairs.resize(1);
-      pairs[0].allowance = lookahead_ + half;
-      pairs[0].used = 0.0;
-      for (const Contact& c : buffer_) {
-        record(c, t, a);
-        pairs.push_back(Tracked{c, allowance(c.distance), 0.0, 0.0});
-      }
-      if (clock_) clock_->collision += detail::secondsSince(t0);
-    };
-    pairs.resize(1);
-    int t = 0;
-    double a = 0.0;
+    if (!data_ || static_cast<int>(data_->link_poses.size()) != model.nlinks()) cacheModel(model);
+    Sweep s(model, trajectory, threshold, lookahead_, resolution_, max_substeps_);
+    s.pairs.resize(1);
     {
       const auto t0 = std::chrono::steady_clock::now();
-      sceneQuery(0, 0.0);
-      setRates(0);
+      sceneQuery(s, 0, 0.0);
+      setRates(s, 0);
       if (clock_) clock_->collision += detail::secondsSince(t0);
     }
-    while (t < T - 1) {
+    while (s.t < s.T - 1) {
       // the next event: the first pair (or the untracked ones) to use up its allowance, at most 1/max_substeps of a
       // segment after its last evaluation
-      double next = std::numeric_limits<double>::infinity();
-      for (const Tracked& p : pairs)
-        if (p.rate > 0.0) next = std::min(next, a + std::max((p.allowance - p.used) / p.rate, 0.0));
+      double next = nextEvent(s);
       if (!(next < 1.0)) {  // nothing due on this segment: carry the motion into the next one
-        for (Tracked& p : pairs) p.used += (1.0 - a) * p.rate;
-        for (auto& kv : best) out.push_back(kv.second);
-        best.clear();
-        ++t;
-        a = 0.0;
-        const auto t0 = std::chrono::steady_clock::now();
-        setRates(t);
-        if (clock_) clock_->collision += detail::secondsSince(t0);
+        moveToNextSegment(s);
         continue;
       }
-      next = std::max(next, a + std::min(min_step, 1.0 - a) * 0.5);  // progress on every event
-      if (!(next < 1.0)) next = a + 0.5 * (1.0 - a);
-      for (Tracked& p : pairs) p.used += (next - a) * p.rate;
-      a = next;
-      if (pairs[0].used >= pairs[0].allowance * (1.0 - 1e-12)) {
-        sceneQuery(t, a);
-        const auto t0 = std::chrono::steady_clock::now();
-        assignRates(t);
-        if (clock_) clock_->collision += detail::secondsSince(t0);
+      next = std::max(next, s.a + std::min(s.min_step, 1.0 - s.a) * 0.5);  // progress on every event
+      if (!(next < 1.0)) next = s.a + 0.5 * (1.0 - s.a);
+      for (Tracked& p : s.pairs) p.used += (next - s.a) * p.rate;
+      s.a = next;
+      if (s.pairs[0].used >= s.pairs[0].allowance * (1.0 - 1e-12)) {
+        requeryScene(s);
         continue;
       }
-      // re-evaluate every pair that is due or within a quarter of its allowance of being due (batching)
-      stateAt(t, a);
-      const auto t0 = std::chrono::steady_clock::now();
-      for (size_t i = 1; i < pairs.size(); ++i) {
-        Tracked& p = pairs[i];
-        if (p.used < 0.75 * p.allowance) continue;
-        p.c = scene_->pairContact(*data_, p.c.link_a, p.c.geom_a, p.c.link_b, p.c.obstacle, p.c.geom_b, threshold);
-        ++pair_queries_;
-        record(p.c, t, a);
-        p.allowance = std::max(allowance(p.c.distance), p.rate * min_step);
-        p.used = 0.0;
-      }
-      if (clock_) clock_->collision += detail::secondsSince(t0);
+      reevaluateDuePairs(s);
     }
     // the last waypoint: the pairs closer than the threshold there (a pair tracked across it keeps its closest
     // sample in the last segment)
-    for (auto& kv : best) out.push_back(kv.second);
-    best.clear();
-    if (T > 1) {
-      stateAt(T - 1, 0.0);
-      const auto t0 = std::chrono::steady_clock::now();
-      scene_->update(model, *data_);
-      scene_->contacts(threshold, buffer_);
-      ++scene_queries_;
-      for (const Contact& c : buffer_) record(c, T - 1, 0.0);
-      if (clock_) clock_->collision += detail::secondsSince(t0);
-      for (auto& kv : best) out.push_back(kv.second);
-    }
-    return out;
+    flushSegment(s);
+    if (s.T > 1) sampleLastWaypoint(s);
+    return std::move(s.out);
   }
 
   /// @brief Number of states sampled (forward kinematics) by all calls so far.
@@ -292,6 +141,227 @@ class SceneContactSource {
   long pairQueries() const { return pair_queries_; }
 
  private:
+  using Key = std::tuple<int, int, int, int, int>;  // link_a, link_b, obstacle, geom_a, geom_b
+  // A pair of the last scene query, tracked along the trajectory (pairs[0] of a Sweep: all the others).
+  struct Tracked {
+    Contact c;         // the pair (indices) and its last distance
+    double allowance;  // motion allowed from its last evaluation to the next one (m)
+    double used;       // motion since its last evaluation (m)
+    double rate;       // its motion per unit fraction on the current segment (m)
+  };
+  // The state of one operator() call: the trajectory, where the sampling is, the tracked pairs and contacts.
+  struct Sweep {
+    Sweep(const Model& m, const Eigen::MatrixXd& traj, double thr, double lookahead, double resolution, int max_substeps)
+        : model(m), trajectory(traj), threshold(thr), T(static_cast<int>(traj.rows())), query(thr + lookahead),
+          half(0.5 * resolution), min_step(1.0 / max_substeps), q(m.nq()) {}
+    const Model& model;
+    const Eigen::MatrixXd& trajectory;
+    double threshold;  // distance of interest (m)
+    int T;             // waypoints
+    double query;      // threshold + lookahead: distance of the scene queries (m)
+    double half;       // resolution / 2 (m)
+    double min_step;   // 1 / max_substeps: shortest step (fraction of a segment)
+    std::vector<TrajectoryContact> out;     // the contacts of the finished segments
+    std::map<Key, TrajectoryContact> best;  // the current segment's closest samples
+    std::vector<Tracked> pairs;             // the pairs of the last scene query; pairs[0]: all the others
+    Eigen::VectorXd q;                      // the sampled state
+    double far = 0.0;  // motion estimate of the pairs not tracked, per unit fraction of the current segment
+    int t = 0;         // current segment
+    double a = 0.0;    // current fraction of it
+  };
+
+  // Per-model caches: every collision geometry's centre and bounding radius per link.
+  void cacheGeometries(const Model& model) const {
+    data_ = std::make_shared<Data>(model);
+    probe_ = std::make_shared<Data>(model);
+    geom_offset_.assign(model.nlinks() + 1, 0);
+    centres_.clear();
+    radii_.clear();
+    for (int l = 0; l < model.nlinks(); ++l) {
+      geom_offset_[l + 1] = geom_offset_[l] + static_cast<int>(model.link(l).collision.size());
+      for (const Geometry& g : model.link(l).collision) {
+        centres_.push_back(g.origin.translation());
+        radii_.push_back(detail::boundingRadius(g.shape));
+      }
+    }
+    motion_.assign(centres_.size(), 0.0);
+    link_motion_.assign(model.nlinks(), 0.0);
+  }
+
+  // Per-model caches: the link pairs and the links against obstacles the scene checks (allowed-collision matrix).
+  void cacheCheckedPairs(const Model& model) const {
+    self_pairs_.clear();
+    obstacle_links_.clear();
+    const AllowedCollisionMatrix& acm = scene_->allowedCollisions();
+    for (int a = 0; a < model.nlinks(); ++a) {
+      if (!scene_->hasCollisionGeometry(a)) continue;
+      for (int o = 0; o < scene_->nobstacles(); ++o)
+        if (!acm.linkObstacleAllowed(a, o)) {
+          obstacle_links_.push_back(a);
+          break;
+        }
+      for (int b = a + 1; b < model.nlinks(); ++b)
+        if (scene_->hasCollisionGeometry(b) && !acm.linksAllowed(a, b)) self_pairs_.emplace_back(a, b);
+    }
+  }
+
+  // Per-model caches: lowest common ancestors; a link-link pair's distance only changes with the joints below it.
+  void cacheCommonAncestors(const Model& model) const {
+    relative_index_.clear();
+    relative_.clear();
+    self_pair_rel_.clear();
+    auto lca = [&](int a, int b) {
+      while (a != b) (a > b ? a : b) = model.parentLink(a > b ? a : b);  // parents have smaller indices
+      return a;
+    };
+    auto relIndex = [&](int l, int c) {
+      auto it = relative_index_.find({l, c});
+      if (it != relative_index_.end()) return it->second;
+      const int k = static_cast<int>(relative_.size());
+      relative_.emplace_back(l, c);
+      relative_index_[{l, c}] = k;
+      return k;
+    };
+    for (const auto& [a, b] : self_pairs_) {
+      const int c = lca(a, b);
+      self_pair_rel_[{a, b}] = {relIndex(a, c), relIndex(b, c)};
+    }
+    relative_motion_.assign(relative_.size(), 0.0);
+  }
+
+  // The per-model caches, rebuilt when operator() sees another model.
+  void cacheModel(const Model& model) const {
+    cacheGeometries(model);
+    cacheCheckedPairs(model);
+    cacheCommonAncestors(model);
+  }
+
+  // Keep a contact closer than the threshold if it is its pair's closest sample of the current segment.
+  void record(Sweep& s, const Contact& c, int t, double a) const {
+    if (!(c.distance < s.threshold)) return;
+    const Key key{c.link_a, c.link_b, c.obstacle, c.geom_a, c.geom_b};
+    auto it = s.best.find(key);
+    if (it != s.best.end() && it->second.distance <= c.distance) return;
+    TrajectoryContact tc;
+    tc.step = t;
+    tc.fraction = a;
+    tc.link_a = c.link_a;
+    tc.link_b = c.link_b;
+    tc.point_a = c.point_a;
+    tc.point_b = c.point_b;
+    tc.normal = c.normal;
+    tc.distance = c.distance;
+    s.best[key] = tc;
+  }
+
+  // Motion a pair at distance d may make before it is evaluated again (m).
+  double allowance(const Sweep& s, double d) const { return std::max(resolution_, d - s.threshold + s.half); }
+
+  // The motion rates of the tracked pairs on segment t (the untracked ones: `far`).
+  void assignRates(Sweep& s, int t) const {
+    s.pairs[0].rate = s.far;
+    for (size_t i = 1; i < s.pairs.size(); ++i)
+      s.pairs[i].rate = t + 1 >= s.T ? 0.0
+                        : s.pairs[i].c.link_b >= 0 ? selfPairMotion(s.pairs[i].c.link_a, s.pairs[i].c.link_b)
+                                                   : geometryMotion(s.pairs[i].c.link_a, s.pairs[i].c.geom_a);
+  }
+
+  // Estimate the motions of segment t, then the rates.
+  void setRates(Sweep& s, int t) const {
+    s.far = t + 1 < s.T ? estimateMotion(s.model, s.trajectory, t) : 0.0;
+    assignRates(s, t);
+  }
+
+  // Forward kinematics at fraction a of segment t (checks the deadline).
+  void stateAt(Sweep& s, int t, double a) const {
+    if (detail::pastDeadline(deadline_))
+      throw detail::PlanningTimeLimit(detail::cat("the collision sampling of the optimizer (segment ", t, " of ", s.T, ")"));
+    s.q = s.trajectory.row(t).transpose();
+    if (a > 0.0) s.q = (1.0 - a) * s.q + a * s.trajectory.row(t + 1).transpose();
+    const auto t0 = std::chrono::steady_clock::now();
+    forwardKinematics(s.model, *data_, s.q);
+    if (clock_) clock_->kinematics += detail::secondsSince(t0);
+    ++samples_;
+  }
+
+  // A scene query at fraction a of segment t: every pair closer than `query` becomes tracked (and recorded).
+  void sceneQuery(Sweep& s, int t, double a) const {
+    stateAt(s, t, a);
+    const auto t0 = std::chrono::steady_clock::now();
+    scene_->update(s.model, *data_);
+    scene_->contacts(s.query, buffer_, s.threshold);  // pairs beyond the threshold only size steps: bounds do
+    ++scene_queries_;
+    s.pairs.resize(1);
+    s.pairs[0].allowance = lookahead_ + s.half;
+    s.pairs[0].used = 0.0;
+    for (const Contact& c : buffer_) {
+      record(s, c, t, a);
+      s.pairs.push_back(Tracked{c, allowance(s, c.distance), 0.0, 0.0});
+    }
+    if (clock_) clock_->collision += detail::secondsSince(t0);
+  }
+
+  // The fraction at which the first pair (or the untracked ones) uses up its allowance (infinity: none moves).
+  double nextEvent(const Sweep& s) const {
+    double next = std::numeric_limits<double>::infinity();
+    for (const Tracked& p : s.pairs)
+      if (p.rate > 0.0) next = std::min(next, s.a + std::max((p.allowance - p.used) / p.rate, 0.0));
+    return next;
+  }
+
+  // Move the current segment's closest samples to the output.
+  void flushSegment(Sweep& s) const {
+    for (auto& kv : s.best) s.out.push_back(kv.second);
+    s.best.clear();
+  }
+
+  // Nothing due on this segment: carry the motion into the next one.
+  void moveToNextSegment(Sweep& s) const {
+    for (Tracked& p : s.pairs) p.used += (1.0 - s.a) * p.rate;
+    flushSegment(s);
+    ++s.t;
+    s.a = 0.0;
+    const auto t0 = std::chrono::steady_clock::now();
+    setRates(s, s.t);
+    if (clock_) clock_->collision += detail::secondsSince(t0);
+  }
+
+  // The untracked pairs used up their allowance: query the scene again here.
+  void requeryScene(Sweep& s) const {
+    sceneQuery(s, s.t, s.a);
+    const auto t0 = std::chrono::steady_clock::now();
+    assignRates(s, s.t);
+    if (clock_) clock_->collision += detail::secondsSince(t0);
+  }
+
+  // Re-evaluate every pair that is due or within a quarter of its allowance of being due (batching).
+  void reevaluateDuePairs(Sweep& s) const {
+    stateAt(s, s.t, s.a);
+    const auto t0 = std::chrono::steady_clock::now();
+    for (size_t i = 1; i < s.pairs.size(); ++i) {
+      Tracked& p = s.pairs[i];
+      if (p.used < 0.75 * p.allowance) continue;
+      p.c = scene_->pairContact(*data_, p.c.link_a, p.c.geom_a, p.c.link_b, p.c.obstacle, p.c.geom_b, s.threshold);
+      ++pair_queries_;
+      record(s, p.c, s.t, s.a);
+      p.allowance = std::max(allowance(s, p.c.distance), p.rate * s.min_step);
+      p.used = 0.0;
+    }
+    if (clock_) clock_->collision += detail::secondsSince(t0);
+  }
+
+  // The last waypoint: the pairs closer than the threshold there.
+  void sampleLastWaypoint(Sweep& s) const {
+    stateAt(s, s.T - 1, 0.0);
+    const auto t0 = std::chrono::steady_clock::now();
+    scene_->update(s.model, *data_);
+    scene_->contacts(s.threshold, buffer_);
+    ++scene_queries_;
+    for (const Contact& c : buffer_) record(s, c, s.T - 1, 0.0);
+    if (clock_) clock_->collision += detail::secondsSince(t0);
+    flushSegment(s);
+  }
+
   // Motion estimate of every collision geometry on segment t (m): the polyline through its poses at fractions 0,
   // 1/2 and 1, each piece |change of the geometry's centre| + rotation angle x bounding radius (exact for a rigid
   // body that moves along those chords), times kMotionSafety; returns the largest estimate of a pair the scene
