@@ -88,6 +88,152 @@ struct ValidationReport {
   int checked_states = 0;           ///< states at which something was evaluated (TrajectoryCheck::states_checked)
 };
 
+namespace detail {
+
+/// worst[t] = max(worst[t], e), keeping a NaN (std::max drops it: NaN > x is false): NaN is the worst value.
+inline void worsenViolation(ValidationReport& rep, ConstraintType t, double e) {
+  double& w = rep.worst[static_cast<int>(t)];
+  if (!(e <= w)) w = e;
+}
+
+/// Whether the worst violation of type t is above `limit` (a NaN is).
+inline bool violationExceeds(const ValidationReport& rep, ConstraintType t, double limit) {
+  return !(rep.worst[static_cast<int>(t)] <= limit);
+}
+
+/// Joint limits, Eq. (4), at every waypoint.
+inline void validateJointLimits(const Model& m, const Eigen::MatrixXd& trajectory, const ValidationOptions& options,
+                                ValidationReport& rep, std::ostringstream& why) {
+  const int T = static_cast<int>(trajectory.rows()), n = m.nq();
+  for (int t = 0; t < T; ++t)
+    for (int j = 0; j < n; ++j) {
+      worsenViolation(rep, ConstraintType::JointLimit,
+                      std::max(m.lowerLimits()[j] - trajectory(t, j), trajectory(t, j) - m.upperLimits()[j]));
+    }
+  if (violationExceeds(rep, ConstraintType::JointLimit, options.limit_tolerance))
+    why << "joint limits exceeded by " << rep.worst[static_cast<int>(ConstraintType::JointLimit)] << "\n";
+}
+
+/// Per-step velocity and acceleration limits, Eq. (5).
+inline void validateMotionLimits(const Eigen::MatrixXd& trajectory, const ValidationOptions& options,
+                                 ValidationReport& rep, std::ostringstream& why) {
+  const int T = static_cast<int>(trajectory.rows()), n = static_cast<int>(trajectory.cols());
+  for (int t = 0; t + 1 < T; ++t)
+    for (int j = 0; j < n; ++j) {
+      const double v = std::abs(trajectory(t + 1, j) - trajectory(t, j)) - options.velocity_limit;
+      worsenViolation(rep, ConstraintType::Velocity, v);
+      if (t >= 1) {
+        const double a = std::abs(trajectory(t - 1, j) - 2 * trajectory(t, j) + trajectory(t + 1, j)) -
+                         options.acceleration_limit;
+        worsenViolation(rep, ConstraintType::Acceleration, a);
+      }
+    }
+  if (violationExceeds(rep, ConstraintType::Velocity, options.motion_tolerance))
+    why << "velocity limit exceeded by " << rep.worst[static_cast<int>(ConstraintType::Velocity)] << "\n";
+  if (violationExceeds(rep, ConstraintType::Acceleration, options.motion_tolerance))
+    why << "acceleration limit exceeded by " << rep.worst[static_cast<int>(ConstraintType::Acceleration)] << "\n";
+}
+
+/// Closed chains, Eq. (2), at every waypoint (largest pose-error component, m or rad).
+inline void validateClosedChains(const PlanningProblem& problem, const Eigen::MatrixXd& trajectory,
+                                 const ValidationOptions& options, Data& data, ValidationReport& rep,
+                                 std::ostringstream& why) {
+  const Model& m = problem.model;
+  const int T = static_cast<int>(trajectory.rows());
+  for (const ClosedChainSpec& c : problem.closed_chains) {
+    const int l = m.linkIndex(c.link);
+    for (int t = 0; t < T; ++t) {
+      forwardKinematics(m, data, trajectory.row(t).transpose());
+      const double e = poseError<double>(c.pose, data.link_poses[l]).cwiseAbs().maxCoeff<Eigen::PropagateNaN>();
+      worsenViolation(rep, ConstraintType::ClosedChain, e);
+    }
+  }
+  if (violationExceeds(rep, ConstraintType::ClosedChain, options.closed_chain_tolerance))
+    why << "closed-chain error " << rep.worst[static_cast<int>(ConstraintType::ClosedChain)] << " above "
+        << options.closed_chain_tolerance << "\n";
+}
+
+/// Joint and pose goals, Eq. (3), at the last waypoint.
+inline void validateGoals(const PlanningProblem& problem, const Eigen::MatrixXd& trajectory,
+                          const ValidationOptions& options, Data& data, ValidationReport& rep,
+                          std::ostringstream& why) {
+  const Model& m = problem.model;
+  const int T = static_cast<int>(trajectory.rows());
+  for (const JointGoalSpec& g : problem.joint_goals) {
+    const double e = std::abs(trajectory(T - 1, m.qIndex(g.joint)) - g.value) - g.tolerance;
+    worsenViolation(rep, ConstraintType::JointGoal, e);
+    if (!(e <= options.goal_tolerance_slack))
+      why << "joint goal '" << g.joint << "' missed: " << trajectory(T - 1, m.qIndex(g.joint)) << " vs " << g.value
+          << " +- " << g.tolerance << "\n";
+  }
+  for (const PoseGoalSpec& g : problem.pose_goals) {
+    forwardKinematics(m, data, trajectory.row(T - 1).transpose());
+    const Vector6<double> e = poseError<double>(g.pose, data.link_poses[m.linkIndex(g.link)]);
+    const double err = (g.weights.cwiseProduct(e)).cwiseAbs().maxCoeff<Eigen::PropagateNaN>() - g.tolerance;
+    worsenViolation(rep, ConstraintType::PoseGoal, err);
+    if (!(err <= 0)) why << "pose goal '" << g.link << "' missed by " << err << "\n";
+  }
+}
+
+/// Joint latches (latch.hpp): the value g at every waypoint and at substeps of each straight segment, so dense that
+/// neither latch joint moves more than `latch_tolerance` between samples; the worst sample is reported.
+inline void validateLatches(const PlanningProblem& problem, const Eigen::MatrixXd& trajectory,
+                            const ValidationOptions& options, ValidationReport& rep, std::ostringstream& why) {
+  const Model& m = problem.model;
+  const int T = static_cast<int>(trajectory.rows());
+  for (const JointLatch& l : problem.latches) {
+    const int hi = m.qIndex(l.latched_joint), ki = m.qIndex(l.key_joint);
+    auto at_state = [&](int t, double f, int j) {  // joint j at fraction f of segment t (f = 0: waypoint t)
+      return f > 0.0 ? (1 - f) * trajectory(t, j) + f * trajectory(t + 1, j) : trajectory(t, j);
+    };
+    double worst_g = -std::numeric_limits<double>::infinity(), worst_f = 0.0;
+    int worst_t = 0;
+    for (int t = 0; t < T; ++t) {
+      int subs = 1;
+      if (t + 1 < T) {
+        const double move = std::max(std::abs(trajectory(t + 1, hi) - trajectory(t, hi)),
+                                     std::abs(trajectory(t + 1, ki) - trajectory(t, ki)));
+        const double c = std::ceil(move / options.latch_tolerance);
+        subs = c >= 1.0 ? static_cast<int>(std::min(c, 1e5)) : 1;  // a NaN motion: the waypoint only
+      }
+      for (int s = 0; s < subs; ++s) {
+        const double f = static_cast<double>(s) / subs;
+        const double g = latchBranches(l, at_state(t, f, hi), at_state(t, f, ki)).value();
+        if (!(g <= worst_g)) worst_g = g, worst_t = t, worst_f = f;  // a NaN is the worst
+      }
+    }
+    worsenViolation(rep, ConstraintType::Latch, worst_g);
+    if (!(worst_g <= options.latch_tolerance))
+      why << "latch '" << l.name << "' violated by " << worst_g << " (tolerance " << options.latch_tolerance
+          << ") at waypoint " << worst_t << " + " << worst_f << " toward the next: '" << l.latched_joint
+          << "' = " << at_state(worst_t, worst_f, hi) << " is more than its play " << l.play
+          << " from its closed value " << l.closed_value << " while '" << l.key_joint << "' = "
+          << at_state(worst_t, worst_f, ki) << " is not past its unlatch value " << l.unlatch_angle << "\n";
+  }
+}
+
+/// Collisions, Eqs. (6), (7): the collision module's validator, as dense as every geometry point moving
+/// <= `collision_step` (m) between checked states; stops at `deadline`.
+inline void validateCollisions(const Model& m, Data& data, CollisionScene& scene, const Eigen::MatrixXd& trajectory,
+                               const ValidationOptions& options, std::chrono::steady_clock::time_point deadline,
+                               ValidationReport& rep, std::ostringstream& why) {
+  const TrajectoryCheck tc =
+      validateTrajectory(m, data, scene, trajectory, options.collision_step, options.penetration_tolerance, deadline);
+  rep.checked_states = tc.states_checked;
+  if (!tc.collision_free) {
+    rep.collision_step = tc.step;
+    rep.collision_fraction = tc.fraction;
+    if (tc.contact) {
+      rep.collision_pair = tc.contact->name_a + " - " + tc.contact->name_b;
+      rep.min_distance = tc.contact->distance;
+      rep.worst[static_cast<int>(ConstraintType::Collision)] = -tc.contact->distance;
+    }
+    why << tc.reason << "\n";
+  }
+}
+
+}  // namespace detail
+
 /// @brief Check a trajectory against every constraint of the problem, independently of the optimizer.
 ///
 /// Collision: the collision module's validateTrajectory(): the result of checking every segment so that no geometry
@@ -114,110 +260,13 @@ inline ValidationReport validatePlan(
         trajectory.rows(), " x ", trajectory.cols(), ", expected T x ", m.nq());
   ValidationReport rep;
   std::ostringstream why;
-  auto& worst = rep.worst;
-  auto at = [](ConstraintType t) { return static_cast<int>(t); };
-  // worst = max(worst, e) that keeps a NaN (std::max drops it: NaN > x is false) ...
-  auto worsen = [&](ConstraintType t, double e) {
-    double& w = worst[at(t)];
-    if (!(e <= w)) w = e;
-  };
-  // ... and a limit test that fails on it
-  auto exceeds = [&](ConstraintType t, double limit) { return !(worst[at(t)] <= limit); };
-  const int T = static_cast<int>(trajectory.rows()), n = m.nq();
-  // Eq. (4)
-  for (int t = 0; t < T; ++t)
-    for (int j = 0; j < n; ++j) {
-      worsen(ConstraintType::JointLimit,
-            std::max(m.lowerLimits()[j] - trajectory(t, j), trajectory(t, j) - m.upperLimits()[j]));
-    }
-  if (exceeds(ConstraintType::JointLimit, options.limit_tolerance))
-    why << "joint limits exceeded by " << worst[at(ConstraintType::JointLimit)] << "\n";
-  // Eq. (5)
-  for (int t = 0; t + 1 < T; ++t)
-    for (int j = 0; j < n; ++j) {
-      const double v = std::abs(trajectory(t + 1, j) - trajectory(t, j)) - options.velocity_limit;
-      worsen(ConstraintType::Velocity, v);
-      if (t >= 1) {
-        const double a = std::abs(trajectory(t - 1, j) - 2 * trajectory(t, j) + trajectory(t + 1, j)) -
-                         options.acceleration_limit;
-        worsen(ConstraintType::Acceleration, a);
-      }
-    }
-  if (exceeds(ConstraintType::Velocity, options.motion_tolerance))
-    why << "velocity limit exceeded by " << worst[at(ConstraintType::Velocity)] << "\n";
-  if (exceeds(ConstraintType::Acceleration, options.motion_tolerance))
-    why << "acceleration limit exceeded by " << worst[at(ConstraintType::Acceleration)] << "\n";
-  // Eqs. (2), (3)
+  detail::validateJointLimits(m, trajectory, options, rep, why);
+  detail::validateMotionLimits(trajectory, options, rep, why);
   Data data(m);
-  for (const ClosedChainSpec& c : problem.closed_chains) {
-    const int l = m.linkIndex(c.link);
-    for (int t = 0; t < T; ++t) {
-      forwardKinematics(m, data, trajectory.row(t).transpose());
-      const double e = poseError<double>(c.pose, data.link_poses[l]).cwiseAbs().maxCoeff<Eigen::PropagateNaN>();
-      worsen(ConstraintType::ClosedChain, e);
-    }
-  }
-  if (exceeds(ConstraintType::ClosedChain, options.closed_chain_tolerance))
-    why << "closed-chain error " << worst[at(ConstraintType::ClosedChain)] << " above "
-        << options.closed_chain_tolerance << "\n";
-  for (const JointGoalSpec& g : problem.joint_goals) {
-    const double e = std::abs(trajectory(T - 1, m.qIndex(g.joint)) - g.value) - g.tolerance;
-    worsen(ConstraintType::JointGoal, e);
-    if (!(e <= options.goal_tolerance_slack))
-      why << "joint goal '" << g.joint << "' missed: " << trajectory(T - 1, m.qIndex(g.joint)) << " vs " << g.value
-          << " +- " << g.tolerance << "\n";
-  }
-  for (const PoseGoalSpec& g : problem.pose_goals) {
-    forwardKinematics(m, data, trajectory.row(T - 1).transpose());
-    const Vector6<double> e = poseError<double>(g.pose, data.link_poses[m.linkIndex(g.link)]);
-    const double err = (g.weights.cwiseProduct(e)).cwiseAbs().maxCoeff<Eigen::PropagateNaN>() - g.tolerance;
-    worsen(ConstraintType::PoseGoal, err);
-    if (!(err <= 0)) why << "pose goal '" << g.link << "' missed by " << err << "\n";
-  }
-  // joint latches, at every waypoint and at substeps of each segment
-  for (const JointLatch& l : problem.latches) {
-    const int hi = m.qIndex(l.latched_joint), ki = m.qIndex(l.key_joint);
-    auto at_state = [&](int t, double f, int j) {  // joint j at fraction f of segment t (f = 0: waypoint t)
-      return f > 0.0 ? (1 - f) * trajectory(t, j) + f * trajectory(t + 1, j) : trajectory(t, j);
-    };
-    double worst_g = -std::numeric_limits<double>::infinity(), worst_f = 0.0;
-    int worst_t = 0;
-    for (int t = 0; t < T; ++t) {
-      int subs = 1;
-      if (t + 1 < T) {
-        const double move = std::max(std::abs(trajectory(t + 1, hi) - trajectory(t, hi)),
-                                     std::abs(trajectory(t + 1, ki) - trajectory(t, ki)));
-        const double c = std::ceil(move / options.latch_tolerance);
-        subs = c >= 1.0 ? static_cast<int>(std::min(c, 1e5)) : 1;  // a NaN motion: the waypoint only
-      }
-      for (int s = 0; s < subs; ++s) {
-        const double f = static_cast<double>(s) / subs;
-        const double g = latchBranches(l, at_state(t, f, hi), at_state(t, f, ki)).value();
-        if (!(g <= worst_g)) worst_g = g, worst_t = t, worst_f = f;  // a NaN is the worst
-      }
-    }
-    worsen(ConstraintType::Latch, worst_g);
-    if (!(worst_g <= options.latch_tolerance))
-      why << "latch '" << l.name << "' violated by " << worst_g << " (tolerance " << options.latch_tolerance
-          << ") at waypoint " << worst_t << " + " << worst_f << " toward the next: '" << l.latched_joint
-          << "' = " << at_state(worst_t, worst_f, hi) << " is more than its play " << l.play
-          << " from its closed value " << l.closed_value << " while '" << l.key_joint << "' = "
-          << at_state(worst_t, worst_f, ki) << " is not past its unlatch value " << l.unlatch_angle << "\n";
-  }
-  // Eqs. (6), (7): the collision module's validator (as dense as every geometry point moving <= collision_step)
-  const TrajectoryCheck tc =
-      validateTrajectory(m, data, scene, trajectory, options.collision_step, options.penetration_tolerance, deadline);
-  rep.checked_states = tc.states_checked;
-  if (!tc.collision_free) {
-    rep.collision_step = tc.step;
-    rep.collision_fraction = tc.fraction;
-    if (tc.contact) {
-      rep.collision_pair = tc.contact->name_a + " - " + tc.contact->name_b;
-      rep.min_distance = tc.contact->distance;
-      worst[at(ConstraintType::Collision)] = -tc.contact->distance;
-    }
-    why << tc.reason << "\n";
-  }
+  detail::validateClosedChains(problem, trajectory, options, data, rep, why);
+  detail::validateGoals(problem, trajectory, options, data, rep, why);
+  detail::validateLatches(problem, trajectory, options, rep, why);
+  detail::validateCollisions(m, data, scene, trajectory, options, deadline, rep, why);
   rep.reason = why.str();
   rep.valid = rep.reason.empty();
   return rep;
