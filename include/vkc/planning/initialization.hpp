@@ -190,8 +190,9 @@ struct AStarInitResult {
 };
 
 /// @brief A*-based initialization (Sec. IV-B): A* base path on the inflated grid from the start's base position
-/// to the goal configuration's (if the start or goal lies in the inflated zone, with half the footprint radius,
-/// then with none), shortcut and resampled to T waypoints; base yaw, arm and object joints
+/// to the goal configuration's (if the start or goal lies in the inflated zone, or the inflation closes every
+/// path, e.g. through a doorway narrower than the footprint's diameter: with half the footprint radius, then with
+/// none), shortcut and resampled to T waypoints; base yaw, arm and object joints
 /// interpolated linearly (yaw optionally following the path heading in the middle of the path).
 /// @param problem the problem (base joint names, obstacles).
 /// @param goal the goal configuration (e.g. from goalConfiguration()).
@@ -212,12 +213,15 @@ inline AStarInitResult astarInitialization(const PlanningProblem& problem, const
             iyaw = m.qIndex(problem.base_joints[2]);
   const Eigen::Vector2d s(problem.start[ix], problem.start[iy]), g(goal[ix], goal[iy]);
   const OccupancyGrid grid = obstacleGrid(problem, {s, g}, options);
-  // A base that starts or ends close to a wall (a robot at a door) sits in the inflated zone: retry with a
-  // smaller footprint (the path only initializes the optimizer, which keeps the true geometry collision-free).
+  // A base that starts or ends close to a wall (a robot at a door) sits in the inflated zone, and a doorway
+  // narrower than the inflated disc (0.754 m < 2 x 0.5 m) is closed on the grid: retry with a smaller footprint
+  // (the path only initializes the optimizer, which keeps the true geometry collision-free).
   OccupancyGrid inflated = inflate(grid, options.footprint_radius);
   GridPathResult path = planGridPath(inflated, s, g, GridPathOptions{});
   for (double f : {0.5, 0.0}) {
-    if (path.status != GridPathStatus::StartOccupied && path.status != GridPathStatus::GoalOccupied) break;
+    if (path.status != GridPathStatus::StartOccupied && path.status != GridPathStatus::GoalOccupied &&
+        path.status != GridPathStatus::NoPath)
+      break;
     inflated = f > 0 ? inflate(grid, f * options.footprint_radius) : grid;
     path = planGridPath(inflated, s, g, GridPathOptions{});
   }
