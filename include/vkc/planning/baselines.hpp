@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -177,6 +178,105 @@ inline BaselineResult planBaselineReach(const PlanningProblem& problem, const Ba
   }
 }
 
+namespace detail {
+
+/// The input checks of the act stage: a closed chain, exactly one joint goal on a chain joint, then the options and
+/// the problem (baselineInputError()).
+inline PlanCheck baselineActInputCheck(const PlanningProblem& problem, const BaselineOptions& options) {
+  const Model& m = problem.model;
+  if (problem.closed_chains.empty())
+    return {PlanStatus::InvalidProblem, "baseline act: expected a closed chain (the object's fixed root)"};
+  if (problem.joint_goals.size() != 1)
+    return {PlanStatus::InvalidProblem,
+            cat("baseline act: expected exactly one joint goal, got ", problem.joint_goals.size())};
+  const JointGoalSpec& goal = problem.joint_goals.front();
+  if (!m.hasJoint(goal.joint) || m.jointQIndex(m.jointIndex(goal.joint)) < 0)
+    return {PlanStatus::GoalJointNotInChain, cat("goal joint '", goal.joint, "' is not in the chain")};
+  if (std::string e = baselineInputError(problem, options); !e.empty()) return {PlanStatus::InvalidProblem, e};
+  return {};
+}
+
+/// The arm IK of the act stage: the arm joints only, solved for the closed chain's link at its fixed pose, from
+/// the given state and then from arm seeds perturbed by `arm_seed_noise` (rad), up to `arm_ik_seeds` tries.
+class BaselineArmIk {
+ public:
+  BaselineArmIk(const PlanningProblem& problem, CollisionScene& scene, const BaselineOptions& options,
+                const std::vector<bool>& arm_mask, std::chrono::steady_clock::time_point deadline)
+      : m_(problem.model), scene_(scene), options_(options), arm_mask_(arm_mask), data_(m_),
+        frame_(m_.linkIndex(problem.closed_chains.front().link)), target_(problem.closed_chains.front().pose),
+        rng_(options.seed), noise_(0.0, options.arm_seed_noise) {
+    ik_.mask = arm_mask;
+    ik_.tolerance = 1e-5;
+    ik_.max_iterations = 100;
+    ik_.max_restarts = 0;
+    ik_.deadline = deadline;
+  }
+
+  /// Whether state q collides (scene updated to it).
+  bool collides(const Eigen::VectorXd& q) {
+    forwardKinematics(m_, data_, q);
+    scene_.update(m_, data_);
+    return scene_.isColliding(0.0);
+  }
+
+  /// Solve from q (base and object joints held); with `need_free` only a collision-free solution counts.
+  bool solve(const Eigen::VectorXd& q, bool need_free, Eigen::VectorXd& out) {
+    const int n = m_.nq();
+    for (int k = 0; k < std::max(1, options_.arm_ik_seeds); ++k) {
+      Eigen::VectorXd s = q;
+      if (k > 0)
+        for (int i = 0; i < n; ++i)
+          if (arm_mask_[i]) s[i] = std::clamp(q[i] + noise_(rng_), m_.lowerLimits()[i], m_.upperLimits()[i]);
+      const IkResult ir = solveIk(m_, data_, frame_, target_, s, ik_);
+      if (ir.status != IkStatus::Converged) continue;
+      if (need_free && collides(ir.q)) continue;
+      out = ir.q;
+      return true;
+    }
+    return false;
+  }
+
+ private:
+  const Model& m_;
+  CollisionScene& scene_;
+  const BaselineOptions& options_;
+  const std::vector<bool>& arm_mask_;
+  Data data_;
+  int frame_;
+  const Eigen::Isometry3d& target_;
+  IkOptions ik_;
+  std::mt19937 rng_;
+  std::normal_distribution<double> noise_;
+};
+
+/// One waypoint t of the act stage: the base on its path, the object joint (index gi) one step toward the goal, the
+/// arm by IK. B1 steps the object joint linearly from its start value and takes any IK solution; B2 steps it from
+/// the previous waypoint and, on collision, shrinks the step by `nudge` per try. q is left at the last state tried.
+inline bool baselineActWaypoint(BaselineMethod method, const BaselineOptions& options,
+                                const std::vector<JointRole>& roles, const Eigen::MatrixXd& base_path, int gi,
+                                double start_value, double goal_value, int t, const Eigen::VectorXd& prev,
+                                BaselineArmIk& arm_ik, Eigen::VectorXd& q, Eigen::VectorXd& sol) {
+  const int n = static_cast<int>(prev.size()), T = options.steps;
+  q = prev;
+  for (int i = 0; i < n; ++i)
+    if (roles[i] == JointRole::Base) q[i] = base_path(t, i);
+  bool ok = false;
+  if (method == BaselineMethod::B1) {
+    q[gi] = start_value + (goal_value - start_value) * t / (T - 1.0);
+    ok = arm_ik.solve(q, false, sol);
+  } else {
+    const double inc = (goal_value - prev[gi]) / (T - t);
+    for (int k = 0; k <= options.max_nudges && !ok; ++k) {
+      const double f = std::max(0.0, 1.0 - k * options.nudge);
+      q[gi] = prev[gi] + f * inc;
+      ok = arm_ik.solve(q, true, sol);
+    }
+  }
+  return ok;
+}
+
+}  // namespace detail
+
 /// @brief The baselines' act stage on a VKC problem with a closed chain and one object-joint goal.
 ///
 /// 1. The "open" base pose (intermediate goal): whole-chain IK with the object at its goal value, hand on the
@@ -202,16 +302,9 @@ inline BaselineResult planBaselineAct(const PlanningProblem& problem, BaselineMe
   try {
     const Model& m = problem.model;
     const int n = m.nq(), T = options.steps;
-    if (problem.closed_chains.empty())
-      return done(PlanStatus::InvalidProblem, "baseline act: expected a closed chain (the object's fixed root)");
-    if (problem.joint_goals.size() != 1)
-      return done(PlanStatus::InvalidProblem,
-                  detail::cat("baseline act: expected exactly one joint goal, got ", problem.joint_goals.size()));
+    if (detail::PlanCheck c = detail::baselineActInputCheck(problem, options); c.status != PlanStatus::Success)
+      return done(c.status, c.reason);
     const JointGoalSpec& goal = problem.joint_goals.front();
-    if (!m.hasJoint(goal.joint) || m.jointQIndex(m.jointIndex(goal.joint)) < 0)
-      return done(PlanStatus::GoalJointNotInChain, detail::cat("goal joint '", goal.joint, "' is not in the chain"));
-    if (std::string e = detail::baselineInputError(problem, options); !e.empty())
-      return done(PlanStatus::InvalidProblem, e);
     const auto deadline = detail::deadlineAfter(t0, options.time_limit);
     const int gi = m.qIndex(goal.joint);
     const std::vector<JointRole> roles = jointRoles(problem);
@@ -222,12 +315,6 @@ inline BaselineResult planBaselineAct(const PlanningProblem& problem, BaselineMe
     if (arm_count == 0) return done(PlanStatus::InvalidProblem, "baseline act: the chain has no Arm joints");
 
     CollisionScene scene = makeCollisionScene(problem);
-    Data data(m);
-    auto collides = [&](const Eigen::VectorXd& q) {
-      forwardKinematics(m, data, q);
-      scene.update(m, data);
-      return scene.isColliding(0.0);
-    };
     // 1.-2. the "open" base pose and the base path
     const GoalConfigurationResult g = goalConfiguration(problem, scene, options.ik, deadline);
     if (g.timed_out) return done(PlanStatus::TimeLimit, "open base pose: " + g.reason);
@@ -238,54 +325,15 @@ inline BaselineResult planBaselineAct(const PlanningProblem& problem, BaselineMe
     if (!a.found) r.reason = a.reason + " (straight base line used); ";
 
     // 3. object joint and arm per waypoint
-    IkOptions ik;
-    ik.mask = arm_mask;
-    ik.tolerance = 1e-5;
-    ik.max_iterations = 100;
-    ik.max_restarts = 0;
-    ik.deadline = deadline;
-    const int frame = m.linkIndex(problem.closed_chains.front().link);
-    const Eigen::Isometry3d& target = problem.closed_chains.front().pose;
-    std::mt19937 rng(options.seed);
-    std::normal_distribution<double> noise(0.0, options.arm_seed_noise);
+    detail::BaselineArmIk arm_ik(problem, scene, options, arm_mask, deadline);
     r.trajectory.resize(T, n);
     r.trajectory.row(0) = problem.start.transpose();
-    Eigen::VectorXd prev = problem.start;
-    auto armIk = [&](Eigen::VectorXd q, bool need_free, Eigen::VectorXd& out) {
-      for (int k = 0; k < std::max(1, options.arm_ik_seeds); ++k) {
-        Eigen::VectorXd s = q;
-        if (k > 0)
-          for (int i = 0; i < n; ++i)
-            if (arm_mask[i]) s[i] = std::clamp(q[i] + noise(rng), m.lowerLimits()[i], m.upperLimits()[i]);
-        const IkResult ir = solveIk(m, data, frame, target, s, ik);
-        if (ir.status != IkStatus::Converged) continue;
-        if (need_free && collides(ir.q)) continue;
-        out = ir.q;
-        return true;
-      }
-      return false;
-    };
-    const double start_value = problem.start[gi];
+    Eigen::VectorXd prev = problem.start, q, sol;
     for (int t = 1; t < T; ++t) {
       if (detail::pastDeadline(deadline))
         return done(PlanStatus::TimeLimit, detail::cat(r.reason, toString(method), ": time limit reached at waypoint ", t));
-      Eigen::VectorXd q = prev;
-      for (int i = 0; i < n; ++i)
-        if (roles[i] == JointRole::Base) q[i] = a.trajectory(t, i);
-      Eigen::VectorXd sol;
-      bool ok = false;
-      if (method == BaselineMethod::B1) {
-        q[gi] = start_value + (goal.value - start_value) * t / (T - 1.0);
-        ok = armIk(q, false, sol);
-      } else {
-        const double inc = (goal.value - prev[gi]) / (T - t);
-        for (int k = 0; k <= options.max_nudges && !ok; ++k) {
-          const double f = std::max(0.0, 1.0 - k * options.nudge);
-          q[gi] = prev[gi] + f * inc;
-          ok = armIk(q, true, sol);
-        }
-      }
-      if (!ok) {
+      if (!detail::baselineActWaypoint(method, options, roles, a.trajectory, gi, problem.start[gi], goal.value, t, prev,
+                                       arm_ik, q, sol)) {
         r.failed_step = t;
         r.trajectory.conservativeResize(t, n);
         return done(PlanStatus::NotConverged,
