@@ -86,8 +86,8 @@ struct PlannerOptions {
   double safety_distance = 0.01;       ///< \f$d_{safe}\f$ of Eqs. (6), (7) (m)
   double collision_buffer = 0.04;      ///< contacts within d_safe + buffer are linearized (m)
   /// Largest (estimated) motion of a geometry pair between the optimizer's swept-collision samples (m; see
-  /// SceneContactSource). At most 2 d_safe, so a converged plan does not dip below 0 between samples; measured,
-  /// door and drawer 20 starts each: 0.02 / 32 and 0.05 / 6 both 20/20, 0.02 the lower mean time.
+  /// SceneContactSource). At most 2 d_safe, so a converged plan does not dip below 0 between samples; smaller
+  /// values sample more densely (slower), larger ones may miss dips between samples.
   double collision_resolution = 0.02;
   int collision_max_substeps = 32;     ///< no sample step shorter than 1 / this of a segment
   double collision_penalty = 10.0;     ///< initial \f$\mu\f$ of the collision term (authors: 10)
@@ -109,9 +109,8 @@ struct PlannerOptions {
   /// A* inits): cost \f$w\,\|q_T - q_g\|^2\f$ added to Eq. (1). The goal constraints of Eq. (3) decide what the last
   /// waypoint must satisfy; this term only chooses among the configurations that satisfy them (for a Cartesian goal
   /// the base could otherwise end anywhere the arm still reaches, e.g. squeezed beside a door), so the placement
-  /// checked collision-free by IK is the one the optimizer converges to. 0 disables it. Measured (T = 30): 0 gives
-  /// door 8/10 on 10 seeded starts (the base ends beside the door, the act stage fails); on 30 seeded starts each,
-  /// 1 gives door 30/30 and drawer 29/30, 5 gives door 30/30 and drawer 30/30 with the lower median time.
+  /// checked collision-free by IK is the one the optimizer converges to. 0 disables it (the base may then end
+  /// beside a door, where the act stage fails); raise it when the plan ends far from the IK goal configuration.
   double goal_attraction_weight = 5.0;
   /// Move the initial trajectory onto the closed chain of Eq. (2) before optimizing (projectOntoClosedChain()).
   bool project_closed_chain_init = true;
@@ -137,10 +136,8 @@ struct PlannerOptions {
   /// QP with tolerance 3e-3 (polishing and at most 1000 iterations apply to its ADMM fallback), no second-order
   /// correction; and a stop at feasible points whose predicted gain is below 3 % of the merit
   /// (ScoSettings::feasible_improve_frac; the terms' own tolerances are set by plan(), see the `*_tolerance_fraction`
-  /// options). Measured on 20 seeded starts each (T = 30): without the stop and with every term at 1e-3, door
-  /// 20/20 in 21.2 QP solves per task (median 0.245 s), drawer 20/20; with it, door 20/20 in 6.8 (0.096 s) and
-  /// drawer 20/20 in 3.2, the door's mean smoothness cost 10.38 against 10.96 (the late iterations only pushed
-  /// violations below what validation checks, at the cost's expense).
+  /// options): late iterations past that point only push violations below what validation checks, at the cost's
+  /// expense.
   /// @return the settings.
   static ScoSettings defaultSco() {
     ScoSettings s;
@@ -156,7 +153,7 @@ struct PlannerOptions {
     s.qp.max_iter = 1000;
     s.qp.polish = true;
     // the interior-point QP (ScoSettings::defaultQp()) returns exact steps; the second-order correction then
-    // costs QP solves without a validated gain (door, 20 starts: 20/20 either way, act-stage QP solves 26 -> 18)
+    // costs QP solves without a validated gain
     s.second_order_correction = false;
     s.feasible_improve_frac = 3e-2;
     return s;

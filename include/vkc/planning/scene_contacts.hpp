@@ -69,8 +69,7 @@ class SceneContactSource {
   /// @param clock optional timing accumulator (may be null).
   /// @param lookahead extra distance beyond the threshold up to which pairs are queried to size the steps (m,
   ///   >= 0): larger values make steps far from obstacles longer and queries slower (pairs beyond the threshold
-  ///   are only bounded by separating axes, which is cheap). Measured, 20 door starts, collision time per task:
-  ///   0.1 m 23 ms, 0.3 m 18 ms, 0.5 m 18 ms.
+  ///   are only bounded by separating axes, which is cheap).
   /// @throws vkc::InvalidArgument for a non-positive resolution, max_substeps < 1 or a negative lookahead.
   SceneContactSource(const CollisionScene& scene, double resolution = 0.02, int max_substeps = 32,
                      std::shared_ptr<PlanningClock> clock = nullptr, double lookahead = 0.3)
