@@ -6,19 +6,13 @@
 #include <algorithm>
 #include <set>
 
+#include "untimed_options.hpp"
 #include "vkc/planning/task_plan.hpp"
 
 using namespace vkc;
 
 namespace {
 
-// No wall-time limits: the outcome must not depend on the machine's speed (see test_tasks.cpp).
-PlannerOptions untimedOptions() {
-  PlannerOptions o;
-  o.time_limit = 1e6;
-  o.sco.max_time = 1e6;
-  return o;
-}
 
 // Tutorial 07's tool goal: the stick's tip on the cube's -y face, 3 cm above its centre, the stick level and
 // pointing at the cube (+y), its roll free.
@@ -35,7 +29,7 @@ const SequenceResult& stickRun() {
     const Scene scene = arenaScene(1);
     return planSequence(setupSequence(scene, scene.start.nominal), {pick("stick"), use("stick", "target_cube",
                                                                                          stickOnCube())},
-                        untimedOptions());
+                        testing::untimedOptions());
   }();
   return r;
 }
@@ -157,7 +151,7 @@ TEST_CASE("actions: the stick study validates in the cluttered scenarios 2 and 3
     const Scene scene = arenaScene(scenario);
     const SequenceResult r = planSequence(setupSequence(scene, scene.start.nominal),
                                           {pick("stick"), use("stick", "target_cube", stickOnCube())},
-                                          untimedOptions());
+                                          testing::untimedOptions());
     CAPTURE(scenario, r.reason);
     CHECK(r.status == PlanStatus::Success);
     CHECK(r.validation.valid);
@@ -177,7 +171,7 @@ TEST_CASE("actions: the joined trajectory is continuous at the joins, in the sce
   CHECK(r.trajectory.rows() == 3 * 30 - 2);
   REQUIRE(r.joins.size() == 2);
   CHECK(r.validation.max_join_gap == 0.0);
-  const double bound = untimedOptions().velocity_limit + 1e-4;
+  const double bound = testing::untimedOptions().velocity_limit + 1e-4;
   const Eigen::MatrixXd& X = r.trajectory;
   for (std::size_t k = 0; k < r.joins.size(); ++k) {
     const int j = r.joins[k];
@@ -194,7 +188,7 @@ TEST_CASE("actions: the joined trajectory is continuous at the joins, in the sce
   // a broken join is caught: shift the use stage by 1 cm in x
   SequenceResult broken = r;
   broken.trajectory.bottomRows(X.rows() - r.joins[1]).col(0).array() += 0.01;
-  const SequenceValidation v = validateSequence(broken, untimedOptions());
+  const SequenceValidation v = validateSequence(broken, testing::untimedOptions());
   CHECK_FALSE(v.valid);
   CHECK(v.max_join_gap == Approx(0.01));
 }
@@ -209,7 +203,8 @@ TEST_CASE("actions: a placed object stays where it was placed through later acti
   BaseRegion away;
   away.center = Eigen::Vector2d(7.0, 3.0);
   away.half_extent = Eigen::Vector2d(0.3, 0.3);
-  const SequenceResult r = planSequence(setup, {pick("stick"), place("stick", p), goTo(away)}, untimedOptions());
+  const SequenceResult r =
+      planSequence(setup, {pick("stick"), place("stick", p), goTo(away)}, testing::untimedOptions());
   CAPTURE(r.reason);
   REQUIRE(r.status == PlanStatus::Success);
   CHECK(r.validation.valid);
@@ -245,7 +240,7 @@ TEST_CASE("actions: a placed object stays where it was placed through later acti
 TEST_CASE("actions: the door as grasp + operate gives planTask()'s motion on the same seed",
           "[planning][actions][slow]") {
   const Scene scene = doorRoomScene();
-  const PlannerOptions options = untimedOptions();
+  const PlannerOptions options = testing::untimedOptions();
   // the nominal start and 20 seeded ones; on some of them planTask() needs its second try (another base placement
   // at the handle), which the sequence must reproduce too
   std::vector<Eigen::Vector3d> starts = {Eigen::Vector3d(3.5, 0.0, 0.0)};
@@ -292,7 +287,7 @@ TEST_CASE("actions: a failing action ends the sequence with a status naming it, 
   const SequenceSetup setup = setupSequence(scene, scene.start.nominal);
   Placement out_of_reach;
   out_of_reach.pose.translation() = Eigen::Vector3d(9.0, 5.0, 3.0);  // 3 m up: the arm reaches about 1.3 m
-  PlannerOptions options = untimedOptions();
+  PlannerOptions options = testing::untimedOptions();
   const SequenceResult r = planSequence(setup, {pick("stick"), place("stick", out_of_reach), goTo(BaseRegion{})},
                                         options, 1);
   CAPTURE(r.reason);

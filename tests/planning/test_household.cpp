@@ -6,19 +6,13 @@
 #include <algorithm>
 #include <string>
 
+#include "untimed_options.hpp"
 #include "vkc/planning/task_plan.hpp"
 
 using namespace vkc;
 
 namespace {
 
-// No wall-time limits: the outcome must not depend on the machine's speed (see test_tasks.cpp).
-PlannerOptions householdOptions() {
-  PlannerOptions o;
-  o.time_limit = 1e6;
-  o.sco.max_time = 1e6;
-  return o;
-}
 
 // The value of a column of a sequence's joined trajectory at its last row.
 double lastValue(const SequenceResult& r, const std::string& joint) {
@@ -90,7 +84,7 @@ TEST_CASE("household: the low drawer, the dishwasher rack, the fridge and the ca
           "validate from their nominal starts",
           "[planning][household]") {
   const Scene s = householdScene();
-  const PlannerOptions options = householdOptions();
+  const PlannerOptions options = testing::untimedOptions();
   for (const char* name : {"open_low_drawer", "pull_dishwasher_rack", "open_fridge", "open_cabinet"}) {
     const SceneTask& t = sceneTask(s, name);
     const SequenceSetup setup = setupSequence(s, t.start.nominal);
@@ -114,7 +108,7 @@ TEST_CASE("household: the low drawer, the dishwasher rack, the fridge and the ca
 TEST_CASE("household: pick the cube off the coffee table and place it on the dining table, no intermediate pose",
           "[planning][household]") {
   const Scene s = householdScene();
-  const PlannerOptions options = householdOptions();
+  const PlannerOptions options = testing::untimedOptions();
   const SequenceSetup setup = setupSequence(s, sceneTask(s, "pick_place").start.nominal);
   const SequenceResult r = planSequence(setup, sceneTaskActions(s, "pick_place"), options);
   CAPTURE(r.reason);
@@ -134,7 +128,7 @@ TEST_CASE("household: pick the cube off the coffee table and place it on the din
 
 TEST_CASE("household: five of the six tasks succeed from 10 seeded starts each", "[planning][household][slow]") {
   const Scene s = householdScene();
-  const PlannerOptions options = householdOptions();
+  const PlannerOptions options = testing::untimedOptions();
   for (const char* name : {"pick_place", "open_low_drawer", "pull_dishwasher_rack", "open_fridge", "open_cabinet"}) {
     int ok = 0;
     const std::vector<Eigen::Vector3d> starts = sampleStarts(s, name, 10, 14);

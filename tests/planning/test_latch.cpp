@@ -8,19 +8,12 @@
 #include <random>
 
 #include "mini_vkc.hpp"
+#include "untimed_options.hpp"
 #include "vkc/planning/task_plan.hpp"
 
 using namespace vkc;
 
 namespace {
-
-// No wall-time limits: the outcome must not depend on the machine's speed (see test_tasks.cpp).
-PlannerOptions latchTestOptions() {
-  PlannerOptions o;
-  o.time_limit = 1e6;
-  o.sco.max_time = 1e6;
-  return o;
-}
 
 // Central differences of a vector function of X (rows: values, columns: X).
 template <typename F>
@@ -194,13 +187,13 @@ TEST_CASE("latch: bad specs give an error naming the item, the field and the joi
   p.latches.push_back(miniLatch());
   p.latches.push_back(miniLatch());
   p.latches[1].key_joint = "knob";
-  const PlanResult r = plan(p, latchTestOptions());
+  const PlanResult r = plan(p, testing::untimedOptions());
   CHECK(r.status == PlanStatus::InvalidProblem);
   CHECK_THAT(r.reason, Catch::Contains("latches[1].key_joint: 'knob'"));
   // a start that violates the latch (open with the lever up) is refused, naming it
   p.latches.pop_back();
   p.start[m.qIndex("hinge")] = 0.5;
-  const PlanResult s = plan(p, latchTestOptions());
+  const PlanResult s = plan(p, testing::untimedOptions());
   CHECK(s.status == PlanStatus::StartOutsideLimits);
   CHECK_THAT(s.reason, Catch::Contains("start: latch 'mini_latch'"));
   // a scene object with a bad latch: setupTask names the object and the item; problemFromVkcState the joint
@@ -243,7 +236,7 @@ TEST_CASE("latch: a door opened without turning its lever fails validation, nami
           "[planning][latch]") {
   const TaskSetup setup = setupTask(doorRoomScene(), "open_door", Eigen::Vector3d(3.5, 0.0, 0.0));
   REQUIRE(setup.ok);
-  const PlannerOptions options = latchTestOptions();
+  const PlannerOptions options = testing::untimedOptions();
   const PlanResult reach = plan(reachProblem(setup), options);
   REQUIRE(reach.status == PlanStatus::Success);
   const VkcState grasped = graspedState(setup, reach.model_trajectory.bottomRows(1).transpose());
@@ -293,7 +286,7 @@ TEST_CASE("latch: the door task plans the lever turn from its one goal (planTask
           "[planning][latch]") {
   const Scene scene = doorRoomScene();
   const Eigen::Vector3d start = sceneTask(scene, "open_door").start.nominal;
-  const PlannerOptions options = latchTestOptions();
+  const PlannerOptions options = testing::untimedOptions();
   const TaskPlanResult task = planTask(setupTask(scene, "open_door", start), options);
   CAPTURE(task.reason);
   REQUIRE(task.status == PlanStatus::Success);
@@ -329,7 +322,7 @@ TEST_CASE("latch: a chain through the hinge but not the lever cannot push the la
   CHECK(push.model.lowerLimits()[hinge] == 0.0);
   CHECK(push.model.upperLimits()[hinge] == 0.01);
   CHECK_FALSE(push.model.jointQIndex(push.model.jointIndex("door_handle_joint")) >= 0);
-  const PlanResult r = plan(push, latchTestOptions());
+  const PlanResult r = plan(push, testing::untimedOptions());
   CHECK(r.status == PlanStatus::GoalUnreachable);  // the goal 1.5 rad is outside [0, 0.01]
   CHECK_THAT(r.reason, Catch::Contains("'door_hinge'"));
   // the lever turned (frozen past its unlatch angle): the hinge is free again

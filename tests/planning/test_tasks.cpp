@@ -2,6 +2,7 @@
 // to 1.5 rad) and drawer (pull 0.6 m), each from seeded starts; success means the INDEPENDENT validation passed.
 #include <catch2/catch.hpp>
 
+#include "untimed_options.hpp"
 #include "vkc/planning/metrics.hpp"
 #include "vkc/planning/tasks.hpp"
 
@@ -13,11 +14,7 @@ void checkTask(const Scene& scene, const std::string& task, const Eigen::Vector3
                double goal) {
   const TaskSetup setup = setupTask(scene, task, start);
   REQUIRE(setup.ok);
-  // No wall-time limits here: the outcome must not depend on the machine's speed (a sanitizer build is ~10x
-  // slower); the SCO and QP iteration limits still bound the work.
-  PlannerOptions options;
-  options.time_limit = 1e6;
-  options.sco.max_time = 1e6;
+  const PlannerOptions options = testing::untimedOptions();
   const TaskPlanResult r = planTask(setup, options);
   CAPTURE(task, start.transpose(), r.reason);
   REQUIRE(r.status == PlanStatus::Success);
