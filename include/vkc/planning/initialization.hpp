@@ -314,6 +314,167 @@ struct GoalConfigurationResult {
   bool timed_out = false;  ///< the deadline passed before the search finished (`found` is then false)
 };
 
+namespace detail {
+
+// Step 1 of goalConfiguration(): the start with every joint goal set (clamped to its limits); the IK mask holds
+// those joints.
+inline void goalSeedAndMask(const PlanningProblem& problem, Eigen::VectorXd& seed, std::vector<bool>& mask) {
+  const Model& m = problem.model;
+  seed = problem.start;
+  mask.assign(m.nq(), true);
+  for (const JointGoalSpec& g : problem.joint_goals) {
+    const int qi = m.qIndex(g.joint);
+    seed[qi] = std::clamp(g.value, m.lowerLimits()[qi], m.upperLimits()[qi]);
+    mask[qi] = false;
+  }
+}
+
+// Whether `q` is collision-free for goalConfiguration(): with a clearance, nothing closer than it; else no
+// penetration deeper than the tolerance.
+inline bool goalCollisionFree(const Model& m, Data& data, CollisionScene& scene, const GoalIkOptions& options,
+                              const Eigen::VectorXd& q) {
+  forwardKinematics(m, data, q);
+  scene.update(m, data);
+  if (options.clearance > 0.0) return !scene.isColliding(-options.clearance);
+  return !scene.isColliding(options.penetration_tolerance);
+}
+
+// The result of a goal search stopped by its deadline.
+inline GoalConfigurationResult goalTimedOut(GoalConfigurationResult& res, std::chrono::steady_clock::time_point t0) {
+  res.timed_out = true;
+  res.reason = cat("time limit reached after ", res.attempts, " IK attempts");
+  res.time = secondsSince(t0);
+  return res;
+}
+
+// The IK options of every goal attempt: one start each (the restarts are goalConfiguration()'s), at most 150
+// iterations, the goal joints held by `mask`.
+inline IkOptions goalIkOptions(const GoalIkOptions& options, const std::vector<bool>& mask,
+                               std::chrono::steady_clock::time_point deadline) {
+  IkOptions ik;
+  ik.mask = mask;
+  ik.tolerance = options.tolerance;
+  ik.max_restarts = 0;
+  ik.max_iterations = 150;
+  ik.deadline = deadline;
+  return ik;
+}
+
+// The q indices of a planar base (x, y, yaw), or all -1 when the problem has no three base joints in its model.
+inline void planarBaseIndices(const PlanningProblem& problem, int& ix, int& iy, int& iyaw) {
+  const Model& m = problem.model;
+  ix = iy = iyaw = -1;
+  if (problem.base_joints.size() == 3 && m.hasJoint(problem.base_joints[0])) {
+    ix = m.qIndex(problem.base_joints[0]);
+    iy = m.qIndex(problem.base_joints[1]);
+    iyaw = m.qIndex(problem.base_joints[2]);
+  }
+}
+
+// Step 2: the IK target: the first closed chain's link and fixed pose, or else the first pose goal's (with its
+// weights). Returns the link index, -1 when the problem has neither.
+inline int goalIkTarget(const PlanningProblem& problem, Eigen::Isometry3d& target, IkOptions& ik) {
+  const Model& m = problem.model;
+  target = Eigen::Isometry3d::Identity();
+  if (!problem.closed_chains.empty()) {
+    target = problem.closed_chains.front().pose;
+    return m.linkIndex(problem.closed_chains.front().link);
+  }
+  if (!problem.pose_goals.empty()) {
+    target = problem.pose_goals.front().pose;
+    ik.weights = problem.pose_goals.front().weights;
+    return m.linkIndex(problem.pose_goals.front().link);
+  }
+  return -1;
+}
+
+// Step 3 (no IK target): the goal configuration is the seed itself, if it is collision-free.
+inline GoalConfigurationResult goalWithoutIk(const Model& m, Data& data, CollisionScene& scene,
+                                             const GoalIkOptions& options, const Eigen::VectorXd& seed,
+                                             std::chrono::steady_clock::time_point t0) {
+  GoalConfigurationResult res;
+  res.q = seed;
+  res.found = goalCollisionFree(m, data, scene, options, seed);
+  if (!res.found) {  // not the start (checked before): the goal configuration = start + goal joint values
+    const std::vector<Contact> cs = scene.contacts(-options.penetration_tolerance);
+    res.reason = cs.empty() ? std::string("the goal configuration (the start with the goal joint values set) is in collision")
+                            : cat("the goal configuration (the start with the goal joint values set) is in "
+                                  "collision: '", cs.front().name_a, "' and '", cs.front().name_b,
+                                  "' penetrate by ", -cs.front().distance, " m");
+  }
+  res.time = secondsSince(t0);
+  return res;
+}
+
+// The random streams of the IK seeds (one engine, so the seeds depend on GoalIkOptions::seed only).
+struct GoalSeedSampler {
+  std::mt19937 rng;
+  std::uniform_real_distribution<double> U{-1.0, 1.0};
+  std::normal_distribution<double> N{0.0, 1.0};
+  explicit GoalSeedSampler(unsigned seed) : rng(seed) {}
+};
+
+// Step 4a: a restart seed for attempts 1..max_attempts-1 (and 0 unless the unperturbed seed is tried): the base
+// half around the start, half around the target, the yaw and the arm perturbed around the seed.
+inline Eigen::VectorXd perturbedGoalSeed(const Model& m, const Eigen::VectorXd& seed, const std::vector<bool>& mask,
+                                         const std::vector<JointRole>& roles, int ix, int iy, int iyaw,
+                                         const Eigen::Isometry3d& target, const GoalIkOptions& options, int a,
+                                         GoalSeedSampler& smp) {
+  Eigen::VectorXd s = seed;
+  for (int i = 0; i < m.nq(); ++i) {
+    if (!mask[i]) continue;
+    if (i == ix || i == iy) {
+      // half the seeds around the start, half around the target (inside the reach of the arm)
+      const double c = (a % 2 == 0) ? seed[i] : target.translation()[i == ix ? 0 : 1];
+      s[i] = c + options.base_radius * smp.U(smp.rng);
+    } else if (i == iyaw) {
+      s[i] = seed[i] + M_PI * smp.U(smp.rng);
+    } else if (roles[i] == JointRole::Arm || roles[i] == JointRole::Other) {
+      s[i] = seed[i] + options.arm_noise * smp.N(smp.rng);
+    }
+    s[i] = std::clamp(s[i], m.lowerLimits()[i], m.upperLimits()[i]);
+  }
+  return s;
+}
+
+// Step 4b: a fallback "facing" seed (attempts >= max_attempts): the base on a ring around the target, facing it or
+// turned sideways, the arm near its start values.
+inline Eigen::VectorXd facingGoalSeed(const Model& m, const Eigen::VectorXd& seed, const std::vector<bool>& mask,
+                                      const std::vector<JointRole>& roles, int ix, int iy, int iyaw,
+                                      const Eigen::Isometry3d& target, const GoalIkOptions& options, int a,
+                                      GoalSeedSampler& smp) {
+  Eigen::VectorXd s = seed;
+  const Eigen::Vector2d c = target.translation().head<2>();
+  const double phi = M_PI * smp.U(smp.rng), r = 0.75 + 0.3 * smp.U(smp.rng);
+  s[ix] = c.x() + r * std::cos(phi);
+  s[iy] = c.y() + r * std::sin(phi);
+  const double turn = (a % 3 == 0) ? 0.0 : (a % 3 == 1 ? M_PI / 2 : -M_PI / 2);
+  double yaw = std::atan2(-std::sin(phi), -std::cos(phi)) + turn + 0.3 * smp.U(smp.rng);
+  while (yaw - seed[iyaw] > M_PI) yaw -= 2 * M_PI;
+  while (yaw - seed[iyaw] < -M_PI) yaw += 2 * M_PI;
+  s[iyaw] = yaw;
+  for (int i = 0; i < m.nq(); ++i) {
+    if (mask[i] && (roles[i] == JointRole::Arm || roles[i] == JointRole::Other))
+      s[i] = seed[i] + 0.5 * options.arm_noise * smp.N(smp.rng);
+    s[i] = std::clamp(s[i], m.lowerLimits()[i], m.upperLimits()[i]);
+  }
+  return s;
+}
+
+// Step 5: the solution nearest the start in joint space (squared Euclidean; the first of equals).
+inline Eigen::VectorXd nearestGoalSolution(const std::vector<Eigen::VectorXd>& solutions, const Eigen::VectorXd& start,
+                                           const Eigen::VectorXd& fallback) {
+  Eigen::VectorXd q = fallback;
+  double best = std::numeric_limits<double>::infinity();
+  for (const auto& s : solutions) {
+    const double d = (s - start).squaredNorm();
+    if (d < best) best = d, q = s;
+  }
+  return q;
+}
+
+}  // namespace detail
+
 /// @brief A goal configuration: joint goals set, the closed chain (or else the first pose goal) reached by
 /// whole-chain IK with the goal joints held by the IK mask, collision-free, from seeded restarts.
 ///
@@ -330,66 +491,19 @@ inline GoalConfigurationResult goalConfiguration(
     std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max()) {
   const auto t0 = std::chrono::steady_clock::now();
   const Model& m = problem.model;
-  GoalConfigurationResult res;
-  Eigen::VectorXd seed = problem.start;
-  std::vector<bool> mask(m.nq(), true);
-  for (const JointGoalSpec& g : problem.joint_goals) {
-    const int qi = m.qIndex(g.joint);
-    seed[qi] = std::clamp(g.value, m.lowerLimits()[qi], m.upperLimits()[qi]);
-    mask[qi] = false;
-  }
+  Eigen::VectorXd seed;
+  std::vector<bool> mask;
+  detail::goalSeedAndMask(problem, seed, mask);
   Data data(m);
-  auto collisionFree = [&](const Eigen::VectorXd& q) {
-    forwardKinematics(m, data, q);
-    scene.update(m, data);
-    if (options.clearance > 0.0) return !scene.isColliding(-options.clearance);
-    return !scene.isColliding(options.penetration_tolerance);
-  };
-  auto timedOut = [&]() {
-    res.timed_out = true;
-    res.reason = detail::cat("time limit reached after ", res.attempts, " IK attempts");
-    res.time = detail::secondsSince(t0);
-    return res;
-  };
-  int link = -1;
-  Eigen::Isometry3d target = Eigen::Isometry3d::Identity();
-  IkOptions ik;
-  ik.mask = mask;
-  ik.tolerance = options.tolerance;
-  ik.max_restarts = 0;
-  ik.max_iterations = 150;
-  ik.deadline = deadline;
-  if (!problem.closed_chains.empty()) {
-    link = m.linkIndex(problem.closed_chains.front().link);
-    target = problem.closed_chains.front().pose;
-  } else if (!problem.pose_goals.empty()) {
-    link = m.linkIndex(problem.pose_goals.front().link);
-    target = problem.pose_goals.front().pose;
-    ik.weights = problem.pose_goals.front().weights;
-  }
-  if (link < 0) {
-    res.q = seed;
-    res.found = collisionFree(seed);
-    if (!res.found) {  // not the start (checked before): the goal configuration = start + goal joint values
-      const std::vector<Contact> cs = scene.contacts(-options.penetration_tolerance);
-      res.reason = cs.empty() ? std::string("the goal configuration (the start with the goal joint values set) is in collision")
-                              : detail::cat("the goal configuration (the start with the goal joint values set) is in "
-                                            "collision: '", cs.front().name_a, "' and '", cs.front().name_b,
-                                            "' penetrate by ", -cs.front().distance, " m");
-    }
-    res.time = detail::secondsSince(t0);
-    return res;
-  }
+  IkOptions ik = detail::goalIkOptions(options, mask, deadline);
+  Eigen::Isometry3d target;
+  const int link = detail::goalIkTarget(problem, target, ik);
+  if (link < 0) return detail::goalWithoutIk(m, data, scene, options, seed, t0);
   const std::vector<JointRole> roles = jointRoles(problem);
   int ix = -1, iy = -1, iyaw = -1;
-  if (problem.base_joints.size() == 3 && m.hasJoint(problem.base_joints[0])) {
-    ix = m.qIndex(problem.base_joints[0]);
-    iy = m.qIndex(problem.base_joints[1]);
-    iyaw = m.qIndex(problem.base_joints[2]);
-  }
-  std::mt19937 rng(options.seed);
-  std::uniform_real_distribution<double> U(-1.0, 1.0);
-  std::normal_distribution<double> N(0.0, 1.0);
+  detail::planarBaseIndices(problem, ix, iy, iyaw);
+  detail::GoalSeedSampler smp(options.seed);
+  GoalConfigurationResult res;
   std::vector<Eigen::VectorXd> solutions;
   double best_residual = std::numeric_limits<double>::infinity();
   res.q = seed;
@@ -397,51 +511,24 @@ inline GoalConfigurationResult goalConfiguration(
   IkOptions ik_fixed_base = ik;
   if (ix >= 0) ik_fixed_base.mask[ix] = ik_fixed_base.mask[iy] = ik_fixed_base.mask[iyaw] = false;
   for (int a = 0; a < total && static_cast<int>(solutions.size()) < options.keep_solutions; ++a) {
-    if (detail::pastDeadline(deadline)) return timedOut();
+    if (detail::pastDeadline(deadline)) return detail::goalTimedOut(res, t0);
     if (a == options.max_attempts && !solutions.empty()) break;  // the facing seeds are a fallback only
     Eigen::VectorXd s = seed;
-    if (a >= options.max_attempts) {
-      // the base on a ring around the target, facing it or turned sideways, the arm near its start values
-      const Eigen::Vector2d c = target.translation().head<2>();
-      const double phi = M_PI * U(rng), r = 0.75 + 0.3 * U(rng);
-      s[ix] = c.x() + r * std::cos(phi);
-      s[iy] = c.y() + r * std::sin(phi);
-      const double turn = (a % 3 == 0) ? 0.0 : (a % 3 == 1 ? M_PI / 2 : -M_PI / 2);
-      double yaw = std::atan2(-std::sin(phi), -std::cos(phi)) + turn + 0.3 * U(rng);
-      while (yaw - seed[iyaw] > M_PI) yaw -= 2 * M_PI;
-      while (yaw - seed[iyaw] < -M_PI) yaw += 2 * M_PI;
-      s[iyaw] = yaw;
-      for (int i = 0; i < m.nq(); ++i) {
-        if (mask[i] && (roles[i] == JointRole::Arm || roles[i] == JointRole::Other))
-          s[i] = seed[i] + 0.5 * options.arm_noise * N(rng);
-        s[i] = std::clamp(s[i], m.lowerLimits()[i], m.upperLimits()[i]);
-      }
-    } else if (a > 0 || !options.try_unperturbed_seed) {
-      for (int i = 0; i < m.nq(); ++i) {
-        if (!mask[i]) continue;
-        if (i == ix || i == iy) {
-          // half the seeds around the start, half around the target (inside the reach of the arm)
-          const double c = (a % 2 == 0) ? seed[i] : target.translation()[i == ix ? 0 : 1];
-          s[i] = c + options.base_radius * U(rng);
-        } else if (i == iyaw) {
-          s[i] = seed[i] + M_PI * U(rng);
-        } else if (roles[i] == JointRole::Arm || roles[i] == JointRole::Other) {
-          s[i] = seed[i] + options.arm_noise * N(rng);
-        }
-        s[i] = std::clamp(s[i], m.lowerLimits()[i], m.upperLimits()[i]);
-      }
-    }
+    if (a >= options.max_attempts)
+      s = detail::facingGoalSeed(m, seed, mask, roles, ix, iy, iyaw, target, options, a, smp);
+    else if (a > 0 || !options.try_unperturbed_seed)
+      s = detail::perturbedGoalSeed(m, seed, mask, roles, ix, iy, iyaw, target, options, a, smp);
     // every other facing seed keeps the base where it was put (the arm alone reaches): whole-chain IK from a seed
     // beside a low table drags the base under it
     const bool fixed_base = a >= options.max_attempts && a % 2 == 0;
     const IkResult r = solveIk(m, data, link, target, s, fixed_base ? ik_fixed_base : ik);
     ++res.attempts;
-    if (r.status == IkStatus::TimeLimit) return timedOut();
+    if (r.status == IkStatus::TimeLimit) return detail::goalTimedOut(res, t0);
     if (r.status != IkStatus::Converged) {
       if (r.residual < best_residual) best_residual = r.residual, res.q = r.q;
       continue;
     }
-    if (!collisionFree(r.q)) continue;
+    if (!detail::goalCollisionFree(m, data, scene, options, r.q)) continue;
     solutions.push_back(r.q);
   }
   if (solutions.empty()) {
@@ -450,11 +537,7 @@ inline GoalConfigurationResult goalConfiguration(
     res.time = detail::secondsSince(t0);
     return res;
   }
-  double best = std::numeric_limits<double>::infinity();
-  for (const auto& q : solutions) {
-    const double d = (q - problem.start).squaredNorm();
-    if (d < best) best = d, res.q = q;
-  }
+  res.q = detail::nearestGoalSolution(solutions, problem.start, res.q);
   res.found = true;
   res.time = detail::secondsSince(t0);
   return res;
