@@ -38,6 +38,96 @@ struct TaskSetup {
   std::vector<JointLatch> latches;  ///< every scene object's joint latches, in the scene model's joint names
 };
 
+namespace detail {
+
+// Step 1 of setupTask(): the robot on its virtual base (yaw within +-2 pi) at `base_start` (x, y, yaw), the arm
+// at its home pose.
+inline void placeRobotAtStart(TaskSetup& s, const Eigen::Vector3d& base_start) {
+  const Model robot = loadUrdf(modelPath(s.robot.file));
+  VirtualBaseOptions vb;
+  vb.z_offset = s.robot.base_height;
+  vb.yaw.lower = -2 * M_PI;
+  vb.yaw.upper = 2 * M_PI;
+  Eigen::VectorXd q_robot = robot.neutralConfiguration();
+  for (std::size_t i = 0; i < s.robot.arm_joints.size(); ++i)
+    q_robot[robot.qIndex(s.robot.arm_joints[i])] = s.robot.home[i];
+  s.state = makeVkcState(robot, s.robot.base_link, vb, q_robot);
+  s.state = s.state.withJointValue(vb.x_joint, base_start.x())
+                .withJointValue(vb.y_joint, base_start.y())
+                .withJointValue(vb.yaw_joint, base_start.z());
+}
+
+// Step 2: every scene object added (Free or Anchored) at its initial joint values, its latches checked and kept,
+// and the manipulated object's grasp recorded.
+inline void addSceneObjects(TaskSetup& s, const Scene& scene) {
+  for (const auto& o : scene.objects) {
+    const Model m = loadUrdf(o.urdf);
+    ObjectOptions opt;
+    // a graspable object without joints (stick, cube) is Free: picked up, it leaves the world (no closed chain);
+    // articulated furniture (door, drawer cabinet) stays Anchored at its root (the closed chain of Eq. (2))
+    opt.mount = o.grasp.has_value() && m.nq() == 0 ? BaseMount::Free : BaseMount::Anchored;
+    opt.q = m.neutralConfiguration();
+    for (const auto& kv : o.initial_joint_values) opt.q[m.qIndex(kv.first)] = kv.second;
+    s.state = addObject(s.state, o.name, m, o.pose, opt);
+    for (std::size_t i = 0; i < o.latches.size(); ++i) {
+      if (std::string e = validateJointLatch(o.latches[i], m, cat("latches[", i, "]")); !e.empty())
+        throw InvalidArgument(cat("setupTask: scene object '", o.name, "': ", e));
+      s.latches.push_back(prefixedLatch(o.latches[i], s.state.object(o.name).prefix));
+    }
+    if (o.name == s.object) {
+      check(o.grasp.has_value(), "setupTask: object '", o.name, "' has no grasp");
+      s.grasp_link = o.grasp->link;
+      s.T_grasp_ee = o.grasp->T_grasp_ee;
+    }
+  }
+}
+
+// Step 3: the task's joint goals (tolerance 0.05), the static obstacles, and the allowed pairs known without a
+// collision check (the robot's disabled pairs, the gripper links against the manipulated object's links).
+inline void collectGoalsObstaclesAndPairs(TaskSetup& s, const Scene& scene, const SceneTask& task) {
+  const vkc::VkcObject& obj = s.state.object(s.object);
+  for (const auto& kv : task.joint_goals) s.goals.push_back({obj.jointName(kv.first), kv.second, 0.05});
+  for (const auto& ob : scene.obstacles)
+    s.obstacles.push_back(
+        StaticObstacle{ob.name, ob.pose, {Geometry{ob.shape, Eigen::Isometry3d::Identity(), ob.name}}});
+  s.allowed_pairs = s.robot.disabled_collision_pairs;
+  for (const std::string& g : s.robot.gripper_links)
+    for (const std::string& l : obj.links) s.allowed_pairs.push_back({g, l});
+}
+
+// Step 4: allow the object links already touching (within 1 mm) obstacles (frames in walls) or each other's
+// furniture at the start; returns the contacts left at the start with every allowed pair allowed (empty: the start
+// is collision-free).
+inline std::vector<Contact> allowStartContacts(TaskSetup& s, const Scene& scene) {
+  CollisionScene cs(s.state.model);
+  for (const auto& o : s.obstacles) cs.addObstacle(o);
+  // resting objects are all fixed to the world, one rigid body, so their pairs start out "adjacent"; a Free
+  // object (a stick on a table) leaves that body when picked up, so its touching pairs must be found here
+  for (const auto& o : scene.objects) {
+    const vkc::VkcObject& vo = s.state.object(o.name);
+    if (vo.mount != BaseMount::Free) continue;
+    for (const std::string& a : vo.links)
+      for (const auto& other : scene.objects)
+        if (other.name != o.name)
+          for (const std::string& b : s.state.object(other.name).links) cs.allowedCollisions().disallow(a, b);
+  }
+  Data d(s.state.model);
+  forwardKinematics(s.state.model, d, s.state.q);
+  cs.update(s.state.model, d);
+  for (const Contact& c : cs.contacts(1e-3)) {
+    const bool a_obj = s.state.linkOwner(c.name_a) != nullptr, b_obj = !c.isSelfCollision() ||
+                                                                     s.state.linkOwner(c.name_b) != nullptr;
+    if (a_obj && b_obj) {
+      s.allowed_pairs.push_back({c.name_a, c.name_b});
+      cs.allowedCollisions().allow(c.name_a, c.name_b);
+    }
+  }
+  for (const auto& pr : s.allowed_pairs) cs.allowedCollisions().allow(pr.first, pr.second);
+  return cs.contacts(0.0);
+}
+
+}  // namespace detail
+
 /// @brief Build the task: load the robot and the objects, place the base at `base_start` (x, y, yaw) with the
 /// arm at its home pose, and collect obstacles, goals and allowed pairs.
 ///
@@ -56,78 +146,14 @@ inline TaskSetup setupTask(const Scene& scene, const std::string& task_name, con
   s.robot = huskyUr5eInfo();
   const SceneTask& task = sceneTask(scene, task_name);
   s.object = task.object;
-  const Model robot = loadUrdf(modelPath(s.robot.file));
-  VirtualBaseOptions vb;
-  vb.z_offset = s.robot.base_height;
-  vb.yaw.lower = -2 * M_PI;
-  vb.yaw.upper = 2 * M_PI;
-  Eigen::VectorXd q_robot = robot.neutralConfiguration();
-  for (std::size_t i = 0; i < s.robot.arm_joints.size(); ++i)
-    q_robot[robot.qIndex(s.robot.arm_joints[i])] = s.robot.home[i];
-  s.state = makeVkcState(robot, s.robot.base_link, vb, q_robot);
-  s.state = s.state.withJointValue(vb.x_joint, base_start.x())
-                .withJointValue(vb.y_joint, base_start.y())
-                .withJointValue(vb.yaw_joint, base_start.z());
-  for (const auto& o : scene.objects) {
-    const Model m = loadUrdf(o.urdf);
-    ObjectOptions opt;
-    // a graspable object without joints (stick, cube) is Free: picked up, it leaves the world (no closed chain);
-    // articulated furniture (door, drawer cabinet) stays Anchored at its root (the closed chain of Eq. (2))
-    opt.mount = o.grasp.has_value() && m.nq() == 0 ? BaseMount::Free : BaseMount::Anchored;
-    opt.q = m.neutralConfiguration();
-    for (const auto& kv : o.initial_joint_values) opt.q[m.qIndex(kv.first)] = kv.second;
-    s.state = addObject(s.state, o.name, m, o.pose, opt);
-    for (std::size_t i = 0; i < o.latches.size(); ++i) {
-      if (std::string e = validateJointLatch(o.latches[i], m, detail::cat("latches[", i, "]")); !e.empty())
-        throw InvalidArgument(detail::cat("setupTask: scene object '", o.name, "': ", e));
-      s.latches.push_back(prefixedLatch(o.latches[i], s.state.object(o.name).prefix));
-    }
-    if (o.name == s.object) {
-      check(o.grasp.has_value(), "setupTask: object '", o.name, "' has no grasp");
-      s.grasp_link = o.grasp->link;
-      s.T_grasp_ee = o.grasp->T_grasp_ee;
-    }
-  }
-  const vkc::VkcObject& obj = s.state.object(s.object);
-  for (const auto& kv : task.joint_goals) s.goals.push_back({obj.jointName(kv.first), kv.second, 0.05});
-  for (const auto& ob : scene.obstacles)
-    s.obstacles.push_back(
-        StaticObstacle{ob.name, ob.pose, {Geometry{ob.shape, Eigen::Isometry3d::Identity(), ob.name}}});
-  s.allowed_pairs = s.robot.disabled_collision_pairs;
-  for (const std::string& g : s.robot.gripper_links)
-    for (const std::string& l : obj.links) s.allowed_pairs.push_back({g, l});
-  // object links already touching obstacles (frames in walls) and touching each other's furniture
-  {
-    CollisionScene cs(s.state.model);
-    for (const auto& o : s.obstacles) cs.addObstacle(o);
-    // resting objects are all fixed to the world, one rigid body, so their pairs start out "adjacent"; a Free
-    // object (a stick on a table) leaves that body when picked up, so its touching pairs must be found here
-    for (const auto& o : scene.objects) {
-      const vkc::VkcObject& vo = s.state.object(o.name);
-      if (vo.mount != BaseMount::Free) continue;
-      for (const std::string& a : vo.links)
-        for (const auto& other : scene.objects)
-          if (other.name != o.name)
-            for (const std::string& b : s.state.object(other.name).links) cs.allowedCollisions().disallow(a, b);
-    }
-    Data d(s.state.model);
-    forwardKinematics(s.state.model, d, s.state.q);
-    cs.update(s.state.model, d);
-    for (const Contact& c : cs.contacts(1e-3)) {
-      const bool a_obj = s.state.linkOwner(c.name_a) != nullptr, b_obj = !c.isSelfCollision() ||
-                                                                       s.state.linkOwner(c.name_b) != nullptr;
-      if (a_obj && b_obj) {
-        s.allowed_pairs.push_back({c.name_a, c.name_b});
-        cs.allowedCollisions().allow(c.name_a, c.name_b);
-      }
-    }
-    for (const auto& pr : s.allowed_pairs) cs.allowedCollisions().allow(pr.first, pr.second);
-    const std::vector<Contact> bad = cs.contacts(0.0);
-    if (!bad.empty()) {
-      s.reason = detail::cat("start (", base_start.transpose(), "): '", bad.front().name_a, "' and '",
-                             bad.front().name_b, "' collide");
-      return s;
-    }
+  detail::placeRobotAtStart(s, base_start);
+  detail::addSceneObjects(s, scene);
+  detail::collectGoalsObstaclesAndPairs(s, scene, task);
+  const std::vector<Contact> bad = detail::allowStartContacts(s, scene);
+  if (!bad.empty()) {
+    s.reason = detail::cat("start (", base_start.transpose(), "): '", bad.front().name_a, "' and '",
+                           bad.front().name_b, "' collide");
+    return s;
   }
   s.ok = true;
   return s;
