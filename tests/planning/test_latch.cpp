@@ -8,32 +8,13 @@
 #include <random>
 
 #include "mini_vkc.hpp"
+#include "term_test_helpers.hpp"
 #include "untimed_options.hpp"
 #include "vkc/planning/task_plan.hpp"
 
 using namespace vkc;
 
 namespace {
-
-// Central differences of a vector function of X (rows: values, columns: X).
-template <typename F>
-Eigen::MatrixXd latchFiniteDifferences(F&& f, const Eigen::VectorXd& X, double h = 1e-6) {
-  const Eigen::VectorXd f0 = f(X);
-  Eigen::MatrixXd J(f0.size(), X.size());
-  for (int i = 0; i < X.size(); ++i) {
-    Eigen::VectorXd a = X, b = X;
-    a[i] += h;
-    b[i] -= h;
-    J.col(i) = (f(a) - f(b)) / (2 * h);
-  }
-  return J;
-}
-
-Eigen::MatrixXd latchDenseJacobian(const Triplets& t, int rows, int cols) {
-  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(rows, cols);
-  for (const auto& e : t) J(e.row(), e.col()) += e.value();
-  return J;
-}
 
 // The latch of the mini VKC: "hinge" held within 0.01 of 0 until "handle" >= 0.5.
 JointLatch miniLatch() { return JointLatch{"mini_latch", "hinge", "handle", 0.0, 0.01, 0.5, +1}; }
@@ -109,8 +90,9 @@ TEST_CASE("latch term: waypoint and swept rows and their Jacobians vs central fi
       }
       const TermLinearization lin = term.linearize(X);
       CHECK((lin.values - v).cwiseAbs().maxCoeff() == 0.0);
-      const Eigen::MatrixXd J = latchDenseJacobian(lin.jacobian, static_cast<int>(v.size()), layout.size());
-      const Eigen::MatrixXd Jfd = latchFiniteDifferences([&](const Eigen::VectorXd& x) { return term.evaluate(x); }, X);
+      const Eigen::MatrixXd J = testing::denseFromTriplets(lin.jacobian, static_cast<int>(v.size()), layout.size());
+      const Eigen::MatrixXd Jfd =
+          testing::centralDifferences([&](const Eigen::VectorXd& x) { return term.evaluate(x); }, X);
       CAPTURE(trial, swept);
       // random values are never at a kink (a tie of two pieces) within the 1e-6 step
       CHECK((J - Jfd).cwiseAbs().maxCoeff() < 1e-6);

@@ -4,30 +4,15 @@
 #include <random>
 
 #include "mini_vkc.hpp"
+#include "term_test_helpers.hpp"
 #include "vkc/planning/trajectory_terms.hpp"
 
 using namespace vkc;
 
 namespace {
 
-Eigen::MatrixXd dense(const Triplets& t, int rows, int cols) {
-  Eigen::SparseMatrix<double> S(rows, cols);
-  S.setFromTriplets(t.begin(), t.end());
-  return Eigen::MatrixXd(S);
-}
-
-template <typename F>
-Eigen::MatrixXd finiteDifferences(F&& f, const Eigen::VectorXd& X, double h = 1e-6) {
-  const Eigen::VectorXd f0 = f(X);
-  Eigen::MatrixXd J(f0.size(), X.size());
-  for (int i = 0; i < X.size(); ++i) {
-    Eigen::VectorXd xp = X, xm = X;
-    xp[i] += h;
-    xm[i] -= h;
-    J.col(i) = (f(xp) - f(xm)) / (2 * h);
-  }
-  return J;
-}
+using testing::centralDifferences;
+using testing::denseFromTriplets;
 
 Eigen::VectorXd randomTrajectory(const Model& m, int T, std::mt19937& rng) {
   Eigen::VectorXd X(T * m.nq());
@@ -94,8 +79,8 @@ TEST_CASE("smoothness cost: exact quadratic of Eq. (1)", "[planning][terms]") {
   const Eigen::MatrixXd H(cost.hessian());
   CHECK(0.5 * X.dot(H * X) == Approx(direct).epsilon(1e-12));
   const auto lin = cost.linearize(X);
-  const Eigen::MatrixXd Jfd = finiteDifferences([&](const Eigen::VectorXd& x) { return cost.residuals(x); }, X);
-  CHECK((dense(lin.jacobian, cost.rows(), L.size()) - Jfd).cwiseAbs().maxCoeff() < 1e-7);
+  const Eigen::MatrixXd Jfd = centralDifferences([&](const Eigen::VectorXd& x) { return cost.residuals(x); }, X);
+  CHECK((denseFromTriplets(lin.jacobian, cost.rows(), L.size()) - Jfd).cwiseAbs().maxCoeff() < 1e-7);
 }
 
 TEST_CASE("velocity, acceleration limits and joint goal rows (Eqs. (3), (5))", "[planning][terms]") {
@@ -119,8 +104,8 @@ TEST_CASE("velocity, acceleration limits and joint goal rows (Eqs. (3), (5))", "
     for (int j = 0; j < n; ++j)
       CHECK(a[(t - 1) * n + j] == Approx(X[L.index(t - 1, j)] - 2 * X[L.index(t, j)] + X[L.index(t + 1, j)]));
   for (const LinearTerm* term : {&vel, &acc}) {
-    const Eigen::MatrixXd Jfd = finiteDifferences([&](const Eigen::VectorXd& x) { return term->evaluate(x); }, X);
-    CHECK((dense(term->entries(), term->rows(), L.size()) - Jfd).cwiseAbs().maxCoeff() < 1e-7);
+    const Eigen::MatrixXd Jfd = centralDifferences([&](const Eigen::VectorXd& x) { return term->evaluate(x); }, X);
+    CHECK((denseFromTriplets(term->entries(), term->rows(), L.size()) - Jfd).cwiseAbs().maxCoeff() < 1e-7);
   }
   const LinearTerm goal = jointGoal(m, L, "hinge", 1.2, 0.05);
   CHECK(goal.evaluate(X)[0] == Approx(X[L.index(T - 1, m.qIndex("hinge"))]));
@@ -163,17 +148,17 @@ TEST_CASE("closed chain and Cartesian goal: values and Jacobians vs finite diffe
       CHECK((val.segment(6 * t, 6) - 10.0 * e).norm() < 1e-12);
     }
     const auto lin = cc->linearize(X);
-    const Eigen::MatrixXd Jfd = finiteDifferences([&](const Eigen::VectorXd& x) { return cc->evaluate(x); }, X);
+    const Eigen::MatrixXd Jfd = centralDifferences([&](const Eigen::VectorXd& x) { return cc->evaluate(x); }, X);
     CAPTURE(trial);
-    CHECK((dense(lin.jacobian, lin.values.size(), L.size()) - Jfd).cwiseAbs().maxCoeff() < 1e-5);
+    CHECK((denseFromTriplets(lin.jacobian, lin.values.size(), L.size()) - Jfd).cwiseAbs().maxCoeff() < 1e-5);
 
     Vector6<double> w;
     w << 1, 2, 3, 0, 0, 0;  // position only
     auto goal = poseGoalTerm(m, L, "hand", target, w);
     const auto gl = goal->linearize(X);
     REQUIRE(gl.values.size() == 3);
-    const Eigen::MatrixXd Gfd = finiteDifferences([&](const Eigen::VectorXd& x) { return goal->evaluate(x); }, X);
-    CHECK((dense(gl.jacobian, 3, L.size()) - Gfd).cwiseAbs().maxCoeff() < 1e-5);
+    const Eigen::MatrixXd Gfd = centralDifferences([&](const Eigen::VectorXd& x) { return goal->evaluate(x); }, X);
+    CHECK((denseFromTriplets(gl.jacobian, 3, L.size()) - Gfd).cwiseAbs().maxCoeff() < 1e-5);
     // only the last waypoint has non-zero columns
     CHECK(Gfd.leftCols((T - 1) * n).cwiseAbs().maxCoeff() < 1e-9);
   }
@@ -195,9 +180,9 @@ TEST_CASE("collision hinges: discrete and swept contacts linearized vs finite di
     const auto lin = term.linearize(X);
     REQUIRE(lin.values.size() == static_cast<int>(contacts.size()));
     for (std::size_t i = 0; i < contacts.size(); ++i) CHECK(lin.values[i] == Approx(0.01 - contacts[i].distance));
-    const Eigen::MatrixXd Jfd = finiteDifferences([&](const Eigen::VectorXd& x) { return term.evaluate(x); }, X);
+    const Eigen::MatrixXd Jfd = centralDifferences([&](const Eigen::VectorXd& x) { return term.evaluate(x); }, X);
     CAPTURE(trial);
-    CHECK((dense(lin.jacobian, lin.values.size(), L.size()) - Jfd).cwiseAbs().maxCoeff() < 1e-5);
+    CHECK((denseFromTriplets(lin.jacobian, lin.values.size(), L.size()) - Jfd).cwiseAbs().maxCoeff() < 1e-5);
     const Eigen::VectorXd viol = term.violations(lin.values);
     for (int i = 0; i < viol.size(); ++i) CHECK(viol[i] == Approx(std::max(0.0, lin.values[i])));
   }
