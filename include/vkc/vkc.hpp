@@ -46,8 +46,8 @@
 #include "vkc/optim/qp.hpp"
 #include "vkc/optim/sco.hpp"
 // models/
-#include "vkc/models/catalogue.hpp"
-#include "vkc/models/scene.hpp"
+#include "vkc/scenes/catalogue.hpp"
+#include "vkc/scenes/scene.hpp"
 // planning/
 #include "vkc/planning/actions.hpp"
 #include "vkc/planning/baselines.hpp"

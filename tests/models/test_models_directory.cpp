@@ -9,7 +9,7 @@
 #include <string>
 
 #include "model_geometry.hpp"
-#include "vkc/models/catalogue.hpp"
+#include "vkc/scenes/catalogue.hpp"
 
 using namespace vkc;
 namespace fs = std::filesystem;
@@ -85,22 +85,22 @@ TEST_CASE("modelsDirectory: the environment variable wins, and a wrong one is an
 }
 
 TEST_CASE("modelsDirectory finds the models next to the header in source and installed trees", "[models][dir]") {
-  // Source tree: <root>/include/vkc/models/catalogue.hpp -> <root>/models.
-  const auto source = detail::headerRelativeModelDirs("/src/vkc/include/vkc/models/catalogue.hpp");
+  // Source tree: <root>/include/vkc/scenes/catalogue.hpp -> <root>/models.
+  const auto source = detail::headerRelativeModelDirs("/src/vkc/include/vkc/scenes/catalogue.hpp");
   REQUIRE(source.size() == 2);
   CHECK(source[0] == fs::path("/src/vkc/models"));
   CHECK(source[1] == fs::path("/src/vkc/share/vkc/models"));
-  CHECK(detail::headerRelativeModelDirs("include/vkc/models/catalogue.hpp").empty());  // relative: unusable
+  CHECK(detail::headerRelativeModelDirs("include/vkc/scenes/catalogue.hpp").empty());  // relative: unusable
   // This very header, seen through __FILE__, points at the repository's models folder.
   const auto here = detail::headerRelativeModelDirs(fs::path(VKC_MODELS_DIR).parent_path() / "include" / "vkc" /
                                                     "models" / "catalogue.hpp");
   CHECK(detail::isModelsDirectory(here[0]));
-  // An installed tree: <prefix>/include/vkc/models/catalogue.hpp -> <prefix>/share/vkc/models.
+  // An installed tree: <prefix>/include/vkc/scenes/catalogue.hpp -> <prefix>/share/vkc/models.
   const fs::path prefix = scratchDir("prefix");
   fs::create_directories(prefix / "include/vkc/models");
   fs::create_directories(prefix / "share/vkc/models");
   std::ofstream(prefix / "share/vkc/models/husky_ur5e.urdf") << "<robot name=\"x\"/>\n";
-  const auto installed = detail::headerRelativeModelDirs(prefix / "include/vkc/models/catalogue.hpp");
+  const auto installed = detail::headerRelativeModelDirs(prefix / "include/vkc/scenes/catalogue.hpp");
   CHECK_FALSE(detail::isModelsDirectory(installed[0]));
   CHECK(detail::isModelsDirectory(installed[1]));
   fs::remove_all(prefix);

@@ -8,7 +8,7 @@
 #include "model_geometry.hpp"
 #include "vkc/io/urdf.hpp"
 #include "vkc/kinematics/forward_kinematics.hpp"
-#include "vkc/models/catalogue.hpp"
+#include "vkc/scenes/catalogue.hpp"
 
 using namespace vkc;
 

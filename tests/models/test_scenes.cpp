@@ -1,4 +1,4 @@
-// Tests of include/vkc/models/scene.hpp: every scene's objects load, nothing overlaps, everything lies in its
+// Tests of include/vkc/scenes/scene.hpp: every scene's objects load, nothing overlaps, everything lies in its
 // room, the robot fits in every start region, task goals are reachable joint values that hit nothing, and the
 // numbers shared with other modules (arena obstacles, door position, narrow-door width) are the documented ones.
 #include <catch2/catch.hpp>
@@ -10,7 +10,7 @@
 #include "model_geometry.hpp"
 #include "vkc/io/urdf.hpp"
 #include "vkc/kinematics/forward_kinematics.hpp"
-#include "vkc/models/scene.hpp"
+#include "vkc/scenes/scene.hpp"
 
 using namespace vkc;
 

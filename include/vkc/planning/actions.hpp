@@ -14,7 +14,7 @@
 
 #include "vkc/core/exceptions.hpp"
 #include "vkc/core/se3.hpp"
-#include "vkc/models/catalogue.hpp"
+#include "vkc/scenes/catalogue.hpp"
 
 namespace vkc {
 

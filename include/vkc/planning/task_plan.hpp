@@ -34,7 +34,7 @@
 
 #include "vkc/graph/attach.hpp"
 #include "vkc/io/urdf.hpp"
-#include "vkc/models/scene.hpp"
+#include "vkc/scenes/scene.hpp"
 #include "vkc/planning/actions.hpp"
 #include "vkc/planning/metrics.hpp"
 #include "vkc/planning/tasks.hpp"

@@ -17,8 +17,8 @@
 #include "vkc/graph/virtual_base.hpp"
 #include "vkc/graph/vkc_state.hpp"
 #include "vkc/io/urdf.hpp"
-#include "vkc/models/scene.hpp"
-#include "vkc/models/catalogue.hpp"
+#include "vkc/scenes/scene.hpp"
+#include "vkc/scenes/catalogue.hpp"
 #include "vkc/planning/planner.hpp"
 
 namespace vkc {

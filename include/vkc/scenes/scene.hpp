@@ -23,7 +23,7 @@
 
 #include "vkc/core/exceptions.hpp"
 #include "vkc/model/geometry.hpp"
-#include "vkc/models/catalogue.hpp"
+#include "vkc/scenes/catalogue.hpp"
 
 namespace vkc {
 

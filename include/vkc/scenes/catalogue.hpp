@@ -43,8 +43,8 @@ inline bool isModelsDirectory(const std::filesystem::path& dir) {
 }
 
 /// The two places a header at `header_path` can find the models: the source tree
-/// (`<root>/include/vkc/models/x.hpp` -> `<root>/models`) and an installed tree
-/// (`<prefix>/include/vkc/models/x.hpp` -> `<prefix>/share/vkc/models`). Empty if the path is not absolute.
+/// (`<root>/include/vkc/scenes/x.hpp` -> `<root>/models`) and an installed tree
+/// (`<prefix>/include/vkc/scenes/x.hpp` -> `<prefix>/share/vkc/models`). Empty if the path is not absolute.
 inline std::vector<std::filesystem::path> headerRelativeModelDirs(const std::filesystem::path& header_path) {
   if (!header_path.is_absolute()) return {};
   const std::filesystem::path root = header_path.parent_path().parent_path().parent_path().parent_path();
