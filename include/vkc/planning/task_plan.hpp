@@ -772,7 +772,8 @@ inline Placement placementOn(const Scene& scene, const std::string& object, cons
   return p;
 }
 
-/// @brief The actions of a scene task as the paper states it, with no intermediate goal: an articulated object's
+/// @brief The actions of a scene task: its own list (SceneTask::actions, from a scene file) if it has one, else
+/// the list derived as the paper states the task, with no intermediate goal: an articulated object's
 /// task is operate() to its ONE joint goal (then goTo() its base goal, if it has one: the narrow door's "pass
 /// through"); a task with a target on which a Free object goes is pick() then place() anywhere on the target
 /// (placementOn()).
@@ -782,6 +783,7 @@ inline Placement placementOn(const Scene& scene, const std::string& object, cons
 /// @throws vkc::InvalidArgument naming the task if it is neither shape.
 inline std::vector<Action> sceneTaskActions(const Scene& scene, const std::string& task_name) {
   const SceneTask& t = sceneTask(scene, task_name);
+  if (!t.actions.empty()) return t.actions;  // the scene file's own list
   std::vector<Action> acts;
   if (!t.joint_goals.empty()) {
     check(t.joint_goals.size() == 1, "sceneTaskActions: task '", task_name, "' has ", t.joint_goals.size(),

@@ -38,6 +38,35 @@ struct TaskSetup {
   std::vector<JointLatch> latches;  ///< every scene object's joint latches, in the scene model's joint names
 };
 
+/// @brief A scene object's model as planning uses it: its URDF with the joints of SceneObject::fixed_joints frozen
+/// (freezeJoints()) at their initial values, and its initial configuration.
+/// @param object the scene object.
+/// @return the model and its configuration (SceneObject::initial_joint_values; 0 for joints not listed).
+/// @throws vkc::InvalidArgument naming the object and the joint for an unknown or non-movable joint name.
+inline std::pair<Model, Eigen::VectorXd> loadSceneObjectModel(const SceneObject& object) {
+  Model m = loadUrdf(object.urdf);
+  auto movable = [&](const std::string& joint, const char* what) {
+    const int j = m.hasJoint(joint) ? m.jointIndex(joint) : -1;
+    check(j >= 0 && m.jointQIndex(j) >= 0, "scene object '", object.name, "': ", what, " '", joint,
+          "' is not a movable joint of its model ", object.urdf);
+    return j;
+  };
+  Eigen::VectorXd q = m.neutralConfiguration();
+  for (const auto& [joint, value] : object.initial_joint_values)
+    q[m.jointQIndex(movable(joint, "initial joint value of"))] = value;
+  if (object.fixed_joints.empty()) return {std::move(m), std::move(q)};
+  std::vector<int> keep;
+  std::vector<bool> fixed(m.njoints(), false);
+  for (const std::string& joint : object.fixed_joints) fixed[movable(joint, "fixed joint")] = true;
+  for (int j = 0; j < m.njoints(); ++j)
+    if (m.jointQIndex(j) >= 0 && !fixed[j]) keep.push_back(j);
+  Model frozen = freezeJoints(m, q, keep);
+  Eigen::VectorXd q_frozen(frozen.nq());
+  for (int j = 0; j < frozen.njoints(); ++j)
+    if (frozen.jointQIndex(j) >= 0) q_frozen[frozen.jointQIndex(j)] = q[m.jointQIndex(j)];
+  return {std::move(frozen), std::move(q_frozen)};
+}
+
 namespace detail {
 
 // Step 1 of setupTask(): the robot on its virtual base (yaw within +-2 pi) at `base_start` (x, y, yaw), the arm
@@ -61,13 +90,12 @@ inline void placeRobotAtStart(TaskSetup& s, const Eigen::Vector3d& base_start) {
 // and the manipulated object's grasp recorded.
 inline void addSceneObjects(TaskSetup& s, const Scene& scene) {
   for (const auto& o : scene.objects) {
-    const Model m = loadUrdf(o.urdf);
+    auto [m, q] = loadSceneObjectModel(o);
     ObjectOptions opt;
     // a graspable object without joints (stick, cube) is Free: picked up, it leaves the world (no closed chain);
     // articulated furniture (door, drawer cabinet) stays Anchored at its root (the closed chain of Eq. (2))
     opt.mount = o.grasp.has_value() && m.nq() == 0 ? BaseMount::Free : BaseMount::Anchored;
-    opt.q = m.neutralConfiguration();
-    for (const auto& kv : o.initial_joint_values) opt.q[m.qIndex(kv.first)] = kv.second;
+    opt.q = std::move(q);
     s.state = addObject(s.state, o.name, m, o.pose, opt);
     for (std::size_t i = 0; i < o.latches.size(); ++i) {
       if (std::string e = validateJointLatch(o.latches[i], m, cat("latches[", i, "]")); !e.empty())

@@ -23,6 +23,7 @@
 
 #include "vkc/core/exceptions.hpp"
 #include "vkc/model/geometry.hpp"
+#include "vkc/planning/actions.hpp"
 #include "vkc/scenes/catalogue.hpp"
 
 namespace vkc {
@@ -47,6 +48,8 @@ struct SceneObject {
   std::optional<GraspSpec> grasp; ///< grasp link + \f$T_{grasp,ee}\f$ if the robot may hold it
   std::string tip_link;           ///< a tool's functional frame (the stick's tip), empty if none
   std::vector<JointLatch> latches; ///< couplings between its joints (ObjectInfo::latches), in its own joint names
+  /// Joints welded at their initial values: planning never moves them (a scene file's `fixed_joints`).
+  std::vector<std::string> fixed_joints;
 };
 
 /// @brief A static obstacle: a primitive at a world pose (walls, counters, box obstacles).
@@ -65,6 +68,9 @@ struct SceneTask {
   std::string target;      ///< another SceneObject the task ends at (the cube to touch, the table to place on)
   std::optional<Eigen::Vector3d> base_goal;  ///< a base (x, y, yaw) to reach afterwards, if the task has one
   StartRegion start;       ///< where the robot starts for this task
+  /// The task as an action list (a scene file's `actions`), for planSequence(); empty: sceneTaskActions() derives
+  /// the list from `object`, `joint_goals`, `target` and `base_goal`.
+  std::vector<Action> actions;
 };
 
 /// @brief A complete experiment scene.
