@@ -8,7 +8,7 @@
 
 #include "vkc/collision/collision.hpp"
 #include "vkc/io/urdf.hpp"
-#include "vkc/scenes/scene.hpp"
+#include "vkc/scenes/scene_file.hpp"
 
 #include <filesystem>
 #include <iostream>

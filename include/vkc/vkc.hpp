@@ -20,6 +20,7 @@
 #include "vkc/kinematics/forward_kinematics.hpp"
 #include "vkc/kinematics/inverse_kinematics.hpp"
 #include "vkc/kinematics/jacobian.hpp"
+#include "vkc/kinematics/ur_ik.hpp"
 // graph/
 #include "vkc/graph/attach.hpp"
 #include "vkc/graph/chain.hpp"
@@ -47,7 +48,9 @@
 #include "vkc/optim/sco.hpp"
 // models/
 #include "vkc/scenes/catalogue.hpp"
+#include "vkc/scenes/placement.hpp"
 #include "vkc/scenes/scene.hpp"
+#include "vkc/scenes/scene_file.hpp"
 // planning/
 #include "vkc/planning/actions.hpp"
 #include "vkc/planning/baselines.hpp"

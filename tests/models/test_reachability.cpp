@@ -12,7 +12,7 @@
 #include "vkc/io/urdf.hpp"
 #include "vkc/kinematics/forward_kinematics.hpp"
 #include "vkc/kinematics/inverse_kinematics.hpp"
-#include "vkc/scenes/scene.hpp"
+#include "vkc/scenes/scene_file.hpp"
 
 using namespace vkc;
 

@@ -10,7 +10,7 @@
 #include "model_geometry.hpp"
 #include "vkc/io/urdf.hpp"
 #include "vkc/kinematics/forward_kinematics.hpp"
-#include "vkc/scenes/scene.hpp"
+#include "vkc/scenes/scene_file.hpp"
 
 using namespace vkc;
 

@@ -18,6 +18,7 @@
 #include "vkc/graph/vkc_state.hpp"
 #include "vkc/io/urdf.hpp"
 #include "vkc/scenes/scene.hpp"
+#include "vkc/scenes/scene_file.hpp"
 #include "vkc/scenes/catalogue.hpp"
 #include "vkc/planning/planner.hpp"
 
@@ -37,35 +38,6 @@ struct TaskSetup {
   std::vector<std::pair<std::string, std::string>> allowed_pairs;  ///< pairs never checked
   std::vector<JointLatch> latches;  ///< every scene object's joint latches, in the scene model's joint names
 };
-
-/// @brief A scene object's model as planning uses it: its URDF with the joints of SceneObject::fixed_joints frozen
-/// (freezeJoints()) at their initial values, and its initial configuration.
-/// @param object the scene object.
-/// @return the model and its configuration (SceneObject::initial_joint_values; 0 for joints not listed).
-/// @throws vkc::InvalidArgument naming the object and the joint for an unknown or non-movable joint name.
-inline std::pair<Model, Eigen::VectorXd> loadSceneObjectModel(const SceneObject& object) {
-  Model m = loadUrdf(object.urdf);
-  auto movable = [&](const std::string& joint, const char* what) {
-    const int j = m.hasJoint(joint) ? m.jointIndex(joint) : -1;
-    check(j >= 0 && m.jointQIndex(j) >= 0, "scene object '", object.name, "': ", what, " '", joint,
-          "' is not a movable joint of its model ", object.urdf);
-    return j;
-  };
-  Eigen::VectorXd q = m.neutralConfiguration();
-  for (const auto& [joint, value] : object.initial_joint_values)
-    q[m.jointQIndex(movable(joint, "initial joint value of"))] = value;
-  if (object.fixed_joints.empty()) return {std::move(m), std::move(q)};
-  std::vector<int> keep;
-  std::vector<bool> fixed(m.njoints(), false);
-  for (const std::string& joint : object.fixed_joints) fixed[movable(joint, "fixed joint")] = true;
-  for (int j = 0; j < m.njoints(); ++j)
-    if (m.jointQIndex(j) >= 0 && !fixed[j]) keep.push_back(j);
-  Model frozen = freezeJoints(m, q, keep);
-  Eigen::VectorXd q_frozen(frozen.nq());
-  for (int j = 0; j < frozen.njoints(); ++j)
-    if (frozen.jointQIndex(j) >= 0) q_frozen[frozen.jointQIndex(j)] = q[m.jointQIndex(j)];
-  return {std::move(frozen), std::move(q_frozen)};
-}
 
 namespace detail {
 
