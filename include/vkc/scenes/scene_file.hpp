@@ -253,6 +253,16 @@ inline std::string readObjectName(const JsonCursor& c, const Scene& scene) {
   c.fail("no object named '", name, "' in this scene (objects: ", known, ")");
 }
 
+/// A name that must be one of the scene's objects or obstacles (what a placed object rests on).
+inline std::string readSupportName(const JsonCursor& c, const Scene& scene) {
+  const std::string name = c.name();
+  for (const SceneObject& o : scene.objects)
+    if (o.name == name) return name;
+  for (const SceneObstacle& o : scene.obstacles)
+    if (o.name == name) return name;
+  c.fail("no object or obstacle named '", name, "' in this scene");
+}
+
 /// Place: {object, on (an object: anywhere on its top, `margin` from its edges) | pose + half_extent + free_yaw +
 /// support; approach_height, tolerance, retreat_distance}.
 inline Action readPlace(const JsonCursor& c, const Scene& scene) {
@@ -272,7 +282,7 @@ inline Action readPlace(const JsonCursor& c, const Scene& scene) {
     p.pose = readPose(c.at("pose"));
     if (c.has("half_extent")) p.half_extent = readVector2(c.at("half_extent"));
     if (c.has("free_yaw")) p.free_yaw = c.at("free_yaw").boolean();
-    if (c.has("support")) p.support = c.at("support").name();
+    if (c.has("support")) p.support = readSupportName(c.at("support"), scene);
   }
   if (c.has("approach_height")) p.approach_height = c.at("approach_height").nonNegative();
   if (c.has("tolerance")) p.tolerance = c.at("tolerance").positive();
@@ -322,12 +332,12 @@ inline Action readGraspingAction(const JsonCursor& c, const Scene& scene, const 
   if (kind == "pick") return pick(object, spec, c.has("lift_height") ? c.at("lift_height").positive() : 0.1);
   const JsonCursor j = c.at("joint");
   const std::string joint = j.name();
-  const auto [m, q] = loadSceneObjectModel(sceneObject(scene, object));
-  (void)q;
-  if (!m.hasJoint(joint) || m.jointQIndex(m.jointIndex(joint)) < 0)
-    j.fail("'", joint, "' is not a movable joint of object '", object, "' (", m.nq(), " movable: ",
-           [&] { std::string l; for (const std::string& n : m.qNames()) l += (l.empty() ? "" : ", ") + n; return l; }(),
-           ")");
+  const Model m = loadSceneObjectModel(sceneObject(scene, object)).first;
+  if (!m.hasJoint(joint) || m.jointQIndex(m.jointIndex(joint)) < 0) {
+    std::string movable;
+    for (const std::string& n : m.qNames()) movable += (movable.empty() ? "" : ", ") + n;
+    j.fail("'", joint, "' is not a movable joint of object '", object, "' (", m.nq(), " movable: ", movable, ")");
+  }
   Action a = operate(object, joint, c.at("value").number(), spec, c.has("release") ? c.at("release").boolean() : true);
   if (c.has("tolerance")) a.joint_tolerance = c.at("tolerance").positive();
   if (c.has("retreat_distance")) a.retreat_distance = c.at("retreat_distance").nonNegative();
