@@ -148,7 +148,7 @@ case "$mode" in
       # collision tests), and the tests then run under a second compiler.
       step "configure (ASan + UBSan, clang)" configure "$build" -DCMAKE_CXX_COMPILER=clang++ \
         -DCMAKE_BUILD_TYPE=Sanitize -DCMAKE_CXX_FLAGS_SANITIZE="-O1" -DVKC_SANITIZE=ON -DVKC_WERROR=ON -DVKC_UNITY_TESTS=ON \
-        -DVKC_BUILD_TESTS=ON -DVKC_BUILD_TUTORIALS=OFF -DVKC_BUILD_BENCHMARKS=OFF -DVKC_BUILD_DOCS=OFF
+        -DVKC_BUILD_TESTS=ON -DVKC_BUILD_TUTORIALS=OFF -DVKC_BUILD_BENCHMARKS=OFF -DVKC_BUILD_DOCS=OFF -DVKC_BUILD_TOOLS=OFF
       step "build the tests (ASan + UBSan)" cmake --build "$build" -j "$jobs"
       step "check that CTest has every test the project defines" check_test_count "$build" 0
       step "run the tests (ASan + UBSan)" env ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
@@ -158,7 +158,7 @@ case "$mode" in
       build="$here/build/release"
       mkdir -p "$build"
       step "configure (Release)" configure "$build" "${release[@]}" -DVKC_SANITIZE=OFF \
-        -DVKC_BUILD_TESTS=ON -DVKC_BUILD_TUTORIALS=ON -DVKC_BUILD_BENCHMARKS=OFF -DVKC_BUILD_DOCS=ON \
+        -DVKC_BUILD_TESTS=ON -DVKC_BUILD_TUTORIALS=ON -DVKC_BUILD_BENCHMARKS=OFF -DVKC_BUILD_DOCS=ON -DVKC_BUILD_TOOLS=ON \
         -DVKC_UNITY_TESTS=ON
       # The downstream project needs only the installed headers (vkc is header-only), so it is installed and built
       # beside the main build: its single translation unit would otherwise leave a core idle at the end.
@@ -166,7 +166,7 @@ case "$mode" in
       downstream_start=$SECONDS
       downstream_check "$build" >"$build/downstream.log" 2>&1 &
       downstream_pid=$!
-      step "build tests and tutorials" cmake --build "$build" -j "$jobs"
+      step "build tests, tutorials and vkc_plan" cmake --build "$build" -j "$jobs"
       step "check that CTest has every test the project defines" check_test_count "$build" 1
       step "run the tests and tutorials (CTest)" ctest --test-dir "$build" -j "$jobs" --output-on-failure --no-tests=error
       step "build the API docs (Doxygen, zero warnings)" cmake --build "$build" --target docs
@@ -186,7 +186,7 @@ case "$mode" in
       mkdir -p "$build"
       step "configure (benchmarks, clang, compile commands)" configure "$build" -DCMAKE_CXX_COMPILER=clang++ \
         -DCMAKE_BUILD_TYPE=Release -DCMAKE_EXPORT_COMPILE_COMMANDS=ON -DVKC_BUILD_BENCHMARKS=ON -DVKC_WERROR=ON \
-        -DVKC_BUILD_TESTS=OFF -DVKC_BUILD_TUTORIALS=OFF -DVKC_BUILD_DOCS=OFF
+        -DVKC_BUILD_TESTS=OFF -DVKC_BUILD_TUTORIALS=OFF -DVKC_BUILD_DOCS=OFF -DVKC_BUILD_TOOLS=OFF
       step "compile every benchmark (clang -fsyntax-only)" syntax_check "$build/compile_commands.json" benchmarks/bench_
     else
       build="$here/build/release"

@@ -18,17 +18,13 @@
 
 namespace {
 
-// Pick the stick, then use it: the tip 3 cm in front of the cube's -y face (toward the start region) and 3 cm
-// above its centre (the 0.1 m stick then clears the pedestal the cube stands on), the stick level and pointing at
-// the cube (world +y), its roll about its own axis free. One try per action: the study is about the initialization.
+// The task as its scene file states it (models/scenes/arena_scenario_<n>.json): pick the stick, then use it, the tip
+// 3 cm in front of the cube's -y face and 3 cm above its centre, the stick level and pointing at the cube, its roll
+// about its own axis free. One try per action: the study is about the initialization.
 vkc::SequenceResult runStick(const vkc::Scene& scene, const Eigen::Vector3d& start,
                              const vkc::PlannerOptions& options) {
-  vkc::ToolGoal tip;
-  tip.T_target_tip.translation() = Eigen::Vector3d(0.0, -0.08, 0.03);
-  tip.weights << 1, 1, 1, 1, 0, 1;
-  const vkc::SceneTask& task = vkc::sceneTask(scene, "stick_to_cube");
-  return vkc::planSequence(vkc::setupSequence(scene, start),
-                           {vkc::pick(task.object), vkc::use(task.object, task.target, tip)}, options, 1);
+  return vkc::planSequence(vkc::setupSequence(scene, start), vkc::sceneTaskActions(scene, "stick_to_cube"), options,
+                           1);
 }
 
 // The status of action k of a run ("-" if it was not planned).
