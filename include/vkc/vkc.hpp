@@ -20,6 +20,7 @@
 #include "vkc/kinematics/forward_kinematics.hpp"
 #include "vkc/kinematics/inverse_kinematics.hpp"
 #include "vkc/kinematics/jacobian.hpp"
+#include "vkc/kinematics/ur_ik.hpp"
 // graph/
 #include "vkc/graph/attach.hpp"
 #include "vkc/graph/chain.hpp"
