@@ -262,6 +262,19 @@ fs::path makeOutputFolder(const std::string& dir) {
   return dir;
 }
 
+/// Remove the task's trajectory files of an earlier run (TASK_trajectory_*.csv), so that OUTDIR holds this run's.
+void removeOldTrajectories(const fs::path& out, const std::string& task) {
+  const std::string prefix = task + "_trajectory_";
+  std::vector<fs::path> old;
+  for (const fs::directory_entry& e : fs::directory_iterator(out)) {
+    const std::string name = e.path().filename().string();
+    if (e.is_regular_file() && name.size() > prefix.size() + 4 && name.compare(0, prefix.size(), prefix) == 0 &&
+        name.compare(name.size() - 4, 4, ".csv") == 0)
+      old.push_back(e.path());
+  }
+  for (const fs::path& p : old) fs::remove(p);
+}
+
 /// The summary: one line per start.
 void writeSummary(const fs::path& path, const std::vector<Run>& runs) {
   std::ofstream f(path);
@@ -353,6 +366,7 @@ int run(int argc, char** argv) {
   if (o->samples > 0 && static_cast<int>(runs.size()) < o->samples)
     std::printf("  only %zu collision-free starts of %d found in 1000 draws (seed %u)\n", runs.size(), o->samples,
                 o->seed);
+  removeOldTrajectories(out, task.name);
   std::vector<std::string> files;
   const bool all_ok = planStarts(scene, task, *o, out, runs, files);
   writeSummary(out / (task.name + "_summary.csv"), runs);
