@@ -17,6 +17,8 @@ if(VKC_BUILD_TESTS)
   add_test(NAME vkc_plan_missing_file
            COMMAND bash ${_check} missing_file $<TARGET_FILE:vkc_plan> ${_scenes}/no_such_scene.json
                    ${_out}/missing_file)
+  add_test(NAME vkc_plan_bad_scene
+           COMMAND bash ${_check} bad_scene $<TARGET_FILE:vkc_plan> ${_scenes}/door_room.json ${_out}/bad_scene)
   add_test(NAME vkc_plan_bad_start
            COMMAND bash ${_check} bad_start $<TARGET_FILE:vkc_plan> ${_scenes}/door_room.json ${_out}/bad_start)
 endif()

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # CTest cases of vkc_plan (tools/CMakeLists.txt): run the program and check its exit status, messages and files.
 #   check_vkc_plan.sh CASE VKC_PLAN SCENE.json OUTDIR
-# CASE: door (open_door plans, the three files exist, the CSVs have rows), unknown_task, missing_file, bad_start
-# (exit status 2 and the message each must give). OUTDIR is emptied first.
+# CASE: door (open_door plans, the three files exist, the CSVs have rows), unknown_task, missing_file, bad_scene (a
+# copy of SCENE.json with a 2-vector position), bad_start (exit status 2 and the message each must give). OUTDIR is
+# emptied first.
 set -u
 
 case_name=$1 vkc_plan=$2 scene=$3 out=$4
@@ -13,7 +14,7 @@ log=$out/log.txt
 fail() {
   echo "FAIL ($case_name): $*"
   echo "--- output of vkc_plan:"
-  cat "$log"
+  cat "$log" 2>/dev/null
   exit 1
 }
 
@@ -66,6 +67,14 @@ case $case_name in
     expect_status 2
     expect_message "cannot read the scene file '$scene'"
     ;;
+  bad_scene)
+    sed 's/"xyz": \[5.0, 0.0, 0.0\]/"xyz": [5.0, 0.0]/' "$scene" >"$out/bad.json"
+    grep -q '"xyz": \[5.0, 0.0\]' "$out/bad.json" || fail "$scene no longer has the door at \"xyz\": [5.0, 0.0, 0.0]"
+    run "$out/bad.json" open_door "$out/plan"
+    expect_status 2
+    expect_message "scene file '$out/bad.json', line "
+    expect_message "at 'objects[0].pose.xyz': expected an array of 3 numbers"
+    ;;
   bad_start)
     run "$scene" open_door "$out/plan" --start 1,2
     expect_status 2
@@ -76,7 +85,7 @@ case $case_name in
     expect_message "bad argument '--start 1,x,0'"
     ;;
   *)
-    echo "check_vkc_plan.sh: unknown case '$case_name' (door, unknown_task, missing_file, bad_start)"
+    echo "check_vkc_plan.sh: unknown case '$case_name' (door, unknown_task, missing_file, bad_scene, bad_start)"
     exit 2
     ;;
 esac
