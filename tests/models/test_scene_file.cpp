@@ -41,7 +41,8 @@ const char* kScene = R"({
     {"name": "door", "model": "door", "pose": {"xyz": [0.5, 2, 0]}, "fixed_joints": ["door_handle_joint"],
      "latches": []},
     {"name": "table", "model": "dining_table", "pose": {"xyz": [2, 3, 0]}},
-    {"name": "cube", "model": "target_cube", "pose": {"xyz": [2, 3, 0.8]}}
+    {"name": "cube", "model": "target_cube", "pose": {"xyz": [2, 3, 0.8]},
+     "pose_region": {"half_extent": [0.2, 0.1], "yaw": ["-pi/4", "pi/2"]}}
   ],
   "tasks": [
     {"name": "drawer", "description": "open it",
@@ -136,6 +137,38 @@ TEST_CASE("a scene file's keys go into the right fields", "[scene_file]") {
   CHECK(door_model.nq() == 1);  // only the hinge is left movable
   CHECK(door_model.qNames() == std::vector<std::string>{"door_hinge"});
   CHECK(door_q.size() == 1);
+}
+
+TEST_CASE("sampleObjectPoses moves only the objects with a pose region, within it, the same for the same seed",
+          "[scene_file]") {
+  const Scene s = parse(kScene);
+  const SceneObject& cube = sceneObject(s, "cube");
+  REQUIRE(cube.pose_region.has_value());
+  CHECK(cube.pose_region->half_extent == Eigen::Vector2d(0.2, 0.1));
+  CHECK(cube.pose_region->yaw_min == -kPi / 4);
+  CHECK(cube.pose_region->yaw_max == kPi / 2);
+  CHECK_FALSE(sceneObject(s, "table").pose_region.has_value());
+  double lo = 1e9, hi = -1e9;
+  for (unsigned int seed = 1; seed <= 200; ++seed) {
+    const Scene t = sampleObjectPoses(s, seed);
+    const Eigen::Isometry3d& T = sceneObject(t, "cube").pose;
+    const Eigen::Vector3d d = T.translation() - cube.pose.translation();
+    CHECK(std::abs(d.x()) <= 0.2);
+    CHECK(std::abs(d.y()) <= 0.1);
+    CHECK(d.z() == 0.0);
+    const double yaw = std::atan2(T.linear()(1, 0), T.linear()(0, 0));  // the cube starts unrotated
+    CHECK(yaw >= -kPi / 4 - 1e-12);
+    CHECK(yaw <= kPi / 2 + 1e-12);
+    CHECK(T.linear()(2, 2) == Approx(1.0));
+    lo = std::min(lo, yaw);
+    hi = std::max(hi, yaw);
+    for (const char* other : {"cab", "door", "table"})
+      CHECK(sceneObject(t, other).pose.matrix() == sceneObject(s, other).pose.matrix());
+  }
+  CHECK(lo < -kPi / 4 + 0.1);  // 200 draws cover the interval
+  CHECK(hi > kPi / 2 - 0.1);
+  CHECK(sampleObjectPoses(s, 7).objects[3].pose.matrix() == sampleObjectPoses(s, 7).objects[3].pose.matrix());
+  CHECK(sampleObjectPoses(s, 7).objects[3].pose.matrix() != sampleObjectPoses(s, 8).objects[3].pose.matrix());
 }
 
 TEST_CASE("a scene file's tasks are action lists with every key read", "[scene_file]") {
@@ -257,6 +290,8 @@ TEST_CASE("every scene-file error names the file, the line and the key", "[scene
       {R"("name": "test_room",)", "", "{", "at the document: missing key 'name'"},
       {R"("support": "table")", R"("support": "tabel")", R"("support": "tabel")",
        "at 'tasks[1].actions[1].support': no object or obstacle named 'tabel'"},
+      {R"("half_extent": [0.2, 0.1])", R"("half_extent": [0.2, -0.1])", R"("half_extent": [0.2, -0.1])",
+       "at 'objects[3].pose_region.half_extent': expected two half sizes >= 0 (m)"},
       {R"("walls": {"height": 2.0})", R"("walls": {"height": "2.0"})", R"("walls")",
        "at 'walls.height': expected a number, got the string \"2.0\""},
   };

@@ -18,6 +18,7 @@
 #include <cmath>
 #include <map>
 #include <optional>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -37,6 +38,14 @@ struct StartRegion {
   Eigen::Vector3d nominal = Eigen::Vector3d::Zero(); ///< a representative start (x, y, yaw) inside the region
 };
 
+/// @brief Where a movable object may stand when a scene is sampled (sampleObjectPoses()): its (x, y) within
+/// `half_extent` of its pose, its yaw turned about its own z axis by an angle in [yaw_min, yaw_max].
+struct PoseRegion {
+  Eigen::Vector2d half_extent = Eigen::Vector2d::Zero(); ///< half sizes in world x, y (m)
+  double yaw_min = 0.0;                                  ///< lowest turn (rad)
+  double yaw_max = 0.0;                                  ///< highest turn (rad)
+};
+
 /// @brief One object model placed in a scene.
 struct SceneObject {
   std::string name;  ///< unique within the scene
@@ -50,6 +59,9 @@ struct SceneObject {
   std::vector<JointLatch> latches; ///< couplings between its joints (ObjectInfo::latches), in its own joint names
   /// Joints welded at their initial values: planning never moves them (a scene file's `fixed_joints`).
   std::vector<std::string> fixed_joints;
+  /// Where sampleObjectPoses() may move it (a scene file's `pose_region`, e.g. the object "sampled on the table" of
+  /// Sec. IV-D task 1); none: it stays at `pose`.
+  std::optional<PoseRegion> pose_region;
 };
 
 /// @brief A static obstacle: a primitive at a world pose (walls, counters, box obstacles).
@@ -105,6 +117,29 @@ inline const SceneTask& sceneTask(const Scene& scene, const std::string& name) {
   for (const SceneTask& t : scene.tasks)
     if (t.name == name) return t;
   throw InvalidArgument(detail::cat("scene '", scene.name, "': no task named '", name, "'"));
+}
+
+/// @brief The scene with every object that has a PoseRegion moved to a pose drawn uniformly from it.
+///
+/// The same seed gives the same scene: trials of a task with a sampled object (Sec. IV-D task 1) compare methods on
+/// equal scenes. Objects are drawn in their order, three numbers each (x, y, yaw offsets). Nothing is checked: a
+/// region is the scene author's promise that every pose in it is free and on its support.
+/// @param scene the scene.
+/// @param seed seed of the std::mt19937.
+/// @return the sampled scene (objects without a region, obstacles and tasks unchanged).
+inline Scene sampleObjectPoses(const Scene& scene, unsigned int seed) {
+  Scene out = scene;
+  std::mt19937 rng(seed);
+  for (SceneObject& o : out.objects) {
+    if (!o.pose_region) continue;
+    const PoseRegion& r = *o.pose_region;
+    std::uniform_real_distribution<double> ux(-r.half_extent.x(), r.half_extent.x()),
+        uy(-r.half_extent.y(), r.half_extent.y()), uyaw(r.yaw_min, r.yaw_max);
+    const double dx = ux(rng), dy = uy(rng), dyaw = uyaw(rng);
+    o.pose.translation() += Eigen::Vector3d(dx, dy, 0.0);
+    o.pose.linear() = Eigen::AngleAxisd(dyaw, Eigen::Vector3d::UnitZ()).toRotationMatrix() * o.pose.linear();
+  }
+  return out;
 }
 
 namespace detail {

@@ -124,6 +124,21 @@ inline std::string readObjectUrdf(const JsonCursor& c, const SceneFileContext& c
   return p.lexically_normal().string();
 }
 
+/// A pose region {half_extent [hx, hy] (>= 0), yaw [lo, hi]}.
+inline PoseRegion readPoseRegion(const JsonCursor& c) {
+  c.object({"half_extent", "yaw"});
+  PoseRegion r;
+  r.half_extent = readVector2(c.at("half_extent"));
+  if ((r.half_extent.array() < 0.0).any()) c.at("half_extent").fail("expected two half sizes >= 0 (m)");
+  if (c.has("yaw")) {
+    const std::vector<double> y = c.at("yaw").angles(2);
+    if (!(y[0] <= y[1])) c.at("yaw").fail("expected [lower, upper] with lower <= upper, got [", y[0], ", ", y[1], "]");
+    r.yaw_min = y[0];
+    r.yaw_max = y[1];
+  }
+  return r;
+}
+
 /// An object's fields that a catalogue model gives and the file may override (or must give, for a plain URDF).
 inline void readObjectOverrides(const JsonCursor& c, SceneObject& o) {
   if (c.has("root_link")) o.root_link = c.at("root_link").name();
@@ -134,6 +149,7 @@ inline void readObjectOverrides(const JsonCursor& c, SceneObject& o) {
     for (const JsonCursor& j : c.at("fixed_joints").elements()) o.fixed_joints.push_back(j.name());
   if (c.has("grasp")) o.grasp = readGrasp(c.at("grasp"));
   if (c.has("tip_link")) o.tip_link = c.at("tip_link").name();
+  if (c.has("pose_region")) o.pose_region = readPoseRegion(c.at("pose_region"));
   if (c.has("latches")) {
     o.latches.clear();
     for (const JsonCursor& l : c.at("latches").elements()) o.latches.push_back(readLatch(l));
@@ -164,7 +180,8 @@ inline void checkObjectAgainstModel(const JsonCursor& c, SceneObject& o) {
 
 /// One object: {name, model | urdf, root_link, pose, joints, fixed_joints, grasp, tip_link, latches}.
 inline SceneObject readObject(const JsonCursor& c, const SceneFileContext& ctx) {
-  c.object({"name", "model", "urdf", "root_link", "pose", "joints", "fixed_joints", "grasp", "tip_link", "latches"});
+  c.object({"name", "model", "urdf", "root_link", "pose", "joints", "fixed_joints", "grasp", "tip_link", "latches",
+            "pose_region"});
   if (c.has("model") == c.has("urdf"))
     c.fail("give exactly one of 'model' (a shipped model's name, e.g. \"door\") and 'urdf' (a file)");
   SceneObject o;
