@@ -33,6 +33,7 @@
 namespace vkc {
 
 /// @brief The scene-file format version this library reads (the value of the file's `format` key).
+/// @return the format string, "vkc-scene 1".
 inline const char* sceneFileFormat() { return "vkc-scene 1"; }
 
 namespace detail {
