@@ -5,7 +5,11 @@
 // one task goal. All three are judged by the same independent validation (collision, limits, Eq. (5), closed chain,
 // goal).
 //
-// Usage: tutorial_06_vkc_vs_baselines [output folder] [starts per task, default 4]
+// The baselines' arm comes from the closed-form UR IK (the solution nearest the previous waypoint's arm), and the
+// door's lever is turned past its unlatch value before the hinge moves. `numerical` runs them as they were before:
+// per-waypoint numerical IK from perturbed seeds and the lever left closed.
+//
+// Usage: tutorial_06_vkc_vs_baselines [output folder] [starts per task, default 4] [analytic|numerical]
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -39,17 +43,19 @@ std::vector<Eigen::Vector2d> basePath(const Eigen::MatrixXd& traj) {
   return p;
 }
 
+constexpr unsigned int kSeed = 2021;  // seed of the starts (vkc::sampleStarts)
+
 void runTask(const vkc::Scene& scene, const std::string& task, int count, const char* paper,
-             const std::filesystem::path& out, std::ofstream& csv) {
+             const vkc::BaselineOptions& baseline, const std::filesystem::path& out, std::ofstream& csv) {
   std::printf("\n== %s: %s\n", task.c_str(), vkc::sceneTask(scene, task).description.c_str());
   const char* names[3] = {"VKC", "B1", "B2"};
   Tally tally[3];
   bool drawn = false;
-  for (const Eigen::Vector3d& start : vkc::sampleStarts(scene, task, count, 2021)) {
+  for (const Eigen::Vector3d& start : vkc::sampleStarts(scene, task, count, kSeed)) {
     const vkc::TaskSetup setup = vkc::setupTask(scene, task, start);
     const vkc::TaskPlanResult vkc_r = vkc::planTask(setup);
-    const vkc::BaselineTaskResult b1 = vkc::planTaskBaseline(setup, vkc::BaselineMethod::B1);
-    const vkc::BaselineTaskResult b2 = vkc::planTaskBaseline(setup, vkc::BaselineMethod::B2);
+    const vkc::BaselineTaskResult b1 = vkc::planTaskBaseline(setup, vkc::BaselineMethod::B1, baseline);
+    const vkc::BaselineTaskResult b2 = vkc::planTaskBaseline(setup, vkc::BaselineMethod::B2, baseline);
     const vkc::PlanMetrics m[3] = {
         vkc::computeMetrics(vkc_r.trajectory, vkc_r.roles, vkc_r.status == vkc::PlanStatus::Success,
                             vkc_r.planning_time),
@@ -66,8 +72,10 @@ void runTask(const vkc::Scene& scene, const std::string& task, int count, const 
     std::printf("\n");
     for (int k = 1; k < 3; ++k)
       if (!m[k].success) {
-        const std::string first = why[k].substr(0, why[k].find('\n'));
-        std::printf("      %s failed: %.150s\n", names[k], first.c_str());
+        std::string first = why[k];  // the reason on one line
+        for (char& c : first)
+          if (c == '\n') c = ' ';
+        std::printf("      %s failed: %.200s\n", names[k], first.c_str());
       }
     if (!drawn) {  // a top-down picture of the first start: the three base paths
       drawn = true;
@@ -100,18 +108,25 @@ void runTask(const vkc::Scene& scene, const std::string& task, int count, const 
 int main(int argc, char** argv) {
   const std::filesystem::path out = argc > 1 ? argv[1] : "vkc_output/06_vkc_vs_baselines";
   const int count = argc > 2 ? std::max(1, std::atoi(argv[2])) : 4;
+  vkc::BaselineOptions baseline;
+  if (argc > 3 && std::string(argv[3]) == "numerical") {  // the baselines before the analytic IK and the lever
+    baseline.arm_solver = vkc::BaselineArmSolver::Numerical;
+    baseline.schedule_latches = false;
+  }
   std::filesystem::create_directories(out);
   std::ofstream csv(out / "runs.csv");
   csv << "task,start_x,start_y,start_yaw,method,success,base_effort,arm_effort,planning_time\n";
-  std::printf("VKC planner vs baselines B1, B2 (Sec. IV-C), %d seeded starts per task\n", count);
+  std::printf("VKC planner vs baselines B1, B2 (Sec. IV-C), %d seeded starts per task (seed %u); baseline arm IK: %s, "
+              "latch keys %s\n",
+              count, kSeed, vkc::toString(baseline.arm_solver), baseline.schedule_latches ? "turned first" : "left closed");
   runTask(vkc::doorRoomScene(), "open_door", count,
           "B1 48 % success; B2 higher than B1; VKC significantly higher, with lower base and arm effort and a "
           "longer planning time",
-          out, csv);
+          baseline, out, csv);
   runTask(vkc::drawerRoomScene(), "open_drawer", count,
           "B1 74 % success; B2 higher than B1; VKC significantly higher, with lower base and arm effort and a "
           "longer planning time",
-          out, csv);
+          baseline, out, csv);
   std::printf("\nwrote %s (one row per start and method) and the *_paths.svg pictures\n",
               (out / "runs.csv").string().c_str());
   return 0;

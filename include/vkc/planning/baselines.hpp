@@ -3,6 +3,11 @@
 /// between two given base poses, the arm found by IK to the handle at every waypoint; B2 — B1 plus a per-step
 /// refinement of the object's and the arm's poses that avoids collisions.
 ///
+/// The arm at every act-stage waypoint comes from the closed-form UR IK (kinematics/ur_ik.hpp; the authors' analytic
+/// UR IK), the solution nearest the previous waypoint's arm kept, so the arm moves continuously; a latched object
+/// (the door) has its key (the lever) turned past its unlatch value before the latched joint moves, as the planner
+/// does (scheduleLatchInitialization()).
+///
 /// Unlike the VKC planner, the baselines need intermediate goals: where the base stands when the hand reaches the
 /// handle and where it stands when the object is open. As in the authors' code these are found by whole-chain IK
 /// from seeded restarts (collision-free, the nearest kept): goalConfiguration() of the reach stage and of the act
@@ -19,7 +24,9 @@
 
 #include "vkc/collision/collision_scene.hpp"
 #include "vkc/kinematics/inverse_kinematics.hpp"
+#include "vkc/kinematics/ur_ik.hpp"
 #include "vkc/planning/initialization.hpp"
+#include "vkc/planning/latch.hpp"
 #include "vkc/planning/planner.hpp"
 #include "vkc/planning/problem.hpp"
 #include "vkc/planning/tasks.hpp"
@@ -38,13 +45,43 @@ enum class BaselineMethod {
 /// @return "B1" or "B2".
 inline const char* toString(BaselineMethod m) { return m == BaselineMethod::B1 ? "B1" : "B2"; }
 
+/// @brief How the baselines find the arm at each act-stage waypoint.
+enum class BaselineArmSolver {
+  /// The closed-form UR IK (solveUrIk(), all 8 branches), the solution nearest the previous waypoint's arm in the
+  /// plain Euclidean joint distance (nearestUrIkSolution()): the authors' analytic UR IK (Sec. IV-C). Needs the
+  /// chain to hold a UR arm with the joint names of ur5eJointNames() (the act stage refuses others, naming the joint).
+  AnalyticUr,
+  /// Numerical IK (solveIk()) from the previous arm pose, then from perturbed seeds (`arm_ik_seeds`,
+  /// `arm_seed_noise`): for arms that are not a UR; it may switch branch between waypoints (a jump of about a radian).
+  Numerical
+};
+
+/// @brief Name of an arm solver.
+/// @param s the solver.
+/// @return "AnalyticUr" or "Numerical".
+inline const char* toString(BaselineArmSolver s) { return s == BaselineArmSolver::AnalyticUr ? "AnalyticUr" : "Numerical"; }
+
 /// @brief Settings of the baselines (the authors' values where they exist).
 struct BaselineOptions {
   int steps = 30;                 ///< T, waypoints per stage (the authors: 30)
   GridOptions grid;               ///< A* grid of the base path
   GoalIkOptions ik;               ///< whole-chain IK of the intermediate base poses
-  int arm_ik_seeds = 8;           ///< arm IK attempts per waypoint: the previous arm pose, then perturbed seeds
-  double arm_seed_noise = 0.3;    ///< std. dev. of the perturbation of later arm IK seeds (rad)
+  BaselineArmSolver arm_solver = BaselineArmSolver::AnalyticUr;  ///< the arm IK of the act stage
+  /// AnalyticUr arm IK tolerances. A target within `singular_epsilon` (|sin theta5|) of the wrist singularity keeps
+  /// theta6 at the previous waypoint's value (continuity, a pose error below 4e-4 against the validation's 1e-2):
+  /// the grasps that the whole-chain IK finds for the door and the drawer lie very close to it, where the exact
+  /// branch swings theta4 and theta6 with the noise in the target's orientation. Lower it toward UrIkOptions'
+  /// 1e-10 for exact solutions.
+  UrIkOptions ur_ik = {1e-4, 1e-7};
+  int arm_ik_seeds = 8;           ///< Numerical arm IK: attempts per waypoint (the previous arm pose, then perturbed seeds)
+  double arm_seed_noise = 0.3;    ///< Numerical arm IK: std. dev. of the perturbation of later seeds (rad)
+  /// Turn a latch's key before its latched joint moves when the goal opens it (the door's lever before its hinge),
+  /// as the VKC planner does; off, the key stays at its start value and a latched goal fails validation.
+  bool schedule_latches = true;
+  /// How far past its unlatch value the key is turned (rad or m), as PlannerOptions::latch_key_margin.
+  double latch_key_margin = 0.1;
+  /// Largest key change per waypoint of the latch schedule (rad or m), as PlannerOptions::latch_key_step.
+  double latch_key_step = 0.25;
   double nudge = 0.1;             ///< B2: on collision the object increment shrinks by this fraction per try
   int max_nudges = 10;            ///< B2: tries per step (increment x 1, 0.9, ..., down to holding the object)
   double velocity_limit = 0.5;     ///< per-step velocity limit of the validation (Eq. (5)), as the planner's
@@ -59,9 +96,10 @@ struct BaselineOptions {
 /// @brief Check every field of BaselineOptions (the grid, IK and validation parts with validateGridOptions(),
 ///   validateGoalIkOptions() and validateValidationOptions()).
 ///
-/// Rules: steps in [3, kMaxPlanSteps]; arm_ik_seeds in [1, 1000]; arm_seed_noise finite and >= 0; nudge in (0, 1];
-/// max_nudges in [0, 1000]; velocity_limit and acceleration_limit (Eq. (5)) finite and > 0; time_limit > 0
-/// (+infinity: none).
+/// Rules: steps in [3, kMaxPlanSteps]; ur_ik.singular_epsilon in [0, 1); ur_ik.verify_tolerance finite and > 0;
+/// arm_ik_seeds in [1, 1000]; arm_seed_noise finite and >= 0; nudge in (0, 1];
+/// max_nudges in [0, 1000]; latch_key_margin finite and >= 0; latch_key_step finite and > 0; velocity_limit and
+/// acceleration_limit (Eq. (5)) finite and > 0; time_limit > 0 (+infinity: none).
 /// @param options the options.
 /// @return empty when valid, else `options.<field>: expected ..., got <value>` for the first invalid field.
 inline std::string validateBaselineOptions(const BaselineOptions& options) {
@@ -75,6 +113,14 @@ inline std::string validateBaselineOptions(const BaselineOptions& options) {
     return bad("arm_seed_noise", o.arm_seed_noise, "a finite value >= 0 (rad)");
   if (!(o.nudge > 0.0 && o.nudge <= 1.0)) return bad("nudge", o.nudge, "a fraction in (0, 1]");
   if (o.max_nudges < 0 || o.max_nudges > 1000) return bad("max_nudges", o.max_nudges, "a count in [0, 1000]");
+  if (!(o.ur_ik.singular_epsilon >= 0.0 && o.ur_ik.singular_epsilon < 1.0))
+    return bad("ur_ik.singular_epsilon", o.ur_ik.singular_epsilon, "a value in [0, 1)");
+  if (!(o.ur_ik.verify_tolerance > 0.0 && std::isfinite(o.ur_ik.verify_tolerance)))
+    return bad("ur_ik.verify_tolerance", o.ur_ik.verify_tolerance, "a finite value > 0 (m, rad)");
+  if (!(o.latch_key_margin >= 0.0 && std::isfinite(o.latch_key_margin)))
+    return bad("latch_key_margin", o.latch_key_margin, "a finite value >= 0 (rad or m)");
+  if (!(o.latch_key_step > 0.0 && std::isfinite(o.latch_key_step)))
+    return bad("latch_key_step", o.latch_key_step, "a finite value > 0 (rad or m)");
   if (!(o.time_limit > 0.0)) return bad("time_limit", o.time_limit, "a value > 0 in seconds (+infinity: no limit)");
   if (std::string e = validateGridOptions(o.grid, "options.grid."); !e.empty()) return e;
   if (std::string e = validateGoalIkOptions(o.ik, "options.ik."); !e.empty()) return e;
@@ -196,8 +242,12 @@ inline PlanCheck baselineActInputCheck(const PlanningProblem& problem, const Bas
   return {};
 }
 
-/// The arm IK of the act stage: the arm joints only, solved for the closed chain's link at its fixed pose, from
-/// the given state and then from arm seeds perturbed by `arm_seed_noise` (rad), up to `arm_ik_seeds` tries.
+/// The arm IK of the act stage: the arm joints only, solved so that the closed chain's link sits at its fixed pose
+/// (Eq. (2)) with the base and object joints held.
+/// - AnalyticUr: the hand target follows from the chain itself, since the transform from the flange to the
+///   closed-chain link depends on the object joints only: \f$W^* = P F(q)^{-1} W(q)\f$ (P the link's fixed pose, F
+///   and W the link's and the flange's poses at q); solveUrIk() in `ur_base_link`, the solution nearest q's arm.
+/// - Numerical: solveIk() from q, then from arm seeds perturbed by `arm_seed_noise` (rad), up to `arm_ik_seeds` tries.
 class BaselineArmIk {
  public:
   BaselineArmIk(const PlanningProblem& problem, CollisionScene& scene, const BaselineOptions& options,
@@ -210,6 +260,7 @@ class BaselineArmIk {
     ik_.max_iterations = 100;
     ik_.max_restarts = 0;
     ik_.deadline = deadline;
+    if (options.arm_solver == BaselineArmSolver::AnalyticUr) ur_ = urIkGeometry(m_);
   }
 
   /// Whether state q collides (scene updated to it).
@@ -221,6 +272,7 @@ class BaselineArmIk {
 
   /// Solve from q (base and object joints held); with `need_free` only a collision-free solution counts.
   bool solve(const Eigen::VectorXd& q, bool need_free, Eigen::VectorXd& out) {
+    if (options_.arm_solver == BaselineArmSolver::AnalyticUr) return solveAnalytic(q, need_free, out);
     const int n = m_.nq();
     for (int k = 0; k < std::max(1, options_.arm_ik_seeds); ++k) {
       Eigen::VectorXd s = q;
@@ -233,10 +285,35 @@ class BaselineArmIk {
       out = ir.q;
       return true;
     }
+    last_reason_ = "no numerical IK solution";
     return false;
   }
 
+  /// Why the last solve() failed.
+  const std::string& lastReason() const { return last_reason_; }
+
  private:
+  bool solveAnalytic(const Eigen::VectorXd& q, bool need_free, Eigen::VectorXd& out) {
+    forwardKinematics(m_, data_, q);
+    const Eigen::Isometry3d W(data_.link_poses[ur_.flange_link].matrix()), F(data_.link_poses[frame_].matrix()),
+        U(data_.link_poses[ur_.base_link].matrix());
+    Eigen::Matrix<double, 6, 1> ref;
+    for (int i = 0; i < 6; ++i) ref[i] = q[ur_.q_index[i]];
+    const UrIkResult r = solveUrIk(ur_, U.inverse() * target_ * F.inverse() * W, ref, options_.ur_ik);
+    const int k = nearestUrIkSolution(r.solutions, ref);
+    if (k < 0) {
+      last_reason_ = toString(r.status);
+      return false;
+    }
+    out = q;
+    for (int i = 0; i < 6; ++i) out[ur_.q_index[i]] = r.solutions[k].q[i];
+    if (need_free && collides(out)) {
+      last_reason_ = "the nearest analytic IK solution collides";
+      return false;
+    }
+    return true;
+  }
+
   const Model& m_;
   CollisionScene& scene_;
   const BaselineOptions& options_;
@@ -245,27 +322,78 @@ class BaselineArmIk {
   int frame_;
   const Eigen::Isometry3d& target_;
   IkOptions ik_;
+  UrIkGeometry ur_;
   std::mt19937 rng_;
   std::normal_distribution<double> noise_;
+  std::string last_reason_;
 };
 
-/// One waypoint t of the act stage: the base on its path, the object joint (index gi) one step toward the goal, the
-/// arm by IK. B1 steps the object joint linearly from its start value and takes any IK solution; B2 steps it from
-/// the previous waypoint and, on collision, shrinks the step by `nudge` per try. q is left at the last state tried.
+/// What the act stage sets per waypoint, besides the arm: the base on its path and the object joints' schedule.
+struct BaselineActSchedule {
+  Eigen::MatrixXd base;    ///< T x n: the A* trajectory (its Base columns are used)
+  Eigen::MatrixXd object;  ///< T x n: the start, the goal joint linear to its goal, latch keys turned first
+  std::vector<int> keys;   ///< q indices of the latch keys the schedule turns
+  int goal_index = -1;     ///< q index of the goal joint
+  double goal_value = 0.0; ///< its goal
+  int first_move = 1;      ///< first waypoint at which the goal joint leaves its start (after the keys turned)
+};
+
+/// The base path held at its start through waypoint m and then compressed into the remaining waypoints (linear
+/// interpolation at the fractional index (t - m) / (T - 1 - m) (T - 1)), the time warp scheduleLatchInitialization()
+/// gives the latched joint: the base waits while the key turns.
+inline void baselineHoldBase(Eigen::MatrixXd& base, int m) {
+  const int T = static_cast<int>(base.rows());
+  if (m < 1 || T < 3 || m > T - 2) return;
+  const Eigen::MatrixXd b = base;
+  for (int t = 1; t < T; ++t) {
+    if (t <= m) {
+      base.row(t) = b.row(0);
+      continue;
+    }
+    const double s = static_cast<double>(t - m) / (T - 1 - m) * (T - 1);
+    const int i = std::min(static_cast<int>(s), T - 2);
+    base.row(t) = b.row(i) + (s - i) * (b.row(i + 1) - b.row(i));
+  }
+}
+
+/// The object schedule: the goal joint linear from its start to its goal over the T waypoints (B1's profile), and,
+/// with `schedule_latches`, every latch the goal opens rescheduled by scheduleLatchInitialization() (the key to
+/// `latch_key_margin` past its unlatch value, at most `latch_key_step` per waypoint, the goal joint held until then)
+/// and the base held with it (baselineHoldBase()), so that neither pushes the latched door before it is released.
+inline void baselineObjectSchedule(const PlanningProblem& problem, const BaselineOptions& options,
+                                   const std::vector<std::pair<JointLatch, double>>& opened, BaselineActSchedule& s) {
+  const Model& m = problem.model;
+  const int T = options.steps, gi = s.goal_index;
+  s.object = problem.start.transpose().replicate(T, 1);
+  for (int t = 1; t < T; ++t) s.object(t, gi) = problem.start[gi] + (s.goal_value - problem.start[gi]) * t / (T - 1.0);
+  for (const auto& [l, key] : opened) {
+    scheduleLatchInitialization(l, m, s.object, key, options.latch_key_step);
+    s.keys.push_back(m.qIndex(l.key_joint));
+  }
+  s.first_move = 1;
+  while (s.first_move < T - 1 && s.object(s.first_move, gi) == problem.start[gi]) ++s.first_move;
+  if (!opened.empty()) baselineHoldBase(s.base, s.first_move - 1);
+}
+
+/// One waypoint t of the act stage: the base on its path, the latch keys on their schedule, the goal joint one step
+/// toward the goal, the arm by IK. B1 takes the scheduled goal-joint value and any IK solution; B2 steps the goal
+/// joint from the previous waypoint by the rest over the steps left (held before `first_move`) and, on collision,
+/// shrinks the step by `nudge` per try. q is left at the last state tried.
 inline bool baselineActWaypoint(BaselineMethod method, const BaselineOptions& options,
-                                const std::vector<JointRole>& roles, const Eigen::MatrixXd& base_path, int gi,
-                                double start_value, double goal_value, int t, const Eigen::VectorXd& prev,
-                                BaselineArmIk& arm_ik, Eigen::VectorXd& q, Eigen::VectorXd& sol) {
-  const int n = static_cast<int>(prev.size()), T = options.steps;
+                                const std::vector<JointRole>& roles, const BaselineActSchedule& s, int t,
+                                const Eigen::VectorXd& prev, BaselineArmIk& arm_ik, Eigen::VectorXd& q,
+                                Eigen::VectorXd& sol) {
+  const int n = static_cast<int>(prev.size()), T = options.steps, gi = s.goal_index;
   q = prev;
   for (int i = 0; i < n; ++i)
-    if (roles[i] == JointRole::Base) q[i] = base_path(t, i);
+    if (roles[i] == JointRole::Base) q[i] = s.base(t, i);
+  for (int k : s.keys) q[k] = s.object(t, k);
   bool ok = false;
   if (method == BaselineMethod::B1) {
-    q[gi] = start_value + (goal_value - start_value) * t / (T - 1.0);
+    q[gi] = s.object(t, gi);
     ok = arm_ik.solve(q, false, sol);
   } else {
-    const double inc = (goal_value - prev[gi]) / (T - t);
+    const double inc = t < s.first_move ? 0.0 : (s.goal_value - prev[gi]) / (T - t);
     for (int k = 0; k <= options.max_nudges && !ok; ++k) {
       const double f = std::max(0.0, 1.0 - k * options.nudge);
       q[gi] = prev[gi] + f * inc;
@@ -275,71 +403,97 @@ inline bool baselineActWaypoint(BaselineMethod method, const BaselineOptions& op
   return ok;
 }
 
+/// The act stage's arm mask (the chain's Arm joints); empty when there are none.
+inline std::vector<bool> baselineArmMask(const std::vector<JointRole>& roles) {
+  std::vector<bool> mask(roles.size(), false);
+  bool any = false;
+  for (std::size_t i = 0; i < roles.size(); ++i)
+    if (roles[i] == JointRole::Arm) mask[i] = any = true;
+  return any ? mask : std::vector<bool>{};
+}
+
+/// The latches the act stage's goal opens, with their key targets (as the planner's latchesOpenedByGoal() with the
+/// baseline's margin); none without `schedule_latches`.
+inline std::vector<std::pair<JointLatch, double>> baselineOpenedLatches(const PlanningProblem& problem,
+                                                                        const BaselineOptions& options) {
+  if (!options.schedule_latches) return {};
+  PlannerOptions po;
+  po.latch_key_margin = options.latch_key_margin;
+  return latchesOpenedByGoal(problem, po);
+}
+
 }  // namespace detail
 
 /// @brief The baselines' act stage on a VKC problem with a closed chain and one object-joint goal.
 ///
-/// 1. The "open" base pose (intermediate goal): whole-chain IK with the object at its goal value, hand on the
-///    handle, frame in place, collision-free (goalConfiguration()).
+/// 1. The "open" base pose (intermediate goal): whole-chain IK with the object at its goal value (and every latch
+///    key the goal opens at its turned value), hand on the handle, frame in place, collision-free
+///    (goalConfiguration()).
 /// 2. The base alone: the A* base path from the start's base pose to it, resampled to T waypoints (yaw
 ///    interpolated) — the base never reacts to the arm or the object.
-/// 3. Per waypoint t, with the base fixed on the path: the object joint value — B1: start + (goal - start) t / (T-1);
-///    B2: current + (goal - current) / (steps left), shrunk by `nudge` per try while the arm IK fails or the pose
-///    collides — and the arm (the chain's Arm joints only) by IK so that the closed chain of Eq. (2) holds (the
-///    hand on the handle), from the previous arm pose first (least change), then from perturbed seeds. B1 takes
-///    the first converged solution, collision or not; B2 the first collision-free one.
+/// 3. The object schedule: a latch the goal opens (the door's) has its key (the lever) turned first, to
+///    `latch_key_margin` past its unlatch value at `latch_key_step` per waypoint, the latched joint and the base
+///    held until then (scheduleLatchInitialization(); the base path then runs in the remaining waypoints).
+/// 4. Per waypoint t, with the base fixed on the path: the object joint value — B1: its schedule (start + (goal -
+///    start) t / (T-1) without a latch); B2: current + (goal - current) / (steps left), shrunk by `nudge` per try
+///    while the arm IK fails or the pose collides — and the arm (the chain's Arm joints only) by IK so that the
+///    closed chain of Eq. (2) holds (the hand on the handle). With BaselineArmSolver::AnalyticUr (the default,
+///    Sec. IV-C's analytic UR IK) the arm is the solution nearest the previous waypoint's arm; B1 takes it, collision
+///    or not, B2 only if it is collision-free.
 /// A waypoint without an IK solution ends the stage (status NotConverged, `failed_step`); otherwise validatePlan()
 /// decides, with the same tolerances as for the VKC planner.
 /// @param problem the act problem (closed chain, one joint goal on an Object joint), e.g. from stageProblem().
 /// @param method B1 or B2.
 /// @param options settings.
-/// @return the stage.
+/// @return the stage; InvalidProblem naming the joint when AnalyticUr is asked for an arm that is not a UR.
 inline BaselineResult planBaselineAct(const PlanningProblem& problem, BaselineMethod method,
                                       const BaselineOptions& options = {}) {
   const auto t0 = std::chrono::steady_clock::now();
   BaselineResult r;
   auto done = [&](PlanStatus s, std::string why) { return detail::baselineFinish(problem, t0, s, std::move(why), r); };
   try {
-    const Model& m = problem.model;
-    const int n = m.nq(), T = options.steps;
+    const int n = problem.model.nq(), T = options.steps;
     if (detail::PlanCheck c = detail::baselineActInputCheck(problem, options); c.status != PlanStatus::Success)
       return done(c.status, c.reason);
-    const JointGoalSpec& goal = problem.joint_goals.front();
     const auto deadline = detail::deadlineAfter(t0, options.time_limit);
-    const int gi = m.qIndex(goal.joint);
     const std::vector<JointRole> roles = jointRoles(problem);
-    std::vector<bool> arm_mask(n, false);
-    int arm_count = 0;
-    for (int i = 0; i < n; ++i)
-      if (roles[i] == JointRole::Arm) arm_mask[i] = true, ++arm_count;
-    if (arm_count == 0) return done(PlanStatus::InvalidProblem, "baseline act: the chain has no Arm joints");
-
+    const std::vector<bool> arm_mask = detail::baselineArmMask(roles);
+    if (arm_mask.empty()) return done(PlanStatus::InvalidProblem, "baseline act: the chain has no Arm joints");
     CollisionScene scene = makeCollisionScene(problem);
-    // 1.-2. the "open" base pose and the base path
-    const GoalConfigurationResult g = goalConfiguration(problem, scene, options.ik, deadline);
+    detail::BaselineArmIk arm_ik(problem, scene, options, arm_mask, deadline);  // AnalyticUr: throws for a non-UR arm
+
+    // 1.-2. the "open" base pose (latch keys turned) and the base path
+    const auto opened = detail::baselineOpenedLatches(problem, options);
+    const GoalConfigurationResult g =
+        goalConfiguration(opened.empty() ? problem : detail::withHeldLatchKeys(problem, opened), scene, options.ik,
+                          deadline);
     if (g.timed_out) return done(PlanStatus::TimeLimit, "open base pose: " + g.reason);
     if (!g.found) return done(PlanStatus::GoalUnreachable, "open base pose: " + g.reason);
     r.goal_configuration = g.q;
+    detail::BaselineActSchedule s;
+    s.goal_index = problem.model.qIndex(problem.joint_goals.front().joint);
+    s.goal_value = problem.joint_goals.front().value;
     const AStarInitResult a = astarInitialization(problem, g.q, T, options.grid);
+    s.base = a.trajectory;
     r.base_path = a.base_path;
     if (!a.found) r.reason = a.reason + " (straight base line used); ";
+    detail::baselineObjectSchedule(problem, options, opened, s);  // 3.
 
-    // 3. object joint and arm per waypoint
-    detail::BaselineArmIk arm_ik(problem, scene, options, arm_mask, deadline);
+    // 4. object joints and arm per waypoint
     r.trajectory.resize(T, n);
     r.trajectory.row(0) = problem.start.transpose();
     Eigen::VectorXd prev = problem.start, q, sol;
     for (int t = 1; t < T; ++t) {
       if (detail::pastDeadline(deadline))
         return done(PlanStatus::TimeLimit, detail::cat(r.reason, toString(method), ": time limit reached at waypoint ", t));
-      if (!detail::baselineActWaypoint(method, options, roles, a.trajectory, gi, problem.start[gi], goal.value, t, prev,
-                                       arm_ik, q, sol)) {
+      if (!detail::baselineActWaypoint(method, options, roles, s, t, prev, arm_ik, q, sol)) {
         r.failed_step = t;
         r.trajectory.conservativeResize(t, n);
         return done(PlanStatus::NotConverged,
                     detail::cat(r.reason, toString(method), ": no ",
                                 method == BaselineMethod::B2 ? "collision-free " : "", "arm IK solution at waypoint ",
-                                t, " (", goal.joint, " = ", q[gi], ")"));
+                                t, " (", problem.joint_goals.front().joint, " = ", q[s.goal_index], "; ",
+                                arm_ik.lastReason(), ")"));
       }
       r.trajectory.row(t) = sol.transpose();
       prev = sol;
