@@ -40,7 +40,8 @@ const char* const kHelp =
     "  TASK               one of the scene's tasks (e.g. open_door)\n"
     "  OUTDIR             output folder (created if needed)\n"
     "  --start x,y,yaw    plan from this base start (m, m, rad) instead of the task's nominal start\n"
-    "  --samples N        plan from N starts drawn from the task's start region instead (seeded, collision-free)\n"
+    "  --samples N        plan from N starts drawn from the task's start region instead (seeded, collision-free);\n"
+    "                     each sample also draws the objects that have a pose_region (sampleObjectPoses)\n"
     "  --seed S           seed of --samples (default 1)\n"
     "  --time-limit SEC   planner time limit of each stage in seconds (default 10)\n"
     "  --help             this text\n"
@@ -72,6 +73,7 @@ struct Run {
   std::string kind;  // "nominal", "given" or "sample"
   vkc::SequenceResult result;
   std::string trajectory_file;  // empty if no rows were planned
+  vkc::Scene scene;             // the scene it is planned in (a sample also draws the objects with a pose_region)
 };
 
 [[noreturn]] void badArgument(const std::string& what) { throw BadInput{"vkc_plan: bad argument " + what, true}; }
@@ -214,12 +216,14 @@ const vkc::SceneTask& findTask(const vkc::Scene& scene, const Options& o) {
 std::vector<Run> chooseStarts(const vkc::Scene& scene, const vkc::SceneTask& task, const Options& o) {
   std::vector<Run> runs;
   if (o.start) {
-    runs.push_back({*o.start, "given", {}, {}});
+    runs.push_back({*o.start, "given", {}, {}, scene});
   } else if (o.samples > 0) {
-    for (const Eigen::Vector3d& s : vkc::sampleStarts(scene, task.name, o.samples, o.seed))
-      runs.push_back({s, "sample", {}, {}});
+    for (const Eigen::Vector3d& s : vkc::sampleStarts(scene, task.name, o.samples, o.seed)) {
+      const unsigned int k = static_cast<unsigned int>(runs.size());
+      runs.push_back({s, "sample", {}, {}, vkc::sampleObjectPoses(scene, o.seed + 1000u * (k + 1))});
+    }
   } else {
-    runs.push_back({task.start.nominal, "nominal", {}, {}});
+    runs.push_back({task.start.nominal, "nominal", {}, {}, scene});
   }
   return runs;
 }
@@ -322,19 +326,26 @@ void writePicture(const fs::path& path, const vkc::Scene& scene, const std::vect
 /// Plan every start, print one line each and write its trajectory; the written files are appended to `files`.
 bool planStarts(const vkc::Scene& scene, const vkc::SceneTask& task, const Options& o, const fs::path& out,
                 std::vector<Run>& runs, std::vector<std::string>& files) {
-  const std::vector<vkc::Action> actions = vkc::sceneTaskActions(scene, task.name);
   vkc::PlannerOptions options;
   options.time_limit = o.time_limit;
   bool all_ok = true;
   for (std::size_t k = 0; k < runs.size(); ++k) {
     Run& r = runs[k];
-    r.result = vkc::planSequence(vkc::setupSequence(scene, r.start), actions, options);
+    r.result = vkc::planSequence(vkc::setupSequence(r.scene, r.start), vkc::sceneTaskActions(r.scene, task.name),
+                                 options);
     const vkc::SequenceResult& s = r.result;
     const bool ok = s.status == vkc::PlanStatus::Success;
     all_ok = all_ok && ok;
     std::printf("  start %zu (%s: x %.3f, y %.3f, yaw %.3f): %s in %.2f s, %ld waypoints, base %.2f m, arm %.2f rad\n",
                 k + 1, r.kind.c_str(), r.start.x(), r.start.y(), r.start.z(), vkc::toString(s.status),
                 s.planning_time, static_cast<long>(s.trajectory.rows()), s.metrics.base_effort, s.metrics.arm_effort);
+    for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+      const vkc::SceneObject& moved = r.scene.objects[i];
+      if (!moved.pose_region || r.kind != "sample") continue;
+      const Eigen::Isometry3d& T = moved.pose;
+      std::printf("    '%s' drawn at x %.3f, y %.3f, yaw %.3f\n", moved.name.c_str(), T.translation().x(),
+                  T.translation().y(), std::atan2(T.linear()(1, 0), T.linear()(0, 0)));
+    }
     if (!ok) printReason(s.reason);
     if (s.trajectory.rows() == 0) continue;
     r.trajectory_file = task.name + "_trajectory_" + std::to_string(k + 1) + ".csv";
@@ -371,7 +382,7 @@ int run(int argc, char** argv) {
   const bool all_ok = planStarts(scene, task, *o, out, runs, files);
   writeSummary(out / (task.name + "_summary.csv"), runs);
   files.push_back((out / (task.name + "_summary.csv")).string());
-  writePicture(out / (task.name + ".svg"), scene, runs);
+  writePicture(out / (task.name + ".svg"), runs.front().scene, runs);
   files.push_back((out / (task.name + ".svg")).string());
   int ok = 0;
   for (const Run& r : runs) ok += r.result.status == vkc::PlanStatus::Success;
