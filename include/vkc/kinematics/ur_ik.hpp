@@ -33,6 +33,7 @@
 namespace vkc {
 
 /// @brief The UR arm's six joint names, base to wrist (the names in models/husky_ur5e.urdf).
+/// @return shoulder_pan_joint, shoulder_lift_joint, elbow_joint, wrist_1_joint, wrist_2_joint, wrist_3_joint.
 inline const std::array<std::string, 6>& ur5eJointNames() {
   static const std::array<std::string, 6> names = {"shoulder_pan_joint", "shoulder_lift_joint", "elbow_joint",
                                                     "wrist_1_joint",      "wrist_2_joint",       "wrist_3_joint"};
