@@ -48,7 +48,9 @@ const char* kScene = R"({
     {"name": "drawer", "description": "open it",
      "start": {"x": [1, 2], "y": [1, 2], "yaw": ["-pi/4", "pi/4"], "nominal": [1.5, 1.5, 0]},
      "actions": [{"action": "operate", "object": "cab", "joint": "drawer_joint", "value": 0.5, "tolerance": 0.02,
-                  "release": false}]},
+                  "release": false}],
+     "regions": {"reach": {"center": [4.5, 2], "half_extent": [0.2, 0.3], "yaw": 0, "free_yaw": false},
+                 "final": {"center": [4, 2]}}},
     {"name": "carry",
      "start": {"x": [1, 2], "y": [1, 2], "yaw": [-3.2, 3.2], "nominal": [1.5, 1.5, "-3pi/4"]},
      "actions": [{"action": "pick", "object": "cube", "lift_height": 0.05},
@@ -192,6 +194,13 @@ TEST_CASE("a scene file's tasks are action lists with every key read", "[scene_f
   CHECK(drawer.object == "cab");  // the summary fields setupTask() reads
   CHECK(drawer.joint_goals == std::map<std::string, double>{{"drawer_joint", 0.5}});
   CHECK(sceneTaskActions(s, "drawer").size() == 1);
+  REQUIRE(drawer.regions.size() == 2);
+  CHECK(drawer.regions.at("reach").center == Eigen::Vector2d(4.5, 2));
+  CHECK(drawer.regions.at("reach").half_extent == Eigen::Vector2d(0.2, 0.3));
+  CHECK_FALSE(drawer.regions.at("reach").free_yaw);
+  CHECK(drawer.regions.at("final").center == Eigen::Vector2d(4, 2));
+  CHECK(drawer.regions.at("final").half_extent == Eigen::Vector2d::Zero());
+  CHECK(s.tasks[1].regions.empty());
 
   const SceneTask& carry = s.tasks[1];
   CHECK(carry.start.nominal.z() == -3 * kPi / 4);
@@ -292,6 +301,8 @@ TEST_CASE("every scene-file error names the file, the line and the key", "[scene
        "at 'tasks[1].actions[1].support': no object or obstacle named 'tabel'"},
       {R"("half_extent": [0.2, 0.1])", R"("half_extent": [0.2, -0.1])", R"("half_extent": [0.2, -0.1])",
        "at 'objects[3].pose_region.half_extent': expected two half sizes >= 0 (m)"},
+      {R"("final": {"center": [4, 2]})", R"("final": {"centre": [4, 2]})", R"("centre")",
+       "at 'tasks[0].regions.final.centre': unknown key 'centre'"},
       {R"("walls": {"height": 2.0})", R"("walls": {"height": "2.0"})", R"("walls")",
        "at 'walls.height': expected a number, got the string \"2.0\""},
   };
@@ -308,8 +319,8 @@ TEST_CASE("every scene-file error names the file, the line and the key", "[scene
 TEST_CASE("an empty action list, a syntax error and an unreadable file are reported", "[scene_file]") {
   std::string no_actions = kScene;
   const std::size_t from = no_actions.find(R"("actions": [{"action": "operate")");
-  const std::size_t to = no_actions.find("]},", from);
-  no_actions.replace(from, to + 1 - from, R"("actions": [])");
+  const std::size_t to = no_actions.find("\"release\": false}]", from) + std::string("\"release\": false}]").size();
+  no_actions.replace(from, to - from, R"("actions": [])");
   CHECK_THAT(errorOf(no_actions), Contains("at 'tasks[0].actions': expected at least 1 element(s), got 0"));
   CHECK_THAT(errorOf(edited(R"("name": "test_room",)", R"("name": "test_room")")),
              Contains("not valid JSON: parse error at line 5,"));

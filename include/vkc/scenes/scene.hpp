@@ -83,6 +83,10 @@ struct SceneTask {
   /// The task as an action list (a scene file's `actions`), for planSequence(); empty: sceneTaskActions() derives
   /// the list from `object`, `joint_goals`, `target` and `base_goal`.
   std::vector<Action> actions;
+  /// Named base regions of the task (a scene file's `regions`), for methods that need hand-given intermediate base
+  /// poses: the paper's baselines sample their base poses from regions found by hand (Sec. IV-C, Fig. 4e/4m).
+  /// The VKC planner never reads them.
+  std::map<std::string, BaseRegion> regions;
 };
 
 /// @brief A complete experiment scene.

@@ -323,9 +323,8 @@ inline Action readUse(const JsonCursor& c, const Scene& scene) {
   return use(readObjectName(c.at("object"), scene), readObjectName(c.at("target"), scene), g);
 }
 
-/// Goto: {center [x, y], half_extent [hx, hy], yaw, free_yaw, tolerance}.
-inline Action readGoto(const JsonCursor& c) {
-  c.object({"action", "center", "half_extent", "yaw", "free_yaw", "tolerance"});
+/// The keys of a base region already checked: center [x, y], half_extent [hx, hy], yaw, free_yaw, tolerance.
+inline BaseRegion readBaseRegionKeys(const JsonCursor& c) {
   BaseRegion r;
   r.center = readVector2(c.at("center"));
   if (c.has("half_extent")) r.half_extent = readVector2(c.at("half_extent"));
@@ -333,7 +332,13 @@ inline Action readGoto(const JsonCursor& c) {
   if (c.has("yaw")) r.yaw = c.at("yaw").angle();
   if (c.has("free_yaw")) r.free_yaw = c.at("free_yaw").boolean();
   if (c.has("tolerance")) r.tolerance = c.at("tolerance").positive();
-  return goTo(r);
+  return r;
+}
+
+/// Goto: {center [x, y], half_extent [hx, hy], yaw, free_yaw, tolerance}.
+inline Action readGoto(const JsonCursor& c) {
+  c.object({"action", "center", "half_extent", "yaw", "free_yaw", "tolerance"});
+  return goTo(readBaseRegionKeys(c));
 }
 
 /// Grasp, pick and operate: {object, grasp, and pick's lift_height, operate's joint, value, tolerance, release,
@@ -388,13 +393,18 @@ inline void summarizeTask(SceneTask& t) {
   }
 }
 
-/// One task {name, description, start, actions}.
+/// One task {name, description, start, actions, regions}.
 inline SceneTask readTask(const JsonCursor& c, const Scene& scene) {
-  c.object({"name", "description", "start", "actions"});
+  c.object({"name", "description", "start", "actions", "regions"});
   SceneTask t;
   t.name = c.at("name").name();
   if (c.has("description")) t.description = c.at("description").string();
   t.start = readStartRegion(c.at("start"));
+  if (c.has("regions"))
+    for (const auto& [name, region] : c.at("regions").entries()) {
+      region.object({"center", "half_extent", "yaw", "free_yaw", "tolerance"});
+      t.regions[name] = readBaseRegionKeys(region);
+    }
   for (const JsonCursor& a : c.at("actions").elements(1)) t.actions.push_back(readAction(a, scene));
   summarizeTask(t);
   return t;
