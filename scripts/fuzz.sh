@@ -41,13 +41,17 @@ cmake --build "${build}" -j "${jobs}" || die "build FAILED"
 corpus="${build}/corpus"
 seeds="${build}/seeds"
 rm -rf "${seeds}"
-mkdir -p "${corpus}/urdf" "${corpus}/stl" "${seeds}/urdf" "${seeds}/stl" "${build}/artifacts"
+mkdir -p "${corpus}/urdf" "${corpus}/stl" "${corpus}/scene" "${seeds}/urdf" "${seeds}/stl" "${seeds}/scene" \
+  "${build}/artifacts"
 shopt -s nullglob
 for f in "${here}"/models/*.urdf "${here}"/models/objects/*.urdf "${here}"/tests/data/bad_input/*.urdf; do
   cp "${f}" "${seeds}/urdf/"
 done
 for f in "${here}"/models/*.stl "${here}"/models/**/*.stl "${here}"/tests/data/bad_input/*.stl; do
   cp "${f}" "${seeds}/stl/"
+done
+for f in "${here}"/models/scenes/*.json; do
+  cp "${f}" "${seeds}/scene/"
 done
 shopt -u nullglob
 # Small generated seeds: an ASCII and a binary tetrahedron facet, and a URDF with every geometry type.
@@ -119,10 +123,14 @@ fuzz_one() {
   return "${status}"
 }
 
-# The two targets run side by side (one core each), or one after the other with VKC_JOBS=1.
+# The targets run side by side (at most VKC_JOBS at a time), or one after the other with VKC_JOBS=1.
 pids=()
 status=0
-for target in urdf stl; do
+for target in urdf stl scene; do
+  if [ "${jobs}" -ge 2 ] && [ "${#pids[@]}" -ge "${jobs}" ]; then  # a core is free again when one ends
+    wait "${pids[0]}" || status=1
+    pids=("${pids[@]:1}")
+  fi
   if [ "${jobs}" -ge 2 ]; then
     fuzz_one "${target}" &
     pids+=($!)
