@@ -324,6 +324,10 @@ TEST_CASE("an empty action list, a syntax error and an unreadable file are repor
   CHECK_THAT(errorOf(no_actions), Contains("at 'tasks[0].actions': expected at least 1 element(s), got 0"));
   CHECK_THAT(errorOf(edited(R"("name": "test_room",)", R"("name": "test_room")")),
              Contains("not valid JSON: parse error at line 5,"));
+  // a number out of double's range (found by fuzz_scene: it escaped as nlohmann's out_of_range)
+  CHECK_THAT(errorOf("46333333333333333E3333333333333333333333"),
+             Contains("not valid JSON: number overflow parsing '46333333333333333E3333333333333333333333'"));
+  CHECK_THAT(errorOf(edited(R"("height": 2.0)", R"("height": 2e999)")), Contains("not valid JSON: number overflow"));
   CHECK_THROWS_AS(loadScene(fileIn("no_such_scene.json")), RuntimeError);
   CHECK_THROWS_WITH(loadScene(fileIn("no_such_scene.json")), Contains("no_such_scene.json"));
 }

@@ -132,10 +132,11 @@ inline std::shared_ptr<const JsonDocument> parseJsonDocument(const std::string& 
   doc->file = file;
   try {
     doc->root = nlohmann::json::parse(text, nullptr, true, true);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {  // a syntax error, or a number out of range (1e999)
     std::string what = e.what();  // "[json.exception.parse_error.101] parse error at line 3, column 5: ..."
-    const std::size_t at = what.find("parse error");
-    throw InvalidArgument(cat("scene file '", file, "': not valid JSON: ", at == std::string::npos ? what : what.substr(at)));
+    const std::size_t close = what.find("] ");
+    if (what.rfind("[json.exception.", 0) == 0 && close != std::string::npos) what = what.substr(close + 2);
+    throw InvalidArgument(cat("scene file '", file, "': not valid JSON: ", what));
   }
   std::size_t consumed = 0;
   JsonLineRecorder recorder(text, &consumed);
@@ -229,7 +230,9 @@ class JsonCursor {
   }
   int integer() const {
     if (!value_->is_number_integer()) fail("expected an integer, got ", typeName());
-    return value_->get<int>();
+    const double v = value_->get<double>();
+    if (v < -2147483648.0 || v > 2147483647.0) fail("expected an integer of at most 10 digits, got ", v);
+    return static_cast<int>(v);
   }
   /// A number > 0.
   double positive() const {
