@@ -1,5 +1,6 @@
 // A user's program built against the INSTALLED vkc: the umbrella header compiles, the shipped models are found
-// (through the package's vkc_MODELS_DIR and through vkc::modelsDirectory()), and the robot loads and moves.
+// (through the package's vkc_MODELS_DIR and through vkc::modelsDirectory()), the robot loads and moves, and the
+// installed scene files load (the scene-file reader's dependency, nlohmann-json, comes with find_package(vkc)).
 #include <vkc/vkc.hpp>
 
 #include <filesystem>
@@ -13,9 +14,12 @@ int main() {
   vkc::Data data(robot);
   vkc::forwardKinematics(robot, data, robot.neutralConfiguration());
   const Eigen::Vector3d ee = vkc::linkPose(robot, data, robot.linkIndex("ee_link")).translation();
-  const bool ok = fs::equivalent(from_cmake, found) && robot.nq() == 6 && ee.norm() > 0.5;
+  const vkc::Scene door = vkc::doorRoomScene(from_cmake.string());
+  const bool ok = fs::equivalent(from_cmake, found) && robot.nq() == 6 && ee.norm() > 0.5 &&
+                  door.tasks.size() == 1 && door.tasks[0].actions.size() == 1;
   std::cout << "vkc downstream: " << robot.name() << " with nq = " << robot.nq() << " loaded from " << from_cmake
-            << " (library lookup: " << found << "), ee_link at " << ee.transpose() << (ok ? " -- ok" : " -- WRONG")
+            << " (library lookup: " << found << "), ee_link at " << ee.transpose() << ", scene '" << door.name
+            << "' with task '" << door.tasks[0].name << "'" << (ok ? " -- ok" : " -- WRONG")
             << "\n";
   return ok ? 0 : 1;
 }
