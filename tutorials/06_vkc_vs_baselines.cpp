@@ -9,7 +9,11 @@
 // door's lever is turned past its unlatch value before the hinge moves. `numerical` runs them as they were before:
 // per-waypoint numerical IK from perturbed seeds and the lever left closed.
 //
-// Usage: tutorial_06_vkc_vs_baselines [output folder] [starts per task, default 4] [analytic|numerical]
+// The baselines' two intermediate base poses are drawn from the scene's hand-given regions (the task's "reach" and
+// "final" regions: the pink and green areas of Fig. 4e/4m), a new draw sequence per start; `ik` takes them from
+// whole-chain IK instead, as before.
+//
+// Usage: tutorial_06_vkc_vs_baselines [output folder] [starts per task, default 4] [analytic|numerical] [regions|ik]
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -45,14 +49,34 @@ std::vector<Eigen::Vector2d> basePath(const Eigen::MatrixXd& traj) {
 
 constexpr unsigned int kSeed = 2021;  // seed of the starts (vkc::sampleStarts)
 
+// A region's outline (a closed polyline) and its name, in the picture.
+void drawRegion(vkc::TopDownSvg& svg, const vkc::BaseRegion& r, const std::string& colour, const std::string& name) {
+  std::vector<Eigen::Vector2d> corners;
+  const Eigen::Rotation2Dd R(r.yaw);
+  for (const Eigen::Vector2d& s : {Eigen::Vector2d(-1, -1), Eigen::Vector2d(1, -1), Eigen::Vector2d(1, 1),
+                                  Eigen::Vector2d(-1, 1), Eigen::Vector2d(-1, -1)})
+    corners.push_back(r.center + R * s.cwiseProduct(r.half_extent));
+  svg.addPath(corners, {colour, "none", 1.0, 2.0});
+  svg.addLabel(r.center + R * Eigen::Vector2d(0.0, r.half_extent.y() + 0.1), name);
+}
+
 void runTask(const vkc::Scene& scene, const std::string& task, int count, const char* paper,
-             const vkc::BaselineOptions& baseline, const std::filesystem::path& out, std::ofstream& csv) {
-  std::printf("\n== %s: %s\n", task.c_str(), vkc::sceneTask(scene, task).description.c_str());
+             vkc::BaselineOptions baseline, bool regions, const std::filesystem::path& out, std::ofstream& csv) {
+  const vkc::SceneTask& st = vkc::sceneTask(scene, task);
+  std::printf("\n== %s: %s\n", task.c_str(), st.description.c_str());
+  if (regions) baseline = vkc::withTaskRegions(baseline, st);
+  for (const char* k : {"reach", "final"})
+    if (auto it = st.regions.find(k); regions && it != st.regions.end())
+      std::printf("  baseline %s region: centre (%.2f, %.2f), half sizes (%.2f, %.2f), yaw %.2f%s\n", k,
+                  it->second.center.x(), it->second.center.y(), it->second.half_extent.x(),
+                  it->second.half_extent.y(), it->second.yaw, it->second.free_yaw ? " (free)" : "");
   const char* names[3] = {"VKC", "B1", "B2"};
   Tally tally[3];
   bool drawn = false;
+  int index = 0;
   for (const Eigen::Vector3d& start : vkc::sampleStarts(scene, task, count, kSeed)) {
     const vkc::TaskSetup setup = vkc::setupTask(scene, task, start);
+    baseline.region_seed = kSeed + static_cast<unsigned int>(index++);  // new region draws per start
     const vkc::TaskPlanResult vkc_r = vkc::planTask(setup);
     const vkc::BaselineTaskResult b1 = vkc::planTaskBaseline(setup, vkc::BaselineMethod::B1, baseline);
     const vkc::BaselineTaskResult b2 = vkc::planTaskBaseline(setup, vkc::BaselineMethod::B2, baseline);
@@ -88,6 +112,8 @@ void runTask(const vkc::Scene& scene, const std::string& task, int count, const 
       svg.addPath(basePath(vkc_r.trajectory), {"#1f77b4", "none", 1.0, 2.0});
       svg.addPath(basePath(b1.trajectory), {"#d62728", "none", 1.0, 1.5});
       svg.addPath(basePath(b2.trajectory), {"#2ca02c", "none", 1.0, 1.0});
+      if (baseline.reach_region) drawRegion(svg, *baseline.reach_region, "#e377c2", "reach region (B1, B2)");
+      if (baseline.final_region) drawRegion(svg, *baseline.final_region, "#17becf", "final region (B1, B2)");
       svg.addLabel(Eigen::Vector2d(start.x(), start.y()), "start (blue VKC, red B1, green B2)");
       svg.write((out / (task + "_paths.svg")).string());
     }
@@ -113,20 +139,22 @@ int main(int argc, char** argv) {
     baseline.arm_solver = vkc::BaselineArmSolver::Numerical;
     baseline.schedule_latches = false;
   }
+  const bool regions = !(argc > 4 && std::string(argv[4]) == "ik");  // the scene's regions, or whole-chain IK
   std::filesystem::create_directories(out);
   std::ofstream csv(out / "runs.csv");
   csv << "task,start_x,start_y,start_yaw,method,success,base_effort,arm_effort,planning_time\n";
   std::printf("VKC planner vs baselines B1, B2 (Sec. IV-C), %d seeded starts per task (seed %u); baseline arm IK: %s, "
-              "latch keys %s\n",
-              count, kSeed, vkc::toString(baseline.arm_solver), baseline.schedule_latches ? "turned first" : "left closed");
+              "latch keys %s; intermediate base poses: %s\n",
+              count, kSeed, vkc::toString(baseline.arm_solver), baseline.schedule_latches ? "turned first" : "left closed",
+              regions ? "drawn from the scene's reach and final regions" : "whole-chain IK");
   runTask(vkc::doorRoomScene(), "open_door", count,
           "B1 48 % success; B2 higher than B1; VKC significantly higher, with lower base and arm effort and a "
           "longer planning time",
-          baseline, out, csv);
+          baseline, regions, out, csv);
   runTask(vkc::drawerRoomScene(), "open_drawer", count,
           "B1 74 % success; B2 higher than B1; VKC significantly higher, with lower base and arm effort and a "
           "longer planning time",
-          baseline, out, csv);
+          baseline, regions, out, csv);
   std::printf("\nwrote %s (one row per start and method) and the *_paths.svg pictures\n",
               (out / "runs.csv").string().c_str());
   return 0;

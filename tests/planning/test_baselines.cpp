@@ -1,6 +1,7 @@
 // The paper's baselines B1 / B2 (Sec. IV-C) on the drawer: both validated, the hand on the handle at every
 // waypoint (the closed chain of Eq. (2) by IK), B2 collision-free at every waypoint by construction; the analytic
-// UR arm IK continuous and deterministic; the door's lever turned before its hinge moves; bad inputs.
+// UR arm IK continuous and deterministic; the door's lever turned before its hinge moves; the intermediate base poses
+// drawn from the scene's hand-given reach and final regions; bad inputs.
 #include <catch2/catch.hpp>
 
 #include "vkc/planning/baselines.hpp"
@@ -157,4 +158,138 @@ TEST_CASE("baselines: bad options name the field", "[planning][baselines]") {
   o = {};
   o.ur_ik.verify_tolerance = 0.0;
   CHECK(validateBaselineOptions(o).find("options.ur_ik.verify_tolerance") != std::string::npos);
+}
+
+TEST_CASE("baselines: sampleBaseRegion draws uniformly inside a turned region, deterministically",
+          "[planning][baselines]") {
+  BaseRegion r;
+  r.center = Eigen::Vector2d(1.0, -2.0);
+  r.half_extent = Eigen::Vector2d(0.4, 0.1);
+  r.yaw = 0.5;
+  r.free_yaw = true;
+  std::mt19937 rng(3), again(3);
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e9), hi = -lo;
+  for (int k = 0; k < 2000; ++k) {
+    const Eigen::Vector3d b = sampleBaseRegion(r, rng, 0.3);
+    CHECK(b == sampleBaseRegion(r, again, 0.3));  // the same seed, the same draws
+    REQUIRE(inBaseRegion(r, b, 0.3));
+    const Eigen::Vector2d d = b.head<2>() - r.center;  // in the region's axes
+    const Eigen::Vector3d local(std::cos(r.yaw) * d.x() + std::sin(r.yaw) * d.y(),
+                                -std::sin(r.yaw) * d.x() + std::cos(r.yaw) * d.y(), b.z() - r.yaw);
+    lo = lo.cwiseMin(local);
+    hi = hi.cwiseMax(local);
+  }
+  // the draws fill the region: within 2 % of each side
+  CHECK(lo.x() == Approx(-0.4).margin(0.008));
+  CHECK(hi.x() == Approx(0.4).margin(0.008));
+  CHECK(lo.y() == Approx(-0.1).margin(0.002));
+  CHECK(hi.y() == Approx(0.1).margin(0.002));
+  CHECK(lo.z() == Approx(-0.3).margin(0.006));
+  CHECK(hi.z() == Approx(0.3).margin(0.006));
+  // outside: 0.05 m past the long side in the region's own axes, or turned past the spread
+  const Eigen::Vector2d out = r.center + Eigen::Vector2d(std::cos(r.yaw), std::sin(r.yaw)) * 0.45;
+  CHECK_FALSE(inBaseRegion(r, Eigen::Vector3d(out.x(), out.y(), r.yaw), 0.3));
+  CHECK_FALSE(inBaseRegion(r, Eigen::Vector3d(r.center.x(), r.center.y(), r.yaw + 0.31), 0.3));
+  CHECK(inBaseRegion(r, Eigen::Vector3d(r.center.x(), r.center.y(), r.yaw + 2 * M_PI), 0.3));  // modulo 2 pi
+  r.free_yaw = false;  // a fixed heading: the region's yaw exactly
+  CHECK(sampleBaseRegion(r, rng, 0.3).z() == r.yaw);
+}
+
+TEST_CASE("baselines: the scene files declare the reach and final regions of Fig. 4e/4m", "[planning][baselines]") {
+  const Scene door_room = doorRoomScene(), drawer_room = drawerRoomScene();
+  const SceneTask& door = sceneTask(door_room, "open_door");
+  const SceneTask& drawer = sceneTask(drawer_room, "open_drawer");
+  REQUIRE(door.regions.count("reach") == 1);
+  REQUIRE(door.regions.count("final") == 1);
+  CHECK(door.regions.at("reach").center.isApprox(Eigen::Vector2d(4.2, -0.35)));
+  CHECK(door.regions.at("final").center.isApprox(Eigen::Vector2d(5.7, -0.25)));
+  CHECK(drawer.regions.at("reach").center.isApprox(Eigen::Vector2d(3.2, 2.5)));
+  CHECK(drawer.regions.at("final").center.isApprox(Eigen::Vector2d(2.65, 2.5)));
+  for (const SceneTask* t : {&door, &drawer})
+    for (const auto& [name, r] : t->regions) {
+      CAPTURE(t->name, name);
+      CHECK_FALSE(r.free_yaw);  // the authors' fixed heading, facing the object
+      CHECK(r.yaw == 0.0);
+    }
+  const BaselineOptions o = withTaskRegions({}, door);
+  REQUIRE(o.reach_region);
+  REQUIRE(o.final_region);
+  CHECK(o.final_region->half_extent.isApprox(Eigen::Vector2d(0.2, 0.15)));
+  CHECK_FALSE(withTaskRegions({}, SceneTask{}).reach_region);  // no regions: whole-chain IK stays
+}
+
+TEST_CASE("baselines: with the scene's regions B1 and B2 stand where the regions say, deterministically",
+          "[planning][baselines]") {
+  const Scene scene = drawerRoomScene();
+  const TaskSetup setup = setupTask(scene, "open_drawer", Eigen::Vector3d(0.5, 2.5, 0.0));
+  REQUIRE(setup.ok);
+  const BaselineOptions o = withTaskRegions({}, sceneTask(scene, "open_drawer"));
+  for (BaselineMethod method : {BaselineMethod::B1, BaselineMethod::B2}) {
+    const BaselineTaskResult r = planTaskBaseline(setup, method, o);
+    CAPTURE(toString(method), r.reason);
+    REQUIRE(r.status == PlanStatus::Success);
+    REQUIRE(r.reach.region_draw >= 0);  // the region path, not whole-chain IK
+    REQUIRE(r.act.region_draw >= 0);
+    const Eigen::Vector3d reach_base = r.reach.goal_configuration.head<3>(), open_base = r.act.goal_configuration.head<3>();
+    CHECK(inBaseRegion(*o.reach_region, reach_base, o.region_yaw_spread));
+    CHECK(inBaseRegion(*o.final_region, open_base, o.region_yaw_spread));
+    // the reach stage ends, and the act stage starts, at the drawn reach pose; the act stage ends at the drawn one
+    CHECK((r.reach.trajectory.bottomRows<1>().leftCols<3>().transpose() - reach_base).norm() < 1e-9);
+    CHECK((r.act.trajectory.topRows<1>().leftCols<3>().transpose() - reach_base).norm() < 1e-9);
+    CHECK((r.act.trajectory.bottomRows<1>().leftCols<2>().transpose() - open_base.head<2>()).norm() < 1e-6);
+    // the hand at the grasp at the drawn reach pose (the analytic arm IK)
+    const PlanningProblem reach = reachProblem(setup);
+    Data d(reach.model);
+    forwardKinematics(reach.model, d, r.reach.goal_configuration);
+    CHECK(poseError<double>(reach.pose_goals.front().pose, d.link_poses[reach.model.linkIndex(reach.pose_goals.front().link)])
+              .norm() < 1e-3);
+    const BaselineTaskResult again = planTaskBaseline(setup, method, o);
+    CHECK(again.trajectory == r.trajectory);  // deterministic for a seed
+  }
+  BaselineOptions other = o;
+  other.region_seed = o.region_seed + 10;
+  const BaselineResult a = planBaselineReach(reachProblem(setup), o), b = planBaselineReach(reachProblem(setup), other);
+  REQUIRE(a.region_draw >= 0);
+  REQUIRE(b.region_draw >= 0);
+  CHECK((a.goal_configuration.head<2>() - b.goal_configuration.head<2>()).norm() > 1e-3);  // another seed, another pose
+  CHECK(planBaselineReach(reachProblem(setup)).region_draw == -1);  // without regions: whole-chain IK
+}
+
+TEST_CASE("baselines: the door's drawn base poses lie in the door room's regions", "[planning][baselines]") {
+  const Scene scene = doorRoomScene();
+  const TaskSetup setup = setupTask(scene, "open_door", sampleStarts(scene, "open_door", 1, 2021).front());
+  REQUIRE(setup.ok);
+  const BaselineOptions o = withTaskRegions({}, sceneTask(scene, "open_door"));
+  const BaselineTaskResult r = planTaskBaseline(setup, BaselineMethod::B1, o);
+  CAPTURE(r.reason);
+  REQUIRE(r.reach.status == PlanStatus::Success);
+  CHECK(inBaseRegion(*o.reach_region, r.reach.goal_configuration.head<3>(), o.region_yaw_spread));
+  REQUIRE(r.act.region_draw >= 0);
+  CHECK(inBaseRegion(*o.final_region, r.act.goal_configuration.head<3>(), o.region_yaw_spread));
+  CHECK(r.act.goal_configuration.x() > 5.05);  // the final pose is through the doorway (the wall's far face)
+}
+
+TEST_CASE("baselines: a region without a feasible pose fails the stage, and bad regions name the field",
+          "[planning][baselines]") {
+  const Scene scene = drawerRoomScene();
+  const TaskSetup setup = setupTask(scene, "open_drawer", Eigen::Vector3d(0.5, 2.5, 0.0));
+  REQUIRE(setup.ok);
+  BaselineOptions o;
+  BaseRegion far;  // 3.5 m from the drawer: out of the arm's reach
+  far.center = Eigen::Vector2d(0.5, 2.5);
+  far.free_yaw = false;
+  o.reach_region = far;
+  o.region_draws = 3;
+  const BaselineResult r = planBaselineReach(reachProblem(setup), o);
+  CHECK(r.status == PlanStatus::GoalUnreachable);
+  CHECK(r.reason.find("none of 3 base poses drawn from the reach region") != std::string::npos);
+  o.region_draws = 0;
+  CHECK(validateBaselineOptions(o).find("options.region_draws") != std::string::npos);
+  o = {};
+  o.region_yaw_spread = 4.0;
+  CHECK(validateBaselineOptions(o).find("options.region_yaw_spread") != std::string::npos);
+  o = {};
+  far.half_extent = Eigen::Vector2d(-0.1, 0.0);
+  o.final_region = far;
+  CHECK(validateBaselineOptions(o).find("options.final_region") != std::string::npos);
 }

@@ -9,15 +9,20 @@
 /// does (scheduleLatchInitialization()).
 ///
 /// Unlike the VKC planner, the baselines need intermediate goals: where the base stands when the hand reaches the
-/// handle and where it stands when the object is open. As in the authors' code these are found by whole-chain IK
+/// handle and where it stands when the object is open. As the paper states it (Sec. IV-C), they are drawn from
+/// hand-given regions (the pink and green areas of Fig. 4e/4m; BaselineOptions::reach_region and final_region, from
+/// a scene task's "reach" and "final" regions with withTaskRegions()): the first draw from which the analytic arm IK
+/// reaches the handle collision-free. Without regions they are found, as in the authors' code, by whole-chain IK
 /// from seeded restarts (collision-free, the nearest kept): goalConfiguration() of the reach stage and of the act
 /// stage. Every baseline trajectory is judged by the same independent validatePlan() as the VKC planner's.
 #pragma once
 
 #include <Eigen/Core>
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
+#include <optional>
 #include <random>
 #include <string>
 #include <vector>
@@ -91,7 +96,66 @@ struct BaselineOptions {
   /// Wall-time limit (s; +infinity: none) of planBaselineReach() and planBaselineAct() each, and of
   /// planTaskBaseline() as a whole; past it they return PlanStatus::TimeLimit.
   double time_limit = 10.0;
+  /// The hand-given region the reach base pose is sampled from (Sec. IV-C: "sampling from feasible regions that
+  /// are empirically found", the pink areas of Fig. 4e/4m). Empty: the reach base pose comes from whole-chain IK
+  /// (goalConfiguration()). withTaskRegions() fills it from a scene task's "reach" region.
+  std::optional<BaseRegion> reach_region;
+  /// The hand-given region the final ("open") base pose is sampled from (the green areas of Fig. 4e/4m). Empty:
+  /// whole-chain IK. withTaskRegions() fills it from a scene task's "final" region.
+  std::optional<BaseRegion> final_region;
+  /// Draws per region: the first base pose from which the analytic arm IK reaches the handle collision-free is
+  /// used; when none of them does, the stage fails with GoalUnreachable. Raise it for a small feasible part.
+  int region_draws = 20;
+  /// A region with `free_yaw`: the base yaw is drawn uniformly within +- this of the region's `yaw` (rad, at most
+  /// pi: any heading); without `free_yaw` the yaw is the region's `yaw` exactly.
+  double region_yaw_spread = M_PI;
+  /// Seed of the std::mt19937 of the region draws (the reach stage: this seed; the act stage: this seed + 1). Vary
+  /// it per trial for independent intermediate base poses.
+  unsigned int region_seed = 15;
 };
+
+/// @brief A base pose (x, y, yaw) drawn uniformly from a region (Sec. IV-C's hand-given intermediate base poses):
+/// (x, y) uniform in the rectangle of half sizes `half_extent` about `center`, its axes turned by `yaw`; the yaw
+/// `yaw` itself, or, with `free_yaw`, uniform in [yaw - yaw_spread, yaw + yaw_spread].
+/// @param region the region (world x, y in m, yaw in rad).
+/// @param rng the random engine (advanced by three draws).
+/// @param yaw_spread half width of the yaw interval of a region with `free_yaw` (rad).
+/// @return (x, y, yaw).
+inline Eigen::Vector3d sampleBaseRegion(const BaseRegion& region, std::mt19937& rng, double yaw_spread) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const double a = u(rng) * region.half_extent.x(), b = u(rng) * region.half_extent.y(), w = u(rng);
+  const double c = std::cos(region.yaw), s = std::sin(region.yaw);
+  const Eigen::Vector2d p = region.center + Eigen::Vector2d(c * a - s * b, s * a + c * b);
+  return {p.x(), p.y(), region.free_yaw ? region.yaw + w * yaw_spread : region.yaw};
+}
+
+/// @brief Whether a base pose lies in a region, as sampleBaseRegion() draws them (the yaw compared modulo 2 pi).
+/// @param region the region.
+/// @param base (x, y, yaw) (m, m, rad).
+/// @param yaw_spread as sampleBaseRegion().
+/// @param slack tolerance on the sides and on the yaw (m, rad).
+/// @return true if inside.
+inline bool inBaseRegion(const BaseRegion& region, const Eigen::Vector3d& base, double yaw_spread,
+                         double slack = 1e-9) {
+  const double c = std::cos(region.yaw), s = std::sin(region.yaw);
+  const Eigen::Vector2d d = base.head<2>() - region.center;
+  const double a = c * d.x() + s * d.y(), b = -s * d.x() + c * d.y();
+  const double dyaw = std::abs(std::remainder(base.z() - region.yaw, 2.0 * M_PI));
+  return std::abs(a) <= region.half_extent.x() + slack && std::abs(b) <= region.half_extent.y() + slack &&
+         dyaw <= (region.free_yaw ? yaw_spread : 0.0) + slack;
+}
+
+/// @brief The options with a scene task's hand-given base regions (SceneTask::regions, a scene file's task key
+/// "regions"): "reach" becomes `reach_region`, "final" becomes `final_region`; a missing name leaves that field
+/// as it was (so whole-chain IK stays for it). The VKC planner never reads these (Sec. IV-C).
+/// @param options the options to start from.
+/// @param task the scene task.
+/// @return the options with the regions set.
+inline BaselineOptions withTaskRegions(BaselineOptions options, const SceneTask& task) {
+  if (auto it = task.regions.find("reach"); it != task.regions.end()) options.reach_region = it->second;
+  if (auto it = task.regions.find("final"); it != task.regions.end()) options.final_region = it->second;
+  return options;
+}
 
 /// @brief Check every field of BaselineOptions (the grid, IK and validation parts with validateGridOptions(),
 ///   validateGoalIkOptions() and validateValidationOptions()).
@@ -99,7 +163,9 @@ struct BaselineOptions {
 /// Rules: steps in [3, kMaxPlanSteps]; ur_ik.singular_epsilon in [0, 1); ur_ik.verify_tolerance finite and > 0;
 /// arm_ik_seeds in [1, 1000]; arm_seed_noise finite and >= 0; nudge in (0, 1];
 /// max_nudges in [0, 1000]; latch_key_margin finite and >= 0; latch_key_step finite and > 0; velocity_limit and
-/// acceleration_limit (Eq. (5)) finite and > 0; time_limit > 0 (+infinity: none).
+/// acceleration_limit (Eq. (5)) finite and > 0; time_limit > 0 (+infinity: none); region_draws in [1, 100000];
+/// region_yaw_spread in [0, pi]; reach_region and final_region, when set, with a finite center and yaw and half sizes
+/// >= 0.
 /// @param options the options.
 /// @return empty when valid, else `options.<field>: expected ..., got <value>` for the first invalid field.
 inline std::string validateBaselineOptions(const BaselineOptions& options) {
@@ -122,6 +188,16 @@ inline std::string validateBaselineOptions(const BaselineOptions& options) {
   if (!(o.latch_key_step > 0.0 && std::isfinite(o.latch_key_step)))
     return bad("latch_key_step", o.latch_key_step, "a finite value > 0 (rad or m)");
   if (!(o.time_limit > 0.0)) return bad("time_limit", o.time_limit, "a value > 0 in seconds (+infinity: no limit)");
+  if (o.region_draws < 1 || o.region_draws > 100000)
+    return bad("region_draws", o.region_draws, "a count in [1, 100000]");
+  if (!(o.region_yaw_spread >= 0.0 && o.region_yaw_spread <= M_PI))
+    return bad("region_yaw_spread", o.region_yaw_spread, "a value in [0, pi] (rad)");
+  for (const auto& [name, r] : {std::pair{"reach_region", &o.reach_region}, std::pair{"final_region", &o.final_region}})
+    if (*r && !((*r)->center.allFinite() && (*r)->half_extent.allFinite() && ((*r)->half_extent.array() >= 0.0).all() &&
+                std::isfinite((*r)->yaw)))
+      return detail::cat("options.", name, ": expected a finite center and yaw and half sizes >= 0, got center (",
+                         (*r)->center.x(), ", ", (*r)->center.y(), "), half_extent (", (*r)->half_extent.x(), ", ",
+                         (*r)->half_extent.y(), "), yaw ", (*r)->yaw);
   if (std::string e = validateGridOptions(o.grid, "options.grid."); !e.empty()) return e;
   if (std::string e = validateGoalIkOptions(o.ik, "options.ik."); !e.empty()) return e;
   ValidationOptions v = o.validation;
@@ -143,6 +219,9 @@ struct BaselineResult {
   bool steps_feasible = false;  ///< every waypoint had an IK solution (and, for B2, a collision-free one)
   ValidationReport validation;  ///< the independent check
   double planning_time = 0.0;   ///< seconds
+  /// Which draw of the hand-given region (BaselineOptions::reach_region or final_region) gave the intermediate
+  /// base pose (0-based); -1: no region, whole-chain IK.
+  int region_draw = -1;
 };
 
 namespace detail {
@@ -187,16 +266,101 @@ inline BaselineResult baselineJudge(const PlanningProblem& problem, CollisionSce
   return baselineFinish(problem, t0, PlanStatus::Success, r.reason, r);
 }
 
+/// The q indices of the base joints x, y, yaw (problem.base_joints); throws naming a missing one.
+inline std::array<int, 3> baselineBaseIndices(const PlanningProblem& problem) {
+  const Model& m = problem.model;
+  check(problem.base_joints.size() == 3, "baseline regions: expected three base joints (x, y, yaw), got ",
+        problem.base_joints.size());
+  std::array<int, 3> idx{};
+  for (int k = 0; k < 3; ++k) {
+    const std::string& b = problem.base_joints[k];
+    check(m.hasJoint(b) && m.jointQIndex(m.jointIndex(b)) >= 0, "baseline regions: base joint '", b,
+          "' is not in the chain");
+    idx[k] = m.qIndex(b);
+  }
+  return idx;
+}
+
+/// Of the analytic IK solutions r (the arm joints g.q_index), the collision-free one nearest q's arm: written into
+/// q (its other joints held). False, with q unchanged, if every solution collides or there is none.
+inline bool baselineFreeUrSolution(const Model& m, Data& d, CollisionScene& scene, const UrIkGeometry& g,
+                                   const UrIkResult& r, Eigen::VectorXd& q) {
+  Eigen::Matrix<double, 6, 1> ref;
+  for (int i = 0; i < 6; ++i) ref[i] = q[g.q_index[i]];
+  std::vector<UrIkSolution> left = r.solutions;
+  while (!left.empty()) {
+    const int k = nearestUrIkSolution(left, ref);
+    Eigen::VectorXd c = q;
+    for (int i = 0; i < 6; ++i) c[g.q_index[i]] = left[k].q[i];
+    forwardKinematics(m, d, c);
+    scene.update(m, d);
+    if (!scene.isColliding(0.0)) {
+      q = c;
+      return true;
+    }
+    left.erase(left.begin() + k);
+  }
+  return false;
+}
+
+/// The reach base pose drawn from `options.reach_region` (Sec. IV-C): per draw the base at a sampleBaseRegion()
+/// pose, the arm by the analytic UR IK with the hand at the problem's first pose goal, the collision-free solution
+/// nearest the start's arm; the first draw that has one. Without a region: goalConfiguration() (whole-chain IK).
+inline GoalConfigurationResult baselineReachBasePose(const PlanningProblem& problem, CollisionScene& scene,
+                                                     const BaselineOptions& options,
+                                                     std::chrono::steady_clock::time_point deadline, int& draw) {
+  draw = -1;
+  if (!options.reach_region) return goalConfiguration(problem, scene, options.ik, deadline);
+  const Model& m = problem.model;
+  Data d(m);
+  const UrIkGeometry g = urIkGeometry(m);
+  const std::array<int, 3> bi = baselineBaseIndices(problem);
+  const PoseGoalSpec& goal = problem.pose_goals.front();
+  const Eigen::Isometry3d F = urFlangeToLink(m, g, goal.link);
+  std::mt19937 rng(options.region_seed);
+  GoalConfigurationResult out;
+  for (int k = 0; k < options.region_draws; ++k) {
+    if (pastDeadline(deadline)) {
+      out.timed_out = true;
+      out.reason = cat("time limit reached after ", k, " draws from the reach region");
+      return out;
+    }
+    const Eigen::Vector3d b = sampleBaseRegion(*options.reach_region, rng, options.region_yaw_spread);
+    Eigen::VectorXd q = problem.start;
+    for (int i = 0; i < 3; ++i) q[bi[i]] = b[i];
+    forwardKinematics(m, d, q);
+    const Eigen::Isometry3d U(d.link_poses[g.base_link].matrix());
+    Eigen::Matrix<double, 6, 1> ref;
+    for (int i = 0; i < 6; ++i) ref[i] = q[g.q_index[i]];
+    const UrIkResult r = solveUrIkForLink(g, U.inverse() * goal.pose, F, ref, options.ur_ik);
+    ++out.attempts;
+    if (baselineFreeUrSolution(m, d, scene, g, r, q)) {
+      out.found = true;
+      out.q = q;
+      draw = k;
+      return out;
+    }
+  }
+  out.q = problem.start;
+  out.reason = cat("none of ", options.region_draws, " base poses drawn from the reach region (centre (",
+                   options.reach_region->center.x(), ", ", options.reach_region->center.y(),
+                   ")) has a collision-free analytic arm IK solution to the grasp");
+  return out;
+}
+
 }  // namespace detail
 
 /// @brief The baselines' reach stage: A* base path from the start to the reach base pose, arm interpolated.
 ///
-/// The reach base pose (an intermediate goal the VKC planner does not need) is the whole-chain IK solution of the
-/// problem's first pose goal (hand at the handle), collision-free, nearest of the seeded restarts. The motion is
-/// astarInitialization() itself, validated as is (no optimization); B1 and B2 share this stage.
+/// The reach base pose (an intermediate goal the VKC planner does not need): with `options.reach_region`, drawn
+/// from that hand-given region (Sec. IV-C, the pink areas of Fig. 4e/4m), the first of `region_draws` draws from
+/// which the analytic UR arm IK puts the hand at the problem's first pose goal collision-free (that solution, the
+/// one nearest the start's arm); without it, the whole-chain IK solution of that goal, collision-free, nearest of
+/// the seeded restarts. The motion is astarInitialization() itself, validated as is (no optimization); B1 and B2
+/// share this stage.
 /// @param problem the reach problem (a pose goal, no closed chain), e.g. from stageProblem().
 /// @param options settings.
-/// @return the stage; status GoalUnreachable when no reach base pose is found.
+/// @return the stage (`region_draw`: the draw used); status GoalUnreachable when no reach base pose is found.
 inline BaselineResult planBaselineReach(const PlanningProblem& problem, const BaselineOptions& options = {}) {
   const auto t0 = std::chrono::steady_clock::now();
   BaselineResult r;
@@ -208,7 +372,7 @@ inline BaselineResult planBaselineReach(const PlanningProblem& problem, const Ba
       return done(PlanStatus::InvalidProblem, e);
     const auto deadline = detail::deadlineAfter(t0, options.time_limit);
     CollisionScene scene = makeCollisionScene(problem);
-    const GoalConfigurationResult g = goalConfiguration(problem, scene, options.ik, deadline);
+    const GoalConfigurationResult g = detail::baselineReachBasePose(problem, scene, options, deadline, r.region_draw);
     if (g.timed_out) return done(PlanStatus::TimeLimit, "reach base pose: " + g.reason);
     if (!g.found) return done(PlanStatus::GoalUnreachable, "reach base pose: " + g.reason);
     r.goal_configuration = g.q;
@@ -289,17 +453,33 @@ class BaselineArmIk {
     return false;
   }
 
+  /// Solve from q (base and object joints held) for any collision-free arm: AnalyticUr: of all the analytic
+  /// solutions, the collision-free one nearest q's arm (not only the nearest); Numerical: solve(q, true, out).
+  bool solveAnyFree(const Eigen::VectorXd& q, Eigen::VectorXd& out) {
+    if (options_.arm_solver != BaselineArmSolver::AnalyticUr) return solve(q, true, out);
+    out = q;
+    if (baselineFreeUrSolution(m_, data_, scene_, ur_, analyticSolutions(q), out)) return true;
+    last_reason_ = "no collision-free analytic IK solution";
+    return false;
+  }
+
   /// Why the last solve() failed.
   const std::string& lastReason() const { return last_reason_; }
 
  private:
-  bool solveAnalytic(const Eigen::VectorXd& q, bool need_free, Eigen::VectorXd& out) {
+  UrIkResult analyticSolutions(const Eigen::VectorXd& q) {
     forwardKinematics(m_, data_, q);
     const Eigen::Isometry3d W(data_.link_poses[ur_.flange_link].matrix()), F(data_.link_poses[frame_].matrix()),
         U(data_.link_poses[ur_.base_link].matrix());
     Eigen::Matrix<double, 6, 1> ref;
     for (int i = 0; i < 6; ++i) ref[i] = q[ur_.q_index[i]];
-    const UrIkResult r = solveUrIk(ur_, U.inverse() * target_ * F.inverse() * W, ref, options_.ur_ik);
+    return solveUrIk(ur_, U.inverse() * target_ * F.inverse() * W, ref, options_.ur_ik);
+  }
+
+  bool solveAnalytic(const Eigen::VectorXd& q, bool need_free, Eigen::VectorXd& out) {
+    Eigen::Matrix<double, 6, 1> ref;
+    for (int i = 0; i < 6; ++i) ref[i] = q[ur_.q_index[i]];
+    const UrIkResult r = analyticSolutions(q);
     const int k = nearestUrIkSolution(r.solutions, ref);
     if (k < 0) {
       last_reason_ = toString(r.status);
@@ -422,13 +602,60 @@ inline std::vector<std::pair<JointLatch, double>> baselineOpenedLatches(const Pl
   return latchesOpenedByGoal(problem, po);
 }
 
+/// The "open" base pose of the act stage: with `options.final_region`, per draw the base at a sampleBaseRegion()
+/// pose, the object at its goal and every opened latch's key at its turned value, the arm by the act stage's IK
+/// (BaselineArmIk::solveAnyFree(): the collision-free solution nearest the grasp arm); the first draw that has
+/// one. Without a region: goalConfiguration() (whole-chain IK) with the keys held turned.
+inline GoalConfigurationResult baselineOpenBasePose(const PlanningProblem& problem, CollisionScene& scene,
+                                                    const BaselineOptions& options,
+                                                    const std::vector<std::pair<JointLatch, double>>& opened,
+                                                    BaselineArmIk& arm_ik,
+                                                    std::chrono::steady_clock::time_point deadline, int& draw) {
+  draw = -1;
+  if (!options.final_region)
+    return goalConfiguration(opened.empty() ? problem : withHeldLatchKeys(problem, opened), scene, options.ik,
+                             deadline);
+  const Model& m = problem.model;
+  const std::array<int, 3> bi = baselineBaseIndices(problem);
+  Eigen::VectorXd q = problem.start;
+  for (const JointGoalSpec& jg : problem.joint_goals) {
+    const int i = m.qIndex(jg.joint);
+    q[i] = std::clamp(jg.value, m.lowerLimits()[i], m.upperLimits()[i]);
+  }
+  for (const auto& [l, key] : opened) q[m.qIndex(l.key_joint)] = key;
+  std::mt19937 rng(options.region_seed + 1);
+  GoalConfigurationResult out;
+  for (int k = 0; k < options.region_draws; ++k) {
+    if (pastDeadline(deadline)) {
+      out.timed_out = true;
+      out.reason = cat("time limit reached after ", k, " draws from the final region");
+      return out;
+    }
+    const Eigen::Vector3d b = sampleBaseRegion(*options.final_region, rng, options.region_yaw_spread);
+    for (int i = 0; i < 3; ++i) q[bi[i]] = b[i];
+    ++out.attempts;
+    if (arm_ik.solveAnyFree(q, out.q)) {
+      out.found = true;
+      draw = k;
+      return out;
+    }
+  }
+  out.q = q;
+  out.reason = cat("none of ", options.region_draws, " base poses drawn from the final region (centre (",
+                   options.final_region->center.x(), ", ", options.final_region->center.y(),
+                   ")) has a collision-free arm IK solution to the handle at the goal");
+  return out;
+}
+
 }  // namespace detail
 
 /// @brief The baselines' act stage on a VKC problem with a closed chain and one object-joint goal.
 ///
-/// 1. The "open" base pose (intermediate goal): whole-chain IK with the object at its goal value (and every latch
-///    key the goal opens at its turned value), hand on the handle, frame in place, collision-free
-///    (goalConfiguration()).
+/// 1. The "open" base pose (intermediate goal): with `options.final_region`, drawn from that hand-given region
+///    (Sec. IV-C, the green areas of Fig. 4e/4m), the first of `region_draws` draws from which the arm IK holds the
+///    handle with the object at its goal collision-free; without it, whole-chain IK with the object at its goal
+///    value (and every latch key the goal opens at its turned value), hand on the handle, frame in place,
+///    collision-free (goalConfiguration()).
 /// 2. The base alone: the A* base path from the start's base pose to it, resampled to T waypoints (yaw
 ///    interpolated) — the base never reacts to the arm or the object.
 /// 3. The object schedule: a latch the goal opens (the door's) has its key (the lever) turned first, to
@@ -445,7 +672,8 @@ inline std::vector<std::pair<JointLatch, double>> baselineOpenedLatches(const Pl
 /// @param problem the act problem (closed chain, one joint goal on an Object joint), e.g. from stageProblem().
 /// @param method B1 or B2.
 /// @param options settings.
-/// @return the stage; InvalidProblem naming the joint when AnalyticUr is asked for an arm that is not a UR.
+/// @return the stage (`region_draw`: the draw of the final region used); InvalidProblem naming the joint when
+///   AnalyticUr is asked for an arm that is not a UR.
 inline BaselineResult planBaselineAct(const PlanningProblem& problem, BaselineMethod method,
                                       const BaselineOptions& options = {}) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -465,8 +693,7 @@ inline BaselineResult planBaselineAct(const PlanningProblem& problem, BaselineMe
     // 1.-2. the "open" base pose (latch keys turned) and the base path
     const auto opened = detail::baselineOpenedLatches(problem, options);
     const GoalConfigurationResult g =
-        goalConfiguration(opened.empty() ? problem : detail::withHeldLatchKeys(problem, opened), scene, options.ik,
-                          deadline);
+        detail::baselineOpenBasePose(problem, scene, options, opened, arm_ik, deadline, r.region_draw);
     if (g.timed_out) return done(PlanStatus::TimeLimit, "open base pose: " + g.reason);
     if (!g.found) return done(PlanStatus::GoalUnreachable, "open base pose: " + g.reason);
     r.goal_configuration = g.q;
