@@ -293,3 +293,33 @@ TEST_CASE("baselines: a region without a feasible pose fails the stage, and bad 
   o.final_region = far;
   CHECK(validateBaselineOptions(o).find("options.final_region") != std::string::npos);
 }
+
+TEST_CASE("baselines: arm_any_free_solution keeps every B1 waypoint collision-free, as the authors' arm IK does",
+          "[planning][baselines]") {
+  const Scene scene = drawerRoomScene();
+  const TaskSetup setup = setupTask(scene, "open_drawer", Eigen::Vector3d(0.5, 2.5, 0.0));
+  REQUIRE(setup.ok);
+  BaselineOptions o = withTaskRegions({}, sceneTask(scene, "open_drawer"));
+  o.arm_any_free_solution = true;
+  const BaselineTaskResult r = planTaskBaseline(setup, BaselineMethod::B1, o);
+  CAPTURE(r.reason);
+  REQUIRE(r.status == PlanStatus::Success);
+  const PlanningProblem act = actProblem(setup, r.grasped);
+  Data d(act.model);
+  CollisionScene cs = makeCollisionScene(act);
+  for (int t = 0; t < r.act.trajectory.rows(); ++t) {
+    CAPTURE(t);
+    forwardKinematics(act.model, d, r.act.trajectory.row(t).transpose());
+    cs.update(act.model, d);
+    CHECK_FALSE(cs.isColliding());
+  }
+  // on the door every analytic solution collides with the door frame part way through the swing: B1 now stops there
+  const Scene door = doorRoomScene();
+  const TaskSetup ds = setupTask(door, "open_door", sampleStarts(door, "open_door", 1, 2021).front());
+  BaselineOptions od = withTaskRegions({}, sceneTask(door, "open_door"));
+  od.arm_any_free_solution = true;
+  const BaselineTaskResult rd = planTaskBaseline(ds, BaselineMethod::B1, od);
+  CHECK(rd.status == PlanStatus::NotConverged);
+  CHECK(rd.act.failed_step > 3);  // after the lever turned
+  CHECK(rd.reason.find("no collision-free analytic IK solution") != std::string::npos);
+}

@@ -78,6 +78,12 @@ struct BaselineOptions {
   /// branch swings theta4 and theta6 with the noise in the target's orientation. Lower it toward UrIkOptions'
   /// 1e-10 for exact solutions.
   UrIkOptions ur_ik = {1e-4, 1e-7};
+  /// The act stage's arm at each waypoint: the collision-free analytic solution nearest the previous arm among all
+  /// of them (as the authors' sampleArmPose1/2 pick it; B1 then also fails at a waypoint where every solution
+  /// collides), instead of the nearest solution only (B1 takes it, colliding or not; B2 only if it is free). The
+  /// branch may then switch between waypoints, a jump that validatePlan() reports against Eq. (5). Off: the
+  /// behaviour before this option.
+  bool arm_any_free_solution = false;
   int arm_ik_seeds = 8;           ///< Numerical arm IK: attempts per waypoint (the previous arm pose, then perturbed seeds)
   double arm_seed_noise = 0.3;    ///< Numerical arm IK: std. dev. of the perturbation of later seeds (rad)
   /// Turn a latch's key before its latched joint moves when the goal opens it (the door's lever before its hinge),
@@ -571,13 +577,13 @@ inline bool baselineActWaypoint(BaselineMethod method, const BaselineOptions& op
   bool ok = false;
   if (method == BaselineMethod::B1) {
     q[gi] = s.object(t, gi);
-    ok = arm_ik.solve(q, false, sol);
+    ok = options.arm_any_free_solution ? arm_ik.solveAnyFree(q, sol) : arm_ik.solve(q, false, sol);
   } else {
     const double inc = t < s.first_move ? 0.0 : (s.goal_value - prev[gi]) / (T - t);
     for (int k = 0; k <= options.max_nudges && !ok; ++k) {
       const double f = std::max(0.0, 1.0 - k * options.nudge);
       q[gi] = prev[gi] + f * inc;
-      ok = arm_ik.solve(q, true, sol);
+      ok = options.arm_any_free_solution ? arm_ik.solveAnyFree(q, sol) : arm_ik.solve(q, true, sol);
     }
   }
   return ok;
@@ -770,7 +776,7 @@ inline BaselineTaskResult planTaskBaseline(const TaskSetup& setup, BaselineMetho
   try {
     const auto deadline = detail::deadlineAfter(t0, options.time_limit);
     BaselineOptions stage = options;
-    auto cut = [&]() {  // each stage within what is left of the task's time limit
+    auto cut = [&]() -> const BaselineOptions& {  // each stage within what is left of the task's time limit
       stage.time_limit = std::min(options.time_limit, std::max(detail::secondsUntil(deadline), 1e-6));
       return stage;
     };
