@@ -70,7 +70,8 @@ wait_downstream() {  # wait_downstream PID BUILD_DIR: the background downstream 
 downstream_check() {
   local build=$1
   rm -rf "$build/install" "$build/downstream"
-  cmake --install "$build" --prefix "$build/install" >/dev/null &&
+  # the library only (headers, models, package config): it is installed before vkc_plan is built
+  cmake --install "$build" --prefix "$build/install" --component Unspecified >/dev/null &&
     cmake -S "$here/tests/downstream" -B "$build/downstream" -DCMAKE_PREFIX_PATH="$build/install" \
       -DCMAKE_BUILD_TYPE=Release >/dev/null &&
     cmake --build "$build/downstream" -j "$jobs" &&

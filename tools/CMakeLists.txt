@@ -3,7 +3,9 @@
 # vkc_plan SCENE.json TASK OUTDIR: plan a task of a scene file, write CSV and SVG (docs/vkc_plan.md).
 add_executable(vkc_plan vkc_plan.cpp)
 target_link_libraries(vkc_plan PRIVATE vkc::vkc vkc_dev_flags)
-install(TARGETS vkc_plan RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# Its own install component ("tools"), so that the header-only library (component "Unspecified") can be installed
+# before the program is built: `cmake --install BUILD --component Unspecified` (the downstream check does that).
+install(TARGETS vkc_plan RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT tools)
 
 if(VKC_BUILD_TESTS)
   # The door task end to end, then bad input (exit status 2 and the message); each runs in its own fresh folder.
