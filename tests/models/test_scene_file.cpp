@@ -229,10 +229,10 @@ TEST_CASE("a scene file's tasks are action lists with every key read", "[scene_f
 }
 
 TEST_CASE("angles are radians, k pi / d, or degrees", "[scene_file]") {
-  auto yaw = [](const std::string& a) {
+  auto yaw = [](const std::string& a) -> Eigen::Matrix3d {  // a copy: the parsed scene is a temporary
     return parse(edited(R"("yaw": "90deg")", "\"yaw\": " + a)).obstacles[4].pose.linear();
   };
-  auto R = [](double a) { return Eigen::AngleAxisd(a, Eigen::Vector3d::UnitZ()).toRotationMatrix(); };
+  auto R = [](double a) -> Eigen::Matrix3d { return Eigen::AngleAxisd(a, Eigen::Vector3d::UnitZ()).toRotationMatrix(); };
   CHECK(yaw("1.25") == R(1.25));
   CHECK(yaw("\"pi\"") == R(kPi));
   CHECK(yaw("\"-pi\"") == R(-kPi));

@@ -100,8 +100,9 @@ inline UrIkGeometry urIkGeometry(const Model& model, const std::array<std::strin
     const int j = model.jointIndex(joints[i]);
     check(model.jointQIndex(j) >= 0, "urIkGeometry: joint '", joints[i], "' is not movable");
     const int parent = model.linkIndex(model.joint(j).parent);
-    check(i == 0 || parent == prev_child, "urIkGeometry: joint '", joints[i], "' does not follow '", joints[i - 1],
-          "' (its parent link is '", model.joint(j).parent, "')");
+    // (the message's arguments are evaluated even when the check passes: never index joints[-1])
+    check(i == 0 || parent == prev_child, "urIkGeometry: joint '", joints[i], "' does not follow '",
+          joints[i == 0 ? 0 : i - 1], "' (its parent link is '", model.joint(j).parent, "')");
     if (i == 0) g.base_link = parent;
     prev_child = model.linkIndex(model.joint(j).child);
     ad[i] = detail::urJointAD(model, j, alpha[i]);
