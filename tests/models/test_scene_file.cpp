@@ -328,6 +328,10 @@ TEST_CASE("an empty action list, a syntax error and an unreadable file are repor
   CHECK_THAT(errorOf("46333333333333333E3333333333333333333333"),
              Contains("not valid JSON: number overflow parsing '46333333333333333E3333333333333333333333'"));
   CHECK_THAT(errorOf(edited(R"("height": 2.0)", R"("height": 2e999)")), Contains("not valid JSON: number overflow"));
+  // no file name: a scene all the same (relative URDF paths would be relative to the current folder)
+  const std::string no_relative_urdf =
+      edited(R"("urdf": "../objects/drawer_cabinet.urdf")", R"("model": "drawer_cabinet")");
+  CHECK(parseScene(no_relative_urdf, "", modelsDirectory()).name == "test_room");
   CHECK_THROWS_AS(loadScene(fileIn("no_such_scene.json")), RuntimeError);
   CHECK_THROWS_WITH(loadScene(fileIn("no_such_scene.json")), Contains("no_such_scene.json"));
 }

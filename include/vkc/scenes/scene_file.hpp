@@ -451,7 +451,8 @@ inline void readLayout(const JsonCursor& c, Scene& s) {
 /// Objects are loaded to check their names (root link, joints, grasp and tip links, latches); a place action `on`
 /// an object is resolved to a region on its top (placementOn()). Comments (// and /* */) are allowed.
 /// @param text the file's content.
-/// @param file the file's path: named in errors, and relative URDF paths are relative to its folder.
+/// @param file the file's path: named in errors, and relative URDF paths are relative to its folder (the current
+///   folder if it is empty).
 /// @param models_dir the shipped models folder for `model` objects; empty means modelsDirectory().
 /// @return the scene; each task's action list (SceneTask::actions) and the fields summarizing it.
 /// @throws vkc::InvalidArgument naming the file, the line and the key of the first problem, and what was expected.
@@ -462,7 +463,9 @@ inline Scene parseScene(const std::string& text, const std::string& file, const 
   const detail::JsonCursor format = c.at("format");
   if (format.string() != sceneFileFormat())
     format.fail("this library reads scene files of format \"", sceneFileFormat(), "\", got \"", format.string(), "\"");
-  const detail::SceneFileContext ctx{std::filesystem::absolute(file).parent_path(),
+  std::error_code ec;  // an empty or odd `file` resolves relative URDF paths against the current folder
+  const std::filesystem::path absolute = std::filesystem::absolute(file, ec);
+  const detail::SceneFileContext ctx{ec ? std::filesystem::current_path() : absolute.parent_path(),
                                      models_dir.empty() ? modelsDirectory() : models_dir};
   Scene s;
   s.name = c.at("name").name();
