@@ -250,13 +250,6 @@ void printReason(const std::string& reason) {
   }
 }
 
-/// A CSV field: always quoted, inner quotes doubled, on one line.
-std::string quoted(const std::string& s) {
-  std::string out = "\"";
-  for (const char c : oneLine(s)) out += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return out + "\"";
-}
-
 /// OUTDIR, created; bad input if it cannot be.
 fs::path makeOutputFolder(const std::string& dir) {
   std::error_code ec;
@@ -291,7 +284,8 @@ void writeSummary(const fs::path& path, const std::vector<Run>& runs) {
     const Run& r = runs[k];
     const vkc::SequenceResult& s = r.result;
     f << k + 1 << ',' << r.kind << ',' << r.start.x() << ',' << r.start.y() << ',' << r.start.z() << ','
-      << vkc::toString(s.status) << ',' << (s.status == vkc::PlanStatus::Success) << ',' << quoted(s.reason) << ','
+      << vkc::toString(s.status) << ',' << (s.status == vkc::PlanStatus::Success) << ','
+      << vkc::detail::csvField(oneLine(s.reason)) << ','
       << s.planning_time << ',' << s.metrics.base_effort << ',' << s.metrics.arm_effort << ',' << s.trajectory.rows()
       << ',' << r.trajectory_file << '\n';
   }
