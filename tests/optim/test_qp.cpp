@@ -20,8 +20,15 @@ using vkc::testing::randomVector;
 
 SpMat toSparse(const Eigen::MatrixXd& M) { return M.sparseView(); }
 
-vkc::QpSettings tight() {
+// This file tests the ADMM method (QpMethod::Admm); the default method has test_qp_hard.cpp.
+vkc::QpSettings admm() {
   vkc::QpSettings s;
+  s.method = vkc::QpMethod::Admm;
+  return s;
+}
+
+vkc::QpSettings tight() {
+  vkc::QpSettings s = admm();
   s.eps_abs = 1e-9;
   s.eps_rel = 1e-9;
   s.max_iter = 20000;
@@ -54,7 +61,7 @@ TEST_CASE("qp: equality-constrained QP matches a direct KKT solve", "[qp]") {
     CHECK(r.objective == Approx(0.5 * sol.head(n).dot(P * sol.head(n)) + q.dot(sol.head(n))).epsilon(1e-8));
 
     // Default tolerances + polishing reach the exact KKT solution too.
-    vkc::QpSettings s;
+    vkc::QpSettings s = admm();
     s.polish = true;
     const vkc::QpResult rp = vkc::solveQp(p, s);
     REQUIRE(rp.status == vkc::QpStatus::Solved);
@@ -96,7 +103,7 @@ TEST_CASE("qp: random feasible problems satisfy the KKT conditions", "[qp]") {
     REQUIRE(r.status == vkc::QpStatus::Solved);
     checkKkt(p, r, 1e-6);
     // Default tolerances with polishing agree with the tight solution.
-    vkc::QpSettings sp;
+    vkc::QpSettings sp = admm();
     sp.polish = true;
     const vkc::QpResult rp = vkc::solveQp(p, sp);
     REQUIRE((rp.status == vkc::QpStatus::Solved || rp.status == vkc::QpStatus::SolvedInaccurate));
@@ -113,7 +120,7 @@ TEST_CASE("qp: polishing turns a loose ADMM solution into the exact one", "[qp]"
     const vkc::QpProblem p = randomFeasibleQp(rng, 30, 40, 30);
     const vkc::QpResult exact = vkc::solveQp(p, tight());
     REQUIRE(exact.status == vkc::QpStatus::Solved);
-    vkc::QpSettings loose;  // eps 1e-3
+    vkc::QpSettings loose = admm();  // eps 1e-3
     loose.polish = true;
     const vkc::QpResult r = vkc::solveQp(p, loose);
     REQUIRE(r.status == vkc::QpStatus::Solved);
@@ -128,7 +135,7 @@ TEST_CASE("qp: polishing turns a loose ADMM solution into the exact one", "[qp]"
   int single = 0;
   for (int trial = 0; trial < trials; ++trial) {
     const vkc::QpProblem p = randomFeasibleQp(rng2, 30, 40, 30);
-    vkc::QpSettings one;
+    vkc::QpSettings one = admm();
     one.polish = true;
     one.polish_passes = 1;
     single += vkc::solveQp(p, one).polished ? 1 : 0;
@@ -146,7 +153,7 @@ TEST_CASE("qp: primal infeasible problems are detected", "[qp]") {
     p.A = toSparse(A);
     p.l = Eigen::Vector2d(1.0, -kInf);
     p.u = Eigen::Vector2d(kInf, 0.0);
-    const vkc::QpResult r = vkc::solveQp(p);
+    const vkc::QpResult r = vkc::solveQp(p, admm());
     REQUIRE(r.status == vkc::QpStatus::PrimalInfeasible);
     // The certificate: A'y = 0 and u'y+ + l'y- < 0.
     CHECK((A.transpose() * r.y).lpNorm<Eigen::Infinity>() < 1e-3);
@@ -163,7 +170,7 @@ TEST_CASE("qp: primal infeasible problems are detected", "[qp]") {
     p.A = toSparse(A);
     p.l = Eigen::Vector4d(1, 1, 3, -10);  // row 3 = row 1 + row 2 requires 2, not 3
     p.u = Eigen::Vector4d(1, 1, 3, 10);
-    const vkc::QpResult r = vkc::solveQp(p);
+    const vkc::QpResult r = vkc::solveQp(p, admm());
     CHECK(r.status == vkc::QpStatus::PrimalInfeasible);
   }
 }
@@ -176,7 +183,7 @@ TEST_CASE("qp: dual infeasible (unbounded) problems are detected", "[qp]") {
     p.A = toSparse(Eigen::MatrixXd::Identity(2, 2));
     p.l = Eigen::Vector2d(0.0, -1.0);
     p.u = Eigen::Vector2d(kInf, 1.0);
-    const vkc::QpResult r = vkc::solveQp(p);
+    const vkc::QpResult r = vkc::solveQp(p, admm());
     REQUIRE(r.status == vkc::QpStatus::DualInfeasible);
     CHECK(r.x[0] > 0.9);  // normalized direction of unboundedness
     CHECK(std::abs(r.x[1]) < 1e-3);
@@ -188,7 +195,7 @@ TEST_CASE("qp: dual infeasible (unbounded) problems are detected", "[qp]") {
     p.A = toSparse(Eigen::RowVector2d(0.0, -1.0));
     p.l = Eigen::VectorXd::Constant(1, -kInf);
     p.u = Eigen::VectorXd::Constant(1, 0.0);
-    const vkc::QpResult r = vkc::solveQp(p);
+    const vkc::QpResult r = vkc::solveQp(p, admm());
     CHECK(r.status == vkc::QpStatus::DualInfeasible);
   }
 }
@@ -223,7 +230,7 @@ TEST_CASE("qp: LPs with bounded optima", "[qp]") {
   t.A = toSparse(At);
   t.l = (Eigen::VectorXd(6) << 2, 0, 0, 0, 0, 0).finished();
   t.u = (Eigen::VectorXd(6) << 2, 1, 1, 1, 1, 1).finished();
-  vkc::QpSettings sp;
+  vkc::QpSettings sp = admm();
   sp.polish = true;
   const vkc::QpResult rt = vkc::solveQp(t, sp);
   REQUIRE(rt.status == vkc::QpStatus::Solved);
@@ -275,7 +282,7 @@ TEST_CASE("qp: degenerate and badly scaled data", "[qp]") {
 TEST_CASE("qp: warm start reduces iterations; bound updates reuse the factorization", "[qp]") {
   std::mt19937 rng(99);
   const vkc::QpProblem p = randomFeasibleQp(rng, 40, 60, 40);
-  vkc::QpSettings s;
+  vkc::QpSettings s = admm();
   s.eps_abs = 1e-6;
   s.eps_rel = 1e-6;
   vkc::QpSolver solver;
@@ -343,7 +350,7 @@ TEST_CASE("qp: non-convex P is reported", "[qp]") {
   p.A = toSparse(Eigen::MatrixXd::Identity(2, 2));
   p.l = Eigen::Vector2d(-1, -1);
   p.u = Eigen::Vector2d(1, 1);
-  const vkc::QpResult r = vkc::solveQp(p);
+  const vkc::QpResult r = vkc::solveQp(p, admm());
   CHECK(r.status == vkc::QpStatus::NonConvex);
   CHECK(r.reason.find("positive") != std::string::npos);
 }
@@ -356,7 +363,7 @@ TEST_CASE("qp: every invalid input is reported, never thrown", "[qp]") {
   good.A = toSparse(Eigen::MatrixXd::Identity(n, n));
   good.l = Eigen::Vector2d(-1, -1);
   good.u = Eigen::Vector2d(1, 1);
-  REQUIRE(vkc::solveQp(good).status == vkc::QpStatus::Solved);
+  REQUIRE(vkc::solveQp(good, admm()).status == vkc::QpStatus::Solved);
 
   auto expectInvalid = [](const vkc::QpProblem& p, const std::string& item, const vkc::QpSettings& s = {}) {
     vkc::QpResult r;
@@ -409,7 +416,7 @@ TEST_CASE("qp: every invalid input is reported, never thrown", "[qp]") {
   p.A = SpMat(0, 0);
   p.l = p.u = Eigen::VectorXd(0);
   expectInvalid(p, "q:");
-  vkc::QpSettings s;
+  vkc::QpSettings s = admm();
   s.alpha = 2.0;
   expectInvalid(good, "settings.alpha", s);
   s = {};

@@ -288,6 +288,7 @@ TEST_CASE("qp time limit: ADMM stops at time_limit with the TimeLimit status", "
   // 10^8 ADMM iterations without a termination check would take minutes.
   const vkc::QpProblem p = chainQp(400);
   vkc::QpSettings s;
+  s.method = vkc::QpMethod::Admm;
   s.max_iter = 100000000;
   s.check_termination = 100000000;
   s.adaptive_rho = false;

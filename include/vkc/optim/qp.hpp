@@ -1,23 +1,26 @@
 /// @file
-/// @brief A self-contained sparse convex QP solver (ADMM with a quasi-definite KKT system, after OSQP).
+/// @brief A self-contained sparse convex QP solver: the front door (problem, settings, result, QpSolver).
 ///
 /// Solves
 /// \f[ \min_x \tfrac12 x^\top P x + q^\top x \quad \text{s.t.} \quad l \le A x \le u, \f]
-/// with \f$P \succeq 0\f$, by the ADMM iteration of Stellato et al. (OSQP, 2020): Ruiz equilibration, per-row
-/// penalty \f$\rho\f$, adaptive \f$\rho\f$, over-relaxation, warm start, infeasibility certificates and optional
-/// solution polishing. Only Eigen is used; the KKT matrix is factorized with Eigen::SimplicialLDLT and the symbolic
-/// analysis is reused while the sparsity pattern is unchanged.
+/// with \f$P \succeq 0\f$, by one of three methods (QpSettings::method):
+/// - QpMethod::ProximalInteriorPoint (the default for general use): a proximal primal-dual interior point in the
+///   manner of PIQP (detail/qp_pipm.hpp), robust to degenerate, rank-deficient and equality-only problems;
+/// - QpMethod::InteriorPoint: a Mehrotra interior point on a reduced KKT system, fast on the planner's subproblems
+///   (the SCO's method), with an optional ADMM fallback (QpSettings::admm_fallback);
+/// - QpMethod::Admm: the ADMM iteration of Stellato et al. (OSQP, 2020) with Ruiz equilibration, adaptive
+///   \f$\rho\f$, warm start, certificates and polishing.
 ///
-/// QpSettings::method = QpMethod::InteriorPoint selects a primal-dual interior-point method (Mehrotra
-/// predictor-corrector) instead, on a reduced KKT system (single-variable bound rows folded into the diagonal of
-/// the x block; its own fill-reducing order and LDL' factorization): 10-20 factorizations give a solution accurate
-/// to the gap tolerance, where ADMM needs hundreds of iterations and on nearly-linear problems (the exact-penalty SCO
-/// subproblems) stops far from the optimum at loose tolerances. When it does not converge (infeasible or unbounded
-/// data, non-convex P) solve() falls back to ADMM, whose certificates and statuses are returned.
+/// Whatever the method, the status is judged on the unscaled problem (see QpStatus::Solved): Solved means that the
+/// absolute primal and dual residuals and the absolute duality gap meet eps_abs + eps_rel * scale, and an
+/// infeasibility status comes with a certificate checked on the unscaled data. QpResult::method names the method
+/// that produced the result. The sparse LDL' factorization is detail/qp_ldl.hpp.
 #pragma once
 
 #include "vkc/core/exceptions.hpp"
 #include "vkc/optim/detail/qp_impl.hpp"
+#include "vkc/optim/detail/qp_ldl.hpp"
+#include "vkc/optim/detail/qp_pipm.hpp"
 
 #include <Eigen/Core>
 #include <Eigen/SparseCholesky>
@@ -26,6 +29,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <string>
 #include <vector>
@@ -43,8 +47,14 @@ inline constexpr double kQpInfinity = detail::kQpInf;
 
 /// @brief Outcome of a QP solve.
 enum class QpStatus {
-  Solved,            ///< primal and dual residuals below the tolerances.
-  SolvedInaccurate,  ///< iteration limit reached with residuals within `inaccurate_factor` times the tolerances.
+  /// The recomputed, unscaled absolute residuals and duality gap meet their tolerances:
+  /// \f$\|Ax - \Pi_{[l,u]}(Ax)\|_\infty \le \epsilon_a + \epsilon_r \max(\|Ax\|_\infty, \|\Pi(Ax)\|_\infty)\f$,
+  /// \f$\|Px + q + A^\top y\|_\infty \le \epsilon_a + \epsilon_r \max(\|Px\|_\infty, \|A^\top y\|_\infty,
+  /// \|q\|_\infty)\f$ and \f$|x^\top P x + q^\top x + u^\top y_+ + l^\top y_-| \le \epsilon_{g,a} +
+  /// \epsilon_{g,r} \max(|x^\top P x|, |q^\top x|, |u^\top y_+ + l^\top y_-|)\f$ (infinite bounds skipped).
+  Solved,
+  /// Stopped (iteration limit or stall) with residuals and gap within `inaccurate_factor` times the tolerances.
+  SolvedInaccurate,
   PrimalInfeasible,  ///< a primal infeasibility certificate was found (returned in QpResult::y).
   DualInfeasible,    ///< a dual infeasibility certificate (unbounded direction) was found (in QpResult::x).
   MaxIterations,     ///< iteration limit reached without convergence.
@@ -73,9 +83,34 @@ inline const char* toString(QpStatus status) {
 
 /// @brief Algorithm used by QpSolver::solve().
 enum class QpMethod {
-  Admm,          ///< OSQP-style ADMM (cheap iterations, many of them; infeasibility certificates).
-  InteriorPoint  ///< primal-dual interior point (Mehrotra predictor-corrector) on a reduced KKT system; accurate in
-                 ///< a few tens of factorizations; falls back to ADMM when it does not converge.
+  Admm,           ///< OSQP-style ADMM (cheap iterations, many of them; infeasibility certificates).
+  InteriorPoint,  ///< primal-dual interior point (Mehrotra predictor-corrector) on a reduced KKT system; accurate in
+                  ///< a few tens of factorizations; the SCO's method; ADMM after it when QpSettings::admm_fallback.
+  ProximalInteriorPoint  ///< proximal interior point after PIQP (detail/qp_pipm.hpp): the default; robust to
+                         ///< degenerate, rank-deficient, equality-only and badly scaled problems; never falls back.
+};
+
+/// @brief Human-readable name of a QP method.
+/// @param method the method.
+/// @return a static string such as "ProximalInteriorPoint".
+inline const char* toString(QpMethod method) {
+  switch (method) {
+    case QpMethod::Admm: return "Admm";
+    case QpMethod::InteriorPoint: return "InteriorPoint";
+    case QpMethod::ProximalInteriorPoint: return "ProximalInteriorPoint";
+  }
+  return "Unknown";
+}
+
+/// @brief One line of the per-iteration log (QpSettings::callback), unscaled residuals of the iterate.
+struct QpIterationLog {
+  QpMethod method = QpMethod::ProximalInteriorPoint;  ///< the method iterating.
+  int iteration = 0;            ///< iteration of that method (1 = the first).
+  double primal_residual = 0;   ///< \f$\|Ax - \Pi(Ax)\|_\infty\f$ (interior points) or \f$\|Ax - z\|_\infty\f$ (ADMM).
+  double dual_residual = 0;     ///< \f$\|Px + q + A^\top y\|_\infty\f$.
+  double gap = 0;               ///< duality gap \f$|x^\top P x + q^\top x + u^\top y_+ + l^\top y_-|\f$ (NaN: not computed).
+  double mu = 0;                ///< barrier parameter (interior points, scaled) or \f$\rho\f$ (ADMM).
+  double step = 0;              ///< step length (interior points; 1 for ADMM).
 };
 
 /// @brief Data of the QP \f$\min \tfrac12 x^\top P x + q^\top x\f$ s.t. \f$l \le Ax \le u\f$.
@@ -118,15 +153,27 @@ struct QpSettings {
   int polish_refine_iter = 3;          ///< iterative-refinement steps of the polishing solve.
   int polish_passes = 8;               ///< active-set corrections of the polishing guess (1 = OSQP's single solve).
   double inaccurate_factor = 10.0;     ///< SolvedInaccurate when residuals are within this factor of the tolerances.
-  /// Algorithm of solve(): QpMethod::InteriorPoint for nearly linear or ill-conditioned problems that need accurate
-  /// solutions, QpMethod::Admm for large well-conditioned ones and cheap warm-started re-solves.
-  QpMethod method = QpMethod::Admm;
-  int ipm_max_iter = 60;               ///< iteration limit of the interior-point method (before the ADMM fallback).
+  /// Algorithm of solve(): QpMethod::ProximalInteriorPoint for general use (hard, degenerate or badly scaled data),
+  /// QpMethod::InteriorPoint for the planner's nearly linear subproblems, QpMethod::Admm for large
+  /// well-conditioned ones and cheap warm-started re-solves.
+  QpMethod method = QpMethod::ProximalInteriorPoint;
+  int ipm_max_iter = 60;               ///< iteration limit of QpMethod::InteriorPoint (before the ADMM fallback).
+  /// QpMethod::InteriorPoint only: when it does not converge, run ADMM (QpResult::method then says Admm and the
+  /// reason starts with "ADMM fallback"); false returns the interior point's own status.
+  bool admm_fallback = true;
+  int prox_max_iter = 200;             ///< iteration limit of QpMethod::ProximalInteriorPoint.
+  /// Absolute tolerance of the duality gap; a negative value means "eps_abs" (see QpStatus::Solved).
+  double eps_gap_abs = -1.0;
+  /// Relative tolerance of the duality gap; a negative value means "eps_rel".
+  double eps_gap_rel = -1.0;
+  /// Optional per-iteration log (the verbose output of other solvers): called once per iteration of the interior
+  /// points, once per termination check of ADMM. It must not throw.
+  std::function<void(const QpIterationLog&)> callback;
   /// Interior point: besides the residual tests, exit only when the complementarity gap \f$\sum_i s_i\lambda_i\f$
   /// (unscaled) is below ipm_gap_tolerance \f$(1 + |f|)\f$, f the objective value (> 0).
   double ipm_gap_tolerance = 1e-6;
   /// Wall-time limit of one solve() call in seconds (> 0; +infinity: none). ADMM reads the clock every
-  /// kQpTimeCheckInterval iterations, the interior point once per iteration; setup and updates are not counted.
+  /// kQpTimeCheckInterval iterations, the interior points once per iteration; setup and updates are not counted.
   double time_limit = std::numeric_limits<double>::infinity();
 };
 
@@ -137,7 +184,8 @@ inline constexpr int kQpTimeCheckInterval = 8;
 ///
 /// Rules: rho, sigma, polish_delta, ipm_gap_tolerance finite and > 0; alpha in (0, 2); eps_abs, eps_rel finite and
 /// >= 0, not both 0; eps_prim_inf, eps_dual_inf finite and > 0; max_iter, check_termination, adaptive_rho_interval,
-/// polish_passes, ipm_max_iter >= 1; scaling_iterations, polish_refine_iter >= 0; adaptive_rho_tolerance,
+/// polish_passes, ipm_max_iter, prox_max_iter >= 1; eps_gap_abs, eps_gap_rel finite (negative: eps_abs, eps_rel;
+/// not both 0 after that); scaling_iterations, polish_refine_iter >= 0; adaptive_rho_tolerance,
 /// rho_eq_factor, inaccurate_factor finite and >= 1; 0 < rho_min <= rho_max (rho_max may be +infinity); method one
 /// of the QpMethod values; time_limit > 0 (+infinity allowed). QpSolver::setup() applies the same test.
 /// @param settings the settings to check.
@@ -172,8 +220,18 @@ inline std::string validateQpSettings(const QpSettings& settings, const std::str
   if (s.polish_refine_iter < 0) return bad("polish_refine_iter", s.polish_refine_iter, ">= 0");
   if (s.polish_passes < 1) return bad("polish_passes", s.polish_passes, ">= 1");
   if (!atLeastOne(s.inaccurate_factor)) return bad("inaccurate_factor", s.inaccurate_factor, "a finite value >= 1");
-  if (s.method != QpMethod::Admm && s.method != QpMethod::InteriorPoint)
-    return bad("method", static_cast<int>(s.method), "QpMethod::Admm (0) or QpMethod::InteriorPoint (1)");
+  if (s.method != QpMethod::Admm && s.method != QpMethod::InteriorPoint && s.method != QpMethod::ProximalInteriorPoint)
+    return bad("method", static_cast<int>(s.method),
+               "QpMethod::Admm (0), QpMethod::InteriorPoint (1) or QpMethod::ProximalInteriorPoint (2)");
+  if (s.prox_max_iter < 1) return bad("prox_max_iter", s.prox_max_iter, ">= 1");
+  if (!(s.eps_gap_abs < 0 || std::isfinite(s.eps_gap_abs)))
+    return bad("eps_gap_abs", s.eps_gap_abs, "a finite value >= 0 (negative: eps_abs)");
+  if (!(s.eps_gap_rel < 0 || std::isfinite(s.eps_gap_rel)))
+    return bad("eps_gap_rel", s.eps_gap_rel, "a finite value >= 0 (negative: eps_rel)");
+  if (std::isnan(s.eps_gap_abs)) return bad("eps_gap_abs", s.eps_gap_abs, "a number");
+  if (std::isnan(s.eps_gap_rel)) return bad("eps_gap_rel", s.eps_gap_rel, "a number");
+  if ((s.eps_gap_abs < 0 ? s.eps_abs : s.eps_gap_abs) == 0 && (s.eps_gap_rel < 0 ? s.eps_rel : s.eps_gap_rel) == 0)
+    return bad("eps_gap_abs", s.eps_gap_abs, "eps_gap_abs or eps_gap_rel > 0 (after defaulting to eps_abs, eps_rel)");
   if (s.ipm_max_iter < 1) return bad("ipm_max_iter", s.ipm_max_iter, ">= 1");
   if (!posFinite(s.ipm_gap_tolerance)) return bad("ipm_gap_tolerance", s.ipm_gap_tolerance, "a finite value > 0");
   if (!(s.time_limit > 0)) return bad("time_limit", s.time_limit, "a value > 0 in seconds (+infinity: no limit)");
@@ -184,16 +242,25 @@ inline std::string validateQpSettings(const QpSettings& settings, const std::str
 struct QpResult {
   QpStatus status = QpStatus::InvalidInput;  ///< outcome.
   std::string reason;          ///< human-readable explanation of the status.
+  QpMethod method = QpMethod::ProximalInteriorPoint;  ///< the method that produced x and y (ADMM after a fallback).
   Eigen::VectorXd x;           ///< primal solution (or the normalized unbounded direction when DualInfeasible).
   Eigen::VectorXd y;           ///< dual solution, y > 0 on active upper bounds (or the certificate when PrimalInfeasible).
-  int iterations = 0;          ///< iterations performed (interior-point iterations when it converged, else ADMM's).
-  double primal_residual = std::numeric_limits<double>::infinity();  ///< \f$\|Ax - z\|_\infty\f$.
-  double dual_residual = std::numeric_limits<double>::infinity();    ///< \f$\|Px + q + A^\top y\|_\infty\f$.
+  int iterations = 0;          ///< iterations of `method` (the one that produced the result).
+  int interior_point_iterations = 0;  ///< iterations of the interior point (either kind) in this solve.
+  int admm_iterations = 0;     ///< ADMM iterations in this solve (the method, or its fallback).
+  /// \f$\|Ax - \Pi_{[l,u]}(Ax)\|_\infty\f$, recomputed on the unscaled data (for a certificate: the method's value).
+  double primal_residual = std::numeric_limits<double>::infinity();
+  /// \f$\|Px + q + A^\top y\|_\infty\f$, recomputed on the unscaled data.
+  double dual_residual = std::numeric_limits<double>::infinity();
+  /// Duality gap \f$|x^\top P x + q^\top x + u^\top y_+ + l^\top y_-|\f$ (infinite bounds skipped), unscaled.
+  double gap = std::numeric_limits<double>::infinity();
   double objective = std::numeric_limits<double>::quiet_NaN();       ///< \f$\tfrac12 x^\top P x + q^\top x\f$.
   double rho = 0.0;            ///< final \f$\rho\f$ (scaled problem).
   int factorizations = 0;      ///< numeric KKT factorizations performed during this solve.
   bool polished = false;       ///< true when the polished solution was accepted.
-  double solve_time = 0.0;     ///< wall time of the solve in seconds.
+  double solve_time = 0.0;     ///< wall time of solve() in seconds.
+  double setup_time = 0.0;     ///< wall time of the setup() or update that preceded this solve, in seconds.
+  double run_time = 0.0;       ///< setup_time + solve_time.
 };
 
 /// @brief ADMM solver for sparse convex QPs, with warm start and cheap data updates.
@@ -210,6 +277,48 @@ class QpSolver {
   ///   P is tested for positive semidefiniteness here (one sparse LDL' of P, skipped when P is diagonally dominant or
   ///   unchanged since the last test); an indefinite P makes solve() return QpStatus::NonConvex naming the pivot.
   bool setup(const QpProblem& problem, const QpSettings& settings = QpSettings()) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const bool ok = setupImpl(problem, settings);
+    setup_time_ = secondsSince(t0);
+    return ok;
+  }
+
+  /// @brief Replace the bounds; keeps the factorization unless a row changes between equality and inequality.
+  /// @param l new lower bounds (size m).
+  /// @param u new upper bounds (size m).
+  /// @return true on success; false on invalid input (solve() then returns InvalidInput).
+  bool updateBounds(const Eigen::VectorXd& l, const Eigen::VectorXd& u) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const bool ok = updateBoundsImpl(l, u);
+    setup_time_ += secondsSince(t0);
+    return ok;
+  }
+
+  /// @brief Replace the linear cost q (the scaling is kept by ADMM; the interior points re-equilibrate).
+  /// @param q new linear cost (size n).
+  /// @return true on success; false on invalid input.
+  bool updateLinearCost(const Eigen::VectorXd& q) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const bool ok = updateLinearCostImpl(q);
+    setup_time_ += secondsSince(t0);
+    return ok;
+  }
+
+  /// @brief Replace P and A (same dimensions). With an unchanged sparsity pattern the symbolic analysis is reused.
+  ///
+  /// The problem is re-equilibrated; the current iterate is kept (in unscaled units) for warm starting.
+  /// @param P new cost Hessian (n x n, upper triangle or full symmetric).
+  /// @param A new constraint matrix (m x n).
+  /// @return true on success; false on invalid input.
+  bool updateMatrices(const Eigen::SparseMatrix<double>& P, const Eigen::SparseMatrix<double>& A) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const bool ok = updateMatricesImpl(P, A);
+    setup_time_ += secondsSince(t0);
+    return ok;
+  }
+
+ private:
+  bool setupImpl(const QpProblem& problem, const QpSettings& settings) {
     settings_ = settings;
     have_iterate_ = false;
     warm_pending_ = false;
@@ -233,11 +342,7 @@ class QpSolver {
     return true;
   }
 
-  /// @brief Replace the bounds; keeps the factorization unless a row changes between equality and inequality.
-  /// @param l new lower bounds (size m).
-  /// @param u new upper bounds (size m).
-  /// @return true on success; false on invalid input (solve() then returns InvalidInput).
-  bool updateBounds(const Eigen::VectorXd& l, const Eigen::VectorXd& u) {
+  bool updateBoundsImpl(const Eigen::VectorXd& l, const Eigen::VectorXd& u) {
     if (!ready()) return false;
     std::string bad = detail::qpValidateProblem(P_in_, q_in_, A_in_, l, u);
     if (!bad.empty()) return fail(bad);
@@ -254,16 +359,13 @@ class QpSolver {
     return true;
   }
 
-  /// @brief Replace the linear cost q (the scaling is kept).
-  /// @param q new linear cost (size n).
-  /// @return true on success; false on invalid input.
-  bool updateLinearCost(const Eigen::VectorXd& q) {
+  bool updateLinearCostImpl(const Eigen::VectorXd& q) {
     if (!ready()) return false;
     if (q.size() != n_) return fail(detail::cat("q: expected size ", n_, ", got ", q.size()));
     std::string bad = detail::qpValidateProblem(P_in_, q, A_in_, l_in_, u_in_);
     if (!bad.empty()) return fail(bad);
     q_in_ = q;
-    if (settings_.method == QpMethod::InteriorPoint) {
+    if (settings_.method != QpMethod::Admm) {
       // No factorization is kept between interior-point solves: re-equilibrate, so that the cost scaling follows
       // q (an SCO penalty increase multiplies parts of q by 10; a stale cost scale made the interior point diverge).
       rescale();
@@ -273,13 +375,7 @@ class QpSolver {
     return true;
   }
 
-  /// @brief Replace P and A (same dimensions). With an unchanged sparsity pattern the symbolic analysis is reused.
-  ///
-  /// The problem is re-equilibrated; the current iterate is kept (in unscaled units) for warm starting.
-  /// @param P new cost Hessian (n x n, upper triangle or full symmetric).
-  /// @param A new constraint matrix (m x n).
-  /// @return true on success; false on invalid input.
-  bool updateMatrices(const Eigen::SparseMatrix<double>& P, const Eigen::SparseMatrix<double>& A) {
+  bool updateMatricesImpl(const Eigen::SparseMatrix<double>& P, const Eigen::SparseMatrix<double>& A) {
     if (!ready()) return false;
     if (A.rows() != m_) return fail(detail::cat("A: expected ", m_, " rows, got ", A.rows()));
     std::string bad = detail::qpValidateProblem(P, q_in_, A, l_in_, u_in_);
@@ -293,6 +389,7 @@ class QpSolver {
     return true;
   }
 
+ public:
   /// @brief Start the next solve from (x, y) instead of the previous solution (or zero).
   /// @param x primal guess (size n).
   /// @param y dual guess (size m).
@@ -305,51 +402,43 @@ class QpSolver {
     return true;
   }
 
-  /// @brief Run ADMM from the warm start (or the previous solution, or zero) until a termination criterion holds.
+  /// @brief Solve the loaded problem with QpSettings::method, then judge the result on the unscaled problem.
   ///
-  /// With QpMethod::InteriorPoint (and m > 0) the interior point runs first and ADMM only when it does not
-  /// converge. ADMM: iterate (OSQP's steps), check termination, certificates and \f$\rho\f$ every
-  /// check_termination iterations, name the outcome, then polish when asked.
+  /// ProximalInteriorPoint: solvePipm() (detail::QpPipm). InteriorPoint (m > 0): the Mehrotra interior point, then
+  /// ADMM only when it does not converge and QpSettings::admm_fallback is set. Admm: iterate (OSQP's steps), check
+  /// termination (residuals and gap), certificates and \f$\rho\f$ every check_termination iterations, then polish
+  /// when asked. Whatever ran, judge() recomputes the residuals and the gap on the unscaled data and sets the status
+  /// (QpStatus::Solved only when all three meet their tolerances); certificates are checked there too.
   /// @return the result; never throws.
   QpResult solve() {
     const auto t0 = std::chrono::steady_clock::now();
     QpResult res;
-    if (refuseToSolve(res)) return res;
+    res.method = settings_.method;
+    res.setup_time = setup_time_;
+    setup_time_ = 0.0;
+    if (refuseToSolve(res)) return finish(res, t0);
     startIterate();
-    if (settings_.method == QpMethod::InteriorPoint && m_ > 0 && solveIpm(res, t0)) {
-      res.solve_time = secondsSince(t0);
-      return res;
+    if (settings_.method == QpMethod::ProximalInteriorPoint) {
+      solvePipm(res, t0);
+      return finish(res, t0);
     }
-    if (admm_stale_ && !factorize()) {
-      res.status = QpStatus::NonConvex;
-      res.reason = factor_error_;
-      res.factorizations = factorizations_in_solve_;
-      res.solve_time = secondsSince(t0);
-      return res;
+    std::string prefix;
+    if (settings_.method == QpMethod::InteriorPoint && m_ > 0) {
+      if (solveIpm(res, t0)) return finish(res, t0);
+      if (!settings_.admm_fallback) {
+        ipmNotConverged(res);
+        return finish(res, t0);
+      }
+      prefix = detail::cat("ADMM fallback after the interior point did not converge in ", ipm_last_iterations_,
+                           " iterations: ");
+    } else if (settings_.method == QpMethod::InteriorPoint) {
+      prefix = "ADMM (the interior point needs at least one constraint row): ";
     }
-    Residuals r;
-    int iter = 0;
-    const QpStatus status = admmIterate(t0, r, iter);
-    res.iterations = std::min(iter, settings_.max_iter);
-    res.rho = rho_;
-    res.status = status;
-    if (admmReportStatus(res, r)) {  // a certificate or a factorization failure: nothing to polish
-      res.solve_time = secondsSince(t0);
-      res.factorizations = factorizations_in_solve_;
-      return res;
-    }
-    res.primal_residual = r.prim;
-    res.dual_residual = r.dual;
-    Eigen::VectorXd xs = x_, ys = y_;
-    if (settings_.polish && (status == QpStatus::Solved || res.status == QpStatus::SolvedInaccurate))
-      polishIfBetter(res, r, xs, ys);
-    res.x = D_.cwiseProduct(xs);
-    res.y = E_.cwiseProduct(ys) / c_;
-    const Eigen::VectorXd Px = Pu_.selfadjointView<Eigen::Upper>() * xs;
-    res.objective = (0.5 * xs.dot(Px) + q_.dot(xs)) / c_;
-    res.factorizations = factorizations_in_solve_;
-    res.solve_time = secondsSince(t0);
-    return res;
+    res.method = QpMethod::Admm;
+    solveAdmm(res, t0);
+    if (!prefix.empty()) res.reason = prefix + res.reason;
+    if (settings_.method == QpMethod::InteriorPoint && m_ > 0) res.interior_point_iterations = ipm_last_iterations_;
+    return finish(res, t0);
   }
 
   /// @brief Change QpSettings::time_limit for the next solves (nothing else is redone).
@@ -442,7 +531,16 @@ class QpSolver {
       }
       if (!check) continue;
       r = residuals(x_, z_, y_);
-      if (r.prim <= r.eps_prim && r.dual <= r.eps_dual) return QpStatus::Solved;
+      double gap_tol = 0.0;
+      const double gap = admmGap(gap_tol);
+      if (settings_.callback) {
+        QpIterationLog e;
+        e.method = QpMethod::Admm;
+        e.iteration = iter, e.primal_residual = r.prim, e.dual_residual = r.dual, e.gap = gap, e.mu = rho_;
+        e.step = 1.0;
+        settings_.callback(e);
+      }
+      if (r.prim <= r.eps_prim && r.dual <= r.eps_dual && gap <= gap_tol) return QpStatus::Solved;
       if (m_ > 0 && primalInfeasible(y_ - y_prev)) return QpStatus::PrimalInfeasible;
       if (dualInfeasible(x_ - x_prev)) return QpStatus::DualInfeasible;
       if (settings_.adaptive_rho && iter % settings_.adaptive_rho_interval == 0 && iter < settings_.max_iter &&
@@ -536,6 +634,193 @@ class QpSolver {
     }
   }
 
+  // ADMM from the current iterate (the old solve()): iterate, name the outcome, polish when asked.
+  void solveAdmm(QpResult& res, std::chrono::steady_clock::time_point t0) {
+    if (admm_stale_ && !factorize()) {
+      res.status = QpStatus::NonConvex;
+      res.reason = factor_error_;
+      res.factorizations = factorizations_in_solve_;
+      return;
+    }
+    Residuals r;
+    int iter = 0;
+    const QpStatus status = admmIterate(t0, r, iter);
+    res.iterations = res.admm_iterations = std::min(iter, settings_.max_iter);
+    res.rho = rho_;
+    res.status = status;
+    if (admmReportStatus(res, r)) {  // a certificate or a factorization failure: nothing to polish
+      res.factorizations = factorizations_in_solve_;
+      return;
+    }
+    res.primal_residual = r.prim;
+    res.dual_residual = r.dual;
+    Eigen::VectorXd xs = x_, ys = y_;
+    if (settings_.polish && (status == QpStatus::Solved || res.status == QpStatus::SolvedInaccurate))
+      polishIfBetter(res, r, xs, ys);
+    res.x = D_.cwiseProduct(xs);
+    res.y = E_.cwiseProduct(ys) / c_;
+    res.factorizations = factorizations_in_solve_;
+  }
+
+  // The proximal interior point (detail::QpPipm) on the scaled problem; its best iterate becomes the solver's
+  // iterate, a certificate is returned as it is (judge() checks it again).
+  void solvePipm(QpResult& res, std::chrono::steady_clock::time_point t0) {
+    detail::QpPipmOptions o;
+    o.eps_abs = settings_.eps_abs, o.eps_rel = settings_.eps_rel;
+    o.eps_gap_abs = gapAbs(), o.eps_gap_rel = gapRel();
+    o.eps_prim_inf = settings_.eps_prim_inf, o.eps_dual_inf = settings_.eps_dual_inf;
+    o.max_iter = settings_.prox_max_iter;
+    o.time_limit = settings_.time_limit;
+    o.t0 = t0;
+    if (settings_.callback) {
+      o.log = [this](int it, double prim, double dual, double gap, double mu, double step) {
+        QpIterationLog e;
+        e.method = QpMethod::ProximalInteriorPoint;
+        e.iteration = it, e.primal_residual = prim, e.dual_residual = dual, e.gap = gap, e.mu = mu, e.step = step;
+        settings_.callback(e);
+      };
+    }
+    const detail::QpPipmOutput out = pipm_.solve(Pu_, q_, A_, l_, u_, type_, D_, E_, c_, o);
+    numeric_count_ += out.factorizations;
+    factorizations_in_solve_ += out.factorizations;
+    res.factorizations = factorizations_in_solve_;
+    res.iterations = res.interior_point_iterations = out.iterations;
+    res.x = D_.cwiseProduct(out.x);
+    res.y = E_.cwiseProduct(out.y) / c_;
+    switch (out.exit) {
+      case detail::QpPipmExit::Solved:
+        res.status = QpStatus::Solved;
+        res.reason = "proximal interior point: residuals and duality gap below tolerance";
+        break;
+      case detail::QpPipmExit::MaxIterations:
+        res.status = QpStatus::MaxIterations;
+        res.reason = detail::cat("proximal interior point: iteration limit prox_max_iter = ", settings_.prox_max_iter,
+                                 " reached");
+        break;
+      case detail::QpPipmExit::TimeLimit:
+        res.status = QpStatus::TimeLimit;
+        res.reason = detail::cat("time limit ", settings_.time_limit, " s reached after ", out.iterations,
+                                 " proximal interior-point iterations");
+        break;
+      case detail::QpPipmExit::PrimalInfeasible:
+        res.status = QpStatus::PrimalInfeasible;
+        res.reason = "primal infeasibility certificate found (y holds it; checked on the unscaled data)";
+        res.y = out.certificate;
+        have_iterate_ = false;
+        return;
+      case detail::QpPipmExit::DualInfeasible:
+        res.status = QpStatus::DualInfeasible;
+        res.reason = "dual infeasibility certificate found: the objective is unbounded below along x (checked on the "
+                     "unscaled data)";
+        res.x = out.certificate;
+        have_iterate_ = false;
+        return;
+      case detail::QpPipmExit::NumericalFailure:
+        res.status = QpStatus::MaxIterations;
+        res.reason = detail::cat("proximal interior point: the Newton system could not be factorized or solved after ",
+                                 out.iterations, " iterations, even with the largest regularization");
+        break;
+    }
+    x_ = out.x;
+    y_ = out.y;
+    z_ = (A_ * x_).cwiseMax(l_).cwiseMin(u_);
+  }
+
+  // QpMethod::InteriorPoint without its fallback: its last iterate and a status that says it did not converge.
+  void ipmNotConverged(QpResult& res) {
+    res.status = QpStatus::MaxIterations;
+    res.reason = detail::cat("interior point did not converge in ", ipm_last_iterations_,
+                             " iterations (stalled, iteration limit or a failed factorization; admm_fallback is off)");
+    res.x = ipm_last_x_;
+    res.y = ipm_last_y_;
+    res.iterations = res.interior_point_iterations = ipm_last_iterations_;
+    res.factorizations = factorizations_in_solve_;
+  }
+
+  double gapAbs() const { return settings_.eps_gap_abs < 0 ? settings_.eps_abs : settings_.eps_gap_abs; }
+  double gapRel() const { return settings_.eps_gap_rel < 0 ? settings_.eps_rel : settings_.eps_gap_rel; }
+
+  QpResult finish(QpResult& res, std::chrono::steady_clock::time_point t0) {
+    judge(res);
+    res.solve_time = secondsSince(t0);
+    res.run_time = res.setup_time + res.solve_time;
+    return std::move(res);
+  }
+
+  // The verdict on the unscaled problem (QpStatus::Solved's definition): certificates are checked again (a
+  // rejected one becomes MaxIterations); otherwise y loses wrong-signed entries on infinite bounds, the residuals,
+  // gap and objective are recomputed, and Solved / SolvedInaccurate / MaxIterations follow from them (TimeLimit
+  // stays, with the recomputed values).
+  void judge(QpResult& res) const {
+    if (res.status == QpStatus::InvalidInput || res.status == QpStatus::NonConvex) return;
+    if (res.status == QpStatus::PrimalInfeasible || res.status == QpStatus::DualInfeasible) {
+      judgeCertificate(res);
+      return;
+    }
+    if (res.x.size() != n_ || res.y.size() != m_ || !res.x.allFinite() || !res.y.allFinite()) {
+      if (res.status != QpStatus::TimeLimit) {
+        res.status = QpStatus::MaxIterations;
+        res.reason += "; no finite iterate";
+      }
+      return;
+    }
+    for (Eigen::Index i = 0; i < m_; ++i) {
+      if (res.y[i] > 0 && std::isinf(u_in_[i])) res.y[i] = 0.0;
+      if (res.y[i] < 0 && std::isinf(l_in_[i])) res.y[i] = 0.0;
+    }
+    const Eigen::VectorXd Px = P_in_.selfadjointView<Eigen::Upper>() * res.x;
+    const Eigen::VectorXd Ax = A_in_ * res.x;
+    const Eigen::VectorXd Aty = A_in_.transpose() * res.y;
+    const Eigen::VectorXd z = Ax.cwiseMax(l_in_).cwiseMin(u_in_);
+    double support = 0.0;
+    for (Eigen::Index i = 0; i < m_; ++i) support += res.y[i] > 0 ? u_in_[i] * res.y[i] : (res.y[i] < 0 ? l_in_[i] * res.y[i] : 0.0);
+    const double xPx = res.x.dot(Px), qx = q_in_.dot(res.x);
+    const double prim = m_ > 0 ? (Ax - z).lpNorm<Eigen::Infinity>() : 0.0;
+    const double dual = (Px + q_in_ + Aty).lpNorm<Eigen::Infinity>();
+    const double gap = std::abs(xPx + qx + support);
+    res.primal_residual = prim, res.dual_residual = dual, res.gap = gap;
+    res.objective = 0.5 * xPx + qx;
+    auto inf = [](const Eigen::VectorXd& v) { return v.size() > 0 ? v.lpNorm<Eigen::Infinity>() : 0.0; };
+    const double tp = settings_.eps_abs + settings_.eps_rel * std::max(inf(Ax), inf(z));
+    const double td = settings_.eps_abs + settings_.eps_rel * std::max({inf(Px), inf(Aty), inf(q_in_)});
+    const double tg = gapAbs() + gapRel() * std::max({std::abs(xPx), std::abs(qx), std::abs(support)});
+    auto ratio = [](double v, double t) { return t > 0 ? v / t : (v > 0 ? std::numeric_limits<double>::infinity() : 0.0); };
+    const double score = std::max({ratio(prim, tp), ratio(dual, td), ratio(gap, tg)});
+    if (res.status == QpStatus::TimeLimit) return;
+    const std::string check = detail::cat("unscaled check: primal residual ", prim, " (tolerance ", tp,
+                                          "), dual residual ", dual, " (", td, "), gap ", gap, " (", tg, ")");
+    if (score <= 1.0) {
+      if (res.status != QpStatus::Solved) res.reason += "; yet the " + check + " meets every tolerance";
+      res.status = QpStatus::Solved;
+    } else if (score <= settings_.inaccurate_factor) {
+      if (res.status == QpStatus::Solved) res.reason += "; but the " + check + ": within inaccurate_factor";
+      else res.reason += "; " + check;
+      res.status = QpStatus::SolvedInaccurate;
+    } else {
+      if (res.status == QpStatus::Solved || res.status == QpStatus::SolvedInaccurate)
+        res.reason += "; but the " + check + ": not solved";
+      else res.reason += "; " + check;
+      res.status = QpStatus::MaxIterations;
+    }
+  }
+
+  // A certificate checked on the unscaled data (detail::qpCheckPrimalCertificate / qpCheckDualCertificate, with
+  // the tolerances eps_prim_inf / eps_dual_inf); a rejected one is not returned as infeasibility.
+  void judgeCertificate(QpResult& res) const {
+    bool ok = false;
+    if (res.status == QpStatus::PrimalInfeasible) {
+      ok = detail::qpCheckPrimalCertificate(A_in_, l_in_, u_in_, res.y, settings_.eps_prim_inf,
+                                            10.0 * std::max(1.0, res.x.size() == n_ ? res.x.lpNorm<Eigen::Infinity>() : 1.0));
+    } else {
+      ok = detail::qpCheckDualCertificate(P_in_, q_in_, A_in_, l_in_, u_in_, res.x, settings_.eps_dual_inf, 0.0, 0.0);
+    }
+    if (!ok) {
+      res.reason = detail::cat(toString(res.status), " certificate rejected by the check on the unscaled data (",
+                               res.reason, ")");
+      res.status = QpStatus::MaxIterations;
+    }
+  }
+
   bool ready() {
     if (!valid_) {
       if (error_.empty()) error_ = "solver not set up";
@@ -591,7 +876,7 @@ class QpSolver {
       admm_analysis_pending_ = true;
     }
     // The interior point factorizes its own reduced system: ADMM's ordering is computed when ADMM first needs it.
-    if (settings_.method == QpMethod::Admm) analyzeAdmm();
+    if (settings_.method == QpMethod::Admm) analyzeAdmm();  // the interior points factorize their own systems
     if (settings_.method == QpMethod::Admm) {
       factorize();
     } else {
@@ -680,6 +965,21 @@ class QpSolver {
     return r;
   }
 
+  // Unscaled duality gap |x'Px + q'x + u'y+ + l'y-| of the ADMM iterate (infinite bounds skipped) and its
+  // tolerance (gap_tol).
+  double admmGap(double& gap_tol) const {
+    const Eigen::VectorXd Px = Pu_.selfadjointView<Eigen::Upper>() * x_;
+    double support = 0.0;
+    for (Eigen::Index i = 0; i < m_; ++i) {
+      if (y_[i] > 0 && std::isfinite(u_[i])) support += u_[i] * y_[i];
+      if (y_[i] < 0 && std::isfinite(l_[i])) support += l_[i] * y_[i];
+    }
+    const double xPx = x_.dot(Px) / c_, qx = q_.dot(x_) / c_;
+    support /= c_;
+    gap_tol = gapAbs() + gapRel() * std::max({std::abs(xPx), std::abs(qx), std::abs(support)});
+    return std::abs(xPx + qx + support);
+  }
+
   // Primal infeasibility: A' dy = 0 and u' max(dy, 0) + l' min(dy, 0) < 0 (dy projected on the bounds' polar cone).
   bool primalInfeasible(Eigen::VectorXd dy) {
     for (Eigen::Index i = 0; i < m_; ++i) {
@@ -700,6 +1000,9 @@ class QpSolver {
     if (!(support < -eps * norm)) return false;
     const Eigen::VectorXd Atdy = D_.cwiseInverse().cwiseProduct(A_.transpose() * dy);
     if (Atdy.lpNorm<Eigen::Infinity>() >= eps * norm) return false;
+    // the certificate must also pass the unscaled check that judge() applies
+    const double radius = 10.0 * std::max(1.0, D_.cwiseProduct(x_).lpNorm<Eigen::Infinity>());
+    if (!detail::qpCheckPrimalCertificate(A_in_, l_in_, u_in_, dyu / norm, eps, radius)) return false;
     cert_ = dyu / norm;
     return true;
   }
@@ -720,6 +1023,9 @@ class QpSolver {
         if (!std::isinf(l_[i]) && Adx[i] < -eps * norm) return false;
       }
     }
+    if (!detail::qpCheckDualCertificate(P_in_, q_in_, A_in_, l_in_, u_in_, dxu / norm, eps,
+                                        (E_.cwiseProduct(y_) / c_).lpNorm<1>(), 0.0))
+      return false;
     cert_ = dxu / norm;
     return true;
   }
@@ -937,6 +1243,15 @@ class QpSolver {
   // false (iterates untouched) when it does not converge.
   bool solveIpm(QpResult& res, std::chrono::steady_clock::time_point t0) {
     IpmIterate w;
+    auto failed = [&](int iterations) {
+      const bool best = w.best_x.size() == n_;
+      const Eigen::VectorXd xs = best ? w.best_x : w.x;
+      const Eigen::VectorXd ys = best ? Eigen::VectorXd((w.best_ye + w.best_lu - w.best_ll).matrix()) : w.y;
+      ipm_last_x_ = D_.cwiseProduct(xs);
+      ipm_last_y_ = ys.size() == m_ ? Eigen::VectorXd(E_.cwiseProduct(ys) / c_) : Eigen::VectorXd::Zero(m_);
+      ipm_last_iterations_ = std::min(iterations, settings_.ipm_max_iter);
+      return false;
+    };
     ipmSplitRows(w);
     ipmPrepare(w.eq);
     ipmColdStart(w);
@@ -954,15 +1269,23 @@ class QpSolver {
         ipmTimeLimit(res, w.x, w.y, r, it - 1);
         return true;
       }
+      if (settings_.callback) {
+        QpIterationLog e;
+        e.method = QpMethod::InteriorPoint;
+        e.iteration = it, e.primal_residual = r.prim, e.dual_residual = r.dual;
+        e.gap = std::numeric_limits<double>::quiet_NaN();
+        e.mu = w.ncomp > 0 ? w.gap / w.ncomp : 0.0, e.step = 1.0;
+        settings_.callback(e);
+      }
       if (!ipmKeepBest(w, r, score, it)) break;  // no progress for 8 iterations
-      if (!ipmFactorizeNewtonSystem(w)) return false;
-      if (!ipmPredictorCorrectorStep(w)) return false;
+      if (!ipmFactorizeNewtonSystem(w)) return failed(it);
+      if (!ipmPredictorCorrectorStep(w)) return failed(it);
     }
     if (converged) {
       res.status = QpStatus::Solved;
       res.reason = "interior point: residuals and complementarity gap below tolerance";
     } else if (!ipmRestoreBest(res, w, r)) {
-      return false;
+      return failed(it);
     }
     ipmStoreSolution(res, w, r, it);
     return true;
@@ -1029,9 +1352,20 @@ class QpSolver {
                                      w.Dinv.cwiseProduct(w.Aty).lpNorm<Eigen::Infinity>(), w.q_norm});
     r.eps_prim = settings_.eps_abs + settings_.eps_rel * r.prim_norm;
     r.eps_dual = settings_.eps_abs + settings_.eps_rel * r.dual_norm;
-    const double obj = w.cinv * (0.5 * w.x.dot(w.Px) + q_.dot(w.x));
+    const double xPx = w.cinv * w.x.dot(w.Px), qx = w.cinv * q_.dot(w.x);
+    const double obj = 0.5 * xPx + qx;
+    // the absolute duality gap of QpStatus::Solved (judge() applies it again on the unscaled data)
+    double support = 0.0;
+    for (Eigen::Index i = 0; i < m_; ++i) {
+      const double yi = w.y[i];
+      if (yi > 0 && std::isfinite(u_[i])) support += u_[i] * yi;
+      if (yi < 0 && std::isfinite(l_[i])) support += l_[i] * yi;
+    }
+    support *= w.cinv;
+    const double gap_tol = gapAbs() + gapRel() * std::max({std::abs(xPx), std::abs(qx), std::abs(support)});
     return std::max({r.prim / std::max(r.eps_prim, 1e-300), r.dual / std::max(r.eps_dual, 1e-300),
-                     w.cinv * w.gap / (settings_.ipm_gap_tolerance * (1.0 + std::abs(obj)))});
+                     w.cinv * w.gap / (settings_.ipm_gap_tolerance * (1.0 + std::abs(obj))),
+                     std::abs(xPx + qx + support) / std::max(gap_tol, 1e-300)});
   }
 
   // Remember the iterate when its score is the best so far; false when the best is 8 iterations old (stalled).
@@ -1168,7 +1502,7 @@ class QpSolver {
     x_ = w.x;
     y_ = w.y;
     z_ = w.Ax.cwiseMax(l_).cwiseMin(u_);
-    res.iterations = std::min(it, settings_.ipm_max_iter);
+    res.iterations = res.interior_point_iterations = std::min(it, settings_.ipm_max_iter);
     res.primal_residual = r.prim;
     res.dual_residual = r.dual;
     res.rho = rho_;
@@ -1302,6 +1636,10 @@ class QpSolver {
   int symbolic_count_ = 0, numeric_count_ = 0, factorizations_in_solve_ = 0;
   Eigen::VectorXd x_, z_, y_, cert_;
   bool have_iterate_ = false, warm_pending_ = false;
+  detail::QpPipm pipm_;            // the proximal interior point (keeps its symbolic analysis)
+  double setup_time_ = 0.0;        // setup and update time since the last solve
+  Eigen::VectorXd ipm_last_x_, ipm_last_y_;  // unscaled last iterate of a non-converged InteriorPoint solve
+  int ipm_last_iterations_ = 0;
 };
 
 /// @brief Solve one QP from a cold start.
