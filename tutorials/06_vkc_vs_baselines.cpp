@@ -1,26 +1,32 @@
 // Tutorial 06: the VKC planner against the paper's two baselines on the door and the drawer (Sec. IV-C, Fig. 4).
 // B1 plans the base alone (A*) and finds the arm by IK to the handle at every waypoint; B2 also refines the object
 // increment and the arm pose at each step to avoid collisions. Both need two intermediate goals (where the base
-// stands to reach the handle and when the object is open), found by whole-chain IK; the VKC planner needs only the
-// one task goal. All three are judged by the same independent validation (collision, limits, Eq. (5), closed chain,
-// goal).
+// stands to reach the handle and when the object is open), drawn from the scene's hand-given regions; the VKC
+// planner needs only the one task goal. All are judged by the same independent validation (collision, limits,
+// Eq. (5), closed chain, goal), get the same starts, the same number of tries and the same time limit.
 //
-// The baselines' arm comes from the closed-form UR IK (the solution nearest the previous waypoint's arm), and the
-// door's lever is turned past its unlatch value before the hinge moves. `numerical` runs them as they were before:
-// per-waypoint numerical IK from perturbed seeds and the lever left closed.
+// "VKC" is the planner as the paper states it: one goal, nothing pulls it toward an IK configuration. "VKC+pull" is
+// the library's default, which adds a soft pull of the last waypoint toward the IK goal configuration
+// (PlannerOptions::goal_attraction_weight = 5); both are reported because they differ.
 //
-// The baselines' two intermediate base poses are drawn from the scene's hand-given regions (the task's "reach" and
-// "final" regions: the pink and green areas of Fig. 4e/4m), a new draw sequence per start; `ik` takes them from
-// whole-chain IK instead, as before.
+// The trials run through vkc/io/trials.hpp: sharded (--shard i/N, then --merge), resumable (rerun the same command),
+// one CSV row per trial (ivc.csv), a summary CSV with 95 % Wilson intervals (ivc_summary.csv) and a Markdown table
+// beside the paper's numbers (ivc.md). scripts/figures.py draws Fig. 4a-d, 4i-l and 6 from them.
 //
-// Usage: tutorial_06_vkc_vs_baselines [output folder] [starts per task, default 4] [analytic|numerical] [regions|ik]
+// Usage: tutorial_06_vkc_vs_baselines [OUTPUT] [--starts N (4)] [--shard i/N] [--merge] [--fresh] [--quiet]
+//          [--tries K (1)] [--methods VKC,VKC+pull,B1,B2] [--arm analytic|numerical] [--poses regions|ik]
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <sstream>
 #include <string>
 #include <vector>
 
+#include "vkc/io/csv.hpp"
+#include "vkc/io/trials.hpp"
 #include "vkc/planning/baselines.hpp"
 #include "vkc/planning/metrics.hpp"
 #include "vkc/planning/tasks.hpp"
@@ -28,134 +34,250 @@
 
 namespace {
 
-struct Tally {
-  int runs = 0, success = 0;
-  double base = 0.0, arm = 0.0, time = 0.0;  // sums over the successful runs (efforts) and all runs (time)
-  void add(const vkc::PlanMetrics& m) {
-    ++runs;
-    time += m.planning_time;
-    if (!m.success) return;
-    ++success;
-    base += m.base_effort;
-    arm += m.arm_effort;
-  }
+constexpr unsigned int kSeed = 2021;  // seed of the starts (vkc::sampleStarts) and of the per-trial draws
+
+struct Task {
+  const char* name;
+  vkc::Scene scene;
+  std::vector<Eigen::Vector3d> starts;
 };
 
-std::vector<Eigen::Vector2d> basePath(const Eigen::MatrixXd& traj) {
-  std::vector<Eigen::Vector2d> p;
-  for (int t = 0; t < traj.rows(); ++t) p.emplace_back(traj(t, 0), traj(t, 1));
-  return p;
+// One method's outcome in the scene's own joint names, whatever the method.
+struct Outcome {
+  vkc::PlanStatus status = vkc::PlanStatus::InvalidProblem;
+  std::string reason;
+  Eigen::MatrixXd trajectory;
+  std::vector<std::string> joint_names;
+  std::vector<vkc::JointRole> roles;
+  double planning_time = 0.0;
+};
+
+template <class R>
+Outcome outcome(const R& r) {
+  return {r.status, r.reason, r.trajectory, r.joint_names, r.roles, r.planning_time};
 }
 
-constexpr unsigned int kSeed = 2021;  // seed of the starts (vkc::sampleStarts)
+// One try of a method on a start; `attempt` varies the draws of a retry (IK seeds, region draws).
+Outcome planOnce(const vkc::TaskSetup& setup, const std::string& method, const vkc::BaselineOptions& baseline,
+                 unsigned int draw_seed) {
+  if (method == "VKC" || method == "VKC+pull") {
+    vkc::PlannerOptions o;
+    o.goal_attraction_weight = method == "VKC" ? 0.0 : 5.0;
+    o.attempts = 1;  // one try is one plan of each stage; the runner gives every method the same tries
+    o.ik.seed = draw_seed;
+    return outcome(vkc::planTask(setup, o, 1));
+  }
+  vkc::BaselineOptions b = baseline;
+  b.region_seed = draw_seed;
+  b.ik.seed = draw_seed;
+  return outcome(vkc::planTaskBaseline(setup, method == "B1" ? vkc::BaselineMethod::B1 : vkc::BaselineMethod::B2, b));
+}
 
-// A region's outline (a closed polyline) and its name, in the picture.
-void drawRegion(vkc::TopDownSvg& svg, const vkc::BaseRegion& r, const std::string& colour, const std::string& name) {
+// The authors' looser criterion: a full trajectory exists (every waypoint's IK found) and the goal joint ends
+// within 0.1 of its goal, collisions and limits not checked.
+bool looseSuccess(const Outcome& o, const vkc::TaskSetup& setup) {
+  if (o.trajectory.rows() == 0 || setup.goals.empty()) return false;
+  for (std::size_t c = 0; c < o.joint_names.size(); ++c)
+    if (o.joint_names[c] == setup.goals[0].joint)
+      return std::abs(o.trajectory(o.trajectory.rows() - 1, static_cast<Eigen::Index>(c)) - setup.goals[0].value) <
+             0.1;
+  return false;
+}
+
+std::string number(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.6g", v);
+  return b;
+}
+
+std::string firstLine(const std::string& s) {
+  std::string f = s.substr(0, std::min<std::size_t>(s.find('\n'), 200));
+  return f;
+}
+
+// The trajectories of the first start are kept (Fig. 4e/4m and Fig. 6): <task>_<method>_start0.csv.
+std::filesystem::path firstStartCsv(const std::filesystem::path& out, const std::string& task,
+                                    const std::string& method) {
+  std::string m = method;
+  for (char& c : m)
+    if (c == '+') c = '_';
+  return out / (task + "_" + m + "_start0.csv");
+}
+
+// A region of base poses (a rectangle turned by its yaw) as a closed outline.
+std::vector<Eigen::Vector2d> regionOutline(const vkc::BaseRegion& r) {
   std::vector<Eigen::Vector2d> corners;
   const Eigen::Rotation2Dd R(r.yaw);
   for (const Eigen::Vector2d& s : {Eigen::Vector2d(-1, -1), Eigen::Vector2d(1, -1), Eigen::Vector2d(1, 1),
-                                  Eigen::Vector2d(-1, 1), Eigen::Vector2d(-1, -1)})
+                                  Eigen::Vector2d(-1, 1)})
     corners.push_back(r.center + R * s.cwiseProduct(r.half_extent));
-  svg.addPath(corners, {colour, "none", 1.0, 2.0});
-  svg.addLabel(r.center + R * Eigen::Vector2d(0.0, r.half_extent.y() + 0.1), name);
+  return corners;
 }
 
-void runTask(const vkc::Scene& scene, const std::string& task, int count, const char* paper,
-             vkc::BaselineOptions baseline, bool regions, const std::filesystem::path& out, std::ofstream& csv) {
-  const vkc::SceneTask& st = vkc::sceneTask(scene, task);
-  std::printf("\n== %s: %s\n", task.c_str(), st.description.c_str());
-  if (regions) baseline = vkc::withTaskRegions(baseline, st);
-  for (const char* k : {"reach", "final"})
-    if (auto it = st.regions.find(k); regions && it != st.regions.end())
-      std::printf("  baseline %s region: centre (%.2f, %.2f), half sizes (%.2f, %.2f), yaw %.2f%s\n", k,
-                  it->second.center.x(), it->second.center.y(), it->second.half_extent.x(),
-                  it->second.half_extent.y(), it->second.yaw, it->second.free_yaw ? " (free)" : "");
-  const char* names[3] = {"VKC", "B1", "B2"};
-  Tally tally[3];
-  bool drawn = false;
-  int index = 0;
-  for (const Eigen::Vector3d& start : vkc::sampleStarts(scene, task, count, kSeed)) {
-    const vkc::TaskSetup setup = vkc::setupTask(scene, task, start);
-    baseline.region_seed = kSeed + static_cast<unsigned int>(index++);  // new region draws per start
-    const vkc::TaskPlanResult vkc_r = vkc::planTask(setup);
-    const vkc::BaselineTaskResult b1 = vkc::planTaskBaseline(setup, vkc::BaselineMethod::B1, baseline);
-    const vkc::BaselineTaskResult b2 = vkc::planTaskBaseline(setup, vkc::BaselineMethod::B2, baseline);
-    const vkc::PlanMetrics m[3] = {
-        vkc::computeMetrics(vkc_r.trajectory, vkc_r.roles, vkc_r.status == vkc::PlanStatus::Success,
-                            vkc_r.planning_time),
-        vkc::computeMetrics(b1.trajectory, b1.roles, b1.status == vkc::PlanStatus::Success, b1.planning_time),
-        vkc::computeMetrics(b2.trajectory, b2.roles, b2.status == vkc::PlanStatus::Success, b2.planning_time)};
-    const std::string why[3] = {vkc_r.reason, b1.reason, b2.reason};
-    std::printf("  start (%5.2f, %5.2f, %5.2f):", start.x(), start.y(), start.z());
-    for (int k = 0; k < 3; ++k) {
-      tally[k].add(m[k]);
-      std::printf("  %s %-4s", names[k], m[k].success ? "ok" : "FAIL");
-      csv << task << "," << start.x() << "," << start.y() << "," << start.z() << "," << names[k] << ","
-          << m[k].success << "," << m[k].base_effort << "," << m[k].arm_effort << "," << m[k].planning_time << "\n";
-    }
-    std::printf("\n");
-    for (int k = 1; k < 3; ++k)
-      if (!m[k].success) {
-        std::string first = why[k];  // the reason on one line
-        for (char& c : first)
-          if (c == '\n') c = ' ';
-        std::printf("      %s failed: %.200s\n", names[k], first.c_str());
-      }
-    if (!drawn) {  // a top-down picture of the first start: the three base paths
-      drawn = true;
-      vkc::TopDownSvg svg(50.0);
-      svg.addObstacles(setup.obstacles, {"#555555", "#bbbbbb", 1.0, 1.0});
-      const vkc::PlanningProblem reach = vkc::reachProblem(setup);
-      const vkc::VkcObject& object = setup.state.object(setup.object);
-      svg.addLinkFootprints(reach.model, vkc::stationaryInitialization(reach.start, 2), object.links, 100,
-                            {"#000000", "#dddddd", 1.0, 1.0});
-      svg.addPath(basePath(vkc_r.trajectory), {"#1f77b4", "none", 1.0, 2.0});
-      svg.addPath(basePath(b1.trajectory), {"#d62728", "none", 1.0, 1.5});
-      svg.addPath(basePath(b2.trajectory), {"#2ca02c", "none", 1.0, 1.0});
-      if (baseline.reach_region) drawRegion(svg, *baseline.reach_region, "#e377c2", "reach region (B1, B2)");
-      if (baseline.final_region) drawRegion(svg, *baseline.final_region, "#17becf", "final region (B1, B2)");
-      svg.addLabel(Eigen::Vector2d(start.x(), start.y()), "start (blue VKC, red B1, green B2)");
-      svg.write((out / (task + "_paths.svg")).string());
-    }
+std::vector<Eigen::Vector2d> basePath(const vkc::TrajectoryCsv& t) {
+  std::vector<Eigen::Vector2d> p;
+  for (int r = 0; r < t.trajectory.rows(); ++r) p.emplace_back(t.trajectory(r, 0), t.trajectory(r, 1));
+  return p;
+}
+
+// Fig. 4e / 4m: the scene, the start region, the baselines' intermediate-goal regions and every method's base path
+// of the first start, a failed one dashed and marked at its end.
+void drawFirstStart(const Task& task, const vkc::BaselineOptions& baseline, const std::vector<std::string>& methods,
+                    const vkc::TrialTable& table, const std::filesystem::path& out) {
+  const vkc::TaskSetup setup = vkc::setupTask(task.scene, task.name, task.starts.at(0));
+  vkc::TopDownSvg svg(120.0);
+  svg.setTitle(std::string("Fig. 4") + (std::string(task.name) == "open_door" ? "e" : "m") + ": " + task.name +
+               ", first start, base paths");
+  svg.addObstacles(setup.obstacles, {"#555555", "#bbbbbb", 1.0, 1.0});
+  const vkc::StartRegion& sr = vkc::sceneTask(task.scene, task.name).start;
+  svg.setContext(true);  // the start region is large: the picture is cropped to the paths and regions
+  svg.addRectangle(sr.min, sr.max, {"#ff7f0e", "#ffe0c0", 0.6, 1.0}, "start region");
+  svg.setContext(false);
+  const vkc::PlanningProblem reach = vkc::reachProblem(setup);
+  const vkc::VkcObject& object = setup.state.object(setup.object);
+  svg.addLinkFootprints(reach.model, vkc::stationaryInitialization(reach.start, 2), object.links, 100,
+                        {"#000000", "#dddddd", 1.0, 1.0}, "object (closed)");
+  if (baseline.reach_region)
+    svg.addPolygon(regionOutline(*baseline.reach_region), {"#e377c2", "#f7c6e5", 0.7, 1.5}, "reach region (B1, B2)");
+  if (baseline.final_region)
+    svg.addPolygon(regionOutline(*baseline.final_region), {"#17becf", "#bdeef3", 0.7, 1.5}, "final region (B1, B2)");
+  const std::map<std::string, std::string> colour = {
+      {"VKC", "#1f77b4"}, {"VKC+pull", "#9467bd"}, {"B1", "#d62728"}, {"B2", "#2ca02c"}};
+  const std::size_t success = table.column("success");
+  for (const std::string& m : methods) {
+    const auto path = firstStartCsv(out, task.name, m);
+    if (!std::filesystem::exists(path)) continue;
+    bool ok = false;
+    for (const auto& r : table.rows)
+      if (r.key.condition == task.name && r.key.method == m && r.key.start == 0) ok = r.values[success] == "1";
+    const std::vector<Eigen::Vector2d> p = basePath(vkc::readTrajectoryCsv(path.string()));
+    if (p.empty()) continue;
+    vkc::SvgStyle style{colour.at(m), "none", 1.0, 2.0};
+    if (!ok) style.dash = "6,4";
+    svg.addPath(p, style, m + (ok ? "" : " (failed)"));
+    if (!ok) svg.addMarker(p.back(), colour.at(m), "x");
   }
-  std::printf("\n  %-4s %9s %15s %15s %15s\n", "", "success", "base effort (m)", "arm effort (rad)", "time (s)");
-  for (int k = 0; k < 3; ++k) {
-    const Tally& t = tally[k];
-    const double s = t.success > 0 ? t.success : 1.0;
-    std::printf("  %-4s %4d/%-4d %15.2f %15.2f %15.3f\n", names[k], t.success, t.runs, t.base / s, t.arm / s,
-                t.runs > 0 ? t.time / t.runs : 0.0);
-  }
-  std::printf("  (efforts: mean over the successful runs; time: mean over all runs)\n");
-  std::printf("  paper (Fig. 4): %s\n", paper);
+  svg.addLabel(Eigen::Vector2d(task.starts[0].x(), task.starts[0].y()), "start");
+  svg.cropToAction(0.8);
+  svg.write((out / (std::string(task.name) + "_paths.svg")).string());
 }
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  const std::filesystem::path out = argc > 1 ? argv[1] : "vkc_output/06_vkc_vs_baselines";
-  const int count = argc > 2 ? std::max(1, std::atoi(argv[2])) : 4;
+int main(int argc, char** argv) try {
+  const vkc::TrialOptions opt = vkc::parseTrialArguments(
+      argc, argv, "vkc_output/06_vkc_vs_baselines", 4,
+      {{"tries", "1"}, {"methods", "VKC,VKC+pull,B1,B2"}, {"arm", "analytic"}, {"poses", "regions"}});
+  const int tries = std::max(1, std::atoi(opt.settings.at("tries").c_str()));
+  std::vector<std::string> methods;
+  {
+    std::stringstream ss(opt.settings.at("methods"));
+    for (std::string m; std::getline(ss, m, ',');) {
+      if (m != "VKC" && m != "VKC+pull" && m != "B1" && m != "B2")
+        throw vkc::InvalidArgument("argument --methods: '" + m + "' is not one of VKC, VKC+pull, B1, B2");
+      methods.push_back(m);
+    }
+  }
   vkc::BaselineOptions baseline;
-  if (argc > 3 && std::string(argv[3]) == "numerical") {  // the baselines before the analytic IK and the lever
+  if (opt.settings.at("arm") == "numerical") {  // the baselines before the analytic IK and the lever
     baseline.arm_solver = vkc::BaselineArmSolver::Numerical;
     baseline.schedule_latches = false;
+  } else if (opt.settings.at("arm") != "analytic") {
+    throw vkc::InvalidArgument("argument --arm: '" + opt.settings.at("arm") + "', expected analytic or numerical");
   }
-  const bool regions = !(argc > 4 && std::string(argv[4]) == "ik");  // the scene's regions, or whole-chain IK
-  std::filesystem::create_directories(out);
-  std::ofstream csv(out / "runs.csv");
-  csv << "task,start_x,start_y,start_yaw,method,success,base_effort,arm_effort,planning_time\n";
-  std::printf("VKC planner vs baselines B1, B2 (Sec. IV-C), %d seeded starts per task (seed %u); baseline arm IK: %s, "
-              "latch keys %s; intermediate base poses: %s\n",
-              count, kSeed, vkc::toString(baseline.arm_solver), baseline.schedule_latches ? "turned first" : "left closed",
-              regions ? "drawn from the scene's reach and final regions" : "whole-chain IK");
-  runTask(vkc::doorRoomScene(), "open_door", count,
-          "B1 48 % success; B2 higher than B1; VKC significantly higher, with lower base and arm effort and a "
-          "longer planning time",
-          baseline, regions, out, csv);
-  runTask(vkc::drawerRoomScene(), "open_drawer", count,
-          "B1 74 % success; B2 higher than B1; VKC significantly higher, with lower base and arm effort and a "
-          "longer planning time",
-          baseline, regions, out, csv);
-  std::printf("\nwrote %s (one row per start and method) and the *_paths.svg pictures\n",
-              (out / "runs.csv").string().c_str());
+  const bool regions = opt.settings.at("poses") == "regions";
+  if (!regions && opt.settings.at("poses") != "ik")
+    throw vkc::InvalidArgument("argument --poses: '" + opt.settings.at("poses") + "', expected regions or ik");
+
+  std::vector<Task> tasks = {{"open_door", vkc::doorRoomScene(), {}}, {"open_drawer", vkc::drawerRoomScene(), {}}};
+  std::vector<vkc::TrialKey> trials;
+  for (Task& t : tasks) {
+    t.starts = vkc::sampleStarts(t.scene, t.name, opt.starts, kSeed);
+    for (int s = 0; s < static_cast<int>(t.starts.size()); ++s)
+      for (const auto& m : methods) trials.push_back({t.name, m, s});
+  }
+  std::printf("VKC planner vs baselines B1, B2 (Sec. IV-C): %d seeded starts per task (seed %u), %d tr%s per method "
+              "and start; baseline arm IK %s, latch keys %s; intermediate base poses %s; shard %d/%d\n",
+              opt.starts, kSeed, tries, tries == 1 ? "y" : "ies", vkc::toString(baseline.arm_solver),
+              baseline.schedule_latches ? "turned first" : "left closed",
+              regions ? "drawn from the scene's reach and final regions" : "from whole-chain IK",
+              opt.shard_index + 1, opt.shard_count);
+
+  const std::vector<std::string> columns = {"start_x", "start_y", "start_yaw", "success", "loose_success",
+                                            "status", "base_effort", "arm_effort", "planning_time", "tries",
+                                            "reason"};
+  vkc::runTrials(opt, "ivc", columns, trials, [&](const vkc::TrialKey& key) {
+    const Task& task = key.condition == "open_door" ? tasks[0] : tasks[1];
+    const Eigen::Vector3d& start = task.starts.at(static_cast<std::size_t>(key.start));
+    const vkc::TaskSetup setup = vkc::setupTask(task.scene, task.name, start);
+    const vkc::BaselineOptions b = regions ? vkc::withTaskRegions(baseline, vkc::sceneTask(task.scene, task.name))
+                                           : baseline;
+    Outcome o;
+    double time = 0.0;
+    bool loose = false;
+    int used = 0;
+    for (int k = 0; k < tries; ++k) {  // a failed try is retried with other draws, up to `tries`
+      o = planOnce(setup, key.method, b, kSeed + 1000u * static_cast<unsigned>(key.start) + static_cast<unsigned>(k));
+      time += o.planning_time;
+      loose = loose || looseSuccess(o, setup);
+      ++used;
+      if (o.status == vkc::PlanStatus::Success) break;
+    }
+    const bool ok = o.status == vkc::PlanStatus::Success;
+    if (key.start == 0) vkc::writeTrajectoryCsv(firstStartCsv(opt.output, task.name, key.method).string(),
+                                                o.joint_names, o.trajectory);
+    const vkc::PlanMetrics m = vkc::computeMetrics(o.trajectory, o.roles, ok, time);
+    if (!opt.quiet && !ok) std::printf("    %s failed: %s\n", key.method.c_str(), firstLine(o.reason).c_str());
+    return std::vector<std::string>{number(start.x()), number(start.y()), number(start.z()), ok ? "1" : "0",
+                                    loose ? "1" : "0", vkc::toString(o.status), number(m.base_effort),
+                                    number(m.arm_effort), number(time), std::to_string(used), firstLine(o.reason)};
+  });
+  if (opt.shard_count > 1 && !opt.merge_only) {
+    std::printf("shard %d/%d done; run once more with --merge (and the same --starts) for the table\n",
+                opt.shard_index + 1, opt.shard_count);
+    return 0;
+  }
+
+  // The summary: every shard's rows, the table beside the paper's numbers, the summary CSV and the pictures.
+  const vkc::TrialTable table = vkc::readTrials(opt.output, "ivc", columns);
+  const std::vector<vkc::TrialSummary> sum =
+      vkc::summarizeTrials(table, "success", {"base_effort", "arm_effort"}, {"planning_time", "loose_success"});
+  const std::map<std::pair<std::string, std::string>, std::string> paper = {
+      {{"open_door", "B1"}, "48 %"},
+      {{"open_door", "B2"}, "higher than B1"},
+      {{"open_door", "VKC"}, "significantly higher, lower efforts, longer time"},
+      {{"open_drawer", "B1"}, "74 %"},
+      {{"open_drawer", "B2"}, "higher than B1"},
+      {{"open_drawer", "VKC"}, "significantly higher, lower efforts, longer time"}};
+  const std::string md = vkc::trialsMarkdown(sum,
+                                             {{"base effort (m)", "base_effort"},
+                                              {"arm effort (rad)", "arm_effort"},
+                                              {"time (s)", "planning_time"},
+                                              {"loose success (IK found, abs(θ-θ*) < 0.1)", "loose_success", true}},
+                                             paper);
+  std::printf("\n%s\n(success: validated; efforts: mean ± sd over the successes; time: mean ± sd over all trials, "
+              "all tries; loose success: the fraction meeting the authors' criterion; %zu trials)\n",
+              md.c_str(), table.rows.size());
+  std::ofstream(opt.output / "ivc.md") << md;
+  std::ofstream s(opt.output / "ivc_summary.csv");
+  s << "condition,method,trials,successes,rate,rate_low,rate_high,base_effort_mean,base_effort_sd,arm_effort_mean,"
+       "arm_effort_sd,planning_time_mean,planning_time_sd,loose_rate\n";
+  for (const auto& r : sum) {
+    s << r.key.condition << "," << r.key.method << "," << r.trials << "," << r.successes << "," << number(r.rate)
+      << "," << number(r.rate_low) << "," << number(r.rate_high);
+    for (const char* c : {"base_effort", "arm_effort", "planning_time"})
+      s << "," << number(std::get<0>(r.stats.at(c))) << "," << number(std::get<1>(r.stats.at(c)));
+    s << "," << number(std::get<0>(r.stats.at("loose_success"))) << "\n";
+  }
+  for (const Task& t : tasks)
+    if (!t.starts.empty())
+      drawFirstStart(t, regions ? vkc::withTaskRegions(baseline, vkc::sceneTask(t.scene, t.name)) : baseline, methods,
+                     table, opt.output);
+  std::printf("wrote %s: ivc.csv (one row per trial), ivc_summary.csv, ivc.md, open_{door,drawer}_paths.svg and the "
+              "first start's trajectories (*_start0.csv)\n",
+              opt.output.string().c_str());
   return 0;
+} catch (const std::exception& e) {
+  std::fprintf(stderr, "tutorial_06: %s\n", e.what());
+  return 2;
 }
