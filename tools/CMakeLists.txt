@@ -24,3 +24,9 @@ if(VKC_BUILD_TESTS)
   add_test(NAME vkc_plan_bad_start
            COMMAND bash ${_check} bad_start $<TARGET_FILE:vkc_plan> ${_scenes}/door_room.json ${_out}/bad_start)
 endif()
+
+# vkc_qp_bench DIR|--generated: the QP solver on a folder of QPS files (e.g. the Maros-Meszaros set) or on the
+# generated hard families, judged by the qpbenchmark rules (docs/qp_solver.md). Not installed and not part of `all`
+# (the test command does not build it): `cmake --build BUILD --target vkc_qp_bench`.
+add_executable(vkc_qp_bench EXCLUDE_FROM_ALL vkc_qp_bench.cpp)
+target_link_libraries(vkc_qp_bench PRIVATE vkc::vkc vkc_dev_flags)

@@ -24,6 +24,7 @@ SpMat toSparse(const Eigen::MatrixXd& M) { return M.sparseView(); }
 vkc::QpSettings admm() {
   vkc::QpSettings s;
   s.method = vkc::QpMethod::Admm;
+  s.eps_abs = s.eps_rel = 1e-3;  // OSQP's defaults
   return s;
 }
 

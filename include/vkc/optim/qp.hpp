@@ -131,8 +131,11 @@ struct QpSettings {
   double rho = 0.1;                    ///< initial ADMM step \f$\rho\f$ for inequality rows (adaptive_rho retunes it).
   double sigma = 1e-6;                 ///< regularization \f$\sigma\f$ of the x-block (keeps the KKT quasi-definite).
   double alpha = 1.6;                  ///< relaxation parameter, in (0, 2); 1 turns relaxation off.
-  double eps_abs = 1e-3;               ///< absolute tolerance on the primal and dual residuals (lower it for accuracy).
-  double eps_rel = 1e-3;               ///< relative tolerance on the primal and dual residuals.
+  /// Absolute tolerance of the primal and dual residuals and (unless eps_gap_abs is set) of the duality gap. The
+  /// default 1e-6 with eps_rel = 0 makes Solved mean residuals and gap below 1e-6 in the problem's own units, for
+  /// every method; ADMM (OSQP's defaults: 1e-3 and 1e-3) needs looser values to be fast.
+  double eps_abs = 1e-6;
+  double eps_rel = 0.0;                ///< relative tolerance (times the scale of each quantity, QpStatus::Solved).
   double eps_prim_inf = 1e-4;          ///< tolerance of the primal infeasibility certificate (raise it to detect sooner).
   double eps_dual_inf = 1e-4;          ///< tolerance of the dual infeasibility certificate.
   int max_iter = 4000;                 ///< maximum number of ADMM iterations per solve (raise it on MaxIterations).
@@ -810,7 +813,8 @@ class QpSolver {
     bool ok = false;
     if (res.status == QpStatus::PrimalInfeasible) {
       ok = detail::qpCheckPrimalCertificate(A_in_, l_in_, u_in_, res.y, settings_.eps_prim_inf,
-                                            10.0 * std::max(1.0, res.x.size() == n_ ? res.x.lpNorm<Eigen::Infinity>() : 1.0));
+                                            detail::kQpCertificateRadius *
+                                                std::max(1.0, res.x.size() == n_ ? res.x.lpNorm<Eigen::Infinity>() : 1.0));
     } else {
       ok = detail::qpCheckDualCertificate(P_in_, q_in_, A_in_, l_in_, u_in_, res.x, settings_.eps_dual_inf, 0.0, 0.0);
     }
@@ -1001,7 +1005,7 @@ class QpSolver {
     const Eigen::VectorXd Atdy = D_.cwiseInverse().cwiseProduct(A_.transpose() * dy);
     if (Atdy.lpNorm<Eigen::Infinity>() >= eps * norm) return false;
     // the certificate must also pass the unscaled check that judge() applies
-    const double radius = 10.0 * std::max(1.0, D_.cwiseProduct(x_).lpNorm<Eigen::Infinity>());
+    const double radius = detail::kQpCertificateRadius * std::max(1.0, D_.cwiseProduct(x_).lpNorm<Eigen::Infinity>());
     if (!detail::qpCheckPrimalCertificate(A_in_, l_in_, u_in_, dyu / norm, eps, radius)) return false;
     cert_ = dyu / norm;
     return true;

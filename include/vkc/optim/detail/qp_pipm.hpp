@@ -30,6 +30,10 @@
 
 namespace vkc::detail {
 
+/// A primal infeasibility certificate must rule out feasible points within this factor times the size of the
+/// current iterate (at least 1): see qpCheckPrimalCertificate().
+inline constexpr double kQpCertificateRadius = 1e3;
+
 /// Options of one proximal interior-point solve (copied from QpSettings by the front door).
 struct QpPipmOptions {
   double eps_abs = 1e-3, eps_rel = 1e-3;          ///< residual tolerances (unscaled, absolute + relative).
@@ -204,16 +208,19 @@ class QpPipm {
         if (it.row() == j) pdiag_[j] += it.value();
   }
 
-  // Starting point: x = 0, unit slacks and multipliers, one Newton step to the affine target, then Mehrotra's
-  // shifts that make slacks and multipliers positive and balanced.
+  // Starting point: x = 0 with balanced slacks and multipliers (shiftPositive()), one affine Newton step, then the
+  // slacks of the new x, made positive and balanced again.
   void start(QpPipmOutput& out) {
     const Eigen::Index m = m_;
     rho_ = kRhoInit, delta_ = kDeltaInit;
     x_.setZero(n_);
-    su_ = Eigen::ArrayXd::Ones(m), sl_ = Eigen::ArrayXd::Ones(m);
-    zu_ = fu_, zl_ = fl_;
     ye_.setZero(m);
     Ax_.setZero(m);
+    // slacks at x = 0 (at least 1), multipliers 1, lowered where the slack is far (a huge bound): such a row then
+    // has a tiny weight in the first Newton step instead of pulling x towards its bound
+    su_ = (fu_ > 0).select(uf_, 1.0), sl_ = (fl_ > 0).select(-lf_, 1.0);
+    zu_ = fu_, zl_ = fl_;
+    shiftPositive();
     residuals();
     if (factorize(out)) {
       rcu_ = -su_ * zu_ * fu_, rcl_ = -sl_ * zl_ * fl_;
@@ -223,36 +230,32 @@ class QpPipm {
         su_ = fu_ * (su_ + dsu_), sl_ = fl_ * (sl_ + dsl_), zu_ = fu_ * (zu_ + dzu_), zl_ = fl_ * (zl_ + dzl_);
       }
     }
-    shiftPositive();
     Ax_ = (*A_) * x_;
     if (m > 0) {
-      // infeasible start: the slacks follow the new x where that keeps them positive
-      su_ = (fu_ > 0).select((uf_ - Ax_.array()).max(su_), 1.0);
-      sl_ = (fl_ > 0).select((Ax_.array() - lf_).max(sl_), 1.0);
+      // the slacks follow the new x (an infeasible start where they would be negative)
+      su_ = (fu_ > 0).select(uf_ - Ax_.array(), 1.0);
+      sl_ = (fl_ > 0).select(Ax_.array() - lf_, 1.0);
     }
+    shiftPositive();
   }
 
+  // Slacks and multipliers at least kStart0 (a scaled problem's unit); a pair whose product exceeds kStartMu (a
+  // far, huge bound such as 1e19) gets its multiplier lowered to kStartMu / s, so that mu is not dominated by it.
   void shiftPositive() {
-    auto minOn = [](const Eigen::ArrayXd& v, const Eigen::ArrayXd& f) {
-      double mn = std::numeric_limits<double>::infinity();
-      for (Eigen::Index i = 0; i < v.size(); ++i)
-        if (f[i] > 0) mn = std::min(mn, v[i]);
-      return mn;
+    const double kStart0 = 1.0, kStartMu = 1e2;
+    auto fix = [kStart0, kStartMu](Eigen::ArrayXd& sv, Eigen::ArrayXd& zv, const Eigen::ArrayXd& f) {
+      for (Eigen::Index i = 0; i < sv.size(); ++i) {
+        if (!(f[i] > 0)) {
+          sv[i] = 1.0, zv[i] = 0.0;
+          continue;
+        }
+        sv[i] = std::isfinite(sv[i]) ? std::max(sv[i], kStart0) : kStart0;
+        zv[i] = std::isfinite(zv[i]) ? std::max(zv[i], kStart0) : kStart0;
+        if (sv[i] * zv[i] > kStartMu) zv[i] = std::max(kStartMu / sv[i], 1e-300);
+      }
     };
-    if (ncomp_ == 0) {
-      su_.setOnes(m_), sl_.setOnes(m_);
-      return;
-    }
-    const double smin = std::min(minOn(su_, fu_), minOn(sl_, fl_));
-    const double zmin = std::min(minOn(zu_, fu_), minOn(zl_, fl_));
-    const double ds = std::max(-1.5 * smin, 0.0), dz = std::max(-1.5 * zmin, 0.0);
-    su_ = fu_ * (su_ + ds), sl_ = fl_ * (sl_ + ds), zu_ = fu_ * (zu_ + dz), zl_ = fl_ * (zl_ + dz);
-    const double sz = (su_ * zu_ + sl_ * zl_).sum();
-    const double ssum = su_.sum() + sl_.sum(), zsum = zu_.sum() + zl_.sum();
-    const double ds2 = zsum > 0 ? 0.5 * sz / zsum : 0.0, dz2 = ssum > 0 ? 0.5 * sz / ssum : 0.0;
-    su_ = fu_ * (su_ + ds2).max(1e-4), sl_ = fl_ * (sl_ + ds2).max(1e-4);
-    zu_ = fu_ * (zu_ + dz2).max(1e-4), zl_ = fl_ * (zl_ + dz2).max(1e-4);
-    su_ = (fu_ > 0).select(su_, 1.0), sl_ = (fl_ > 0).select(sl_, 1.0);
+    fix(su_, zu_, fu_);
+    fix(sl_, zl_, fl_);
   }
 
   // Residuals of the scaled KKT conditions at the iterate.
@@ -417,7 +420,7 @@ class QpPipm {
         const Eigen::VectorXd yu = E_->cwiseProduct(*cand) * cinv;
         const Eigen::VectorXd xu = D_->cwiseProduct(x_);
         if (qpCheckPrimalCertificate(Au_, lu_, uu_, yu, o_->eps_prim_inf,
-                                     10.0 * std::max(1.0, xu.lpNorm<Eigen::Infinity>()))) {
+                                     kQpCertificateRadius * std::max(1.0, xu.lpNorm<Eigen::Infinity>()))) {
           out.certificate = yu / yu.lpNorm<Eigen::Infinity>();
           return QpPipmExit::PrimalInfeasible;
         }
