@@ -5,14 +5,24 @@
 // and use it (the tip to the cube). Every stage is one trajectory optimization initialized Stationary, Interpolated
 // or A*-based; a run succeeds when every stage and the joined sequence pass the independent validation.
 //
-// Usage: tutorial_07_initialization [output folder] [starts per scenario, default 2]
+// The trials run through vkc/io/trials.hpp (as in tutorial 06): 3 scenarios x 3 initializations x N starts, sharded
+// (--shard i/N, then --merge), resumable, one CSV row per trial (ivb.csv), a summary with 95 % Wilson intervals
+// (ivb_summary.csv) and a Markdown table beside the paper's Fig. 3d (ivb.md). Every (start, initialization) is
+// deterministic (fixed seeds), so each is run once. scripts/figures.py draws Fig. 3d from the summary.
+//
+// Usage: tutorial_07_initialization [OUTPUT] [--starts N (2)] [--shard i/N] [--merge] [--fresh] [--quiet]
+//          [--time-limit SECONDS per stage (5)]
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <string>
 #include <vector>
 
+#include "vkc/io/csv.hpp"
+#include "vkc/io/trials.hpp"
+#include "vkc/planning/metrics.hpp"
 #include "vkc/planning/task_plan.hpp"
 #include "vkc/viz/svg.hpp"
 
@@ -32,67 +42,121 @@ const char* actionStatus(const vkc::SequenceResult& r, std::size_t k) {
   return k < r.actions.size() ? vkc::toString(r.actions[k].status) : "-";
 }
 
-void addBasePath(vkc::TopDownSvg& svg, const vkc::SequenceResult& r, const char* color) {
-  std::vector<Eigen::Vector2d> p;
-  for (int t = 0; t < r.trajectory.rows(); ++t) p.emplace_back(r.trajectory(t, 0), r.trajectory(t, 1));
-  svg.addPath(p, {color, "none", 1.0, 1.5});
+std::string number(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.6g", v);
+  return b;
+}
+
+// The base path of the first start of a scenario, kept per initialization for the picture.
+std::filesystem::path firstStartCsv(const std::filesystem::path& out, int scenario, const std::string& init) {
+  return out / ("scenario_" + std::to_string(scenario) + "_" + init + "_start0.csv");
 }
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  const std::filesystem::path out = argc > 1 ? argv[1] : "vkc_output/07_initialization";
-  const int count = argc > 2 ? std::max(1, std::atoi(argv[2])) : 2;
-  std::filesystem::create_directories(out);
-  std::ofstream csv(out / "runs.csv");
-  csv << "scenario,start_x,start_y,start_yaw,init,success,pick_status,use_status,planning_time\n";
+int main(int argc, char** argv) try {
+  const vkc::TrialOptions opt =
+      vkc::parseTrialArguments(argc, argv, "vkc_output/07_initialization", 2, {{"time-limit", "5"}});
+  const double time_limit = std::atof(opt.settings.at("time-limit").c_str());
+  if (!(time_limit > 0.0))
+    throw vkc::InvalidArgument("argument --time-limit: '" + opt.settings.at("time-limit") + "', expected seconds > 0");
   const vkc::InitMethod methods[3] = {vkc::InitMethod::Stationary, vkc::InitMethod::Interpolated,
                                       vkc::InitMethod::AStar};
   const char* colors[3] = {"#d62728", "#2ca02c", "#1f77b4"};
-  const char* paper[3] = {"fine in scenario 1, fails in 2 and 3", "high in 1 and 2, about 30 % in 3",
-                          "almost always, in all three"};
-  int success[3][3] = {}, runs[3][3] = {};
-  std::printf("Initialization study of Sec. IV-B: stick to cube, %d seeded starts per scenario\n", count);
+  std::vector<vkc::Scene> scenes;
+  std::vector<std::vector<Eigen::Vector3d>> starts;
+  std::vector<vkc::TrialKey> trials;
   for (int sc = 1; sc <= 3; ++sc) {
-    const vkc::Scene scene = vkc::arenaScene(sc);
-    std::printf("\n== scenario %d: %s\n", sc, scene.description.c_str());
+    scenes.push_back(vkc::arenaScene(sc));
+    starts.push_back(vkc::sampleStarts(scenes.back(), "stick_to_cube", opt.starts, 3));
+    for (int s = 0; s < static_cast<int>(starts.back().size()); ++s)
+      for (const auto m : methods) trials.push_back({"scenario_" + std::to_string(sc), vkc::toString(m), s});
+  }
+  std::printf("Initialization study of Sec. IV-B: stick to cube, 3 scenarios x 3 initializations x %d seeded starts "
+              "(seed 3), %.3g s per stage; each (start, initialization) is deterministic, so it runs once; shard "
+              "%d/%d\n",
+              opt.starts, time_limit, opt.shard_index + 1, opt.shard_count);
+  const std::vector<std::string> columns = {"start_x", "start_y", "start_yaw", "success", "pick_status",
+                                            "use_status", "base_effort", "arm_effort", "planning_time", "reason"};
+  vkc::runTrials(opt, "ivb", columns, trials, [&](const vkc::TrialKey& key) {
+    const int sc = key.condition.back() - '0';
+    const Eigen::Vector3d& start = starts[sc - 1].at(static_cast<std::size_t>(key.start));
+    vkc::PlannerOptions options;
+    for (const auto m : methods)
+      if (key.method == vkc::toString(m)) options.init = m;
+    options.time_limit = time_limit;  // per stage; a failing initialization ends in limits, not a long search
+    const vkc::SequenceResult r = runStick(scenes[sc - 1], start, options);
+    const bool ok = r.status == vkc::PlanStatus::Success;
+    if (key.start == 0)
+      vkc::writeTrajectoryCsv(firstStartCsv(opt.output, sc, key.method).string(), r.joint_names, r.trajectory);
+    const vkc::PlanMetrics m = vkc::computeMetrics(r.trajectory, r.roles, ok, r.planning_time);
+    const std::string why = r.reason.substr(0, std::min<std::size_t>(r.reason.find('\n'), 200));
+    if (!ok && !opt.quiet) std::printf("    %s failed: %s\n", key.method.c_str(), why.c_str());
+    return std::vector<std::string>{number(start.x()), number(start.y()), number(start.z()), ok ? "1" : "0",
+                                    actionStatus(r, 0), actionStatus(r, 1), number(m.base_effort),
+                                    number(m.arm_effort), number(r.planning_time), why};
+  });
+  if (opt.shard_count > 1 && !opt.merge_only) {
+    std::printf("shard %d/%d done; run once more with --merge (and the same --starts) for the table\n",
+                opt.shard_index + 1, opt.shard_count);
+    return 0;
+  }
+
+  const vkc::TrialTable table = vkc::readTrials(opt.output, "ivb", columns);
+  const std::vector<vkc::TrialSummary> sum =
+      vkc::summarizeTrials(table, "success", {"base_effort", "arm_effort"}, {"planning_time"});
+  std::map<std::pair<std::string, std::string>, std::string> paper;
+  for (int sc = 1; sc <= 3; ++sc) {
+    const std::string c = "scenario_" + std::to_string(sc);
+    paper[{c, vkc::toString(vkc::InitMethod::Stationary)}] = sc == 1 ? "succeeds" : "fails";
+    paper[{c, vkc::toString(vkc::InitMethod::Interpolated)}] = sc == 3 ? "about 30 %" : "high";
+    paper[{c, vkc::toString(vkc::InitMethod::AStar)}] = "almost always";
+  }
+  const std::string md = vkc::trialsMarkdown(
+      sum, {{"base effort (m)", "base_effort"}, {"arm effort (rad)", "arm_effort"}, {"time (s)", "planning_time"}},
+      paper);
+  std::printf("\n%s\n(paper: Fig. 3d, read off its bars; efforts: mean ± sd over the successes; time: over all "
+              "trials; %zu trials)\n",
+              md.c_str(), table.rows.size());
+  std::ofstream(opt.output / "ivb.md") << md;
+  std::ofstream s(opt.output / "ivb_summary.csv");
+  s << "condition,method,trials,successes,rate,rate_low,rate_high,planning_time_mean,planning_time_sd\n";
+  for (const auto& r : sum)
+    s << r.key.condition << "," << r.key.method << "," << r.trials << "," << r.successes << "," << number(r.rate)
+      << "," << number(r.rate_low) << "," << number(r.rate_high) << ","
+      << number(std::get<0>(r.stats.at("planning_time"))) << "," << number(std::get<1>(r.stats.at("planning_time")))
+      << "\n";
+  // one picture per scenario: the obstacles and the three base paths of the first start
+  const std::size_t success = table.column("success");
+  for (int sc = 1; sc <= 3; ++sc) {
+    if (starts[sc - 1].empty()) continue;
     vkc::TopDownSvg svg(40.0);
-    bool drawn = false;
-    for (const Eigen::Vector3d& start : vkc::sampleStarts(scene, "stick_to_cube", count, 3)) {
-      std::printf("  start (%5.2f, %5.2f, %5.2f):", start.x(), start.y(), start.z());
-      if (!drawn)
-        svg.addObstacles(vkc::setupTask(scene, "stick_to_cube", start).obstacles, {"#555555", "#bbbbbb", 1.0, 1.0});
-      std::vector<std::string> why;  // the first line of each failure's reason
-      for (int k = 0; k < 3; ++k) {
-        vkc::PlannerOptions options;
-        options.init = methods[k];
-        options.time_limit = 5.0;  // per stage; a failing initialization ends in limits, not a long search
-        const vkc::SequenceResult r = runStick(scene, start, options);
-        const bool ok = r.status == vkc::PlanStatus::Success;
-        ++runs[sc - 1][k];
-        success[sc - 1][k] += ok;
-        std::printf("  %s %s (%.2f s)", vkc::toString(methods[k]), ok ? "ok  " : "FAIL", r.planning_time);
-        csv << sc << "," << start.x() << "," << start.y() << "," << start.z() << "," << vkc::toString(methods[k])
-            << "," << ok << "," << actionStatus(r, 0) << "," << actionStatus(r, 1) << "," << r.planning_time << "\n";
-        if (!ok) why.push_back(std::string(vkc::toString(methods[k])) + " failed: " +
-                               r.reason.substr(0, std::min<std::size_t>(r.reason.find('\n'), 160)));
-        if (!drawn) addBasePath(svg, r, colors[k]);
-      }
-      std::printf("\n");
-      for (const auto& w : why) std::printf("      %s\n", w.c_str());
-      if (!drawn) svg.addLabel(Eigen::Vector2d(start.x(), start.y()), "start");
-      drawn = true;
+    svg.setTitle("Fig. 3, scenario " + std::to_string(sc) + ": base paths of the first start by initialization");
+    svg.addObstacles(vkc::setupTask(scenes[sc - 1], "stick_to_cube", starts[sc - 1][0]).obstacles,
+                     {"#555555", "#bbbbbb", 1.0, 1.0});
+    for (int k = 0; k < 3; ++k) {
+      const std::string init = vkc::toString(methods[k]);
+      const auto path = firstStartCsv(opt.output, sc, init);
+      if (!std::filesystem::exists(path)) continue;
+      const vkc::TrajectoryCsv t = vkc::readTrajectoryCsv(path.string());
+      std::vector<Eigen::Vector2d> p;
+      for (int r = 0; r < t.trajectory.rows(); ++r) p.emplace_back(t.trajectory(r, 0), t.trajectory(r, 1));
+      bool ok = false;
+      for (const auto& row : table.rows)
+        if (row.key.condition == "scenario_" + std::to_string(sc) && row.key.method == init && row.key.start == 0)
+          ok = row.values[success] == "1";
+      if (p.empty()) continue;
+      svg.addPath(p, {colors[k], "none", 1.0, 1.5, ok ? "" : "6,4"}, init + (ok ? "" : " (failed)"));
+      if (!ok) svg.addMarker(p.back(), colors[k], "x");
     }
-    svg.write((out / ("scenario_" + std::to_string(sc) + ".svg")).string());
+    svg.addLabel(Eigen::Vector2d(starts[sc - 1][0].x(), starts[sc - 1][0].y()), "start");
+    svg.write((opt.output / ("scenario_" + std::to_string(sc) + ".svg")).string());
   }
-  std::printf("\n  success rate      scenario 1  scenario 2  scenario 3   paper (Fig. 3d)\n");
-  for (int k = 0; k < 3; ++k) {
-    std::printf("  %-14s", vkc::toString(methods[k]));
-    for (int sc = 0; sc < 3; ++sc) std::printf("  %4d/%-5d", success[sc][k], runs[sc][k]);
-    std::printf("   %s\n", paper[k]);
-  }
-  std::printf("\nwrote %s and scenario_{1,2,3}.svg (base paths of the first start: red stationary, green "
-              "interpolated, blue A*)\n",
-              (out / "runs.csv").string().c_str());
+  std::printf("wrote %s: ivb.csv, ivb_summary.csv, ivb.md and scenario_{1,2,3}.svg (base paths of the first start)\n",
+              opt.output.string().c_str());
   return 0;
+} catch (const std::exception& e) {
+  std::fprintf(stderr, "tutorial_07: %s\n", e.what());
+  return 2;
 }
