@@ -53,6 +53,25 @@ install_packages() {
     "${sudo[@]}" env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${missing[@]}"
 }
 
+# The replay page's npm packages (tools/replay: three.js and the glTF-Validator, pinned by package-lock.json) and its
+# template (npm run build -> tools/replay/build/replay_template.html, which vkc::writeReplayHtml() reads). Node and
+# npm come from Debian (nodejs, npm) if missing; `npm ci` runs again only when the lockfile changed.
+install_replay() {
+  local dir="$here/tools/replay"
+  if ! command -v npm >/dev/null; then
+    local sudo=()
+    [ "$(id -u)" -eq 0 ] || sudo=(sudo)
+    "${sudo[@]}" env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends nodejs npm || return 1
+  fi
+  if ! cmp -s "$dir/package-lock.json" "$dir/node_modules/.vkc-package-lock.json"; then
+    (cd "$dir" && npm ci --no-audit --no-fund --loglevel=error) &&
+      cp "$dir/package-lock.json" "$dir/node_modules/.vkc-package-lock.json" || return 1
+  else
+    echo "    npm packages up to date (package-lock.json unchanged since the last npm ci)"
+  fi
+  (cd "$dir" && npm run --silent build)
+}
+
 configure() {  # configure BUILD_DIR EXTRA_ARGS...
   local dir=$1; shift
   cmake -S "$here" -B "$dir" -DCMAKE_INSTALL_PREFIX="$dir/install" "$@" >"$dir.configure.log" 2>&1 ||
@@ -131,6 +150,7 @@ case "$mode" in
     build="$here/build/release"
     mkdir -p "$build"
     step "install Debian packages" install_packages
+    step "install the replay page's npm packages (three.js)" install_replay
     # Only the options the demo relies on: the rest of build/release (tests, benchmarks, docs) is left as the
     # test command set it, so demo and test share one build folder and run in any order.
     step "configure (Release)" configure "$build" "${release[@]}" -DVKC_BUILD_TUTORIALS=ON
@@ -158,6 +178,7 @@ case "$mode" in
     else
       build="$here/build/release"
       mkdir -p "$build"
+      step "install the replay page's npm packages (three.js, glTF-Validator)" install_replay
       step "configure (Release)" configure "$build" "${release[@]}" -DVKC_SANITIZE=OFF \
         -DVKC_BUILD_TESTS=ON -DVKC_BUILD_TUTORIALS=ON -DVKC_BUILD_BENCHMARKS=OFF -DVKC_BUILD_DOCS=ON -DVKC_BUILD_TOOLS=ON \
         -DVKC_UNITY_TESTS=ON
@@ -170,6 +191,8 @@ case "$mode" in
       step "build tests, tutorials and vkc_plan" cmake --build "$build" -j "$jobs"
       step "check that CTest has every test the project defines" check_test_count "$build" 1
       step "run the tests and tutorials (CTest)" ctest --test-dir "$build" -j "$jobs" --output-on-failure --no-tests=error
+      step "check the glTF files (glTF-Validator) and the replay pages (headless Chromium)" \
+        "$here/scripts/check_replay.sh" "$build/tutorials/output/05_door_drawer" "$build/tests/gltf_output"
       step "build the API docs (Doxygen, zero warnings)" cmake --build "$build" --target docs
       step "check the docs render offline (headless Chromium: every formula typeset)" \
         "$here/scripts/check_docs.sh" "$build/docs/html"

@@ -8,6 +8,7 @@
 #include "vkc/io/csv.hpp"
 #include "vkc/planning/metrics.hpp"
 #include "vkc/planning/tasks.hpp"
+#include "vkc/viz/gltf.hpp"
 #include "vkc/viz/svg.hpp"
 
 namespace {
@@ -23,6 +24,31 @@ void printStage(const char* name, const vkc::PlanResult& r) {
               r.worst_violation[static_cast<int>(vkc::ConstraintType::Velocity)],
               r.worst_violation[static_cast<int>(vkc::ConstraintType::Acceleration)],
               r.worst_violation[static_cast<int>(vkc::ConstraintType::Collision)]);
+}
+
+// 5. The motion in 3D: a glTF 2.0 file (vkc::GltfScene; any glTF viewer plays its animation) with every link of the
+// robot and the objects, the obstacles, the base path and the start region, and beside it an offline replay page
+// (vkc::writeReplayHtml(): open it by double-click). The joined trajectory is in the scene model's joint names, so
+// the scene model's forward kinematics gives every link's world pose in both stages; 0.2 s per waypoint.
+void write3d(const vkc::TaskSetup& setup, const vkc::SceneTask& task, const std::string& task_name,
+             const vkc::TaskPlanResult& r, const std::vector<Eigen::Vector2d>& base_path,
+             const std::filesystem::path& out) {
+  const Eigen::MatrixXd q = vkc::fullTrajectory(setup.state.model, setup.state.q, r.joint_names, r.trajectory);
+  vkc::GltfScene scene3d(vkc::GltfScene::uniformTimes(static_cast<int>(q.rows()), 0.2));
+  scene3d.setTitle(task_name);
+  scene3d.addVkcState(setup.state, q);
+  scene3d.addObstacles(setup.obstacles);
+  std::vector<Eigen::Vector3d> path3d;
+  for (const Eigen::Vector2d& p : base_path) path3d.emplace_back(p.x(), p.y(), 0.01);
+  scene3d.addPath("base path", path3d);
+  scene3d.addRegion("start region", task.start.min, task.start.max);
+  scene3d.write((out / (task_name + ".glb")).string());
+  try {
+    vkc::writeReplayHtml((out / (task_name + "_replay.html")).string(), scene3d.glb(), task_name);
+    std::printf("   wrote %s.glb and %s_replay.html (open it in a browser)\n", task_name.c_str(), task_name.c_str());
+  } catch (const vkc::RuntimeError& e) {  // no template: the .glb is still there, any glTF viewer plays it
+    std::printf("   wrote %s.glb; no replay page: %s\n", task_name.c_str(), e.what());
+  }
 }
 
 bool runTask(const vkc::Scene& scene, const std::string& task_name, const std::filesystem::path& out) {
@@ -74,6 +100,7 @@ bool runTask(const vkc::Scene& scene, const std::string& task_name, const std::f
   svg.write((out / (task_name + ".svg")).string());
   std::printf("   wrote %s.csv (%d waypoints x %zu joints) and %s.svg\n", task_name.c_str(),
               static_cast<int>(r.trajectory.rows()), r.joint_names.size(), task_name.c_str());
+  if (base_path.size() >= 2) write3d(setup, task, task_name, r, base_path, out);
   return m.success;
 }
 

@@ -127,7 +127,7 @@ class GltfScene {
           " poses, expected 1 (static) or ", times_.size(), " (one per waypoint time)");
     for (std::size_t i = 0; i < poses.size(); ++i)
       check(poses[i].matrix().allFinite(), "GltfScene::addNode '", name, "': pose ", i, " is not finite");
-    NodeEntry node{name, role, {}, poses, {}};
+    NodeEntry node{name, role, {}, poses, {}, {}};
     for (const Geometry& g : geometries) {
       detail::GltfMeshData m = detail::gltfShapeMesh(g.shape, g.origin, opt_.circle_segments);
       if (!m.indices.empty()) node.meshes.push_back(std::move(m));
@@ -201,7 +201,7 @@ class GltfScene {
   /// @throws vkc::InvalidArgument if there are fewer than two points or one is not finite.
   void addPath(const std::string& name, const std::vector<Eigen::Vector3d>& points) {
     check(points.size() >= 2, "GltfScene::addPath '", name, "': expected at least 2 points, got ", points.size());
-    NodeEntry node{name, GltfRole::Path, {}, {Eigen::Isometry3d::Identity()}, {}};
+    NodeEntry node{name, GltfRole::Path, {}, {Eigen::Isometry3d::Identity()}, {}, {}};
     for (std::size_t i = 0; i < points.size(); ++i) {
       check(points[i].allFinite(), "GltfScene::addPath '", name, "': point ", i, " is not finite");
       node.line.push_back(points[i].cast<float>());
@@ -335,7 +335,7 @@ class GltfScene {
                                   {0.24, 0.49, 0.79, 1.0},   // object
                                   {0.60, 0.60, 0.60, 0.35},  // obstacle
                                   {0.84, 0.15, 0.16, 1.0},   // path
-                                  {0.17, 0.63, 0.17, 0.45}}; // region
+                                  {0.17, 0.63, 0.17, 0.30}}; // region
     for (int r = 0; r < 5; ++r) {
       nlohmann::json m = {{"name", toString(static_cast<GltfRole>(r))},
                           {"pbrMetallicRoughness",
