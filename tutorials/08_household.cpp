@@ -5,15 +5,24 @@
 // toward a chair. Each task is written as the paper states it (vkc::sceneTaskActions()): operate to ONE joint
 // value, or pick + place anywhere on the dining table; no intermediate base pose is given.
 //
-// Usage: tutorial_08_household [output folder] [seeded starts per task, default 1]
+// "VKC" is the planner with the one goal only; "VKC+pull" adds the library's default soft pull of each stage's last
+// waypoint toward its IK goal configuration (PlannerOptions::goal_attraction_weight = 5). The trials run through
+// vkc/io/trials.hpp (as in tutorials 06 and 07): start 0 is the task's nominal start, starts 1..N are seeded;
+// ivd.csv, ivd_summary.csv (95 % Wilson intervals) and ivd.md; scripts/figures.py draws Fig. 5b from them.
+//
+// Usage: tutorial_08_household [OUTPUT] [--starts N seeded starts per task (0: the nominal start only)]
+//          [--shard i/N] [--merge] [--fresh] [--quiet] [--methods VKC,VKC+pull]
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <sstream>
 #include <string>
 #include <vector>
 
+#include "vkc/io/trials.hpp"
 #include "vkc/planning/task_plan.hpp"
 #include "vkc/viz/svg.hpp"
 
@@ -22,10 +31,14 @@ namespace {
 // The first line of a reason, at most 150 characters.
 std::string firstLine(const std::string& s) { return s.substr(0, std::min<std::size_t>(s.find('\n'), 150)); }
 
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
+std::string number(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.6g", v);
+  return b;
+}
+
+std::filesystem::path nominalCsv(const std::filesystem::path& out, const std::string& task) {
+  return out / (task + "_nominal.csv");
 }
 
 // The scene's object links and obstacles, seen from above, at the start of a setup.
@@ -34,71 +47,114 @@ void drawScene(vkc::TopDownSvg& svg, const vkc::SequenceSetup& setup) {
   const vkc::VkcState& st = setup.scene.state;
   std::vector<std::string> links;
   for (const vkc::VkcObject& o : st.objects) links.insert(links.end(), o.links.begin(), o.links.end());
-  svg.addLinkFootprints(st.model, st.q.transpose(), links, 1, {"#8c564b", "#e0c9b0", 0.8, 1.0});
+  svg.addLinkFootprints(st.model, st.q.transpose(), links, 1, {"#8c564b", "#e0c9b0", 0.8, 1.0}, "furniture (objects)");
 }
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  const std::filesystem::path out = argc > 1 ? argv[1] : "vkc_output/08_household";
-  const int count = argc > 2 ? std::max(0, std::atoi(argv[2])) : 1;
-  std::filesystem::create_directories(out);
+int main(int argc, char** argv) try {
+  const vkc::TrialOptions opt =
+      vkc::parseTrialArguments(argc, argv, "vkc_output/08_household", 0, {{"methods", "VKC,VKC+pull"}});
+  std::vector<std::string> methods;
+  {
+    std::stringstream ss(opt.settings.at("methods"));
+    for (std::string m; std::getline(ss, m, ',');) {
+      if (m != "VKC" && m != "VKC+pull")
+        throw vkc::InvalidArgument("argument --methods: '" + m + "' is not one of VKC, VKC+pull");
+      methods.push_back(m);
+    }
+  }
   const vkc::Scene scene = vkc::householdScene();
-  vkc::PlannerOptions options;
-  options.time_limit = 5.0;  // per stage: a failing task ends in its limit instead of a long search
 
   // What Sec. IV-D says of each task (Fig. 5b gives the rates as bars only: the VKC planner has the highest
   // success rate of the three methods, with the least base and arm effort).
-  const std::vector<std::pair<std::string, std::string>> paper = {
-      {"pick_place", "B2 as B1 (the object is fixed, no collision)"},
-      {"open_narrow_door", "B1 can hardly find a path through the door"},
-      {"open_low_drawer", "both baselines underperform (low height)"},
-      {"pull_dishwasher_rack", "like task 2: baselines struggle to the side"},
-      {"open_fridge", "baselines do well (room for the door)"},
-      {"open_cabinet", "baselines do well (room for the door)"}};
+  const std::map<std::string, std::string> paper = {
+      {"pick_place", "highest of 3 methods; B2 as B1"},
+      {"open_narrow_door", "highest; B1 can hardly pass the door"},
+      {"open_low_drawer", "highest; baselines underperform (low height)"},
+      {"pull_dishwasher_rack", "highest; baselines struggle to the side"},
+      {"open_fridge", "highest; baselines do well"},
+      {"open_cabinet", "highest; baselines do well"}};
 
-  std::ofstream csv(out / "runs.csv");
-  csv << "task,start_x,start_y,start_yaw,nominal,status,success,base_effort,arm_effort,planning_time,reason\n";
+  std::map<std::string, std::vector<Eigen::Vector3d>> starts;
+  std::vector<vkc::TrialKey> trials;
+  for (const vkc::SceneTask& task : scene.tasks) {
+    std::vector<Eigen::Vector3d>& st = starts[task.name];
+    st = {task.start.nominal};
+    for (const Eigen::Vector3d& s : vkc::sampleStarts(scene, task.name, opt.starts, 14)) st.push_back(s);
+    for (int i = 0; i < static_cast<int>(st.size()); ++i)
+      for (const auto& m : methods) trials.push_back({task.name, m, i});
+  }
+  std::printf("Sec. IV-D: six household tasks, nominal start (start 0) + %d seeded starts each (seed 14), 5 s per "
+              "stage; shard %d/%d\n",
+              opt.starts, opt.shard_index + 1, opt.shard_count);
+  const std::vector<std::string> columns = {"start_x", "start_y", "start_yaw", "success", "status", "base_effort",
+                                            "arm_effort", "planning_time", "reason"};
+  vkc::runTrials(opt, "ivd", columns, trials, [&](const vkc::TrialKey& key) {
+    const Eigen::Vector3d& st = starts.at(key.condition).at(static_cast<std::size_t>(key.start));
+    vkc::PlannerOptions options;
+    options.time_limit = 5.0;  // per stage: a failing task ends in its limit instead of a long search
+    options.goal_attraction_weight = key.method == "VKC" ? 0.0 : 5.0;
+    const vkc::SequenceResult r =
+        vkc::planSequence(vkc::setupSequence(scene, st), vkc::sceneTaskActions(scene, key.condition), options);
+    const bool ok = r.status == vkc::PlanStatus::Success;
+    if (key.start == 0 && key.method == methods.front())
+      vkc::writeTrajectoryCsv(nominalCsv(opt.output, key.condition).string(), r.joint_names, r.trajectory);
+    if (!ok && !opt.quiet) std::printf("    %s failed: %s\n", key.method.c_str(), firstLine(r.reason).c_str());
+    return std::vector<std::string>{number(st.x()), number(st.y()), number(st.z()), ok ? "1" : "0",
+                                    vkc::toString(r.status), number(r.metrics.base_effort),
+                                    number(r.metrics.arm_effort), number(r.planning_time), firstLine(r.reason)};
+  });
+  if (opt.shard_count > 1 && !opt.merge_only) {
+    std::printf("shard %d/%d done; run once more with --merge (and the same --starts) for the table\n",
+                opt.shard_index + 1, opt.shard_count);
+    return 0;
+  }
+
+  const vkc::TrialTable table = vkc::readTrials(opt.output, "ivd", columns);
+  const std::vector<vkc::TrialSummary> sum =
+      vkc::summarizeTrials(table, "success", {"base_effort", "arm_effort"}, {"planning_time"});
+  std::map<std::pair<std::string, std::string>, std::string> paper_cells;
+  for (const auto& [task, text] : paper) paper_cells[{task, "VKC"}] = text;
+  const std::string md = vkc::trialsMarkdown(
+      sum, {{"base effort (m)", "base_effort"}, {"arm effort (rad)", "arm_effort"}, {"time (s)", "planning_time"}},
+      paper_cells);
+  std::printf("\n%s\n(paper: Sec. IV-D and Fig. 5b, whose rates are bars without numbers; efforts: mean ± sd over "
+              "the successes; time: over all trials; %zu trials)\n",
+              md.c_str(), table.rows.size());
+  std::ofstream(opt.output / "ivd.md") << md;
+  std::ofstream s(opt.output / "ivd_summary.csv");
+  s << "condition,method,trials,successes,rate,rate_low,rate_high,base_effort_mean,base_effort_sd,arm_effort_mean,"
+       "arm_effort_sd,planning_time_mean,planning_time_sd\n";
+  for (const auto& r : sum) {
+    s << r.key.condition << "," << r.key.method << "," << r.trials << "," << r.successes << "," << number(r.rate)
+      << "," << number(r.rate_low) << "," << number(r.rate_high);
+    for (const char* c : {"base_effort", "arm_effort", "planning_time"})
+      s << "," << number(std::get<0>(r.stats.at(c))) << "," << number(std::get<1>(r.stats.at(c)));
+    s << "\n";
+  }
+  // the scene from above with each task's nominal base path, numbered at its start
   vkc::TopDownSvg svg(60.0);
+  svg.setTitle("Sec. IV-D: the household scene and each task's nominal base path (" + methods.front() + ")");
   drawScene(svg, vkc::setupSequence(scene, scene.tasks.front().start.nominal));
   const char* colors[6] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#17becf"};
-
-  std::printf("Sec. IV-D: six household tasks, nominal start + %d seeded starts each (seed 14)\n\n", count);
-  std::printf("  %-22s %-16s %8s %8s %8s   %-9s %9s   %s\n", "task", "nominal status", "base m", "arm rad", "time s",
-              "success", "median s", "paper (Sec. IV-D)");
   for (std::size_t k = 0; k < scene.tasks.size(); ++k) {
     const vkc::SceneTask& task = scene.tasks[k];
-    std::vector<Eigen::Vector3d> starts = {task.start.nominal};
-    for (const Eigen::Vector3d& s : vkc::sampleStarts(scene, task.name, count, 14)) starts.push_back(s);
-    const std::vector<vkc::Action> actions = vkc::sceneTaskActions(scene, task.name);
-    int ok = 0;
-    std::vector<double> times;
-    vkc::SequenceResult nominal;
-    std::vector<std::string> failures;
-    for (std::size_t i = 0; i < starts.size(); ++i) {
-      const Eigen::Vector3d& st = starts[i];
-      const vkc::SequenceResult r = vkc::planSequence(vkc::setupSequence(scene, st), actions, options);
-      const bool success = r.status == vkc::PlanStatus::Success;
-      ok += success;
-      times.push_back(r.planning_time);
-      if (i == 0) nominal = r;
-      if (!success) failures.push_back(firstLine(r.reason));
-      csv << task.name << "," << st.x() << "," << st.y() << "," << st.z() << "," << (i == 0) << ","
-          << vkc::toString(r.status) << "," << success << "," << r.metrics.base_effort << "," << r.metrics.arm_effort
-          << "," << r.planning_time << ",\"" << firstLine(r.reason) << "\"\n";
+    const auto path = nominalCsv(opt.output, task.name);
+    if (std::filesystem::exists(path)) {
+      const vkc::TrajectoryCsv t = vkc::readTrajectoryCsv(path.string());
+      std::vector<Eigen::Vector2d> p;
+      for (int r = 0; r < t.trajectory.rows(); ++r) p.emplace_back(t.trajectory(r, 0), t.trajectory(r, 1));
+      if (!p.empty()) svg.addPath(p, {colors[k % 6], "none", 1.0, 2.0}, std::to_string(k + 1) + " " + task.name);
     }
-    std::printf("  %-22s %-16s %8.2f %8.2f %8.2f   %4d/%-4zu %9.2f   %s\n", task.name.c_str(),
-                vkc::toString(nominal.status), nominal.metrics.base_effort, nominal.metrics.arm_effort,
-                nominal.planning_time, ok, starts.size(), median(times), paper[k].second.c_str());
-    for (const std::string& f : failures) std::printf("      failed: %s\n", f.c_str());
-    std::vector<Eigen::Vector2d> path;
-    for (int t = 0; t < nominal.trajectory.rows(); ++t) path.emplace_back(nominal.trajectory(t, 0), nominal.trajectory(t, 1));
-    if (!path.empty()) svg.addPath(path, {colors[k], "none", 1.0, 2.0});
     svg.addLabel(task.start.nominal.head<2>(), std::to_string(k + 1));
   }
-  svg.write((out / "household.svg").string());
-  std::printf("\nbase m: base travel; arm rad: summed |dq| of the arm joints (Sec. IV-C metrics), nominal start.\n");
-  std::printf("wrote %s and household.svg (the scene from above, each task's nominal base path, numbered starts)\n",
-              (out / "runs.csv").string().c_str());
+  svg.write((opt.output / "household.svg").string());
+  std::printf("wrote %s: ivd.csv, ivd_summary.csv, ivd.md and household.svg (the scene, each task's nominal base "
+              "path, numbered starts)\n",
+              opt.output.string().c_str());
   return 0;
+} catch (const std::exception& e) {
+  std::fprintf(stderr, "tutorial_08: %s\n", e.what());
+  return 2;
 }

@@ -152,7 +152,7 @@ inline TrialOptions parseTrialArguments(int argc, char** argv, const std::string
       return argv[++i];
     };
     if (a == "--starts") {
-      o.starts = integer(a, value(), 1, 1000000);
+      o.starts = integer(a, value(), 0, 1000000);
     } else if (a == "--shard") {
       const std::string v = value();
       const auto slash = v.find('/');
