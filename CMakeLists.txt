@@ -44,6 +44,10 @@ set(VKC_SOURCE_MODELS_DIR "${CMAKE_CURRENT_SOURCE_DIR}/models")
 include(CMakePackageConfigHelpers)
 install(DIRECTORY include/vkc DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(DIRECTORY models/ DESTINATION ${CMAKE_INSTALL_DATADIR}/vkc/models)
+# The replay page's template (three.js and its licence inlined; made by `npm ci && npm run build` in tools/replay,
+# which scripts/vkc.sh runs): vkc::writeReplayHtml() of an installed vkc finds it in share/vkc/replay. Skipped if not
+# built: the glTF export itself needs nothing from npm.
+install(FILES tools/replay/build/replay_template.html DESTINATION ${CMAKE_INSTALL_DATADIR}/vkc/replay OPTIONAL)
 install(TARGETS vkc EXPORT vkcTargets)
 install(EXPORT vkcTargets NAMESPACE vkc:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/vkc)
 configure_package_config_file(cmake/vkcConfig.cmake.in

@@ -10,11 +10,11 @@
 #   - its frames at t = 0 and t = end differ in fewer than MIN_DIFFER pixels, or the robot covers fewer than
 #     MIN_ROBOT pixels in either (the page's ?check mode: it renders both times, and the robot alone in flat red).
 # All pages load in one Chromium run, as frames of one generated harness page. With --screenshots DIR, each page is
-# also captured at t = 0, mid-way and t = end as DIR/<page>_t0.png, _tmid.png, _tend.png (the docs' pictures), and
-# the t = 0 and t = end captures must differ.
+# also captured at t = 0, mid-way and t = end as DIR/<page>_t0.png, _tmid.png, _tend.png (the docs' pictures; other
+# instants: SCREENSHOT_TIMES, e.g. "0 8 end", seconds or mid), and the t = 0 and t = end captures must differ.
 # Needs: node and `npm ci` in tools/replay (scripts/vkc.sh does both), Chromium (Debian package: chromium).
 # Environment: CHROMIUM (default: chromium, else chromium-headless-shell), CHECK_REPLAY_TIMEOUT (seconds per
-# Chromium run, default 90), MIN_ROBOT (default 500), MIN_DIFFER (default 500).
+# Chromium run, default 90), MIN_ROBOT (default 500), MIN_DIFFER (default 500), SCREENSHOT_TIMES (default "0 mid end").
 set -u
 
 die() { echo "check_replay: $*" >&2; exit 2; }
@@ -60,6 +60,8 @@ fi
 limit=${CHECK_REPLAY_TIMEOUT:-90}
 min_robot=${MIN_ROBOT:-500}
 min_differ=${MIN_DIFFER:-500}
+times="${SCREENSHOT_TIMES:-0 mid end}"
+case " $times " in *" 0 "*" end "*) ;; *) die "SCREENSHOT_TIMES ('$times') must hold 0 and end, in that order" ;; esac
 
 tmp=$(mktemp -d /tmp/check_replay.XXXXXX) || die "cannot create a temporary folder"
 trap 'rm -rf "$tmp"' EXIT
@@ -129,12 +131,12 @@ fi
 if [ -n "$shots" ]; then
   for p in "${pages[@]}"; do
     name=$(basename "$p" .html)
-    for t in 0 mid end; do
+    for t in $times; do
       chromium_run --screenshot="$shots/${name}_t$t.png" "file://$p?t=$t" >/dev/null ||
         fail "$p" "screenshot at t = $t failed"
     done
     if cmp -s "$shots/${name}_t0.png" "$shots/${name}_tend.png"; then fail "$p" "the screenshots at t = 0 and t = end are identical"
-    else echo "ok   $p: screenshots $shots/${name}_t{0,mid,end}.png"; fi
+    else echo "ok   $p: screenshots $shots/${name}_t{${times// /,}}.png"; fi
   done
 fi
 

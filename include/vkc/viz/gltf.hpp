@@ -239,7 +239,16 @@ class GltfScene {
     nlohmann::json doc;
     doc["asset"] = {{"version", "2.0"}, {"generator", "vkc (include/vkc/viz/gltf.hpp)"}};
     if (!title_.empty()) doc["asset"]["extras"] = {{"title", title_}};
-    doc["materials"] = materials();
+    std::vector<int> material(5, -1);  // per role: its index among the materials used
+    nlohmann::json used = nlohmann::json::array();
+    for (const NodeEntry& n : nodes_) {
+      int& m = material[static_cast<std::size_t>(n.role)];
+      if (m < 0 && (!n.meshes.empty() || !n.line.empty())) {
+        m = static_cast<int>(used.size());
+        used.push_back(materials()[static_cast<std::size_t>(n.role)]);
+      }
+    }
+    if (!used.empty()) doc["materials"] = used;
     nlohmann::json nodes = nlohmann::json::array(), meshes = nlohmann::json::array();
     // Node 0 turns z up (vkc) into y up (glTF): a rotation of -90 degrees about x.
     nodes.push_back({{"name", "world (z up)"}, {"rotation", {-M_SQRT1_2, 0.0, 0.0, M_SQRT1_2}},
@@ -249,7 +258,7 @@ class GltfScene {
     for (const NodeEntry& n : nodes_) {
       nlohmann::json node = {{"name", n.name}, {"extras", {{"vkc_role", toString(n.role)}}}};
       if (!n.link.empty()) node["extras"]["vkc_link"] = n.link;
-      const int mesh = addMesh(n, buffer, meshes);
+      const int mesh = addMesh(n, material[static_cast<std::size_t>(n.role)], buffer, meshes);
       if (mesh >= 0) node["mesh"] = mesh;
       const std::vector<Eigen::Quaterniond> q = continuousQuaternions(n.poses);
       setPose(node, n.poses.front().translation(), q.front());
@@ -335,7 +344,7 @@ class GltfScene {
                                   {0.24, 0.49, 0.79, 1.0},   // object
                                   {0.60, 0.60, 0.60, 0.35},  // obstacle
                                   {0.84, 0.15, 0.16, 1.0},   // path
-                                  {0.17, 0.63, 0.17, 0.30}}; // region
+                                  {0.17, 0.63, 0.17, 0.20}}; // region
     for (int r = 0; r < 5; ++r) {
       nlohmann::json m = {{"name", toString(static_cast<GltfRole>(r))},
                           {"pbrMetallicRoughness",
@@ -347,10 +356,10 @@ class GltfScene {
     return out;
   }
 
-  // The node's mesh (its shapes, or its polyline) into `meshes`; returns its index, or -1 if it has none.
-  static int addMesh(const NodeEntry& n, detail::GltfBufferBuilder& buffer, nlohmann::json& meshes) {
+  // The node's mesh (its shapes, or its polyline; material: an index into the file's materials) into `meshes`;
+  // returns its index, or -1 if it has none.
+  static int addMesh(const NodeEntry& n, int material, detail::GltfBufferBuilder& buffer, nlohmann::json& meshes) {
     nlohmann::json primitives = nlohmann::json::array();
-    const int material = static_cast<int>(n.role);
     auto flat = [](const std::vector<Eigen::Vector3f>& v) {
       std::vector<float> out;
       for (const Eigen::Vector3f& p : v) out.insert(out.end(), p.data(), p.data() + 3);
