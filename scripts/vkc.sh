@@ -32,7 +32,7 @@ step() {  # step NAME COMMAND...: run, and on failure say which step failed
 }
 
 packages=(build-essential cmake pkg-config libeigen3-dev libfcl-dev libccd-dev liburdfdom-dev catch2 doxygen
-          graphviz liborocos-kdl-dev libkdl-parser-dev libbenchmark-dev clang libclang-rt-14-dev libjs-mathjax chromium nlohmann-json3-dev)
+          graphviz liborocos-kdl-dev libkdl-parser-dev libbenchmark-dev clang libclang-rt-14-dev libjs-mathjax chromium nlohmann-json3-dev python3-matplotlib)
 
 install_packages() {
   local missing=()
