@@ -76,7 +76,7 @@ node "$replay/validate.mjs" "${glbs[@]}" || fail "glTF-Validator" "errors in the
 chromium_run() {  # chromium_run OUTPUT_FLAG URL: one headless run, console lines to $tmp/chromium.err
   timeout -k 5 "$limit" "$browser" --headless --no-sandbox --no-first-run --disable-extensions --disable-dev-shm-usage \
     --use-angle=swiftshader --enable-unsafe-swiftshader --enable-logging=stderr --v=0 --window-size=1280,800 \
-    --user-data-dir="$tmp/profile" --virtual-time-budget=8000 "$1" "$2" 2>"$tmp/chromium.err"
+    --user-data-dir="$tmp/profile" --virtual-time-budget=5000 "$1" "$2" 2>"$tmp/chromium.err"
 }
 
 # 2. Every page as a frame of one harness page; each page in ?check mode posts its result (or its errors) to it.
