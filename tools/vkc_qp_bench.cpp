@@ -3,7 +3,7 @@
 // with the qpbenchmark rules: success = the solver says Solved AND the recomputed absolute primal residual
 // ||Ax - Pi(Ax)||, dual residual ||Px + q + A'y|| and duality gap |x'Px + q'x + u'y+ + l'y-| are below tol.
 //
-//   vkc_qp_bench DIR|--generated [--method prox|ipm|admm] [--settings default|high|low] [--eps-abs E]
+//   vkc_qp_bench DIR|--generated|--generated-large [--method prox|ipm|admm] [--settings default|high|low] [--eps-abs E]
 //                [--eps-rel E] [--tol T] [--time-limit S] [--max-iter N] [--only NAME_PART] [--log]
 //
 // --settings: default (solver defaults, tol 1), high (eps_abs 1e-9, eps_rel 0, tol 1e-9), low (eps_abs 1e-3,
@@ -249,15 +249,15 @@ void run(const std::string& name, const std::string& family, const vkc::QpProble
     t->wrong_certificate += verdict == "WRONG CERTIFICATE";
     t->time += wall;
   }
-  std::printf("%-24s n=%-6ld m=%-6ld %-17s %-22s it=%-4d prim=%-10.3g dual=%-10.3g gap=%-10.3g t=%-9.4f %s\n",
+  std::printf("%-24s n=%-6ld m=%-6ld %-17s %-22s it=%-4d fact=%-4d prim=%-10.3g dual=%-10.3g gap=%-10.3g t=%-9.4f %s\n",
               name.c_str(), static_cast<long>(p.q.size()), static_cast<long>(p.A.rows()), vkc::toString(r.status),
-              vkc::toString(r.method), r.iterations, c.prim, c.dual, c.gap, wall, verdict.c_str());
+              vkc::toString(r.method), r.iterations, r.factorizations, c.prim, c.dual, c.gap, wall, verdict.c_str());
   std::fflush(stdout);
 }
 
 int usage(const char* why) {
   std::fprintf(stderr,
-               "vkc_qp_bench: %s\nusage: vkc_qp_bench DIR|--generated [--method prox|ipm|admm] "
+               "vkc_qp_bench: %s\nusage: vkc_qp_bench DIR|--generated|--generated-large [--method prox|ipm|admm] "
                "[--settings default|high|low] [--eps-abs E] [--eps-rel E] [--tol T] [--time-limit S] "
                "[--max-iter N] [--only NAME_PART] [--log]\n",
                why);
@@ -311,8 +311,10 @@ int main(int argc, char** argv) {
   if (const std::string bad = vkc::validateQpSettings(o.settings); !bad.empty()) return usage(bad.c_str());
   Tally all;
   std::map<std::string, Tally> fam;
-  if (o.source == "--generated") {
-    for (const HardQp& h : vkc::testing::hard::hardSet(true)) run(h.name, h.family, h.qp, h.known, o, all, fam);
+  if (o.source == "--generated" || o.source == "--generated-large") {
+    const std::vector<HardQp> set =
+        o.source == "--generated" ? vkc::testing::hard::hardSet(true) : vkc::testing::hard::largeSet();
+    for (const HardQp& h : set) run(h.name, h.family, h.qp, h.known, o, all, fam);
   } else {
     std::vector<std::filesystem::path> files;
     std::error_code ec;

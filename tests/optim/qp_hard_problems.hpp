@@ -172,10 +172,10 @@ inline HardQp equalityOnly(unsigned seed, int n = 40, int me = 15, int k = 5) {
 }
 
 /// Rank-deficient P (rank k << n) with every row kind, degenerate active rows and free rows.
-inline HardQp rankDeficient(unsigned seed, int n = 40, int m = 50, int k = 3) {
+inline HardQp rankDeficient(unsigned seed, int n = 40, int m = 50, int k = 3, double density = 0.3) {
   std::mt19937 rng(seed);
-  const Eigen::MatrixXd M = gaussian(rng, k, n);
-  const Eigen::MatrixXd A = gaussian(rng, m, n, 0.3);
+  const Eigen::MatrixXd M = gaussian(rng, k, n, std::min(1.0, 10.0 * density));
+  const Eigen::MatrixXd A = gaussian(rng, m, n, density);
   std::vector<int> kind(static_cast<std::size_t>(m));
   for (int i = 0; i < m; ++i) kind[static_cast<std::size_t>(i)] = i % 7;
   return fromKkt("rank-deficient P", "rankdef_" + std::to_string(seed), M.transpose() * M, A,
@@ -376,6 +376,20 @@ inline std::vector<HardQp> hardSet(bool include_large = true) {
   for (unsigned s = 1; s <= 2; ++s)
     for (int k = 0; k < 2; ++k) v.push_back(dualInfeasible(s, k));
   if (include_large) v.push_back(heatControl());
+  return v;
+}
+
+/// Larger problems for the benchmark programs only (too slow for the tests under the sanitizers): heat-equation
+/// boundary control with 10^4 and 4 10^4 states (the size class of the CONT problems), a degenerate LP with 1000
+/// variables and a sparse rank-deficient QP with 2000 variables.
+inline std::vector<HardQp> largeSet() {
+  std::vector<HardQp> v;
+  v.push_back(heatControl(100, 100));
+  v.push_back(heatControl(200, 200));
+  v.push_back(degenerateLp(7, 1000, 300));
+  v.back().family = "degenerate LP (large)";
+  v.push_back(rankDeficient(7, 2000, 2500, 20, 0.003));
+  v.back().family = "rank-deficient P (large)";
   return v;
 }
 

@@ -47,7 +47,7 @@ struct QpPipmOptions {
 };
 
 /// How a proximal interior-point solve ended.
-enum class QpPipmExit { Solved, MaxIterations, TimeLimit, PrimalInfeasible, DualInfeasible, NumericalFailure };
+enum class QpPipmExit { Solved, MaxIterations, Stalled, TimeLimit, PrimalInfeasible, DualInfeasible, NumericalFailure };
 
 /// Outcome of a proximal interior-point solve: the best iterate (scaled), or the certificate (unscaled).
 struct QpPipmOutput {
@@ -130,6 +130,9 @@ class QpPipm {
  private:
   static constexpr double kRhoInit = 1e-6, kDeltaInit = 1e-4, kRegMin = 1e-10, kRegMax = 1e2;
   static constexpr double kFrac = 0.99;  // fraction of the step to the boundary
+  // no halving of the best score in this many iterations: stalled (the tolerances are out of reach in double
+  // precision, or the problem is nearly infeasible)
+  static constexpr int kStallIterations = 40;
 
   // Row kinds: eq (equality), lower/upper finite sides of inequality rows, folded (one nonzero, not an equality).
   void splitRows(const std::vector<QpRowType>& type) {
@@ -457,6 +460,7 @@ class QpPipm {
   void iterate(QpPipmOutput& out) {
     unscaledData();
     double best = std::numeric_limits<double>::infinity();
+    int best_it = 0;
     bool have_prev = false;
     double mu_prev = mu();
     const bool timed = std::isfinite(o_->time_limit);
@@ -467,6 +471,7 @@ class QpPipm {
       double prim = 0, dual = 0, gap = 0;
       const double s = score(x_, y_, &prim, &dual, &gap);
       if (s < best || !have_prev) {
+        if (s < 0.5 * best || !have_prev) best_it = it;  // progress: the best score halved
         best = s, out.x = x_, out.y = y_;
         have_prev = true;
       }
@@ -484,6 +489,10 @@ class QpPipm {
       }
       if (it >= o_->max_iter) {
         out.exit = QpPipmExit::MaxIterations;
+        return;
+      }
+      if (it - best_it >= kStallIterations) {
+        out.exit = QpPipmExit::Stalled;
         return;
       }
       if (timed && std::chrono::duration<double>(std::chrono::steady_clock::now() - o_->t0).count() > o_->time_limit) {
