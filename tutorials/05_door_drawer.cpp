@@ -44,8 +44,10 @@ void write3d(const vkc::TaskSetup& setup, const vkc::SceneTask& task, const std:
   scene3d.addRegion("start region", task.start.min, task.start.max);
   scene3d.write((out / (task_name + ".glb")).string());
   try {
-    vkc::writeReplayHtml((out / (task_name + "_replay.html")).string(), scene3d.glb(), task_name);
-    std::printf("   wrote %s.glb and %s_replay.html (open it in a browser)\n", task_name.c_str(), task_name.c_str());
+    const std::filesystem::path page = std::filesystem::absolute(out / (task_name + "_replay.html"));
+    vkc::writeReplayHtml(page.string(), scene3d.glb(), task_name);
+    std::printf("   wrote %s.glb and the 3D replay, open it in a browser: file://%s\n", task_name.c_str(),
+                page.lexically_normal().string().c_str());
   } catch (const vkc::RuntimeError& e) {  // no template: the .glb is still there, any glTF viewer plays it
     std::printf("   wrote %s.glb; no replay page: %s\n", task_name.c_str(), e.what());
   }
