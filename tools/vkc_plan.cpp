@@ -294,24 +294,33 @@ void writeSummary(const fs::path& path, const std::vector<Run>& runs) {
 
 /// The picture: the scene's obstacles, the objects and the robot's base at the first start (the objects also, as
 /// outlines, where the first plan left them), every start's base path (green: success, red: failure) and its number.
-void writePicture(const fs::path& path, const vkc::Scene& scene, const std::vector<Run>& runs) {
+void writePicture(const fs::path& path, const vkc::Scene& scene, const std::vector<Run>& runs,
+                  const std::string& task) {
   vkc::TopDownSvg svg(60.0);
+  svg.setTitle(task + ": base paths of " + std::to_string(runs.size()) + " start" + (runs.size() == 1 ? "" : "s"));
   const vkc::SequenceSetup setup = vkc::setupSequence(scene, runs.front().start);
   svg.addObstacles(setup.scene.obstacles, {"#555555", "#bbbbbb", 1.0, 1.0});
   const vkc::VkcState& st = setup.scene.state;
   std::vector<std::string> links;
   for (const vkc::VkcObject& o : st.objects) links.insert(links.end(), o.links.begin(), o.links.end());
-  svg.addLinkFootprints(st.model, st.q.transpose(), links, 1, {"#8c564b", "#e0c9b0", 0.8, 1.0});
-  svg.addLinkFootprints(st.model, st.q.transpose(), {st.base_link}, 1, {"#1f77b4", "#c6dbef", 0.8, 1.0});
+  svg.addLinkFootprints(st.model, st.q.transpose(), links, 1, {"#8c564b", "#e0c9b0", 0.8, 1.0}, "objects at the start");
+  svg.addLinkFootprints(st.model, st.q.transpose(), {st.base_link}, 1, {"#1f77b4", "#c6dbef", 0.8, 1.0},
+                        "robot base, first start");
   const vkc::VkcState& end = runs.front().result.final_state;
   if (end.q.size() > 0 && end.q.size() == end.model.nq())
-    svg.addLinkFootprints(end.model, end.q.transpose(), links, 1, {"#8c564b", "none", 0.5, 1.0});
+    svg.addLinkFootprints(end.model, end.q.transpose(), links, 1, {"#8c564b", "none", 0.5, 1.0},
+                          "objects after the first plan");
+  bool legend_ok = false, legend_failed = false;
   for (std::size_t k = 0; k < runs.size(); ++k) {
     const Eigen::MatrixXd& T = runs[k].result.trajectory;
     std::vector<Eigen::Vector2d> p;
     for (Eigen::Index t = 0; t < T.rows(); ++t) p.emplace_back(T(t, 0), T(t, 1));
     const bool ok = runs[k].result.status == vkc::PlanStatus::Success;
-    if (!p.empty()) svg.addPath(p, {ok ? "#2ca02c" : "#d62728", "none", 1.0, 2.0});
+    bool& first = ok ? legend_ok : legend_failed;
+    if (!p.empty())
+      svg.addPath(p, {ok ? "#2ca02c" : "#d62728", "none", 1.0, 2.0, ok ? "" : "6,4"},
+                  first ? "" : (ok ? "base path (validated)" : "base path (failed)"));
+    if (!p.empty()) first = true;
     svg.addLabel(runs[k].start.head<2>(), std::to_string(k + 1));
   }
   svg.write(path.string());
@@ -376,7 +385,7 @@ int run(int argc, char** argv) {
   const bool all_ok = planStarts(scene, task, *o, out, runs, files);
   writeSummary(out / (task.name + "_summary.csv"), runs);
   files.push_back((out / (task.name + "_summary.csv")).string());
-  writePicture(out / (task.name + ".svg"), runs.front().scene, runs);
+  writePicture(out / (task.name + ".svg"), runs.front().scene, runs, task.name);
   files.push_back((out / (task.name + ".svg")).string());
   int ok = 0;
   for (const Run& r : runs) ok += r.result.status == vkc::PlanStatus::Success;
