@@ -8,7 +8,8 @@
 #   - a replay page, opened from disk (file://, no server, no network), does not load, or logs an error (its own
 #     error count: uncaught errors, rejected promises, console.error; and Chromium's console lines that say error);
 #   - its frames at t = 0 and t = end differ in fewer than MIN_DIFFER pixels, or the robot covers fewer than
-#     MIN_ROBOT pixels in either (the page's ?check mode: it renders both times, and the robot alone in flat red).
+#     MIN_ROBOT pixels in either (the page's ?check mode: it renders both times, and the robot alone in flat red), or
+#     its 'obstacles' or 'path and regions' check box, clicked, changes no pixel.
 # All pages load in one Chromium run, as frames of one generated harness page. With --screenshots DIR, each page is
 # also captured at t = 0, mid-way and t = end as DIR/<page>_t0.png, _tmid.png, _tend.png (the docs' pictures; other
 # instants: SCREENSHOT_TIMES, e.g. "0 8 end", seconds or mid), and the t = 0 and t = end captures must differ.
@@ -116,10 +117,14 @@ for page in pages:
             bad.append(f"robot pixels {c['robot_pixels_start']} at t = 0, {c['robot_pixels_end']} at t = end (expected >= {min_robot})")
         if c["differing_pixels"] < min_differ:
             bad.append(f"t = 0 and t = end differ in {c['differing_pixels']} pixels (expected >= {min_differ})")
+        for box in ("obstacles", "path"):
+            if c[f"{box}_toggle_pixels"] == 0:
+                bad.append(f"the '{box}' check box changes no pixel")
         state = "FAIL" if bad else "ok  "
         print(f"{state} {page}: loaded, no error, {c['width']}x{c['height']} frame, robot {c['robot_pixels_start']} px "
               f"at t = 0 and {c['robot_pixels_end']} px at t = end, {c['differing_pixels']} pixels differ "
-              f"(animation {c['duration']:.2f} s)" + (": " + "; ".join(bad) if bad else ""))
+              f"(animation {c['duration']:.2f} s); the check boxes change {c['obstacles_toggle_pixels']} (obstacles) and "
+              f"{c['path_toggle_pixels']} (path) pixels" + (": " + "; ".join(bad) if bad else ""))
 EOF
   cat "$tmp/verdict"
   n=$(grep -c '^FAIL' "$tmp/verdict" || true)
