@@ -164,7 +164,7 @@ def fig5b(folder, formats):
     order = ["pick_place", "open_narrow_door", "open_low_drawer", "pull_dishwasher_rack", "open_fridge",
              "open_cabinet"]
     groups = [t for t in order if any(r["condition"] == t for r in rows)]
-    methods = [m for m in ("VKC", "VKC+pull") if any(r["method"] == m for r in rows)]
+    methods = [m for m in ("VKC", "VKC+pull", "B1", "B2") if any(r["method"] == m for r in rows)]
     n = max(int(r["trials"]) for r in rows)
     fig, axes = plt.subplots(1, 2, figsize=(13, 3.8))
     rate_bars(axes[0], groups, methods, summary, f"Fig. 5b: household tasks, success ({n} starts per task)")

@@ -90,9 +90,12 @@ std::string number(double v) {
   return b;
 }
 
+// A reason on one line (line breaks as " | "), at most 240 characters.
 std::string firstLine(const std::string& s) {
-  std::string f = s.substr(0, std::min<std::size_t>(s.find('\n'), 200));
-  return f;
+  std::string out;
+  for (char c : s.substr(0, 240)) out += c == '\n' ? std::string(" | ") : std::string(1, c);
+  while (out.size() >= 3 && out.compare(out.size() - 3, 3, " | ") == 0) out.resize(out.size() - 3);
+  return out;
 }
 
 // The trajectories of the first start are kept (Fig. 4e/4m and Fig. 6): <task>_<method>_start0.csv.

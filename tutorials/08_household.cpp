@@ -5,13 +5,15 @@
 // toward a chair. Each task is written as the paper states it (vkc::sceneTaskActions()): operate to ONE joint
 // value, or pick + place anywhere on the dining table; no intermediate base pose is given.
 //
-// "VKC" is the planner with the one goal only; "VKC+pull" adds the library's default soft pull of each stage's last
+// "VKC" is the planner with the one goal only; B1 and B2 are the baselines of tutorial 06 (their intermediate base
+// poses from whole-chain IK, as in the authors' code: the household scene declares no base regions), run on the
+// tasks that are one operate (3-6): they plan one reach and one operate, not action sequences. "VKC+pull" adds the library's default soft pull of each stage's last
 // waypoint toward its IK goal configuration (PlannerOptions::goal_attraction_weight = 5). The trials run through
 // vkc/io/trials.hpp (as in tutorials 06 and 07): start 0 is the task's nominal start, starts 1..N are seeded;
 // ivd.csv, ivd_summary.csv (95 % Wilson intervals) and ivd.md; scripts/figures.py draws Fig. 5b from them.
 //
 // Usage: tutorial_08_household [OUTPUT] [--starts N seeded starts per task (0: the nominal start only)]
-//          [--shard i/N] [--merge] [--fresh] [--quiet] [--methods VKC,VKC+pull]
+//          [--shard i/N] [--merge] [--fresh] [--quiet] [--methods VKC,VKC+pull,B1,B2]
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -23,13 +25,20 @@
 #include <vector>
 
 #include "vkc/io/trials.hpp"
+#include "vkc/planning/baselines.hpp"
+#include "vkc/planning/metrics.hpp"
 #include "vkc/planning/task_plan.hpp"
 #include "vkc/viz/svg.hpp"
 
 namespace {
 
-// The first line of a reason, at most 150 characters.
-std::string firstLine(const std::string& s) { return s.substr(0, std::min<std::size_t>(s.find('\n'), 150)); }
+// A reason on one line (line breaks as " | "), at most 240 characters.
+std::string firstLine(const std::string& s) {
+  std::string out;
+  for (char c : s.substr(0, 240)) out += c == '\n' ? std::string(" | ") : std::string(1, c);
+  while (out.size() >= 3 && out.compare(out.size() - 3, 3, " | ") == 0) out.resize(out.size() - 3);
+  return out;
+}
 
 std::string number(double v) {
   char b[32];
@@ -54,13 +63,13 @@ void drawScene(vkc::TopDownSvg& svg, const vkc::SequenceSetup& setup) {
 
 int main(int argc, char** argv) try {
   const vkc::TrialOptions opt =
-      vkc::parseTrialArguments(argc, argv, "vkc_output/08_household", 0, {{"methods", "VKC,VKC+pull"}});
+      vkc::parseTrialArguments(argc, argv, "vkc_output/08_household", 0, {{"methods", "VKC,VKC+pull,B1,B2"}});
   std::vector<std::string> methods;
   {
     std::stringstream ss(opt.settings.at("methods"));
     for (std::string m; std::getline(ss, m, ',');) {
-      if (m != "VKC" && m != "VKC+pull")
-        throw vkc::InvalidArgument("argument --methods: '" + m + "' is not one of VKC, VKC+pull");
+      if (m != "VKC" && m != "VKC+pull" && m != "B1" && m != "B2")
+        throw vkc::InvalidArgument("argument --methods: '" + m + "' is not one of VKC, VKC+pull, B1, B2");
       methods.push_back(m);
     }
   }
@@ -76,22 +85,44 @@ int main(int argc, char** argv) try {
       {"open_fridge", "highest; baselines do well"},
       {"open_cabinet", "highest; baselines do well"}};
 
+  // the baselines plan a task that is one operate (reach the handle, then the joint goal); not a sequence
+  auto baselineTask = [&](const std::string& name) {
+    const std::vector<vkc::Action> a = vkc::sceneTaskActions(scene, name);
+    return a.size() == 1 && a[0].kind == vkc::ActionKind::Operate;
+  };
   std::map<std::string, std::vector<Eigen::Vector3d>> starts;
   std::vector<vkc::TrialKey> trials;
+  std::string skipped;
   for (const vkc::SceneTask& task : scene.tasks) {
     std::vector<Eigen::Vector3d>& st = starts[task.name];
     st = {task.start.nominal};
     for (const Eigen::Vector3d& s : vkc::sampleStarts(scene, task.name, opt.starts, 14)) st.push_back(s);
+    const bool baselines = baselineTask(task.name);
+    if (!baselines) skipped += (skipped.empty() ? "" : ", ") + task.name;
     for (int i = 0; i < static_cast<int>(st.size()); ++i)
-      for (const auto& m : methods) trials.push_back({task.name, m, i});
+      for (const auto& m : methods)
+        if (m.front() != 'B' || baselines) trials.push_back({task.name, m, i});
   }
   std::printf("Sec. IV-D: six household tasks, nominal start (start 0) + %d seeded starts each (seed 14), 5 s per "
-              "stage; shard %d/%d\n",
-              opt.starts, opt.shard_index + 1, opt.shard_count);
+              "stage; shard %d/%d; B1 and B2 not run on %s (not one operate)\n",
+              opt.starts, opt.shard_index + 1, opt.shard_count, skipped.c_str());
   const std::vector<std::string> columns = {"start_x", "start_y", "start_yaw", "success", "status", "base_effort",
                                             "arm_effort", "planning_time", "reason"};
   vkc::runTrials(opt, "ivd", columns, trials, [&](const vkc::TrialKey& key) {
     const Eigen::Vector3d& st = starts.at(key.condition).at(static_cast<std::size_t>(key.start));
+    if (key.method == "B1" || key.method == "B2") {
+      vkc::BaselineOptions b;  // intermediate base poses from whole-chain IK; the same 5 s per stage
+      b.time_limit = 10.0;
+      b.ik.seed = 14u + 1000u * static_cast<unsigned>(key.start);
+      const vkc::BaselineTaskResult r = vkc::planTaskBaseline(
+          vkc::setupTask(scene, key.condition, st), key.method == "B1" ? vkc::BaselineMethod::B1 : vkc::BaselineMethod::B2, b);
+      const bool ok = r.status == vkc::PlanStatus::Success;
+      const vkc::PlanMetrics m = vkc::computeMetrics(r.trajectory, r.roles, ok, r.planning_time);
+      if (!ok && !opt.quiet) std::printf("    %s failed: %s\n", key.method.c_str(), firstLine(r.reason).c_str());
+      return std::vector<std::string>{number(st.x()), number(st.y()), number(st.z()), ok ? "1" : "0",
+                                      vkc::toString(r.status), number(m.base_effort), number(m.arm_effort),
+                                      number(r.planning_time), firstLine(r.reason)};
+    }
     vkc::PlannerOptions options;
     options.time_limit = 5.0;  // per stage: a failing task ends in its limit instead of a long search
     options.goal_attraction_weight = key.method == "VKC" ? 0.0 : 5.0;
