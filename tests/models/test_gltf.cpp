@@ -5,6 +5,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -326,4 +327,18 @@ TEST_CASE("glTF: bad input is refused with the item named", "[gltf]") {
   CHECK_THROWS_WITH(fullTrajectory(model, setup.state.q, {}, Eigen::MatrixXd::Zero(3, 1)),
                     Catch::Contains("expected one per name"));
   CHECK_THROWS_WITH(writeReplayHtml("gltf_output/x.html", {}, "t", "any"), Catch::Contains("glTF data is empty"));
+
+  // Files that cannot be written, and no template: vkc::RuntimeError naming the file or saying what to do.
+  std::filesystem::create_directories("gltf_output");
+  { std::ofstream("gltf_output/a_file") << "x"; }
+  GltfScene one(Times{0.0});
+  CHECK_THROWS_AS(one.write("gltf_output/a_file/inside.glb"), RuntimeError);
+  CHECK_THROWS_WITH(one.write("gltf_output/a_file/inside.glb"), Catch::Contains("gltf_output/a_file/inside.glb"));
+  ::setenv("VKC_REPLAY_TEMPLATE", "gltf_output/no_such_template.html", 1);
+  CHECK(replayTemplatePath().empty());
+  CHECK_THROWS_WITH(writeReplayHtml("gltf_output/x.html", one.glb(), "t"), Catch::Contains("npm ci && npm run build"));
+  ::setenv("VKC_REPLAY_TEMPLATE", "gltf_output/template.html", 1);
+  { std::ofstream("gltf_output/template.html") << "@@VKC_TITLE@@ @@VKC_GLB_BASE64@@"; }
+  CHECK(replayTemplatePath() == "gltf_output/template.html");
+  ::unsetenv("VKC_REPLAY_TEMPLATE");
 }
