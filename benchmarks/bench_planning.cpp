@@ -123,6 +123,84 @@ void BM_Household(benchmark::State& state) {
   state.counters["mean_s"] = total / n;
 }
 
+// Door or drawer (Sec. IV-C) with the base model of the second argument (0: Holonomic, 1: DifferentialDrive,
+// issue #19) from the first argument's number of seeded starts (seed 42): validated success rate, median and mean
+// time per task, the largest lateral slip of a step over the successes (m) and the mean base and arm efforts.
+void runBaseModel(benchmark::State& state, const vkc::Scene& scene, const std::string& task) {
+  vkc::PlannerOptions options;
+  options.base.model = state.range(1) == 0 ? vkc::BaseModel::Holonomic : vkc::BaseModel::DifferentialDrive;
+  state.SetLabel(vkc::toString(options.base.model));
+  const std::vector<Eigen::Vector3d> starts =
+      vkc::sampleStarts(scene, task, static_cast<int>(state.range(0)), 42);
+  std::vector<vkc::TaskSetup> setups;
+  for (const auto& s : starts) setups.push_back(vkc::setupTask(scene, task, s));
+  std::vector<double> times;
+  double success = 0.0, max_slip = 0.0, base_effort = 0.0, arm_effort = 0.0;
+  for (auto _ : state) {
+    times.clear();
+    success = max_slip = base_effort = arm_effort = 0.0;
+    for (const auto& setup : setups) {
+      const vkc::TaskPlanResult r = vkc::planTask(setup, options);
+      times.push_back(r.planning_time);
+      if (r.status != vkc::PlanStatus::Success) continue;
+      const vkc::PlanMetrics m = vkc::computeMetrics(r.trajectory, r.roles, true, r.planning_time);
+      success += 1.0;
+      max_slip = std::max(max_slip, m.max_lateral_slip);
+      base_effort += m.base_effort;
+      arm_effort += m.arm_effort;
+    }
+  }
+  std::sort(times.begin(), times.end());
+  double total = 0.0;
+  for (double t : times) total += t;
+  const double n = std::max<std::size_t>(1, times.size());
+  state.counters["starts"] = static_cast<double>(times.size());
+  state.counters["success_rate"] = success / n;
+  state.counters["median_s"] = times.empty() ? 0.0 : times[times.size() / 2];
+  state.counters["mean_s"] = total / n;
+  state.counters["max_slip_m"] = max_slip;
+  state.counters["base_effort_m"] = base_effort / std::max(1.0, success);
+  state.counters["arm_effort_rad"] = arm_effort / std::max(1.0, success);
+}
+
+void BM_PlanDoorBaseModel(benchmark::State& state) { runBaseModel(state, vkc::doorRoomScene(), "open_door"); }
+void BM_PlanDrawerBaseModel(benchmark::State& state) { runBaseModel(state, vkc::drawerRoomScene(), "open_drawer"); }
+
+// One Sec. IV-D household task (index) as an action sequence with a differential-drive base from kStarts seeded
+// starts: validated success rate (validateSequence() and every step's lateral slip within 1 mm), median time, the
+// largest lateral slip of a step over the successes (m).
+void BM_HouseholdDiffDrive(benchmark::State& state) {
+  const vkc::Scene scene = vkc::householdScene();
+  const vkc::SceneTask& task = scene.tasks.at(static_cast<std::size_t>(state.range(0)));
+  state.SetLabel(task.name);
+  vkc::PlannerOptions options;
+  options.base.model = vkc::BaseModel::DifferentialDrive;
+  const std::vector<Eigen::Vector3d> starts = vkc::sampleStarts(scene, task.name, kStarts, 42);
+  const std::vector<vkc::Action> actions = vkc::sceneTaskActions(scene, task.name);
+  std::vector<vkc::SequenceSetup> setups;
+  for (const Eigen::Vector3d& s : starts) setups.push_back(vkc::setupSequence(scene, s));
+  double success = 0.0, max_slip = 0.0;
+  std::vector<double> times;
+  for (auto _ : state) {
+    success = max_slip = 0.0;
+    times.clear();
+    for (const vkc::SequenceSetup& setup : setups) {
+      const vkc::SequenceResult r = vkc::planSequence(setup, actions, options);
+      times.push_back(r.planning_time);
+      if (r.status != vkc::PlanStatus::Success) continue;
+      const double slip = vkc::computeMetrics(r.trajectory, r.roles, true, r.planning_time).max_lateral_slip;
+      max_slip = std::max(max_slip, slip);
+      success += slip <= 1e-3 ? 1.0 : 0.0;
+    }
+  }
+  const double n = std::max<std::size_t>(1, setups.size());
+  state.counters["starts"] = static_cast<double>(setups.size());
+  state.counters["success_rate"] = success / n;
+  std::sort(times.begin(), times.end());
+  state.counters["median_s"] = times.empty() ? 0.0 : times[times.size() / 2];
+  state.counters["max_slip_m"] = max_slip;
+}
+
 }  // namespace
 
 BENCHMARK(BM_Household)->DenseRange(0, 5)->Iterations(1)->Unit(benchmark::kSecond);
@@ -135,5 +213,8 @@ BENCHMARK(BM_PlanDoorClutter)
     ->Args({30, 128})
     ->Iterations(1)
     ->Unit(benchmark::kSecond);
+BENCHMARK(BM_PlanDoorBaseModel)->Args({50, 0})->Args({50, 1})->Iterations(1)->Unit(benchmark::kSecond);
+BENCHMARK(BM_PlanDrawerBaseModel)->Args({50, 0})->Args({50, 1})->Iterations(1)->Unit(benchmark::kSecond);
+BENCHMARK(BM_HouseholdDiffDrive)->DenseRange(0, 5)->Iterations(1)->Unit(benchmark::kSecond);
 
 BENCHMARK_MAIN();

@@ -6,7 +6,9 @@
 
 #include <Eigen/Core>
 #include <algorithm>
+#include <array>
 #include <chrono>
+#include <limits>
 #include <cmath>
 #include <random>
 #include <string>
@@ -15,6 +17,7 @@
 #include "vkc/collision/collision_scene.hpp"
 #include "vkc/kinematics/forward_kinematics.hpp"
 #include "vkc/kinematics/inverse_kinematics.hpp"
+#include "vkc/planning/base_model.hpp"
 #include "vkc/planning/detail/timing.hpp"
 #include "vkc/planning/problem.hpp"
 #include "vkc/search/occupancy_grid.hpp"
@@ -248,6 +251,291 @@ inline AStarInitResult astarInitialization(const PlanningProblem& problem, const
   }
   res.time = detail::secondsSince(t0);
   return res;
+}
+
+namespace detail {
+
+/// One piece of a differential-drive motion: a straight drive at a fixed heading, or a turn in place.
+struct DrivePiece {
+  Eigen::Vector2d from, to;  ///< positions at the piece's ends (equal for a turn)
+  double yaw_from, yaw_to;   ///< headings at its ends (equal for a drive)
+  double duration;           ///< steps it needs at the step limits (> 0)
+};
+
+/// The heading h of driving along direction `phi` (forward) or `phi + pi` (backward), as the representative
+/// h + 2 pi k within [lo, hi] nearest `yaw`; NaN if none lies within the limits.
+inline double driveHeading(double phi, double yaw, double lo, double hi) {
+  double h = phi + 2.0 * M_PI * std::round((yaw - phi) / (2.0 * M_PI));
+  double best = std::numeric_limits<double>::quiet_NaN();
+  for (double c : {h, h - 2.0 * M_PI, h + 2.0 * M_PI})
+    if (c >= lo - 1e-12 && c <= hi + 1e-12 && !(std::abs(c - yaw) >= std::abs(best - yaw))) best = c;
+  return best;
+}
+
+/// The headings of driving the segments of `path` (forward or backward, whichever needs the least total turning
+/// from `yaw0` through the segments to `goal_yaw`; backward only if `backward`), by dynamic programming over the
+/// two directions per segment. A segment with no admissible heading keeps the previous one.
+inline std::vector<double> driveHeadings(const std::vector<Eigen::Vector2d>& path, double yaw0, double goal_yaw,
+                                         bool backward, double lo, double hi) {
+  const int k = static_cast<int>(path.size()) - 1;
+  std::vector<std::array<double, 2>> head(k), cost(k);
+  std::vector<std::array<int, 2>> from(k);
+  const double inf = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < k; ++i) {
+    const Eigen::Vector2d d = path[i + 1] - path[i];
+    const double phi = std::atan2(d.y(), d.x());
+    for (int c = 0; c < 2; ++c) {
+      cost[i][c] = inf;
+      head[i][c] = std::numeric_limits<double>::quiet_NaN();
+      from[i][c] = 0;
+      if (c == 1 && !backward) continue;
+      for (int p = 0; p < (i == 0 ? 1 : 2); ++p) {
+        const double prev = i == 0 ? yaw0 : head[i - 1][p];
+        const double prev_cost = i == 0 ? 0.0 : cost[i - 1][p];
+        if (!std::isfinite(prev_cost)) continue;
+        const double h = driveHeading(phi + c * M_PI, prev, lo, hi);
+        if (std::isnan(h)) continue;
+        const double total = prev_cost + std::abs(h - prev) + (c == 1 ? 1e-9 : 0.0);  // ties: forward
+        if (total < cost[i][c]) cost[i][c] = total, head[i][c] = h, from[i][c] = p;
+      }
+    }
+  }
+  std::vector<double> out(k, yaw0);
+  if (k == 0) return out;
+  int c = 0;
+  double best = inf;
+  for (int e = 0; e < 2; ++e)
+    if (std::isfinite(cost[k - 1][e]) && cost[k - 1][e] + std::abs(goal_yaw - head[k - 1][e]) < best)
+      best = cost[k - 1][e] + std::abs(goal_yaw - head[k - 1][e]), c = e;
+  if (!std::isfinite(best)) return out;  // no admissible heading: keep the start's (the optimizer turns)
+  for (int i = k - 1; i >= 0; --i) {
+    out[i] = head[i][c];
+    c = from[i][c];
+  }
+  return out;
+}
+
+/// Integer step counts (each >= 1, sum `steps`) for pieces of the given durations, proportional to them (largest
+/// remainders); requires steps >= durations.size().
+inline std::vector<int> allocateSteps(const std::vector<double>& durations, int steps) {
+  const int k = static_cast<int>(durations.size());
+  double total = 0.0;
+  for (double d : durations) total += d;
+  std::vector<int> n(k, 1);
+  std::vector<double> rem(k, 0.0);
+  int used = k;
+  for (int i = 0; i < k; ++i) {
+    const double share = (steps - k) * durations[i] / total;
+    n[i] += static_cast<int>(std::floor(share));
+    rem[i] = share - std::floor(share);
+    used += n[i] - 1;
+  }
+  while (used < steps) {
+    const int i = static_cast<int>(std::max_element(rem.begin(), rem.end()) - rem.begin());
+    ++n[i], ++used, rem[i] = -1.0;
+  }
+  return n;
+}
+
+}  // namespace detail
+
+/// @brief A differential-drive base motion along a polyline (BaseModel::DifferentialDrive, base_model.hpp): turn
+/// in place to the first segment's heading, drive it straight, turn in place at every corner, drive on, and turn in
+/// place to the goal yaw at the end; every segment is driven forward or backward (if `base.max_backward_step` > 0),
+/// whichever turns least overall, with headings inside the yaw limits [yaw_lower, yaw_upper].
+///
+/// The pieces get whole steps in proportion to the steps they need at the limits (a drive of length L needs
+/// L / min(step_limit, forward or backward limit), a turn of angle a needs a / min(step_limit, max_yaw_step)), so
+/// every step lies inside one piece and has no lateral slip (\f$s_t = 0\f$). With more pieces than steps the motion
+/// is sampled uniformly in that time instead (steps across a corner then slip). Turns in place ignore
+/// `min_turning_radius` (the optimizer has to widen them).
+/// @param path the base path (world x, y); its first point is replaced by the start's, its last is the goal's (a
+///   path of one point: the straight drive from the start to it).
+/// @param start the start pose (x, y, yaw).
+/// @param goal_yaw the yaw at the end.
+/// @param steps T (>= 2).
+/// @param base the base model's limits.
+/// @param step_limit the per-step velocity limit of every joint (Eq. (5), \f$\xi_{vel}\f$; > 0).
+/// @param yaw_lower lower yaw limit (rad).
+/// @param yaw_upper upper yaw limit (rad).
+/// @return T x 3 poses (x, y, yaw); row 0 is `start`, the last row is (path's end, goal_yaw).
+/// @throws vkc::InvalidArgument for T < 2, an empty path, step_limit <= 0 or invalid base options.
+inline Eigen::MatrixXd driveAlongPath(std::vector<Eigen::Vector2d> path, const Eigen::Vector3d& start,
+                                      double goal_yaw, int steps, const BaseModelOptions& base, double step_limit,
+                                      double yaw_lower, double yaw_upper) {
+  check(steps >= 2, "driveAlongPath: expected T >= 2, got ", steps);
+  check(!path.empty(), "driveAlongPath: expected a path with at least one point, got none");
+  check(step_limit > 0.0, "driveAlongPath: expected step_limit > 0, got ", step_limit);
+  if (std::string e = validateBaseModelOptions(base); !e.empty()) throw InvalidArgument("driveAlongPath: " + e);
+  if (path.size() == 1) path.insert(path.begin(), start.head<2>());
+  path.front() = start.head<2>();
+  std::vector<Eigen::Vector2d> pts{path.front()};
+  for (const Eigen::Vector2d& p : path)
+    if ((p - pts.back()).norm() > 1e-9) pts.push_back(p);
+  if (pts.size() > 1 && (path.back() - pts.back()).norm() <= 1e-9) pts.back() = path.back();
+  const bool backward = base.max_backward_step > 0.0;
+  const std::vector<double> heads = detail::driveHeadings(pts, start.z(), goal_yaw, backward, yaw_lower, yaw_upper);
+  const double turn_rate = std::min(step_limit, base.max_yaw_step);
+  std::vector<detail::DrivePiece> pieces;
+  double yaw = start.z();
+  auto turn = [&](const Eigen::Vector2d& at, double to) {
+    if (std::abs(to - yaw) > 1e-9) pieces.push_back({at, at, yaw, to, std::abs(to - yaw) / turn_rate});
+    yaw = to;
+  };
+  for (std::size_t i = 0; i + 1 < pts.size(); ++i) {
+    turn(pts[i], heads[i]);
+    const Eigen::Vector2d d = pts[i + 1] - pts[i];
+    const bool fwd = d.dot(Eigen::Vector2d(std::cos(yaw), std::sin(yaw))) >= 0.0;
+    const double rate = std::min(step_limit, fwd ? base.max_forward_step : base.max_backward_step);
+    pieces.push_back({pts[i], pts[i + 1], yaw, yaw, d.norm() / std::max(rate, 1e-9)});
+  }
+  turn(pts.back(), goal_yaw);
+  Eigen::MatrixXd out(steps, 3);
+  out.row(0) = start.transpose();
+  if (pieces.empty()) {
+    for (int t = 1; t < steps; ++t) out.row(t) << pts.back().x(), pts.back().y(), goal_yaw;
+    return out;
+  }
+  auto poseAt = [&](const detail::DrivePiece& p, double f) {
+    const Eigen::Vector2d xy = (1.0 - f) * p.from + f * p.to;
+    return Eigen::Vector3d(xy.x(), xy.y(), (1.0 - f) * p.yaw_from + f * p.yaw_to);
+  };
+  std::vector<double> durations;
+  for (const auto& p : pieces) durations.push_back(p.duration);
+  if (static_cast<int>(pieces.size()) <= steps - 1) {  // whole steps per piece: no step crosses a corner
+    const std::vector<int> n = detail::allocateSteps(durations, steps - 1);
+    int t = 0;
+    for (std::size_t i = 0; i < pieces.size(); ++i)
+      for (int k = 1; k <= n[i]; ++k) out.row(++t) = poseAt(pieces[i], static_cast<double>(k) / n[i]).transpose();
+  } else {  // uniform in time over all pieces
+    double total = 0.0;
+    for (double d : durations) total += d;
+    for (int t = 1; t < steps; ++t) {
+      double tau = total * t / (steps - 1.0);
+      std::size_t i = 0;
+      while (i + 1 < pieces.size() && tau > durations[i]) tau -= durations[i++];
+      out.row(t) = poseAt(pieces[i], std::clamp(tau / durations[i], 0.0, 1.0)).transpose();
+    }
+  }
+  out(steps - 1, 2) = goal_yaw;
+  return out;
+}
+
+/// @brief A smooth differential-drive connection of two base poses (the "yaw along the path" initialization): the
+/// cubic Hermite curve from the start's to the goal's position whose end tangents are the two headings (scaled by
+/// the distance), driven forward (its heading is the curve's tangent) or backward (the tangent + pi), whichever is
+/// shorter and stays within the yaw limits without a loop; sampled at T equally spaced curve parameters, the yaw
+/// being the (continuous) heading of the tangent there.
+///
+/// Each step then moves along its chord with a heading close to the chord's direction, so the lateral slip of a
+/// step is small (third order in the step), not zero: it is an initialization for the no-side-slip rows of
+/// LateralSlipTerm, which the optimizer meets exactly.
+/// @param start the start pose (x, y, yaw).
+/// @param goal the goal pose (x, y, yaw).
+/// @param steps T (>= 2).
+/// @param backward whether driving backward is allowed.
+/// @param yaw_lower lower yaw limit (rad).
+/// @param yaw_upper upper yaw limit (rad).
+/// @param out T x 3 poses; row 0 is `start`, the last row `goal`.
+/// @return false (`out` untouched) if neither direction gives a curve without a loop inside the yaw limits, or the
+///   two positions coincide (a turn in place, not a drive).
+inline bool smoothDrive(const Eigen::Vector3d& start, const Eigen::Vector3d& goal, int steps, bool backward,
+                        double yaw_lower, double yaw_upper, Eigen::MatrixXd& out) {
+  check(steps >= 2, "smoothDrive: expected T >= 2, got ", steps);
+  const Eigen::Vector2d p0 = start.head<2>(), p1 = goal.head<2>();
+  const double k = (p1 - p0).norm();
+  if (!(k > 1e-6)) return false;
+  double best_len = std::numeric_limits<double>::infinity();
+  for (double sigma : {1.0, -1.0}) {
+    if (sigma < 0 && !backward) continue;
+    const Eigen::Vector2d m0 = sigma * k * Eigen::Vector2d(std::cos(start.z()), std::sin(start.z()));
+    const Eigen::Vector2d m1 = sigma * k * Eigen::Vector2d(std::cos(goal.z()), std::sin(goal.z()));
+    Eigen::MatrixXd c(steps, 3);
+    double len = 0.0, yaw = start.z();
+    bool ok = true;
+    for (int t = 0; t < steps && ok; ++t) {
+      const double u = static_cast<double>(t) / (steps - 1), u2 = u * u, u3 = u2 * u;
+      const Eigen::Vector2d p = (2 * u3 - 3 * u2 + 1) * p0 + (u3 - 2 * u2 + u) * m0 + (-2 * u3 + 3 * u2) * p1 +
+                                (u3 - u2) * m1;
+      const Eigen::Vector2d d = (6 * u2 - 6 * u) * p0 + (3 * u2 - 4 * u + 1) * m0 + (-6 * u2 + 6 * u) * p1 +
+                                (3 * u2 - 2 * u) * m1;
+      if (t > 0) {
+        len += (p - c.row(t - 1).head<2>().transpose()).norm();
+        if (d.norm() > 1e-9) {
+          const double h = std::atan2(sigma * d.y(), sigma * d.x());
+          yaw = h + 2.0 * M_PI * std::round((yaw - h) / (2.0 * M_PI));  // continuous
+        }
+      }
+      c.row(t) << p.x(), p.y(), yaw;
+      ok = yaw >= yaw_lower - 1e-9 && yaw <= yaw_upper + 1e-9;
+    }
+    // the continuous heading must end at the goal's yaw itself (else the curve loops)
+    if (!ok || std::abs(c(steps - 1, 2) - goal.z()) > 1e-6 || !(len < best_len)) continue;
+    best_len = len;
+    c(steps - 1, 2) = goal.z();
+    out = c;
+  }
+  return std::isfinite(best_len);
+}
+
+/// @brief Make the base columns of an initial trajectory a differential-drive motion along `path` from the
+/// trajectory's first row to its last row's base pose; the other columns are kept. Along a path with corners the
+/// base turns in place at its ends and corners (driveAlongPath()). A path without a corner (two points, or none:
+/// the straight line is free) is connected by the cheapest (travel in m + turning in rad) of: turn, drive straight,
+/// turn; the smooth connection of smoothDrive(); drive along the start's heading line to where it meets the goal's,
+/// turn there and drive along the goal's (what a base holding a door handle does: little turning).
+/// @param problem the problem (base joint names, yaw limits).
+/// @param path the base path (e.g. AStarInitResult::base_path; {start, goal} for a straight drive).
+/// @param base the base model's limits.
+/// @param step_limit the per-step velocity limit \f$\xi_{vel}\f$ of Eq. (5).
+/// @param trajectory T x n initial trajectory, changed in place.
+/// @throws vkc::InvalidArgument if the chain lacks the base joints of `problem.base_joints`.
+inline void driveInitialization(const PlanningProblem& problem, const std::vector<Eigen::Vector2d>& path,
+                                const BaseModelOptions& base, double step_limit, Eigen::MatrixXd& trajectory) {
+  const Model& m = problem.model;
+  check(problem.base_joints.size() == 3 && m.hasJoint(problem.base_joints[0]) && m.hasJoint(problem.base_joints[1]) &&
+            m.hasJoint(problem.base_joints[2]),
+        "driveInitialization: the chain has no virtual base joints (x, y, yaw) named in problem.base_joints");
+  check(trajectory.cols() == m.nq() && trajectory.rows() >= 2, "driveInitialization: trajectory is ",
+        trajectory.rows(), " x ", trajectory.cols(), ", expected T x ", m.nq(), " with T >= 2");
+  const int ix = m.qIndex(problem.base_joints[0]), iy = m.qIndex(problem.base_joints[1]),
+            iyaw = m.qIndex(problem.base_joints[2]);
+  const int T = static_cast<int>(trajectory.rows());
+  std::vector<Eigen::Vector2d> p = path;
+  const Eigen::Vector2d goal(trajectory(T - 1, ix), trajectory(T - 1, iy));
+  if (p.empty()) p.push_back(goal);
+  if ((p.back() - goal).norm() > 1e-9) p.push_back(goal);
+  const Eigen::Vector3d from(trajectory(0, ix), trajectory(0, iy), trajectory(0, iyaw));
+  const double lo = m.lowerLimits()[iyaw], hi = m.upperLimits()[iyaw], goal_yaw = trajectory(T - 1, iyaw);
+  Eigen::MatrixXd drive = driveAlongPath(p, from, goal_yaw, T, base, step_limit, lo, hi);
+  if (p.size() <= 2) {  // no corner: the cheapest of three connections of the two poses
+    auto cost = [](const Eigen::MatrixXd& d) {  // travel (m) + turning (rad)
+      double c = 0.0;
+      for (int t = 0; t + 1 < d.rows(); ++t)
+        c += (d.row(t + 1).head<2>() - d.row(t).head<2>()).norm() + std::abs(d(t + 1, 2) - d(t, 2));
+      return c;
+    };
+    double best = cost(drive);
+    Eigen::MatrixXd c;
+    if (smoothDrive(from, {goal.x(), goal.y(), goal_yaw}, T, base.max_backward_step > 0.0, lo, hi, c) &&
+        cost(c) < best)
+      best = cost(c), drive = c;
+    // drive along the start's heading line to where it meets the goal's, turn there, drive along the goal's
+    const Eigen::Vector2d h0(std::cos(from.z()), std::sin(from.z())), h1(std::cos(goal_yaw), std::sin(goal_yaw));
+    const Eigen::Vector2d d = goal - from.head<2>();
+    const double det = h0.x() * (-h1.y()) - h0.y() * (-h1.x());  // [h0, -h1] (a, b) = d
+    if (std::abs(det) > 1e-3) {
+      const double a = (d.x() * (-h1.y()) - d.y() * (-h1.x())) / det;
+      const Eigen::Vector2d corner = from.head<2>() + a * h0;
+      if ((corner - from.head<2>()).norm() + (goal - corner).norm() <= 3.0 * d.norm() + 1e-9) {
+        c = driveAlongPath({from.head<2>(), corner, goal}, from, goal_yaw, T, base, step_limit, lo, hi);
+        if (cost(c) < best) best = cost(c), drive = c;
+      }
+    }
+  }
+  trajectory.col(ix) = drive.col(0);
+  trajectory.col(iy) = drive.col(1);
+  trajectory.col(iyaw) = drive.col(2);
 }
 
 /// @brief Options of goalConfiguration().

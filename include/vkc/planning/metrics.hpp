@@ -8,6 +8,7 @@
 
 #include "vkc/core/exceptions.hpp"
 #include "vkc/graph/chain.hpp"
+#include "vkc/planning/base_model.hpp"
 
 namespace vkc {
 
@@ -17,6 +18,11 @@ struct PlanMetrics {
   double base_effort = 0.0; ///< total base travel \f$\sum_t \|\Delta(x, y)_t\|\f$ (m)
   double arm_effort = 0.0;  ///< \f$\sum_{j \in arm} \sum_t |\Delta q_{t,j}|\f$ (rad)
   double planning_time = 0.0;  ///< seconds
+  /// Largest lateral slip of a base step \f$\max_t |s_t|\f$ (base_model.hpp; m): the sideways motion a
+  /// differential-drive base cannot make (0 if there are fewer than three Base columns).
+  double max_lateral_slip = 0.0;
+  /// Total lateral slip \f$\sum_t |s_t|\f$ (m): how far the base moves sideways over the motion.
+  double lateral_slip = 0.0;
 };
 
 /// @brief Base effort: the base's travel distance \f$\sum_t \|(x, y)_{t+1} - (x, y)_t\|\f$.
@@ -49,12 +55,12 @@ inline double armEffort(const Eigen::MatrixXd& trajectory, const std::vector<Joi
   return e;
 }
 
-/// @brief All metrics of a motion whose columns have roles (base x and y are the first two Base columns).
+/// @brief All metrics of a motion whose columns have roles (base x, y and yaw are the first three Base columns).
 /// @param trajectory T x n trajectory.
 /// @param roles the role of each column.
 /// @param success validated success.
 /// @param planning_time seconds.
-/// @return the metrics (base effort 0 if there are fewer than two Base columns).
+/// @return the metrics (base effort 0 if there are fewer than two Base columns, lateral slip 0 if fewer than three).
 inline PlanMetrics computeMetrics(const Eigen::MatrixXd& trajectory, const std::vector<JointRole>& roles,
                                   bool success, double planning_time) {
   PlanMetrics m;
@@ -64,6 +70,11 @@ inline PlanMetrics computeMetrics(const Eigen::MatrixXd& trajectory, const std::
   for (int j = 0; j < static_cast<int>(roles.size()); ++j)
     if (roles[j] == JointRole::Base) base.push_back(j);
   if (base.size() >= 2) m.base_effort = baseEffort(trajectory, base[0], base[1]);
+  if (base.size() >= 3 && trajectory.rows() >= 2) {
+    const Eigen::VectorXd s = lateralSlips(trajectory, base[0], base[1], base[2]).cwiseAbs();
+    m.max_lateral_slip = s.maxCoeff();
+    m.lateral_slip = s.sum();
+  }
   m.arm_effort = armEffort(trajectory, roles);
   return m;
 }

@@ -15,6 +15,7 @@
 
 #include "vkc/collision/collision_scene.hpp"
 #include "vkc/optim/sco.hpp"
+#include "vkc/planning/base_model.hpp"
 #include "vkc/planning/detail/timing.hpp"
 #include "vkc/planning/initialization.hpp"
 #include "vkc/planning/problem.hpp"
@@ -130,6 +131,11 @@ struct PlannerOptions {
   GridOptions grid;                    ///< A* grid
   GoalIkOptions ik;                    ///< goal-configuration IK
   ValidationOptions validation;        ///< validation tolerances (velocity/acceleration limits copied from above)
+  /// The base model of the virtual base (base_model.hpp), in every stage of a task: Holonomic (the paper's), or
+  /// DifferentialDrive, which adds the no-side-slip rows (LateralSlipTerm) and the base's motion limits
+  /// (BaseMotionTerm) to the problem, initializes the base as a drive along the A* path (driveInitialization())
+  /// and is checked by the validation (copied into `validation.base`).
+  BaseModelOptions base;
 
   /// @brief SCO settings used by default: the VKC authors' values (constraint tolerance 1e-3, trust expand 1.5 /
   /// shrink 0.5, min trust box 1e-3, min approx improve 1e-3), 100 iterations per penalty pass; the interior-point
@@ -174,7 +180,7 @@ inline constexpr int kMaxCollisionSubsteps = 4096;
 /// (velocity_weight, base_velocity_weight, acceleration_weight) finite and >= 0; the limits of Eq. (5)
 /// (velocity_limit, acceleration_limit) finite and > 0; safety_distance (\f$d_{safe}\f$ of Eqs. (6), (7)) finite
 /// and > 0; collision_buffer finite and >= 0; collision_resolution finite and > 0; collision_max_substeps in
-/// [1, kMaxCollisionSubsteps]; the five initial penalties and latch_key_step finite and > 0; goal_attraction_weight
+/// [1, kMaxCollisionSubsteps]; base as validateBaseModelOptions(); the five initial penalties and latch_key_step finite and > 0; goal_attraction_weight
 /// and latch_key_margin finite and >= 0;
 /// the three `*_tolerance_fraction` in (0, 1]; start_penetration_tolerance and closed_chain_start_tolerance finite
 /// and >= 0; attempts in [1, 1000]; time_limit > 0 (+infinity: no limit).
@@ -222,9 +228,11 @@ inline std::string validatePlannerOptions(const PlannerOptions& options) {
   if (std::string e = validateScoSettings(o.sco, "options.sco."); !e.empty()) return e;
   if (std::string e = validateGridOptions(o.grid, "options.grid."); !e.empty()) return e;
   if (std::string e = validateGoalIkOptions(o.ik, "options.ik."); !e.empty()) return e;
+  if (std::string e = validateBaseModelOptions(o.base, "options.base."); !e.empty()) return e;
   ValidationOptions v = o.validation;
   v.velocity_limit = o.velocity_limit;  // as plan() uses them
   v.acceleration_limit = o.acceleration_limit;
+  v.base = o.base;
   return validateValidationOptions(v, "options.validation.");
 }
 
@@ -333,6 +341,15 @@ inline PlanCheck checkPlanInput(const PlanningProblem& problem, const PlannerOpt
               cat("joint_goals[", i, "]: goal joint '", g.joint, "' is not a movable joint of the chain '", m.name(), "'")};
   }
   if (std::string e = validatePlanningProblem(problem); !e.empty()) return {PlanStatus::InvalidProblem, e};
+  if (options.base.model == BaseModel::DifferentialDrive)
+    for (std::size_t b = 0; b < 3; ++b)
+      if (problem.base_joints.size() != 3 || !m.hasJoint(problem.base_joints[b]) ||
+          m.jointQIndex(m.jointIndex(problem.base_joints[b])) < 0)
+        return {PlanStatus::InvalidProblem,
+                cat("options.base.model: DifferentialDrive needs the planar base joints (x, y, yaw) of "
+                    "problem.base_joints in the chain '", m.name(), "', got ",
+                    problem.base_joints.size() == 3 ? cat("'", problem.base_joints[b], "', not a movable joint of it")
+                                                    : cat(problem.base_joints.size(), " base joint names"))};
   const double variables = static_cast<double>(options.steps) * m.nq();
   if (variables > 5e5)
     return {PlanStatus::InvalidProblem, cat("options.steps: T = ", options.steps, " x nq = ", m.nq(), " gives ",
@@ -445,6 +462,7 @@ inline ValidationOptions plannerValidationOptions(const PlannerOptions& options)
   ValidationOptions vopt = options.validation;
   vopt.velocity_limit = options.velocity_limit;
   vopt.acceleration_limit = options.acceleration_limit;
+  vopt.base = options.base;
   return vopt;
 }
 
@@ -504,6 +522,8 @@ inline AttemptStep goalAndInitialTrajectory(const PlanContext& c, int attempt, G
   } else {
     init = interpolatedInitialization(c.problem.start, goal.q, T);
   }
+  if (options.base.model == BaseModel::DifferentialDrive)  // the base drives the path (a straight one without A*)
+    driveInitialization(c.problem, res.base_path, options.base, options.velocity_limit, init);
   return {};
 }
 
@@ -553,6 +573,24 @@ inline void addCosts(const PlanContext& c, const Eigen::VectorXd& goal_configura
   }
 }
 
+/// The rows of a DifferentialDrive base (base_model.hpp), l1-penalized with `options.base.penalty`: no side slip per
+/// step (LateralSlipTerm, converged at a quarter of the validation's `lateral_slip_tolerance`) and its finite motion
+/// limits (BaseMotionTerm, at half the `motion_tolerance`).
+inline void addBaseModelConstraints(const PlanContext& c, ScoProblem& sp) {
+  const Model& m = c.problem.model;
+  const std::vector<std::string>& b = c.problem.base_joints;  // checked by checkPlanInput()
+  const int ix = m.qIndex(b[0]), iy = m.qIndex(b[1]), iyaw = m.qIndex(b[2]), N = c.layout.size();
+  ScoConstraintTerm slip =
+      wrapTerm(std::make_shared<LateralSlipTerm>(c.layout, ix, iy, iyaw), c.options.base.penalty, N, nullptr);
+  slip.tolerance = 0.25 * c.vopt.lateral_slip_tolerance;
+  sp.addConstraint(std::move(slip));
+  auto limits = std::make_shared<BaseMotionTerm>(c.layout, ix, iy, iyaw, c.options.base);
+  if (limits->rowsPerStep() == 0) return;
+  ScoConstraintTerm lt = wrapTerm(limits, c.options.base.penalty, N, nullptr);
+  lt.tolerance = 0.5 * c.vopt.motion_tolerance;
+  sp.addConstraint(std::move(lt));
+}
+
 /// The constraints of the SCO problem: velocity and acceleration limits (Eq. (5)) as hard linear rows; closed
 /// chains (Eq. (2)), joint and pose goals (Eq. (3)), joint latches (LatchTerm) and collisions (Eqs. (6), (7),
 /// sampled by SceneContactSource until `deadline`) as l1-penalized constraints.
@@ -585,6 +623,7 @@ inline void addConstraints(const PlanContext& c, ScoProblem& sp) {
     t.tolerance = 0.5 * c.vopt.latch_tolerance;
     sp.addConstraint(std::move(t));
   }
+  if (options.base.model == BaseModel::DifferentialDrive) addBaseModelConstraints(c, sp);
   SceneContactSource contacts(c.scene, options.collision_resolution, options.collision_max_substeps, c.clock);
   contacts.setDeadline(c.deadline);
   auto coll = std::make_shared<CollisionTerm>(m, layout, contacts, options.safety_distance, options.collision_buffer);

@@ -32,6 +32,7 @@
 #include "vkc/kinematics/jacobian.hpp"
 #include "vkc/model/data.hpp"
 #include "vkc/model/model.hpp"
+#include "vkc/planning/base_model.hpp"
 #include "vkc/planning/latch.hpp"
 
 namespace vkc {
@@ -95,7 +96,9 @@ enum class ConstraintType {
   Velocity,      ///< Eq. (5): per-step velocity limit
   Acceleration,  ///< Eq. (5): per-step acceleration limit
   Collision,     ///< Eqs. (6), (7): signed distance at least the safety distance
-  Latch          ///< a joint latch of an object (latch.hpp): the door opens only with its lever turned
+  Latch,         ///< a joint latch of an object (latch.hpp): the door opens only with its lever turned
+  LateralSlip,   ///< a differential-drive base's no-side-slip constraint (base_model.hpp), per step (m)
+  BaseMotion     ///< a differential-drive base's forward / backward, yaw-rate and turning-radius limits
 };
 
 /// @brief Name of a constraint type.
@@ -111,12 +114,14 @@ inline const char* toString(ConstraintType type) {
     case ConstraintType::Acceleration: return "acceleration";
     case ConstraintType::Collision: return "collision";
     case ConstraintType::Latch: return "latch";
+    case ConstraintType::LateralSlip: return "lateral_slip";
+    case ConstraintType::BaseMotion: return "base_motion";
   }
   return "unknown";
 }
 
 /// @brief Number of constraint types (for arrays indexed by ConstraintType).
-inline constexpr int kNumConstraintTypes = 8;
+inline constexpr int kNumConstraintTypes = 10;
 
 /// @brief Values of a term at X and their Jacobian with respect to X.
 struct TermLinearization {
@@ -742,6 +747,163 @@ class LatchTerm : public NonlinearTerm {
   bool swept_ = true;
   int hi_ = 0, ki_ = 0;
   std::string name_;
+};
+
+/// @brief The no-side-slip constraint of a differential-drive base (base_model.hpp): equality rows
+/// \f$s_t = -\sin\bar\theta_t\,\Delta x_t + \cos\bar\theta_t\,\Delta y_t = 0\f$, t = 1..T-1, with
+/// \f$\bar\theta_t = (\theta_t + \theta_{t+1})/2\f$.
+///
+/// Linearization (exact gradient): \f$\partial s_t / \partial(x_t, x_{t+1}) = (\sin\bar\theta_t, -\sin\bar\theta_t)\f$,
+/// \f$\partial s_t / \partial(y_t, y_{t+1}) = (-\cos\bar\theta_t, \cos\bar\theta_t)\f$ and
+/// \f$\partial s_t / \partial\theta_t = \partial s_t / \partial\theta_{t+1} = -v_t / 2\f$ with the step's forward
+/// motion \f$v_t\f$. The paper names nonholonomic constraints as an extension of its problem (Sec. III-C).
+class LateralSlipTerm : public NonlinearTerm {
+ public:
+  /// @brief Build the term.
+  /// @param layout the trajectory layout.
+  /// @param ix column of base x.
+  /// @param iy column of base y.
+  /// @param iyaw column of base yaw.
+  /// @throws vkc::InvalidArgument for a column out of range or fewer than 2 waypoints.
+  LateralSlipTerm(const TrajectoryLayout& layout, int ix, int iy, int iyaw)
+      : layout_(layout), ix_(ix), iy_(iy), iyaw_(iyaw) {
+    check(layout.steps >= 2, "LateralSlipTerm: expected at least 2 waypoints, got ", layout.steps);
+    for (int c : {ix, iy, iyaw})
+      check(c >= 0 && c < layout.dof, "LateralSlipTerm: base column ", c, " out of range [0, ", layout.dof, ")");
+  }
+  /// @copydoc NonlinearTerm::name
+  const std::string& name() const override { return name_; }
+  /// @copydoc NonlinearTerm::type
+  ConstraintType type() const override { return ConstraintType::LateralSlip; }
+  /// @copydoc NonlinearTerm::isEquality
+  bool isEquality() const override { return true; }
+  /// @copydoc NonlinearTerm::evaluate
+  Eigen::VectorXd evaluate(const Eigen::VectorXd& X) override { return compute(X, nullptr); }
+  /// @copydoc NonlinearTerm::linearize
+  TermLinearization linearize(const Eigen::VectorXd& X) override {
+    TermLinearization lin;
+    lin.values = compute(X, &lin.jacobian);
+    return lin;
+  }
+
+ private:
+  Eigen::VectorXd compute(const Eigen::VectorXd& X, Triplets* jac) const {
+    layout_.checkVector(X, name_);
+    Eigen::VectorXd v(layout_.steps - 1);
+    for (int t = 0; t + 1 < layout_.steps; ++t) {
+      auto at = [&](int w, int j) { return X[layout_.index(w, j)]; };
+      const BaseStep b = baseStep({at(t, ix_), at(t, iy_), at(t, iyaw_)}, {at(t + 1, ix_), at(t + 1, iy_), at(t + 1, iyaw_)});
+      v[t] = b.slip;
+      if (!jac) continue;
+      const double mid = 0.5 * (at(t, iyaw_) + at(t + 1, iyaw_)), c = std::cos(mid), s = std::sin(mid);
+      jac->emplace_back(t, layout_.index(t, ix_), s);
+      jac->emplace_back(t, layout_.index(t + 1, ix_), -s);
+      jac->emplace_back(t, layout_.index(t, iy_), -c);
+      jac->emplace_back(t, layout_.index(t + 1, iy_), c);
+      jac->emplace_back(t, layout_.index(t, iyaw_), -0.5 * b.forward);
+      jac->emplace_back(t, layout_.index(t + 1, iyaw_), -0.5 * b.forward);
+    }
+    return v;
+  }
+
+  TrajectoryLayout layout_;
+  int ix_, iy_, iyaw_;
+  std::string name_ = "lateral_slip";
+};
+
+/// @brief The optional motion limits of a differential-drive base (BaseModelOptions) as inequality rows
+/// \f$g \le 0\f$, per step t = 1..T-1 and in this order for the finite ones: \f$v_t - v_{fwd}\f$,
+/// \f$-v_t - v_{bwd}\f$, \f$\Delta\theta_t - \omega_{max}\f$, \f$-\Delta\theta_t - \omega_{max}\f$ and (for
+/// \f$r_{min} > 0\f$) \f$r_{min}|\Delta\theta_t| - |v_t|\f$ (turning radius at least \f$r_{min}\f$).
+///
+/// Linearization: exact gradients, with \f$\partial v_t / \partial(x_t, x_{t+1}) = (-\cos\bar\theta_t,
+/// \cos\bar\theta_t)\f$, \f$\partial v_t / \partial(y_t, y_{t+1}) = (-\sin\bar\theta_t, \sin\bar\theta_t)\f$,
+/// \f$\partial v_t / \partial\theta_t = \partial v_t / \partial\theta_{t+1} = s_t / 2\f$; the absolute values take
+/// the sign of their argument (+1 at 0: forward, turning left).
+class BaseMotionTerm : public NonlinearTerm {
+ public:
+  /// @brief Build the term.
+  /// @param layout the trajectory layout.
+  /// @param ix column of base x.
+  /// @param iy column of base y.
+  /// @param iyaw column of base yaw.
+  /// @param options the limits (validateBaseModelOptions()).
+  /// @throws vkc::InvalidArgument for a column out of range, fewer than 2 waypoints or invalid options.
+  BaseMotionTerm(const TrajectoryLayout& layout, int ix, int iy, int iyaw, const BaseModelOptions& options)
+      : layout_(layout), ix_(ix), iy_(iy), iyaw_(iyaw), options_(options) {
+    check(layout.steps >= 2, "BaseMotionTerm: expected at least 2 waypoints, got ", layout.steps);
+    for (int c : {ix, iy, iyaw})
+      check(c >= 0 && c < layout.dof, "BaseMotionTerm: base column ", c, " out of range [0, ", layout.dof, ")");
+    if (std::string e = validateBaseModelOptions(options); !e.empty()) throw InvalidArgument("BaseMotionTerm: " + e);
+  }
+  /// @brief Rows per step (the number of finite limits).
+  /// @return 0 to 5.
+  int rowsPerStep() const {
+    return std::isfinite(options_.max_forward_step) + std::isfinite(options_.max_backward_step) +
+           2 * std::isfinite(options_.max_yaw_step) + (options_.min_turning_radius > 0.0);
+  }
+  /// @copydoc NonlinearTerm::name
+  const std::string& name() const override { return name_; }
+  /// @copydoc NonlinearTerm::type
+  ConstraintType type() const override { return ConstraintType::BaseMotion; }
+  /// @copydoc NonlinearTerm::isEquality
+  bool isEquality() const override { return false; }
+  /// @copydoc NonlinearTerm::evaluate
+  Eigen::VectorXd evaluate(const Eigen::VectorXd& X) override { return compute(X, nullptr); }
+  /// @copydoc NonlinearTerm::linearize
+  TermLinearization linearize(const Eigen::VectorXd& X) override {
+    TermLinearization lin;
+    lin.values = compute(X, &lin.jacobian);
+    return lin;
+  }
+
+ private:
+  Eigen::VectorXd compute(const Eigen::VectorXd& X, Triplets* jac) const {
+    layout_.checkVector(X, name_);
+    const BaseModelOptions& o = options_;
+    Eigen::VectorXd v(rowsPerStep() * (layout_.steps - 1));
+    int r = 0;
+    for (int t = 0; t + 1 < layout_.steps; ++t) {
+      auto at = [&](int w, int j) { return X[layout_.index(w, j)]; };
+      const BaseStep b = baseStep({at(t, ix_), at(t, iy_), at(t, iyaw_)}, {at(t + 1, ix_), at(t + 1, iy_), at(t + 1, iyaw_)});
+      const double mid = 0.5 * (at(t, iyaw_) + at(t + 1, iyaw_)), c = std::cos(mid), s = std::sin(mid);
+      // a row: value, d/dv scale (the forward motion's gradient times it), d/d(delta yaw) scale
+      auto row = [&](double value, double dv, double dyaw) {
+        v[r] = value;
+        if (jac) {
+          const int x0 = layout_.index(t, ix_), x1 = layout_.index(t + 1, ix_), y0 = layout_.index(t, iy_),
+                    y1 = layout_.index(t + 1, iy_), a0 = layout_.index(t, iyaw_), a1 = layout_.index(t + 1, iyaw_);
+          if (dv != 0.0) {
+            jac->emplace_back(r, x0, -c * dv);
+            jac->emplace_back(r, x1, c * dv);
+            jac->emplace_back(r, y0, -s * dv);
+            jac->emplace_back(r, y1, s * dv);
+          }
+          // d/d theta_t = dv s/2 - dyaw, d/d theta_{t+1} = dv s/2 + dyaw
+          const double half = 0.5 * b.slip * dv;
+          if (half - dyaw != 0.0) jac->emplace_back(r, a0, half - dyaw);
+          if (half + dyaw != 0.0) jac->emplace_back(r, a1, half + dyaw);
+        }
+        ++r;
+      };
+      if (std::isfinite(o.max_forward_step)) row(b.forward - o.max_forward_step, 1.0, 0.0);
+      if (std::isfinite(o.max_backward_step)) row(-b.forward - o.max_backward_step, -1.0, 0.0);
+      if (std::isfinite(o.max_yaw_step)) {
+        row(b.yaw - o.max_yaw_step, 0.0, 1.0);
+        row(-b.yaw - o.max_yaw_step, 0.0, -1.0);
+      }
+      if (o.min_turning_radius > 0.0) {
+        const double sv = b.forward >= 0.0 ? 1.0 : -1.0, sy = b.yaw >= 0.0 ? 1.0 : -1.0;
+        row(o.min_turning_radius * std::abs(b.yaw) - std::abs(b.forward), -sv, o.min_turning_radius * sy);
+      }
+    }
+    return v;
+  }
+
+  TrajectoryLayout layout_;
+  int ix_, iy_, iyaw_;
+  BaseModelOptions options_;
+  std::string name_ = "base_motion";
 };
 
 }  // namespace vkc

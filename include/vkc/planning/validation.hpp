@@ -17,6 +17,7 @@
 #include "vkc/collision/swept.hpp"
 #include "vkc/core/se3.hpp"
 #include "vkc/kinematics/forward_kinematics.hpp"
+#include "vkc/planning/base_model.hpp"
 #include "vkc/planning/problem.hpp"
 #include "vkc/planning/trajectory_terms.hpp"
 
@@ -36,13 +37,19 @@ struct ValidationOptions {
   /// interpolated motion is sampled so that neither latch joint moves more than this between samples, so a
   /// passed check bounds g by twice this along the whole motion.
   double latch_tolerance = 1e-3;
+  /// The base model the trajectory must respect (base_model.hpp); plan() copies PlannerOptions::base here. For a
+  /// DifferentialDrive base the lateral slip of every step and its motion limits are checked.
+  BaseModelOptions base;
+  /// Largest lateral slip \f$|s_t|\f$ accepted per step of a DifferentialDrive base (m): the distance from a
+  /// waypoint to the nearest position the arc from the previous pose with the two headings reaches.
+  double lateral_slip_tolerance = 1e-3;
 };
 
 /// @brief Check every field of ValidationOptions.
 ///
 /// Rules: latch_tolerance in [1e-6, 1] (a finer one multiplies the samples of the latch check); collision_step
 /// finite and in [1e-4, 1] m (finer steps multiply the states of the dense check of
-/// Eqs. (6), (7)); velocity_limit and acceleration_limit (Eq. (5)) and closed_chain_tolerance (Eq. (2)) finite and
+/// Eqs. (6), (7)); base as validateBaseModelOptions(); lateral_slip_tolerance finite and > 0; velocity_limit and acceleration_limit (Eq. (5)) and closed_chain_tolerance (Eq. (2)) finite and
 /// > 0; penetration_tolerance, limit_tolerance, motion_tolerance and goal_tolerance_slack finite and >= 0.
 /// @param options the options.
 /// @param prefix prepended to the field name in the message (e.g. "options.validation.").
@@ -70,7 +77,9 @@ inline std::string validateValidationOptions(const ValidationOptions& options,
     return bad("goal_tolerance_slack", options.goal_tolerance_slack, "a finite value >= 0");
   if (!(options.latch_tolerance >= 1e-6 && options.latch_tolerance <= 1.0))
     return bad("latch_tolerance", options.latch_tolerance, "a value in [1e-6, 1] (rad or m)");
-  return {};
+  if (!posFinite(options.lateral_slip_tolerance))
+    return bad("lateral_slip_tolerance", options.lateral_slip_tolerance, "a finite value > 0 (m)");
+  return validateBaseModelOptions(options.base, prefix + "base.");
 }
 
 /// @brief What validatePlan() found.
@@ -86,6 +95,12 @@ struct ValidationReport {
   double collision_fraction = 0.0;  ///< its interpolation fraction
   std::string collision_pair;       ///< the colliding pair "a - b"
   int checked_states = 0;           ///< states at which something was evaluated (TrajectoryCheck::states_checked)
+  /// DifferentialDrive base: the largest lateral slip \f$|s_t|\f$ of a step (m; 0 otherwise; also in `worst`).
+  double max_lateral_slip = 0.0;
+  /// DifferentialDrive base: the largest distance between a step's arc (what the base drives) and the straight
+  /// segment of the joint-space interpolation the collision check samples (m): \f$\tfrac12 |v_t| \tan(|\Delta\theta_t| / 4)\f$,
+  /// the arc's sagitta; the collision check's clearance covers it while it stays below \f$d_{safe}\f$.
+  double max_arc_deviation = 0.0;
 };
 
 namespace detail {
@@ -212,6 +227,45 @@ inline void validateLatches(const PlanningProblem& problem, const Eigen::MatrixX
   }
 }
 
+/// The base of a DifferentialDrive problem (base_model.hpp): the lateral slip of every step (exact for the step's
+/// arc, see the file's comment: one value per step bounds the whole step) within `lateral_slip_tolerance`, and
+/// the forward / backward, yaw-rate and turning-radius limits of `options.base` within `motion_tolerance`.
+inline void validateBaseModel(const PlanningProblem& problem, const Eigen::MatrixXd& trajectory,
+                              const ValidationOptions& options, ValidationReport& rep, std::ostringstream& why) {
+  if (options.base.model != BaseModel::DifferentialDrive) return;
+  const Model& m = problem.model;
+  for (std::size_t b = 0; b < 3; ++b)
+    if (problem.base_joints.size() != 3 || !m.hasJoint(problem.base_joints[b]) ||
+        m.jointQIndex(m.jointIndex(problem.base_joints[b])) < 0) {
+      why << "base: a DifferentialDrive base needs the three planar base joints of problem.base_joints in the chain '"
+          << m.name() << "'\n";
+      return;
+    }
+  const int ix = m.qIndex(problem.base_joints[0]), iy = m.qIndex(problem.base_joints[1]),
+            iyaw = m.qIndex(problem.base_joints[2]);
+  const BaseModelOptions& o = options.base;
+  int worst_t = -1;
+  double worst_motion = 0.0;
+  for (int t = 0; t + 1 < trajectory.rows(); ++t) {
+    const BaseStep b = baseStep({trajectory(t, ix), trajectory(t, iy), trajectory(t, iyaw)},
+                                {trajectory(t + 1, ix), trajectory(t + 1, iy), trajectory(t + 1, iyaw)});
+    if (!(std::abs(b.slip) <= rep.max_lateral_slip)) rep.max_lateral_slip = std::abs(b.slip), worst_t = t;
+    rep.max_arc_deviation = std::max(rep.max_arc_deviation, 0.5 * std::abs(b.forward) * std::tan(std::abs(b.yaw) / 4));
+    double e = std::max({b.forward - o.max_forward_step, -b.forward - o.max_backward_step,
+                         std::abs(b.yaw) - o.max_yaw_step});
+    if (o.min_turning_radius > 0.0) e = std::max(e, o.min_turning_radius * std::abs(b.yaw) - std::abs(b.forward));
+    if (!(e <= worst_motion)) worst_motion = e;
+  }
+  worsenViolation(rep, ConstraintType::LateralSlip, rep.max_lateral_slip);
+  worsenViolation(rep, ConstraintType::BaseMotion, worst_motion);
+  if (!(rep.max_lateral_slip <= options.lateral_slip_tolerance))
+    why << "lateral slip " << rep.max_lateral_slip << " m of the differential-drive base at step " << worst_t
+        << " -> " << worst_t + 1 << " above " << options.lateral_slip_tolerance << "\n";
+  if (violationExceeds(rep, ConstraintType::BaseMotion, options.motion_tolerance))
+    why << "differential-drive base limits (forward / backward step, yaw step, turning radius) exceeded by "
+        << worst_motion << "\n";
+}
+
 /// Collisions, Eqs. (6), (7): the collision module's validator, as dense as every geometry point moving
 /// <= `collision_step` (m) between checked states; stops at `deadline`.
 inline void validateCollisions(const Model& m, Data& data, CollisionScene& scene, const Eigen::MatrixXd& trajectory,
@@ -242,7 +296,8 @@ inline void validateCollisions(const Model& m, Data& data, CollisionScene& scene
 /// at the waypoints. Latches (latch.hpp): the value g is checked at every waypoint and at substeps of the straight
 /// joint-space motion between them, so dense that neither latch joint moves more than `latch_tolerance` between
 /// two samples; the first violation is reported by the latch's name, with the state and both joint values.
-/// Success means all checks hold.
+/// A DifferentialDrive base (`options.base`): the lateral slip of every step (base_model.hpp) within
+/// `lateral_slip_tolerance` and its motion limits. Success means all checks hold.
 /// @param problem the problem (model, goals, closed chains).
 /// @param trajectory T x n trajectory.
 /// @param scene the problem's collision scene (updated in place).
@@ -266,6 +321,7 @@ inline ValidationReport validatePlan(
   detail::validateClosedChains(problem, trajectory, options, data, rep, why);
   detail::validateGoals(problem, trajectory, options, data, rep, why);
   detail::validateLatches(problem, trajectory, options, rep, why);
+  detail::validateBaseModel(problem, trajectory, options, rep, why);
   detail::validateCollisions(m, data, scene, trajectory, options, deadline, rep, why);
   rep.reason = why.str();
   rep.valid = rep.reason.empty();

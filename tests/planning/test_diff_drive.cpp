@@ -1,0 +1,269 @@
+// The differential-drive base model (issue #19): the no-side-slip and motion-limit terms against central finite
+// differences, the drive initialization, a sideways goal under both base models, bad options, and (tagged [slow])
+// the drawer task from seeded starts.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "mini_vkc.hpp"
+#include "term_test_helpers.hpp"
+#include "untimed_options.hpp"
+#include "vkc/planning/base_model.hpp"
+#include "vkc/planning/initialization.hpp"
+#include "vkc/planning/metrics.hpp"
+#include "vkc/planning/planner.hpp"
+#include "vkc/planning/tasks.hpp"
+#include "vkc/planning/trajectory_terms.hpp"
+#include "vkc/planning/validation.hpp"
+#include "vkc/scenes/scene_file.hpp"
+
+using namespace vkc;
+
+namespace {
+
+// A random flattened trajectory of T waypoints of n joints, base (x, y, yaw) in columns 0..2.
+Eigen::VectorXd randomTrajectory(int T, int n, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  Eigen::VectorXd X(T * n);
+  for (int i = 0; i < X.size(); ++i) X[i] = U(rng);
+  return X;
+}
+
+// Only the virtual base (x, y, yaw) and a base disc: a problem whose goal is a base pose.
+Model baseOnlyModel() {
+  using testing::miniJoint;
+  using E = Eigen::Vector3d;
+  std::vector<LinkSpec> links;
+  for (const char* n : {"world", "vx", "vy", "base"}) links.push_back(LinkSpec{n, {}, {}});
+  links[3].collision.push_back(Geometry{Shape::sphere(0.3), Eigen::Isometry3d::Identity(), "base"});
+  std::vector<JointSpec> joints{
+      miniJoint("base_x", JointType::Prismatic, "world", "vx", E::Zero(), E::UnitX(), -10, 10),
+      miniJoint("base_y", JointType::Prismatic, "vx", "vy", E::Zero(), E::UnitY(), -10, 10),
+      miniJoint("base_yaw", JointType::Revolute, "vy", "base", E(0, 0, 0.3), E::UnitZ(), -3.14, 3.14)};
+  return Model("base_only", links, joints);
+}
+
+// Start at the origin facing +x, goal 1 m to the left with the same heading: a sideways step for a holonomic base.
+PlanningProblem sidewaysProblem() {
+  PlanningProblem p;
+  p.model = baseOnlyModel();
+  p.start = Eigen::Vector3d(0.0, 0.0, 0.0);
+  p.joint_goals = {{"base_x", 0.0, 0.01}, {"base_y", 1.0, 0.01}, {"base_yaw", 0.0, 0.01}};
+  return p;
+}
+
+}  // namespace
+
+TEST_CASE("lateral slip term: values and Jacobian against central differences", "[planning][diff_drive]") {
+  const TrajectoryLayout layout{6, 4};
+  for (unsigned seed : {1u, 2u, 3u}) {
+    const Eigen::VectorXd X = randomTrajectory(layout.steps, layout.dof, seed);
+    LateralSlipTerm term(layout, 0, 1, 2);
+    CHECK(term.isEquality());
+    CHECK(term.type() == ConstraintType::LateralSlip);
+    const Eigen::VectorXd v = term.evaluate(X);
+    REQUIRE(v.size() == layout.steps - 1);
+    for (int t = 0; t + 1 < layout.steps; ++t) {  // -sin(mid) dx + cos(mid) dy
+      const double mid = 0.5 * (X[layout.index(t, 2)] + X[layout.index(t + 1, 2)]);
+      const double dx = X[layout.index(t + 1, 0)] - X[layout.index(t, 0)];
+      const double dy = X[layout.index(t + 1, 1)] - X[layout.index(t, 1)];
+      CHECK(v[t] == Approx(-std::sin(mid) * dx + std::cos(mid) * dy).margin(1e-14));
+    }
+    const TermLinearization lin = term.linearize(X);
+    CHECK((lin.values - v).cwiseAbs().maxCoeff() == 0.0);
+    const Eigen::MatrixXd J = testing::denseFromTriplets(lin.jacobian, static_cast<int>(v.size()), layout.size());
+    const Eigen::MatrixXd Jfd = testing::centralDifferences([&](const Eigen::VectorXd& x) { return term.evaluate(x); }, X);
+    CHECK((J - Jfd).cwiseAbs().maxCoeff() < 1e-8);
+    CHECK(J.col(3).cwiseAbs().maxCoeff() == 0.0);  // the arm joint does not enter
+  }
+}
+
+TEST_CASE("base motion term: forward, backward, yaw-rate and turning-radius rows against central differences",
+          "[planning][diff_drive]") {
+  const TrajectoryLayout layout{5, 4};
+  BaseModelOptions o;
+  o.model = BaseModel::DifferentialDrive;
+  o.max_forward_step = 0.3;
+  o.max_backward_step = 0.1;
+  o.max_yaw_step = 0.4;
+  o.min_turning_radius = 0.5;
+  BaseMotionTerm term(layout, 0, 1, 2, o);
+  REQUIRE(term.rowsPerStep() == 5);
+  for (unsigned seed : {4u, 5u}) {
+    const Eigen::VectorXd X = randomTrajectory(layout.steps, layout.dof, seed);
+    const Eigen::VectorXd v = term.evaluate(X);
+    REQUIRE(v.size() == 5 * (layout.steps - 1));
+    for (int t = 0; t + 1 < layout.steps; ++t) {
+      const BaseStep b = baseStep(layout.waypoint(X, t).head<3>(), layout.waypoint(X, t + 1).head<3>());
+      CHECK(v[5 * t] == Approx(b.forward - 0.3).margin(1e-14));
+      CHECK(v[5 * t + 1] == Approx(-b.forward - 0.1).margin(1e-14));
+      CHECK(v[5 * t + 2] == Approx(b.yaw - 0.4).margin(1e-14));
+      CHECK(v[5 * t + 3] == Approx(-b.yaw - 0.4).margin(1e-14));
+      CHECK(v[5 * t + 4] == Approx(0.5 * std::abs(b.yaw) - std::abs(b.forward)).margin(1e-14));
+      REQUIRE(std::abs(b.forward) > 1e-3);  // away from the kinks of |.|: the derivative exists
+      REQUIRE(std::abs(b.yaw) > 1e-3);
+    }
+    const TermLinearization lin = term.linearize(X);
+    const Eigen::MatrixXd J = testing::denseFromTriplets(lin.jacobian, static_cast<int>(v.size()), layout.size());
+    const Eigen::MatrixXd Jfd = testing::centralDifferences([&](const Eigen::VectorXd& x) { return term.evaluate(x); }, X);
+    CHECK((J - Jfd).cwiseAbs().maxCoeff() < 1e-8);
+  }
+  BaseModelOptions none;
+  none.model = BaseModel::DifferentialDrive;
+  CHECK(BaseMotionTerm(layout, 0, 1, 2, none).rowsPerStep() == 0);
+}
+
+TEST_CASE("drive along a path: turn in place, drive straight, no lateral slip", "[planning][diff_drive]") {
+  BaseModelOptions o;
+  o.model = BaseModel::DifferentialDrive;
+  const std::vector<Eigen::Vector2d> path{{0.0, 0.0}, {1.0, 0.0}, {1.0, 1.0}};
+  SECTION("forward and backward allowed") {
+    const Eigen::MatrixXd d = driveAlongPath(path, {0.0, 0.0, 0.0}, 0.0, 30, o, 0.5, -3.14, 3.14);
+    REQUIRE(d.rows() == 30);
+    CHECK(d.row(0).isApprox(Eigen::RowVector3d(0, 0, 0)));
+    CHECK(d.row(29).isApprox(Eigen::RowVector3d(1, 1, 0)));
+    CHECK(lateralSlips(d, 0, 1, 2).cwiseAbs().maxCoeff() < 1e-12);
+    // no step both moves and turns (piecewise drives and turns in place)
+    for (int t = 0; t + 1 < 30; ++t) {
+      const BaseStep b = baseStep(d.row(t).transpose(), d.row(t + 1).transpose());
+      CHECK(std::min(std::abs(b.forward), std::abs(b.yaw)) < 1e-12);
+    }
+  }
+  SECTION("forward only: every step drives forward or turns") {
+    o.max_backward_step = 0.0;
+    const Eigen::MatrixXd d = driveAlongPath({{0.0, 0.0}, {-1.0, 0.0}}, {0.0, 0.0, 0.0}, 0.0, 20, o, 0.5, -3.2, 3.2);
+    CHECK(lateralSlips(d, 0, 1, 2).cwiseAbs().maxCoeff() < 1e-12);
+    double turned = 0.0;
+    for (int t = 0; t + 1 < 20; ++t) {
+      const BaseStep b = baseStep(d.row(t).transpose(), d.row(t + 1).transpose());
+      CHECK(b.forward > -1e-12);
+      turned += std::abs(b.yaw);
+    }
+    CHECK(turned == Approx(2 * M_PI).margin(1e-9));  // about and back
+    CHECK(d.row(19).isApprox(Eigen::RowVector3d(-1, 0, 0)));
+  }
+  SECTION("backward allowed: a straight drive behind the base reverses without turning") {
+    const Eigen::MatrixXd d = driveAlongPath({{0.0, 0.0}, {-1.0, 0.0}}, {0.0, 0.0, 0.0}, 0.0, 20, o, 0.5, -3.14, 3.14);
+    CHECK(d.col(2).cwiseAbs().maxCoeff() < 1e-12);
+    CHECK(d(19, 0) == Approx(-1.0));
+  }
+  SECTION("a path of one point: the straight drive from the start to it") {
+    const Eigen::MatrixXd d = driveAlongPath({{0.0, 1.0}}, {0.0, 0.0, 0.0}, 0.0, 30, o, 0.5, -3.14, 3.14);
+    CHECK(d.row(29).isApprox(Eigen::RowVector3d(0, 1, 0)));
+    CHECK(lateralSlips(d, 0, 1, 2).cwiseAbs().maxCoeff() < 1e-12);
+    CHECK(d.col(2).maxCoeff() == Approx(M_PI / 2));  // turned left, drove, turned back
+  }
+  SECTION("the smooth connection: ends exact, heading along the curve, small slip") {
+    Eigen::MatrixXd d;
+    REQUIRE(smoothDrive({0.0, 0.0, 0.0}, {1.0, 1.0, M_PI / 2}, 30, true, -3.14, 3.14, d));
+    CHECK(d.row(0).isApprox(Eigen::RowVector3d(0, 0, 0)));
+    CHECK(d.row(29).isApprox(Eigen::RowVector3d(1, 1, M_PI / 2)));
+    CHECK(lateralSlips(d, 0, 1, 2).cwiseAbs().maxCoeff() < 1e-3);
+    for (int t = 0; t + 1 < 30; ++t) {
+      CHECK(d(t + 1, 2) >= d(t, 2) - 1e-12);  // a left turn throughout
+      CHECK(baseStep(d.row(t).transpose(), d.row(t + 1).transpose()).forward > 0.0);
+    }
+    CHECK_FALSE(smoothDrive({0.0, 0.0, 0.0}, {0.0, 0.0, 1.0}, 30, true, -3.14, 3.14, d));  // a turn in place
+  }
+  CHECK_THROWS_AS(driveAlongPath({}, {0, 0, 0}, 0.0, 10, o, 0.5, -3, 3), InvalidArgument);
+}
+
+TEST_CASE("a sideways goal: the holonomic plan slips, the differential-drive plan validates without slip",
+          "[planning][diff_drive]") {
+  const PlanningProblem p = sidewaysProblem();
+  PlannerOptions holo = testing::untimedOptions();
+  holo.init = InitMethod::Interpolated;
+  const PlanResult h = plan(p, holo);
+  REQUIRE(h.status == PlanStatus::Success);
+  const std::vector<JointRole> roles(3, JointRole::Base);
+  const PlanMetrics hm = computeMetrics(h.trajectory, roles, true, h.timing.total);
+  CHECK(hm.max_lateral_slip > 0.02);  // ~1 m / 29 steps sideways
+  CHECK(hm.lateral_slip == Approx(1.0).margin(0.05));
+
+  PlannerOptions dd = holo;
+  dd.base.model = BaseModel::DifferentialDrive;
+  // the holonomic plan fails the differential-drive validation, naming the slip
+  CollisionScene scene = makeCollisionScene(p);
+  ValidationOptions vdd = detail::plannerValidationOptions(dd);
+  const ValidationReport bad = validatePlan(p, h.trajectory, scene, vdd);
+  CHECK_FALSE(bad.valid);
+  CHECK_THAT(bad.reason, Catch::Contains("lateral slip"));
+  CHECK(bad.worst[static_cast<int>(ConstraintType::LateralSlip)] > 0.02);
+
+  const PlanResult d = plan(p, dd);
+  INFO(d.reason);
+  REQUIRE(d.status == PlanStatus::Success);
+  const PlanMetrics dm = computeMetrics(d.trajectory, roles, true, d.timing.total);
+  CHECK(dm.max_lateral_slip <= 1e-3);
+  CHECK(d.validation.max_lateral_slip <= 1e-3);
+  CHECK(d.trajectory(29, 1) == Approx(1.0).margin(0.011));
+  CHECK(d.trajectory.col(2).cwiseAbs().maxCoeff() > 0.5);  // it turned to drive there
+  CHECK(validatePlan(p, d.trajectory, scene, vdd).valid);
+  // the initialization was a drive already (the smooth connection of the two poses): little slip before optimizing
+  CHECK(lateralSlips(d.initial_trajectory, 0, 1, 2).cwiseAbs().maxCoeff() < 0.1 * hm.max_lateral_slip);
+
+  SECTION("a yaw-rate limit holds") {
+    dd.base.max_yaw_step = 0.15;
+    const PlanResult r = plan(p, dd);
+    INFO(r.reason);
+    REQUIRE(r.status == PlanStatus::Success);
+    for (int t = 0; t + 1 < 30; ++t) CHECK(std::abs(r.trajectory(t + 1, 2) - r.trajectory(t, 2)) <= 0.15 + 1e-4);
+    CHECK(r.validation.max_lateral_slip <= 1e-3);
+  }
+}
+
+TEST_CASE("differential drive: bad options and problems give InvalidProblem naming the item",
+          "[planning][diff_drive]") {
+  const PlanningProblem p = sidewaysProblem();
+  PlannerOptions o = testing::untimedOptions();
+  o.base.model = BaseModel::DifferentialDrive;
+  auto reasonOf = [&](const PlannerOptions& opt, const PlanningProblem& prob) {
+    const PlanResult r = plan(prob, opt);
+    CHECK(r.status == PlanStatus::InvalidProblem);
+    return r.reason;
+  };
+  PlannerOptions b = o;
+  b.base.max_forward_step = 0.0;
+  CHECK_THAT(reasonOf(b, p), Catch::Contains("options.base.max_forward_step"));
+  b = o;
+  b.base.model = static_cast<BaseModel>(7);
+  CHECK_THAT(reasonOf(b, p), Catch::Contains("options.base.model"));
+  b = o;
+  b.base.min_turning_radius = -1.0;
+  CHECK_THAT(reasonOf(b, p), Catch::Contains("options.base.min_turning_radius"));
+  b = o;
+  b.base.max_yaw_step = std::nan("");
+  CHECK_THAT(reasonOf(b, p), Catch::Contains("options.base.max_yaw_step"));
+  b = o;
+  b.validation.lateral_slip_tolerance = 0.0;
+  CHECK_THAT(reasonOf(b, p), Catch::Contains("options.validation.lateral_slip_tolerance"));
+  PlanningProblem nobase = p;
+  nobase.base_joints = {"base_x", "base_y", "no_such_yaw"};
+  CHECK_THAT(reasonOf(o, nobase), Catch::Contains("options.base.model") && Catch::Contains("no_such_yaw"));
+  // the same problem plans holonomically (no base joint is needed there)
+  PlannerOptions h = testing::untimedOptions();
+  h.init = InitMethod::Interpolated;
+  CHECK(plan(nobase, h).status == PlanStatus::Success);
+}
+
+TEST_CASE("drawer with a differential-drive base from seeded starts: validated, no lateral slip",
+          "[planning][diff_drive][slow]") {
+  // The door is not here: it does not plan with a differential-drive base yet (tutorial 10's page).
+  const Scene scene = drawerRoomScene();
+  PlannerOptions o;
+  o.base.model = BaseModel::DifferentialDrive;
+  int ok = 0;
+  for (const Eigen::Vector3d& s : sampleStarts(scene, "open_drawer", 3, 42)) {
+    const TaskPlanResult r = planTask(setupTask(scene, "open_drawer", s), o);
+    INFO(r.reason);
+    if (r.status != PlanStatus::Success) continue;
+    ++ok;
+    CHECK(computeMetrics(r.trajectory, r.roles, true, r.planning_time).max_lateral_slip <= 1e-3);
+    CHECK(r.act.validation.max_lateral_slip <= 1e-3);
+  }
+  CHECK(ok == 3);
+}
