@@ -5,9 +5,10 @@
 // toward a chair. Each task is written as the paper states it (vkc::sceneTaskActions()): operate to ONE joint
 // value, or pick + place anywhere on the dining table; no intermediate base pose is given.
 //
-// "VKC" is the planner with the one goal only; B1 and B2 are the baselines of tutorial 06 (their intermediate base
-// poses from whole-chain IK, as in the authors' code: the household scene declares no base regions), run on the
-// tasks that are one operate (3-6): they plan one reach and one operate, not action sequences. "VKC+pull" adds the library's default soft pull of each stage's last
+// "VKC" is the planner with the one goal only; B1 and B2 plan the same action sequences with every stage planned as
+// the baselines of tutorial 06 plan theirs (vkc::baselineStagePlanner(): an A* base path to a whole-chain IK goal
+// configuration with the arm interpolated, and an operate's act stage by B1's / B2's per-waypoint arm IK; the
+// intermediate base poses from whole-chain IK, as in the authors' code). "VKC+pull" adds the library's default soft pull of each stage's last
 // waypoint toward its IK goal configuration (PlannerOptions::goal_attraction_weight = 5). The trials run through
 // vkc/io/trials.hpp (as in tutorials 06 and 07): start 0 is the task's nominal start, starts 1..N are seeded;
 // ivd.csv, ivd_summary.csv (95 % Wilson intervals) and ivd.md; scripts/figures.py draws Fig. 5b from them.
@@ -85,49 +86,30 @@ int main(int argc, char** argv) try {
       {"open_fridge", "highest; baselines do well"},
       {"open_cabinet", "highest; baselines do well"}};
 
-  // the baselines plan a task that is one operate (reach the handle, then the joint goal); not a sequence
-  auto baselineTask = [&](const std::string& name) {
-    const std::vector<vkc::Action> a = vkc::sceneTaskActions(scene, name);
-    return a.size() == 1 && a[0].kind == vkc::ActionKind::Operate;
-  };
   std::map<std::string, std::vector<Eigen::Vector3d>> starts;
   std::vector<vkc::TrialKey> trials;
-  std::string skipped;
   for (const vkc::SceneTask& task : scene.tasks) {
     std::vector<Eigen::Vector3d>& st = starts[task.name];
     st = {task.start.nominal};
     for (const Eigen::Vector3d& s : vkc::sampleStarts(scene, task.name, opt.starts, 14)) st.push_back(s);
-    const bool baselines = baselineTask(task.name);
-    if (!baselines) skipped += (skipped.empty() ? "" : ", ") + task.name;
     for (int i = 0; i < static_cast<int>(st.size()); ++i)
-      for (const auto& m : methods)
-        if (m.front() != 'B' || baselines) trials.push_back({task.name, m, i});
+      for (const auto& m : methods) trials.push_back({task.name, m, i});
   }
   std::printf("Sec. IV-D: six household tasks, nominal start (start 0) + %d seeded starts each (seed 14), 5 s per "
-              "stage; shard %d/%d; B1 and B2 not run on %s (not one operate)\n",
-              opt.starts, opt.shard_index + 1, opt.shard_count, skipped.c_str());
+              "stage; shard %d/%d\n",
+              opt.starts, opt.shard_index + 1, opt.shard_count);
   const std::vector<std::string> columns = {"start_x", "start_y", "start_yaw", "success", "status", "base_effort",
                                             "arm_effort", "planning_time", "reason"};
   vkc::runTrials(opt, "ivd", columns, trials, [&](const vkc::TrialKey& key) {
     const Eigen::Vector3d& st = starts.at(key.condition).at(static_cast<std::size_t>(key.start));
-    if (key.method == "B1" || key.method == "B2") {
-      vkc::BaselineOptions b;  // intermediate base poses from whole-chain IK; the same 5 s per stage
-      b.time_limit = 10.0;
-      b.ik.seed = 14u + 1000u * static_cast<unsigned>(key.start);
-      const vkc::BaselineTaskResult r = vkc::planTaskBaseline(
-          vkc::setupTask(scene, key.condition, st), key.method == "B1" ? vkc::BaselineMethod::B1 : vkc::BaselineMethod::B2, b);
-      const bool ok = r.status == vkc::PlanStatus::Success;
-      const vkc::PlanMetrics m = vkc::computeMetrics(r.trajectory, r.roles, ok, r.planning_time);
-      if (!ok && !opt.quiet) std::printf("    %s failed: %s\n", key.method.c_str(), firstLine(r.reason).c_str());
-      return std::vector<std::string>{number(st.x()), number(st.y()), number(st.z()), ok ? "1" : "0",
-                                      vkc::toString(r.status), number(m.base_effort), number(m.arm_effort),
-                                      number(r.planning_time), firstLine(r.reason)};
-    }
     vkc::PlannerOptions options;
     options.time_limit = 5.0;  // per stage: a failing task ends in its limit instead of a long search
-    options.goal_attraction_weight = key.method == "VKC" ? 0.0 : 5.0;
-    const vkc::SequenceResult r =
-        vkc::planSequence(vkc::setupSequence(scene, st), vkc::sceneTaskActions(scene, key.condition), options);
+    options.goal_attraction_weight = key.method == "VKC+pull" ? 5.0 : 0.0;
+    vkc::SequenceSetup setup = vkc::setupSequence(scene, st);
+    if (key.method == "B1" || key.method == "B2")  // every stage planned as the baseline plans it
+      setup.stage_planner =
+          vkc::baselineStagePlanner(key.method == "B1" ? vkc::BaselineMethod::B1 : vkc::BaselineMethod::B2, {});
+    const vkc::SequenceResult r = vkc::planSequence(setup, vkc::sceneTaskActions(scene, key.condition), options);
     const bool ok = r.status == vkc::PlanStatus::Success;
     if (key.start == 0 && key.method == methods.front())
       vkc::writeTrajectoryCsv(nominalCsv(opt.output, key.condition).string(), r.joint_names, r.trajectory);

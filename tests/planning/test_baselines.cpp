@@ -5,6 +5,7 @@
 #include <catch2/catch.hpp>
 
 #include "vkc/planning/baselines.hpp"
+#include "vkc/planning/task_plan.hpp"
 
 using namespace vkc;
 
@@ -322,4 +323,39 @@ TEST_CASE("baselines: arm_any_free_solution keeps every B1 waypoint collision-fr
   CHECK(rd.status == PlanStatus::NotConverged);
   CHECK(rd.act.failed_step > 3);  // after the lever turned
   CHECK(rd.reason.find("no collision-free analytic IK solution") != std::string::npos);
+}
+
+TEST_CASE("baselineStagePlanner: a sequence planned stage by stage as B1 gives planTaskBaseline()'s motion",
+          "[planning][baselines]") {
+  // the drawer of Sec. IV-C as grasp + operate, every stage by the baseline (whole-chain IK poses, no regions), on
+  // the same IK seed as planTaskBaseline(): the reach and act stages are the same motion; the retreat follows
+  const Scene scene = drawerRoomScene();
+  const Eigen::Vector3d start = sceneTask(scene, "open_drawer").start.nominal;
+  PlannerOptions stage;
+  stage.time_limit = 30.0;
+  BaselineOptions b;
+  b.time_limit = 30.0;
+  b.ik = stage.ik;
+  const BaselineTaskResult task = planTaskBaseline(setupTask(scene, "open_drawer", start), BaselineMethod::B1, b);
+  CAPTURE(task.reason);
+  REQUIRE(task.status == PlanStatus::Success);
+  SequenceSetup setup = setupSequence(scene, start);
+  setup.objects_in_grid = false;  // planTaskBaseline()'s A* grid holds the obstacles only
+  setup.stage_planner = baselineStagePlanner(BaselineMethod::B1, b);
+  const SequenceResult r =
+      planSequence(setup, {grasp("drawer_cabinet"), operate("drawer_cabinet", "drawer_joint", 0.6)}, stage);
+  CAPTURE(r.reason);
+  REQUIRE(r.status == PlanStatus::Success);
+  CHECK(r.validation.valid);
+  REQUIRE(r.trajectory.rows() >= task.trajectory.rows());
+  for (std::size_t c = 0; c < task.joint_names.size(); ++c) {
+    const auto it = std::find(r.joint_names.begin(), r.joint_names.end(), task.joint_names[c]);
+    REQUIRE(it != r.joint_names.end());
+    CAPTURE(task.joint_names[c]);
+    CHECK((r.trajectory.topRows(task.trajectory.rows()).col(it - r.joint_names.begin()) -
+           task.trajectory.col(static_cast<Eigen::Index>(c)))
+              .cwiseAbs()
+              .maxCoeff() < 1e-9);
+  }
+  CHECK(r.actions.back().stages.back().name == "retreat");
 }

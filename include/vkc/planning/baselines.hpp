@@ -22,6 +22,7 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <optional>
 #include <random>
 #include <string>
@@ -736,6 +737,43 @@ inline BaselineResult planBaselineAct(const PlanningProblem& problem, BaselineMe
   } catch (const std::exception& e) {
     return done(PlanStatus::InvalidProblem, e.what());
   }
+}
+
+/// @brief A stage planner for action sequences (SequenceSetup::stage_planner) that plans each stage as a baseline:
+/// a stage on a closed chain with one joint goal (an operate's act) by planBaselineAct(), every other stage (reach,
+/// lift, carry, lower, retreat, use, goto: pose goals) by planBaselineReach(), an A* base path to a whole-chain IK
+/// goal configuration with the arm interpolated, not optimized. The intermediate base poses come from whole-chain
+/// IK (the regions of `options` are not used: they belong to one task's reach and final stages); each stage's time
+/// limit and IK seed are the stage's PlannerOptions' (a retry of an action varies the seed).
+/// @param method B1 or B2 (B2 refines the act stage's steps against collisions; the other stages are B1's).
+/// @param options the baselines' settings.
+/// @return the planner: a PlanResult with the baseline's trajectory, status, reason and validation.
+inline std::function<PlanResult(const PlanningProblem&, const PlannerOptions&)> baselineStagePlanner(
+    BaselineMethod method, BaselineOptions options) {
+  options.reach_region.reset();
+  options.final_region.reset();
+  return [method, options](const PlanningProblem& problem, const PlannerOptions& stage) {
+    BaselineOptions o = options;
+    o.time_limit = std::min(o.time_limit, stage.time_limit);
+    o.ik.seed = stage.ik.seed;
+    o.ik.try_unperturbed_seed = stage.ik.try_unperturbed_seed;
+    const bool act = !problem.closed_chains.empty() && problem.joint_goals.size() == 1;
+    const BaselineResult b = act ? planBaselineAct(problem, method, o) : planBaselineReach(problem, o);
+    PlanResult r;
+    r.status = b.status;
+    r.reason = b.reason;
+    r.trajectory = b.trajectory;
+    r.joint_names = problem.model.qNames();
+    r.model_trajectory = b.model_trajectory;
+    r.model_joint_names = b.model_joint_names;
+    r.goal_configuration = b.goal_configuration;
+    r.base_path = b.base_path;
+    r.validation = b.validation;
+    r.worst_violation = b.validation.worst;
+    r.attempts = 1;
+    r.timing.total = b.planning_time;
+    return r;
+  };
 }
 
 /// @brief Result of planTaskBaseline(): both stages and the whole motion in the scene's own joint names.

@@ -24,6 +24,7 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <chrono>
+#include <functional>
 #include <map>
 #include <optional>
 #include <set>
@@ -60,6 +61,10 @@ struct SequenceSetup {
   /// obstacles only, and objects are links of the scene model, not obstacles: without this the base path of the
   /// A* initialization runs straight through tables. false reproduces planTask()'s problems exactly.
   bool objects_in_grid = true;
+  /// The planner of every stage (reach, lift, carry, lower, act, retreat, use, goto): empty, plan(), the VKC planner
+  /// of Sec. III; baselineStagePlanner() (baselines.hpp) plans each stage as the baselines B1 / B2 of Sec. IV-C do,
+  /// so that the baselines run the same action sequences, with the same problems and the same validation.
+  std::function<PlanResult(const PlanningProblem&, const PlannerOptions&)> stage_planner;
 };
 
 /// @brief Prepare a scene for action sequences, the robot's base_link at `base_start` (x, y, yaw).
@@ -346,12 +351,12 @@ inline void addGridOnlyObstacles(PlanningProblem& p, const VkcState& state) {
 
 // Plan one stage, record it; false (status and reason set) when it did not validate.
 inline bool runStage(ActionResult& r, const std::string& name, PlanningProblem problem, const VkcState& start,
-                     const PlannerOptions& options, bool objects_in_grid) {
-  if (objects_in_grid) addGridOnlyObstacles(problem, start);
+                     const PlannerOptions& options, const SequenceSetup& setup) {
+  if (setup.objects_in_grid) addGridOnlyObstacles(problem, start);
   StageResult s;
   s.name = name;
   s.start = start;
-  s.plan = plan(problem, options);
+  s.plan = setup.stage_planner ? setup.stage_planner(problem, options) : plan(problem, options);
   s.problem = std::move(problem);
   const bool ok = s.plan.status == PlanStatus::Success;
   if (!ok) {
@@ -368,7 +373,7 @@ inline bool reachAndAttach(ActionResult& r, const SequenceSetup& setup, VkcState
                            const PlannerOptions& options) {
   TaskSetup view = actionView(setup, state, a.object, actionGrasp(setup, a));
   view.allowed_pairs.insert(view.allowed_pairs.end(), extra.begin(), extra.end());
-  if (!runStage(r, "reach", reachProblem(view), state, options, setup.objects_in_grid)) return false;
+  if (!runStage(r, "reach", reachProblem(view), state, options, setup)) return false;
   state = graspedState(view, lastModelQ(r.stages.back().plan));
   return true;
 }
@@ -383,7 +388,7 @@ inline bool retreatStage(ActionResult& r, const SequenceSetup& setup, VkcState& 
   PlanningProblem p = stageProblem(view, state, ee);
   p.pose_goals.push_back(poseGoal(ee, state.linkPose(ee) * Eigen::Translation3d(0.0, 0.0, -distance),
                                   Vector6<double>::Ones(), 1e-2));
-  if (!runStage(r, "retreat", std::move(p), state, options, setup.objects_in_grid)) return false;
+  if (!runStage(r, "retreat", std::move(p), state, options, setup)) return false;
   state = state.withConfiguration(lastModelQ(r.stages.back().plan));
   return true;
 }
@@ -400,7 +405,7 @@ inline bool pickStages(ActionResult& r, const SequenceSetup& setup, VkcState& st
   PlanningProblem lift = stageProblem(view, state, grasp_link);
   lift.pose_goals.push_back(poseGoal(grasp_link, raised(state.linkPose(grasp_link), a.lift_height),
                                      Vector6<double>::Ones(), 1e-2));
-  if (!runStage(r, "lift", std::move(lift), state, options, setup.objects_in_grid)) return false;
+  if (!runStage(r, "lift", std::move(lift), state, options, setup)) return false;
   state = state.withConfiguration(lastModelQ(r.stages.back().plan));
   const auto still = objectContacts(setup.scene, state, a.object, 0.0);
   if (!still.empty()) {
@@ -458,7 +463,7 @@ inline bool placeStages(ActionResult& r, const SequenceSetup& setup, VkcState& s
     return false;
   }
   carry.pose_goals.front().pose = *goal;
-  if (!runStage(r, "carry", std::move(carry), state, first, setup.objects_in_grid)) return false;
+  if (!runStage(r, "carry", std::move(carry), state, first, setup)) return false;
   state = state.withConfiguration(lastModelQ(r.stages.back().plan));
   view = actionView(setup, state, a.object, std::nullopt);
   if (!p.support.empty())
@@ -468,7 +473,7 @@ inline bool placeStages(ActionResult& r, const SequenceSetup& setup, VkcState& s
   // aim 3 mm above the rest pose, 3 mm tolerance: the object ends resting within 0..6 mm of it, never below
   lower.pose_goals.push_back(
       poseGoal(root, raised(state.linkPose(root), 0.003 - p.approach_height), Vector6<double>::Ones(), 3e-3));
-  if (!runStage(r, "lower", std::move(lower), state, options, setup.objects_in_grid)) return false;
+  if (!runStage(r, "lower", std::move(lower), state, options, setup)) return false;
   state = detach(state.withConfiguration(lastModelQ(r.stages.back().plan)), a.object);
   const auto sunk = objectContacts(setup.scene, state, a.object, -1e-3);
   if (!sunk.empty()) {
@@ -488,7 +493,7 @@ inline bool operateStages(ActionResult& r, const SequenceSetup& setup, VkcState&
   TaskSetup view = actionView(setup, state, a.object, std::nullopt);
   view.goals = {{state.object(a.object).jointName(a.joint), a.value, a.joint_tolerance}};
   const PlannerOptions& act_options = held ? first : options;
-  if (!runStage(r, "act", actProblem(view, state), state, act_options, setup.objects_in_grid)) return false;
+  if (!runStage(r, "act", actProblem(view, state), state, act_options, setup)) return false;
   state = state.withConfiguration(lastModelQ(r.stages.back().plan));
   if (!a.release) return true;
   state = detach(state, a.object);
@@ -511,7 +516,7 @@ inline bool useStage(ActionResult& r, const SequenceSetup& setup, VkcState& stat
   const Eigen::Isometry3d T_target = state.linkPose(state.object(a.target).root_link);
   p.pose_goals.push_back(
       poseGoal(tip, T_target * a.tool_goal.T_target_tip, a.tool_goal.weights, a.tool_goal.tolerance));
-  if (!runStage(r, "use", std::move(p), state, first, setup.objects_in_grid)) return false;
+  if (!runStage(r, "use", std::move(p), state, first, setup)) return false;
   state = state.withConfiguration(lastModelQ(r.stages.back().plan));
   return true;
 }
@@ -528,7 +533,7 @@ inline bool gotoStage(ActionResult& r, const SequenceSetup& setup, VkcState& sta
   if (g.free_yaw) w[5] = 0.0;
   PlanningProblem p = stageProblem(actionView(setup, state, "", std::nullopt), state, base);
   p.pose_goals.push_back(poseGoal(base, T, w, g.tolerance));
-  if (!runStage(r, "goto", std::move(p), state, first, setup.objects_in_grid)) return false;
+  if (!runStage(r, "goto", std::move(p), state, first, setup)) return false;
   state = state.withConfiguration(lastModelQ(r.stages.back().plan));
   return true;
 }
