@@ -90,11 +90,11 @@ class GltfScene {
   /// @throws vkc::InvalidArgument naming the first bad time.
   explicit GltfScene(std::vector<double> times, GltfOptions options = {}) : times_(std::move(times)), opt_(options) {
     check(!times_.empty(), "GltfScene: expected at least one waypoint time, got none");
-    for (std::size_t i = 0; i < times_.size(); ++i) {
+    for (std::size_t i = 0; i < times_.size(); ++i)
       check(std::isfinite(times_[i]), "GltfScene: waypoint time ", i, " is not finite (", times_[i], ")");
-      check(i == 0 || times_[i] > times_[i - 1], "GltfScene: waypoint time ", i, " = ", times_[i],
-            " is not after time ", i - 1, " = ", times_[i - 1], " (expected strictly increasing times)");
-    }
+    for (std::size_t i = 1; i < times_.size(); ++i)  // (check() evaluates its message pieces even when it passes)
+      check(times_[i] > times_[i - 1], "GltfScene: waypoint time ", i, " = ", times_[i], " is not after time ", i - 1,
+            " = ", times_[i - 1], " (expected strictly increasing times)");
     check(opt_.circle_segments >= 8, "GltfOptions::circle_segments: expected >= 8, got ", opt_.circle_segments);
   }
 
