@@ -234,7 +234,7 @@ void run(const std::string& name, const std::string& family, const vkc::QpProble
   } else {
     const bool right = known == Known::PrimalInfeasible ? r.status == vkc::QpStatus::PrimalInfeasible
                                                         : r.status == vkc::QpStatus::DualInfeasible;
-    const bool proven = known == Known::PrimalInfeasible ? vkc::testing::hard::provesPrimalInfeasible(p, r.y)
+    const bool proven = known == Known::PrimalInfeasible ? vkc::testing::hard::provesPrimalInfeasible(p, r.y, r)
                                                          : vkc::testing::hard::provesDualInfeasible(p, r.x);
     ok = right && proven;
     if (r.status == vkc::QpStatus::Solved) verdict = "FALSE SUCCESS";
@@ -249,9 +249,10 @@ void run(const std::string& name, const std::string& family, const vkc::QpProble
     t->wrong_certificate += verdict == "WRONG CERTIFICATE";
     t->time += wall;
   }
-  std::printf("%-24s n=%-6ld m=%-6ld %-17s %-22s it=%-4d fact=%-4d prim=%-10.3g dual=%-10.3g gap=%-10.3g t=%-9.4f %s\n",
+  std::printf("%-24s n=%-6ld m=%-6ld %-17s %-22s it=%-4d fact=%-4d prim=%-10.3g dual=%-10.3g gap=%-10.3g "
+              "obj=%-13.6g t=%-9.4f %s\n",
               name.c_str(), static_cast<long>(p.q.size()), static_cast<long>(p.A.rows()), vkc::toString(r.status),
-              vkc::toString(r.method), r.iterations, r.factorizations, c.prim, c.dual, c.gap, wall, verdict.c_str());
+              vkc::toString(r.method), r.iterations, r.factorizations, c.prim, c.dual, c.gap, c.objective, wall, verdict.c_str());
   std::fflush(stdout);
 }
 

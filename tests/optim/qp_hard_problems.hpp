@@ -69,8 +69,13 @@ inline Check check(const QpProblem& p, const Eigen::VectorXd& x, const Eigen::Ve
   return c;
 }
 
-/// True when y proves primal infeasibility (A'y ~ 0 relative to the support, support < 0), checked on the data.
-inline bool provesPrimalInfeasible(const QpProblem& p, Eigen::VectorXd y) {
+/// True when y proves primal infeasibility within the radius that the solver claims (QpStatus::PrimalInfeasible:
+/// no feasible x with ||x||_inf <= R, R = 1e3 max(1, ||x_k||) for the interior points, 10 max(1, ||x_k||) for ADMM,
+/// x_k the iterate returned in QpResult::x): support u'y+ + l'y- < 0, no multiplier on an infinite side, and
+/// ||A'y||_1 R < |support|, checked on the data.
+inline bool provesPrimalInfeasible(const QpProblem& p, Eigen::VectorXd y, const QpResult& r) {
+  const double factor = r.method == QpMethod::Admm ? 10.0 : 1e3;
+  const double radius = factor * std::max(1.0, r.x.size() > 0 ? r.x.lpNorm<Eigen::Infinity>() : 1.0);
   if (y.size() != p.A.rows() || !y.allFinite()) return false;
   double support = 0.0;
   for (Eigen::Index i = 0; i < y.size(); ++i) {
@@ -79,7 +84,7 @@ inline bool provesPrimalInfeasible(const QpProblem& p, Eigen::VectorXd y) {
     support += y[i] > 0 ? p.u[i] * y[i] : p.l[i] * std::min(y[i], 0.0);
   }
   const double scale = y.lpNorm<Eigen::Infinity>();
-  return support < -1e-6 * scale && (p.A.transpose() * y).lpNorm<1>() * 1e3 < -support;
+  return support < -1e-6 * scale && (p.A.transpose() * y).lpNorm<1>() * radius < -support;
 }
 
 /// True when x is a direction of unbounded descent: Px ~ 0, q'x < 0, Ax in the recession cone (checked on data).
@@ -283,7 +288,8 @@ inline HardQp looksInfeasible(unsigned seed) {
   kind[0] = kind[1] = kind[2] = kind[3] = kind[4] = 1;  // dependent, consistent equalities
   kind[5] = 2;
   for (int j = 0; j < n; ++j) kind[static_cast<std::size_t>(6 + j)] = j < 4 ? 3 : 0;
-  HardQp h = fromKkt("feasible, looks infeasible", "looksinf_" + std::to_string(seed), M.transpose() * M + 1e-3 * Eigen::MatrixXd::Identity(n, n), A, xs, kind, rng);
+  const Eigen::MatrixXd P = M.transpose() * M + 1e-3 * Eigen::MatrixXd::Identity(n, n);
+  HardQp h = fromKkt("feasible, looks infeasible", "looksinf_" + std::to_string(seed), P, A, xs, kind, rng);
   // a sliver: row 5's range is [a x* - 1e-7, a x*] (its multiplier stays positive)
   h.qp.l[5] = h.qp.u[5] - 1e-7;
   return h;
@@ -331,21 +337,21 @@ inline HardQp dualInfeasible(unsigned seed, int variant) {
   h.family = "dual infeasible";
   h.name = "dinf_" + std::to_string(seed) + "_" + std::to_string(variant);
   h.known = Known::DualInfeasible;
-  const Eigen::MatrixXd M = gaussian(rng, n - 2, n);
-  Eigen::MatrixXd P = variant == 0 ? Eigen::MatrixXd::Zero(n, n) : Eigen::MatrixXd(M.transpose() * M);
-  // the null direction d of P (variant 1) or e_0 (variant 0); rows keep A d >= 0 with lower bounds only
+  // the null direction d of P (variant 1: M = G (I - d d' / d'd), so M d = 0) or e_0 (variant 0); rows keep A d >= 0
+  // with lower bounds only
   Eigen::VectorXd d = Eigen::VectorXd::Zero(n);
-  if (variant == 0) {
-    d[0] = 1.0;
-  } else {
-    Eigen::FullPivLU<Eigen::MatrixXd> lu(M);
-    d = lu.kernel().col(0);
-  }
+  if (variant == 0) d[0] = 1.0;
+  else d = gaussian(rng, n, 1);
+  const Eigen::MatrixXd G = gaussian(rng, n - 2, n);
+  const Eigen::MatrixXd M = G - (G * d) * (d.transpose() / d.squaredNorm());
+  Eigen::MatrixXd P = variant == 0 ? Eigen::MatrixXd::Zero(n, n) : Eigen::MatrixXd(M.transpose() * M);
   Eigen::MatrixXd A = gaussian(rng, 8, n);
   for (int i = 0; i < 8; ++i)
     if (A.row(i).dot(d) < 0) A.row(i) *= -1.0;
   h.qp.P = P.sparseView();
-  h.qp.q = -d / d.norm() + (variant == 0 ? Eigen::VectorXd::Zero(n) : Eigen::VectorXd(0.1 * (M.transpose() * gaussian(rng, n - 2, 1))));
+  // variant 1: a cost part in the range of P, which cannot stop the descent along its null direction d
+  const Eigen::VectorXd range_part = 0.1 * (M.transpose() * gaussian(rng, n - 2, 1));
+  h.qp.q = -d / d.norm() + (variant == 0 ? Eigen::VectorXd::Zero(n) : range_part);
   if (variant == 0) h.qp.q.tail(n - 1) = Eigen::VectorXd::Zero(n - 1);
   h.qp.A = A.sparseView();
   h.qp.l = -Eigen::VectorXd::Ones(8);

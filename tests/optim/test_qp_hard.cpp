@@ -57,7 +57,7 @@ TEST_CASE("qp hard: no method ever reports Solved or a certificate that the reco
         } else {
           CHECK(r.status != vkc::QpStatus::Solved);
           CHECK(r.status != vkc::QpStatus::SolvedInaccurate);
-          if (r.status == vkc::QpStatus::PrimalInfeasible) CHECK(hard::provesPrimalInfeasible(h.qp, r.y));
+          if (r.status == vkc::QpStatus::PrimalInfeasible) CHECK(hard::provesPrimalInfeasible(h.qp, r.y, r));
           if (r.status == vkc::QpStatus::DualInfeasible) CHECK(hard::provesDualInfeasible(h.qp, r.x));
           if (r.status == vkc::QpStatus::PrimalInfeasible) CHECK(h.known == hard::Known::PrimalInfeasible);
           if (r.status == vkc::QpStatus::DualInfeasible) CHECK(h.known == hard::Known::DualInfeasible);
@@ -80,7 +80,7 @@ TEST_CASE("qp hard: the default method solves every family at its default settin
       else CHECK(h.name == "scaled_2");  // the one known miss: a dual residual stall at 9e-3 (MaxIterations)
     } else if (h.known == hard::Known::PrimalInfeasible) {
       CHECK(r.status == vkc::QpStatus::PrimalInfeasible);
-      CHECK(hard::provesPrimalInfeasible(h.qp, r.y));
+      CHECK(hard::provesPrimalInfeasible(h.qp, r.y, r));
     } else {
       CHECK(r.status == vkc::QpStatus::DualInfeasible);
       CHECK(hard::provesDualInfeasible(h.qp, r.x));

@@ -275,12 +275,14 @@ namespace vkc {
 
 /// @brief Sparse convex QP solver (three methods, QpSettings::method), with warm start and cheap data updates.
 ///
-/// Typical use: `setup()` once, then `solve()`; after `updateBounds()` / `updateLinearCost()` the factorization is
-/// reused; after `updateMatrices()` with an unchanged pattern only a numeric refactorization is done.
+/// Typical use: `setup()` once, then `solve()`; after `updateBounds()` / `updateLinearCost()` ADMM's factorization is
+/// reused; after `updateMatrices()` with an unchanged pattern only a numeric refactorization is done; the interior
+/// points refactorize every iteration and keep their symbolic analyses while the pattern is unchanged. The methods
+/// are detail::QpAdmm (detail/qp_admm.hpp), detail::QpIpm (detail/qp_ipm.hpp) and detail::QpPipm
+/// (detail/qp_pipm.hpp) over the shared detail::QpCore; this class validates, scales, dispatches and judges.
 /// No method throws on bad data: invalid input makes `solve()` return QpStatus::InvalidInput with the reason.
 class QpSolver : private detail::QpAdmm, private detail::QpIpm {
  public:
-
   /// @brief Load a problem: validate, equilibrate, assemble and factorize the KKT matrix.
   /// @param problem the QP data.
   /// @param settings solver settings.
@@ -667,7 +669,7 @@ class QpSolver : private detail::QpAdmm, private detail::QpIpm {
     bool ok = false;
     if (res.status == QpStatus::PrimalInfeasible) {
       ok = detail::qpCheckPrimalCertificate(A_in_, l_in_, u_in_, res.y, settings_.eps_prim_inf,
-                                            detail::kQpCertificateRadius *
+                                            (res.method == QpMethod::Admm ? detail::kQpAdmmCertificateRadius : detail::kQpCertificateRadius) *
                                                 std::max(1.0, res.x.size() == n_ ? res.x.lpNorm<Eigen::Infinity>() : 1.0));
     } else {
       ok = detail::qpCheckDualCertificate(P_in_, q_in_, A_in_, l_in_, u_in_, res.x, settings_.eps_dual_inf, 0.0, 0.0);

@@ -264,7 +264,7 @@ class QpAdmm : public virtual QpCore {
     const Eigen::VectorXd Atdy = D_.cwiseInverse().cwiseProduct(A_.transpose() * dy);
     if (Atdy.lpNorm<Eigen::Infinity>() >= eps * norm) return false;
     // the certificate must also pass the unscaled check that judge() applies
-    const double radius = kQpCertificateRadius * std::max(1.0, D_.cwiseProduct(x_).lpNorm<Eigen::Infinity>());
+    const double radius = kQpAdmmCertificateRadius * std::max(1.0, D_.cwiseProduct(x_).lpNorm<Eigen::Infinity>());
     if (!qpCheckPrimalCertificate(A_in_, l_in_, u_in_, dyu / norm, eps, radius)) return false;
     cert_ = dyu / norm;
     return true;

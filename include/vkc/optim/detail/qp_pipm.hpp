@@ -33,6 +33,10 @@ namespace vkc::detail {
 /// A primal infeasibility certificate must rule out feasible points within this factor times the size of the
 /// current iterate (at least 1): see qpCheckPrimalCertificate().
 inline constexpr double kQpCertificateRadius = 1e3;
+/// The same for ADMM's certificates (differences of iterates, less accurate than an interior point's diverging
+/// multipliers): feasible points within 10 times the iterate's size are ruled out. Raise it for stronger
+/// certificates at the price of more ADMM iterations on infeasible problems.
+inline constexpr double kQpAdmmCertificateRadius = 10.0;
 
 /// Options of one proximal interior-point solve (copied from QpSettings by the front door).
 struct QpPipmOptions {
@@ -128,7 +132,7 @@ class QpPipm {
   }
 
  private:
-  static constexpr double kRhoInit = 1e-6, kDeltaInit = 1e-4, kRegMin = 1e-10, kRegMax = 1e2;
+  static constexpr double kRhoInit = 1e-6, kDeltaInit = 1e-4, kRegMin = 1e-8, kRegMax = 1e2;
   static constexpr double kFrac = 0.99;  // fraction of the step to the boundary
   // no halving of the best score in this many iterations: stalled (the tolerances are out of reach in double
   // precision, or the problem is nearly infeasible)
