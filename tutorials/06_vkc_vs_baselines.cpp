@@ -227,8 +227,12 @@ int main(int argc, char** argv) try {
       if (o.status == vkc::PlanStatus::Success) break;
     }
     const bool ok = o.status == vkc::PlanStatus::Success;
-    if (key.start == 0) vkc::writeTrajectoryCsv(firstStartCsv(opt.output, task.name, key.method).string(),
-                                                o.joint_names, o.trajectory);
+    if (key.start == 0) {  // an empty trajectory (an early failure) leaves no file
+      const auto path = firstStartCsv(opt.output, task.name, key.method);
+      std::filesystem::remove(path);
+      if (o.trajectory.cols() == static_cast<Eigen::Index>(o.joint_names.size()))
+        vkc::writeTrajectoryCsv(path.string(), o.joint_names, o.trajectory);
+    }
     const vkc::PlanMetrics m = vkc::computeMetrics(o.trajectory, o.roles, ok, time);
     if (!opt.quiet && !ok) std::printf("    %s failed: %s\n", key.method.c_str(), firstLine(o.reason).c_str());
     return std::vector<std::string>{number(start.x()), number(start.y()), number(start.z()), ok ? "1" : "0",

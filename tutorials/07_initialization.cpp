@@ -88,8 +88,12 @@ int main(int argc, char** argv) try {
     options.time_limit = time_limit;  // per stage; a failing initialization ends in limits, not a long search
     const vkc::SequenceResult r = runStick(scenes[sc - 1], start, options);
     const bool ok = r.status == vkc::PlanStatus::Success;
-    if (key.start == 0)
-      vkc::writeTrajectoryCsv(firstStartCsv(opt.output, sc, key.method).string(), r.joint_names, r.trajectory);
+    if (key.start == 0) {  // an empty trajectory (an early failure) leaves no file
+      const auto path = firstStartCsv(opt.output, sc, key.method);
+      std::filesystem::remove(path);
+      if (r.trajectory.cols() == static_cast<Eigen::Index>(r.joint_names.size()))
+        vkc::writeTrajectoryCsv(path.string(), r.joint_names, r.trajectory);
+    }
     const vkc::PlanMetrics m = vkc::computeMetrics(r.trajectory, r.roles, ok, r.planning_time);
     const std::string why = r.reason.substr(0, std::min<std::size_t>(r.reason.find('\n'), 200));
     if (!ok && !opt.quiet) std::printf("    %s failed: %s\n", key.method.c_str(), why.c_str());

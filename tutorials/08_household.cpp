@@ -111,8 +111,12 @@ int main(int argc, char** argv) try {
           vkc::baselineStagePlanner(key.method == "B1" ? vkc::BaselineMethod::B1 : vkc::BaselineMethod::B2, {});
     const vkc::SequenceResult r = vkc::planSequence(setup, vkc::sceneTaskActions(scene, key.condition), options);
     const bool ok = r.status == vkc::PlanStatus::Success;
-    if (key.start == 0 && key.method == methods.front())
-      vkc::writeTrajectoryCsv(nominalCsv(opt.output, key.condition).string(), r.joint_names, r.trajectory);
+    if (key.start == 0 && key.method == methods.front()) {  // an empty trajectory (an early failure) leaves no file
+      const auto path = nominalCsv(opt.output, key.condition);
+      std::filesystem::remove(path);
+      if (r.trajectory.cols() == static_cast<Eigen::Index>(r.joint_names.size()))
+        vkc::writeTrajectoryCsv(path.string(), r.joint_names, r.trajectory);
+    }
     if (!ok && !opt.quiet) std::printf("    %s failed: %s\n", key.method.c_str(), firstLine(r.reason).c_str());
     return std::vector<std::string>{number(st.x()), number(st.y()), number(st.z()), ok ? "1" : "0",
                                     vkc::toString(r.status), number(r.metrics.base_effort),

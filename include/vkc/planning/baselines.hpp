@@ -94,6 +94,12 @@ struct BaselineOptions {
   double latch_key_margin = 0.1;
   /// Largest key change per waypoint of the latch schedule (rad or m), as PlannerOptions::latch_key_step.
   double latch_key_step = 0.25;
+  /// The reach stage (and, in action sequences, every stage that is not an operate's act) by trajectory
+  /// optimization: the planner of Sec. III-C on the robot alone, A*-initialized, with the stage's goal and the
+  /// intermediate base pose (the drawn reach base pose) as goals, so that "the A*-based trajectory initialization
+  /// plans the mobile base's motion" (Sec. IV-C) to the hand-given base pose and the optimizer keeps it
+  /// collision-free. false: the A* initialization itself, validated as is (the behaviour before this option).
+  bool optimize_reach = true;
   double nudge = 0.1;             ///< B2: on collision the object increment shrinks by this fraction per try
   int max_nudges = 10;            ///< B2: tries per step (increment x 1, 0.9, ..., down to holding the object)
   double velocity_limit = 0.5;     ///< per-step velocity limit of the validation (Eq. (5)), as the planner's
@@ -355,6 +361,37 @@ inline GoalConfigurationResult baselineReachBasePose(const PlanningProblem& prob
   return out;
 }
 
+// The reach stage by the planner of Sec. III-C: the stage's own goals plus the intermediate base pose (the base
+// joints of r.goal_configuration) as joint goals, A*-initialized, no pull; judged by baselineJudge() against
+// `problem` itself, like the unoptimized stage.
+inline BaselineResult baselineOptimizedReach(const PlanningProblem& problem, CollisionScene& scene,
+                                             const BaselineOptions& o, std::chrono::steady_clock::time_point t0,
+                                             std::chrono::steady_clock::time_point deadline, BaselineResult& r) {
+  PlanningProblem p = problem;
+  const std::vector<std::string> names = problem.model.qNames();
+  for (int i : baselineBaseIndices(problem))
+    p.joint_goals.push_back({names[static_cast<std::size_t>(i)], r.goal_configuration[i], 1e-3});
+  PlannerOptions po;
+  po.steps = o.steps;
+  po.init = InitMethod::AStar;
+  po.grid = o.grid;
+  po.ik = o.ik;
+  po.velocity_limit = o.velocity_limit;
+  po.acceleration_limit = o.acceleration_limit;
+  po.validation = o.validation;
+  po.goal_attraction_weight = 0.0;
+  po.attempts = 1;
+  po.time_limit = std::max(secondsUntil(deadline), 1e-3);
+  const PlanResult pr = plan(p, po);
+  r.trajectory = pr.trajectory;
+  r.base_path = pr.base_path;
+  r.steps_feasible = pr.trajectory.rows() > 0;
+  if (pr.trajectory.rows() == 0)
+    return baselineFinish(problem, t0, pr.status, "reach by trajectory optimization: " + pr.reason, r);
+  if (pr.status != PlanStatus::Success) r.reason = "reach by trajectory optimization: " + pr.reason + "; ";
+  return baselineJudge(problem, scene, o, t0, r);
+}
+
 }  // namespace detail
 
 /// @brief The baselines' reach stage: A* base path from the start to the reach base pose, arm interpolated.
@@ -363,8 +400,9 @@ inline GoalConfigurationResult baselineReachBasePose(const PlanningProblem& prob
 /// from that hand-given region (Sec. IV-C, the pink areas of Fig. 4e/4m), the first of `region_draws` draws from
 /// which the analytic UR arm IK puts the hand at the problem's first pose goal collision-free (that solution, the
 /// one nearest the start's arm); without it, the whole-chain IK solution of that goal, collision-free, nearest of
-/// the seeded restarts. The motion is astarInitialization() itself, validated as is (no optimization); B1 and B2
-/// share this stage.
+/// the seeded restarts. The motion: with `optimize_reach` (the default), the planner of Sec. III-C on the robot
+/// alone, A*-initialized, with that intermediate configuration as its goal; otherwise astarInitialization() itself,
+/// validated as is. B1 and B2 share this stage.
 /// @param problem the reach problem (a pose goal, no closed chain), e.g. from stageProblem().
 /// @param options settings.
 /// @return the stage (`region_draw`: the draw used); status GoalUnreachable when no reach base pose is found.
@@ -383,6 +421,7 @@ inline BaselineResult planBaselineReach(const PlanningProblem& problem, const Ba
     if (g.timed_out) return done(PlanStatus::TimeLimit, "reach base pose: " + g.reason);
     if (!g.found) return done(PlanStatus::GoalUnreachable, "reach base pose: " + g.reason);
     r.goal_configuration = g.q;
+    if (options.optimize_reach) return detail::baselineOptimizedReach(problem, scene, options, t0, deadline, r);
     const AStarInitResult a = astarInitialization(problem, g.q, options.steps, options.grid);
     if (detail::pastDeadline(deadline)) return done(PlanStatus::TimeLimit, "time limit reached after the A* base path");
     r.trajectory = a.trajectory;
