@@ -120,6 +120,10 @@ if(VKC_BUILD_DOCS)
       COMMAND ${CMAKE_COMMAND} -E copy_directory ${_mj_out}/fonts/TeX ${_to}/jax/output/HTML-CSS/fonts/TeX
       COMMAND ${CMAKE_COMMAND} -E copy_directory ${_mj}/fonts/HTML-CSS/TeX/woff ${_to}/fonts/HTML-CSS/TeX/woff
       COMMAND ${CMAKE_COMMAND} -E copy_directory ${_mj}/localization/en ${_to}/localization/en
+      # the pages' pictures (docs/images: replay screenshots, the experiments' figures), at the paths the pages
+      # link them by: docs/*.md as images/..., README.md as docs/images/...
+      COMMAND ${CMAKE_COMMAND} -E copy_directory ${CMAKE_CURRENT_SOURCE_DIR}/docs/images ${_vkc_html}/images
+      COMMAND ${CMAKE_COMMAND} -E copy_directory ${CMAKE_CURRENT_SOURCE_DIR}/docs/images ${_vkc_html}/docs/images
       WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
       COMMENT "Doxygen API docs (warnings fail the build) -> ${_vkc_html}"
       VERBATIM)

@@ -15,6 +15,7 @@
 // io/
 #include "vkc/io/csv.hpp"
 #include "vkc/io/stl.hpp"
+#include "vkc/io/trials.hpp"
 #include "vkc/io/urdf.hpp"
 // kinematics/
 #include "vkc/kinematics/forward_kinematics.hpp"
@@ -53,6 +54,7 @@
 #include "vkc/scenes/scene_file.hpp"
 // planning/
 #include "vkc/planning/actions.hpp"
+#include "vkc/planning/base_model.hpp"
 #include "vkc/planning/baselines.hpp"
 #include "vkc/planning/initialization.hpp"
 #include "vkc/planning/latch.hpp"
@@ -65,4 +67,5 @@
 #include "vkc/planning/trajectory_terms.hpp"
 #include "vkc/planning/validation.hpp"
 // viz/
+#include "vkc/viz/gltf.hpp"
 #include "vkc/viz/svg.hpp"
