@@ -82,23 +82,29 @@ bool runTask(const vkc::Scene& scene, const std::string& task_name, const std::f
 
   // 4. Export: the trajectory in the robot's and the object's own joint names, and a top-down picture.
   vkc::writeTrajectoryCsv((out / (task_name + ".csv")).string(), r.joint_names, r.trajectory);
-  vkc::TopDownSvg svg(50.0);
+  vkc::TopDownSvg svg(80.0);
+  svg.setTitle(task_name + ": one goal on the VKC, seen from above");
   svg.addObstacles(setup.obstacles, {"#555555", "#bbbbbb", 1.0, 1.0});
   const vkc::PlanningProblem reach = vkc::stageProblem(setup, setup.state, setup.robot.ee_link);
   const std::vector<std::string> base_links{setup.robot.base_link};
   const vkc::VkcObject& object = setup.state.object(setup.object);
-  svg.addLinkFootprints(reach.model, r.reach.initial_trajectory, object.links, 100, {"#000000", "#dddddd", 1.0, 1.0});
+  svg.addLinkFootprints(reach.model, r.reach.initial_trajectory, object.links, 100, {"#000000", "#dddddd", 1.0, 1.0},
+                        "object at the start");
   if (r.act.trajectory.rows() > 0) {
     const vkc::PlanningProblem act = vkc::stageProblem(setup, r.grasped, r.grasped.object(setup.object).root_link);
-    svg.addLinkFootprints(act.model, r.act.trajectory, object.links, 3, {"#b8860b", "#f0d78c", 0.35, 1.0});
-    svg.addLinkFootprints(act.model, r.act.trajectory, base_links, 6, {"#1f77b4", "none", 0.6, 1.0});
+    svg.addLinkFootprints(act.model, r.act.trajectory, object.links, 3, {"#b8860b", "#f0d78c", 0.35, 1.0},
+                          "object sweep (act)");
+    svg.addLinkFootprints(act.model, r.act.trajectory, base_links, 6, {"#1f77b4", "none", 0.6, 1.0},
+                          "base footprints (act)");
   }
-  svg.addLinkFootprints(reach.model, r.reach.trajectory, base_links, 6, {"#2ca02c", "none", 0.6, 1.0});
+  svg.addLinkFootprints(reach.model, r.reach.trajectory, base_links, 6, {"#2ca02c", "none", 0.6, 1.0},
+                        "base footprints (reach)");
   std::vector<Eigen::Vector2d> base_path;
   for (int t = 0; t < r.trajectory.rows(); ++t) base_path.emplace_back(r.trajectory(t, 0), r.trajectory(t, 1));
-  svg.addPath(r.reach.base_path, {"#d62728", "none", 0.8, 1.0});
-  svg.addPath(base_path, {"#000000", "none", 1.0, 2.0});
+  svg.addPath(r.reach.base_path, {"#d62728", "none", 0.8, 1.0}, "A* path (initialization)");
+  svg.addPath(base_path, {"#000000", "none", 1.0, 2.0}, "planned base path");
   svg.addLabel(base_path.front(), "start");
+  svg.cropToAction(0.5);
   svg.write((out / (task_name + ".svg")).string());
   std::printf("   wrote %s.csv (%d waypoints x %zu joints) and %s.svg\n", task_name.c_str(),
               static_cast<int>(r.trajectory.rows()), r.joint_names.size(), task_name.c_str());
