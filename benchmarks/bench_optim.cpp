@@ -4,15 +4,21 @@
 // "cold" = setup (equilibration, symbolic + numeric factorization) + solve from zero;
 // "warm" = bounds shrunk as after a rejected trust-region step, same factorization, warm start from the
 // solution with the larger box.
-// sco_settings: 0 = QpSettings() (OSQP defaults, ADMM), 1 = ScoSettings::defaultQp() (interior point),
-// 2 = defaultQp() with method = Admm (the SCO default before the interior point).
+// sco_settings: 0 = ADMM at OSQP's defaults (eps 1e-3), 1 = ScoSettings::defaultQp() (interior point, the SCO's),
+// 2 = defaultQp() with method = Admm (the SCO default before the interior point), 3 = QpSettings() (the default:
+// proximal interior point, eps_abs 1e-6).
+// BM_QpHardFamily: the generated hard families of tests/optim/qp_hard_problems.hpp at default settings per method,
+// with the qpbenchmark verdict (tol 1e-6 here, the default eps_abs): success and false successes per family.
 #include <benchmark/benchmark.h>
 
+#include "../tests/optim/qp_hard_problems.hpp"
 #include "vkc/optim/qp.hpp"
 #include "vkc/optim/sco.hpp"
 
+#include <algorithm>
 #include <cstdlib>
 #include <random>
+#include <string>
 #include <vector>
 
 namespace {
@@ -121,7 +127,13 @@ TrajQp makeTrajQp(int T, double delta) {
 }
 
 vkc::QpSettings settingsFor(int which) {
-  if (which == 0) return vkc::QpSettings();         // OSQP defaults: eps 1e-3, no polishing
+  if (which == 0) {  // OSQP defaults: ADMM, eps 1e-3, no polishing
+    vkc::QpSettings s;
+    s.method = vkc::QpMethod::Admm;
+    s.eps_abs = s.eps_rel = 1e-3;
+    return s;
+  }
+  if (which == 3) return vkc::QpSettings();
   vkc::QpSettings s = vkc::ScoSettings::defaultQp();  // what solveSco uses
   if (which == 2) s.method = vkc::QpMethod::Admm;
   if (const char* e = std::getenv("QP_EPS_ABS")) s.eps_abs = std::atof(e);
@@ -178,7 +190,7 @@ void BM_QpWarm(benchmark::State& state) {
 }
 
 void trajArgs(benchmark::internal::Benchmark* b) {
-  for (int which : {0, 1, 2})
+  for (int which : {0, 1, 2, 3})
     for (int T : {10, 20, 30, 50, 100}) b->Args({T, which});
   b->ArgNames({"T", "sco_settings"})->Unit(benchmark::kMillisecond);
 }
@@ -238,10 +250,65 @@ void BM_ScoPointRobot(benchmark::State& state) {
   state.counters["qp_share"] = r.qp_time / r.total_time;
 }
 
+// One generated family (range 0: index in familyNames()) with one method (range 1: 0 prox, 1 ipm, 2 admm), default
+// settings otherwise; every problem once per benchmark iteration.
+std::vector<std::string> familyNames() {
+  std::vector<std::string> names;
+  for (const auto& h : vkc::testing::hard::hardSet(true))
+    if (std::find(names.begin(), names.end(), h.family) == names.end()) names.push_back(h.family);
+  return names;
+}
+
+void BM_QpHardFamily(benchmark::State& state) {
+  namespace hard = vkc::testing::hard;
+  const std::string family = familyNames()[static_cast<std::size_t>(state.range(0))];
+  std::vector<hard::HardQp> set;
+  for (auto& h : hard::hardSet(true))
+    if (h.family == family) set.push_back(std::move(h));
+  vkc::QpSettings s;
+  const vkc::QpMethod methods[] = {vkc::QpMethod::ProximalInteriorPoint, vkc::QpMethod::InteriorPoint,
+                                   vkc::QpMethod::Admm};
+  s.method = methods[state.range(1)];
+  int success = 0, false_success = 0;
+  for (auto _ : state) {
+    success = false_success = 0;
+    for (const auto& h : set) {
+      const vkc::QpResult r = vkc::solveQp(h.qp, s);
+      benchmark::DoNotOptimize(r.x.data());
+      bool ok = false;
+      if (h.known == hard::Known::Optimum) {
+        const hard::Check c = hard::check(h.qp, r.x, r.y);
+        const bool checked = c.prim <= 1.01e-6 && c.dual <= 1.01e-6 && c.gap <= 1.01e-6;
+        ok = r.status == vkc::QpStatus::Solved && checked;
+        false_success += r.status == vkc::QpStatus::Solved && !checked;
+      } else if (h.known == hard::Known::PrimalInfeasible) {
+        ok = r.status == vkc::QpStatus::PrimalInfeasible && hard::provesPrimalInfeasible(h.qp, r.y, r);
+        false_success += r.status == vkc::QpStatus::Solved;
+      } else {
+        ok = r.status == vkc::QpStatus::DualInfeasible && hard::provesDualInfeasible(h.qp, r.x);
+        false_success += r.status == vkc::QpStatus::Solved;
+      }
+      success += ok;
+    }
+  }
+  state.SetLabel(family + " / " + vkc::toString(s.method));
+  state.counters["problems"] = static_cast<double>(set.size());
+  state.counters["success"] = success;
+  state.counters["false_success"] = false_success;
+}
+
+void hardArgs(benchmark::internal::Benchmark* b) {
+  const int families = static_cast<int>(familyNames().size());
+  for (int m = 0; m < 3; ++m)
+    for (int f = 0; f < families; ++f) b->Args({f, m});
+  b->ArgNames({"family", "method"})->Unit(benchmark::kMillisecond);
+}
+
 }  // namespace
 
 BENCHMARK(BM_QpCold)->Apply(trajArgs);
 BENCHMARK(BM_QpWarm)->Apply(trajArgs);
+BENCHMARK(BM_QpHardFamily)->Apply(hardArgs);
 BENCHMARK(BM_ScoPointRobot)->Arg(20)->Arg(50)->Arg(100)->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();

@@ -278,10 +278,10 @@ namespace vkc {
 /// Typical use: `setup()` once, then `solve()`; after `updateBounds()` / `updateLinearCost()` ADMM's factorization is
 /// reused; after `updateMatrices()` with an unchanged pattern only a numeric refactorization is done; the interior
 /// points refactorize every iteration and keep their symbolic analyses while the pattern is unchanged. The methods
-/// are detail::QpAdmm (detail/qp_admm.hpp), detail::QpIpm (detail/qp_ipm.hpp) and detail::QpPipm
-/// (detail/qp_pipm.hpp) over the shared detail::QpCore; this class validates, scales, dispatches and judges.
+/// are detail::QpAdmm (detail/qp_admm.hpp) on the shared detail::QpCore, detail::QpIpm (detail/qp_ipm.hpp) on
+/// QpAdmm, and detail::QpPipm (detail/qp_pipm.hpp); this class validates, scales, dispatches and judges.
 /// No method throws on bad data: invalid input makes `solve()` return QpStatus::InvalidInput with the reason.
-class QpSolver : private detail::QpAdmm, private detail::QpIpm {
+class QpSolver : private detail::QpIpm {
  public:
   /// @brief Load a problem: validate, equilibrate, assemble and factorize the KKT matrix.
   /// @param problem the QP data.
@@ -627,15 +627,17 @@ class QpSolver : private detail::QpAdmm, private detail::QpIpm {
       if (res.y[i] > 0 && std::isinf(u_in_[i])) res.y[i] = 0.0;
       if (res.y[i] < 0 && std::isinf(l_in_[i])) res.y[i] = 0.0;
     }
-    const Eigen::VectorXd Px = P_in_.selfadjointView<Eigen::Upper>() * res.x;
-    const Eigen::VectorXd Ax = A_in_ * res.x;
-    const Eigen::VectorXd Aty = A_in_.transpose() * res.y;
-    const Eigen::VectorXd z = Ax.cwiseMax(l_in_).cwiseMin(u_in_);
+    // work vectors kept between solves (no allocation per solve on the SCO's many small QPs)
+    Eigen::VectorXd &Px = judge_px_, &Ax = judge_ax_, &Aty = judge_aty_, &z = judge_z_;
+    Px.noalias() = P_in_.selfadjointView<Eigen::Upper>() * res.x;
+    Ax.noalias() = A_in_ * res.x;
+    Aty.noalias() = A_in_.transpose() * res.y;
+    z = Ax.cwiseMax(l_in_).cwiseMin(u_in_);
     double support = 0.0;
     for (Eigen::Index i = 0; i < m_; ++i) support += res.y[i] > 0 ? u_in_[i] * res.y[i] : (res.y[i] < 0 ? l_in_[i] * res.y[i] : 0.0);
     const double xPx = res.x.dot(Px), qx = q_in_.dot(res.x);
     const double prim = m_ > 0 ? (Ax - z).lpNorm<Eigen::Infinity>() : 0.0;
-    const double dual = (Px + q_in_ + Aty).lpNorm<Eigen::Infinity>();
+    const double dual = (Px + q_in_ + Aty).lpNorm<Eigen::Infinity>();  // no temporary: a fused expression
     const double gap = std::abs(xPx + qx + support);
     res.primal_residual = prim, res.dual_residual = dual, res.gap = gap;
     res.objective = 0.5 * xPx + qx;
@@ -646,19 +648,22 @@ class QpSolver : private detail::QpAdmm, private detail::QpIpm {
     auto ratio = [](double v, double t) { return t > 0 ? v / t : (v > 0 ? std::numeric_limits<double>::infinity() : 0.0); };
     const double score = std::max({ratio(prim, tp), ratio(dual, td), ratio(gap, tg)});
     if (res.status == QpStatus::TimeLimit) return;
-    const std::string check = detail::cat("unscaled check: primal residual ", prim, " (tolerance ", tp,
-                                          "), dual residual ", dual, " (", td, "), gap ", gap, " (", tg, ")");
+    // the message only when the verdict differs from the method's (formatting costs more than the check itself)
+    auto check = [&]() {
+      return detail::cat("unscaled check: primal residual ", prim, " (tolerance ", tp, "), dual residual ", dual,
+                         " (", td, "), gap ", gap, " (", tg, ")");
+    };
     if (score <= 1.0) {
-      if (res.status != QpStatus::Solved) res.reason += "; yet the " + check + " meets every tolerance";
+      if (res.status != QpStatus::Solved) res.reason += "; yet the " + check() + " meets every tolerance";
       res.status = QpStatus::Solved;
     } else if (score <= settings_.inaccurate_factor) {
-      if (res.status == QpStatus::Solved) res.reason += "; but the " + check + ": within inaccurate_factor";
-      else res.reason += "; " + check;
+      if (res.status == QpStatus::Solved) res.reason += "; but the " + check() + ": within inaccurate_factor";
+      else res.reason += "; " + check();
       res.status = QpStatus::SolvedInaccurate;
     } else {
       if (res.status == QpStatus::Solved || res.status == QpStatus::SolvedInaccurate)
-        res.reason += "; but the " + check + ": not solved";
-      else res.reason += "; " + check;
+        res.reason += "; but the " + check() + ": not solved";
+      else res.reason += "; " + check();
       res.status = QpStatus::MaxIterations;
     }
   }
@@ -751,6 +756,7 @@ class QpSolver : private detail::QpAdmm, private detail::QpIpm {
   std::string psd_error_;    // its verdict for the loaded P ("" = PSD)
   detail::QpPipm pipm_;      // the proximal interior point (keeps its symbolic analysis)
   double setup_time_ = 0.0;  // setup and update time since the last solve
+  mutable Eigen::VectorXd judge_px_, judge_ax_, judge_aty_, judge_z_;  // work vectors of judge()
 };
 
 /// @brief Solve one QP from a cold start.

@@ -29,7 +29,7 @@
 namespace vkc::detail {
 
 /// ADMM on the state of QpCore.
-class QpAdmm : public virtual QpCore {
+class QpAdmm : public QpCore {
  protected:
   // ADMM iterations until a termination criterion holds; r holds the last residuals, iter the last iteration.
   QpStatus admmIterate(std::chrono::steady_clock::time_point t0, Residuals& r, int& iter) {

@@ -24,7 +24,7 @@
 
 namespace vkc::detail {
 
-/// The shared state of QpSolver's methods (a virtual base of QpAdmm and QpIpm).
+/// The shared state of QpSolver's methods (the base of QpAdmm, which QpIpm and QpSolver extend).
 class QpCore {
  protected:
   using SpMat = QpSpMat;

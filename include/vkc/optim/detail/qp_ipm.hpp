@@ -6,6 +6,7 @@
 /// Included by vkc/optim/qp.hpp after its public types: include that header, not this one.
 #pragma once
 
+#include "vkc/optim/detail/qp_admm.hpp"
 #include "vkc/optim/detail/qp_core.hpp"
 #include "vkc/optim/detail/qp_impl.hpp"
 #include "vkc/optim/detail/qp_ldl.hpp"
@@ -29,8 +30,9 @@
 
 namespace vkc::detail {
 
-/// The Mehrotra interior point on the state of QpCore.
-class QpIpm : public virtual QpCore {
+/// The Mehrotra interior point on the state of QpCore. It derives from QpAdmm (not from QpCore beside it): its
+/// fallback is ADMM, and a single chain of bases keeps every member at a fixed offset in the hot loops.
+class QpIpm : public QpAdmm {
  protected:
   // Reduced Newton system of the interior point. Rows that are not equalities and have at most one nonzero (bounds
   // on one variable: the SCO's trust box and slack >= 0 rows) are eliminated: their W_i a_ij^2 goes onto the
@@ -335,13 +337,10 @@ class QpIpm : public virtual QpCore {
     const double xPx = w.cinv * w.x.dot(w.Px), qx = w.cinv * q_.dot(w.x);
     const double obj = 0.5 * xPx + qx;
     // the absolute duality gap of QpStatus::Solved (judge() applies it again on the unscaled data)
-    double support = 0.0;
-    for (Eigen::Index i = 0; i < m_; ++i) {
-      const double yi = w.y[i];
-      if (yi > 0 && std::isfinite(u_[i])) support += u_[i] * yi;
-      if (yi < 0 && std::isfinite(l_[i])) support += l_[i] * yi;
-    }
-    support *= w.cinv;
+    // u'y+ + l'y- over the finite sides (uf, lf are 0 on infinite ones) and b'y on equality rows
+    const Eigen::ArrayXd ya = w.y.array();
+    const double support =
+        w.cinv * ((ya.max(0.0) * w.uf).sum() + (ya.min(0.0) * w.lf).sum() + (w.fe * w.b * ya).sum());
     const double gap_tol = gapAbs() + gapRel() * std::max({std::abs(xPx), std::abs(qx), std::abs(support)});
     return std::max({r.prim / std::max(r.eps_prim, 1e-300), r.dual / std::max(r.eps_dual, 1e-300),
                      w.cinv * w.gap / (settings_.ipm_gap_tolerance * (1.0 + std::abs(obj))),
