@@ -313,7 +313,7 @@ struct ScoIterationRecord {
   QpStatus qp_status = QpStatus::Solved;  ///< status of the QP solve.
   bool second_order_correction = false;   ///< this QP was a second-order-correction re-solve of a rejected step.
   Eigen::VectorXd x;  ///< the trial point (QP solution); filled only when ScoSettings::record_iterates is set.
-  int qp_iterations = 0;           ///< ADMM iterations of the QP solve.
+  int qp_iterations = 0;           ///< iterations of the QP solve, by the method QpResult::method names.
 };
 
 /// @brief Settings of solveSco(); defaults are TrajOpt's reference values.
@@ -368,6 +368,7 @@ struct ScoSettings {
   static QpSettings defaultQp() {
     QpSettings s;
     s.method = QpMethod::InteriorPoint;
+    s.admm_fallback = true;  // an interior-point solve that stalls is finished by ADMM (the result says so)
     s.eps_abs = 1e-4;
     s.eps_rel = 1e-4;
     s.polish = true;

@@ -621,6 +621,7 @@ inline SequenceValidation validateSequence(const SequenceResult& result, const P
   ValidationOptions vopt = options.validation;
   vopt.velocity_limit = options.velocity_limit;
   vopt.acceleration_limit = options.acceleration_limit;
+  vopt.base = options.base;  // a differential-drive base: the lateral slip is checked on the joined motion too
   const Eigen::MatrixXd& X = result.trajectory;
   std::vector<const StageResult*> stages;
   for (const ActionResult& a : result.actions)

@@ -1,4 +1,4 @@
-// Tutorial 10: a base that cannot move sideways. The paper's virtual base (x, y, yaw) is holonomic; its Husky is
+// Tutorial 09: a base that cannot move sideways. The paper's virtual base (x, y, yaw) is holonomic; its Husky is
 // skid-steered. With PlannerOptions::base.model = DifferentialDrive every step of the base must be an arc along its
 // heading (no side slip, -sin(mid yaw) dx + cos(mid yaw) dy = 0), in the reach stage and in the act stage on the
 // VKC alike, and the A* path is initialized as a drive (turn in place, drive straight, turn at corners).
@@ -6,7 +6,7 @@
 // prints success, efforts, lateral slip and planning time side by side; it draws the two base paths of the first
 // start (door_paths.svg, drawer_paths.svg).
 //
-// Usage: tutorial_10_diff_drive [OUTPUT] [STARTS (1)]   (the page's numbers: STARTS = 50)
+// Usage: tutorial_09_diff_drive [OUTPUT] [STARTS (1)]   (the page's numbers: STARTS = 50)
 // Exit code 0 when the holonomic plans succeed from some start and every validated differential-drive plan keeps
 // every step's lateral slip within 1 mm; the differential-drive door is not expected to succeed yet (the page).
 #include <algorithm>
@@ -107,7 +107,7 @@ bool runTask(const vkc::Scene& scene, const std::string& task_name, int n, const
 }  // namespace
 
 int main(int argc, char** argv) {
-  const std::filesystem::path out = argc > 1 ? argv[1] : "vkc_output/10_diff_drive";
+  const std::filesystem::path out = argc > 1 ? argv[1] : "vkc_output/09_diff_drive";
   const int n = argc > 2 ? std::atoi(argv[2]) : 1;
   if (n < 1) {
     std::fprintf(stderr, "STARTS: expected a count >= 1, got '%s'\n", argv[2]);
