@@ -34,7 +34,16 @@ step() {  # step NAME COMMAND...: run, and on failure say which step failed
 packages=(build-essential cmake pkg-config libeigen3-dev libfcl-dev libccd-dev liburdfdom-dev catch2 doxygen
           graphviz liborocos-kdl-dev libkdl-parser-dev libbenchmark-dev clang libclang-rt-14-dev libjs-mathjax chromium nlohmann-json3-dev python3-matplotlib)
 
-install_packages() {
+install_packages() {  # serialized by a lock: CI runs several of these commands at once, and apt allows one
+  local lock=${TMPDIR:-/tmp}/vkc-install-packages.lock
+  if command -v flock >/dev/null; then
+    ( flock 9 && install_packages_locked ) 9>"$lock"
+  else
+    install_packages_locked
+  fi
+}
+
+install_packages_locked() {
   local missing=()
   for p in "${packages[@]}"; do
     dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
