@@ -190,7 +190,7 @@ case "$mode" in
       step "install the replay page's npm packages (three.js, glTF-Validator)" install_replay
       step "configure (Release)" configure "$build" "${release[@]}" -DVKC_SANITIZE=OFF \
         -DVKC_BUILD_TESTS=ON -DVKC_BUILD_TUTORIALS=ON -DVKC_BUILD_BENCHMARKS=OFF -DVKC_BUILD_DOCS=ON -DVKC_BUILD_TOOLS=ON \
-        -DVKC_UNITY_TESTS=ON
+        -DVKC_UNITY_TESTS=ON -DVKC_TEST_COMPILE_OPTIONS=-O1
       # The downstream project needs only the installed headers (vkc is header-only), so it is installed and built
       # beside the main build: its single translation unit would otherwise leave a core idle at the end.
       echo "==> vkc: downstream find_package(vkc) project (in the background, log: $build/downstream.log)"

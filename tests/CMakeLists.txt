@@ -32,6 +32,11 @@ if(VKC_TEST_PCH)
   target_precompile_headers(vkc_test_pch PRIVATE <catch2/catch.hpp> <vkc/vkc.hpp>)
 endif()
 
+# Extra compile options of the test executables only. The scripts' Release pass gives -O1: the test modules then
+# compile about 18 % faster than at the build type's -O2 (test_optim's unity TU: 35.8 -> 29.5 s of CPU, g++ 12),
+# while the tutorials and the demo keep -O2; the sanitizer pass is -O1 as well.
+set(VKC_TEST_COMPILE_OPTIONS "" CACHE STRING "Extra compile options of the test executables (e.g. -O1)")
+
 # Longest to compile first: make starts targets in this order, so the big translation units do not end the build alone
 # on one core.
 set(VKC_TEST_MODULES planning models collision optim kinematics graph model io search core)
@@ -46,6 +51,7 @@ foreach(module IN LISTS VKC_TEST_MODULES)
   set_target_properties(test_${module} PROPERTIES UNITY_BUILD ${VKC_UNITY_TESTS} UNITY_BUILD_MODE BATCH
                                                   UNITY_BUILD_BATCH_SIZE 0)
   target_link_libraries(test_${module} PRIVATE vkc::vkc vkc_dev_flags Catch2::Catch2)
+  target_compile_options(test_${module} PRIVATE ${VKC_TEST_COMPILE_OPTIONS})
   target_compile_definitions(test_${module} PRIVATE VKC_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
   if(VKC_TEST_PCH)
     target_precompile_headers(test_${module} REUSE_FROM vkc_test_pch)

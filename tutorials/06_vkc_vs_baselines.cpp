@@ -84,12 +84,6 @@ bool looseSuccess(const Outcome& o, const vkc::TaskSetup& setup) {
   return false;
 }
 
-std::string number(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.6g", v);
-  return b;
-}
-
 // A reason on one line (line breaks as " | "), at most 240 characters.
 std::string firstLine(const std::string& s) {
   std::string out;
@@ -235,15 +229,12 @@ int main(int argc, char** argv) try {
     }
     const vkc::PlanMetrics m = vkc::computeMetrics(o.trajectory, o.roles, ok, time);
     if (!opt.quiet && !ok) std::printf("    %s failed: %s\n", key.method.c_str(), firstLine(o.reason).c_str());
-    return std::vector<std::string>{number(start.x()), number(start.y()), number(start.z()), ok ? "1" : "0",
-                                    loose ? "1" : "0", vkc::toString(o.status), number(m.base_effort),
-                                    number(m.arm_effort), number(time), std::to_string(used), firstLine(o.reason)};
+    const auto f = vkc::trialField;
+    return std::vector<std::string>{f(start.x()), f(start.y()), f(start.z()), ok ? "1" : "0", loose ? "1" : "0",
+                                    vkc::toString(o.status), f(m.base_effort), f(m.arm_effort), f(time),
+                                    std::to_string(used), firstLine(o.reason)};
   });
-  if (opt.shard_count > 1 && !opt.merge_only) {
-    std::printf("shard %d/%d done; run once more with --merge (and the same --starts) for the table\n",
-                opt.shard_index + 1, opt.shard_count);
-    return 0;
-  }
+  if (vkc::shardRunDone(opt)) return 0;
 
   // The summary: every shard's rows, the table beside the paper's numbers, the summary CSV and the pictures.
   const vkc::TrialTable table = vkc::readTrials(opt.output, "ivc", columns);
@@ -266,16 +257,9 @@ int main(int argc, char** argv) try {
               "all tries; loose success: the fraction meeting the authors' criterion; %zu trials)\n",
               md.c_str(), table.rows.size());
   std::ofstream(opt.output / "ivc.md") << md;
-  std::ofstream s(opt.output / "ivc_summary.csv");
-  s << "condition,method,trials,successes,rate,rate_low,rate_high,base_effort_mean,base_effort_sd,arm_effort_mean,"
-       "arm_effort_sd,planning_time_mean,planning_time_sd,loose_rate\n";
-  for (const auto& r : sum) {
-    s << r.key.condition << "," << r.key.method << "," << r.trials << "," << r.successes << "," << number(r.rate)
-      << "," << number(r.rate_low) << "," << number(r.rate_high);
-    for (const char* c : {"base_effort", "arm_effort", "planning_time"})
-      s << "," << number(std::get<0>(r.stats.at(c))) << "," << number(std::get<1>(r.stats.at(c)));
-    s << "," << number(std::get<0>(r.stats.at("loose_success"))) << "\n";
-  }
+  vkc::writeTrialSummaryCsv(opt.output / "ivc_summary.csv", sum,
+                            {"base_effort", "arm_effort", "planning_time", "loose_success"});
+
   for (const Task& t : tasks)
     if (!t.starts.empty())
       drawFirstStart(t, regions ? vkc::withTaskRegions(baseline, vkc::sceneTask(t.scene, t.name)) : baseline, methods,

@@ -42,12 +42,6 @@ const char* actionStatus(const vkc::SequenceResult& r, std::size_t k) {
   return k < r.actions.size() ? vkc::toString(r.actions[k].status) : "-";
 }
 
-std::string number(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.6g", v);
-  return b;
-}
-
 // The base path of the first start of a scenario, kept per initialization for the picture.
 std::filesystem::path firstStartCsv(const std::filesystem::path& out, int scenario, const std::string& init) {
   return out / ("scenario_" + std::to_string(scenario) + "_" + init + "_start0.csv");
@@ -97,15 +91,11 @@ int main(int argc, char** argv) try {
     const vkc::PlanMetrics m = vkc::computeMetrics(r.trajectory, r.roles, ok, r.planning_time);
     const std::string why = r.reason.substr(0, std::min<std::size_t>(r.reason.find('\n'), 200));
     if (!ok && !opt.quiet) std::printf("    %s failed: %s\n", key.method.c_str(), why.c_str());
-    return std::vector<std::string>{number(start.x()), number(start.y()), number(start.z()), ok ? "1" : "0",
-                                    actionStatus(r, 0), actionStatus(r, 1), number(m.base_effort),
-                                    number(m.arm_effort), number(r.planning_time), why};
+    const auto f = vkc::trialField;
+    return std::vector<std::string>{f(start.x()), f(start.y()), f(start.z()), ok ? "1" : "0", actionStatus(r, 0),
+                                    actionStatus(r, 1), f(m.base_effort), f(m.arm_effort), f(r.planning_time), why};
   });
-  if (opt.shard_count > 1 && !opt.merge_only) {
-    std::printf("shard %d/%d done; run once more with --merge (and the same --starts) for the table\n",
-                opt.shard_index + 1, opt.shard_count);
-    return 0;
-  }
+  if (vkc::shardRunDone(opt)) return 0;
 
   const vkc::TrialTable table = vkc::readTrials(opt.output, "ivb", columns);
   const std::vector<vkc::TrialSummary> sum =
@@ -124,13 +114,7 @@ int main(int argc, char** argv) try {
               "trials; %zu trials)\n",
               md.c_str(), table.rows.size());
   std::ofstream(opt.output / "ivb.md") << md;
-  std::ofstream s(opt.output / "ivb_summary.csv");
-  s << "condition,method,trials,successes,rate,rate_low,rate_high,planning_time_mean,planning_time_sd\n";
-  for (const auto& r : sum)
-    s << r.key.condition << "," << r.key.method << "," << r.trials << "," << r.successes << "," << number(r.rate)
-      << "," << number(r.rate_low) << "," << number(r.rate_high) << ","
-      << number(std::get<0>(r.stats.at("planning_time"))) << "," << number(std::get<1>(r.stats.at("planning_time")))
-      << "\n";
+  vkc::writeTrialSummaryCsv(opt.output / "ivb_summary.csv", sum, {"base_effort", "arm_effort", "planning_time"});
   // one picture per scenario: the obstacles and the three base paths of the first start
   const std::size_t success = table.column("success");
   for (int sc = 1; sc <= 3; ++sc) {

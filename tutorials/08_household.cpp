@@ -6,10 +6,10 @@
 // value, or pick + place anywhere on the dining table; no intermediate base pose is given.
 //
 // "VKC" is the planner with the one goal only; B1 and B2 plan the same action sequences with every stage planned as
-// the baselines of tutorial 06 plan theirs (vkc::baselineStagePlanner(): an A* base path to a whole-chain IK goal
-// configuration with the arm interpolated, and an operate's act stage by B1's / B2's per-waypoint arm IK; the
-// intermediate base poses from whole-chain IK, as in the authors' code). "VKC+pull" adds the library's default soft pull of each stage's last
-// waypoint toward its IK goal configuration (PlannerOptions::goal_attraction_weight = 5). The trials run through
+// the baselines of tutorial 06 plan theirs (vkc::baselineStagePlanner(): an operate's act stage by B1's / B2's
+// per-waypoint arm IK on an A* base path, every other stage by A*-initialized trajectory optimization to an
+// intermediate base pose from whole-chain IK, as in the authors' code). "VKC+pull" adds the library's default soft
+// pull of each stage's last waypoint toward its IK goal configuration (PlannerOptions::goal_attraction_weight = 5). The trials run through
 // vkc/io/trials.hpp (as in tutorials 06 and 07): start 0 is the task's nominal start, starts 1..N are seeded;
 // ivd.csv, ivd_summary.csv (95 % Wilson intervals) and ivd.md; scripts/figures.py draws Fig. 5b from them.
 //
@@ -39,12 +39,6 @@ std::string firstLine(const std::string& s) {
   for (char c : s.substr(0, 240)) out += c == '\n' ? std::string(" | ") : std::string(1, c);
   while (out.size() >= 3 && out.compare(out.size() - 3, 3, " | ") == 0) out.resize(out.size() - 3);
   return out;
-}
-
-std::string number(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.6g", v);
-  return b;
 }
 
 std::filesystem::path nominalCsv(const std::filesystem::path& out, const std::string& task) {
@@ -118,15 +112,12 @@ int main(int argc, char** argv) try {
         vkc::writeTrajectoryCsv(path.string(), r.joint_names, r.trajectory);
     }
     if (!ok && !opt.quiet) std::printf("    %s failed: %s\n", key.method.c_str(), firstLine(r.reason).c_str());
-    return std::vector<std::string>{number(st.x()), number(st.y()), number(st.z()), ok ? "1" : "0",
-                                    vkc::toString(r.status), number(r.metrics.base_effort),
-                                    number(r.metrics.arm_effort), number(r.planning_time), firstLine(r.reason)};
+    const auto f = vkc::trialField;
+    return std::vector<std::string>{f(st.x()), f(st.y()), f(st.z()), ok ? "1" : "0", vkc::toString(r.status),
+                                    f(r.metrics.base_effort), f(r.metrics.arm_effort), f(r.planning_time),
+                                    firstLine(r.reason)};
   });
-  if (opt.shard_count > 1 && !opt.merge_only) {
-    std::printf("shard %d/%d done; run once more with --merge (and the same --starts) for the table\n",
-                opt.shard_index + 1, opt.shard_count);
-    return 0;
-  }
+  if (vkc::shardRunDone(opt)) return 0;
 
   const vkc::TrialTable table = vkc::readTrials(opt.output, "ivd", columns);
   const std::vector<vkc::TrialSummary> sum =
@@ -140,16 +131,8 @@ int main(int argc, char** argv) try {
               "the successes; time: over all trials; %zu trials)\n",
               md.c_str(), table.rows.size());
   std::ofstream(opt.output / "ivd.md") << md;
-  std::ofstream s(opt.output / "ivd_summary.csv");
-  s << "condition,method,trials,successes,rate,rate_low,rate_high,base_effort_mean,base_effort_sd,arm_effort_mean,"
-       "arm_effort_sd,planning_time_mean,planning_time_sd\n";
-  for (const auto& r : sum) {
-    s << r.key.condition << "," << r.key.method << "," << r.trials << "," << r.successes << "," << number(r.rate)
-      << "," << number(r.rate_low) << "," << number(r.rate_high);
-    for (const char* c : {"base_effort", "arm_effort", "planning_time"})
-      s << "," << number(std::get<0>(r.stats.at(c))) << "," << number(std::get<1>(r.stats.at(c)));
-    s << "\n";
-  }
+  vkc::writeTrialSummaryCsv(opt.output / "ivd_summary.csv", sum, {"base_effort", "arm_effort", "planning_time"});
+
   // the scene from above with each task's nominal base path, numbered at its start
   vkc::TopDownSvg svg(60.0);
   svg.setTitle("Sec. IV-D: the household scene and each task's nominal base path (" + methods.front() + ")");

@@ -162,7 +162,8 @@ TEST_CASE("a trial CSV with another header, a bad row or a duplicate trial is na
   auto wrong = [](const vkc::TrialKey&) { return std::vector<std::string>{"1"}; };
   vkc::TrialOptions f = o;
   f.fresh = true;
-  CHECK_THROWS_WITH(vkc::runTrials(f, "exp", kColumns, allTrials(), wrong), Catch::Contains("gave 1 values, expected 3"));
+  CHECK_THROWS_WITH(vkc::runTrials(f, "exp", kColumns, allTrials(), wrong),
+                    Catch::Contains("gave 1 values, expected 3"));
 }
 
 TEST_CASE("summarizeTrials counts successes, intervals and statistics per condition and method", "[trials]") {
@@ -189,4 +190,30 @@ TEST_CASE("summarizeTrials counts successes, intervals and statistics per condit
                     Catch::Contains("no column 'efort'"));
   CHECK_THROWS_WITH(vkc::summarizeTrials(vkc::readTrials(dir, "exp", kColumns), "effort", {}, {}),
                     Catch::Contains("expected 0 or 1"));
+}
+
+TEST_CASE("writeTrialSummaryCsv writes rates and statistics; shardRunDone stops a shard before the summary",
+          "[trials]") {
+  const auto dir = freshFolder("summary_csv");
+  vkc::TrialOptions o;
+  o.quiet = true;
+  o.output = dir;
+  vkc::runTrials(o, "exp", kColumns, allTrials(), fakeTrial);
+  const auto sum = vkc::summarizeTrials(vkc::readTrials(dir, "exp", kColumns), "success", {"effort"}, {});
+  vkc::writeTrialSummaryCsv(dir / "summary.csv", sum, {"effort"});
+  std::ifstream in(dir / "summary.csv");
+  std::string header, first;
+  std::getline(in, header);
+  std::getline(in, first);
+  CHECK(header == "condition,method,trials,successes,rate,rate_low,rate_high,effort_mean,effort_sd");
+  CHECK(first == "door,A,5,3,0.6," + vkc::trialField(vkc::wilsonInterval(3, 5).first) + "," +
+                     vkc::trialField(vkc::wilsonInterval(3, 5).second) + ",3,2");
+  CHECK_THROWS_WITH(vkc::writeTrialSummaryCsv(dir / "x.csv", sum, {"time"}), Catch::Contains("no statistic 'time'"));
+  CHECK(vkc::trialField(0.1234567) == "0.123457");
+  vkc::TrialOptions shard = o;
+  shard.shard_count = 2;
+  CHECK(vkc::shardRunDone(shard));
+  shard.merge_only = true;
+  CHECK_FALSE(vkc::shardRunDone(shard));
+  CHECK_FALSE(vkc::shardRunDone(o));
 }

@@ -90,8 +90,8 @@ struct TrialSummary {
 };
 
 /// @brief The Wilson score interval of a binomial proportion (E. B. Wilson, 1927): with p = k / n and z the normal
-/// quantile, centre (p + z²/2n) / (1 + z²/n) and half width z / (1 + z²/n) · sqrt(p(1 - p)/n + z²/4n²). Unlike the
-/// normal approximation it stays inside [0, 1] and is not empty at k = 0 or k = n.
+/// quantile, centre (p + z²/2n) / (1 + z²/n) and half width z / (1 + z²/n) · sqrt(p(1 - p)/n + z²/4n²). Unlike
+/// the normal approximation it stays inside [0, 1] and is not empty at k = 0 or k = n.
 /// @param successes k, in [0, n].
 /// @param trials n >= 0 (n = 0 gives [0, 1]).
 /// @param z the quantile (1.959964: 95 %).
@@ -119,6 +119,15 @@ inline std::pair<double, double> meanAndStdDev(const std::vector<double>& v) {
   double ss = 0.0;
   for (double x : v) ss += (x - mean) * (x - mean);
   return {mean, v.size() > 1 ? std::sqrt(ss / static_cast<double>(v.size() - 1)) : 0.0};
+}
+
+/// @brief A number as a trial's CSV field: printf's %.6g (six significant digits; "nan", "inf" as such).
+/// @param v the number.
+/// @return the text.
+inline std::string trialField(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.6g", v);
+  return b;
 }
 
 /// @brief Read an experiment program's command line: `OUTPUT [--starts N] [--shard i/N] [--merge] [--fresh]
@@ -375,6 +384,49 @@ inline std::vector<TrialSummary> summarizeTrials(const TrialTable& table, const 
     out.push_back(std::move(sum));
   }
   return out;
+}
+
+/// @brief Write summaries as CSV (for plotting): `condition, method, trials, successes, rate, rate_low, rate_high`,
+/// then `<statistic>_mean, <statistic>_sd` for each statistic (empty fields where it was taken over no trial).
+/// @param path the file (overwritten).
+/// @param summaries from summarizeTrials().
+/// @param statistics the summarized columns to write, in order (each must be in every summary).
+/// @throws RuntimeError if the file cannot be written; InvalidArgument naming a statistic a summary lacks.
+inline void writeTrialSummaryCsv(const std::filesystem::path& path, const std::vector<TrialSummary>& summaries,
+                                 const std::vector<std::string>& statistics) {
+  std::ofstream f(path);
+  if (!f) throw RuntimeError("trial summary '" + path.string() + "': cannot be written");
+  f << "condition,method,trials,successes,rate,rate_low,rate_high";
+  for (const auto& c : statistics) f << "," << c << "_mean," << c << "_sd";
+  f << "\n";
+  const auto num = trialField;
+  for (const auto& s : summaries) {
+    f << detail::csvField(s.key.condition) << "," << detail::csvField(s.key.method) << "," << s.trials << ","
+      << s.successes << "," << num(s.rate) << "," << num(s.rate_low) << "," << num(s.rate_high);
+    for (const auto& c : statistics) {
+      const auto it = s.stats.find(c);
+      if (it == s.stats.end())
+        throw InvalidArgument("writeTrialSummaryCsv: (" + s.key.condition + ", " + s.key.method +
+                              ") has no statistic '" + c + "'");
+      if (std::get<2>(it->second) == 0)
+        f << ",,";
+      else
+        f << "," << num(std::get<0>(it->second)) << "," << num(std::get<1>(it->second));
+    }
+    f << "\n";
+  }
+  if (!f) throw RuntimeError("trial summary '" + path.string() + "': write failed");
+}
+
+/// @brief Whether a program should stop after runTrials() instead of summarizing: a shard run without `--merge`
+/// (the other shards may still be running). Prints what to run next.
+/// @param options the run's options.
+/// @return true for a shard run that is done.
+inline bool shardRunDone(const TrialOptions& options) {
+  if (options.shard_count == 1 || options.merge_only) return false;
+  std::printf("shard %d/%d done; run once more with --merge (and the same --starts) for the table\n",
+              options.shard_index + 1, options.shard_count);
+  return true;
 }
 
 /// @brief A column of trialsMarkdown(): a statistic of summarizeTrials() as mean ± sd, or (`percent`) the mean of a
