@@ -165,16 +165,8 @@ int main(int argc, char** argv) try {
   const vkc::TrialOptions opt = vkc::parseTrialArguments(
       argc, argv, "vkc_output/06_vkc_vs_baselines", 4,
       {{"tries", "1"}, {"methods", "VKC,VKC+pull,B1,B2"}, {"arm", "analytic"}, {"poses", "regions"}});
-  const int tries = std::max(1, std::atoi(opt.settings.at("tries").c_str()));
-  std::vector<std::string> methods;
-  {
-    std::stringstream ss(opt.settings.at("methods"));
-    for (std::string m; std::getline(ss, m, ',');) {
-      if (m != "VKC" && m != "VKC+pull" && m != "B1" && m != "B2")
-        throw vkc::InvalidArgument("argument --methods: '" + m + "' is not one of VKC, VKC+pull, B1, B2");
-      methods.push_back(m);
-    }
-  }
+  const int tries = static_cast<int>(vkc::trialSetting(opt, "tries", 1, 100));
+  const std::vector<std::string> methods = vkc::trialSettingList(opt, "methods", {"VKC", "VKC+pull", "B1", "B2"});
   vkc::BaselineOptions baseline;
   if (opt.settings.at("arm") == "numerical") {  // the baselines before the analytic IK and the lever
     baseline.arm_solver = vkc::BaselineArmSolver::Numerical;

@@ -52,9 +52,7 @@ std::filesystem::path firstStartCsv(const std::filesystem::path& out, int scenar
 int main(int argc, char** argv) try {
   const vkc::TrialOptions opt =
       vkc::parseTrialArguments(argc, argv, "vkc_output/07_initialization", 2, {{"time-limit", "5"}});
-  const double time_limit = std::atof(opt.settings.at("time-limit").c_str());
-  if (!(time_limit > 0.0))
-    throw vkc::InvalidArgument("argument --time-limit: '" + opt.settings.at("time-limit") + "', expected seconds > 0");
+  const double time_limit = vkc::trialSetting(opt, "time-limit", 1e-3, 3600.0);
   const vkc::InitMethod methods[3] = {vkc::InitMethod::Stationary, vkc::InitMethod::Interpolated,
                                       vkc::InitMethod::AStar};
   const char* colors[3] = {"#d62728", "#2ca02c", "#1f77b4"};

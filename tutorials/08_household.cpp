@@ -59,15 +59,7 @@ void drawScene(vkc::TopDownSvg& svg, const vkc::SequenceSetup& setup) {
 int main(int argc, char** argv) try {
   const vkc::TrialOptions opt =
       vkc::parseTrialArguments(argc, argv, "vkc_output/08_household", 0, {{"methods", "VKC,VKC+pull,B1,B2"}});
-  std::vector<std::string> methods;
-  {
-    std::stringstream ss(opt.settings.at("methods"));
-    for (std::string m; std::getline(ss, m, ',');) {
-      if (m != "VKC" && m != "VKC+pull" && m != "B1" && m != "B2")
-        throw vkc::InvalidArgument("argument --methods: '" + m + "' is not one of VKC, VKC+pull, B1, B2");
-      methods.push_back(m);
-    }
-  }
+  const std::vector<std::string> methods = vkc::trialSettingList(opt, "methods", {"VKC", "VKC+pull", "B1", "B2"});
   const vkc::Scene scene = vkc::householdScene();
 
   // What Sec. IV-D says of each task (Fig. 5b gives the rates as bars only: the VKC planner has the highest

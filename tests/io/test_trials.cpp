@@ -217,3 +217,15 @@ TEST_CASE("writeTrialSummaryCsv writes rates and statistics; shardRunDone stops 
   CHECK_FALSE(vkc::shardRunDone(shard));
   CHECK_FALSE(vkc::shardRunDone(o));
 }
+
+TEST_CASE("trialSetting and trialSettingList read a program's own settings and name a bad one", "[trials]") {
+  vkc::TrialOptions o;
+  o.settings = {{"tries", "4"}, {"bad", "4x"}, {"methods", "VKC,B1"}, {"wrong", "VKC,B3"}, {"empty", ""}};
+  CHECK(vkc::trialSetting(o, "tries", 1, 100) == 4.0);
+  CHECK_THROWS_WITH(vkc::trialSetting(o, "bad", 1, 100), Catch::Contains("--bad: '4x' is not a number in [1, 100]"));
+  CHECK_THROWS_WITH(vkc::trialSetting(o, "tries", 5, 100), Catch::Contains("[5, 100]"));
+  CHECK(vkc::trialSettingList(o, "methods", {"VKC", "B1", "B2"}) == std::vector<std::string>{"VKC", "B1"});
+  CHECK_THROWS_WITH(vkc::trialSettingList(o, "wrong", {"VKC", "B1", "B2"}),
+                    Catch::Contains("--wrong: 'B3' is not one of VKC, B1, B2"));
+  CHECK_THROWS_WITH(vkc::trialSettingList(o, "empty", {"VKC"}), Catch::Contains("expected a list of VKC"));
+}

@@ -192,6 +192,43 @@ inline TrialOptions parseTrialArguments(int argc, char** argv, const std::string
   return o;
 }
 
+/// @brief A program's own setting (`--KEY VALUE`, see parseTrialArguments()) as a number in [lo, hi].
+/// @param options the parsed options (the key must be one of the program's settings).
+/// @param key the setting's name.
+/// @param lo, hi the range.
+/// @return the value.
+/// @throws InvalidArgument naming `--KEY`, its text and the range when it is not such a number.
+inline double trialSetting(const TrialOptions& options, const std::string& key, double lo, double hi) {
+  const std::string& text = options.settings.at(key);
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (text.empty() || *end != '\0' || !(v >= lo && v <= hi))
+    throw InvalidArgument("argument --" + key + ": '" + text + "' is not a number in [" + trialField(lo) + ", " +
+                          trialField(hi) + "]");
+  return v;
+}
+
+/// @brief A program's own setting (`--KEY A,B,...`) as a list of names, each one of `allowed`.
+/// @param options the parsed options (the key must be one of the program's settings).
+/// @param key the setting's name.
+/// @param allowed the names it may hold.
+/// @return the names, in the order given.
+/// @throws InvalidArgument naming `--KEY`, the unknown name and the allowed ones (or an empty list).
+inline std::vector<std::string> trialSettingList(const TrialOptions& options, const std::string& key,
+                                                 const std::vector<std::string>& allowed) {
+  std::vector<std::string> out;
+  std::stringstream ss(options.settings.at(key));
+  std::string known;
+  for (const auto& a : allowed) known += (known.empty() ? "" : ", ") + a;
+  for (std::string m; std::getline(ss, m, ',');) {
+    if (std::find(allowed.begin(), allowed.end(), m) == allowed.end())
+      throw InvalidArgument("argument --" + key + ": '" + m + "' is not one of " + known);
+    out.push_back(m);
+  }
+  if (out.empty()) throw InvalidArgument("argument --" + key + ": expected a list of " + known);
+  return out;
+}
+
 /// @brief The CSV file of one shard: `<experiment>.csv` for an unsharded run, `<experiment>.shard-i-of-N.csv`
 /// otherwise (i 1-based).
 /// @param options the run's options.
