@@ -15,6 +15,7 @@
 //
 // Usage: tutorial_06_vkc_vs_baselines [OUTPUT] [--starts N (4)] [--shard i/N] [--merge] [--fresh] [--quiet]
 //          [--tries K (1)] [--methods VKC,VKC+pull,B1,B2] [--arm analytic|numerical] [--poses regions|ik]
+//          [--b2 advance|shrink]
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -50,11 +51,31 @@ struct Outcome {
   std::vector<std::string> joint_names;
   std::vector<vkc::JointRole> roles;
   double planning_time = 0.0;
+  bool authors = false;  // the authors' own success test (see authorsSuccess())
 };
 
 template <class R>
 Outcome outcome(const R& r) {
   return {r.status, r.reason, r.trajectory, r.joint_names, r.roles, r.planning_time};
+}
+
+// The goal joint within 0.1 of its goal at the end of the trajectory.
+bool goalWithin(const Outcome& o, const vkc::TaskSetup& setup, double tolerance) {
+  if (o.trajectory.rows() == 0 || setup.goals.empty()) return false;
+  for (std::size_t c = 0; c < o.joint_names.size(); ++c)
+    if (o.joint_names[c] == setup.goals[0].joint)
+      return std::abs(o.trajectory(o.trajectory.rows() - 1, static_cast<Eigen::Index>(c)) - setup.goals[0].value) <
+             tolerance;
+  return false;
+}
+
+// The authors' own success test of a baseline (run_baseline1/2 in their benchmark_env_node.cpp): the base motion
+// planned, an arm IK solution at every waypoint whose state is collision-free (checked at the waypoints only), the
+// goal joint within 0.1 of its goal. The velocity and acceleration limits of Eq. (5) and the motion between
+// waypoints are not checked; our validation checks both.
+bool authorsSuccess(const vkc::BaselineTaskResult& r, const Outcome& o, const vkc::TaskSetup& setup) {
+  return r.reach.status == vkc::PlanStatus::Success && r.act.steps_feasible && r.act.colliding_waypoints == 0 &&
+         goalWithin(o, setup, 0.1);
 }
 
 // One try of a method on a start; `attempt` varies the draws of a retry (IK seeds, region draws).
@@ -65,23 +86,18 @@ Outcome planOnce(const vkc::TaskSetup& setup, const std::string& method, const v
     o.goal_attraction_weight = method == "VKC" ? 0.0 : 5.0;
     o.attempts = 1;  // one try is one plan of each stage; the runner gives every method the same tries
     o.ik.seed = draw_seed;
-    return outcome(vkc::planTask(setup, o, 1));
+    Outcome out = outcome(vkc::planTask(setup, o, 1));
+    out.authors = out.status == vkc::PlanStatus::Success;  // converged with every constraint met, as theirs
+    return out;
   }
   vkc::BaselineOptions b = baseline;
   b.region_seed = draw_seed;
   b.ik.seed = draw_seed;
-  return outcome(vkc::planTaskBaseline(setup, method == "B1" ? vkc::BaselineMethod::B1 : vkc::BaselineMethod::B2, b));
-}
-
-// The authors' looser criterion: a full trajectory exists (every waypoint's IK found) and the goal joint ends
-// within 0.1 of its goal, collisions and limits not checked.
-bool looseSuccess(const Outcome& o, const vkc::TaskSetup& setup) {
-  if (o.trajectory.rows() == 0 || setup.goals.empty()) return false;
-  for (std::size_t c = 0; c < o.joint_names.size(); ++c)
-    if (o.joint_names[c] == setup.goals[0].joint)
-      return std::abs(o.trajectory(o.trajectory.rows() - 1, static_cast<Eigen::Index>(c)) - setup.goals[0].value) <
-             0.1;
-  return false;
+  const vkc::BaselineTaskResult r =
+      vkc::planTaskBaseline(setup, method == "B1" ? vkc::BaselineMethod::B1 : vkc::BaselineMethod::B2, b);
+  Outcome out = outcome(r);
+  out.authors = authorsSuccess(r, out, setup);
+  return out;
 }
 
 // A reason on one line (line breaks as " | "), at most 240 characters.
@@ -164,8 +180,11 @@ void drawFirstStart(const Task& task, const vkc::BaselineOptions& baseline, cons
 int main(int argc, char** argv) try {
   const vkc::TrialOptions opt = vkc::parseTrialArguments(
       argc, argv, "vkc_output/06_vkc_vs_baselines", 4,
-      {{"tries", "1"}, {"methods", "VKC,VKC+pull,B1,B2"}, {"arm", "analytic"}, {"poses", "regions"}});
-  const int tries = static_cast<int>(vkc::trialSetting(opt, "tries", 1, 100));
+      {{"tries", "1"}, {"methods", "VKC,VKC+pull,B1,B2"}, {"arm", "analytic"}, {"poses", "regions"}, {"b2", "advance"}});
+  const double tries_setting = vkc::trialSetting(opt, "tries", 1, 100);
+  if (tries_setting != std::floor(tries_setting))
+    throw vkc::InvalidArgument("argument --tries: " + opt.settings.at("tries") + ", expected a whole number of tries");
+  const int tries = static_cast<int>(tries_setting);
   const std::vector<std::string> methods = vkc::trialSettingList(opt, "methods", {"VKC", "VKC+pull", "B1", "B2"});
   vkc::BaselineOptions baseline;
   if (opt.settings.at("arm") == "numerical") {  // the baselines before the analytic IK and the lever
@@ -173,6 +192,11 @@ int main(int argc, char** argv) try {
     baseline.schedule_latches = false;
   } else if (opt.settings.at("arm") != "analytic") {
     throw vkc::InvalidArgument("argument --arm: '" + opt.settings.at("arm") + "', expected analytic or numerical");
+  }
+  if (opt.settings.at("b2") == "shrink") {  // B2's refinement before BaselineOptions::advance_on_collision
+    baseline.advance_on_collision = false;
+  } else if (opt.settings.at("b2") != "advance") {
+    throw vkc::InvalidArgument("argument --b2: '" + opt.settings.at("b2") + "', expected advance or shrink");
   }
   const bool regions = opt.settings.at("poses") == "regions";
   if (!regions && opt.settings.at("poses") != "ik")
@@ -186,13 +210,14 @@ int main(int argc, char** argv) try {
       for (const auto& m : methods) trials.push_back({t.name, m, s});
   }
   std::printf("VKC planner vs baselines B1, B2 (Sec. IV-C): %d seeded starts per task (seed %u), %d tr%s per method "
-              "and start; baseline arm IK %s, latch keys %s; intermediate base poses %s; shard %d/%d\n",
+              "and start; baseline arm IK %s, latch keys %s; B2 on collision %s the step; intermediate base poses %s; shard %d/%d\n",
               opt.starts, kSeed, tries, tries == 1 ? "y" : "ies", vkc::toString(baseline.arm_solver),
               baseline.schedule_latches ? "turned first" : "left closed",
+              baseline.advance_on_collision ? "grows" : "shrinks",
               regions ? "drawn from the scene's reach and final regions" : "from whole-chain IK",
               opt.shard_index + 1, opt.shard_count);
 
-  const std::vector<std::string> columns = {"start_x", "start_y", "start_yaw", "success", "loose_success",
+  const std::vector<std::string> columns = {"start_x", "start_y", "start_yaw", "success", "authors_success",
                                             "status", "base_effort", "arm_effort", "planning_time", "tries",
                                             "reason"};
   vkc::runTrials(opt, "ivc", columns, trials, [&](const vkc::TrialKey& key) {
@@ -203,12 +228,12 @@ int main(int argc, char** argv) try {
                                            : baseline;
     Outcome o;
     double time = 0.0;
-    bool loose = false;
+    bool authors = false;
     int used = 0;
     for (int k = 0; k < tries; ++k) {  // a failed try is retried with other draws, up to `tries`
       o = planOnce(setup, key.method, b, kSeed + 1000u * static_cast<unsigned>(key.start) + static_cast<unsigned>(k));
       time += o.planning_time;
-      loose = loose || looseSuccess(o, setup);
+      authors = authors || o.authors;
       ++used;
       if (o.status == vkc::PlanStatus::Success) break;
     }
@@ -222,7 +247,7 @@ int main(int argc, char** argv) try {
     const vkc::PlanMetrics m = vkc::computeMetrics(o.trajectory, o.roles, ok, time);
     if (!opt.quiet && !ok) std::printf("    %s failed: %s\n", key.method.c_str(), firstLine(o.reason).c_str());
     const auto f = vkc::trialField;
-    return std::vector<std::string>{f(start.x()), f(start.y()), f(start.z()), ok ? "1" : "0", loose ? "1" : "0",
+    return std::vector<std::string>{f(start.x()), f(start.y()), f(start.z()), ok ? "1" : "0", authors ? "1" : "0",
                                     vkc::toString(o.status), f(m.base_effort), f(m.arm_effort), f(time),
                                     std::to_string(used), firstLine(o.reason)};
   });
@@ -231,7 +256,7 @@ int main(int argc, char** argv) try {
   // The summary: every shard's rows, the table beside the paper's numbers, the summary CSV and the pictures.
   const vkc::TrialTable table = vkc::readTrials(opt.output, "ivc", columns);
   const std::vector<vkc::TrialSummary> sum =
-      vkc::summarizeTrials(table, "success", {"base_effort", "arm_effort"}, {"planning_time", "loose_success"});
+      vkc::summarizeTrials(table, "success", {"base_effort", "arm_effort"}, {"planning_time", "authors_success"});
   const std::map<std::pair<std::string, std::string>, std::string> paper = {
       {{"open_door", "B1"}, "48 %"},
       {{"open_door", "B2"}, "higher than B1"},
@@ -243,14 +268,14 @@ int main(int argc, char** argv) try {
                                              {{"base effort (m)", "base_effort"},
                                               {"arm effort (rad)", "arm_effort"},
                                               {"time (s)", "planning_time"},
-                                              {"loose success (IK found, abs(θ-θ*) < 0.1)", "loose_success", true}},
+                                              {"authors' test (waypoints free, abs(θ-θ*) < 0.1)", "authors_success", true}},
                                              paper);
   std::printf("\n%s\n(success: validated; efforts: mean ± sd over the successes; time: mean ± sd over all trials, "
-              "all tries; loose success: the fraction meeting the authors' criterion; %zu trials)\n",
+              "all tries; authors' test: the fraction passing the authors' own success test, which checks collisions at the waypoints only and no velocity or acceleration limits; %zu trials)\n",
               md.c_str(), table.rows.size());
   std::ofstream(opt.output / "ivc.md") << md;
   vkc::writeTrialSummaryCsv(opt.output / "ivc_summary.csv", sum,
-                            {"base_effort", "arm_effort", "planning_time", "loose_success"});
+                            {"base_effort", "arm_effort", "planning_time", "authors_success"});
 
   for (const Task& t : tasks)
     if (!t.starts.empty())

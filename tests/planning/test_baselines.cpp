@@ -322,7 +322,7 @@ TEST_CASE("baselines: arm_any_free_solution keeps every B1 waypoint collision-fr
   const BaselineTaskResult rd = planTaskBaseline(ds, BaselineMethod::B1, od);
   CHECK(rd.status == PlanStatus::NotConverged);
   CHECK(rd.act.failed_step > 3);  // after the lever turned
-  CHECK(rd.reason.find("no collision-free analytic IK solution") != std::string::npos);
+  CHECK(rd.reason.find("every analytic IK solution collides") != std::string::npos);
 }
 
 TEST_CASE("baselineStagePlanner: a sequence planned stage by stage as B1 gives planTaskBaseline()'s motion",
@@ -358,4 +358,52 @@ TEST_CASE("baselineStagePlanner: a sequence planned stage by stage as B1 gives p
               .maxCoeff() < 1e-9);
   }
   CHECK(r.actions.back().stages.back().name == "retreat");
+}
+
+TEST_CASE("baselines: B2 pushes the door on when the arm collides (the authors' refinement); B1 stops where every "
+          "arm solution collides",
+          "[planning][baselines]") {
+  // the first start of tutorial 06 with its draws (seed 2021): with the refinement the authors' sampleArmPose2 makes
+  // (a colliding IK solution moves the door a tenth of a step further) B2 reaches the door's goal with every
+  // waypoint collision-free; shrinking the step instead holds the door where the base runs into it
+  const Scene door = doorRoomScene();
+  const TaskSetup ds = setupTask(door, "open_door", sampleStarts(door, "open_door", 1, 2021).front());
+  REQUIRE(ds.ok);
+  BaselineOptions o = withTaskRegions({}, sceneTask(door, "open_door"));
+  o.region_seed = 2021;
+  o.ik.seed = 2021;
+  const BaselineTaskResult advance = planTaskBaseline(ds, BaselineMethod::B2, o);
+  CAPTURE(advance.reason);
+  REQUIRE(advance.act.steps_feasible);
+  CHECK(advance.act.colliding_waypoints == 0);
+  const PlanningProblem act = actProblem(ds, advance.grasped);
+  const int hinge = act.model.qIndex("door_hinge");
+  const Eigen::MatrixXd& tr = advance.act.trajectory;
+  CHECK(tr(tr.rows() - 1, hinge) == Approx(1.5).margin(1e-9));
+  bool pushed_on = false;  // some step longer than the plain remaining / steps-left step
+  for (int t = 1; t < tr.rows(); ++t) {
+    CHECK(tr(t, hinge) >= tr(t - 1, hinge));  // the door never moves back
+    const double plain = (1.5 - tr(t - 1, hinge)) / (tr.rows() - t);
+    pushed_on = pushed_on || tr(t, hinge) - tr(t - 1, hinge) > plain + 1e-9;
+  }
+  CHECK(pushed_on);
+  // validation still fails it (the arm switches branch between waypoints, Eq. (5)): the paper's B2 failures
+  CHECK(advance.status == PlanStatus::NotConverged);
+  CHECK(advance.act.validation.reason.find("velocity limit exceeded") != std::string::npos);
+
+  o.advance_on_collision = false;
+  const BaselineTaskResult shrink = planTaskBaseline(ds, BaselineMethod::B2, o);
+  CHECK_FALSE(shrink.act.steps_feasible);
+  CHECK(shrink.act.failed_step > 3);
+
+  o.advance_on_collision = true;
+  const BaselineTaskResult b1 = planTaskBaseline(ds, BaselineMethod::B1, o);
+  CHECK_FALSE(b1.act.steps_feasible);
+  CHECK(b1.reason.find("every analytic IK solution collides") != std::string::npos);
+  // the nearest solution taken collision or not: the whole trajectory exists, and its colliding waypoints are counted
+  o.arm_any_free_solution = false;
+  const BaselineTaskResult b1_nearest = planTaskBaseline(ds, BaselineMethod::B1, o);
+  REQUIRE(b1_nearest.act.steps_feasible);
+  CHECK(b1_nearest.act.colliding_waypoints > 0);
+  CHECK(b1_nearest.act.colliding_waypoints < b1_nearest.act.trajectory.rows());
 }

@@ -80,11 +80,11 @@ struct BaselineOptions {
   /// 1e-10 for exact solutions.
   UrIkOptions ur_ik = {1e-4, 1e-7};
   /// The act stage's arm at each waypoint: the collision-free analytic solution nearest the previous arm among all
-  /// of them (as the authors' sampleArmPose1/2 pick it; B1 then also fails at a waypoint where every solution
-  /// collides), instead of the nearest solution only (B1 takes it, colliding or not; B2 only if it is free). The
-  /// branch may then switch between waypoints, a jump that validatePlan() reports against Eq. (5). Off: the
-  /// behaviour before this option.
-  bool arm_any_free_solution = false;
+  /// of them, as the authors' sampleArmPose1/2 (src/vkc_example/src/utils.cpp) pick it; B1 then fails at a
+  /// waypoint where every solution collides. The branch may switch between waypoints, a jump that validatePlan()
+  /// reports against Eq. (5). Off: the nearest solution only (B1 takes it, colliding or not; B2 only if it is
+  /// free), the behaviour before 0.4.
+  bool arm_any_free_solution = true;
   int arm_ik_seeds = 8;           ///< Numerical arm IK: attempts per waypoint (the previous arm pose, then perturbed seeds)
   double arm_seed_noise = 0.3;    ///< Numerical arm IK: std. dev. of the perturbation of later seeds (rad)
   /// Turn a latch's key before its latched joint moves when the goal opens it (the door's lever before its hinge),
@@ -100,8 +100,19 @@ struct BaselineOptions {
   /// plans the mobile base's motion" (Sec. IV-C) to the hand-given base pose and the optimizer keeps it
   /// collision-free. false: the A* initialization itself, validated as is (the behaviour before this option).
   bool optimize_reach = true;
-  double nudge = 0.1;             ///< B2: on collision the object increment shrinks by this fraction per try
-  int max_nudges = 10;            ///< B2: tries per step (increment x 1, 0.9, ..., down to holding the object)
+  /// B2: the fraction of the object increment by which a try changes it. With `advance_on_collision` (the
+  /// default) a try whose arm IK solution collides grows the increment by it (the object pushed on, out of the way)
+  /// and a try without an IK solution shrinks it; otherwise every failed try shrinks it.
+  double nudge = 0.1;
+  /// B2: tries per step (the authors: 100); with `advance_on_collision` off: increment x 1, 0.9, ..., down to
+  /// holding the object.
+  int max_nudges = 100;
+  /// B2's refinement as the authors' sampleArmPose2 (src/vkc_example/src/utils.cpp) does it: when the arm IK is
+  /// found but collides, the object is moved `nudge` of a step further (the door opened more, so that the arm or
+  /// the base clears it); when no IK solution exists, `nudge` of a step less; the object never passes its goal or
+  /// moves back past the previous waypoint. false: every failed try shrinks the step (the behaviour before this
+  /// option), which holds a door that the base runs into.
+  bool advance_on_collision = true;
   double velocity_limit = 0.5;     ///< per-step velocity limit of the validation (Eq. (5)), as the planner's
   double acceleration_limit = 0.3; ///< per-step acceleration limit of the validation (Eq. (5)), as the planner's
   ValidationOptions validation;   ///< tolerances of validatePlan() (velocity / acceleration limits from above)
@@ -230,6 +241,11 @@ struct BaselineResult {
   std::vector<Eigen::Vector2d> base_path;           ///< the A* base path
   int failed_step = -1;                             ///< first waypoint without an IK solution (-1: none)
   bool steps_feasible = false;  ///< every waypoint had an IK solution (and, for B2, a collision-free one)
+  /// Waypoints at which the chain collides, checked at the waypoints only (the validation's penetration
+  /// tolerance): the authors' own success test checks only these (their sampleArmPose1/2 test each waypoint's
+  /// state), where validatePlan() also checks the motion between waypoints and the limits of Eq. (5). -1: not
+  /// counted (the stage ended before it was judged).
+  int colliding_waypoints = -1;
   ValidationReport validation;  ///< the independent check
   double planning_time = 0.0;   ///< seconds
   /// Which draw of the hand-given region (BaselineOptions::reach_region or final_region) gave the intermediate
@@ -266,6 +282,15 @@ inline std::string baselineInputError(const PlanningProblem& problem, const Base
 // Validate the finished trajectory with the planner's validatePlan() (the options' motion limits) and finish.
 inline BaselineResult baselineJudge(const PlanningProblem& problem, CollisionScene& scene, const BaselineOptions& o,
                                     std::chrono::steady_clock::time_point t0, BaselineResult& r) {
+  {
+    Data d(problem.model);
+    r.colliding_waypoints = 0;
+    for (int t = 0; t < r.trajectory.rows(); ++t) {
+      forwardKinematics(problem.model, d, Eigen::VectorXd(r.trajectory.row(t).transpose()));
+      scene.update(problem.model, d);
+      if (scene.isColliding(o.validation.penetration_tolerance)) ++r.colliding_waypoints;
+    }
+  }
   ValidationOptions v = o.validation;
   v.velocity_limit = o.velocity_limit;
   v.acceleration_limit = o.acceleration_limit;
@@ -482,6 +507,7 @@ class BaselineArmIk {
 
   /// Solve from q (base and object joints held); with `need_free` only a collision-free solution counts.
   bool solve(const Eigen::VectorXd& q, bool need_free, Eigen::VectorXd& out) {
+    last_colliding_ = false;
     if (options_.arm_solver == BaselineArmSolver::AnalyticUr) return solveAnalytic(q, need_free, out);
     const int n = m_.nq();
     for (int k = 0; k < std::max(1, options_.arm_ik_seeds); ++k) {
@@ -491,7 +517,10 @@ class BaselineArmIk {
           if (arm_mask_[i]) s[i] = std::clamp(q[i] + noise_(rng_), m_.lowerLimits()[i], m_.upperLimits()[i]);
       const IkResult ir = solveIk(m_, data_, frame_, target_, s, ik_);
       if (ir.status != IkStatus::Converged) continue;
-      if (need_free && collides(ir.q)) continue;
+      if (need_free && collides(ir.q)) {
+        last_colliding_ = true;
+        continue;
+      }
       out = ir.q;
       return true;
     }
@@ -503,14 +532,19 @@ class BaselineArmIk {
   /// solutions, the collision-free one nearest q's arm (not only the nearest); Numerical: solve(q, true, out).
   bool solveAnyFree(const Eigen::VectorXd& q, Eigen::VectorXd& out) {
     if (options_.arm_solver != BaselineArmSolver::AnalyticUr) return solve(q, true, out);
+    last_colliding_ = false;
     out = q;
-    if (baselineFreeUrSolution(m_, data_, scene_, ur_, analyticSolutions(q), out)) return true;
-    last_reason_ = "no collision-free analytic IK solution";
+    const UrIkResult r = analyticSolutions(q);
+    if (baselineFreeUrSolution(m_, data_, scene_, ur_, r, out)) return true;
+    last_colliding_ = !r.solutions.empty();
+    last_reason_ = last_colliding_ ? "every analytic IK solution collides" : "no analytic IK solution";
     return false;
   }
 
   /// Why the last solve() failed.
   const std::string& lastReason() const { return last_reason_; }
+  /// Whether the last failed solve() had an IK solution that only failed the collision test.
+  bool lastFoundColliding() const { return last_colliding_; }
 
  private:
   UrIkResult analyticSolutions(const Eigen::VectorXd& q) {
@@ -534,6 +568,7 @@ class BaselineArmIk {
     out = q;
     for (int i = 0; i < 6; ++i) out[ur_.q_index[i]] = r.solutions[k].q[i];
     if (need_free && collides(out)) {
+      last_colliding_ = true;
       last_reason_ = "the nearest analytic IK solution collides";
       return false;
     }
@@ -552,6 +587,7 @@ class BaselineArmIk {
   std::mt19937 rng_;
   std::normal_distribution<double> noise_;
   std::string last_reason_;
+  bool last_colliding_ = false;
 };
 
 /// What the act stage sets per waypoint, besides the arm: the base on its path and the object joints' schedule.
@@ -603,8 +639,9 @@ inline void baselineObjectSchedule(const PlanningProblem& problem, const Baselin
 
 /// One waypoint t of the act stage: the base on its path, the latch keys on their schedule, the goal joint one step
 /// toward the goal, the arm by IK. B1 takes the scheduled goal-joint value and any IK solution; B2 steps the goal
-/// joint from the previous waypoint by the rest over the steps left (held before `first_move`) and, on collision,
-/// shrinks the step by `nudge` per try. q is left at the last state tried.
+/// joint from the previous waypoint by the rest over the steps left (held before `first_move`) and, while a try
+/// fails, changes the step by `nudge` of it (BaselineOptions::advance_on_collision). q is left at the last state
+/// tried.
 inline bool baselineActWaypoint(BaselineMethod method, const BaselineOptions& options,
                                 const std::vector<JointRole>& roles, const BaselineActSchedule& s, int t,
                                 const Eigen::VectorXd& prev, BaselineArmIk& arm_ik, Eigen::VectorXd& q,
@@ -620,10 +657,14 @@ inline bool baselineActWaypoint(BaselineMethod method, const BaselineOptions& op
     ok = options.arm_any_free_solution ? arm_ik.solveAnyFree(q, sol) : arm_ik.solve(q, false, sol);
   } else {
     const double inc = t < s.first_move ? 0.0 : (s.goal_value - prev[gi]) / (T - t);
+    // f scales the step; f = T - t reaches the goal, f = 0 holds the object
+    double f = 1.0;
     for (int k = 0; k <= options.max_nudges && !ok; ++k) {
-      const double f = std::max(0.0, 1.0 - k * options.nudge);
       q[gi] = prev[gi] + f * inc;
       ok = options.arm_any_free_solution ? arm_ik.solveAnyFree(q, sol) : arm_ik.solve(q, true, sol);
+      if (ok || inc == 0.0) continue;
+      const bool grow = options.advance_on_collision && arm_ik.lastFoundColliding();
+      f = std::clamp(f + (grow ? options.nudge : -options.nudge), 0.0, static_cast<double>(T - t));
     }
   }
   return ok;
@@ -708,8 +749,9 @@ inline GoalConfigurationResult baselineOpenBasePose(const PlanningProblem& probl
 ///    `latch_key_margin` past its unlatch value at `latch_key_step` per waypoint, the latched joint and the base
 ///    held until then (scheduleLatchInitialization(); the base path then runs in the remaining waypoints).
 /// 4. Per waypoint t, with the base fixed on the path: the object joint value — B1: its schedule (start + (goal -
-///    start) t / (T-1) without a latch); B2: current + (goal - current) / (steps left), shrunk by `nudge` per try
-///    while the arm IK fails or the pose collides — and the arm (the chain's Arm joints only) by IK so that the
+///    start) t / (T-1) without a latch); B2: current + (goal - current) / (steps left), refined per try while the
+///    arm IK fails or the pose collides (`advance_on_collision`: grown by `nudge` when the IK solution collides, shrunk
+///    when there is none, as the authors' sampleArmPose2; off: shrunk either way) — and the arm (the chain's Arm joints only) by IK so that the
 ///    closed chain of Eq. (2) holds (the hand on the handle). With BaselineArmSolver::AnalyticUr (the default,
 ///    Sec. IV-C's analytic UR IK) the arm is the solution nearest the previous waypoint's arm; B1 takes it, collision
 ///    or not, B2 only if it is collision-free.
