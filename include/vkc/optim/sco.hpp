@@ -305,15 +305,20 @@ struct ScoIterationRecord {
   double merit = 0.0;              ///< true merit at the current point x0.
   double model_merit = 0.0;        ///< merit of the convex model at the QP solution.
   double model_improvement = 0.0;  ///< merit - model_merit (predicted improvement).
-  double exact_improvement = 0.0;  ///< merit - true merit at the QP solution.
-  double ratio = 0.0;              ///< exact_improvement / model_improvement.
+  /// merit - true merit at the QP solution (NaN when the model's improvement already ended the penalty level: such
+  /// a step is not evaluated).
+  double exact_improvement = 0.0;
+  double ratio = 0.0;              ///< exact_improvement / model_improvement (NaN when not evaluated).
   double trust_radius = 0.0;       ///< trust box half-width used for this QP.
-  double worst_violation = 0.0;    ///< largest constraint violation at the QP solution.
+  double worst_violation = 0.0;    ///< largest constraint violation at the QP solution (NaN when not evaluated).
   bool accepted = false;           ///< whether the step was accepted.
   QpStatus qp_status = QpStatus::Solved;  ///< status of the QP solve.
   bool second_order_correction = false;   ///< this QP was a second-order-correction re-solve of a rejected step.
   Eigen::VectorXd x;  ///< the trial point (QP solution); filled only when ScoSettings::record_iterates is set.
   int qp_iterations = 0;           ///< iterations of the QP solve, by the method QpResult::method names.
+  QpMethod qp_method = QpMethod::InteriorPoint;  ///< the method that produced the QP's result (ADMM after a fallback).
+  int qp_interior_point_iterations = 0;  ///< interior-point iterations of the QP solve (before a fallback too).
+  double qp_time = 0.0;            ///< wall time of the QP solve (its setup excluded), seconds.
 };
 
 /// @brief Settings of solveSco(); defaults are TrajOpt's reference values.
@@ -956,6 +961,9 @@ class ScoDriver {
       rec.trust_radius = delta_;
       rec.qp_status = qr.status;
       rec.qp_iterations = qr.iterations;
+      rec.qp_method = qr.method;
+      rec.qp_interior_point_iterations = qr.interior_point_iterations;
+      rec.qp_time = qr.solve_time;
       if (qr.status != QpStatus::Solved && qr.status != QpStatus::SolvedInaccurate) {
         if (!shrinkAfterQpFailure(rec, qr, qp_failures)) return ScoStepOutcome::Stopped;
         continue;
@@ -1001,27 +1009,35 @@ class ScoDriver {
 
   // Model improvement (old merit - model merit at x_new) against the true one: the level converges when the
   // predicted improvement is too small (returns true); otherwise `accepted` says whether the ratio passes.
-  // `best` receives the evaluation at x_new, `approx` the predicted improvement.
+  // `best` receives the evaluation at x_new, `approx` the predicted improvement. The convergence test needs only
+  // the model, so a converging step is not evaluated (its record's exact improvement, ratio and worst violation
+  // are NaN): the evaluation is the costly part of an iteration (a planner's collision sweep of the trajectory).
   bool judgeStep(ScoIterationRecord& rec, double old_merit, const Eigen::VectorXd& x_new, ScoPoint& best,
                  bool& accepted, double& approx) {
     if (s_.record_iterates) rec.x = x_new;
     const double model = eng_.modelMerit(x_new, mu_);
-    best = eng_.evaluate(x_new);
-    const double new_merit = best.merit(mu_);
     approx = old_merit - model;
-    const double exact = old_merit - new_merit;
     rec.model_merit = model;
     rec.model_improvement = approx;
-    rec.exact_improvement = exact;
-    rec.ratio = approx != 0.0 ? exact / approx : 0.0;
-    rec.worst_violation = best.ok ? best.worst_all : std::numeric_limits<double>::infinity();
     const double approx_frac = approx / std::max(std::abs(old_merit), 1e-12);
     const bool converged = approx < s_.min_approx_improve || approx_frac < s_.min_approx_improve_frac ||
                            (approx_frac < s_.feasible_improve_frac && feasible(cur_));
-    accepted = !converged && exact >= 0.0 && rec.ratio >= s_.improve_ratio_threshold;
+    if (converged) {
+      rec.exact_improvement = rec.ratio = rec.worst_violation = std::numeric_limits<double>::quiet_NaN();
+      accepted = rec.accepted = false;
+      record(rec);
+      return true;
+    }
+    best = eng_.evaluate(x_new);
+    const double new_merit = best.merit(mu_);
+    const double exact = old_merit - new_merit;
+    rec.exact_improvement = exact;
+    rec.ratio = approx != 0.0 ? exact / approx : 0.0;
+    rec.worst_violation = best.ok ? best.worst_all : std::numeric_limits<double>::infinity();
+    accepted = exact >= 0.0 && rec.ratio >= s_.improve_ratio_threshold;
     rec.accepted = accepted;
     record(rec);
-    return converged;
+    return false;
   }
 
   // Second-order correction of a rejected step: re-solve with the constraint rows shifted by the curvature seen at
@@ -1035,6 +1051,9 @@ class ScoDriver {
     rs.second_order_correction = true;
     rs.qp_status = qs.status;
     rs.qp_iterations = qs.iterations;
+    rs.qp_method = qs.method;
+    rs.qp_interior_point_iterations = qs.interior_point_iterations;
+    rs.qp_time = qs.solve_time;
     rs.accepted = false;
     rs.x.resize(0);
     if (qs.status == QpStatus::Solved || qs.status == QpStatus::SolvedInaccurate) {
