@@ -6,13 +6,18 @@
 // prints success, efforts, lateral slip and planning time side by side; it draws the two base paths of the first
 // start (door_paths.svg, drawer_paths.svg).
 //
-// Usage: tutorial_09_diff_drive [OUTPUT] [STARTS (1)]   (the page's numbers: STARTS = 50)
+// Usage: tutorial_09_diff_drive [OUTPUT] [STARTS (1)] [door|drawer|both] [--verbose]   (the page's numbers:
+// STARTS = 50). --verbose prints one line per start and base model (each stage's status, SCO iterations, QP
+// solves and time; the reach goal's base yaw against the bearing of the hand's target) and a checksum of every
+// trajectory per base model (to check that a change leaves the plans bit-identical).
 // Exit code 0 when the holonomic plans succeed from some start and every validated differential-drive plan keeps
 // every step's lateral slip within 1 mm; the differential-drive door is not expected to succeed yet (the page).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdint>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -33,7 +38,54 @@ struct Tally {
   double base_effort = 0.0, arm_effort = 0.0;   // sums over the successes
   double max_slip = 0.0;                        // largest lateral slip of a step over the successes (m)
   double sum_slip = 0.0;                        // total lateral slip, summed over the successes (m)
+  std::uint64_t checksum = 1469598103934665603ull;  // FNV-1a over the bytes of every trajectory
 };
+
+bool verbose = false;
+
+void hashInto(std::uint64_t& h, const Eigen::MatrixXd& m) {
+  const auto* p = reinterpret_cast<const unsigned char*>(m.data());
+  for (std::size_t i = 0; i < sizeof(double) * static_cast<std::size_t>(m.size()); ++i) h = (h ^ p[i]) * 1099511628211ull;
+}
+
+// One line per start and base model: the stages' statuses, SCO iterations / QP solves / seconds (IK and QP
+// shares), attempts, and the reach goal's base pose.
+void printStages(std::size_t k, const vkc::TaskPlanResult& r, vkc::BaseModel model) {
+  auto stage = [](const vkc::PlanResult& p) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "%s it %d qp %d %.2fs (ik %.2f qp %.2f) att %d", vkc::toString(p.status),
+                  p.sco.iterations, p.sco.qp_solves, p.timing.total, p.timing.ik, p.timing.qp, p.attempts);
+    return std::string(buf);
+  };
+  auto base = [](const Eigen::VectorXd& g) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "(%.2f, %.2f, %.2f)", g.size() >= 3 ? g[0] : 0.0, g.size() >= 3 ? g[1] : 0.0,
+                  g.size() >= 3 ? g[2] : 0.0);
+    return std::string(buf);
+  };
+  auto initSlip = [](const vkc::PlanResult& p) {  // the base columns of a chain are its first three
+    const Eigen::MatrixXd& q = p.initial_trajectory;
+    return q.rows() > 1 && q.cols() >= 3 ? vkc::lateralSlips(q, 0, 1, 2).cwiseAbs().maxCoeff() : 0.0;
+  };
+  auto steps = [](const Eigen::MatrixXd& q) {  // largest step and second difference of an initialization, column
+    char buf[96];
+    double v = 0.0, a = 0.0;
+    int cv = -1, ca = -1;
+    for (int t = 0; t + 1 < q.rows(); ++t)
+      for (int j = 0; j < q.cols(); ++j) {
+        if (std::abs(q(t + 1, j) - q(t, j)) > v) v = std::abs(q(t + 1, j) - q(t, j)), cv = j;
+        if (t > 0 && std::abs(q(t + 1, j) - 2 * q(t, j) + q(t - 1, j)) > a)
+          a = std::abs(q(t + 1, j) - 2 * q(t, j) + q(t - 1, j)), ca = j;
+      }
+    std::snprintf(buf, sizeof buf, "vel %.2f (col %d) acc %.2f (col %d)", v, cv, a, ca);
+    return std::string(buf);
+  };
+  std::printf("   [%zu %s] reach %s | act %s | goal base: reach %s act %s | init slip: reach %.3f act %.3f m, "
+              "act path %zu points, act init %s\n",
+              k, vkc::toString(model), stage(r.reach).c_str(), stage(r.act).c_str(),
+              base(r.reach.goal_configuration).c_str(), base(r.act.goal_configuration).c_str(), initSlip(r.reach),
+              initSlip(r.act), r.act.base_path.size(), steps(r.act.initial_trajectory).c_str());
+}
 
 double median(std::vector<double> v) {
   if (v.empty()) return 0.0;
@@ -64,13 +116,17 @@ bool runTask(const vkc::Scene& scene, const std::string& task_name, int n, const
     if (k == 0) svg.addObstacles(setup.obstacles, {"#555555", "#bbbbbb", 1.0, 1.0});
     for (int b = 0; b < 2; ++b) {
       vkc::PlannerOptions options;        // the defaults of tutorial 05 ...
-      options.base.model = models[b];     // ... with the base model: the only difference
+      options.base.model = models[b];     // ... with the base model
+      // a differential-drive base reaches the handle facing it, so that the act drives along its heading
+      options.ik.face_target = models[b] == vkc::BaseModel::DifferentialDrive;
       const vkc::TaskPlanResult r = vkc::planTask(setup, options);
       const bool ok = r.status == vkc::PlanStatus::Success;
       const vkc::PlanMetrics m = vkc::computeMetrics(r.trajectory, r.roles, ok, r.planning_time);
       Tally& t = tally[b];
       ++t.starts;
       t.times.push_back(m.planning_time);
+      hashInto(t.checksum, r.trajectory);
+      if (verbose) printStages(k, r, models[b]);
       if (ok) {
         ++t.success;
         t.base_effort += m.base_effort;
@@ -78,8 +134,8 @@ bool runTask(const vkc::Scene& scene, const std::string& task_name, int n, const
         t.max_slip = std::max(t.max_slip, m.max_lateral_slip);
         t.sum_slip += m.lateral_slip;
       } else {  // the first line of the reason
-        std::printf("   start %zu (%.2f, %.2f, %.2f) %s: %s %.160s\n", k, starts[k].x(), starts[k].y(), starts[k].z(),
-                    vkc::toString(models[b]), vkc::toString(r.status), r.reason.substr(0, r.reason.find('\n')).c_str());
+        std::printf("   start %zu (%.2f, %.2f, %.2f) %s: %s %.*s\n", k, starts[k].x(), starts[k].y(), starts[k].z(),
+                    vkc::toString(models[b]), vkc::toString(r.status), verbose ? 100000 : 160, (verbose ? r.reason : r.reason.substr(0, r.reason.find('\n'))).c_str());
       }
       if (k == 0 && r.trajectory.rows() > 0)
         drawBase(svg, r.trajectory, b == 0 ? "#1f77b4" : "#d62728",
@@ -96,6 +152,10 @@ bool runTask(const vkc::Scene& scene, const std::string& task_name, int n, const
                 t.starts, t.base_effort / s, t.arm_effort / s, t.max_slip, t.sum_slip / s, median(t.times));
   }
   std::printf("   (efforts and total slip: means over the successes; median time over every start)\n");
+  if (verbose)
+    for (int b = 0; b < 2; ++b)
+      std::printf("   checksum of the %s trajectories: %016llx\n", vkc::toString(models[b]),
+                  static_cast<unsigned long long>(tally[b].checksum));
   svg.setTitle(task_name + ", start 0: base paths");
   svg.cropToAction();
   svg.write((out / (task_name + "_paths.svg")).string());
@@ -113,8 +173,17 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "STARTS: expected a count >= 1, got '%s'\n", argv[2]);
     return 2;
   }
+  std::string which = "both";
+  for (int i = 3; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--verbose") == 0) verbose = true;
+    else if (!std::strcmp(argv[i], "door") || !std::strcmp(argv[i], "drawer") || !std::strcmp(argv[i], "both")) which = argv[i];
+    else {
+      std::fprintf(stderr, "expected door, drawer, both or --verbose, got '%s'\n", argv[i]);
+      return 2;
+    }
+  }
   std::filesystem::create_directories(out);
-  const bool door = runTask(vkc::doorRoomScene(), "open_door", n, out);
-  const bool drawer = runTask(vkc::drawerRoomScene(), "open_drawer", n, out);
+  const bool door = which == "drawer" || runTask(vkc::doorRoomScene(), "open_door", n, out);
+  const bool drawer = which == "door" || runTask(vkc::drawerRoomScene(), "open_drawer", n, out);
   return door && drawer ? 0 : 1;
 }

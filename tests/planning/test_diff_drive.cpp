@@ -151,6 +151,39 @@ TEST_CASE("drive along a path: turn in place, drive straight, no lateral slip", 
     CHECK(d.col(2).cwiseAbs().maxCoeff() < 1e-12);
     CHECK(d(19, 0) == Approx(-1.0));
   }
+  SECTION("a minimum turning radius: the corner becomes an arc of that radius, no turn in place") {
+    o.min_turning_radius = 0.5;
+    const int T = 40;
+    const Eigen::MatrixXd d =
+        driveAlongPath({{0.0, 0.0}, {2.0, 0.0}, {2.0, 2.0}}, {0.0, 0.0, 0.0}, M_PI / 2, T, o, 0.5, -3.14, 3.14);
+    CHECK(d.row(T - 1).isApprox(Eigen::RowVector3d(2, 2, M_PI / 2)));
+    CHECK(lateralSlips(d, 0, 1, 2).cwiseAbs().maxCoeff() < 1e-12);
+    int turning = 0;
+    for (int t = 0; t + 1 < T; ++t) {
+      CAPTURE(t);
+      const BaseStep b = baseStep(d.row(t).transpose(), d.row(t + 1).transpose());
+      if (std::abs(b.yaw) < 1e-12) continue;
+      ++turning;
+      REQUIRE(std::abs(b.forward) > 1e-9);  // no turn in place
+      CHECK(std::abs(b.forward) / (2.0 * std::sin(0.5 * std::abs(b.yaw))) == Approx(0.5).epsilon(1e-9));  // its radius
+    }
+    CHECK(turning >= 2);
+    // the arc cuts the corner (2, 0) by r (sqrt(2) - 1) at its middle
+    double nearest = 1e9;
+    for (int t = 0; t < T; ++t) nearest = std::min(nearest, (d.row(t).head<2>() - Eigen::RowVector2d(2, 0)).norm());
+    CHECK(nearest >= 0.5 * (std::sqrt(2.0) - 1.0) - 1e-9);
+    CHECK(nearest < 0.5);
+    // a corner too sharp for the segments (tangent length r tan(a / 2) above half of one) still turns in place
+    o.min_turning_radius = 3.0;
+    const Eigen::MatrixXd e =
+        driveAlongPath({{0.0, 0.0}, {2.0, 0.0}, {2.0, 2.0}}, {0.0, 0.0, 0.0}, M_PI / 2, T, o, 0.5, -3.14, 3.14);
+    bool in_place = false;
+    for (int t = 0; t + 1 < T; ++t) {
+      const BaseStep b = baseStep(e.row(t).transpose(), e.row(t + 1).transpose());
+      in_place = in_place || (std::abs(b.forward) < 1e-12 && std::abs(b.yaw) > 1e-3);
+    }
+    CHECK(in_place);
+  }
   SECTION("a path of one point: the straight drive from the start to it") {
     const Eigen::MatrixXd d = driveAlongPath({{0.0, 1.0}}, {0.0, 0.0, 0.0}, 0.0, 30, o, 0.5, -3.14, 3.14);
     CHECK(d.row(29).isApprox(Eigen::RowVector3d(0, 1, 0)));

@@ -114,3 +114,88 @@ TEST_CASE("initialization: the A* base path goes around an obstacle between star
   }
   CHECK(max_abs_y > 0.5 + 0.3);
 }
+
+namespace {
+
+// The mini VKC reaching with its hand to a point beside its start (1.2 m to the left, 0.4 m up): the nearest IK
+// solution turns the arm, not the base.
+PlanningProblem sideReachProblem() {
+  PlanningProblem p;
+  p.model = testing::miniVkc();
+  p.start = Eigen::VectorXd::Zero(p.model.nq());
+  PoseGoalSpec g;
+  g.link = "tip";
+  g.pose = Eigen::Isometry3d(Eigen::Translation3d(0.0, 1.2, 0.4));
+  g.weights << 1, 1, 1, 0, 0, 0;  // the position only
+  p.pose_goals.push_back(g);
+  return p;
+}
+
+// The angle between the base heading of q and the bearing of `p` from the base (rad, in [0, pi]).
+double headingError(const PlanningProblem& pr, const Eigen::VectorXd& q, const Eigen::Vector2d& p) {
+  const int ix = pr.model.qIndex("base_x"), iy = pr.model.qIndex("base_y"), iyaw = pr.model.qIndex("base_yaw");
+  return std::abs(std::remainder(q[iyaw] - std::atan2(p.y() - q[iy], p.x() - q[ix]), 2.0 * M_PI));
+}
+
+double tipError(const PlanningProblem& p, const Eigen::VectorXd& q) {
+  Data d(p.model);
+  forwardKinematics(p.model, d, q);
+  return (d.link_poses[p.model.linkIndex("tip")].translation() - p.pose_goals.front().pose.translation()).norm();
+}
+
+}  // namespace
+
+TEST_CASE("initialization: face_target puts a reaching base facing its target, the default does not",
+          "[planning][init]") {
+  const PlanningProblem p = sideReachProblem();
+  CollisionScene scene = makeCollisionScene(p);
+  const Eigen::Vector2d target(0.0, 1.2);
+  const GoalConfigurationResult nearest = goalConfiguration(p, scene);
+  REQUIRE(nearest.found);
+  CHECK(tipError(p, nearest.q) < 1e-3);
+  CHECK(headingError(p, nearest.q, target) > 0.3);  // turned part of the way: the arm reaches to the left
+  GoalIkOptions o;
+  o.face_target = true;
+  for (double tol : {0.3, 0.1}) {
+    o.facing_tolerance = tol;
+    const GoalConfigurationResult f = goalConfiguration(p, scene, o);
+    CAPTURE(tol, f.reason);
+    REQUIRE(f.found);
+    CHECK(tipError(p, f.q) < 1e-3);
+    CHECK(headingError(p, f.q, target) <= tol);
+  }
+  o.facing_tolerance = 0.0;
+  CHECK_THAT(validateGoalIkOptions(o, "options.ik."), Catch::Contains("options.ik.facing_tolerance") &&
+                                                        Catch::Contains("(0, pi]"));
+  o.facing_tolerance = 4.0;
+  CHECK_THAT(validateGoalIkOptions(o), Catch::Contains("ik.facing_tolerance"));
+}
+
+TEST_CASE("initialization: face_target on a closed chain keeps placements on a straight drive from the start first",
+          "[planning][init]") {
+  // the criterion: both headings within the tolerance of the line between the positions, forward or backward
+  const Eigen::Vector3d start(1.0, 1.0, 0.1);
+  auto aligned = [&](double x, double y, double yaw) {
+    return detail::baseAlignedWithDrive(Eigen::Vector3d(x, y, yaw), start, 0, 1, 2, 0.3);
+  };
+  CHECK(aligned(2.0, 1.0, 0.0));            // straight ahead
+  CHECK(aligned(0.0, 1.0, 0.2));            // straight behind (backward)
+  CHECK(aligned(2.0, 1.0, M_PI - 0.1));     // ahead, arriving turned about (backward along the line)
+  CHECK_FALSE(aligned(2.0, 1.0, 1.2));      // the goal's heading across the line
+  CHECK_FALSE(aligned(1.0, 2.0, M_PI / 2)); // the line is across the start's heading
+  CHECK(aligned(1.02, 1.03, 2.0));          // within 5 cm: no drive
+  // the mini VKC must move its base sideways to turn the hinge: no placement is aligned, the ordinary search's
+  // solution is kept
+  const PlanningProblem p = closedChainProblem();
+  CollisionScene scene = makeCollisionScene(p);
+  GoalIkOptions o;
+  o.face_target = true;
+  o.facing_tolerance = 0.3;
+  const GoalConfigurationResult g = goalConfiguration(p, scene, o);
+  CAPTURE(g.reason);
+  REQUIRE(g.found);
+  CHECK(g.q[p.model.qIndex("hinge")] == Approx(0.8).margin(1e-12));
+  CHECK(closedChainError(p, g.q) < 1e-4);
+  CHECK_FALSE(detail::baseAlignedWithDrive(g.q, p.start, p.model.qIndex("base_x"), p.model.qIndex("base_y"),
+                                           p.model.qIndex("base_yaw"), 0.3));
+}

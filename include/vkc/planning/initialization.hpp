@@ -255,12 +255,49 @@ inline AStarInitResult astarInitialization(const PlanningProblem& problem, const
 
 namespace detail {
 
-/// One piece of a differential-drive motion: a straight drive at a fixed heading, or a turn in place.
+/// One piece of a differential-drive motion: a straight drive at a fixed heading, a turn in place, or (radius > 0)
+/// a circular arc about `center` from `from` to `to` whose heading turns from `yaw_from` to `yaw_to`.
 struct DrivePiece {
   Eigen::Vector2d from, to;  ///< positions at the piece's ends (equal for a turn)
   double yaw_from, yaw_to;   ///< headings at its ends (equal for a drive)
   double duration;           ///< steps it needs at the step limits (> 0)
+  Eigen::Vector2d center = Eigen::Vector2d::Zero();  ///< centre of an arc
+  double radius = 0.0;       ///< radius of an arc (m; 0: a straight drive or a turn in place)
 };
+
+/// The pose at fraction f in [0, 1] of a piece: linear in position and yaw along a drive or a turn, along the
+/// circle of an arc (the heading then stays tangent to it, so every chord of the arc has zero lateral slip).
+inline Eigen::Vector3d drivePieceAt(const DrivePiece& p, double f) {
+  const double yaw = (1.0 - f) * p.yaw_from + f * p.yaw_to;
+  if (p.radius > 0.0) {
+    const Eigen::Vector2d a = p.from - p.center;
+    const double phi = std::atan2(a.y(), a.x()) + f * (p.yaw_to - p.yaw_from);
+    return {p.center.x() + p.radius * std::cos(phi), p.center.y() + p.radius * std::sin(phi), yaw};
+  }
+  const Eigen::Vector2d xy = (1.0 - f) * p.from + f * p.to;
+  return {xy.x(), xy.y(), yaw};
+}
+
+/// The tangent length r tan(|a| / 2) of the fillet of radius `r` at every inner corner of `pts` (index 1..k-1 of
+/// k + 1 points; 0 at the ends and where no fillet fits): a corner gets one when both segments are driven in the
+/// same direction (forward or backward, by `heads`), it turns by less than 170 degrees, and the tangent length is
+/// at most half of each of its two segments.
+inline std::vector<double> filletLengths(const std::vector<Eigen::Vector2d>& pts, const std::vector<double>& heads,
+                                         double r) {
+  const int k = static_cast<int>(pts.size()) - 1;
+  std::vector<double> L(pts.size(), 0.0);
+  if (!(r > 0.0)) return L;
+  for (int i = 1; i < k; ++i) {
+    const Eigen::Vector2d a = pts[i] - pts[i - 1], b = pts[i + 1] - pts[i];
+    const Eigen::Vector2d ha(std::cos(heads[i - 1]), std::sin(heads[i - 1])), hb(std::cos(heads[i]), std::sin(heads[i]));
+    if ((a.dot(ha) >= 0.0) != (b.dot(hb) >= 0.0)) continue;  // a cusp: forward to backward or back
+    const double turn = std::abs(heads[i] - heads[i - 1]);
+    if (turn < 1e-9 || turn > 170.0 * M_PI / 180.0) continue;
+    const double l = r * std::tan(0.5 * turn);
+    if (l <= 0.5 * a.norm() && l <= 0.5 * b.norm()) L[i] = l;
+  }
+  return L;
+}
 
 /// The heading h of driving along direction `phi` (forward) or `phi + pi` (backward), as the representative
 /// h + 2 pi k within [lo, hi] nearest `yaw`; NaN if none lies within the limits.
@@ -347,8 +384,12 @@ inline std::vector<int> allocateSteps(const std::vector<double>& durations, int 
 /// The pieces get whole steps in proportion to the steps they need at the limits (a drive of length L needs
 /// L / min(step_limit, forward or backward limit), a turn of angle a needs a / min(step_limit, max_yaw_step)), so
 /// every step lies inside one piece and has no lateral slip (\f$s_t = 0\f$). With more pieces than steps the motion
-/// is sampled uniformly in that time instead (steps across a corner then slip). Turns in place ignore
-/// `min_turning_radius` (the optimizer has to widen them).
+/// is sampled uniformly in that time instead (steps across a corner then slip). With `base.min_turning_radius`
+/// r > 0, a corner between two segments driven in the same direction becomes the circular arc of radius r tangent
+/// to both (its tangent length r tan(a / 2) for a turn by a, if that is at most half of each segment): the heading
+/// stays tangent to the arc, so its steps have no slip either and turn with radius exactly r. The turns at the
+/// start and the end, at a cusp (forward to backward), and at a corner too sharp for its segments stay turns in
+/// place (the optimizer has to widen them; a Reeds-Shepp connection would not).
 /// @param path the base path (world x, y); its first point is replaced by the start's, its last is the goal's (a
 ///   path of one point: the straight drive from the start to it).
 /// @param start the start pose (x, y, yaw).
@@ -376,18 +417,32 @@ inline Eigen::MatrixXd driveAlongPath(std::vector<Eigen::Vector2d> path, const E
   const bool backward = base.max_backward_step > 0.0;
   const std::vector<double> heads = detail::driveHeadings(pts, start.z(), goal_yaw, backward, yaw_lower, yaw_upper);
   const double turn_rate = std::min(step_limit, base.max_yaw_step);
+  const std::vector<double> fillet = detail::filletLengths(pts, heads, base.min_turning_radius);
   std::vector<detail::DrivePiece> pieces;
   double yaw = start.z();
   auto turn = [&](const Eigen::Vector2d& at, double to) {
     if (std::abs(to - yaw) > 1e-9) pieces.push_back({at, at, yaw, to, std::abs(to - yaw) / turn_rate});
     yaw = to;
   };
+  auto rateOf = [&](bool fwd) { return std::max(std::min(step_limit, fwd ? base.max_forward_step : base.max_backward_step), 1e-9); };
   for (std::size_t i = 0; i + 1 < pts.size(); ++i) {
-    turn(pts[i], heads[i]);
-    const Eigen::Vector2d d = pts[i + 1] - pts[i];
-    const bool fwd = d.dot(Eigen::Vector2d(std::cos(yaw), std::sin(yaw))) >= 0.0;
-    const double rate = std::min(step_limit, fwd ? base.max_forward_step : base.max_backward_step);
-    pieces.push_back({pts[i], pts[i + 1], yaw, yaw, d.norm() / std::max(rate, 1e-9)});
+    const Eigen::Vector2d d = pts[i + 1] - pts[i], u = d.normalized();
+    const bool fwd = d.dot(Eigen::Vector2d(std::cos(heads[i]), std::sin(heads[i]))) >= 0.0;
+    if (fillet[i] > 0.0) {  // the arc of radius min_turning_radius tangent to both segments
+      const Eigen::Vector2d u0 = (pts[i] - pts[i - 1]).normalized(), from = pts[i] - fillet[i] * u0;
+      const double left = u0.x() * u.y() - u0.y() * u.x() > 0.0 ? 1.0 : -1.0;
+      const double r = base.min_turning_radius, sweep = heads[i] - yaw;
+      detail::DrivePiece arc{from, pts[i] + fillet[i] * u, yaw, heads[i],
+                             std::max(r * std::abs(sweep) / rateOf(fwd), std::abs(sweep) / turn_rate)};
+      arc.center = from + left * r * Eigen::Vector2d(-u0.y(), u0.x());
+      arc.radius = r;
+      pieces.push_back(arc);
+      yaw = heads[i];
+    } else {
+      turn(pts[i], heads[i]);
+    }
+    const Eigen::Vector2d a = pts[i] + fillet[i] * u, b = pts[i + 1] - fillet[i + 1] * u;
+    if ((b - a).norm() > 1e-9) pieces.push_back({a, b, yaw, yaw, (b - a).norm() / rateOf(fwd)});
   }
   turn(pts.back(), goal_yaw);
   Eigen::MatrixXd out(steps, 3);
@@ -396,10 +451,7 @@ inline Eigen::MatrixXd driveAlongPath(std::vector<Eigen::Vector2d> path, const E
     for (int t = 1; t < steps; ++t) out.row(t) << pts.back().x(), pts.back().y(), goal_yaw;
     return out;
   }
-  auto poseAt = [&](const detail::DrivePiece& p, double f) {
-    const Eigen::Vector2d xy = (1.0 - f) * p.from + f * p.to;
-    return Eigen::Vector3d(xy.x(), xy.y(), (1.0 - f) * p.yaw_from + f * p.yaw_to);
-  };
+  auto poseAt = [](const detail::DrivePiece& p, double f) { return detail::drivePieceAt(p, f); };
   std::vector<double> durations;
   for (const auto& p : pieces) durations.push_back(p.duration);
   if (static_cast<int>(pieces.size()) <= steps - 1) {  // whole steps per piece: no step crosses a corner
@@ -559,6 +611,22 @@ struct GoalIkOptions {
   /// base under a low table to reach an object on it; these seeds do not. 0 disables them.
   int facing_attempts = 60;
   unsigned int seed = 1;          ///< seed of the std::mt19937 drawing the seeds
+  /// Prefer goal placements that a differential-drive base (BaseModel::DifferentialDrive) reaches and leaves well.
+/// For a pose-goal target (a reach; not a closed chain): look first for a base placement that faces the target,
+  /// i.e. whose heading (the base link's x axis, the yaw joint) points at the target's position within
+  /// `facing_tolerance`. A differential-drive base (BaseModel::DifferentialDrive) needs it: the stage after a reach
+  /// pushes or pulls the object along the base's heading (through a doorway, or backing up with a drawer), which it
+  /// can only drive forward or backward, while a base left side-on to the handle has to back up and turn while it
+  /// holds it. The first `max_attempts` seeds are then on a ring around the target, facing it (every other one
+  /// solved with the base held there); the nearest facing solution is returned, and only when none is found the
+  /// ordinary search below runs. For a closed chain (an act on the VKC: the base holds the handle): the ordinary
+  /// search, keeping first the placements that lie on a straight drive from the start (the start's heading and the
+  /// placement's both within `facing_tolerance` of the line between their positions, forward or backward), the
+  /// others only when there is none. Off (the default): the ordinary search only.
+  bool face_target = false;
+  /// Largest angle between the base heading and the bearing of the target that counts as facing (rad, in
+  /// (0, pi]; used with `face_target`).
+  double facing_tolerance = 0.5;
   /// Also try the unperturbed seed (the start with the goal joints set) first. The planner's retries turn this off:
   /// the unperturbed seed converges to the same configuration every time, so a retry would repeat the failed run.
   bool try_unperturbed_seed = true;
@@ -568,7 +636,7 @@ struct GoalIkOptions {
 ///
 /// Rules: max_attempts in [1, 100000]; keep_solutions >= 1; base_radius, arm_noise (a standard deviation) and
 /// penetration_tolerance and clearance finite and >= 0; facing_attempts in [0, 100000]; tolerance finite and > 0 (it becomes IkOptions::tolerance, which
-/// solveIk() requires > 0).
+/// solveIk() requires > 0); facing_tolerance in (0, pi].
 /// @param options the options.
 /// @param prefix prepended to the field name in the message (e.g. "options.ik.").
 /// @return empty when valid, else `<prefix><field>: expected ..., got <value>` for the first invalid field.
@@ -589,6 +657,8 @@ inline std::string validateGoalIkOptions(const GoalIkOptions& options, const std
   if (!nonNegFinite(options.clearance)) return bad("clearance", options.clearance, "a finite value >= 0 (m)");
   if (options.facing_attempts < 0 || options.facing_attempts > 100000)
     return bad("facing_attempts", options.facing_attempts, "a count in [0, 100000]");
+  if (!(options.facing_tolerance > 0.0 && options.facing_tolerance <= M_PI))
+    return bad("facing_tolerance", options.facing_tolerance, "an angle in (0, pi] (rad)");
   return {};
 }
 
@@ -749,6 +819,27 @@ inline Eigen::VectorXd facingGoalSeed(const Model& m, const Eigen::VectorXd& see
   return s;
 }
 
+// Whether the base of `q` faces `target` (its heading within `tolerance` of the bearing of the target's position).
+inline bool baseFacesTarget(const Eigen::VectorXd& q, int ix, int iy, int iyaw, const Eigen::Isometry3d& target,
+                            double tolerance) {
+  const Eigen::Vector2d d = target.translation().head<2>() - Eigen::Vector2d(q[ix], q[iy]);
+  if (!(d.norm() > 1e-9)) return false;
+  const double e = std::remainder(q[iyaw] - std::atan2(d.y(), d.x()), 2.0 * M_PI);
+  return std::abs(e) <= tolerance;
+}
+
+// Whether a base placement `q` lies on a straight drive from the start's base position: its heading and the start's
+// both within `tolerance` of the line between their positions, forward or backward (true for a placement within
+// 5 cm of the start: no drive).
+inline bool baseAlignedWithDrive(const Eigen::VectorXd& q, const Eigen::VectorXd& start, int ix, int iy, int iyaw,
+                                 double tolerance) {
+  const Eigen::Vector2d d(q[ix] - start[ix], q[iy] - start[iy]);
+  if (d.norm() < 0.05) return true;
+  const double line = std::atan2(d.y(), d.x());
+  auto off = [&](double yaw) { return std::abs(std::remainder(yaw - line, M_PI)); };  // forward or backward
+  return off(q[iyaw]) <= tolerance && off(start[iyaw]) <= tolerance;
+}
+
 // Step 5: the solution nearest the start in joint space (squared Euclidean; the first of equals).
 inline Eigen::VectorXd nearestGoalSolution(const std::vector<Eigen::VectorXd>& solutions, const Eigen::VectorXd& start,
                                            const Eigen::VectorXd& fallback) {
@@ -761,6 +852,32 @@ inline Eigen::VectorXd nearestGoalSolution(const std::vector<Eigen::VectorXd>& s
   return q;
 }
 
+// Step 4c (GoalIkOptions::face_target): up to `max_attempts` IK solves from seeds on a ring around the target,
+// facing it (every other one with the base held at the seed); the collision-free solutions whose base faces the
+// target, at most `keep_solutions`. Counts the attempts and keeps the best unconverged residual in `res`; false if
+// the deadline passed.
+inline bool facingGoalSearch(const Model& m, Data& data, CollisionScene& scene, int link, const Eigen::Isometry3d& target,
+                             const Eigen::VectorXd& seed, const std::vector<bool>& mask,
+                             const std::vector<JointRole>& roles, int ix, int iy, int iyaw, const IkOptions& ik,
+                             const IkOptions& ik_fixed_base, const GoalIkOptions& options, GoalSeedSampler& smp,
+                             std::chrono::steady_clock::time_point deadline, GoalConfigurationResult& res,
+                             double& best_residual, std::vector<Eigen::VectorXd>& solutions) {
+  for (int a = 0; a < options.max_attempts && static_cast<int>(solutions.size()) < options.keep_solutions; ++a) {
+    if (pastDeadline(deadline)) return false;
+    const Eigen::VectorXd s = facingGoalSeed(m, seed, mask, roles, ix, iy, iyaw, target, options, 0, smp);
+    const IkResult r = solveIk(m, data, link, target, s, a % 2 == 0 ? ik_fixed_base : ik);
+    ++res.attempts;
+    if (r.status == IkStatus::TimeLimit) return false;
+    if (r.status != IkStatus::Converged) {
+      if (r.residual < best_residual) best_residual = r.residual, res.q = r.q;
+      continue;
+    }
+    if (!baseFacesTarget(r.q, ix, iy, iyaw, target, options.facing_tolerance)) continue;
+    if (goalCollisionFree(m, data, scene, options, r.q)) solutions.push_back(r.q);
+  }
+  return true;
+}
+
 }  // namespace detail
 
 /// @brief A goal configuration: joint goals set, the closed chain (or else the first pose goal) reached by
@@ -768,7 +885,9 @@ inline Eigen::VectorXd nearestGoalSolution(const std::vector<Eigen::VectorXd>& s
 ///
 /// With a closed chain the IK target is the closed-chain link's fixed pose with the goal joints fixed at their
 /// goal values (door at 1.5 rad, hand on the handle, frame in place). The nearest (in joint space) of up to
-/// `keep_solutions` collision-free solutions is returned.
+/// `keep_solutions` collision-free solutions is returned. With GoalIkOptions::face_target, the nearest of the
+/// solutions whose base faces the target (pose goal) or lies on a straight drive from the start (closed chain), if
+/// there is one.
 /// @param problem the problem.
 /// @param scene its collision scene (updated in place).
 /// @param options attempts, seeds, tolerances.
@@ -798,6 +917,20 @@ inline GoalConfigurationResult goalConfiguration(
   const int total = options.max_attempts + (ix >= 0 ? options.facing_attempts : 0);
   IkOptions ik_fixed_base = ik;
   if (ix >= 0) ik_fixed_base.mask[ix] = ik_fixed_base.mask[iy] = ik_fixed_base.mask[iyaw] = false;
+  if (options.face_target && ix >= 0 && problem.closed_chains.empty()) {
+    if (!detail::facingGoalSearch(m, data, scene, link, target, seed, mask, roles, ix, iy, iyaw, ik, ik_fixed_base,
+                                  options, smp, deadline, res, best_residual, solutions))
+      return detail::goalTimedOut(res, t0);
+    if (!solutions.empty()) {
+      res.q = detail::nearestGoalSolution(solutions, problem.start, res.q);
+      res.found = true;
+      res.time = detail::secondsSince(t0);
+      return res;
+    }
+  }
+  // face_target on a closed chain (an act on the VKC): placements on a straight drive from the start first
+  const bool align = options.face_target && ix >= 0 && !problem.closed_chains.empty();
+  std::vector<Eigen::VectorXd> unaligned;
   for (int a = 0; a < total && static_cast<int>(solutions.size()) < options.keep_solutions; ++a) {
     if (detail::pastDeadline(deadline)) return detail::goalTimedOut(res, t0);
     if (a == options.max_attempts && !solutions.empty()) break;  // the facing seeds are a fallback only
@@ -817,8 +950,13 @@ inline GoalConfigurationResult goalConfiguration(
       continue;
     }
     if (!detail::goalCollisionFree(m, data, scene, options, r.q)) continue;
+    if (align && !detail::baseAlignedWithDrive(r.q, problem.start, ix, iy, iyaw, options.facing_tolerance)) {
+      unaligned.push_back(r.q);
+      continue;
+    }
     solutions.push_back(r.q);
   }
+  if (solutions.empty()) solutions = unaligned;
   if (solutions.empty()) {
     res.reason = detail::cat("no collision-free goal configuration in ", res.attempts,
                              " IK attempts (best IK residual ", best_residual, ")");
@@ -845,11 +983,15 @@ inline GoalConfigurationResult goalConfiguration(
 /// @param trajectory T x n initial trajectory, changed in place.
 /// @param max_change largest correction of one joint at one waypoint (rad or m, > 0).
 /// @param deadline once the steady clock passes it, the remaining waypoints are left as they are.
+/// @param held_joints joints the IK keeps at their waypoint values besides the goal joints (e.g. the base joints of
+///   a differential-drive base, whose initialization is a drive without lateral slip that a whole-chain correction
+///   would break); names not in the chain are ignored.
 /// @return the number of waypoints moved onto the closed chain.
 /// @throws vkc::InvalidArgument for a trajectory with the wrong number of columns or max_change <= 0.
 inline int projectOntoClosedChain(const PlanningProblem& problem, Eigen::MatrixXd& trajectory,
                                   double max_change = 1.0,
-                                  std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max()) {
+                                  std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max(),
+                                  const std::vector<std::string>& held_joints = {}) {
   const Model& m = problem.model;
   check(trajectory.cols() == m.nq(), "projectOntoClosedChain: trajectory has ", trajectory.cols(),
         " columns, expected the chain's nq = ", m.nq());
@@ -861,6 +1003,8 @@ inline int projectOntoClosedChain(const PlanningProblem& problem, Eigen::MatrixX
   ik.mask.assign(m.nq(), true);
   for (const JointGoalSpec& g : problem.joint_goals)
     if (m.hasJoint(g.joint) && m.jointQIndex(m.jointIndex(g.joint)) >= 0) ik.mask[m.qIndex(g.joint)] = false;
+  for (const std::string& j : held_joints)
+    if (m.hasJoint(j) && m.jointQIndex(m.jointIndex(j)) >= 0) ik.mask[m.qIndex(j)] = false;
   ik.tolerance = 1e-6;
   ik.max_iterations = 60;
   ik.max_restarts = 0;
