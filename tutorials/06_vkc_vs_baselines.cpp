@@ -15,7 +15,7 @@
 //
 // Usage: tutorial_06_vkc_vs_baselines [OUTPUT] [--starts N (4)] [--shard i/N] [--merge] [--fresh] [--quiet]
 //          [--tries K (1)] [--methods VKC,VKC+pull,B1,B2] [--arm analytic|numerical] [--poses regions|ik]
-//          [--b2 advance|shrink]
+//          [--b2 both|authors|shrink]
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -180,7 +180,7 @@ void drawFirstStart(const Task& task, const vkc::BaselineOptions& baseline, cons
 int main(int argc, char** argv) try {
   const vkc::TrialOptions opt = vkc::parseTrialArguments(
       argc, argv, "vkc_output/06_vkc_vs_baselines", 4,
-      {{"tries", "1"}, {"methods", "VKC,VKC+pull,B1,B2"}, {"arm", "analytic"}, {"poses", "regions"}, {"b2", "advance"}});
+      {{"tries", "1"}, {"methods", "VKC,VKC+pull,B1,B2"}, {"arm", "analytic"}, {"poses", "regions"}, {"b2", "both"}});
   const double tries_setting = vkc::trialSetting(opt, "tries", 1, 100);
   if (tries_setting != std::floor(tries_setting))
     throw vkc::InvalidArgument("argument --tries: " + opt.settings.at("tries") + ", expected a whole number of tries");
@@ -193,10 +193,12 @@ int main(int argc, char** argv) try {
   } else if (opt.settings.at("arm") != "analytic") {
     throw vkc::InvalidArgument("argument --arm: '" + opt.settings.at("arm") + "', expected analytic or numerical");
   }
-  if (opt.settings.at("b2") == "shrink") {  // B2's refinement before BaselineOptions::advance_on_collision
-    baseline.advance_on_collision = false;
-  } else if (opt.settings.at("b2") != "advance") {
-    throw vkc::InvalidArgument("argument --b2: '" + opt.settings.at("b2") + "', expected advance or shrink");
+  if (opt.settings.at("b2") == "shrink") {  // B2's refinement before 0.4
+    baseline.b2_refinement = vkc::B2Refinement::Shrink;
+  } else if (opt.settings.at("b2") == "authors") {  // the authors' sampleArmPose2
+    baseline.b2_refinement = vkc::B2Refinement::Authors;
+  } else if (opt.settings.at("b2") != "both") {
+    throw vkc::InvalidArgument("argument --b2: '" + opt.settings.at("b2") + "', expected both, authors or shrink");
   }
   const bool regions = opt.settings.at("poses") == "regions";
   if (!regions && opt.settings.at("poses") != "ik")
@@ -210,10 +212,10 @@ int main(int argc, char** argv) try {
       for (const auto& m : methods) trials.push_back({t.name, m, s});
   }
   std::printf("VKC planner vs baselines B1, B2 (Sec. IV-C): %d seeded starts per task (seed %u), %d tr%s per method "
-              "and start; baseline arm IK %s, latch keys %s; B2 on collision %s the step; intermediate base poses %s; shard %d/%d\n",
+              "and start; baseline arm IK %s, latch keys %s; B2 refinement %s; intermediate base poses %s; shard %d/%d\n",
               opt.starts, kSeed, tries, tries == 1 ? "y" : "ies", vkc::toString(baseline.arm_solver),
               baseline.schedule_latches ? "turned first" : "left closed",
-              baseline.advance_on_collision ? "grows" : "shrinks",
+              vkc::toString(baseline.b2_refinement),
               regions ? "drawn from the scene's reach and final regions" : "from whole-chain IK",
               opt.shard_index + 1, opt.shard_count);
 

@@ -360,8 +360,8 @@ TEST_CASE("baselineStagePlanner: a sequence planned stage by stage as B1 gives p
   CHECK(r.actions.back().stages.back().name == "retreat");
 }
 
-TEST_CASE("baselines: B2 pushes the door on when the arm collides (the authors' refinement); B1 stops where every "
-          "arm solution collides",
+TEST_CASE("baselines: B2 pushes the door on when the arm collides (Both, Authors); Shrink holds it; B1 stops where "
+          "every arm solution collides",
           "[planning][baselines]") {
   // the first start of tutorial 06 with its draws (seed 2021): with the refinement the authors' sampleArmPose2 makes
   // (a colliding IK solution moves the door a tenth of a step further) B2 reaches the door's goal with every
@@ -391,12 +391,17 @@ TEST_CASE("baselines: B2 pushes the door on when the arm collides (the authors' 
   CHECK(advance.status == PlanStatus::NotConverged);
   CHECK(advance.act.validation.reason.find("velocity limit exceeded") != std::string::npos);
 
-  o.advance_on_collision = false;
+  o.b2_refinement = B2Refinement::Shrink;
   const BaselineTaskResult shrink = planTaskBaseline(ds, BaselineMethod::B2, o);
   CHECK_FALSE(shrink.act.steps_feasible);
   CHECK(shrink.act.failed_step > 3);
 
-  o.advance_on_collision = true;
+  o.b2_refinement = B2Refinement::Authors;  // as the default here: the first longer step clears the door
+  const BaselineTaskResult authors = planTaskBaseline(ds, BaselineMethod::B2, o);
+  REQUIRE(authors.act.steps_feasible);
+  CHECK(authors.act.colliding_waypoints == 0);
+
+  o.b2_refinement = B2Refinement::Both;
   const BaselineTaskResult b1 = planTaskBaseline(ds, BaselineMethod::B1, o);
   CHECK_FALSE(b1.act.steps_feasible);
   CHECK(b1.reason.find("every analytic IK solution collides") != std::string::npos);

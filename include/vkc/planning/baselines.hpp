@@ -51,6 +51,28 @@ enum class BaselineMethod {
 /// @return "B1" or "B2".
 inline const char* toString(BaselineMethod m) { return m == BaselineMethod::B1 ? "B1" : "B2"; }
 
+/// @brief How B2 refines the object's step at a waypoint where the arm IK fails or its solution collides (Sec.
+/// IV-C: "the manipulated object and the manipulator's poses are further refined at each time step to avoid
+/// collisions"). The step is f times the plain one, (goal - current) / (steps left); f starts at 1 and stays in
+/// [0, steps left] (the object never moves back or past its goal).
+enum class B2Refinement {
+  /// f = 1, 1 + nudge, 1 - nudge, 1 + 2 nudge, 1 - 2 nudge, ...: the first collision-free IK solution either way (the
+  /// door pushed on out of the base's way, or held back while the base catches up).
+  Both,
+  /// The authors' sampleArmPose2 (src/vkc_example/src/utils.cpp): f grows by `nudge` after a try whose IK solution
+  /// collides and shrinks by it after a try without one; it can oscillate between the two.
+  Authors,
+  /// f = 1, 1 - nudge, 1 - 2 nudge, ... down to 0 (holding the object): the behaviour before 0.4.
+  Shrink
+};
+
+/// @brief Name of a B2 refinement.
+/// @param r the refinement.
+/// @return "Both", "Authors" or "Shrink".
+inline const char* toString(B2Refinement r) {
+  return r == B2Refinement::Both ? "Both" : r == B2Refinement::Authors ? "Authors" : "Shrink";
+}
+
 /// @brief How the baselines find the arm at each act-stage waypoint.
 enum class BaselineArmSolver {
   /// The closed-form UR IK (solveUrIk(), all 8 branches), the solution nearest the previous waypoint's arm in the
@@ -100,19 +122,13 @@ struct BaselineOptions {
   /// plans the mobile base's motion" (Sec. IV-C) to the hand-given base pose and the optimizer keeps it
   /// collision-free. false: the A* initialization itself, validated as is (the behaviour before this option).
   bool optimize_reach = true;
-  /// B2: the fraction of the object increment by which a try changes it. With `advance_on_collision` (the
-  /// default) a try whose arm IK solution collides grows the increment by it (the object pushed on, out of the way)
-  /// and a try without an IK solution shrinks it; otherwise every failed try shrinks it.
+  /// B2: the fraction of a step by which each try of the refinement (`b2_refinement`) changes the object's step.
   double nudge = 0.1;
-  /// B2: tries per step (the authors: 100); with `advance_on_collision` off: increment x 1, 0.9, ..., down to
-  /// holding the object.
+  /// B2: tries per step (the authors: 100).
   int max_nudges = 100;
-  /// B2's refinement as the authors' sampleArmPose2 (src/vkc_example/src/utils.cpp) does it: when the arm IK is
-  /// found but collides, the object is moved `nudge` of a step further (the door opened more, so that the arm or
-  /// the base clears it); when no IK solution exists, `nudge` of a step less; the object never passes its goal or
-  /// moves back past the previous waypoint. false: every failed try shrinks the step (the behaviour before this
-  /// option), which holds a door that the base runs into.
-  bool advance_on_collision = true;
+  /// B2: how the object's step is refined while the arm IK fails or collides (the paper: "refined at each time step
+  /// to avoid collisions"). Both: the default.
+  B2Refinement b2_refinement = B2Refinement::Both;
   double velocity_limit = 0.5;     ///< per-step velocity limit of the validation (Eq. (5)), as the planner's
   double acceleration_limit = 0.3; ///< per-step acceleration limit of the validation (Eq. (5)), as the planner's
   ValidationOptions validation;   ///< tolerances of validatePlan() (velocity / acceleration limits from above)
@@ -640,7 +656,7 @@ inline void baselineObjectSchedule(const PlanningProblem& problem, const Baselin
 /// One waypoint t of the act stage: the base on its path, the latch keys on their schedule, the goal joint one step
 /// toward the goal, the arm by IK. B1 takes the scheduled goal-joint value and any IK solution; B2 steps the goal
 /// joint from the previous waypoint by the rest over the steps left (held before `first_move`) and, while a try
-/// fails, changes the step by `nudge` of it (BaselineOptions::advance_on_collision). q is left at the last state
+/// fails, changes the step by `nudge` of it as BaselineOptions::b2_refinement says. q is left at the last state
 /// tried.
 inline bool baselineActWaypoint(BaselineMethod method, const BaselineOptions& options,
                                 const std::vector<JointRole>& roles, const BaselineActSchedule& s, int t,
@@ -658,13 +674,22 @@ inline bool baselineActWaypoint(BaselineMethod method, const BaselineOptions& op
   } else {
     const double inc = t < s.first_move ? 0.0 : (s.goal_value - prev[gi]) / (T - t);
     // f scales the step; f = T - t reaches the goal, f = 0 holds the object
+    const double f_max = static_cast<double>(T - t);
     double f = 1.0;
     for (int k = 0; k <= options.max_nudges && !ok; ++k) {
+      if (options.b2_refinement == B2Refinement::Both && k > 0) {  // 1, 1 + v, 1 - v, 1 + 2v, 1 - 2v, ...
+        const double d = ((k + 1) / 2) * options.nudge * (k % 2 == 1 ? 1.0 : -1.0);
+        if (1.0 + d < 0.0 && 1.0 + ((k + 2) / 2) * options.nudge > f_max) break;  // both ways exhausted
+        if (1.0 + d < 0.0 || 1.0 + d > f_max) continue;
+        f = 1.0 + d;
+      }
       q[gi] = prev[gi] + f * inc;
       ok = options.arm_any_free_solution ? arm_ik.solveAnyFree(q, sol) : arm_ik.solve(q, true, sol);
-      if (ok || inc == 0.0) continue;
-      const bool grow = options.advance_on_collision && arm_ik.lastFoundColliding();
-      f = std::clamp(f + (grow ? options.nudge : -options.nudge), 0.0, static_cast<double>(T - t));
+      if (ok || inc == 0.0) break;
+      if (options.b2_refinement == B2Refinement::Authors)
+        f = std::clamp(f + (arm_ik.lastFoundColliding() ? options.nudge : -options.nudge), 0.0, f_max);
+      else if (options.b2_refinement == B2Refinement::Shrink)
+        f = std::max(0.0, f - options.nudge);
     }
   }
   return ok;
@@ -749,12 +774,11 @@ inline GoalConfigurationResult baselineOpenBasePose(const PlanningProblem& probl
 ///    `latch_key_margin` past its unlatch value at `latch_key_step` per waypoint, the latched joint and the base
 ///    held until then (scheduleLatchInitialization(); the base path then runs in the remaining waypoints).
 /// 4. Per waypoint t, with the base fixed on the path: the object joint value — B1: its schedule (start + (goal -
-///    start) t / (T-1) without a latch); B2: current + (goal - current) / (steps left), refined per try while the
-///    arm IK fails or the pose collides (`advance_on_collision`: grown by `nudge` when the IK solution collides, shrunk
-///    when there is none, as the authors' sampleArmPose2; off: shrunk either way) — and the arm (the chain's Arm joints only) by IK so that the
-///    closed chain of Eq. (2) holds (the hand on the handle). With BaselineArmSolver::AnalyticUr (the default,
-///    Sec. IV-C's analytic UR IK) the arm is the solution nearest the previous waypoint's arm; B1 takes it, collision
-///    or not, B2 only if it is collision-free.
+///    start) t / (T-1) without a latch); B2: current + (goal - current) / (steps left), refined while the arm IK
+///    fails or its solution collides (BaselineOptions::b2_refinement) — and the arm (the chain's Arm joints only) by
+///    IK so that the closed chain of Eq. (2) holds (the hand on the handle). With BaselineArmSolver::AnalyticUr (the
+///    default, Sec. IV-C's analytic UR IK) and `arm_any_free_solution` (the default) the arm is the collision-free
+///    solution nearest the previous waypoint's arm; without it the nearest solution, which B1 takes colliding or not.
 /// A waypoint without an IK solution ends the stage (status NotConverged, `failed_step`); otherwise validatePlan()
 /// decides, with the same tolerances as for the VKC planner.
 /// @param problem the act problem (closed chain, one joint goal on an Object joint), e.g. from stageProblem().
