@@ -2,6 +2,7 @@
 #include <catch2/catch.hpp>
 
 #include "mini_vkc.hpp"
+#include "untimed_options.hpp"
 #include "vkc/planning/planner.hpp"
 
 using namespace vkc;
@@ -131,4 +132,41 @@ TEST_CASE("planner: the goal attraction picks the IK goal configuration among th
   }
   CAPTURE(off[0], off[1]);
   CHECK(off[1] < 0.5 * off[0]);
+}
+
+TEST_CASE("planner: identical inputs give bit-identical plans", "[planning][planner]") {
+  // Determinism (issue #20): the planner has no hidden state (IK seeds are fixed, caches are per call), so two
+  // runs on the same problem, in the same process, give the same trajectory to the last bit, with the same SCO
+  // iterations. The problem takes the goal IK, the A* init and a box near the base (collision sampling and
+  // contact linearization from the first waypoint on). Without time limits, so that the outcome cannot depend on
+  // the machine's speed.
+  PlanningProblem p = miniProblem();
+  p.closed_chains.clear();  // the mini door's hinge goal has no IK solution; the shoulder's has
+  p.joint_goals = {{"shoulder", 1.0, 0.05}};
+  PlannerOptions o = testing::untimedOptions();
+  o.steps = 12;
+  Data d(p.model);
+  forwardKinematics(p.model, d, p.start);
+  // a box 4 cm behind the base's sphere (radius 0.3): contacts within d_safe + buffer = 5 cm from the start on
+  Eigen::Isometry3d box = Eigen::Isometry3d::Identity();
+  box.translation() = d.link_poses[p.model.linkIndex("base")].translation() + Eigen::Vector3d(-0.44, 0.0, 0.0);
+  p.obstacles.push_back({"box", box, {Geometry{Shape::box(0.2, 0.2, 0.2), Eigen::Isometry3d::Identity(), "box"}}});
+  CollisionScene scene = makeCollisionScene(p);
+  scene.update(p.model, d);
+  REQUIRE_FALSE(scene.contacts(o.safety_distance + o.collision_buffer).empty());  // collision rows from the start
+  PlanResult r[2];
+  for (PlanResult& x : r) x = plan(p, o);
+  CAPTURE(r[0].reason);
+  REQUIRE(r[0].status == PlanStatus::Success);
+  REQUIRE(r[1].status == PlanStatus::Success);
+  CHECK(r[0].sco.iterations == r[1].sco.iterations);
+  CHECK(r[0].sco.qp_solves == r[1].sco.qp_solves);
+  REQUIRE(r[0].trajectory.rows() == r[1].trajectory.rows());
+  REQUIRE(r[0].trajectory.cols() == r[1].trajectory.cols());
+  CHECK((r[0].trajectory.array() == r[1].trajectory.array()).all());
+  REQUIRE(r[0].goal_configuration.size() == p.model.nq());
+  CHECK((r[0].goal_configuration.array() == r[1].goal_configuration.array()).all());
+  CHECK(r[0].sco.merit == r[1].sco.merit);
+  // the optimizer moved the plan away from its initialization (a test of a no-op would pass trivially)
+  CHECK((r[0].trajectory - r[0].initial_trajectory).cwiseAbs().maxCoeff() > 1e-3);
 }

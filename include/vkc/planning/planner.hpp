@@ -95,6 +95,17 @@ struct PlannerOptions {
   double closed_chain_penalty = 10.0;  ///< initial \f$\mu\f$ of the closed chain (authors: weight 10)
   double joint_goal_penalty = 100.0;   ///< initial \f$\mu\f$ of joint goals (authors: 100)
   double pose_goal_penalty = 10.0;     ///< initial \f$\mu\f$ of pose goals (authors: 10)
+  /// T below which the initial penalties of the per-waypoint constraints (`collision_penalty`,
+  /// `closed_chain_penalty`, `latch_penalty`, `base.penalty`) and of the joint goals grow as \f$(T_{ref} / T)^2\f$;
+  /// 0 keeps them as given for every T. The \f$\ell_1\f$ penalty of a constraint is exact only when \f$\mu\f$
+  /// exceeds the constraint's multiplier, and for the same motion in fewer waypoints the multipliers grow: each
+  /// step is longer (a larger pull of Eq. (1)'s smoothness) and fewer rows share it. The authors' penalties are for
+  /// T = 30; at T = 15 they leave the door's first penalty pass stuck on a violated row, and the second pass
+  /// restarts from a collapsed trust box. Joint goals are linear rows (their model is exact, a larger \f$\mu\f$
+  /// costs the trust region nothing); the pose goals keep `pose_goal_penalty`: on their curved rows a larger
+  /// \f$\mu\f$ makes the trust region reject the steps that trade goal error for smoothness. Set it to the T the
+  /// penalties were tuned for.
+  int penalty_reference_steps = 30;
   /// Initial \f$\mu\f$ of the joint latches (LatchTerm), like the closed chain's and the collisions': the
   /// initialization already turns the key first (scheduleLatchInitialization()), so the term only has to keep it
   /// turned; a larger \f$\mu\f$ (the joint goals' 100) makes the first QPs hold the key harder than the closed
@@ -183,7 +194,8 @@ inline constexpr int kMaxCollisionSubsteps = 4096;
 /// [1, kMaxCollisionSubsteps]; base as validateBaseModelOptions(); the five initial penalties and latch_key_step finite and > 0; goal_attraction_weight
 /// and latch_key_margin finite and >= 0;
 /// the three `*_tolerance_fraction` in (0, 1]; start_penetration_tolerance and closed_chain_start_tolerance finite
-/// and >= 0; attempts in [1, 1000]; time_limit > 0 (+infinity: no limit).
+/// and >= 0; attempts in [1, 1000]; penalty_reference_steps in [0, kMaxPlanSteps]; time_limit > 0 (+infinity: no
+/// limit).
 /// @param options the options.
 /// @return empty when valid, else `options.<field>: expected ..., got <value>` for the first invalid field.
 inline std::string validatePlannerOptions(const PlannerOptions& options) {
@@ -224,6 +236,8 @@ inline std::string validatePlannerOptions(const PlannerOptions& options) {
   if (o.collision_max_substeps < 1 || o.collision_max_substeps > kMaxCollisionSubsteps)
     return bad("collision_max_substeps", o.collision_max_substeps, "a count in [1, 4096]");
   if (o.attempts < 1 || o.attempts > 1000) return bad("attempts", o.attempts, "a count in [1, 1000]");
+  if (o.penalty_reference_steps < 0 || o.penalty_reference_steps > kMaxPlanSteps)
+    return bad("penalty_reference_steps", o.penalty_reference_steps, "a T in [0, 10000] (0: no scaling)");
   if (!(o.time_limit > 0.0)) return bad("time_limit", o.time_limit, "a value > 0 in seconds (+infinity: no limit)");
   if (std::string e = validateScoSettings(o.sco, "options.sco."); !e.empty()) return e;
   if (std::string e = validateGridOptions(o.grid, "options.grid."); !e.empty()) return e;
@@ -573,6 +587,15 @@ inline void addCosts(const PlanContext& c, const Eigen::VectorXd& goal_configura
   }
 }
 
+/// The factor of the initial penalties of the per-waypoint constraints and the joint goals at T = `options.steps`:
+/// \f$(T_{ref} / T)^2\f$ below T_ref = `penalty_reference_steps`, else 1 (see that option).
+inline double penaltyScale(const PlannerOptions& options) {
+  const int ref = options.penalty_reference_steps;
+  if (ref <= 0 || options.steps >= ref) return 1.0;
+  const double r = static_cast<double>(ref) / options.steps;
+  return r * r;
+}
+
 /// The rows of a DifferentialDrive base (base_model.hpp), l1-penalized with `options.base.penalty`: no side slip per
 /// step (LateralSlipTerm, converged at a quarter of the validation's `lateral_slip_tolerance`) and its finite motion
 /// limits (BaseMotionTerm, at half the `motion_tolerance`).
@@ -580,13 +603,13 @@ inline void addBaseModelConstraints(const PlanContext& c, ScoProblem& sp) {
   const Model& m = c.problem.model;
   const std::vector<std::string>& b = c.problem.base_joints;  // checked by checkPlanInput()
   const int ix = m.qIndex(b[0]), iy = m.qIndex(b[1]), iyaw = m.qIndex(b[2]), N = c.layout.size();
-  ScoConstraintTerm slip =
-      wrapTerm(std::make_shared<LateralSlipTerm>(c.layout, ix, iy, iyaw), c.options.base.penalty, N, nullptr);
+  const double mu = penaltyScale(c.options) * c.options.base.penalty;
+  ScoConstraintTerm slip = wrapTerm(std::make_shared<LateralSlipTerm>(c.layout, ix, iy, iyaw), mu, N, nullptr);
   slip.tolerance = 0.25 * c.vopt.lateral_slip_tolerance;
   sp.addConstraint(std::move(slip));
   auto limits = std::make_shared<BaseMotionTerm>(c.layout, ix, iy, iyaw, c.options.base);
   if (limits->rowsPerStep() == 0) return;
-  ScoConstraintTerm lt = wrapTerm(limits, c.options.base.penalty, N, nullptr);
+  ScoConstraintTerm lt = wrapTerm(limits, mu, N, nullptr);
   lt.tolerance = 0.5 * c.vopt.motion_tolerance;
   sp.addConstraint(std::move(lt));
 }
@@ -600,18 +623,20 @@ inline void addConstraints(const PlanContext& c, ScoProblem& sp) {
   const Model& m = problem.model;
   const TrajectoryLayout& layout = c.layout;
   const int N = layout.size();
+  const double k = penaltyScale(options);  // per-waypoint rows, joint goals: (T_ref / T)^2 below the reference T
   const LinearTerm& vel = c.motion.velocity;
   const LinearTerm& acc = c.motion.acceleration;
   if (vel.rows() > 0) sp.addLinearConstraint(toSparse(vel, N), vel.lower(), vel.upper(), vel.name());
   if (acc.rows() > 0) sp.addLinearConstraint(toSparse(acc, N), acc.lower(), acc.upper(), acc.name());
   for (const ClosedChainSpec& cc : problem.closed_chains) {
     ScoConstraintTerm t = wrapTerm(std::shared_ptr<NonlinearTerm>(closedChainTerm(m, layout, cc.link, cc.pose)),
-                                   options.closed_chain_penalty, N, &c.clock->kinematics);
+                                   k * options.closed_chain_penalty, N, &c.clock->kinematics);
     t.tolerance = options.closed_chain_tolerance_fraction * c.vopt.closed_chain_tolerance;
     sp.addConstraint(std::move(t));
   }
   for (const JointGoalSpec& g : problem.joint_goals)
-    sp.addConstraint(wrapLinearSoft(jointGoal(m, layout, g.joint, g.value, g.tolerance), options.joint_goal_penalty, N));
+    sp.addConstraint(
+        wrapLinearSoft(jointGoal(m, layout, g.joint, g.value, g.tolerance), k * options.joint_goal_penalty, N));
   for (const PoseGoalSpec& g : problem.pose_goals) {
     ScoConstraintTerm t = wrapTerm(std::shared_ptr<NonlinearTerm>(poseGoalTerm(m, layout, g.link, g.pose, g.weights)),
                                    options.pose_goal_penalty, N, &c.clock->kinematics);
@@ -619,7 +644,8 @@ inline void addConstraints(const PlanContext& c, ScoProblem& sp) {
     sp.addConstraint(std::move(t));
   }
   for (const JointLatch& l : problem.latches) {
-    ScoConstraintTerm t = wrapTerm(std::make_shared<LatchTerm>(m, layout, l, true), options.latch_penalty, N, nullptr);
+    ScoConstraintTerm t =
+        wrapTerm(std::make_shared<LatchTerm>(m, layout, l, true), k * options.latch_penalty, N, nullptr);
     t.tolerance = 0.5 * c.vopt.latch_tolerance;
     sp.addConstraint(std::move(t));
   }
@@ -627,7 +653,7 @@ inline void addConstraints(const PlanContext& c, ScoProblem& sp) {
   SceneContactSource contacts(c.scene, options.collision_resolution, options.collision_max_substeps, c.clock);
   contacts.setDeadline(c.deadline);
   auto coll = std::make_shared<CollisionTerm>(m, layout, contacts, options.safety_distance, options.collision_buffer);
-  ScoConstraintTerm ct = wrapTerm(coll, options.collision_penalty, N, nullptr);
+  ScoConstraintTerm ct = wrapTerm(coll, k * options.collision_penalty, N, nullptr);
   ct.tolerance = options.collision_tolerance_fraction * options.safety_distance;
   sp.addConstraint(std::move(ct));
 }
@@ -718,7 +744,36 @@ inline void fillModelTrajectory(const PlanningProblem& problem, int T, PlanResul
 /// @param problem the problem.
 /// @param options settings.
 /// @return status, trajectory, diagnostics and time split.
-inline PlanResult plan(const PlanningProblem& problem, const PlannerOptions& options = {}) {
+inline PlanResult plan(const PlanningProblem& problem, const PlannerOptions& options = {});
+
+namespace detail {
+
+/// A warm start of plan() (replan.hpp): an initial trajectory (T x n, starting at the problem's start) and the goal
+/// configuration the goal attraction pulls the last waypoint to (empty: none).
+struct WarmStart {
+  Eigen::MatrixXd trajectory;          ///< the initial trajectory of the first attempt
+  Eigen::VectorXd goal_configuration;  ///< its goal configuration (size n or empty)
+  bool fallback = true;                ///< on a failed validation, go on with the attempts of plan()
+};
+
+/// Step 1-2 of the warm-start attempt: the given trajectory, clamped to the bounds (Eq. (4)) and projected onto the
+/// closed chain (Eq. (2), if `project_closed_chain_init`), and its goal configuration.
+inline void warmInitialTrajectory(const PlanContext& c, const WarmStart& warm, PlanResult& res, Eigen::MatrixXd& init) {
+  const int n = c.layout.dof, T = c.layout.steps;
+  init = warm.trajectory;
+  for (int t = 0; t < T; ++t)
+    for (int j = 0; j < n; ++j) init(t, j) = std::clamp(init(t, j), c.lb[t * n + j], c.ub[t * n + j]);
+  res.goal_configuration = warm.goal_configuration;
+  if (c.options.project_closed_chain_init && !c.problem.closed_chains.empty()) {
+    const auto tp = std::chrono::steady_clock::now();
+    projectOntoClosedChain(c.held, init, 1.0, c.deadline);
+    res.timing.ik += secondsSince(tp);
+  }
+}
+
+/// plan(), optionally warm-started: with `warm`, attempt 0 optimizes warm->trajectory (no IK, no A*) and the
+/// attempts of plan() follow only if it fails validation.
+inline PlanResult planImpl(const PlanningProblem& problem, const PlannerOptions& options, const WarmStart* warm) {
   const auto t_start = std::chrono::steady_clock::now();
   PlanResult res;
   auto finish = [&](PlanStatus s, std::string why) {
@@ -757,21 +812,27 @@ inline PlanResult plan(const PlanningProblem& problem, const PlannerOptions& opt
 
     GoalIkOptions ikopt = options.ik;
     const int attempts = std::max(1, options.attempts);
-    for (int attempt = 0; attempt < attempts; ++attempt) {
-      res.attempts = attempt + 1;
+    // attempt -1: the warm start (replan()), if any; then the attempts of plan()
+    const int last = warm && !warm->fallback ? 0 : attempts;
+    for (int attempt = warm ? -1 : 0; attempt < last; ++attempt) {
+      res.attempts = attempt + 1 + (warm ? 1 : 0);
       if (options.time_limit - detail::secondsSince(t_start) <= 0)
         return finish(PlanStatus::TimeLimit, "time limit reached before the optimization");
       Eigen::MatrixXd init;
-      detail::AttemptStep step = detail::goalAndInitialTrajectory(ctx, attempt, ikopt, res, init);
-      if (step.kind == detail::AttemptStep::Retry) continue;
-      if (step.kind == detail::AttemptStep::Stop) return finish(step.status, step.reason);
-      detail::fitInitialTrajectory(ctx, init, res);
+      if (attempt < 0) {
+        detail::warmInitialTrajectory(ctx, *warm, res, init);
+      } else {
+        detail::AttemptStep step = detail::goalAndInitialTrajectory(ctx, attempt, ikopt, res, init);
+        if (step.kind == detail::AttemptStep::Retry) continue;
+        if (step.kind == detail::AttemptStep::Stop) return finish(step.status, step.reason);
+        detail::fitInitialTrajectory(ctx, init, res);
+      }
       res.initial_trajectory = init;
       if (detail::pastDeadline(deadline))
         return finish(PlanStatus::TimeLimit, res.reason + "time limit reached while initializing (attempt " +
                                                  std::to_string(attempt + 1) + ")");
       detail::solveScoProblem(ctx, detail::scoProblem(ctx, res.goal_configuration), init, res);
-      step = detail::judgeScoRun(ctx, attempt, res);
+      detail::AttemptStep step = detail::judgeScoRun(ctx, attempt, res);
       if (step.kind == detail::AttemptStep::Retry) continue;
       if (step.kind == detail::AttemptStep::Stop) return finish(step.status, step.reason);
       step = detail::validateAttempt(ctx, attempt, res);
@@ -789,6 +850,12 @@ inline PlanResult plan(const PlanningProblem& problem, const PlannerOptions& opt
   } catch (const std::exception& e) {
     return finish(PlanStatus::InvalidProblem, e.what());
   }
+}
+
+}  // namespace detail
+
+inline PlanResult plan(const PlanningProblem& problem, const PlannerOptions& options) {
+  return detail::planImpl(problem, options, nullptr);
 }
 
 }  // namespace vkc

@@ -98,6 +98,7 @@ class SceneContactSource {
     if (!data_ || static_cast<int>(data_->link_poses.size()) != model.nlinks()) cacheModel(model);
     Sweep s(model, trajectory, threshold, lookahead_, resolution_, max_substeps_);
     s.pairs.resize(1);
+    motion_next_segment_ = -1;  // no poses of this trajectory yet (estimateMotion())
     {
       const auto t0 = std::chrono::steady_clock::now();
       sceneQuery(s, 0, 0.0);
@@ -373,10 +374,14 @@ class SceneContactSource {
     std::fill(relative_motion_.begin(), relative_motion_.end(), 0.0);
     for (auto& P : poses_) P.resize(n);
     const Eigen::VectorXd qm = 0.5 * (q0 + q1);
-    for (int i = 0; i < 3; ++i) {
+    // the sweep estimates segments in order: the poses at the end of segment t - 1 are those at the start of t
+    const bool reuse = t == motion_next_segment_;
+    if (reuse) std::swap(poses_[0], poses_[2]);
+    for (int i = reuse ? 1 : 0; i < 3; ++i) {
       forwardKinematics(model, *probe_, i == 0 ? q0 : i == 1 ? qm : q1);
       for (int l = 0; l < n; ++l) poses_[i][l] = probe_->link_poses[l];
     }
+    motion_next_segment_ = t + 1;
     // displacement of every geometry of link l between two poses: centre change + rotation angle x radius
     auto geometryDisplacement = [&](const Eigen::Isometry3d& A, const Eigen::Isometry3d& B, int k) {
       const double angle = std::abs(Eigen::AngleAxisd(A.linear().transpose() * B.linear()).angle());
@@ -436,6 +441,7 @@ class SceneContactSource {
   mutable std::vector<double> relative_motion_;                          // estimate per relative_ entry
   mutable std::map<std::pair<int, int>, std::pair<int, int>> self_pair_rel_;  // (a, b) -> relative_ of a, of b
   mutable std::vector<Contact> buffer_;
+  mutable int motion_next_segment_ = -1;  // estimateMotion(): poses_[2] are the start of this segment of this sweep
   mutable long samples_ = 0, scene_queries_ = 0, pair_queries_ = 0;
 };
 

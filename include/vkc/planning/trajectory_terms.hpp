@@ -594,14 +594,20 @@ class CollisionTerm : public NonlinearTerm {
     TermLinearization lin;
     lin.values.resize(contacts.size());
     const int n = layout_.dof;
+    int fk_step = -1;  // the state of data_: contacts of one sample (step, fraction) share its kinematics
+    double fk_fraction = -1.0;
     for (std::size_t i = 0; i < contacts.size(); ++i) {
       const TrajectoryContact& c = contacts[i];
       lin.values[i] = safety_ - c.distance;
       const int t = c.step;
       const double a = t + 1 < layout_.steps ? c.fraction : 0.0;
-      Eigen::VectorXd q = X.segment(t * n, n);
-      if (a > 0.0) q = (1.0 - a) * q + a * X.segment((t + 1) * n, n);
-      forwardKinematics(model_, data_, q);
+      if (t != fk_step || a != fk_fraction) {
+        Eigen::VectorXd q = X.segment(t * n, n);
+        if (a > 0.0) q = (1.0 - a) * q + a * X.segment((t + 1) * n, n);
+        forwardKinematics(model_, data_, q);
+        fk_step = t;
+        fk_fraction = a;
+      }
       // gradient of (d_safe - d) wrt q: n^T J_A - n^T J_B
       Eigen::RowVectorXd g = Eigen::RowVectorXd::Zero(n);
       if (c.link_a >= 0) {
