@@ -91,11 +91,21 @@ int main(int argc, char** argv) try {
     vkc::PlannerOptions options;
     options.time_limit = 5.0;  // per stage: a failing task ends in its limit instead of a long search
     options.goal_attraction_weight = key.method == "VKC+pull" ? 5.0 : 0.0;
+    // The narrow doorway leaves the 0.685 m base 0.02 m in all (0.705 m between the south jamb and the panel open
+    // at 1.5 rad): a safety distance of 0.01 m per side (the default d_safe) closes it, and the goal IK, which keeps
+    // that clearance, then finds the operate's goal only with the base through the doorway while the door still
+    // swings. 0.005 m leaves 0.005 m per side; the other tasks keep the default.
+    if (key.condition == "open_narrow_door") options.safety_distance = 0.005;
     vkc::SequenceSetup setup = vkc::setupSequence(scene, st);
     if (key.method == "B1" || key.method == "B2")  // every stage planned as the baseline plans it
       setup.stage_planner =
           vkc::baselineStagePlanner(key.method == "B1" ? vkc::BaselineMethod::B1 : vkc::BaselineMethod::B2, {});
-    const vkc::SequenceResult r = vkc::planSequence(setup, vkc::sceneTaskActions(scene, key.condition), options);
+    // every goto (the narrow door's pass-through) drives with the arm folding to its home pose, after turning the
+    // base toward the region: the operate leaves the arm reaching through the doorway and the base at an angle
+    std::vector<vkc::Action> actions = vkc::sceneTaskActions(scene, key.condition);
+    for (vkc::Action& a : actions)
+      if (a.kind == vkc::ActionKind::Goto) a.region.stow_arm = a.region.turn_first = true;
+    const vkc::SequenceResult r = vkc::planSequence(setup, actions, options);
     const bool ok = r.status == vkc::PlanStatus::Success;
     if (key.start == 0 && key.method == methods.front()) {  // an empty trajectory (an early failure) leaves no file
       const auto path = nominalCsv(opt.output, key.condition);

@@ -4,8 +4,10 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <fstream>
 #include <random>
 #include <set>
+#include <sstream>
 
 #include "model_geometry.hpp"
 #include "vkc/io/urdf.hpp"
@@ -331,4 +333,28 @@ TEST_CASE("IV-D household: narrow door 1.1 x robot width, chair and dishwasher c
     if (a.owner == "fridge" && a.link == "fridge_door")
       for (const auto& b : open_fridge)
         if (b.owner != "fridge") CHECK(testing::fclDistance(a, b) > 0.0);
+}
+
+TEST_CASE("scene files: a goto's stow_arm and turn_first keys", "[models][scenes]") {
+  const std::string path = modelPath("scenes/household.json");
+  std::ifstream in(path);
+  std::stringstream buf;
+  buf << in.rdbuf();
+  const std::string text = buf.str();
+  const std::string from = R"("yaw": 0.0})";
+  const std::size_t at = text.find(from);
+  REQUIRE(at != std::string::npos);  // the narrow door's goto, the only one in the file
+  auto with = [&](const std::string& keys) {
+    std::string t = text;
+    return parseScene(t.replace(at, from.size(), R"("yaw": 0.0, )" + keys + "}"), path);
+  };
+  const Action plain = sceneTask(parseScene(text, path), "open_narrow_door").actions.at(1);
+  CHECK_FALSE(plain.region.stow_arm);
+  CHECK_FALSE(plain.region.turn_first);
+  const Action both = sceneTask(with(R"("stow_arm": true, "turn_first": true)"), "open_narrow_door").actions.at(1);
+  CHECK(both.kind == ActionKind::Goto);
+  CHECK(both.region.stow_arm);
+  CHECK(both.region.turn_first);
+  CHECK_THROWS_WITH(with(R"("stow_arm": 1)"), Catch::Contains("stow_arm"));
+  CHECK_THROWS_WITH(with(R"("turn_first": true, "fold": true)"), Catch::Contains("fold"));
 }

@@ -139,3 +139,49 @@ TEST_CASE("household: five of the six tasks succeed from 10 seeded starts each",
     CHECK(ok >= 9);
   }
 }
+
+TEST_CASE("household: the narrow door is pushed open from west of the wall, then the base turns and passes through",
+          "[planning][household]") {
+  const Scene s = householdScene();
+  PlannerOptions options = testing::untimedOptions();
+  options.safety_distance = 0.005;      // the doorway leaves 0.01 m per side (tutorial 08)
+  options.goal_attraction_weight = 0.0;  // the one goal only, as the paper states it ("VKC" of tutorial 08)
+  const SequenceSetup setup = setupSequence(s, sceneTask(s, "open_narrow_door").start.nominal);
+  std::vector<Action> actions = sceneTaskActions(s, "open_narrow_door");
+  REQUIRE(actions.size() == 2);
+  actions[1].region.stow_arm = actions[1].region.turn_first = true;
+  const SequenceResult r = planSequence(setup, actions, options);
+  CAPTURE(r.reason);
+  REQUIRE(r.status == PlanStatus::Success);
+  CHECK(validateSequence(r, options).valid);
+  CHECK(r.validation.max_join_gap < 1e-9);
+  REQUIRE(r.actions.size() == 2);
+  std::vector<std::string> op, go;
+  for (const StageResult& st : r.actions[0].stages) op.push_back(st.name);
+  for (const StageResult& st : r.actions[1].stages) go.push_back(st.name);
+  CHECK(op == std::vector<std::string>{"reach", "act", "retreat"});
+  CHECK(go == std::vector<std::string>{"turn", "goto"});
+  const std::string hinge = setup.scene.state.object("narrow_door").jointName("narrow_door_hinge");
+  CHECK(std::abs(lastValue(r, hinge) - 1.5) <= 0.05 + 1e-6);
+  // the act ends with the base west of the wall (x 4.45..4.55), the arm reaching through the doorway
+  const StageResult& act = r.actions[0].stages[1];
+  CHECK(act.plan.model_trajectory(act.plan.model_trajectory.rows() - 1, 0) < 4.45);
+  // the open hand leaves the lever sideways, along the grasp's retreat direction (-x of ee_link), 0.1 m
+  const StageResult& back = r.actions[0].stages[2];
+  const std::string ee = setup.scene.robot.ee_link;
+  const Eigen::Isometry3d e0 = back.start.linkPose(ee);
+  const Eigen::Isometry3d e1 = back.start.withConfiguration(detail::lastModelQ(back.plan)).linkPose(ee);
+  const Eigen::Vector3d want = e0.linear() * setup.grasps.at("narrow_door").retreat_direction * 0.1;
+  CHECK((e1.translation() - e0.translation() - want).norm() < 0.02);
+  // the turn faces the region (its yaw at the bearing of the region's centre, 0.05 rad), the goto ends in it with
+  // the arm at home (0.05 rad) and the base past the wall and the open panel
+  const StageResult& turn = r.actions[1].stages[0];
+  const Eigen::MatrixXd& tq = turn.plan.model_trajectory;
+  const Eigen::Vector2d c = actions[1].region.center;
+  const double bearing = std::atan2(c.y() - tq(0, 1), c.x() - tq(0, 0));
+  CHECK(std::abs(std::remainder(tq(tq.rows() - 1, 2) - bearing, 2 * M_PI)) < 0.05 + 1e-6);
+  CHECK(lastValue(r, "base_x") > 4.55 + setup.scene.robot.length / 2);
+  CHECK((Eigen::Vector2d(lastValue(r, "base_x"), lastValue(r, "base_y")) - c).cwiseAbs().maxCoeff() <= 0.2 + 1e-2);
+  for (std::size_t i = 0; i < setup.scene.robot.arm_joints.size(); ++i)
+    CHECK(std::abs(lastValue(r, setup.scene.robot.arm_joints[i]) - setup.scene.robot.home[i]) <= 0.05 + 1e-6);
+}

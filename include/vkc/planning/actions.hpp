@@ -75,6 +75,14 @@ struct BaseRegion {
   Eigen::Vector2d half_extent = Eigen::Vector2d::Zero();  ///< half sizes along the region's axes (0: exact)
   double yaw = 0.0;                                       ///< heading of the region's axes and of the base
   bool free_yaw = true;                                   ///< any heading at the end
+  /// The arm returns to the robot's home pose (RobotInfo::home, a joint goal per arm joint beside the base region)
+  /// while the base drives: an arm left reaching through a doorway by the action before folds as the base moves.
+  /// false: the goto's chain ends at the base link and the arm keeps the values the previous action left.
+  bool stow_arm = false;
+  /// Before it drives, the base turns to face the region (a stage of its own: the base yaw at the bearing of the
+  /// region's centre, its x and y free, so that it backs off whatever its corners touch while it turns). A base
+  /// left beside a doorway at an angle cannot turn inside it; facing the region, it drives straight through.
+  bool turn_first = false;
   double tolerance = 1e-2;                                ///< largest weighted pose-error component at the goal
 };
 

@@ -12,7 +12,8 @@
 ///   retreat (the hand backs off along its approach axis);
 /// - Operate: reach (unless held), attach(), act (ONE joint value on the closed chain of Eq. (2)), detach(), retreat;
 /// - Use: use (the held tool's tip at the target, contact tip–target allowed);
-/// - Goto: goto (the base in a region).
+/// - Goto: turn (with BaseRegion::turn_first: the base faces the region), goto (the base in a region; with
+///   BaseRegion::stow_arm the arm folds to its home pose on the way).
 ///
 /// The lift, the lowering and the retreat (the hand backing off along its approach axis after a release) are the
 /// only derived goals: short straight offsets of the object's or the hand's own pose, so that the contact between
@@ -108,7 +109,7 @@ inline SequenceSetup setupSequence(const Scene& scene, const Eigen::Vector3d& ba
 /// @brief One planned stage of an action: ONE problem with ONE goal, its plan, and where it sits in the joined
 /// trajectory.
 struct StageResult {
-  std::string name;         ///< "reach", "lift", "carry", "lower", "act", "retreat", "use" or "goto"
+  std::string name;         ///< "reach", "lift", "carry", "lower", "act", "retreat", "use", "turn" or "goto"
   PlanningProblem problem;  ///< the problem that was planned (chain, goal, closed chains, allowed pairs)
   PlanResult plan;          ///< the planner's result
   VkcState start;           ///< the scene at the stage's start
@@ -378,16 +379,18 @@ inline bool reachAndAttach(ActionResult& r, const SequenceSetup& setup, VkcState
   return true;
 }
 
-// Retreat after a release: the hand backs off `distance` along its approach axis (-z of ee_link), the gripper
-// allowed to touch only the released object; later stages check that pair again.
+// Retreat after a release: the hand backs off `distance` along the grasp's retreat direction (GraspSpec::
+// retreat_direction in the ee_link frame; -z, the approach axis, by default), the gripper allowed to touch only
+// the released object; later stages check that pair again.
 inline bool retreatStage(ActionResult& r, const SequenceSetup& setup, VkcState& state, const std::string& object,
-                         double distance, const PlannerOptions& options) {
+                         double distance, const PlannerOptions& options,
+                         const Eigen::Vector3d& direction = -Eigen::Vector3d::UnitZ()) {
   if (distance <= 0) return true;
   const std::string ee = setup.scene.robot.ee_link;
   TaskSetup view = actionView(setup, state, object, std::nullopt);  // the gripper against `object` is allowed
   PlanningProblem p = stageProblem(view, state, ee);
-  p.pose_goals.push_back(poseGoal(ee, state.linkPose(ee) * Eigen::Translation3d(0.0, 0.0, -distance),
-                                  Vector6<double>::Ones(), 1e-2));
+  const Eigen::Vector3d d = distance * direction.normalized();
+  p.pose_goals.push_back(poseGoal(ee, state.linkPose(ee) * Eigen::Translation3d(d), Vector6<double>::Ones(), 1e-2));
   if (!runStage(r, "retreat", std::move(p), state, options, setup)) return false;
   state = state.withConfiguration(lastModelQ(r.stages.back().plan));
   return true;
@@ -497,7 +500,9 @@ inline bool operateStages(ActionResult& r, const SequenceSetup& setup, VkcState&
   state = state.withConfiguration(lastModelQ(r.stages.back().plan));
   if (!a.release) return true;
   state = detach(state, a.object);
-  return retreatStage(r, setup, state, a.object, a.retreat_distance, options);
+  const std::optional<GraspSpec> g = actionGrasp(setup, a);
+  return retreatStage(r, setup, state, a.object, a.retreat_distance, options,
+                      g ? g->retreat_direction : Eigen::Vector3d(-Eigen::Vector3d::UnitZ()));
 }
 
 // Use: the held tool's tip to the target (Eq. (3)); the tip (or the link that carries it, if the tip frame has no
@@ -521,19 +526,38 @@ inline bool useStage(ActionResult& r, const SequenceSetup& setup, VkcState& stat
   return true;
 }
 
-// Goto: the base link into the region (x, y within the half extents, yaw held or free).
+// Goto: the base link into the region (x, y within the half extents, yaw held or free). With `stow_arm` the chain
+// ends at the end effector and every arm joint has its home value as a goal; with `turn_first` a "turn" stage comes
+// first: the base yaw at the bearing of the region's centre, x and y free (weights 0), the arm stowed as above.
 inline bool gotoStage(ActionResult& r, const SequenceSetup& setup, VkcState& state, const Action& a,
                       const PlannerOptions& first) {
   const BaseRegion& g = a.region;
   const std::string base = state.base_link;
-  const Eigen::Isometry3d T = planarPose(g.center.x(), g.center.y(), state.linkPose(base).translation().z(), g.yaw);
+  const RobotInfo& robot = setup.scene.robot;
+  auto problem = [&](const Eigen::Isometry3d& T, const Vector6<double>& w) {
+    const std::string tip = g.stow_arm ? robot.ee_link : base;
+    PlanningProblem p = stageProblem(actionView(setup, state, "", std::nullopt), state, tip);
+    p.pose_goals.push_back(poseGoal(base, T, w, g.tolerance));
+    if (g.stow_arm)
+      for (std::size_t i = 0; i < robot.arm_joints.size(); ++i)
+        p.joint_goals.push_back({robot.arm_joints[i], robot.home[i], 0.05});
+    return p;
+  };
+  const Eigen::Vector3d at = state.linkPose(base).translation();
+  if (g.turn_first && (g.center - at.head<2>()).norm() > 1e-6) {  // (a base on the centre has no bearing)
+    const double bearing = std::atan2(g.center.y() - at.y(), g.center.x() - at.x());
+    Vector6<double> w = Vector6<double>::Ones();
+    w[0] = w[1] = 0.0;
+    if (!runStage(r, "turn", problem(planarPose(at.x(), at.y(), at.z(), bearing), w), state, first, setup))
+      return false;
+    state = state.withConfiguration(lastModelQ(r.stages.back().plan));
+  }
+  const Eigen::Isometry3d T = planarPose(g.center.x(), g.center.y(), at.z(), g.yaw);
   Vector6<double> w = Vector6<double>::Ones();
   w[0] = regionWeight(g.half_extent.x(), g.tolerance);
   w[1] = regionWeight(g.half_extent.y(), g.tolerance);
   if (g.free_yaw) w[5] = 0.0;
-  PlanningProblem p = stageProblem(actionView(setup, state, "", std::nullopt), state, base);
-  p.pose_goals.push_back(poseGoal(base, T, w, g.tolerance));
-  if (!runStage(r, "goto", std::move(p), state, first, setup)) return false;
+  if (!runStage(r, "goto", problem(T, w), state, first, setup)) return false;
   state = state.withConfiguration(lastModelQ(r.stages.back().plan));
   return true;
 }

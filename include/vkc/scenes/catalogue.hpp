@@ -136,6 +136,11 @@ struct GraspSpec {
   std::string link;                                            ///< the object's link the hand holds
   Eigen::Isometry3d T_grasp_ee = Eigen::Isometry3d::Identity(); ///< pose of the robot's ee_link in `link`'s frame
   std::string description;                                     ///< in words: where and from which side
+  /// Direction in which the open hand leaves the grasp after a release, in the ee_link frame (unit length; the
+  /// retreat of task_plan.hpp backs the hand off along it). Default -z: back along the approach axis. Change it
+  /// for a grasp whose approach axis points at something the hand must not touch on its way out (a lever held
+  /// from its free end, along a door panel: the hand leaves it sideways, away from the panel).
+  Eigen::Vector3d retreat_direction = -Eigen::Vector3d::UnitZ();
 
   /// @brief The inverse transform, what attaching the object to the hand takes (vkc::attach's T_ee_grasp).
   /// @return the pose of the grasp link in the ee_link frame, \f$T_{grasp,ee}^{-1}\f$.
@@ -236,11 +241,18 @@ inline ObjectInfo narrowDoorInfo() {
   o.file = "objects/narrow_door.urdf";
   o.root_link = "narrow_door_frame";
   o.joints = {"narrow_door_hinge", "narrow_door_handle_joint"};
+  // The lever is held from its free end, the hand along the lever (approach -y of the handle frame, toward the
+  // spindle), not from the robot's side (approach +x, as the IV-C door): that hand pushes the panel from beside the
+  // south jamb (the handle is 0.075 m from it) and its wrist meets the jamb's corner while the door turns through
+  // 0.4-0.8 rad; held along the lever, the wrist stays by the panel, and at 1.5 rad the base can stand west of the
+  // wall. The open hand leaves the lever sideways, away from the panel face (-x of the handle frame, -x of ee_link):
+  // backing off along the lever would brush the panel.
   o.grasp = GraspSpec{"narrow_door_handle",
-                      detail::poseFromAxes({-0.07, 0.07, 0.0}, Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ(),
-                                           Eigen::Vector3d::UnitX()),
-                      "on the lever 0.07 m from the spindle, approaching the door along +x, fingers closing "
-                      "vertically"};
+                      detail::poseFromAxes({-0.07, 0.085, 0.0}, Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitZ(),
+                                           -Eigen::Vector3d::UnitY()),
+                      "on the lever 0.085 m from the spindle, approaching along the lever from its free end, fingers "
+                      "closing vertically"};
+  o.grasp->retreat_direction = -Eigen::Vector3d::UnitX();
   o.description = "hinged door 0.744 x 0.04 x 2.0 in a frame with a 0.754 m clear opening; lever at 0.95 m";
   return o;
 }

@@ -335,10 +335,13 @@ inline BaseRegion readBaseRegionKeys(const JsonCursor& c) {
   return r;
 }
 
-/// Goto: {center [x, y], half_extent [hx, hy], yaw, free_yaw, tolerance}.
+/// Goto: {center [x, y], half_extent [hx, hy], yaw, free_yaw, tolerance, stow_arm, turn_first}.
 inline Action readGoto(const JsonCursor& c) {
-  c.object({"action", "center", "half_extent", "yaw", "free_yaw", "tolerance"});
-  return goTo(readBaseRegionKeys(c));
+  c.object({"action", "center", "half_extent", "yaw", "free_yaw", "tolerance", "stow_arm", "turn_first"});
+  Action a = goTo(readBaseRegionKeys(c));
+  if (c.has("stow_arm")) a.region.stow_arm = c.at("stow_arm").boolean();
+  if (c.has("turn_first")) a.region.turn_first = c.at("turn_first").boolean();
+  return a;
 }
 
 /// Grasp, pick and operate: {object, grasp, and pick's lift_height, operate's joint, value, tolerance, release,
