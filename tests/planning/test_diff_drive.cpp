@@ -184,6 +184,27 @@ TEST_CASE("drive along a path: turn in place, drive straight, no lateral slip", 
     }
     CHECK(in_place);
   }
+  SECTION("driveInitialization: a corner is driven as the smoother arc where it fits") {
+    PlanningProblem p;
+    p.model = baseOnlyModel();
+    Eigen::MatrixXd init = interpolatedInitialization(Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(2, 2, M_PI / 2), 40);
+    driveInitialization(p, {{0.0, 0.0}, {2.0, 0.0}, {2.0, 2.0}}, o, 0.5, init);
+    CHECK(init.row(39).isApprox(Eigen::RowVector3d(2, 2, M_PI / 2)));
+    CHECK(lateralSlips(init, 0, 1, 2).cwiseAbs().maxCoeff() < 1e-12);
+    for (int t = 0; t + 1 < 40; ++t) {  // the headings at both ends are the segments': no turn in place at all
+      const BaseStep b = baseStep(init.row(t).transpose(), init.row(t + 1).transpose());
+      CHECK(!(std::abs(b.forward) < 1e-12 && std::abs(b.yaw) > 1e-12));
+    }
+    const Eigen::MatrixXd in_place = driveAlongPath({{0.0, 0.0}, {2.0, 0.0}, {2.0, 2.0}}, {0.0, 0.0, 0.0}, M_PI / 2,
+                                                    40, o, 0.5, -3.14, 3.14);
+    auto smoothness = [](const Eigen::MatrixXd& d) {
+      double c = 0.0;
+      for (int t = 0; t + 1 < d.rows(); ++t) c += (d.row(t + 1) - d.row(t)).squaredNorm();
+      for (int t = 1; t + 1 < d.rows(); ++t) c += (d.row(t + 1) - 2 * d.row(t) + d.row(t - 1)).squaredNorm();
+      return c;
+    };
+    CHECK(smoothness(init) < smoothness(in_place));
+  }
   SECTION("a path of one point: the straight drive from the start to it") {
     const Eigen::MatrixXd d = driveAlongPath({{0.0, 1.0}}, {0.0, 0.0, 0.0}, 0.0, 30, o, 0.5, -3.14, 3.14);
     CHECK(d.row(29).isApprox(Eigen::RowVector3d(0, 1, 0)));

@@ -532,10 +532,15 @@ inline bool smoothDrive(const Eigen::Vector3d& start, const Eigen::Vector3d& goa
 
 /// @brief Make the base columns of an initial trajectory a differential-drive motion along `path` from the
 /// trajectory's first row to its last row's base pose; the other columns are kept. Along a path with corners the
-/// base turns in place at its ends and corners (driveAlongPath()). A path without a corner (two points, or none:
-/// the straight line is free) is connected by the cheapest (travel in m + turning in rad) of: turn, drive straight,
-/// turn; the smooth connection of smoothDrive(); drive along the start's heading line to where it meets the goal's,
-/// turn there and drive along the goal's (what a base holding a door handle does: little turning).
+/// base turns in place at its ends and drives the corners (driveAlongPath()) as the smoothest of: turns in place
+/// (arcs of `base.min_turning_radius` if > 0), arcs of radius 0.5 m, arcs of radius 1 m (where the segments are
+/// long enough; arcs have no slip and need no stop; radii below `min_turning_radius` are not tried). A path without
+/// a corner (two points, or none: the straight line is free) is connected by the smoothest of: turn, drive
+/// straight, turn; the smooth connection of smoothDrive(); drive along the start's heading line to where it meets
+/// the goal's, turn there and drive along the goal's (what a base holding a door handle does: little turning).
+/// "Smoothest": the least smoothness cost of Eq. (1) over the base columns with unit weights (sum of the squared
+/// steps and squared second differences of x, y and yaw), what the optimizer then minimizes: a start closer to its
+/// optimum needs fewer SCO iterations to round off the turns.
 /// @param problem the problem (base joint names, yaw limits).
 /// @param path the base path (e.g. AStarInitResult::base_path; {start, goal} for a straight drive).
 /// @param base the base model's limits.
@@ -560,13 +565,23 @@ inline void driveInitialization(const PlanningProblem& problem, const std::vecto
   const Eigen::Vector3d from(trajectory(0, ix), trajectory(0, iy), trajectory(0, iyaw));
   const double lo = m.lowerLimits()[iyaw], hi = m.upperLimits()[iyaw], goal_yaw = trajectory(T - 1, iyaw);
   Eigen::MatrixXd drive = driveAlongPath(p, from, goal_yaw, T, base, step_limit, lo, hi);
-  if (p.size() <= 2) {  // no corner: the cheapest of three connections of the two poses
-    auto cost = [](const Eigen::MatrixXd& d) {  // travel (m) + turning (rad)
-      double c = 0.0;
-      for (int t = 0; t + 1 < d.rows(); ++t)
-        c += (d.row(t + 1).head<2>() - d.row(t).head<2>()).norm() + std::abs(d(t + 1, 2) - d(t, 2));
-      return c;
-    };
+  // the smoothness of Eq. (1) over the base columns with unit weights: squared steps and second differences
+  auto cost = [](const Eigen::MatrixXd& d) {
+    double c = 0.0;
+    for (int t = 0; t + 1 < d.rows(); ++t) c += (d.row(t + 1) - d.row(t)).squaredNorm();
+    for (int t = 1; t + 1 < d.rows(); ++t) c += (d.row(t + 1) - 2 * d.row(t) + d.row(t - 1)).squaredNorm();
+    return c;
+  };
+  if (p.size() > 2) {  // corners: arcs of radius 0.5 m or 1 m where they fit, if smoother
+    double best = cost(drive);
+    for (double r : {0.5, 1.0}) {
+      if (r <= base.min_turning_radius) continue;
+      BaseModelOptions wide = base;
+      wide.min_turning_radius = r;
+      Eigen::MatrixXd c = driveAlongPath(p, from, goal_yaw, T, wide, step_limit, lo, hi);
+      if (cost(c) < best - 1e-9) best = cost(c), drive = c;
+    }
+  } else {  // no corner: the smoothest of three connections of the two poses
     double best = cost(drive);
     Eigen::MatrixXd c;
     if (smoothDrive(from, {goal.x(), goal.y(), goal_yaw}, T, base.max_backward_step > 0.0, lo, hi, c) &&
