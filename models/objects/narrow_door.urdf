@@ -18,9 +18,10 @@
     free edge, 0.95 m high, robot-side face), range [-pi/2, pi/2], positive = lever down. Lever toward +y.
 
   GRASP. Graspable link `narrow_door_handle`. T_grasp_ee (pose of ee_link in narrow_door_handle):
-      translation (-0.07, 0.07, 0); rotation columns x_ee = +y, y_ee = +z, z_ee = +x
-      (matrix [[0 0 1] [1 0 0] [0 1 0]], rpy (pi/2, 0, pi/2)): approach along +x, fingers close vertically.
-  Also in vkc::narrowDoorInfo() (include/vkc/models/catalogue.hpp).
+      translation (-0.07, 0.085, 0); rotation columns x_ee = +x, y_ee = +z, z_ee = -y: the hand holds the lever
+      from its free end, along the lever (held from the robot's side, the wrist hits the south jamb's corner as the
+      door turns), fingers close vertically; it backs off along -x of ee_link, sideways from the panel.
+  Also in vkc::narrowDoorInfo() (include/vkc/scenes/catalogue.hpp).
 -->
 <robot name="narrow_door">
   <material name="wood"><color rgba="0.65 0.45 0.25 1"/></material>
