@@ -140,7 +140,7 @@ struct PlannerOptions {
   double time_limit = 10.0;            ///< overall wall-time limit (s)
   ScoSettings sco = defaultSco();      ///< SCO settings (time limit capped by time_limit)
   GridOptions grid;                    ///< A* grid
-  GoalIkOptions ik;                    ///< goal-configuration IK
+  GoalIkOptions ik;                    ///< goal-configuration IK (`face_target` is set for a DifferentialDrive base)
   ValidationOptions validation;        ///< validation tolerances (velocity/acceleration limits copied from above)
   /// The base model of the virtual base (base_model.hpp), in every stage of a task: Holonomic (the paper's), or
   /// DifferentialDrive, which adds the no-side-slip rows (LateralSlipTerm) and the base's motion limits
@@ -811,6 +811,8 @@ inline PlanResult planImpl(const PlanningProblem& problem, const PlannerOptions&
                                   vopt,    opened, scene, clock,  t_start, deadline, validation_deadline};
 
     GoalIkOptions ikopt = options.ik;
+    // a differential-drive base can only push or pull along its heading: its goal placements face the target
+    if (options.base.model == BaseModel::DifferentialDrive) ikopt.face_target = true;
     const int attempts = std::max(1, options.attempts);
     // attempt -1: the warm start (replan()), if any; then the attempts of plan()
     const int last = warm && !warm->fallback ? 0 : attempts;
