@@ -13,8 +13,7 @@
 # Then every distinct formula of the whole docs (API pages included) is typeset on one generated page, and any
 # formula MathJax cannot typeset fails the check, naming the page that holds it.
 # Every Chromium run has a time limit (CHECK_DOCS_TIMEOUT seconds, default 60), so the check never hangs.
-# Environment: CHROMIUM (default: chromium, else chromium-headless-shell), CHECK_DOCS_TIMEOUT, CHECK_DOCS_JOBS (Chromium
-# runs at a time, default the number of cores).
+# Environment: CHROMIUM (default: chromium, else chromium-headless-shell), CHECK_DOCS_TIMEOUT.
 set -u
 
 die() { echo "check_docs: $*" >&2; exit 2; }
@@ -48,29 +47,17 @@ strip_code='s/<script\b.*?<\/script>//gis; s/<code\b.*?<\/code>//gis; s/<pre\b.*
 
 fail() { echo "FAIL $1: $2" >&2; failures=$((failures + 1)); }
 
-# The pages' DOMs first, CHECK_DOCS_JOBS Chromium runs at a time (default: the number of cores), each with its own
-# profile; then the checks, page by page in order. --virtual-time-budget lets the page's timers (MathJax's queue) run
-# to completion before the DOM is dumped.
-dump_page() {  # dump_page PAGE: $tmp/PAGE.dom, .err and .rc
-  local page=$1 base="$tmp/${1%.html}"
-  timeout -k 5 "$limit" "$browser" --headless --disable-gpu --no-sandbox --no-first-run --disable-extensions \
-    --disable-dev-shm-usage --user-data-dir="$base.profile" --virtual-time-budget=15000 \
-    --dump-dom "file://$html/$page" >"$base.dom" 2>"$base.err"
-  echo $? >"$base.rc"
-}
-export -f dump_page
-export tmp limit browser html
-jobs=${CHECK_DOCS_JOBS:-$(nproc 2>/dev/null || echo 2)}
-for page in $pages; do [ -f "$html/$page" ] && echo "$page"; done |
-  xargs -P "$jobs" -I{} bash -c 'dump_page "$1"' _ {}
-
 for page in $pages; do
   [ -f "$html/$page" ] || { fail "$page" "listed in pages.html but missing"; continue; }
   dom="$tmp/${page%.html}.dom"
-  rc=$(cat "$tmp/${page%.html}.rc" 2>/dev/null || echo 127)
-  if [ "$rc" -ne 0 ] || [ ! -s "$dom" ]; then
-    [ "$rc" -eq 124 ] && fail "$page" "Chromium did not finish within ${limit} s" ||
-      fail "$page" "Chromium failed (exit $rc): $(grep -v -i 'dbus\|bus.cc' "$tmp/${page%.html}.err" | tail -2)"
+  # --virtual-time-budget lets the page's timers (MathJax's queue) run to completion before the DOM is dumped.
+  timeout -k 5 "$limit" "$browser" --headless --disable-gpu --no-sandbox --no-first-run --disable-extensions \
+    --disable-dev-shm-usage --user-data-dir="$tmp/profile" --virtual-time-budget=15000 \
+    --dump-dom "file://$html/$page" >"$dom" 2>"$tmp/chromium.err"
+  rc=$?
+  if [ $rc -ne 0 ] || [ ! -s "$dom" ]; then
+    [ $rc -eq 124 ] && fail "$page" "Chromium did not finish within ${limit} s" ||
+      fail "$page" "Chromium failed (exit $rc): $(grep -v -i 'dbus\|bus.cc' "$tmp/chromium.err" | tail -2)"
     continue
   fi
   checked=$((checked + 1))

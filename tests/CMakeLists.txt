@@ -8,8 +8,9 @@ target_link_libraries(vkc_catch_main PUBLIC Catch2::Catch2 vkc_dev_flags)
 
 include(${PROJECT_SOURCE_DIR}/cmake/VkcKdl.cmake)
 
-# Test cases tagged [slow] repeat, on many starts, what other cases check once; the sanitizer pass (about 15x slower)
-# skips them, the Release pass runs everything.
+# Test cases tagged [slow] repeat, on many starts, what other cases check once, or are single long plans (10 s and more
+# under the sanitizers) whose code paths other cases reach; the sanitizer pass (about 15x slower) skips them, the
+# Release pass runs everything.
 if(VKC_SANITIZE)
   set(VKC_TEST_FILTER "~[slow]")
 endif()

@@ -145,8 +145,9 @@ TEST_CASE("actions: the stick study of Sec. IV-B as pick + use validates from th
   CHECK(r.actions[1].metrics.base_effort > 5.0);
 }
 
+// [slow]: 10 s under the sanitizers (the nominal-start stick study above runs there); the Release pass runs it.
 TEST_CASE("actions: the stick study validates in the cluttered scenarios 2 and 3 (A* through the gap)",
-          "[planning][actions]") {
+          "[planning][actions][slow]") {
   for (int scenario : {2, 3}) {
     const Scene scene = arenaScene(scenario);
     const SequenceResult r = planSequence(setupSequence(scene, scene.start.nominal),

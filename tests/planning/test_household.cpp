@@ -140,8 +140,9 @@ TEST_CASE("household: five of the six tasks succeed from 10 seeded starts each",
   }
 }
 
+// [slow]: 16 s under the sanitizers; the Release pass runs it.
 TEST_CASE("household: the narrow door is pushed open from west of the wall, then the base turns and passes through",
-          "[planning][household]") {
+          "[planning][household][slow]") {
   const Scene s = householdScene();
   PlannerOptions options = testing::untimedOptions();
   options.safety_distance = 0.005;      // the doorway leaves 0.01 m per side (tutorial 08)
