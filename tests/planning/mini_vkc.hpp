@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "vkc/model/model.hpp"
+#include "vkc/planning/problem.hpp"
 
 namespace vkc::testing {
 
@@ -59,6 +60,17 @@ inline Eigen::VectorXd randomConfiguration(const Model& m, std::mt19937& rng) {
     q[i] = std::uniform_real_distribution<double>(lo, hi)(rng);
   }
   return q;
+}
+
+/// The mini VKC with a joint goal (the shoulder to 1 rad, tolerance 0.05) from the elbow at 0.5 rad, no closed chain
+/// (fast: Stationary init unless a test asks for another).
+inline PlanningProblem miniJointGoalProblem() {
+  PlanningProblem p;
+  p.model = miniVkc();
+  p.start = Eigen::VectorXd::Zero(p.model.nq());
+  p.start[p.model.qIndex("elbow")] = 0.5;
+  p.joint_goals.push_back({"shoulder", 1.0, 0.05});
+  return p;
 }
 
 }  // namespace vkc::testing

@@ -20,16 +20,6 @@ namespace {
 const double kNaN = std::numeric_limits<double>::quiet_NaN();
 const double kInf = std::numeric_limits<double>::infinity();
 
-// The mini VKC with a joint goal, no closed chain (fast: Stationary init unless a test asks for another).
-PlanningProblem miniJointGoalProblem() {
-  PlanningProblem p;
-  p.model = testing::miniVkc();
-  p.start = Eigen::VectorXd::Zero(p.model.nq());
-  p.start[p.model.qIndex("elbow")] = 0.5;
-  p.joint_goals.push_back({"shoulder", 1.0, 0.05});
-  return p;
-}
-
 // A pose goal for the mini VKC's hand (reachable).
 PoseGoalSpec handGoal() {
   PoseGoalSpec g;
@@ -50,7 +40,7 @@ PlannerOptions fastOptions() {
 // plan() on the edited mini problem and options; the status must be `expected` and the reason name `item`.
 void expectStatus(const std::function<void(PlanningProblem&, PlannerOptions&)>& edit, PlanStatus expected,
                   const std::string& item) {
-  PlanningProblem p = miniJointGoalProblem();
+  PlanningProblem p = testing::miniJointGoalProblem();
   PlannerOptions o = fastOptions();
   edit(p, o);
   const PlanResult r = plan(p, o);
@@ -66,7 +56,7 @@ void expectInvalid(const std::function<void(PlanningProblem&, PlannerOptions&)>&
 }  // namespace
 
 TEST_CASE("bad input: the mini problem plans as is (the edits below are what breaks it)", "[planning][bad_input]") {
-  const PlanResult r = plan(miniJointGoalProblem(), fastOptions());
+  const PlanResult r = plan(testing::miniJointGoalProblem(), fastOptions());
   CAPTURE(r.reason);
   CHECK(r.status == PlanStatus::Success);
 }
@@ -126,7 +116,7 @@ TEST_CASE("bad input D9: joint goals", "[planning][bad_input]") {
     }, "conflicting goals for joint 'shoulder'");
   }
   SECTION("overlapping goals on one joint are fine") {
-    PlanningProblem p = miniJointGoalProblem();
+    PlanningProblem p = testing::miniJointGoalProblem();
     p.joint_goals.push_back({"shoulder", 1.02, 0.05});
     const PlanResult r = plan(p, fastOptions());
     CAPTURE(r.reason);
@@ -284,7 +274,7 @@ TEST_CASE("bad input D9: plan() returns within its time limit whatever the optio
        }},
   };
   for (const Case& c : cases) {
-    PlanningProblem p = miniJointGoalProblem();
+    PlanningProblem p = testing::miniJointGoalProblem();
     c.edit(p);
     PlannerOptions o;
     o.init = c.init;
@@ -338,7 +328,7 @@ TEST_CASE("bad input D9: planTask and the baselines keep their time limit", "[pl
 
 TEST_CASE("bad input: a goal configuration in collision is reported as such, not as the start",
           "[planning][bad_input]") {
-  PlanningProblem p = miniJointGoalProblem();
+  PlanningProblem p = testing::miniJointGoalProblem();
   p.joint_goals = {{"base_x", 1.0, 0.05}};  // the base sphere (r 0.3) would end inside the pillar
   p.obstacles.push_back({"pillar", Eigen::Isometry3d(Eigen::Translation3d(1.0, 0.0, 0.1)),
                          {Geometry{Shape::box(0.2, 0.2, 0.2), Eigen::Isometry3d::Identity(), "pillar"}}});

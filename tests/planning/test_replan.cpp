@@ -13,11 +13,7 @@ namespace {
 // The mini VKC swinging its shoulder to 1 rad, a box 4 cm below the hand's start (contacts from the first
 // waypoint on: within d_safe + buffer = 5 cm).
 PlanningProblem replanProblem() {
-  PlanningProblem p;
-  p.model = testing::miniVkc();
-  p.start = Eigen::VectorXd::Zero(p.model.nq());
-  p.start[p.model.qIndex("elbow")] = 0.5;
-  p.joint_goals.push_back({"shoulder", 1.0, 0.05});
+  PlanningProblem p = testing::miniJointGoalProblem();
   Data d(p.model);
   forwardKinematics(p.model, d, p.start);
   Eigen::Isometry3d box = Eigen::Isometry3d::Identity();
