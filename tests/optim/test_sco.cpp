@@ -477,6 +477,70 @@ TEST_CASE("sco: bounds, hard linear constraints and l1 costs", "[sco]") {
   }
 }
 
+// A 1-D trajectory of 5 waypoints with a jump of 1 between waypoints 2 and 3, hard velocity rows
+// |q_{t+1} - q_t| <= 0.3, the ends held at 0 and 1 by an equality term and a smoothness cost: the first QP is
+// primal infeasible (the trust box 0.1 lets q_3 - q_2 change by at most 0.2, the rows need a change of 0.7), as the
+// door's act stage had it when its starting trajectory jumped between two waypoints.
+vkc::ScoProblem jumpingTrajectory() {
+  vkc::ScoProblem p;
+  p.setVariables(5, Eigen::VectorXd::Constant(5, -kInf), Eigen::VectorXd::Constant(5, kInf));
+  Eigen::MatrixXd V = Eigen::MatrixXd::Zero(4, 5);  // q_{t+1} - q_t
+  for (int t = 0; t < 4; ++t) V(t, t) = -1.0, V(t, t + 1) = 1.0;
+  p.addQuadraticCost(SpMat((2.0 * V.transpose() * V).sparseView()), Eigen::VectorXd::Zero(5), 0.0, "smoothness");
+  p.addLinearConstraint(SpMat(V.sparseView()), Eigen::VectorXd::Constant(4, -0.3), Eigen::VectorXd::Constant(4, 0.3),
+                        "velocity");
+  vkc::ScoConstraintTerm ends;
+  ends.name = "q_0 = 0, q_4 = 1";
+  ends.kind = vkc::ScoConstraintKind::Equality;
+  ends.linearize = [](const Eigen::VectorXd& x) {
+    Eigen::MatrixXd J = Eigen::MatrixXd::Zero(2, 5);
+    J(0, 0) = 1.0, J(1, 4) = 1.0;
+    return denseLin(Eigen::Vector2d(x[0], x[4] - 1.0), J);
+  };
+  p.addConstraint(ends);
+  return p;
+}
+
+TEST_CASE("sco: an infeasible QP makes the hard linear rows elastic (l1 penalties), and the optimum is reached",
+          "[sco]") {
+  const vkc::ScoProblem p = jumpingTrajectory();
+  Eigen::VectorXd x0(5);
+  x0 << 0, 0, 0, 1, 1;
+  vkc::ScoSettings s;
+  s.initial_trust_box_size = 0.1;
+  s.min_approx_improve = 1e-8;
+  SECTION("elastic (the default)") {
+    const vkc::ScoResult r = vkc::solveSco(p, x0, s);
+    REQUIRE(r.status == vkc::ScoStatus::Converged);
+    CHECK(r.elastic);
+    REQUIRE(!r.history.empty());
+    CHECK(r.history.front().qp_status == vkc::QpStatus::PrimalInfeasible);
+    CHECK(r.history.back().qp_status == vkc::QpStatus::Solved);
+    // the smoothest trajectory from 0 to 1 is the ramp t / 4 (steps 0.25 < 0.3: the velocity rows are inactive)
+    for (int t = 0; t < 5; ++t) CHECK(r.x[t] == Approx(0.25 * t).margin(2e-3));
+    for (int t = 0; t < 4; ++t) CHECK(std::abs(r.x[t + 1] - r.x[t]) <= 0.3 + 1e-4);
+    CHECK(r.constraint_violations.size() == 1);  // the problem's terms only, not the elastic ones
+    CHECK(r.penalty_coefficients.size() == 1);
+  }
+  SECTION("a feasible start never goes elastic") {
+    Eigen::VectorXd ramp(5);
+    ramp << 0, 0.2, 0.4, 0.6, 0.8;
+    const vkc::ScoResult r = vkc::solveSco(p, ramp, s);
+    REQUIRE(r.status == vkc::ScoStatus::Converged);
+    CHECK_FALSE(r.elastic);
+    for (int t = 0; t < 5; ++t) CHECK(r.x[t] == Approx(0.25 * t).margin(2e-3));
+  }
+  SECTION("elastic_linear_constraints off: three infeasible QPs with a shrinking box are a QP failure") {
+    s.elastic_linear_constraints = false;
+    const vkc::ScoResult r = vkc::solveSco(p, x0, s);
+    CHECK(r.status == vkc::ScoStatus::QpFailure);
+    CHECK(r.reason.find("PrimalInfeasible") != std::string::npos);
+    CHECK_FALSE(r.elastic);
+    REQUIRE(r.history.size() == 3);
+    CHECK(r.history[1].trust_radius < r.history[0].trust_radius);
+  }
+}
+
 TEST_CASE("sco: failures are reported with a status and a reason", "[sco]") {
   SECTION("conflicting constraints hit the penalty limit") {
     vkc::ScoProblem p;

@@ -48,6 +48,7 @@
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -357,6 +358,12 @@ struct ScoSettings {
   /// \f$\Delta\f$: when the QP step lies well inside the box, shrinking \f$\Delta\f$ alone returns the same rejected
   /// step several times. Turn off for TrajOpt's reference loop. Not in TrajOpt.
   bool shrink_from_step = true;
+  /// When a QP is primal infeasible (the hard linear rows cannot be met within the trust box and the variable
+  /// bounds: the current point is far from them), enter those rows from then on as exact \f$\ell_1\f$ penalties,
+  /// as TrajOpt does with all its constraints ("elastic mode"): each linear block becomes an inequality term,
+  /// penalized at the largest current coefficient, inflated like the others and converged to within
+  /// `min(cnt_tolerance, qp.eps_abs)`. Off: an infeasible QP counts as a QP failure (the box shrinks).
+  bool elastic_linear_constraints = true;
   /// Wall-time limit of solveSco() in seconds. Each QP solve gets the time left as its QpSettings::time_limit (or
   /// qp.time_limit when smaller), so a single QP cannot overrun it.
   double max_time = std::numeric_limits<double>::infinity();
@@ -393,6 +400,9 @@ struct ScoResult {
   Eigen::VectorXd cost_values;            ///< value of each nonlinear cost term at x (insertion order).
   Eigen::VectorXd constraint_violations;  ///< largest row violation of each constraint term at x.
   Eigen::VectorXd penalty_coefficients;   ///< final \f$\mu\f$ of each constraint term.
+  /// The hard linear rows became elastic after an infeasible QP (ScoSettings::elastic_linear_constraints); their
+  /// violation then counts in `worst_violation` and the merit.
+  bool elastic = false;
   int iterations = 0;                     ///< SQP iterations (convexifications).
   int penalty_iterations = 0;             ///< penalty passes started.
   int qp_solves = 0;                      ///< QP solves.
@@ -428,7 +438,8 @@ inline int scoCntCode(ScoConstraintKind k) { return k == ScoConstraintKind::Equa
 /// The solver state shared by the loop helpers.
 class ScoEngine {
  public:
-  ScoEngine(const ScoProblem& prob, const ScoSettings& set, ScoResult& res) : p_(prob), s_(set), res_(res) {
+  ScoEngine(const ScoProblem& prob, const ScoSettings& set, ScoResult& res)
+      : p_(prob), s_(set), res_(res), cnts_(&prob.constraints()) {
     n_ = p_.numVariables();
     Pq_.resize(n_, n_);
     qq_.setZero(n_);
@@ -458,7 +469,7 @@ class ScoEngine {
   ScoPoint evaluate(const Eigen::VectorXd& x) {
     ScoPoint pt;
     const auto& costs = p_.costs();
-    const auto& cnts = p_.constraints();
+    const auto& cnts = *cnts_;
     pt.cost = 0.5 * x.dot(Pq_ * x) + qq_.dot(x) + cq_;
     pt.cost_values.setZero(static_cast<Eigen::Index>(costs.size()));
     pt.viol.setZero(static_cast<Eigen::Index>(cnts.size()));
@@ -513,7 +524,7 @@ class ScoEngine {
     l_ = l_base_;
     u_ = u_base_;
     if (soc) {
-      const auto& cnts = p_.constraints();
+      const auto& cnts = *cnts_;
       for (std::size_t k = 0; k < cnts.size(); ++k) {
         const ScoLinearization& L = cnt_lin_[k];
         if ((*soc)[k].size() != L.values.size() || L.values.size() == 0) continue;
@@ -541,10 +552,26 @@ class ScoEngine {
     return r;
   }
 
+  // The constraint terms the QPs penalize: the problem's, followed by the elastic linear rows after goElastic().
+  const std::vector<ScoConstraintTerm>& constraints() const { return *cnts_; }
+
+  // Whether the hard linear rows are elastic (goElastic() was called).
+  bool elastic() const { return elastic_; }
+
+  // From now on the problem's hard linear rows enter the QPs only through `terms` (their l1 penalties, appended
+  // to the problem's constraint terms) instead of as hard rows; the next convexify() builds the new layout.
+  void goElastic(std::vector<ScoConstraintTerm> terms) {
+    aug_cnts_ = p_.constraints();
+    for (ScoConstraintTerm& t : terms) aug_cnts_.push_back(std::move(t));
+    cnts_ = &aug_cnts_;
+    elastic_ = true;
+    qp_ready_ = false;
+  }
+
   // Merit of the convex model (linearizations at x0) at x.
   double modelMerit(const Eigen::VectorXd& x, const Eigen::VectorXd& mu) const {
     const auto& costs = p_.costs();
-    const auto& cnts = p_.constraints();
+    const auto& cnts = *cnts_;
     double m = 0.5 * x.dot(Pq_ * x) + qq_.dot(x) + cq_;
     const Eigen::VectorXd dx = x - x0_;
     for (std::size_t k = 0; k < costs.size(); ++k) {
@@ -563,7 +590,7 @@ class ScoEngine {
   // checked; returns an error naming the term, or "".
   std::string linearizeTerms(const Eigen::VectorXd& x0) {
     const auto& costs = p_.costs();
-    const auto& cnts = p_.constraints();
+    const auto& cnts = *cnts_;
     cost_lin_.resize(costs.size());
     cnt_lin_.resize(cnts.size());
     const auto t0 = std::chrono::steady_clock::now();
@@ -589,7 +616,7 @@ class ScoEngine {
   // per row of a hinge cost or an inequality. Returns the number of QP variables.
   Eigen::Index layoutSlacks() {
     const auto& costs = p_.costs();
-    const auto& cnts = p_.constraints();
+    const auto& cnts = *cnts_;
     Eigen::Index s = 0;
     cost_slack_.assign(costs.size(), 0);
     cnt_slack_.assign(cnts.size(), 0);
@@ -636,7 +663,7 @@ class ScoEngine {
   // the constraints]; the box rows get the initial trust box.
   void qpRows(const Eigen::VectorXd& x0, Eigen::Index nv, QpProblem& qp) {
     const auto& costs = p_.costs();
-    const auto& cnts = p_.constraints();
+    const auto& cnts = *cnts_;
     std::vector<Eigen::Triplet<double>> tr;
     Eigen::Index rows = 0;
     std::vector<double> lo, hi;
@@ -645,6 +672,7 @@ class ScoEngine {
     lo.assign(static_cast<std::size_t>(nv), 0.0);
     hi.assign(static_cast<std::size_t>(nv), std::numeric_limits<double>::infinity());
     for (const ScoLinearConstraint& c : p_.linearConstraints()) {
+      if (elastic_) break;  // their penalty rows follow with the constraint terms'
       for (int j = 0; j < c.A.outerSize(); ++j)
         for (Eigen::SparseMatrix<double>::InnerIterator it(c.A, j); it; ++it)
           tr.emplace_back(static_cast<int>(rows + it.row()), j, it.value());
@@ -718,7 +746,7 @@ class ScoEngine {
 
   void fillSlackCosts(const Eigen::VectorXd& mu, Eigen::VectorXd& q) const {
     const auto& costs = p_.costs();
-    const auto& cnts = p_.constraints();
+    const auto& cnts = *cnts_;
     for (std::size_t k = 0; k < costs.size(); ++k) {
       if (costs[k].kind == ScoCostKind::SquaredError) continue;
       const Eigen::Index r = cost_lin_[k].values.size();
@@ -747,7 +775,7 @@ class ScoEngine {
   Eigen::VectorXd initialGuess() const {
     Eigen::VectorXd g = Eigen::VectorXd::Zero(n_ + ns_);
     const auto& costs = p_.costs();
-    const auto& cnts = p_.constraints();
+    const auto& cnts = *cnts_;
     auto fill = [&](const Eigen::VectorXd& v, Eigen::Index s0, bool two) {
       for (Eigen::Index i = 0; i < v.size(); ++i) {
         if (two) {
@@ -779,6 +807,9 @@ class ScoEngine {
   std::vector<Eigen::Index> cost_slack_, cnt_slack_;
   QpSolver qp_;
   bool qp_ready_ = false;
+  const std::vector<ScoConstraintTerm>* cnts_;   // p_.constraints(), or aug_cnts_ once elastic
+  std::vector<ScoConstraintTerm> aug_cnts_;      // the problem's terms and the elastic linear rows
+  bool elastic_ = false;
 };
 
 }  // namespace detail
@@ -829,9 +860,43 @@ inline std::string validateScoSettings(const ScoSettings& settings, const std::s
 
 namespace detail {
 
+/// The hard linear rows \f$l \le Ax \le u\f$ of `c` as an l1-penalized inequality term
+/// \f$[Ax - u;\ l - Ax] \le 0\f$ (finite sides only), for ScoSettings::elastic_linear_constraints.
+inline ScoConstraintTerm scoElasticTerm(const ScoLinearConstraint& c, double penalty, double tolerance) {
+  std::vector<Eigen::Triplet<double>> tr;
+  std::vector<double> h;
+  Eigen::SparseMatrix<double, Eigen::RowMajor> A = c.A;
+  for (Eigen::Index i = 0; i < A.rows(); ++i)
+    for (const double sign : {1.0, -1.0}) {
+      const double b = sign > 0 ? c.u[i] : c.l[i];
+      if (std::isinf(b) || std::abs(b) >= kQpInfinity) continue;
+      const int row = static_cast<int>(h.size());
+      for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(A, i); it; ++it)
+        tr.emplace_back(row, static_cast<int>(it.col()), sign * it.value());
+      h.push_back(sign * b);
+    }
+  auto G = std::make_shared<ScoSpMat>(static_cast<Eigen::Index>(h.size()), c.A.cols());
+  G->setFromTriplets(tr.begin(), tr.end());
+  G->makeCompressed();
+  auto hv = std::make_shared<Eigen::VectorXd>(Eigen::Map<const Eigen::VectorXd>(h.data(), static_cast<Eigen::Index>(h.size())));
+  ScoConstraintTerm t;
+  t.name = c.name + " (elastic)";
+  t.kind = ScoConstraintKind::Inequality;
+  t.initial_penalty = penalty;
+  t.tolerance = tolerance;
+  t.evaluate = [G, hv](const Eigen::VectorXd& x) { return Eigen::VectorXd(*G * x - *hv); };
+  t.linearize = [G, hv](const Eigen::VectorXd& x) {
+    ScoLinearization lin;
+    lin.values = *G * x - *hv;
+    lin.jacobian = *G;
+    return lin;
+  };
+  return t;
+}
+
 /// What one trust-region loop of solveSco() ended with.
 enum class ScoStepOutcome {
-  Accepted,        ///< a step was accepted: relinearize and iterate again
+  Accepted,        ///< a step was accepted (or the linear rows became elastic): relinearize and iterate again
   LevelConverged,  ///< the model predicts too little improvement, or the trust box fell below its minimum
   Stopped          ///< solveSco() ends (time limit, QP failures, bad callbacks); the result holds why
 };
@@ -842,7 +907,7 @@ class ScoDriver {
  public:
   ScoDriver(const ScoProblem& problem, const ScoSettings& settings, ScoResult& res,
             std::chrono::steady_clock::time_point t_start)
-      : p_(problem), s_(settings), res_(res), t_start_(t_start), cnts_(problem.constraints()), eng_(problem, settings, res) {}
+      : p_(problem), s_(settings), res_(res), t_start_(t_start), eng_(problem, settings, res) {}
 
   // Run from x0 (already validated) and return the result.
   ScoResult run(const Eigen::VectorXd& x0) {
@@ -856,7 +921,7 @@ class ScoDriver {
       res_.penalty_iterations = pass + 1;
       if (!penaltyPass(pass)) return std::move(res_);
       store();
-      if (cnts_.empty() || feasible(cur_))
+      if (cnts_->empty() || feasible(cur_))
         return finish(ScoStatus::Converged,
                       detail::cat("converged: every constraint term within its tolerance (worst violation ",
                                   cur_.worst_all, ") after ", res_.iterations, " SQP iterations"));
@@ -887,12 +952,12 @@ class ScoDriver {
 
   // Initial penalty coefficients mu and per-term convergence tolerances.
   void initPenalties() {
-    mu_.resize(static_cast<Eigen::Index>(cnts_.size()));
-    for (std::size_t k = 0; k < cnts_.size(); ++k) mu_[static_cast<Eigen::Index>(k)] = cnts_[k].initial_penalty;
+    mu_.resize(static_cast<Eigen::Index>(cnts_->size()));
+    for (std::size_t k = 0; k < cnts_->size(); ++k) mu_[static_cast<Eigen::Index>(k)] = (*cnts_)[k].initial_penalty;
     res_.penalty_coefficients = mu_;
     tol_.resize(mu_.size());
-    for (std::size_t k = 0; k < cnts_.size(); ++k)
-      tol_[static_cast<Eigen::Index>(k)] = cnts_[k].tolerance >= 0.0 ? cnts_[k].tolerance : s_.cnt_tolerance;
+    for (std::size_t k = 0; k < cnts_->size(); ++k)
+      tol_[static_cast<Eigen::Index>(k)] = (*cnts_)[k].tolerance >= 0.0 ? (*cnts_)[k].tolerance : s_.cnt_tolerance;
   }
 
   bool feasible(const ScoPoint& pt) const { return (pt.worst.array() < tol_.array()).all(); }
@@ -904,8 +969,9 @@ class ScoDriver {
     res_.merit = cur_.merit(mu_);
     res_.worst_violation = cur_.worst_all;
     res_.cost_values = cur_.cost_values;
-    res_.constraint_violations = cur_.worst;
-    res_.penalty_coefficients = mu_;
+    const Eigen::Index terms = static_cast<Eigen::Index>(p_.constraints().size());  // not the elastic ones
+    res_.constraint_violations = cur_.worst.head(terms);
+    res_.penalty_coefficients = mu_.head(terms);
   }
 
   // Step 2: SQP iterations at fixed penalties until the level converges; false when solveSco() stops.
@@ -965,6 +1031,7 @@ class ScoDriver {
       rec.qp_interior_point_iterations = qr.interior_point_iterations;
       rec.qp_time = qr.solve_time;
       if (qr.status != QpStatus::Solved && qr.status != QpStatus::SolvedInaccurate) {
+        if (qr.status == QpStatus::PrimalInfeasible && enterElasticMode(rec)) return ScoStepOutcome::Accepted;
         if (!shrinkAfterQpFailure(rec, qr, qp_failures)) return ScoStepOutcome::Stopped;
         continue;
       }
@@ -973,7 +1040,7 @@ class ScoDriver {
       bool accepted = false;
       double approx = 0.0;
       if (judgeStep(rec, old_merit, x_new, best, accepted, approx)) return ScoStepOutcome::LevelConverged;
-      if (!accepted && s_.second_order_correction && best.ok && !cnts_.empty())
+      if (!accepted && s_.second_order_correction && best.ok && !cnts_->empty())
         accepted = secondOrderCorrection(rec, old_merit, approx, x_new, best);
       if (!accepted) {
         // Shrink from the step actually taken: a box much larger than the step would take several re-solves
@@ -986,6 +1053,32 @@ class ScoDriver {
       return ScoStepOutcome::Accepted;
     }
     return ScoStepOutcome::LevelConverged;
+  }
+
+  // An infeasible QP: only the hard linear rows can make it so (the penalty rows have slacks, and the box contains
+  // the step 0 within the bounds). When allowed, they become l1-penalized terms (detail::scoElasticTerm) at the
+  // largest current penalty, the current point is re-evaluated with them and the problem relinearized; the box is
+  // kept (a smaller one only makes the rows harder to meet). False when not allowed or already elastic.
+  bool enterElasticMode(ScoIterationRecord& rec) {
+    if (!s_.elastic_linear_constraints || eng_.elastic() || p_.linearConstraints().empty()) return false;
+    rec.model_merit = rec.ratio = std::numeric_limits<double>::quiet_NaN();
+    rec.worst_violation = cur_.worst_all;
+    record(rec);
+    const double penalty = mu_.size() > 0 ? mu_.maxCoeff() : ScoConstraintTerm().initial_penalty;
+    const double tolerance = std::max(std::min(s_.cnt_tolerance, s_.qp.eps_abs), 1e-9);
+    std::vector<ScoConstraintTerm> terms;
+    for (const ScoLinearConstraint& c : p_.linearConstraints()) terms.push_back(scoElasticTerm(c, penalty, tolerance));
+    eng_.goElastic(std::move(terms));
+    cnts_ = &eng_.constraints();
+    const Eigen::Index k0 = mu_.size(), k1 = static_cast<Eigen::Index>(cnts_->size());
+    mu_.conservativeResize(k1);
+    tol_.conservativeResize(k1);
+    for (Eigen::Index k = k0; k < k1; ++k) mu_[k] = penalty, tol_[k] = tolerance;
+    res_.elastic = true;
+    cur_ = eng_.evaluate(x_);
+    need_convexify_ = true;
+    store();
+    return true;
   }
 
   // A QP failed: record it, stop on the time limit or after max_qp_failures in a row, else shrink the box.
@@ -1086,7 +1179,7 @@ class ScoDriver {
   // Step 3: multiply the penalty of the violated terms (or of all) and reset the trust box to at least
   // 1.5 min_trust_box_size / trust_shrink_ratio.
   void increasePenalties() {
-    for (std::size_t k = 0; k < cnts_.size(); ++k) {
+    for (std::size_t k = 0; k < cnts_->size(); ++k) {
       const Eigen::Index kk = static_cast<Eigen::Index>(k);
       if (!s_.inflate_only_violated || cur_.worst[kk] >= tol_[kk]) mu_[kk] *= s_.merit_coeff_increase_ratio;
     }
@@ -1098,7 +1191,7 @@ class ScoDriver {
   std::string violatedTermNames() const {
     std::string names;
     for (Eigen::Index k = 0; k < cur_.worst.size(); ++k)
-      if (cur_.worst[k] >= tol_[k]) names += (names.empty() ? "'" : ", '") + cnts_[static_cast<std::size_t>(k)].name + "'";
+      if (cur_.worst[k] >= tol_[k]) names += (names.empty() ? "'" : ", '") + (*cnts_)[static_cast<std::size_t>(k)].name + "'";
     return names;
   }
 
@@ -1111,8 +1204,8 @@ class ScoDriver {
   const ScoSettings& s_;
   ScoResult& res_;
   std::chrono::steady_clock::time_point t_start_;
-  const std::vector<ScoConstraintTerm>& cnts_;
   ScoEngine eng_;
+  const std::vector<ScoConstraintTerm>* cnts_ = &eng_.constraints();  // eng_'s terms (more once elastic)
   Eigen::VectorXd mu_, tol_, x_;
   ScoPoint cur_;
   double delta_ = 0.0;
