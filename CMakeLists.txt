@@ -72,6 +72,9 @@ if(VKC_SANITIZE)
   target_link_options(vkc_dev_flags INTERFACE -fsanitize=address,undefined)
 endif()
 
+# VKC_COMPILED: the project's own programs against the library compiled once (VKC_CLIENT_TARGET).
+include(cmake/VkcCompiled.cmake)
+
 if(VKC_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

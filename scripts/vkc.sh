@@ -152,7 +152,9 @@ for e in json.load(open(sys.argv[1])): print(e["directory"], e["command"], e["fi
 # build/release, shared by demo, test and bench: Release at -O2. CMake's default Release is -O3, which compiles this
 # header-only library about 10% slower; without fast-math both give the same floating-point results (tutorial 05's
 # door and drawer trajectories were byte-identical).
-release=(-DCMAKE_BUILD_TYPE=Release "-DCMAKE_CXX_FLAGS_RELEASE=-O2 -DNDEBUG" -DVKC_WERROR=ON)
+# VKC_COMPILED: the tests, tutorials and tools compile against the library compiled once (cmake/VkcCompiled.cmake);
+# the header-only form is compiled by the benchmarks' check, the fuzzers and the downstream project.
+release=(-DCMAKE_BUILD_TYPE=Release "-DCMAKE_CXX_FLAGS_RELEASE=-O2 -DNDEBUG" -DVKC_WERROR=ON -DVKC_COMPILED=ON)
 
 case "$mode" in
   demo)
@@ -177,7 +179,7 @@ case "$mode" in
       # clang: its ASan + UBSan build of the tests compiles about 3x faster than g++'s (measured on the
       # collision tests), and the tests then run under a second compiler.
       step "configure (ASan + UBSan, clang)" configure "$build" -DCMAKE_CXX_COMPILER=clang++ \
-        -DCMAKE_BUILD_TYPE=Sanitize -DCMAKE_CXX_FLAGS_SANITIZE="-O1" -DVKC_SANITIZE=ON -DVKC_WERROR=ON -DVKC_UNITY_TESTS=ON \
+        -DCMAKE_BUILD_TYPE=Sanitize -DCMAKE_CXX_FLAGS_SANITIZE="-O1" -DVKC_SANITIZE=ON -DVKC_WERROR=ON -DVKC_UNITY_TESTS=ON -DVKC_COMPILED=ON \
         -DVKC_BUILD_TESTS=ON -DVKC_BUILD_TUTORIALS=OFF -DVKC_BUILD_BENCHMARKS=OFF -DVKC_BUILD_DOCS=OFF -DVKC_BUILD_TOOLS=OFF
       step "build the tests (ASan + UBSan)" cmake --build "$build" -j "$jobs"
       step "check that CTest has every test the project defines" check_test_count "$build" 0

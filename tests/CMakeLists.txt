@@ -28,7 +28,7 @@ option(VKC_TEST_PCH "Test executables share a precompiled header of Catch2 and v
 if(VKC_TEST_PCH)
   file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/vkc_test_pch.cpp "// holds the tests' precompiled header\n")
   add_library(vkc_test_pch OBJECT ${CMAKE_CURRENT_BINARY_DIR}/vkc_test_pch.cpp)
-  target_link_libraries(vkc_test_pch PRIVATE vkc::vkc vkc_dev_flags Catch2::Catch2)
+  target_link_libraries(vkc_test_pch PRIVATE ${VKC_CLIENT_TARGET} vkc_dev_flags Catch2::Catch2)
   target_compile_definitions(vkc_test_pch PRIVATE VKC_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
   target_precompile_headers(vkc_test_pch PRIVATE <catch2/catch.hpp> <vkc/vkc.hpp>)
 endif()
@@ -51,7 +51,7 @@ foreach(module IN LISTS VKC_TEST_MODULES)
   # functions compiled, once per test executable instead of once per test file.
   set_target_properties(test_${module} PROPERTIES UNITY_BUILD ${VKC_UNITY_TESTS} UNITY_BUILD_MODE BATCH
                                                   UNITY_BUILD_BATCH_SIZE 0)
-  target_link_libraries(test_${module} PRIVATE vkc::vkc vkc_dev_flags Catch2::Catch2)
+  target_link_libraries(test_${module} PRIVATE ${VKC_CLIENT_TARGET} vkc_dev_flags Catch2::Catch2)
   target_compile_options(test_${module} PRIVATE ${VKC_TEST_COMPILE_OPTIONS})
   target_compile_definitions(test_${module} PRIVATE VKC_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
   if(VKC_TEST_PCH)

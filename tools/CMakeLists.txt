@@ -2,7 +2,7 @@
 
 # vkc_plan SCENE.json TASK OUTDIR: plan a task of a scene file, write CSV and SVG (docs/vkc_plan.md).
 add_executable(vkc_plan vkc_plan.cpp)
-target_link_libraries(vkc_plan PRIVATE vkc::vkc vkc_dev_flags)
+target_link_libraries(vkc_plan PRIVATE ${VKC_CLIENT_TARGET} vkc_dev_flags)
 # Its own install component ("tools"), so that the header-only library (component "Unspecified") can be installed
 # before the program is built: `cmake --install BUILD --component Unspecified` (the downstream check does that).
 install(TARGETS vkc_plan RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT tools)
@@ -29,4 +29,4 @@ endif()
 # generated hard families, judged by the qpbenchmark rules (docs/qp_solver.md). Not installed and not part of `all`
 # (the test command does not build it): `cmake --build BUILD --target vkc_qp_bench`.
 add_executable(vkc_qp_bench EXCLUDE_FROM_ALL vkc_qp_bench.cpp)
-target_link_libraries(vkc_qp_bench PRIVATE vkc::vkc vkc_dev_flags)
+target_link_libraries(vkc_qp_bench PRIVATE ${VKC_CLIENT_TARGET} vkc_dev_flags)

@@ -6,7 +6,7 @@ list(REVERSE build_order)
 foreach(source IN LISTS build_order)
   get_filename_component(stem ${source} NAME_WE)
   add_executable(tutorial_${stem} ${source})
-  target_link_libraries(tutorial_${stem} PRIVATE vkc::vkc vkc_dev_flags)
+  target_link_libraries(tutorial_${stem} PRIVATE ${VKC_CLIENT_TARGET} vkc_dev_flags)
 endforeach()
 
 # Each tutorial also runs as a test, writing into the build tree.
