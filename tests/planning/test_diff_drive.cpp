@@ -304,6 +304,99 @@ TEST_CASE("differential drive: bad options and problems give InvalidProblem nami
   CHECK(plan(nobase, h).status == PlanStatus::Success);
 }
 
+// The virtual base, a six-joint arm and a door held at its handle (the VKC of the act, inverted: tip -> handle
+// (about the grip's x axis) -> door -> hinge -> frame), with Base, Arm and Object roles.
+PlanningProblem heldDoorProblem() {
+  using testing::miniJoint;
+  using E = Eigen::Vector3d;
+  std::vector<LinkSpec> links;
+  for (const char* n : {"world", "vx", "vy", "base", "l1", "l2", "l3", "l4", "l5", "hand", "tip", "door", "frame"})
+    links.push_back(LinkSpec{n, {}, {}});
+  std::vector<JointSpec> joints{
+      miniJoint("base_x", JointType::Prismatic, "world", "vx", E::Zero(), E::UnitX(), -10, 10),
+      miniJoint("base_y", JointType::Prismatic, "vx", "vy", E::Zero(), E::UnitY(), -10, 10),
+      miniJoint("base_yaw", JointType::Revolute, "vy", "base", E(0, 0, 0.1), E::UnitZ(), -3.14, 3.14),
+      miniJoint("pan", JointType::Revolute, "base", "l1", E(0.2, 0, 0.4), E::UnitZ(), -3, 3),
+      miniJoint("lift", JointType::Revolute, "l1", "l2", E(0, 0, 0.1), E::UnitY(), -3, 3),
+      miniJoint("elbow", JointType::Revolute, "l2", "l3", E(0.4, 0, 0), E::UnitY(), -3, 3),
+      miniJoint("wrist1", JointType::Revolute, "l3", "l4", E(0.35, 0, 0), E::UnitY(), -3, 3),
+      miniJoint("wrist2", JointType::Revolute, "l4", "l5", E(0.05, 0, 0), E::UnitZ(), -3, 3),
+      miniJoint("wrist3", JointType::Revolute, "l5", "hand", E(0.05, 0, 0), E::UnitX(), -3, 3),
+      miniJoint("grasp", JointType::Fixed, "hand", "tip", E(0.1, 0, 0), E::UnitX(), 0, 0),
+      miniJoint("handle", JointType::Revolute, "tip", "door", E::Zero(), E::UnitX(), -1.5, 1.5),
+      miniJoint("hinge", JointType::Revolute, "door", "frame", E(0, -0.6, 0), -E::UnitZ(), -1.6, 1.6)};
+  PlanningProblem p;
+  p.model = Model("held_door", links, joints);
+  p.base_joints = {"base_x", "base_y", "base_yaw"};
+  p.roles.assign(p.model.nq(), JointRole::Arm);
+  for (int i : {0, 1, 2}) p.roles[i] = JointRole::Base;
+  for (const char* o : {"handle", "hinge"}) p.roles[p.model.qIndex(o)] = JointRole::Object;
+  p.start = Eigen::VectorXd::Zero(p.model.nq());
+  p.start[p.model.qIndex("lift")] = -0.3;
+  p.start[p.model.qIndex("elbow")] = 0.6;
+  p.start[p.model.qIndex("wrist1")] = -0.3;
+  Data data(p.model);
+  forwardKinematics(p.model, data, p.start);
+  p.closed_chains.push_back({"frame", data.link_poses[p.model.linkIndex("frame")]});
+  p.joint_goals.push_back({"hinge", 0.25, 0.01});
+  return p;
+}
+
+TEST_CASE("closed-chain drive initialization: the base waits while the handle turns, drives with the door, no slip",
+          "[planning][diff_drive]") {
+  // The handle turns first (the hand stays put: its axis runs through the grip), then the hinge opens to 0.25 rad;
+  // the goal placement lies straight behind the start, where the hand has gone.
+  const PlanningProblem p = heldDoorProblem();
+  const Model& m = p.model;
+  Data data(m);
+  const int frame = m.linkIndex("frame"), T = 12, hi = m.qIndex("hinge"), ki = m.qIndex("handle");
+  Eigen::VectorXd goal = p.start;
+  goal[hi] = 0.25, goal[ki] = 0.5;
+  // the base placement follows the hand along the base's heading (x), the arm solved onto the closed chain
+  forwardKinematics(m, data, p.start);
+  const Eigen::Vector3d hand0 = data.link_poses[m.linkIndex("hand")].translation();
+  forwardKinematics(m, data, goal);
+  const Eigen::Isometry3d hand_frame = data.link_poses[m.linkIndex("hand")].inverse() * data.link_poses[frame];
+  const Eigen::Vector3d d = (p.closed_chains[0].pose * hand_frame.inverse()).translation() - hand0;
+  goal[0] = d.x();  // straight back along the heading (the arm takes up the sideways part)
+  IkOptions ik;
+  ik.mask.assign(m.nq(), true);
+  for (int i : {0, 1, 2, hi, ki}) ik.mask[i] = false;
+  ik.tolerance = 1e-9;
+  const IkResult gr = solveIk(m, data, frame, p.closed_chains[0].pose, goal, ik);
+  REQUIRE(gr.status == IkStatus::Converged);
+  Eigen::MatrixXd init = interpolatedInitialization(p.start, gr.q, T);
+  for (int t = 0; t < T; ++t) {  // the handle turns in steps 1..3, then the hinge opens
+    init(t, ki) = t <= 3 ? 0.5 * t / 3.0 : 0.5;
+    init(t, hi) = t <= 3 ? 0.0 : 0.25 * (t - 3) / (T - 4.0);
+  }
+  driveInitialization(p, {}, BaseModelOptions{}, 0.5, init);
+  Eigen::MatrixXd whole = init;  // the ordinary projection, for comparison
+  const int moved = closedChainDriveInitialization(p, init);
+  CHECK(moved == T - 1);
+  for (int t = 1; t <= 3; ++t) CHECK((init.row(t).head<3>() - init.row(0).head<3>()).norm() < 1e-9);  // waits
+  CHECK((init.row(T - 1).head<3>() - gr.q.head<3>().transpose()).norm() < 1e-9);
+  CHECK(std::abs(d.x()) > 0.1);
+  CHECK((init.row(T / 2).head<2>() - init.row(0).head<2>()).norm() > 0.005);  // drives while the hinge opens
+  CHECK(lateralSlips(init, 0, 1, 2).cwiseAbs().maxCoeff() < 1e-12);  // one straight drive, resampled
+  for (int t = 1; t < T; ++t) {  // on the closed chain, the object joints as scheduled
+    INFO("waypoint " << t << ": " << init.row(t) << " before: " << whole.row(t));
+    forwardKinematics(m, data, init.row(t).transpose());
+    CHECK((data.link_poses[frame].translation() - p.closed_chains[0].pose.translation()).norm() < 1e-5);
+    CHECK(init(t, hi) == whole(t, hi));
+  }
+  // projecting every joint (the holonomic way) moves the base off the drive
+  projectOntoClosedChain(p, whole);
+  CHECK(lateralSlips(whole, 0, 1, 2).cwiseAbs().maxCoeff() > 1e-3);
+  // no closed chain: nothing to do; bad max_change
+  PlanningProblem open = p;
+  open.closed_chains.clear();
+  Eigen::MatrixXd same = init;
+  CHECK(closedChainDriveInitialization(open, same) == -1);
+  CHECK(same == init);
+  CHECK_THROWS_WITH(closedChainDriveInitialization(p, same, 0.0), Catch::Contains("max_change"));
+}
+
 TEST_CASE("drawer with a differential-drive base from seeded starts: validated, no lateral slip",
           "[planning][diff_drive][slow]") {
   // The door is not here: it does not plan with a differential-drive base yet (tutorial 10's page).

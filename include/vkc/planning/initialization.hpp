@@ -1043,4 +1043,72 @@ inline int projectOntoClosedChain(const PlanningProblem& problem, Eigen::MatrixX
   return moved;
 }
 
+/// @brief The initial trajectory of an act on a closed chain for a differential-drive base
+/// (BaseModel::DifferentialDrive): the base drives its path in step with the object, and the arm alone takes up
+/// the closed chain of Eq. (2).
+///
+/// projectOntoClosedChain() moves every joint, the base too, and so breaks the drive that driveInitialization()
+/// built: each waypoint's base is pulled toward wherever whole-chain IK lands (centimetres of lateral slip per
+/// step). Here the base instead follows the hand. The hand's path is fixed by the object joints' schedule (the door
+/// angle, the lever): at waypoint t the wrist (the child link of the last Arm joint) must be at
+/// \f$T_{world,cc} \, T_{wrist,cc}(q_t)^{-1}\f$ for the closed chain to hold, with \f$T_{wrist,cc}\f$ from the
+/// object joints alone. Its progress \f$f_t \in [0, 1]\f$ is the horizontal path length of the wrist up to t over
+/// the whole (a lever turning in place adds almost nothing; the door swinging adds the rest). Every column but the
+/// object joints (the base drive and the interpolated arm) is then resampled at the fraction \f$f_t\f$ of its own
+/// schedule, so the base waits while the lever turns and drives along its path as the handle moves along its arc,
+/// with the heading tangent to its own path (the drive's); last, every waypoint is projected onto the closed chain
+/// with the base joints held (projectOntoClosedChain() with `held_joints`), so the drive keeps its zero slip.
+/// A resampled step inside one piece of the drive (a straight drive or a turn in place) has no slip, one across two
+/// pieces (a turn and a drive) a little (sub-millimetre for the door of tutorial 09), which the optimizer's
+/// no-side-slip rows then remove. The straight drive matters: the planner gives this function the drive to the
+/// goal placement, not the A* path, whose turns in place would swing the held handle around the base.
+/// @param problem the problem (model, roles, base joints, the first closed chain, joint goals).
+/// @param trajectory T x n initial trajectory whose base columns are a drive (driveInitialization()), changed in
+///   place.
+/// @param max_change largest correction of one joint at one waypoint in the projection (rad or m, > 0).
+/// @param deadline once the steady clock passes it, the remaining waypoints are left unprojected.
+/// @return the number of waypoints moved onto the closed chain; -1 (and `trajectory` unchanged) when the problem
+///   has no closed chain, no planar base joints or no Arm joint (the caller then projects as usual).
+/// @throws vkc::InvalidArgument for a trajectory with the wrong number of columns or max_change <= 0.
+inline int closedChainDriveInitialization(
+    const PlanningProblem& problem, Eigen::MatrixXd& trajectory, double max_change = 1.0,
+    std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max()) {
+  const Model& m = problem.model;
+  check(trajectory.cols() == m.nq(), "closedChainDriveInitialization: trajectory has ", trajectory.cols(),
+        " columns, expected the chain's nq = ", m.nq());
+  check(max_change > 0.0, "closedChainDriveInitialization: max_change must be > 0, got ", max_change);
+  int ix = -1, iy = -1, iyaw = -1;
+  detail::planarBaseIndices(problem, ix, iy, iyaw);
+  const std::vector<JointRole> roles = jointRoles(problem);
+  int last_arm = -1;
+  for (int i = 0; i < m.nq(); ++i)
+    if (roles[i] == JointRole::Arm) last_arm = i;
+  if (problem.closed_chains.empty() || ix < 0 || last_arm < 0 || trajectory.rows() < 3) return -1;
+  const ClosedChainSpec& cc = problem.closed_chains.front();
+  check(m.hasLink(cc.link), "closedChainDriveInitialization: closed-chain link '", cc.link, "' is not in the chain");
+  const int T = static_cast<int>(trajectory.rows());
+  const int wrist = m.qJoint(last_arm) + 1, link = m.linkIndex(cc.link);  // the child link of joint j is j + 1
+  // the wrist's horizontal position where the closed chain holds at every waypoint, and its path length so far
+  Data data(m);
+  std::vector<double> length(T, 0.0);
+  Eigen::Vector2d prev = Eigen::Vector2d::Zero();
+  for (int t = 0; t < T; ++t) {
+    forwardKinematics(m, data, trajectory.row(t).transpose());
+    const Eigen::Isometry3d wrist_cc = data.link_poses[wrist].inverse() * data.link_poses[link];
+    const Eigen::Vector2d w = (cc.pose * wrist_cc.inverse()).translation().head<2>();
+    if (t > 0) length[t] = length[t - 1] + (w - prev).norm();
+    prev = w;
+  }
+  const bool moves = length[T - 1] > 1e-6;
+  const Eigen::MatrixXd original = trajectory;
+  for (int t = 1; t + 1 < T; ++t) {
+    const double u = (moves ? length[t] / length[T - 1] : static_cast<double>(t) / (T - 1)) * (T - 1);
+    const int k = std::min(static_cast<int>(u), T - 2);
+    const double a = u - k;
+    for (int i = 0; i < m.nq(); ++i)
+      if (roles[i] != JointRole::Object) trajectory(t, i) = (1.0 - a) * original(k, i) + a * original(k + 1, i);
+  }
+  return projectOntoClosedChain(problem, trajectory, max_change, deadline, problem.base_joints);
+}
+
 }  // namespace vkc

@@ -536,8 +536,12 @@ inline AttemptStep goalAndInitialTrajectory(const PlanContext& c, int attempt, G
   } else {
     init = interpolatedInitialization(c.problem.start, goal.q, T);
   }
-  if (options.base.model == BaseModel::DifferentialDrive)  // the base drives the path (a straight one without A*)
-    driveInitialization(c.problem, res.base_path, options.base, options.velocity_limit, init);
+  // a differential-drive base drives the path (a straight one without A*); holding an object on a closed chain
+  // (an act), the straight drive to the goal placement: the A* path ignores the arm and the object, and every turn
+  // in place swings the held handle around the base
+  if (options.base.model == BaseModel::DifferentialDrive)
+    driveInitialization(c.problem, c.problem.closed_chains.empty() ? res.base_path : std::vector<Eigen::Vector2d>{},
+                        options.base, options.velocity_limit, init);
   return {};
 }
 
@@ -562,7 +566,10 @@ inline void fitInitialTrajectory(const PlanContext& c, Eigen::MatrixXd& init, Pl
     scheduleLatchInitialization(l, m, init, key, options.latch_key_step);
   if (options.project_closed_chain_init && !problem.closed_chains.empty()) {
     const auto tp = std::chrono::steady_clock::now();
-    projectOntoClosedChain(c.held, init, 1.0, c.deadline);
+    // a differential-drive base drives in step with the object, the arm alone takes up the closed chain
+    if (options.base.model != BaseModel::DifferentialDrive ||
+        closedChainDriveInitialization(c.held, init, 1.0, c.deadline) < 0)
+      projectOntoClosedChain(c.held, init, 1.0, c.deadline);
     res.timing.ik += secondsSince(tp);
   }
 }
