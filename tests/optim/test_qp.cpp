@@ -176,6 +176,66 @@ TEST_CASE("qp: primal infeasible problems are detected", "[qp]") {
   }
 }
 
+// The door act stage's infeasible SCO subproblem in two variables: a trust box |x_j| <= 0.2 (single-variable rows)
+// and a velocity row 0.5 <= x_1 - x_0 <= 1 that the box cannot reach (x_1 - x_0 <= 0.4).
+TEST_CASE("qp: a row out of reach of the single-variable rows is infeasible, by the activity test or each method",
+          "[qp]") {
+  vkc::QpProblem p;
+  p.P = toSparse(Eigen::MatrixXd::Identity(2, 2));
+  p.q = Eigen::Vector2d(0.3, -0.1);
+  Eigen::MatrixXd A(3, 2);
+  A << 1, 0, 0, 1, -1, 1;
+  p.A = toSparse(A);
+  p.l = Eigen::Vector3d(-0.2, -0.2, 0.5);
+  p.u = Eigen::Vector3d(0.2, 0.2, 1.0);
+  for (const vkc::QpMethod method :
+       {vkc::QpMethod::InteriorPoint, vkc::QpMethod::ProximalInteriorPoint, vkc::QpMethod::Admm}) {
+    CAPTURE(vkc::toString(method));
+    vkc::QpSettings s;
+    s.method = method;
+    const vkc::QpResult r = vkc::solveQp(p, s);
+    REQUIRE(r.status == vkc::QpStatus::PrimalInfeasible);
+    CHECK(r.method == method);
+    const bool activity = method == vkc::QpMethod::InteriorPoint;  // the other two find their own certificates
+    CHECK((r.reason.find("activity test") != std::string::npos) == activity);
+    if (activity) CHECK(r.reason.find("row 2") != std::string::npos);
+    // the test's own check of the certificate: A'y = 0 and u'y+ + l'y- < 0 (the activity test's: exactly
+    // -(0.5 - 0.4) / |y|_inf with |y|_inf = 1)
+    const Eigen::VectorXd y = r.y / r.y.lpNorm<Eigen::Infinity>();
+    CHECK((A.transpose() * y).lpNorm<Eigen::Infinity>() < (activity ? 1e-12 : 1e-4));
+    double support = 0.0;
+    for (int i = 0; i < 3; ++i) support += y[i] > 0 ? p.u[i] * y[i] : (y[i] < 0 ? p.l[i] * y[i] : 0.0);
+    CHECK(support < -1e-3);
+    if (activity) CHECK(support == Approx(-0.1).margin(1e-12));
+  }
+  SECTION("two single-variable rows that do not meet") {
+    vkc::QpProblem b = p;  // rows 1 and 3: x_1 <= -0.3 and x_1 >= -0.2
+    Eigen::MatrixXd B(4, 2);
+    B << A, 0, 1;
+    b.A = toSparse(B);
+    b.l = Eigen::Vector4d(-0.2, -kInf, -1.0, -0.2);
+    b.u = Eigen::Vector4d(0.2, -0.3, 1.0, kInf);
+    vkc::QpSettings s;
+    s.method = vkc::QpMethod::InteriorPoint;
+    s.admm_fallback = false;  // the certificate comes from the activity test, not ADMM
+    const vkc::QpResult r = vkc::solveQp(b, s);
+    REQUIRE(r.status == vkc::QpStatus::PrimalInfeasible);
+    CHECK(r.reason.find("variable 1") != std::string::npos);
+    CHECK((B.transpose() * r.y).lpNorm<Eigen::Infinity>() < 1e-12);
+  }
+  SECTION("within reach: solved as before") {
+    vkc::QpProblem f = p;
+    f.l[2] = 0.3;  // reachable: the optimum (-0.2, 0.1) has x_0 on its box bound and x_1 - x_0 = 0.3
+    vkc::QpSettings s;
+    s.eps_abs = 1e-10;  // the row is weakly active (zero multiplier): x converges like the square root of the gap
+    const vkc::QpResult r = vkc::solveQp(f, s);
+    REQUIRE(r.status == vkc::QpStatus::Solved);
+    CHECK(r.iterations > 0);
+    CHECK(r.x[0] == Approx(-0.2).margin(1e-4));
+    CHECK(r.x[1] == Approx(0.1).margin(1e-4));
+  }
+}
+
 TEST_CASE("qp: dual infeasible (unbounded) problems are detected", "[qp]") {
   SECTION("LP min -x1 s.t. x1 >= 0") {
     vkc::QpProblem p;

@@ -143,8 +143,9 @@ TEST_CASE("qp hard: method, phases, times and the per-iteration log are reported
   CHECK(solver.solve().setup_time == 0.0);
 
   // InteriorPoint on an infeasible problem: with the fallback ADMM's certificate (method Admm, both phases
-  // counted), without it the interior point's own status
-  const hard::HardQp inf = hard::primalInfeasible(1, 1);
+  // counted), without it the interior point's own status (variant 0, dependent equality rows: no single-variable
+  // rows, so the presolve activity test finds nothing and the methods run)
+  const hard::HardQp inf = hard::primalInfeasible(1, 0);
   vkc::QpSettings ipm;
   ipm.method = vkc::QpMethod::InteriorPoint;
   const vkc::QpResult fb = vkc::solveQp(inf.qp, ipm);

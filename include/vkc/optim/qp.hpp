@@ -422,8 +422,11 @@ class QpSolver : private detail::QpIpm {
   /// ProximalInteriorPoint: solvePipm() (detail::QpPipm). InteriorPoint (m > 0): the Mehrotra interior point, then
   /// ADMM only when it does not converge and QpSettings::admm_fallback is set. Admm: iterate (OSQP's steps), check
   /// termination (residuals and gap), certificates and \f$\rho\f$ every check_termination iterations, then polish
-  /// when asked. Whatever ran, judge() recomputes the residuals and the gap on the unscaled data and sets the status
-  /// (QpStatus::Solved only when all three meet their tolerances); certificates are checked there too.
+  /// when asked; when the interior point does not converge, an activity test (detail::QpActivityCheck) comes first
+  /// and returns PrimalInfeasible when a row cannot be met within the bounds its single-variable rows give. Whatever
+  /// ran, judge()
+  /// recomputes the residuals and the gap on the unscaled data and sets the status (QpStatus::Solved only when all
+  /// three meet their tolerances); certificates are checked there too.
   /// @return the result; never throws.
   QpResult solve() {
     const auto t0 = std::chrono::steady_clock::now();
@@ -440,6 +443,7 @@ class QpSolver : private detail::QpIpm {
     std::string prefix;
     if (settings_.method == QpMethod::InteriorPoint && m_ > 0) {
       if (solveIpm(res, t0)) return finish(res, t0);
+      if (activityCertificate(res)) return finish(res, t0);  // before ADMM: a certificate without iterating
       if (!settings_.admm_fallback) {
         ipmNotConverged(res);
         return finish(res, t0);
@@ -506,6 +510,30 @@ class QpSolver : private detail::QpIpm {
       return true;
     }
     return false;
+  }
+
+  // After a non-converged interior point, before its ADMM fallback (which needs hundreds of iterations for a
+  // certificate): a row whose activity range over the bounds that the single-nonzero rows give misses its own
+  // bounds (detail::QpActivityCheck) is a primal infeasibility certificate found without iterating, as with an SCO
+  // subproblem whose linearized rows cannot be met within its trust box. True (res filled) when that certificate
+  // passes the same check on the unscaled data as the methods' certificates. Not run on the way to a solution, so
+  // a solve that converges pays nothing for it.
+  bool activityCertificate(QpResult& res) {
+    if (m_ == 0) return false;
+    std::string why;
+    Eigen::VectorXd& y = activity_y_;
+    if (!activity_.run(A_in_, l_in_, u_in_, y, why)) return false;
+    if (!detail::qpCheckPrimalCertificate(A_in_, l_in_, u_in_, y, settings_.eps_prim_inf, detail::kQpCertificateRadius))
+      return false;
+    res.status = QpStatus::PrimalInfeasible;
+    res.reason = detail::cat("interior point did not converge in ", ipm_last_iterations_,
+                             " iterations; the activity test found a primal infeasibility certificate (", why,
+                             "; y holds it; checked on the unscaled data)");
+    res.iterations = res.interior_point_iterations = ipm_last_iterations_;
+    res.factorizations = factorizations_in_solve_;
+    res.x = Eigen::VectorXd::Zero(n_);
+    res.y = y / y.lpNorm<Eigen::Infinity>();
+    return true;
   }
 
   // The starting iterate of solve(): the pending warm start, else the previous solution (warm_start), else zero.
@@ -755,6 +783,8 @@ class QpSolver : private detail::QpIpm {
   detail::QpPsdCheck psd_;   // P >= 0 test, cached per matrix
   std::string psd_error_;    // its verdict for the loaded P ("" = PSD)
   detail::QpPipm pipm_;      // the proximal interior point (keeps its symbolic analysis)
+  detail::QpActivityCheck activity_;  // the presolve infeasibility test (work arrays)
+  Eigen::VectorXd activity_y_;        // its certificate
   double setup_time_ = 0.0;  // setup and update time since the last solve
   mutable Eigen::VectorXd judge_px_, judge_ax_, judge_aty_, judge_z_;  // work vectors of judge()
 };

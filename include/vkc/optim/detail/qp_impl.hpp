@@ -2,6 +2,8 @@
 /// @brief Internals of the QP solver: input validation, Ruiz equilibration, KKT assembly, the test of P >= 0.
 #pragma once
 
+#include "vkc/core/exceptions.hpp"
+
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 #include <Eigen/SparseCholesky>
@@ -175,25 +177,48 @@ inline void qpScaleMatrices(QpSpMat& Pu, QpSpMat& A, const Eigen::VectorXd& d, c
 
 /// Modified Ruiz equilibration of [[P, A'], [A, 0]] followed by cost scaling (OSQP's scheme).
 /// On return Pu, A, q are the scaled data and D, E, c the factors: P_s = c D P D, q_s = c D q, A_s = E A D.
+/// One sweep over P and one over A per pass: each sweep scales the values and takes the norms the next pass needs;
+/// a pass's cost factor is applied to P in the next sweep (the same products in the same order as scaling P by it
+/// at once, and the norms of c P are c times those of P, exactly, for c > 0).
 inline void qpRuizEquilibrate(QpSpMat& Pu, Eigen::VectorXd& q, QpSpMat& A, int passes, Eigen::VectorXd& D,
                               Eigen::VectorXd& E, double& c) {
   const Eigen::Index n = q.size(), m = A.rows();
   D.setOnes(n);
   E.setOnes(m);
   c = 1.0;
+  if (passes <= 0) return;
   Eigen::VectorXd dn(n), an(n), en(m), dtmp(n), etmp(m);
+  qpSymColNorms(Pu, dn);
+  qpColRowNorms(A, an, en);
+  double pending = 1.0;  // the previous pass's cost factor, not yet applied to P
   for (int pass = 0; pass < passes; ++pass) {
-    qpSymColNorms(Pu, dn);
-    qpColRowNorms(A, an, en);
     for (Eigen::Index j = 0; j < n; ++j) dtmp[j] = 1.0 / std::sqrt(qpLimitScaling(std::max(dn[j], an[j])));
     for (Eigen::Index i = 0; i < m; ++i) etmp[i] = 1.0 / std::sqrt(qpLimitScaling(en[i]));
-    qpScaleMatrices(Pu, A, dtmp, etmp);
+    dn.setZero();
+    for (int j = 0; j < Pu.outerSize(); ++j)
+      for (QpSpMat::InnerIterator it(Pu, j); it; ++it) {
+        double& v = it.valueRef();
+        v *= pending;
+        v *= dtmp[it.row()] * dtmp[j];
+        const double a = std::abs(v);
+        dn[j] = std::max(dn[j], a);
+        dn[it.row()] = std::max(dn[it.row()], a);
+      }
+    an.setZero();
+    en.setZero();
+    for (int j = 0; j < A.outerSize(); ++j)
+      for (QpSpMat::InnerIterator it(A, j); it; ++it) {
+        double& v = it.valueRef();
+        v *= etmp[it.row()] * dtmp[j];
+        const double a = std::abs(v);
+        an[j] = std::max(an[j], a);
+        en[it.row()] = std::max(en[it.row()], a);
+      }
     q.array() *= dtmp.array();
     D.array() *= dtmp.array();
     E.array() *= etmp.array();
-    // Cost scaling.
+    // Cost scaling (dn: the column norms of the scaled P).
     // (plain loops: GCC 12 reports false -Wmaybe-uninitialized in Eigen's AVX-512 reductions here)
-    qpSymColNorms(Pu, dn);
     double mean_p = 0.0, q_inf = 0.0;
     for (Eigen::Index j = 0; j < n; ++j) {
       mean_p += dn[j];
@@ -202,10 +227,12 @@ inline void qpRuizEquilibrate(QpSpMat& Pu, Eigen::VectorXd& q, QpSpMat& A, int p
     mean_p = n > 0 ? mean_p / static_cast<double>(n) : 0.0;
     const double q_norm = qpLimitScaling(q_inf);
     const double ctmp = 1.0 / qpLimitScaling(std::max(mean_p, q_norm));
-    Pu *= ctmp;
+    pending = ctmp;
+    for (Eigen::Index j = 0; j < n; ++j) dn[j] *= ctmp;
     q *= ctmp;
     c *= ctmp;
   }
+  for (int k = 0; k < static_cast<int>(Pu.nonZeros()); ++k) Pu.valuePtr()[k] *= pending;
 }
 
 /// Row types of the (scaled) bounds.
@@ -247,6 +274,94 @@ inline bool qpSamePattern(const QpSpMat& a, const QpSpMat& b) {
   return std::equal(a.outerIndexPtr(), a.outerIndexPtr() + a.outerSize() + 1, b.outerIndexPtr()) &&
          std::equal(a.innerIndexPtr(), a.innerIndexPtr() + a.nonZeros(), b.innerIndexPtr());
 }
+
+/// Presolve test of primal infeasibility by row activities (as LP presolvers do it): the rows with a single nonzero
+/// give each variable an interval, and a row with several nonzeros whose activity range over those intervals misses
+/// its bounds [l_i, u_i] (or a variable whose intervals do not meet) proves the problem infeasible. The proof is a
+/// certificate y: \f$y_i = \mp 1\f$ on that row and, on the single-nonzero rows giving the bounds it uses, the
+/// multipliers that make \f$A^\top y = 0\f$, so that \f$u^\top y_+ + l^\top y_-\f$ equals minus the gap. O(nnz(A)) per
+/// call; the caller still checks the certificate (qpCheckPrimalCertificate()).
+class QpActivityCheck {
+ public:
+  /// Find the row (or variable) with the largest gap; returns false when every row's range meets its bounds,
+  /// else true with the certificate in y (size m) and the offending row or variable in `why`.
+  bool run(const QpSpMat& A, const Eigen::VectorXd& l, const Eigen::VectorXd& u, Eigen::VectorXd& y,
+           std::string& why) {
+    const int m = static_cast<int>(A.rows()), n = static_cast<int>(A.cols());
+    const double inf = std::numeric_limits<double>::infinity();
+    cnt_.assign(static_cast<std::size_t>(m), 0);
+    for (int k = 0; k < static_cast<int>(A.nonZeros()); ++k) ++cnt_[static_cast<std::size_t>(A.innerIndexPtr()[k])];
+    lo_.assign(static_cast<std::size_t>(n), -inf), hi_.assign(static_cast<std::size_t>(n), inf);
+    lo_row_.assign(static_cast<std::size_t>(n), -1), hi_row_.assign(static_cast<std::size_t>(n), -1);
+    lo_a_.assign(static_cast<std::size_t>(n), 0.0), hi_a_.assign(static_cast<std::size_t>(n), 0.0);
+    bool any_bound = false;
+    for (int j = 0; j < n; ++j)
+      for (QpSpMat::InnerIterator it(A, j); it; ++it) {
+        const int r = static_cast<int>(it.row());
+        const double a = it.value();
+        if (cnt_[static_cast<std::size_t>(r)] != 1 || a == 0.0) continue;
+        const double cl = a > 0 ? l[r] / a : u[r] / a, ch = a > 0 ? u[r] / a : l[r] / a;
+        const std::size_t jj = static_cast<std::size_t>(j);
+        if (cl > lo_[jj]) lo_[jj] = cl, lo_row_[jj] = r, lo_a_[jj] = a, any_bound = true;
+        if (ch < hi_[jj]) hi_[jj] = ch, hi_row_[jj] = r, hi_a_[jj] = a, any_bound = true;
+      }
+    if (!any_bound) return false;
+    y.setZero(m);
+    double worst = 0.0;
+    int var = -1;
+    for (int j = 0; j < n; ++j) {
+      const std::size_t jj = static_cast<std::size_t>(j);
+      if (lo_[jj] - hi_[jj] > worst) worst = lo_[jj] - hi_[jj], var = j;
+    }
+    if (var >= 0) {  // x_var >= lo from one row and <= hi < lo from another
+      const std::size_t jj = static_cast<std::size_t>(var);
+      y[hi_row_[jj]] += 1.0 / hi_a_[jj];
+      y[lo_row_[jj]] -= 1.0 / lo_a_[jj];
+      why = cat("variable ", var, " must lie in [", lo_[jj], ", ", hi_[jj], "] by rows ", lo_row_[jj], " and ",
+                hi_row_[jj]);
+      return true;
+    }
+    // activity range of every row with several nonzeros; infinite ends counted apart
+    amin_.assign(static_cast<std::size_t>(m), 0.0), amax_.assign(static_cast<std::size_t>(m), 0.0);
+    nmin_.assign(static_cast<std::size_t>(m), 0), nmax_.assign(static_cast<std::size_t>(m), 0);
+    for (int j = 0; j < n; ++j)
+      for (QpSpMat::InnerIterator it(A, j); it; ++it) {
+        const std::size_t r = static_cast<std::size_t>(it.row()), jj = static_cast<std::size_t>(j);
+        if (cnt_[r] < 2) continue;
+        const double a = it.value();
+        if (a == 0.0) continue;
+        const double bmin = a > 0 ? lo_[jj] : hi_[jj], bmax = a > 0 ? hi_[jj] : lo_[jj];
+        if (std::isinf(bmin)) ++nmin_[r]; else amin_[r] += a * bmin;
+        if (std::isinf(bmax)) ++nmax_[r]; else amax_[r] += a * bmax;
+      }
+    int row = -1;
+    double side = 0.0;  // -1: the activity stays below l, +1: above u
+    for (int r = 0; r < m; ++r) {
+      const std::size_t rr = static_cast<std::size_t>(r);
+      if (cnt_[rr] < 2) continue;
+      if (nmax_[rr] == 0 && std::isfinite(l[r]) && l[r] - amax_[rr] > worst) worst = l[r] - amax_[rr], row = r, side = -1;
+      if (nmin_[rr] == 0 && std::isfinite(u[r]) && amin_[rr] - u[r] > worst) worst = amin_[rr] - u[r], row = r, side = 1;
+    }
+    if (row < 0) return false;
+    y[row] = side;
+    for (int j = 0; j < n; ++j)
+      for (QpSpMat::InnerIterator it(A, j); it; ++it) {
+        if (it.row() != row || it.value() == 0.0) continue;
+        const std::size_t jj = static_cast<std::size_t>(j);
+        const double a = it.value();
+        const bool use_hi = (a > 0) == (side < 0);  // the bound at which the row's activity is extreme
+        y[use_hi ? hi_row_[jj] : lo_row_[jj]] += -side * a / (use_hi ? hi_a_[jj] : lo_a_[jj]);
+      }
+    const std::size_t rr = static_cast<std::size_t>(row);
+    why = cat("row ", row, " has activity in [", amin_[rr], ", ", amax_[rr], "] within the bounds of its variables, "
+              "its bounds are [", l[row], ", ", u[row], "]");
+    return true;
+  }
+
+ private:
+  std::vector<int> cnt_, lo_row_, hi_row_, nmin_, nmax_;
+  std::vector<double> lo_, hi_, lo_a_, hi_a_, amin_, amax_;
+};
 
 /// Positive-semidefiniteness test of the cost Hessian, given by its upper triangle (compressed).
 ///
