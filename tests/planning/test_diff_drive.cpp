@@ -399,7 +399,7 @@ TEST_CASE("closed-chain drive initialization: the base waits while the handle tu
 
 TEST_CASE("drawer with a differential-drive base from seeded starts: validated, no lateral slip",
           "[planning][diff_drive][slow]") {
-  // The door is not here: it does not plan with a differential-drive base yet (tutorial 10's page).
+  // The door is not here: it does not plan with a differential-drive base yet (tutorial 09's page).
   const Scene scene = drawerRoomScene();
   PlannerOptions o;
   o.base.model = BaseModel::DifferentialDrive;
