@@ -100,12 +100,9 @@ int main(int argc, char** argv) try {
     if (key.method == "B1" || key.method == "B2")  // every stage planned as the baseline plans it
       setup.stage_planner =
           vkc::baselineStagePlanner(key.method == "B1" ? vkc::BaselineMethod::B1 : vkc::BaselineMethod::B2, {});
-    // every goto (the narrow door's pass-through) drives with the arm folding to its home pose, after turning the
-    // base toward the region: the operate leaves the arm reaching through the doorway and the base at an angle
-    std::vector<vkc::Action> actions = vkc::sceneTaskActions(scene, key.condition);
-    for (vkc::Action& a : actions)
-      if (a.kind == vkc::ActionKind::Goto) a.region.stow_arm = a.region.turn_first = true;
-    const vkc::SequenceResult r = vkc::planSequence(setup, actions, options);
+    // the actions as the scene file states them (the narrow door's pass-through turns toward its region first and
+    // folds the arm on the way: its keys stow_arm and turn_first)
+    const vkc::SequenceResult r = vkc::planSequence(setup, vkc::sceneTaskActions(scene, key.condition), options);
     const bool ok = r.status == vkc::PlanStatus::Success;
     if (key.start == 0 && key.method == methods.front()) {  // an empty trajectory (an early failure) leaves no file
       const auto path = nominalCsv(opt.output, key.condition);

@@ -356,8 +356,12 @@ TEST_CASE("the paper's scene files hold their tasks as action lists", "[scene_fi
   const std::vector<Action> nd = sceneTaskActions(home, "open_narrow_door");
   REQUIRE(nd.size() == 2);
   CHECK(nd[1].kind == ActionKind::Goto);
-  CHECK(nd[1].region.center == Eigen::Vector2d(5.6, 3.0));
+  CHECK(nd[0].value == 1.55);
+  CHECK(nd[0].joint_tolerance == 0.02);
+  CHECK(nd[1].region.center == Eigen::Vector2d(5.9, 2.9));
   CHECK(nd[1].region.half_extent == Eigen::Vector2d(0.2, 0.2));
+  CHECK(nd[1].region.stow_arm);
+  CHECK(nd[1].region.turn_first);
 
   const Scene arena = arenaScene(3);
   const std::vector<Action> st = sceneTaskActions(arena, "stick_to_cube");

@@ -8,6 +8,7 @@
 #include <random>
 #include <set>
 #include <sstream>
+#include <utility>
 
 #include "model_geometry.hpp"
 #include "vkc/io/urdf.hpp"
@@ -341,20 +342,28 @@ TEST_CASE("scene files: a goto's stow_arm and turn_first keys", "[models][scenes
   std::stringstream buf;
   buf << in.rdbuf();
   const std::string text = buf.str();
-  const std::string from = R"("yaw": 0.0})";
-  const std::size_t at = text.find(from);
-  REQUIRE(at != std::string::npos);  // the narrow door's goto, the only one in the file
-  auto with = [&](const std::string& keys) {
+  // the narrow door's goto, the only one in the file, sets both keys
+  auto with = [&](const std::string& stow, const std::string& turn) {
     std::string t = text;
-    return parseScene(t.replace(at, from.size(), R"("yaw": 0.0, )" + keys + "}"), path);
+    for (const auto& [key, value] : {std::pair<std::string, std::string>{R"("stow_arm": true)", stow},
+                                     std::pair<std::string, std::string>{R"("turn_first": true)", turn}}) {
+      const std::size_t at = t.find(key);
+      REQUIRE(at != std::string::npos);
+      t.replace(at, key.size(), value);
+    }
+    return parseScene(t, path);
   };
-  const Action plain = sceneTask(parseScene(text, path), "open_narrow_door").actions.at(1);
-  CHECK_FALSE(plain.region.stow_arm);
-  CHECK_FALSE(plain.region.turn_first);
-  const Action both = sceneTask(with(R"("stow_arm": true, "turn_first": true)"), "open_narrow_door").actions.at(1);
+  const Action both = sceneTask(parseScene(text, path), "open_narrow_door").actions.at(1);
   CHECK(both.kind == ActionKind::Goto);
   CHECK(both.region.stow_arm);
   CHECK(both.region.turn_first);
-  CHECK_THROWS_WITH(with(R"("stow_arm": 1)"), Catch::Contains("stow_arm"));
-  CHECK_THROWS_WITH(with(R"("turn_first": true, "fold": true)"), Catch::Contains("fold"));
+  const Action plain =
+      sceneTask(with(R"("stow_arm": false)", R"("turn_first": false)"), "open_narrow_door").actions.at(1);
+  CHECK_FALSE(plain.region.stow_arm);
+  CHECK_FALSE(plain.region.turn_first);
+  const Action one = sceneTask(with(R"("stow_arm": true)", R"("turn_first": false)"), "open_narrow_door").actions.at(1);
+  CHECK(one.region.stow_arm);
+  CHECK_FALSE(one.region.turn_first);
+  CHECK_THROWS_WITH(with(R"("stow_arm": 1)", R"("turn_first": true)"), Catch::Contains("stow_arm"));
+  CHECK_THROWS_WITH(with(R"("stow_arm": true)", R"("turn_first": true, "fold": true)"), Catch::Contains("fold"));
 }

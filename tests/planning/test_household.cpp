@@ -150,7 +150,8 @@ TEST_CASE("household: the narrow door is pushed open from west of the wall, then
   const SequenceSetup setup = setupSequence(s, sceneTask(s, "open_narrow_door").start.nominal);
   std::vector<Action> actions = sceneTaskActions(s, "open_narrow_door");
   REQUIRE(actions.size() == 2);
-  actions[1].region.stow_arm = actions[1].region.turn_first = true;
+  CHECK(actions[1].region.stow_arm);  // the scene file's goto keys
+  CHECK(actions[1].region.turn_first);
   const SequenceResult r = planSequence(setup, actions, options);
   CAPTURE(r.reason);
   REQUIRE(r.status == PlanStatus::Success);
@@ -163,7 +164,9 @@ TEST_CASE("household: the narrow door is pushed open from west of the wall, then
   CHECK(op == std::vector<std::string>{"reach", "act", "retreat"});
   CHECK(go == std::vector<std::string>{"turn", "goto"});
   const std::string hinge = setup.scene.state.object("narrow_door").jointName("narrow_door_hinge");
-  CHECK(std::abs(lastValue(r, hinge) - 1.5) <= 0.05 + 1e-6);
+  // wide open (1.55 +- 0.02 rad): the robot fits between the jamb and the panel only from 1.5 rad on
+  CHECK(std::abs(lastValue(r, hinge) - actions[0].value) <= actions[0].joint_tolerance + 1e-6);
+  CHECK(lastValue(r, hinge) >= 1.53 - 1e-6);
   // the act ends with the base west of the wall (x 4.45..4.55), the arm reaching through the doorway
   const StageResult& act = r.actions[0].stages[1];
   CHECK(act.plan.model_trajectory(act.plan.model_trajectory.rows() - 1, 0) < 4.45);
@@ -174,6 +177,10 @@ TEST_CASE("household: the narrow door is pushed open from west of the wall, then
   const Eigen::Isometry3d e1 = back.start.withConfiguration(detail::lastModelQ(back.plan)).linkPose(ee);
   const Eigen::Vector3d want = e0.linear() * setup.grasps.at("narrow_door").retreat_direction * 0.1;
   CHECK((e1.translation() - e0.translation() - want).norm() < 0.02);
+  // from this start the whole-chain retreat fails (its goal IK puts the base through the doorway, next to the
+  // pushed handle): the arm alone backs the hand off, the base held where the push left it
+  const Eigen::MatrixXd& bq = back.plan.model_trajectory;
+  CHECK((bq.bottomRows(1).leftCols(3) - bq.topRows(1).leftCols(3)).cwiseAbs().maxCoeff() <= 1e-3 + 1e-9);
   // the turn faces the region (its yaw at the bearing of the region's centre, 0.05 rad), the goto ends in it with
   // the arm at home (0.05 rad) and the base past the wall and the open panel
   const StageResult& turn = r.actions[1].stages[0];

@@ -15,6 +15,9 @@
 /// - Goto: turn (with BaseRegion::turn_first: the base faces the region), goto (the base in a region; with
 ///   BaseRegion::stow_arm the arm folds to its home pose on the way).
 ///
+/// A retreat whose whole-chain plan fails is planned once more with the base held where the action left it (the
+/// arm alone backs the hand off).
+///
 /// The lift, the lowering and the retreat (the hand backing off along its approach axis after a release) are the
 /// only derived goals: short straight offsets of the object's or the hand's own pose, so that the contact between
 /// a Free object and its support, and between the fingers and a released object, is allowed only next to the
@@ -379,9 +382,16 @@ inline bool reachAndAttach(ActionResult& r, const SequenceSetup& setup, VkcState
   return true;
 }
 
+// Tolerance of the base joints' goals of a retreat planned with the base held (m, rad).
+inline constexpr double kHeldBaseTolerance = 1e-3;
+
 // Retreat after a release: the hand backs off `distance` along the grasp's retreat direction (GraspSpec::
 // retreat_direction in the ee_link frame; -z, the approach axis, by default), the gripper allowed to touch only
-// the released object; later stages check that pair again.
+// the released object; later stages check that pair again. The whole chain may move; if that plan fails, the
+// retreat is planned once more with the base held where the action left it (a joint goal per base joint at its
+// value, so the goal configuration is the arm's alone): whole-chain IK for a hand goal beside a doorway can put the
+// base through the doorway (the narrow door's handle, pushed open, lies 0.6 m past the wall), where no short motion
+// leads, while the arm alone backs the hand off 0.1 m. Only the successful try is kept among the stages.
 inline bool retreatStage(ActionResult& r, const SequenceSetup& setup, VkcState& state, const std::string& object,
                          double distance, const PlannerOptions& options,
                          const Eigen::Vector3d& direction = -Eigen::Vector3d::UnitZ()) {
@@ -391,7 +401,18 @@ inline bool retreatStage(ActionResult& r, const SequenceSetup& setup, VkcState& 
   PlanningProblem p = stageProblem(view, state, ee);
   const Eigen::Vector3d d = distance * direction.normalized();
   p.pose_goals.push_back(poseGoal(ee, state.linkPose(ee) * Eigen::Translation3d(d), Vector6<double>::Ones(), 1e-2));
-  if (!runStage(r, "retreat", std::move(p), state, options, setup)) return false;
+  PlanningProblem held = p;
+  if (!runStage(r, "retreat", std::move(p), state, options, setup)) {
+    if (r.status == PlanStatus::InvalidProblem || r.status == PlanStatus::TimeLimit) return false;
+    const std::string free_reason = r.reason;
+    r.stages.pop_back();
+    for (const std::string& b : state.base_joints)
+      held.joint_goals.push_back({b, state.q[state.model.qIndex(b)], kHeldBaseTolerance});
+    if (!runStage(r, "retreat", std::move(held), state, options, setup)) {
+      r.reason = cat(free_reason, "; with the base held: ", r.reason);
+      return false;
+    }
+  }
   state = state.withConfiguration(lastModelQ(r.stages.back().plan));
   return true;
 }
