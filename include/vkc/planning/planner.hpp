@@ -144,8 +144,9 @@ struct PlannerOptions {
   ValidationOptions validation;        ///< validation tolerances (velocity/acceleration limits copied from above)
   /// The base model of the virtual base (base_model.hpp), in every stage of a task: Holonomic (the paper's), or
   /// DifferentialDrive, which adds the no-side-slip rows (LateralSlipTerm) and the base's motion limits
-  /// (BaseMotionTerm) to the problem, initializes the base as a drive along the A* path (driveInitialization())
-  /// and is checked by the validation (copied into `validation.base`).
+  /// (BaseMotionTerm) to the problem, initializes the base as a drive along the A* path (driveInitialization());
+  /// on a closed chain (an act) as a straight drive to the goal placement, re-timed by the object's schedule
+  /// (closedChainDriveInitialization()); and is checked by the validation (copied into `validation.base`).
   BaseModelOptions base;
 
   /// @brief SCO settings used by default: the VKC authors' values (constraint tolerance 1e-3, trust expand 1.5 /
