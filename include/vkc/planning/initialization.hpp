@@ -991,7 +991,9 @@ inline GoalConfigurationResult goalConfiguration(
 /// whole-chain IK of solveIk() to the first closed-chain link's fixed pose, with the goal joints held at their
 /// waypoint values (the door angle keeps its schedule), seeded at the waypoint shifted by the previous waypoint's
 /// correction (so consecutive corrections agree). A waypoint whose IK does not converge, or whose correction
-/// exceeds `max_change` in some joint, is left as it was. The first waypoint (the start) is never changed. The
+/// exceeds `max_change` in some joint, gets that seed, the last correction added (within the limits): left as it was,
+/// it would make the trajectory jump by the whole correction there (up to 0.6 m of base and 1 rad of elbow in the
+/// door's act, which no trust region can bridge). The first waypoint (the start) is never changed. The
 /// optimizer then starts with the closed chain satisfied everywhere instead of recovering it through the
 /// \f$\ell_1\f$ penalty of Eq. (2).
 /// @param problem the problem (model, closed chains, joint goals, limits).
@@ -1035,7 +1037,10 @@ inline int projectOntoClosedChain(const PlanningProblem& problem, Eigen::MatrixX
     for (int i = 0; i < m.nq(); ++i)
       if (!ik.mask[i]) seed[i] = row[i];
     const IkResult r = solveIk(m, data, link, cc.pose, seed, ik);
-    if (r.status != IkStatus::Converged || (r.q - row).cwiseAbs().maxCoeff() > max_change) continue;
+    if (r.status != IkStatus::Converged || (r.q - row).cwiseAbs().maxCoeff() > max_change) {
+      trajectory.row(t) = seed.transpose();  // shifted by the last correction: no jump where the IK fails
+      continue;
+    }
     correction = r.q - row;
     trajectory.row(t) = r.q.transpose();
     ++moved;
