@@ -84,6 +84,24 @@ TEST_CASE("initialization: projection onto the closed chain keeps the start and 
   }
   Eigen::MatrixXd wrong(T, 3);
   CHECK_THROWS_WITH(projectOntoClosedChain(p, wrong), Catch::Contains("columns"));
+
+  // A waypoint whose correction exceeds max_change gets the last accepted correction, not its raw value (which
+  // would make the trajectory jump by the whole correction there).
+  std::vector<double> corr(T, 0.0);
+  for (int t = 1; t < T; ++t) corr[t] = (after.row(t) - before.row(t)).cwiseAbs().maxCoeff();
+  const double cap = 0.5 * *std::max_element(corr.begin(), corr.end());
+  int first_fail = 1;
+  while (first_fail < T && corr[first_fail] <= cap) ++first_fail;
+  REQUIRE(first_fail > 1);   // some waypoints are accepted first ...
+  REQUIRE(first_fail < T);  // ... and one is refused
+  Eigen::MatrixXd capped = before;
+  projectOntoClosedChain(p, capped, cap);
+  for (int t = 1; t < first_fail; ++t) CHECK((capped.row(t) - after.row(t)).norm() == 0.0);
+  const Eigen::RowVectorXd last = after.row(first_fail - 1) - before.row(first_fail - 1);
+  Eigen::RowVectorXd expected = before.row(first_fail) + last;
+  expected = expected.cwiseMax(p.model.lowerLimits().transpose()).cwiseMin(p.model.upperLimits().transpose());
+  expected[h] = before(first_fail, h);
+  CHECK((capped.row(first_fail) - expected).cwiseAbs().maxCoeff() == Approx(0.0).margin(1e-15));
 }
 
 TEST_CASE("initialization: the A* base path goes around an obstacle between start and goal", "[planning][init]") {
