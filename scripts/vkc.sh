@@ -153,7 +153,9 @@ for e in json.load(open(sys.argv[1])): print(e["directory"], e["command"], e["fi
 # header-only library about 10% slower; without fast-math both give the same floating-point results (tutorial 05's
 # door and drawer trajectories were byte-identical).
 # VKC_COMPILED: the tests, tutorials and tools compile against the library compiled once (cmake/VkcCompiled.cmake);
-# the header-only form is compiled by the benchmarks' check, the fuzzers and the downstream project.
+# the header-only form is compiled by the sanitizer pass, the benchmarks' check, the fuzzers and the downstream
+# project. Measured at bd1e0b3 (quiet machine): the Release build of tests, tutorials and vkc_plan 205 s instead of
+# 421 s at 3603e54 header-only, the demo's build 155 s instead of 75 s (it now builds the library's four units).
 release=(-DCMAKE_BUILD_TYPE=Release "-DCMAKE_CXX_FLAGS_RELEASE=-O2 -DNDEBUG" -DVKC_WERROR=ON -DVKC_COMPILED=ON)
 
 case "$mode" in
@@ -177,9 +179,11 @@ case "$mode" in
       build="$here/build/sanitize-clang"
       mkdir -p "$build"
       # clang: its ASan + UBSan build of the tests compiles about 3x faster than g++'s (measured on the
-      # collision tests), and the tests then run under a second compiler.
+      # collision tests), and the tests then run under a second compiler. Header-only, with the tests' precompiled
+      # header: measured at bd1e0b3 on the quiet machine, that build took 260 s against 322 s in the compiled mode
+      # (clang's -fpch-instantiate-templates already shares the instantiations; the sanitized library is large).
       step "configure (ASan + UBSan, clang)" configure "$build" -DCMAKE_CXX_COMPILER=clang++ \
-        -DCMAKE_BUILD_TYPE=Sanitize -DCMAKE_CXX_FLAGS_SANITIZE="-O1" -DVKC_SANITIZE=ON -DVKC_WERROR=ON -DVKC_UNITY_TESTS=ON -DVKC_COMPILED=ON \
+        -DCMAKE_BUILD_TYPE=Sanitize -DCMAKE_CXX_FLAGS_SANITIZE="-O1" -DVKC_SANITIZE=ON -DVKC_WERROR=ON -DVKC_UNITY_TESTS=ON \
         -DVKC_BUILD_TESTS=ON -DVKC_BUILD_TUTORIALS=OFF -DVKC_BUILD_BENCHMARKS=OFF -DVKC_BUILD_DOCS=OFF -DVKC_BUILD_TOOLS=OFF
       step "build the tests (ASan + UBSan)" cmake --build "$build" -j "$jobs"
       step "check that CTest has every test the project defines" check_test_count "$build" 0
