@@ -14,7 +14,8 @@
 // ivd.csv, ivd_summary.csv (95 % Wilson intervals) and ivd.md; scripts/figures.py draws Fig. 5b from them.
 //
 // Usage: tutorial_08_household [OUTPUT] [--starts N seeded starts per task (0: the nominal start only)]
-//          [--shard i/N] [--merge] [--fresh] [--quiet] [--methods VKC,VKC+pull,B1,B2]
+//          [--shard i/N] [--merge] [--fresh] [--quiet] [--methods VKC,VKC+pull,B1,B2] (also VKC-DD: a
+//          differential-drive base)
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -59,7 +60,10 @@ void drawScene(vkc::TopDownSvg& svg, const vkc::SequenceSetup& setup) {
 int main(int argc, char** argv) try {
   const vkc::TrialOptions opt =
       vkc::parseTrialArguments(argc, argv, "vkc_output/08_household", 0, {{"methods", "VKC,VKC+pull,B1,B2"}});
-  const std::vector<std::string> methods = vkc::trialSettingList(opt, "methods", {"VKC", "VKC+pull", "B1", "B2"});
+  // VKC-DD: the one-goal planner with a differential-drive base (issue #19; tutorial 09 plans the door and the drawer
+  // with it); not in the default list, since the paper's robot is planned as holonomic.
+  const std::vector<std::string> methods =
+      vkc::trialSettingList(opt, "methods", {"VKC", "VKC+pull", "VKC-DD", "B1", "B2"});
   const vkc::Scene scene = vkc::householdScene();
 
   // What Sec. IV-D says of each task (Fig. 5b gives the rates as bars only: the VKC planner has the highest
@@ -91,6 +95,7 @@ int main(int argc, char** argv) try {
     vkc::PlannerOptions options;
     options.time_limit = 5.0;  // per stage: a failing task ends in its limit instead of a long search
     options.goal_attraction_weight = key.method == "VKC+pull" ? 5.0 : 0.0;
+    if (key.method == "VKC-DD") options.base.model = vkc::BaseModel::DifferentialDrive;  // plan() faces the targets
     // The narrow doorway leaves the 0.685 m base 0.02 m in all (0.705 m between the south jamb and the panel open
     // at 1.5 rad): a safety distance of 0.01 m per side (the default d_safe) closes it, and the goal IK, which keeps
     // that clearance, then finds the operate's goal only with the base through the doorway while the door still
