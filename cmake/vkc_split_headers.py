@@ -26,7 +26,6 @@ Files are only rewritten when their content changes, so a header edit recompiles
 Usage: vkc_split_headers.py SOURCE_INCLUDE_DIR OUT_DIR GROUPS [--list]
   --list prints the generated files (one per line) without writing anything, for CMake's OUTPUT list.
 """
-import os
 import pathlib
 import re
 import sys
@@ -84,7 +83,8 @@ def find_code(s, i, chars):
 
 
 def functions(s):
-    """(start, name, body_open, body_close) of every strippable definition, and the names of its declarations."""
+    """(start, name, body_open, body_close) of every strippable definition; (start, name, None, None) of every
+    `inline` declaration without a body."""
     out = []
     pos = 0
     while True:
@@ -100,7 +100,7 @@ def functions(s):
         if paren < 0 or s[paren] != "(":
             continue  # a variable or something else
         head = s[start:paren]
-        if re.search(r"\b(auto|constexpr|operator)\b", head) or head.rstrip().endswith("::") or "::" in head.split()[-1]:
+        if re.search(r"\b(auto|constexpr|operator)\b", head) or "::" in head.split()[-1]:
             continue
         name = re.search(r"(\w+)\s*$", head)
         if not name:
