@@ -155,7 +155,7 @@ for e in json.load(open(sys.argv[1])): print(e["directory"], e["command"], e["fi
 # VKC_COMPILED: the tests, tutorials and tools compile against the library compiled once (cmake/VkcCompiled.cmake);
 # the header-only form is compiled by the sanitizer pass, the benchmarks' check, the fuzzers and the downstream
 # project. Measured at bd1e0b3 (quiet machine): the Release build of tests, tutorials and vkc_plan 205 s instead of
-# 421 s at 3603e54 header-only, the demo's build 155 s instead of 75 s (it now builds the library's four units).
+# 421 s at 3603e54 header-only, the demo's build 155 s instead of 79 s (it now builds the library's four units).
 release=(-DCMAKE_BUILD_TYPE=Release "-DCMAKE_CXX_FLAGS_RELEASE=-O2 -DNDEBUG" -DVKC_WERROR=ON -DVKC_COMPILED=ON)
 
 case "$mode" in
