@@ -217,3 +217,39 @@ TEST_CASE("initialization: face_target on a closed chain keeps placements on a s
   CHECK_FALSE(detail::baseAlignedWithDrive(g.q, p.start, p.model.qIndex("base_x"), p.model.qIndex("base_y"),
                                            p.model.qIndex("base_yaw"), 0.3));
 }
+
+TEST_CASE("initialization: caller seeds are solved first, and a score picks the solution returned",
+          "[planning][init]") {
+  const PlanningProblem p = closedChainProblem();
+  CollisionScene scene = makeCollisionScene(p);
+  GoalIkOptions other;
+  other.seed = 7;
+  other.try_unperturbed_seed = false;
+  const GoalConfigurationResult g1 = goalConfiguration(p, scene, other);  // some solution away from the default's
+  REQUIRE(g1.found);
+  const GoalConfigurationResult g0 = goalConfiguration(p, scene);
+  REQUIRE(g0.found);
+  REQUIRE((g0.q - g1.q).norm() > 1e-3);  // otherwise the checks below could not tell them apart
+  GoalIkOptions o;
+  o.seeds = {g1.q};
+  o.keep_solutions = 1;  // the seed's own solution is the first kept: IK from a solution stays there
+  const GoalConfigurationResult s = goalConfiguration(p, scene, o);
+  REQUIRE(s.found);
+  CHECK(s.attempts == 1);
+  CHECK((s.q - g1.q).cwiseAbs().maxCoeff() < 1e-9);
+  o.try_unperturbed_seed = false;  // a retry: the caller seeds are not repeated
+  CHECK((goalConfiguration(p, scene, o).q - g1.q).norm() > 1e-3);
+  // with three solutions kept (the seed's and two drawn), the score picks; the default is the nearest the start
+  o.try_unperturbed_seed = true;
+  o.keep_solutions = 3;
+  const GoalConfigurationResult nearest = goalConfiguration(p, scene, o);
+  REQUIRE(nearest.found);
+  o.score = [&](const Eigen::VectorXd& q) { return (q - g1.q).norm(); };
+  const GoalConfigurationResult scored = goalConfiguration(p, scene, o);
+  REQUIRE(scored.found);
+  CHECK(scored.attempts > 1);
+  CHECK((scored.q - g1.q).cwiseAbs().maxCoeff() < 1e-9);
+  CHECK((nearest.q - p.start).norm() <= (scored.q - p.start).norm());
+  o.seeds = {Eigen::VectorXd::Zero(2)};
+  CHECK_THROWS_WITH(goalConfiguration(p, scene, o), Catch::Contains("ik.seeds[0]") && Catch::Contains("expected"));
+}

@@ -10,6 +10,7 @@
 #include <chrono>
 #include <limits>
 #include <cmath>
+#include <functional>
 #include <random>
 #include <string>
 #include <vector>
@@ -626,6 +627,16 @@ struct GoalIkOptions {
   /// base under a low table to reach an object on it; these seeds do not. 0 disables them.
   int facing_attempts = 60;
   unsigned int seed = 1;          ///< seed of the std::mt19937 drawing the seeds
+  /// Seeds the caller knows to be good (full configurations of nq entries; the goal joints are set to their goal
+  /// values in each), solved in order before the drawn ones. A task layer puts here what it knows of the goal: the
+  /// arm in another branch of the closed-form IK (urIkSolutions()), the base on the start's side of a wall. They are
+  /// deterministic, so they are tried only with `try_unperturbed_seed` (the planner's first attempt; its retries
+  /// draw new seeds). Empty (the default): none.
+  std::vector<Eigen::VectorXd> seeds;
+  /// Ranks the collision-free solutions: the one with the least score is returned instead of the one nearest the
+  /// start (for example the arm's clearance from a door jamb over the swing that follows). Empty (the default):
+  /// the nearest.
+  std::function<double(const Eigen::VectorXd&)> score;
   /// Prefer goal placements that a differential-drive base (BaseModel::DifferentialDrive) reaches and leaves well.
 /// For a pose-goal target (a reach; not a closed chain): look first for a base placement that faces the target,
   /// i.e. whose heading (the base link's x axis, the yaw joint) points at the target's position within
@@ -857,11 +868,12 @@ inline bool baseAlignedWithDrive(const Eigen::VectorXd& q, const Eigen::VectorXd
 
 // Step 5: the solution nearest the start in joint space (squared Euclidean; the first of equals).
 inline Eigen::VectorXd nearestGoalSolution(const std::vector<Eigen::VectorXd>& solutions, const Eigen::VectorXd& start,
-                                           const Eigen::VectorXd& fallback) {
+                                           const Eigen::VectorXd& fallback,
+                                           const std::function<double(const Eigen::VectorXd&)>& score = {}) {
   Eigen::VectorXd q = fallback;
   double best = std::numeric_limits<double>::infinity();
   for (const auto& s : solutions) {
-    const double d = (s - start).squaredNorm();
+    const double d = score ? score(s) : (s - start).squaredNorm();
     if (d < best) best = d, q = s;
   }
   return q;
@@ -893,6 +905,39 @@ inline bool facingGoalSearch(const Model& m, Data& data, CollisionScene& scene, 
   return true;
 }
 
+// Step 4a (GoalIkOptions::seeds): one IK solve from each caller seed (the goal joints set as in `seed`); the
+// collision-free solutions go to `solutions` (or, with `align` and a placement off a straight drive, to
+// `unaligned`). Counts the attempts and keeps the best unconverged residual in `res`; false if the deadline passed.
+inline bool callerSeedSearch(const Model& m, Data& data, CollisionScene& scene, int link, const Eigen::Isometry3d& target,
+                             const Eigen::VectorXd& seed, const std::vector<bool>& mask, const IkOptions& ik,
+                             const GoalIkOptions& options, bool align, const Eigen::VectorXd& start, int ix, int iy,
+                             int iyaw, GoalConfigurationResult& res, double& best_residual,
+                             std::vector<Eigen::VectorXd>& solutions, std::vector<Eigen::VectorXd>& unaligned) {
+  for (std::size_t k = 0; k < options.seeds.size(); ++k) {
+    const Eigen::VectorXd& given = options.seeds[k];
+    if (given.size() != m.nq() || !given.allFinite())
+      throw InvalidArgument(cat("goalConfiguration: ik.seeds[", k, "]: expected ", m.nq(),
+                                " finite entries (the chain's nq), got ", given.size(),
+                                given.allFinite() ? "" : " with a non-finite one"));
+    Eigen::VectorXd s = given;
+    for (int i = 0; i < m.nq(); ++i)
+      if (!mask[i]) s[i] = seed[i];  // the goal joints at their goal values
+    const IkResult r = solveIk(m, data, link, target, s, ik);
+    ++res.attempts;
+    if (r.status == IkStatus::TimeLimit) return false;
+    if (r.status != IkStatus::Converged) {
+      if (r.residual < best_residual) best_residual = r.residual, res.q = r.q;
+      continue;
+    }
+    if (!goalCollisionFree(m, data, scene, options, r.q)) continue;
+    if (align && !baseAlignedWithDrive(r.q, start, ix, iy, iyaw, options.facing_tolerance))
+      unaligned.push_back(r.q);
+    else
+      solutions.push_back(r.q);
+  }
+  return true;
+}
+
 }  // namespace detail
 
 /// @brief A goal configuration: joint goals set, the closed chain (or else the first pose goal) reached by
@@ -902,12 +947,14 @@ inline bool facingGoalSearch(const Model& m, Data& data, CollisionScene& scene, 
 /// goal values (door at 1.5 rad, hand on the handle, frame in place). The nearest (in joint space) of up to
 /// `keep_solutions` collision-free solutions is returned. With GoalIkOptions::face_target, the nearest of the
 /// solutions whose base faces the target (pose goal) or lies on a straight drive from the start (closed chain), if
-/// there is one.
+/// there is one. GoalIkOptions::seeds are solved first and their solutions join the others (they are not tested
+/// for facing); GoalIkOptions::score, when set, picks the solution returned instead of the distance to the start.
 /// @param problem the problem.
 /// @param scene its collision scene (updated in place).
 /// @param options attempts, seeds, tolerances.
 /// @param deadline the search stops once the steady clock passes it (`timed_out`; checked at every IK iteration).
 /// @return the configuration and whether it is valid.
+/// @throws vkc::InvalidArgument for a GoalIkOptions::seeds entry without nq finite entries.
 inline GoalConfigurationResult goalConfiguration(
     const PlanningProblem& problem, CollisionScene& scene, const GoalIkOptions& options = {},
     std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max()) {
@@ -932,20 +979,24 @@ inline GoalConfigurationResult goalConfiguration(
   const int total = options.max_attempts + (ix >= 0 ? options.facing_attempts : 0);
   IkOptions ik_fixed_base = ik;
   if (ix >= 0) ik_fixed_base.mask[ix] = ik_fixed_base.mask[iy] = ik_fixed_base.mask[iyaw] = false;
+  // face_target on a closed chain (an act on the VKC): placements on a straight drive from the start first
+  const bool align = options.face_target && ix >= 0 && !problem.closed_chains.empty();
+  std::vector<Eigen::VectorXd> unaligned;
+  if (options.try_unperturbed_seed &&
+      !detail::callerSeedSearch(m, data, scene, link, target, seed, mask, ik, options, align, problem.start, ix, iy,
+                                iyaw, res, best_residual, solutions, unaligned))
+    return detail::goalTimedOut(res, t0);
   if (options.face_target && ix >= 0 && problem.closed_chains.empty()) {
     if (!detail::facingGoalSearch(m, data, scene, link, target, seed, mask, roles, ix, iy, iyaw, ik, ik_fixed_base,
                                   options, smp, deadline, res, best_residual, solutions))
       return detail::goalTimedOut(res, t0);
     if (!solutions.empty()) {
-      res.q = detail::nearestGoalSolution(solutions, problem.start, res.q);
+      res.q = detail::nearestGoalSolution(solutions, problem.start, res.q, options.score);
       res.found = true;
       res.time = detail::secondsSince(t0);
       return res;
     }
   }
-  // face_target on a closed chain (an act on the VKC): placements on a straight drive from the start first
-  const bool align = options.face_target && ix >= 0 && !problem.closed_chains.empty();
-  std::vector<Eigen::VectorXd> unaligned;
   for (int a = 0; a < total && static_cast<int>(solutions.size()) < options.keep_solutions; ++a) {
     if (detail::pastDeadline(deadline)) return detail::goalTimedOut(res, t0);
     if (a == options.max_attempts && !solutions.empty()) break;  // the facing seeds are a fallback only
@@ -978,7 +1029,7 @@ inline GoalConfigurationResult goalConfiguration(
     res.time = detail::secondsSince(t0);
     return res;
   }
-  res.q = detail::nearestGoalSolution(solutions, problem.start, res.q);
+  res.q = detail::nearestGoalSolution(solutions, problem.start, res.q, options.score);
   res.found = true;
   res.time = detail::secondsSince(t0);
   return res;
