@@ -42,7 +42,9 @@ struct Tally {
   double time = 0.0;
 };
 
-void run(const std::string& name, const std::string& family, const vkc::QpProblem& p, Known known,
+// from_file: nothing is known of the problem (a QPS/MPS file), so an infeasibility status is judged by its
+// certificate alone; the generated problems say what they are.
+void run(const std::string& name, const std::string& family, const vkc::QpProblem& p, Known known, bool from_file,
          const Options& o, Tally& all, std::map<std::string, Tally>& per_family) {
   if (!o.only.empty() && name.find(o.only) == std::string::npos) return;
   const auto t0 = std::chrono::steady_clock::now();
@@ -54,9 +56,15 @@ void run(const std::string& name, const std::string& family, const vkc::QpProble
   if (known == Known::Optimum) {
     const bool residuals_ok = c.prim <= o.tol && c.dual <= o.tol && c.gap <= o.tol;
     ok = r.status == vkc::QpStatus::Solved && residuals_ok;
+    const bool infeasible_status =
+        r.status == vkc::QpStatus::PrimalInfeasible || r.status == vkc::QpStatus::DualInfeasible;
     if (r.status == vkc::QpStatus::Solved && !residuals_ok) verdict = "FALSE SUCCESS";
-    else if (r.status == vkc::QpStatus::PrimalInfeasible || r.status == vkc::QpStatus::DualInfeasible)
-      verdict = "WRONG CERTIFICATE";
+    else if (infeasible_status && from_file &&
+             (r.status == vkc::QpStatus::PrimalInfeasible ? vkc::testing::hard::provesPrimalInfeasible(p, r.y, r)
+                                                          : vkc::testing::hard::provesDualInfeasible(p, r.x))) {
+      ok = true;  // a certificate that passes the check on the unscaled data proves the file infeasible
+      verdict = "success (certified infeasible)";
+    } else if (infeasible_status) verdict = "WRONG CERTIFICATE";
     else verdict = ok ? "success" : "failure";
   } else {
     const bool right = known == Known::PrimalInfeasible ? r.status == vkc::QpStatus::PrimalInfeasible
@@ -142,7 +150,7 @@ int main(int argc, char** argv) {
   if (o.source == "--generated" || o.source == "--generated-large") {
     const std::vector<HardQp> set =
         o.source == "--generated" ? vkc::testing::hard::hardSet(true) : vkc::testing::hard::largeSet();
-    for (const HardQp& h : set) run(h.name, h.family, h.qp, h.known, o, all, fam);
+    for (const HardQp& h : set) run(h.name, h.family, h.qp, h.known, false, o, all, fam);
   } else {
     std::vector<std::filesystem::path> files;
     std::error_code ec;
@@ -161,7 +169,7 @@ int main(int argc, char** argv) {
         std::printf("%-24s READ ERROR: %s\n", f.stem().string().c_str(), e.what());
         continue;
       }
-      run(f.stem().string(), "file", p, Known::Optimum, o, all, fam);
+      run(f.stem().string(), "file", p, Known::Optimum, true, o, all, fam);
     }
   }
   std::printf("\nfamily                          runs  success  false-success  wrong-cert  time[s]\n");

@@ -31,6 +31,7 @@ struct QpsReader {
   std::vector<double> c, rhs, range, lb, ub;
   std::vector<char> has_range;
   std::vector<Eigen::Triplet<double>> quad;
+  std::vector<Eigen::Triplet<double>> quadobj;  // QUADOBJ as written: one triangle, or (some writers) both
 
   static double num(const std::string& s, int line) {
     try {
@@ -62,7 +63,7 @@ struct QpsReader {
     if (!in) throw std::runtime_error("cannot open " + path);
     std::string line, section;
     int ln = 0;
-    bool marker_int = false;
+    bool marker_int = false, ended = false;
     while (std::getline(in, line)) {
       ++ln;
       if (!line.empty() && line.back() == '\r') line.pop_back();
@@ -73,9 +74,13 @@ struct QpsReader {
       if (t.empty()) continue;
       if (line[0] != ' ' && line[0] != '\t') {
         section = t[0];
-        if (section == "ENDATA") break;
+        if (section == "ENDATA") ended = true;  // a second part may follow (CoinUtils' share2qp: NAME, QUADOBJ)
+        else if (ended && section != "NAME" && section != "QUADOBJ" && section != "QMATRIX" && section != "QSECTION")
+          throw std::runtime_error("line " + std::to_string(ln) + ": after ENDATA only a NAME and a quadratic "
+                                   "section may follow, got '" + section + "'");
         continue;
       }
+      if (section == "ENDATA") throw std::runtime_error("line " + std::to_string(ln) + ": data after ENDATA");
       if (section == "ROWS") {
         if (t.size() < 2) throw std::runtime_error("line " + std::to_string(ln) + ": ROWS expects TYPE NAME");
         if (t[0] == "N") {
@@ -118,7 +123,9 @@ struct QpsReader {
         const bool novalue = type == "FR" || type == "MI" || type == "PL" || type == "BV";
         const std::size_t need = novalue ? 2 : 3;
         if (t.size() < need) throw std::runtime_error("line " + std::to_string(ln) + ": BOUNDS line too short");
-        const std::string& cname = novalue ? t[t.size() - 1] : t[t.size() - 2];
+        // TYPE COLUMN or TYPE SET COLUMN [VALUE] for the value-less types (MIPLIB writes BV ... 1.0), TYPE [SET]
+        // COLUMN VALUE for the others
+        const std::string& cname = novalue ? (t.size() == 2 ? t[1] : t[2]) : t[t.size() - 2];
         const std::size_t j = static_cast<std::size_t>(colExisting(cname, ln));
         const double v = novalue ? 0.0 : num(t.back(), ln);
         const double inf = std::numeric_limits<double>::infinity();
@@ -138,8 +145,8 @@ struct QpsReader {
         if (t.size() < 3) throw std::runtime_error("line " + std::to_string(ln) + ": " + section + " expects COL COL VALUE");
         const int a = colExisting(t[0], ln), b = colExisting(t[1], ln);
         const double v = num(t[2], ln);
-        if (section == "QUADOBJ") {  // one triangle: mirror
-          quad.emplace_back(std::min(a, b), std::max(a, b), v);
+        if (section == "QUADOBJ") {  // one triangle (mirrored in build()), or both
+          quadobj.emplace_back(a, b, v);
         } else if (a <= b) {  // QMATRIX: both triangles given; keep the upper one
           quad.emplace_back(a, b, v);
         }
@@ -182,9 +189,20 @@ struct QpsReader {
       at.emplace_back(row++, j, 1.0);
       l.push_back(lo), u.push_back(hi);
     }
+    // QUADOBJ lists one triangle; a file that lists an off-diagonal entry in both orientations (CoinUtils'
+    // share2qp) gives the whole matrix, of which the upper triangle is kept, as for QMATRIX
+    std::vector<Eigen::Triplet<double>> upper = quad;
+    std::map<std::pair<int, int>, int> seen;
+    for (const auto& e : quadobj)
+      if (e.row() != e.col()) seen[{e.row(), e.col()}] = 1;
+    bool both = false;
+    for (const auto& [key, one] : seen) both = both || seen.count({key.second, key.first}) > 0;
+    for (const auto& e : quadobj)
+      if (!both) upper.emplace_back(std::min(e.row(), e.col()), std::max(e.row(), e.col()), e.value());
+      else if (e.row() <= e.col()) upper.push_back(e);
     vkc::QpProblem p;
     p.P.resize(n, n);
-    p.P.setFromTriplets(quad.begin(), quad.end());
+    p.P.setFromTriplets(upper.begin(), upper.end());
     p.q = Eigen::Map<const Eigen::VectorXd>(c.data(), n);
     p.A.resize(row, n);
     p.A.setFromTriplets(at.begin(), at.end());

@@ -31,6 +31,23 @@ std::string qpsError(const std::string& text) {
   return what;
 }
 
+// The problem in a file holding `text`.
+vkc::QpProblem qpsText(const std::string& text) {
+  const std::string path =
+      (std::filesystem::temp_directory_path() / ("vkc_test_qps_" + std::to_string(std::random_device{}()) + ".qps"))
+          .string();
+  std::ofstream(path) << text;
+  vkc::QpProblem p;
+  try {
+    p = vkc::testing::readQps(path);
+  } catch (...) {
+    std::remove(path.c_str());
+    throw;
+  }
+  std::remove(path.c_str());
+  return p;
+}
+
 }  // namespace
 
 TEST_CASE("QPS reader: HS21 has the known optimum x = (2, 0), objective 0.04 without the constant",
@@ -79,4 +96,40 @@ TEST_CASE("QPS reader: a malformed file names the line and what was expected", "
   CHECK(qpsError(head + "    X1  R1  1.0\nSOS\n S1 SOS  X1  1\nENDATA\n") == "line 8: unsupported section 'SOS'");
   CHECK(qpsError("NAME T\nROWS\n N\n") == "line 3: ROWS expects TYPE NAME");
   CHECK_THROWS_WITH(vkc::testing::readQps(qpsData("NO_SUCH_FILE.QPS")), Catch::Contains("cannot open"));
+}
+
+TEST_CASE("QPS reader: the MIPLIB and CoinUtils variants (markers, BV with a value, a second part after ENDATA "
+          "with both triangles of QUADOBJ)", "[optim][qp][qps]") {
+  // min x1^2 + x1 x2 + x2^2 - x1 (P = [2 1; 1 2]) s.t. x1 + x2 >= 0.5, x1 binary (relaxed to [0, 1]), x2 <= 3
+  const std::string lp =
+      "NAME V\nROWS\n N  OBJ\n G  R1\nCOLUMNS\n    M1  'MARKER'  'INTORG'\n    X1  OBJ  -1.0  R1  1.0\n"
+      "    M2  'MARKER'  'INTEND'\n    X2  R1  1.0\nRHS\n    RHS  R1  0.5\nBOUNDS\n BV BND  X1  1.0\n"
+      " UP BND  X2  3.0\nENDATA\n";
+  const vkc::QpProblem one = qpsText(lp + "NAME V\nQUADOBJ\n    X1  X1  2.0\n    X2  X1  1.0\n    X2  X2  2.0\nENDATA\n");
+  const vkc::QpProblem both = qpsText(lp + "NAME V\nQUADOBJ\n    X1  X1  2.0\n    X1  X2  1.0\n    X2  X1  1.0\n"
+                                           "    X2  X2  2.0\nENDATA\n");
+  for (const vkc::QpProblem* p : {&one, &both}) {
+    REQUIRE(p->q.size() == 2);
+    CHECK(p->P.coeff(0, 0) == 2.0);
+    CHECK(p->P.coeff(0, 1) == 1.0);  // once, not doubled by the second triangle
+    CHECK(p->P.coeff(1, 0) == 0.0);  // upper triangle only
+    CHECK(p->P.coeff(1, 1) == 2.0);
+    REQUIRE(p->A.rows() == 3);  // R1, the bound rows of x1 ([0, 1]) and x2 ([0, 3])
+    CHECK(p->l[1] == 0.0);
+    CHECK(p->u[1] == 1.0);
+    CHECK(p->u[2] == 3.0);
+  }
+  // unconstrained minimum: 2 x1 + x2 = 1, x1 + 2 x2 = 0 -> (2/3, -1/3), outside x2 >= 0; on x2 = 0: x1 = 1/2, and
+  // x1 + x2 = 0.5 holds: the optimum is (0.5, 0) with objective 0.25 - 0.5 = -0.25
+  vkc::QpSettings tight;
+  tight.eps_abs = 1e-9;
+  tight.eps_rel = 0.0;
+  const vkc::QpResult r = vkc::solveQp(both, tight);
+  REQUIRE(r.status == vkc::QpStatus::Solved);
+  // a gap of 1e-9 bounds |x - x*| by sqrt(2 gap / lambda_min(P) = 1), about 4.5e-5
+  CHECK(r.x[0] == Approx(0.5).margin(1e-4));
+  CHECK(r.x[1] == Approx(0.0).margin(1e-4));
+  CHECK(r.objective == Approx(-0.25).margin(1e-8));
+  CHECK(qpsError(lp + "BOUNDS\n UP BND  X2  3.0\nENDATA\n") ==
+        "line 16: after ENDATA only a NAME and a quadratic section may follow, got 'BOUNDS'");
 }
