@@ -81,7 +81,7 @@ inline bool provesPrimalInfeasible(const QpProblem& p, Eigen::VectorXd y, const 
   for (Eigen::Index i = 0; i < y.size(); ++i) {
     if (y[i] > 0 && p.u[i] >= 1e20) return false;
     if (y[i] < 0 && p.l[i] <= -1e20) return false;
-    support += y[i] > 0 ? p.u[i] * y[i] : p.l[i] * std::min(y[i], 0.0);
+    if (y[i] != 0.0) support += y[i] > 0 ? p.u[i] * y[i] : p.l[i] * y[i];  // (0 times an infinite bound: nothing)
   }
   const double scale = y.lpNorm<Eigen::Infinity>();
   return support < -1e-6 * scale && (p.A.transpose() * y).lpNorm<1>() * radius < -support;

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <string>
 
+#include "qp_hard_problems.hpp"
 #include "qps_reader.hpp"
 #include "vkc/optim/qp.hpp"
 
@@ -132,4 +133,24 @@ TEST_CASE("QPS reader: the MIPLIB and CoinUtils variants (markers, BV with a val
   CHECK(r.objective == Approx(-0.25).margin(1e-8));
   CHECK(qpsError(lp + "BOUNDS\n UP BND  X2  3.0\nENDATA\n") ==
         "line 16: after ENDATA only a NAME and a quadratic section may follow, got 'BOUNDS'");
+}
+
+TEST_CASE("QPS reader: GALENET (Netlib's infeasible LP) gets a primal infeasibility certificate that checks, with "
+          "no sign on a side without a bound", "[optim][qp][qps]") {
+  const vkc::QpProblem p = vkc::testing::readQps(qpsData("GALENET.QPS"));
+  REQUIRE(p.q.size() == 8);
+  for (vkc::QpMethod method : {vkc::QpMethod::ProximalInteriorPoint, vkc::QpMethod::InteriorPoint,
+                               vkc::QpMethod::Admm}) {
+    vkc::QpSettings s;
+    s.method = method;
+    const vkc::QpResult r = vkc::solveQp(p, s);
+    CAPTURE(vkc::toString(method), r.reason);
+    REQUIRE(r.status == vkc::QpStatus::PrimalInfeasible);
+    for (Eigen::Index i = 0; i < r.y.size(); ++i) {
+      CAPTURE(i, r.y[i], p.l[i], p.u[i]);
+      CHECK_FALSE((r.y[i] > 0 && std::isinf(p.u[i])));
+      CHECK_FALSE((r.y[i] < 0 && std::isinf(p.l[i])));
+    }
+    CHECK(vkc::testing::hard::provesPrimalInfeasible(p, r.y, r));
+  }
 }

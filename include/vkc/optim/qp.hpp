@@ -701,6 +701,11 @@ class QpSolver : private detail::QpIpm {
   void judgeCertificate(QpResult& res) const {
     bool ok = false;
     if (res.status == QpStatus::PrimalInfeasible) {
+      // the certificate returned is the one checked: a sign on a side without a bound (a method's round-off,
+      // ~1e-12) would make its support function infinite, so it is zeroed here as the check does
+      if (res.y.size() == l_in_.size())
+        for (Eigen::Index i = 0; i < res.y.size(); ++i)
+          if ((res.y[i] > 0 && std::isinf(u_in_[i])) || (res.y[i] < 0 && std::isinf(l_in_[i]))) res.y[i] = 0.0;
       ok = detail::qpCheckPrimalCertificate(A_in_, l_in_, u_in_, res.y, settings_.eps_prim_inf,
                                             (res.method == QpMethod::Admm ? detail::kQpAdmmCertificateRadius : detail::kQpCertificateRadius) *
                                                 std::max(1.0, res.x.size() == n_ ? res.x.lpNorm<Eigen::Infinity>() : 1.0));
