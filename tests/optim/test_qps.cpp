@@ -154,3 +154,26 @@ TEST_CASE("QPS reader: GALENET (Netlib's infeasible LP) gets a primal infeasibil
     CHECK(vkc::testing::hard::provesPrimalInfeasible(p, r.y, r));
   }
 }
+
+TEST_CASE("QPS reader: scOneInt's LP relaxation at high accuracy reaches its vertex (the proximal interior point's "
+          "complementarity target kept above the residuals)", "[optim][qp][qps]") {
+  // min 24 x1 + 12 x2 + 16 x3 + 4 y1 + 2 y2 + 3 y3 s.t. y1 + 3 y2 >= 15, y1 + 2 y3 >= 10, 2 y1 + 2 y2 >= 20,
+  // 15 x1 >= y1, 20 x2 >= y2, 5 x3 >= y3, x, y >= 0, x3 <= 7. With x at its rows (x1 = y1 / 15, ...), the cost is
+  // 5.6 y1 + 2.6 y2 + 6.2 y3; along the three rows' edges it is 57 - 0.1 y1 up to y1 = 7.5 and rises after: the
+  // vertex y = (7.5, 2.5, 1.25), x = (0.5, 0.125, 0.25), objective 56.25, all three rows active.
+  const vkc::QpProblem p = vkc::testing::readQps(qpsData("SCONEINT.QPS"));
+  REQUIRE(p.q.size() == 6);
+  vkc::QpSettings s;
+  s.eps_abs = 1e-9;
+  s.eps_rel = 0.0;
+  const vkc::QpResult r = vkc::solveQp(p, s);
+  CAPTURE(r.reason);
+  REQUIRE(r.status == vkc::QpStatus::Solved);  // it stalled at a dual residual of 3e-8 before
+  CHECK(r.objective == Approx(56.25).margin(1e-7));
+  const Eigen::VectorXd x_star = (Eigen::VectorXd(6) << 0.5, 0.125, 0.25, 7.5, 2.5, 1.25).finished();
+  CHECK((r.x - x_star).lpNorm<Eigen::Infinity>() < 1e-6);
+  const vkc::testing::hard::Check c = vkc::testing::hard::check(p, r.x, r.y);
+  CHECK(c.prim <= 1e-9);
+  CHECK(c.dual <= 1e-9);
+  CHECK(c.gap <= 1e-9);
+}

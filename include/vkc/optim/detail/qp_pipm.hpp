@@ -137,6 +137,7 @@ class QpPipm {
   // no halving of the best score in this many iterations: stalled (the tolerances are out of reach in double
   // precision, or the problem is nearly infeasible)
   static constexpr int kStallIterations = 40;
+  static constexpr double kMuResidualFloor = 1e-2;  // see iterate(): the corrector's target vs the residuals
 
   // Row kinds: eq (equality), lower/upper finite sides of inequality rows, folded (one nonzero, not an equality).
   void splitRows(const std::vector<QpRowType>& type) {
@@ -516,9 +517,15 @@ class QpPipm {
                                           fl_ * (sl_ + a_aff * dsl_) * (zl_ + a_aff * dzl_)).sum() / ncomp_
                                        : 0.0;
       const double sig = mu0 > 0 ? std::pow(std::clamp(mu_aff / mu0, 0.0, 1.0), 3) : 0.0;
+      // the complementarity target stays above kMuResidualFloor of the largest scaled residual (never above mu0):
+      // where Mehrotra's sigma ~ 0 while the residuals are left, the iterates run onto the boundary and mu
+      // collapses (MIPLIB's p0548: mu 1e-92 with the dual residual at 0.15, and no progress from there on)
+      double res = rd_.size() > 0 ? rd_.lpNorm<Eigen::Infinity>() : 0.0;
+      if (m_ > 0) res = std::max({res, re_.abs().maxCoeff(), ru_.abs().maxCoeff(), rl_.abs().maxCoeff()});
+      const double target = std::max(sig * mu0, std::min(mu0, kMuResidualFloor * res));
       // corrector
-      rcu_ = fu_ * (sig * mu0 - su_ * zu_ - dsu_ * dzu_);
-      rcl_ = fl_ * (sig * mu0 - sl_ * zl_ - dsl_ * dzl_);
+      rcu_ = fu_ * (target - su_ * zu_ - dsu_ * dzu_);
+      rcl_ = fl_ * (target - sl_ * zl_ - dsl_ * dzl_);
       direction();
       if (!dx_.allFinite() || !dzu_.allFinite() || !dzl_.allFinite() || !dye_.allFinite()) {
         out.exit = QpPipmExit::NumericalFailure;
