@@ -5,6 +5,11 @@
 #include "untimed_options.hpp"
 #include "vkc/planning/planner.hpp"
 
+#include <algorithm>
+#include <random>
+#include <set>
+#include <tuple>
+
 using namespace vkc;
 
 namespace {
@@ -134,17 +139,19 @@ TEST_CASE("planner: the goal attraction picks the IK goal configuration among th
   CHECK(off[1] < 0.5 * off[0]);
 }
 
-TEST_CASE("planner: identical inputs give bit-identical plans", "[planning][planner]") {
+TEST_CASE("planner: identical inputs give bit-identical plans, across runs and thread counts", "[planning][planner]") {
   // Determinism (issue #20): the planner has no hidden state (IK seeds are fixed, caches are per call), so two
   // runs on the same problem, in the same process, give the same trajectory to the last bit, with the same SCO
-  // iterations. The problem takes the goal IK, the A* init and a box near the base (collision sampling and
-  // contact linearization from the first waypoint on). Without time limits, so that the outcome cannot depend on
-  // the machine's speed.
+  // iterations; and the threads only share out the collision sampling's runs (PlannerOptions::collision_chunks),
+  // whose contacts are gathered in run order, so 2 or 3 threads give that trajectory too. The problem takes the
+  // goal IK, the A* init and a box near the base (collision sampling and contact linearization from the first
+  // waypoint on). Without time limits, so that the outcome cannot depend on the machine's speed.
   PlanningProblem p = miniProblem();
   p.closed_chains.clear();  // the mini door's hinge goal has no IK solution; the shoulder's has
   p.joint_goals = {{"shoulder", 1.0, 0.05}};
   PlannerOptions o = testing::untimedOptions();
   o.steps = 12;
+  o.collision_chunks = 3;
   Data d(p.model);
   forwardKinematics(p.model, d, p.start);
   // a box 4 cm behind the base's sphere (radius 0.3): contacts within d_safe + buffer = 5 cm from the start on
@@ -154,19 +161,109 @@ TEST_CASE("planner: identical inputs give bit-identical plans", "[planning][plan
   CollisionScene scene = makeCollisionScene(p);
   scene.update(p.model, d);
   REQUIRE_FALSE(scene.contacts(o.safety_distance + o.collision_buffer).empty());  // collision rows from the start
-  PlanResult r[2];
-  for (PlanResult& x : r) x = plan(p, o);
+  const int threads[4] = {1, 1, 2, 3};
+  PlanResult r[4];
+  for (int k = 0; k < 4; ++k) {
+    o.threads = threads[k];
+    r[k] = plan(p, o);
+  }
   CAPTURE(r[0].reason);
   REQUIRE(r[0].status == PlanStatus::Success);
-  REQUIRE(r[1].status == PlanStatus::Success);
-  CHECK(r[0].sco.iterations == r[1].sco.iterations);
-  CHECK(r[0].sco.qp_solves == r[1].sco.qp_solves);
-  REQUIRE(r[0].trajectory.rows() == r[1].trajectory.rows());
-  REQUIRE(r[0].trajectory.cols() == r[1].trajectory.cols());
-  CHECK((r[0].trajectory.array() == r[1].trajectory.array()).all());
   REQUIRE(r[0].goal_configuration.size() == p.model.nq());
-  CHECK((r[0].goal_configuration.array() == r[1].goal_configuration.array()).all());
-  CHECK(r[0].sco.merit == r[1].sco.merit);
+  for (int k = 1; k < 4; ++k) {
+    CAPTURE(k, threads[k]);
+    REQUIRE(r[k].status == PlanStatus::Success);
+    CHECK(r[0].sco.iterations == r[k].sco.iterations);
+    CHECK(r[0].sco.qp_solves == r[k].sco.qp_solves);
+    REQUIRE(r[0].trajectory.rows() == r[k].trajectory.rows());
+    REQUIRE(r[0].trajectory.cols() == r[k].trajectory.cols());
+    CHECK((r[0].trajectory.array() == r[k].trajectory.array()).all());
+    CHECK((r[0].goal_configuration.array() == r[k].goal_configuration.array()).all());
+    CHECK(r[0].sco.merit == r[k].sco.merit);
+  }
   // the optimizer moved the plan away from its initialization (a test of a no-op would pass trivially)
   CHECK((r[0].trajectory - r[0].initial_trajectory).cwiseAbs().maxCoeff() > 1e-3);
+}
+
+TEST_CASE("planner: a thread count or a chunk count below 1 is refused, naming the option", "[planning][planner]") {
+  for (int bad : {0, -1, kMaxPlanThreads + 1}) {
+    PlannerOptions o;
+    o.threads = bad;
+    const PlanResult r = plan(miniProblem(), o);
+    CAPTURE(bad, r.reason);
+    CHECK(r.status == PlanStatus::InvalidProblem);
+    CHECK(r.reason.find("options.threads") != std::string::npos);
+  }
+  PlannerOptions o;
+  o.collision_chunks = 0;
+  const PlanResult r = plan(miniProblem(), o);
+  CHECK(r.status == PlanStatus::InvalidProblem);
+  CHECK(r.reason.find("options.collision_chunks") != std::string::npos);
+}
+
+TEST_CASE("scene contacts in runs: the same contacts for 1, 2 and 3 threads, every close pair reported",
+          "[planning][planner][contacts]") {
+  // SceneContactSource with 4 runs of segments (the planner's collision_chunks): each run starts with a scene
+  // query at its first waypoint, so the contacts are a function of the runs alone; the threads that sweep them
+  // (each over its own scene copy) must not change a bit. And each run keeps the sampling guarantee: a pair that
+  // comes closer than threshold - resolution / 2 on a segment (dense oracle, 200 states per segment) is reported
+  // for that segment.
+  const Model m = testing::miniVkc();
+  CollisionScene scene(m);
+  auto at = [](double x, double y, double z) { return Eigen::Isometry3d(Eigen::Translation3d(x, y, z)); };
+  scene.addObstacle("wall", Shape::box(0.1, 3.0, 1.5), at(1.3, 0.0, 0.5));
+  scene.addObstacle("ball", Shape::sphere(0.1), at(-0.5, -0.7, 0.45));
+  const double rho = 0.02, threshold = 0.05;
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  using SegmentPair = std::tuple<int, int, int>;  // step, link_a, link_b (-1: an obstacle)
+  int reported_runs = 0;
+  for (int trial = 0; trial < 6; ++trial) {
+    // the base to the wall, away and back (base_x 0.95 -> 0.35 -> 0.95; the wall's face at x = 1.25), the other
+    // joints on a random walk: contacts in the first and the last runs
+    Eigen::MatrixXd traj(13, m.nq());
+    Eigen::VectorXd q = testing::randomConfiguration(m, rng);
+    const int bx = m.qIndex("base_x");
+    for (int t = 0; t < traj.rows(); ++t) {
+      q[bx] = 0.35 + 0.1 * std::abs(t - 6);
+      traj.row(t) = q.transpose();
+      for (int i = 0; i < m.nq(); ++i)
+        q[i] = std::clamp(q[i] + 0.15 * u(rng), std::max(m.lowerLimits()[i], -1.2), std::min(m.upperLimits()[i], 1.2));
+    }
+    std::vector<TrajectoryContact> out[3];
+    for (int k = 0; k < 3; ++k)
+      out[k] = SceneContactSource(scene, rho, 1000, nullptr, kContactLookahead, 4, k + 1)(m, traj, threshold);
+    for (int k = 1; k < 3; ++k) {
+      REQUIRE(out[k].size() == out[0].size());
+      for (std::size_t i = 0; i < out[0].size(); ++i) {
+        const TrajectoryContact &a = out[0][i], &b = out[k][i];
+        CHECK((a.step == b.step && a.fraction == b.fraction && a.link_a == b.link_a && a.link_b == b.link_b &&
+               a.distance == b.distance && a.point_a == b.point_a && a.point_b == b.point_b && a.normal == b.normal));
+      }
+    }
+    std::set<SegmentPair> reported;
+    std::vector<int> steps;
+    for (const TrajectoryContact& c : out[0]) {
+      reported.insert({c.step, c.link_a, c.link_b});
+      steps.push_back(c.step);
+    }
+    reported_runs += !steps.empty() && *std::min_element(steps.begin(), steps.end()) < 3 &&
+                     *std::max_element(steps.begin(), steps.end()) >= 9;
+    CollisionScene oracle = scene;
+    Data d(m);
+    for (int t = 0; t + 1 < traj.rows(); ++t)
+      for (int s = 0; s <= 200; ++s) {
+        const double a = s / 200.0;
+        forwardKinematics(m, d, (1 - a) * traj.row(t).transpose() + a * traj.row(t + 1).transpose());
+        oracle.update(m, d);
+        for (const Contact& c : oracle.contacts(threshold - 0.5 * rho - 1e-9)) {
+          // reported for this segment (a link-obstacle pair by its link), or (at a waypoint) for the next one
+          const bool here = reported.count({t, c.link_a, c.link_b}) ||
+                            (s == 200 && reported.count({t + 1, c.link_a, c.link_b}));
+          CAPTURE(trial, t, a, c.name_a, c.name_b, c.distance);
+          CHECK(here);
+        }
+      }
+  }
+  CHECK(reported_runs >= 4);  // contacts in the first and the last runs: the gathering in run order is tested
 }

@@ -91,6 +91,14 @@ struct PlannerOptions {
   /// values sample more densely (slower), larger ones may miss dips between samples.
   double collision_resolution = 0.02;
   int collision_max_substeps = 32;     ///< no sample step shorter than 1 / this of a segment
+  /// The optimizer's collision sampling sweeps the T - 1 segments in this many consecutive runs, each started by a
+  /// scene query at its first waypoint (SceneContactSource): the unit of work of `threads`. The plan depends on it
+  /// (a run's start is sampled afresh), never on `threads`; more runs than threads gain nothing.
+  int collision_chunks = 2;
+  /// Threads of plan() (>= 1; the calling thread is one of them): the runs of the collision sampling
+  /// (`collision_chunks`) are swept in parallel, each thread over its own copy of the collision scene. The plan is
+  /// bit-identical for every count; 1 (the default) starts no thread.
+  int threads = 1;
   double collision_penalty = 10.0;     ///< initial \f$\mu\f$ of the collision term (authors: 10)
   double closed_chain_penalty = 10.0;  ///< initial \f$\mu\f$ of the closed chain (authors: weight 10)
   double joint_goal_penalty = 100.0;   ///< initial \f$\mu\f$ of joint goals (authors: 100)
@@ -183,6 +191,8 @@ inline constexpr int kMaxPlanSteps = 10000;
 /// Largest PlannerOptions::collision_max_substeps accepted by plan(): the contact source's sampling of one segment
 /// is bounded by twice this per pair (SceneContactSource), so larger values only buy unbounded work.
 inline constexpr int kMaxCollisionSubsteps = 4096;
+/// Largest PlannerOptions::threads accepted by plan().
+inline constexpr int kMaxPlanThreads = 256;
 
 /// @brief Check every field of PlannerOptions, including its SCO/QP settings (validateScoSettings()), its A*
 ///   grid (validateGridOptions()), its goal IK (validateGoalIkOptions()) and its validation tolerances
@@ -192,7 +202,8 @@ inline constexpr int kMaxCollisionSubsteps = 4096;
 /// (velocity_weight, base_velocity_weight, acceleration_weight) finite and >= 0; the limits of Eq. (5)
 /// (velocity_limit, acceleration_limit) finite and > 0; safety_distance (\f$d_{safe}\f$ of Eqs. (6), (7)) finite
 /// and > 0; collision_buffer finite and >= 0; collision_resolution finite and > 0; collision_max_substeps in
-/// [1, kMaxCollisionSubsteps]; base as validateBaseModelOptions(); the five initial penalties and latch_key_step finite and > 0; goal_attraction_weight
+/// [1, kMaxCollisionSubsteps]; collision_chunks in [1, kMaxPlanSteps]; threads in [1, kMaxPlanThreads]; base as
+/// validateBaseModelOptions(); the five initial penalties and latch_key_step finite and > 0; goal_attraction_weight
 /// and latch_key_margin finite and >= 0;
 /// the three `*_tolerance_fraction` in (0, 1]; start_penetration_tolerance and closed_chain_start_tolerance finite
 /// and >= 0; attempts in [1, 1000]; penalty_reference_steps in [0, kMaxPlanSteps]; time_limit > 0 (+infinity: no
@@ -236,6 +247,10 @@ inline std::string validatePlannerOptions(const PlannerOptions& options) {
     if (!(v > 0.0 && v <= 1.0)) return bad(name, v, "a fraction in (0, 1]");
   if (o.collision_max_substeps < 1 || o.collision_max_substeps > kMaxCollisionSubsteps)
     return bad("collision_max_substeps", o.collision_max_substeps, "a count in [1, 4096]");
+  if (o.collision_chunks < 1 || o.collision_chunks > kMaxPlanSteps)
+    return bad("collision_chunks", o.collision_chunks, "a count in [1, 10000]");
+  if (o.threads < 1 || o.threads > kMaxPlanThreads)
+    return bad("threads", o.threads, "a thread count in [1, 256]");
   if (o.attempts < 1 || o.attempts > 1000) return bad("attempts", o.attempts, "a count in [1, 1000]");
   if (o.penalty_reference_steps < 0 || o.penalty_reference_steps > kMaxPlanSteps)
     return bad("penalty_reference_steps", o.penalty_reference_steps, "a T in [0, 10000] (0: no scaling)");
@@ -658,7 +673,8 @@ inline void addConstraints(const PlanContext& c, ScoProblem& sp) {
     sp.addConstraint(std::move(t));
   }
   if (options.base.model == BaseModel::DifferentialDrive) addBaseModelConstraints(c, sp);
-  SceneContactSource contacts(c.scene, options.collision_resolution, options.collision_max_substeps, c.clock);
+  SceneContactSource contacts(c.scene, options.collision_resolution, options.collision_max_substeps, c.clock,
+                              kContactLookahead, options.collision_chunks, options.threads);
   contacts.setDeadline(c.deadline);
   auto coll = std::make_shared<CollisionTerm>(m, layout, contacts, options.safety_distance, options.collision_buffer);
   ScoConstraintTerm ct = wrapTerm(coll, k * options.collision_penalty, N, nullptr);

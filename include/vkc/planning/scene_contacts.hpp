@@ -8,9 +8,11 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <exception>
 #include <limits>
 #include <map>
 #include <memory>
+#include <thread>
 #include <tuple>
 #include <vector>
 
@@ -21,6 +23,9 @@
 #include "vkc/planning/trajectory_terms.hpp"
 
 namespace vkc {
+
+/// Default lookahead of SceneContactSource (m): pairs up to this far beyond the threshold size the sampling steps.
+inline constexpr double kContactLookahead = 0.3;
 
 /// @brief Wall time spent in the planner's kinematics and collision queries (seconds), accumulated.
 struct PlanningClock {
@@ -58,6 +63,12 @@ struct PlanningClock {
 /// at the cost of one narrow-phase call each. Per segment and geometry pair only the closest sample is kept, so a
 /// pair contributes one hinge per segment, linearized at its interpolation fraction (a continuous check in the
 /// sense of TrajOpt: a contact between waypoints pulls on both neighbours).
+///
+/// Runs and threads: with `chunks` > 1 the segments are cut into that many consecutive runs, each swept as above
+/// from a scene query at its first waypoint (so the guarantee holds per run, and a run's start is one more scene
+/// query); the contacts are gathered in run order. With `threads` > 1 the runs are shared out among threads (run
+/// c to thread c mod threads), each over its own copy of the scene and its own kinematics workspaces, and the
+/// calling thread waits for them: the contacts depend on `chunks` alone, bit for bit.
 class SceneContactSource {
  public:
   /// @brief Build over a scene (copied; its allowed-collision matrix as of now).
@@ -66,26 +77,41 @@ class SceneContactSource {
   ///   above bounds missed dips by \f$\rho/2\f$ (choose \f$\rho \le 2\,d_{safe}\f$), > 0.
   /// @param max_substeps no step is shorter than 1 / max_substeps of a segment (>= 1): at most that many
   ///   evaluations per pair and segment; where a pair would need more, the guarantee is lost for it there.
-  /// @param clock optional timing accumulator (may be null).
+  /// @param clock optional timing accumulator (may be null); with several threads it gets their summed times.
   /// @param lookahead extra distance beyond the threshold up to which pairs are queried to size the steps (m,
   ///   >= 0): larger values make steps far from obstacles longer and queries slower (pairs beyond the threshold
   ///   are only bounded by separating axes, which is cheap).
-  /// @throws vkc::InvalidArgument for a non-positive resolution, max_substeps < 1 or a negative lookahead.
+  /// @param chunks the segments are swept in this many consecutive runs of (almost) equal length, each started
+  ///   afresh by a scene query at its first waypoint (>= 1; at most the T - 1 segments are used): the unit of
+  ///   the threads' work. The contacts depend on `chunks`, never on `threads`.
+  /// @param threads threads that sweep the chunks (>= 1), each over its own copy of the scene (the copies share
+  ///   the FCL geometries); the calling thread is one of them. The contacts are the same for every count.
+  /// @throws vkc::InvalidArgument for a non-positive resolution, max_substeps < 1, a negative lookahead, chunks < 1
+  ///   or threads < 1.
   SceneContactSource(const CollisionScene& scene, double resolution = 0.02, int max_substeps = 32,
-                     std::shared_ptr<PlanningClock> clock = nullptr, double lookahead = 0.3)
+                     std::shared_ptr<PlanningClock> clock = nullptr, double lookahead = kContactLookahead,
+                     int chunks = 1, int threads = 1)
       : scene_(std::make_shared<CollisionScene>(scene)), resolution_(resolution), max_substeps_(max_substeps),
-        lookahead_(lookahead), clock_(std::move(clock)) {
+        lookahead_(lookahead), chunks_(chunks), clock_(std::move(clock)) {
     check(std::isfinite(resolution) && resolution > 0.0, "SceneContactSource: resolution must be finite and > 0, got ",
           resolution);
     check(max_substeps >= 1, "SceneContactSource: max_substeps must be >= 1, got ", max_substeps);
     check(std::isfinite(lookahead) && lookahead >= 0.0, "SceneContactSource: lookahead must be finite and >= 0, got ",
           lookahead);
+    check(chunks >= 1, "SceneContactSource: chunks must be >= 1, got ", chunks);
+    check(threads >= 1, "SceneContactSource: threads must be >= 1, got ", threads);
+    for (int w = 1; w < std::min(threads, chunks); ++w)
+      helpers_.push_back(std::make_shared<SceneContactSource>(scene, resolution, max_substeps,
+                                                              std::make_shared<PlanningClock>(), lookahead));
   }
 
   /// @brief Set a wall-clock deadline: operator() throws the planner's time-limit exception (a std::runtime_error) once the steady clock has passed
   ///   it (checked at every sample), so the planner's time limit holds whatever `resolution` and `max_substeps` are.
   /// @param deadline the deadline (the latest time point, the default, means none).
-  void setDeadline(std::chrono::steady_clock::time_point deadline) { deadline_ = deadline; }
+  void setDeadline(std::chrono::steady_clock::time_point deadline) {
+    deadline_ = deadline;
+    for (auto& h : helpers_) h->setDeadline(deadline);
+  }
 
   /// @brief The contacts of a trajectory closer than `threshold`.
   /// @param model the chain model the scene was built for.
@@ -95,17 +121,63 @@ class SceneContactSource {
   /// @throws std::runtime_error (the planner's time-limit exception) when the deadline of setDeadline() passes.
   std::vector<TrajectoryContact> operator()(const Model& model, const Eigen::MatrixXd& trajectory,
                                             double threshold) const {
+    const int T = static_cast<int>(trajectory.rows());
+    const int chunks = std::max(1, std::min(chunks_, T - 1));
+    if (chunks == 1) return sweep(model, trajectory, threshold, 0, T - 1);
+    // chunk c covers segments [bound(c), bound(c + 1)); worker w sweeps chunks w, w + W, ... into its slots
+    auto bound = [&](int c) { return static_cast<int>((static_cast<long>(T - 1) * c) / chunks); };
+    std::vector<std::vector<TrajectoryContact>> parts(static_cast<std::size_t>(chunks));
+    const int workers = std::min(chunks, 1 + static_cast<int>(helpers_.size()));
+    std::vector<std::exception_ptr> errors(static_cast<std::size_t>(workers));
+    auto work = [&](int w) {
+      const SceneContactSource& src = w == 0 ? *this : *helpers_[static_cast<std::size_t>(w - 1)];
+      try {
+        for (int c = w; c < chunks; c += workers)
+          parts[static_cast<std::size_t>(c)] = src.sweep(model, trajectory, threshold, bound(c), bound(c + 1));
+      } catch (...) {
+        errors[static_cast<std::size_t>(w)] = std::current_exception();
+      }
+    };
+    std::vector<std::thread> pool;
+    for (int w = 1; w < workers; ++w) pool.emplace_back(work, w);
+    work(0);
+    for (std::thread& th : pool) th.join();
+    for (auto& h : helpers_) h->addCountsTo(*this);
+    for (const std::exception_ptr& e : errors)
+      if (e) std::rethrow_exception(e);
+    std::vector<TrajectoryContact> out;
+    for (auto& p : parts) out.insert(out.end(), p.begin(), p.end());
+    return out;
+  }
+
+  /// @brief Number of states sampled (forward kinematics) by all calls so far.
+  /// @return the count.
+  long samples() const { return samples_; }
+  /// @brief Number of scene-wide queries by all calls so far.
+  /// @return the count.
+  long sceneQueries() const { return scene_queries_; }
+  /// @brief Number of single-pair re-evaluations by all calls so far.
+  /// @return the count.
+  long pairQueries() const { return pair_queries_; }
+
+ private:
+  // The sampling of segments [t_begin, t_end) (t_end = T - 1: and the last waypoint), started by a scene query at
+  // waypoint t_begin.
+  std::vector<TrajectoryContact> sweep(const Model& model, const Eigen::MatrixXd& trajectory, double threshold,
+                                       int t_begin, int t_end) const {
     if (!data_ || static_cast<int>(data_->link_poses.size()) != model.nlinks()) cacheModel(model);
     Sweep s(model, trajectory, threshold, lookahead_, resolution_, max_substeps_);
     s.pairs.resize(1);
+    s.t = t_begin;
+    s.end = t_end;
     motion_next_segment_ = -1;  // no poses of this trajectory yet (estimateMotion())
     {
       const auto t0 = std::chrono::steady_clock::now();
-      sceneQuery(s, 0, 0.0);
-      setRates(s, 0);
+      sceneQuery(s, s.t, 0.0);
+      setRates(s, s.t);
       if (clock_) clock_->collision += detail::secondsSince(t0);
     }
-    while (s.t < s.T - 1) {
+    while (s.t < s.end) {
       // the next event: the first pair (or the untracked ones) to use up its allowance, at most 1/max_substeps of a
       // segment after its last evaluation
       double next = nextEvent(s);
@@ -124,23 +196,25 @@ class SceneContactSource {
       reevaluateDuePairs(s);
     }
     // the last waypoint: the pairs closer than the threshold there (a pair tracked across it keeps its closest
-    // sample in the last segment)
+    // sample in the last segment); a chunk that ends before it leaves its end to the next chunk's first query
     flushSegment(s);
-    if (s.T > 1) sampleLastWaypoint(s);
+    if (s.T > 1 && s.end == s.T - 1) sampleLastWaypoint(s);
     return std::move(s.out);
   }
 
-  /// @brief Number of states sampled (forward kinematics) by all calls so far.
-  /// @return the count.
-  long samples() const { return samples_; }
-  /// @brief Number of scene-wide queries by all calls so far.
-  /// @return the count.
-  long sceneQueries() const { return scene_queries_; }
-  /// @brief Number of single-pair re-evaluations by all calls so far.
-  /// @return the count.
-  long pairQueries() const { return pair_queries_; }
+  // A helper's counts and clock, added to the owner's (after a parallel sweep), then cleared.
+  void addCountsTo(const SceneContactSource& owner) const {
+    owner.samples_ += samples_;
+    owner.scene_queries_ += scene_queries_;
+    owner.pair_queries_ += pair_queries_;
+    samples_ = scene_queries_ = pair_queries_ = 0;
+    if (owner.clock_ && clock_) {
+      owner.clock_->kinematics += clock_->kinematics;
+      owner.clock_->collision += clock_->collision;
+    }
+    if (clock_) *clock_ = PlanningClock{};
+  }
 
- private:
   using Key = std::tuple<int, int, int, int, int>;  // link_a, link_b, obstacle, geom_a, geom_b
   // A pair of the last scene query, tracked along the trajectory (pairs[0] of a Sweep: all the others).
   struct Tracked {
@@ -167,6 +241,7 @@ class SceneContactSource {
     Eigen::VectorXd q;                      // the sampled state
     double far = 0.0;  // motion estimate of the pairs not tracked, per unit fraction of the current segment
     int t = 0;         // current segment
+    int end = 0;       // the sweep stops at this waypoint (T - 1: the whole trajectory)
     double a = 0.0;    // current fraction of it
   };
 
@@ -321,6 +396,7 @@ class SceneContactSource {
     flushSegment(s);
     ++s.t;
     s.a = 0.0;
+    if (s.t >= s.end) return;  // the end of this sweep: no rates for the next segment
     const auto t0 = std::chrono::steady_clock::now();
     setRates(s, s.t);
     if (clock_) clock_->collision += detail::secondsSince(t0);
@@ -426,7 +502,9 @@ class SceneContactSource {
   double resolution_;
   int max_substeps_;
   double lookahead_;
+  int chunks_ = 1;
   std::shared_ptr<PlanningClock> clock_;
+  std::vector<std::shared_ptr<SceneContactSource>> helpers_;  // the other threads' sources (own scene copies)
   std::chrono::steady_clock::time_point deadline_ = std::chrono::steady_clock::time_point::max();
   mutable std::shared_ptr<Data> data_;
   mutable std::shared_ptr<Data> probe_;
