@@ -135,6 +135,9 @@ TEST_CASE("sco: Hock-Schittkowski 71", "[sco]") {
   CHECK(r.qp_time > 0.0);
   CHECK(r.callback_time > 0.0);
   CHECK(r.qp_time + r.callback_time <= r.total_time * 1.0001 + 1e-6);
+  // every QP has the same rows and the same (dense) Jacobian pattern: one symbolic analysis for all of them
+  CHECK(r.iterations > 1);
+  CHECK(r.qp_symbolic_analyses == 1);
 }
 
 TEST_CASE("sco: HS71 with TrajOpt's reference loop (no second-order correction) and default settings", "[sco]") {
@@ -259,6 +262,10 @@ TEST_CASE("sco: 2-D point trajectory around a circular obstacle (rows vary)", "[
   const vkc::ScoResult r = vkc::solveSco(p, x0, s);
   CAPTURE(r.reason, r.iterations, r.qp_solves);
   REQUIRE(r.status == vkc::ScoStatus::Converged);
+  // the obstacle rows come and go with the waypoints near the circle: the QP patterns differ, and each new one is
+  // analyzed (at most once per QP set up)
+  CHECK(r.qp_symbolic_analyses > 1);
+  CHECK(r.qp_symbolic_analyses <= r.iterations);
   CHECK(r.x.head(2).isApprox(start));
   // Recorded trial points respect the bounds and the trust box of their QP; the last accepted one is the result.
   Eigen::VectorXd last_accepted = x0;

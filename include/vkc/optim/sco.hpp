@@ -406,6 +406,9 @@ struct ScoResult {
   int iterations = 0;                     ///< SQP iterations (convexifications).
   int penalty_iterations = 0;             ///< penalty passes started.
   int qp_solves = 0;                      ///< QP solves.
+  /// Symbolic analyses (fill-reducing orderings) of the QP solver's KKT systems: one per QP whose sparsity pattern
+  /// differs from the one before (QpSolver::symbolicAnalyses()); equal to the QPs set up when none repeats.
+  int qp_symbolic_analyses = 0;
   int accepted_steps = 0;                 ///< accepted trust-region steps.
   std::vector<ScoIterationRecord> history;  ///< one record per QP solve.
   double total_time = 0.0;     ///< wall time of solveSco() in seconds.
@@ -545,6 +548,7 @@ class ScoEngine {
     }
     res_.qp_time += scoSeconds(tq);
     ++res_.qp_solves;
+    res_.qp_symbolic_analyses = qp_.symbolicAnalyses();
     if (r.status == QpStatus::Solved || r.status == QpStatus::SolvedInaccurate)
       x_new = (x0_ + r.x.head(n_).cwiseMax(l_.head(n_)).cwiseMin(u_.head(n_)))
                   .cwiseMax(p_.lowerBounds())
