@@ -177,3 +177,23 @@ TEST_CASE("QPS reader: scOneInt's LP relaxation at high accuracy reaches its ver
   CHECK(c.dual <= 1e-9);
   CHECK(c.gap <= 1e-9);
 }
+
+TEST_CASE("QPS reader: nw460's LP relaxation at high accuracy: the proximal interior point stalls, the active-set "
+          "polish from its last point is checked optimal", "[optim][qp][qps]") {
+  // a two-row knapsack relaxation (Nemhauser and Wolsey, p. 460): the interior point's dual residual stays at ~6e-8
+  // in its last 40 iterations; optimality is checked here by the recomputed residuals and gap, not the solver
+  const vkc::QpProblem p = vkc::testing::readQps(qpsData("NW460.QPS"));
+  REQUIRE(p.q.size() == 9);
+  vkc::QpSettings s;
+  s.eps_abs = 1e-9;
+  s.eps_rel = 0.0;
+  const vkc::QpResult r = vkc::solveQp(p, s);
+  CAPTURE(r.reason);
+  REQUIRE(r.status == vkc::QpStatus::Solved);
+  CHECK(r.polished);
+  const vkc::testing::hard::Check c = vkc::testing::hard::check(p, r.x, r.y);
+  CHECK(c.prim <= 1e-9);
+  CHECK(c.dual <= 1e-9);
+  CHECK(c.gap <= 1e-9);
+  CHECK(r.objective == Approx(c.objective).margin(1e-9));
+}

@@ -419,7 +419,9 @@ class QpSolver : private detail::QpIpm {
 
   /// @brief Solve the loaded problem with QpSettings::method, then judge the result on the unscaled problem.
   ///
-  /// ProximalInteriorPoint: solvePipm() (detail::QpPipm). InteriorPoint (m > 0): the Mehrotra interior point, then
+  /// ProximalInteriorPoint: solvePipm() (detail::QpPipm); when it stalls or stops at its iteration limit, the
+  /// active-set polish from its last point, kept when it meets the residual tolerances (QpResult::polished).
+  /// InteriorPoint (m > 0): the Mehrotra interior point, then
   /// ADMM only when it does not converge and QpSettings::admm_fallback is set. Admm: iterate (OSQP's steps), check
   /// termination (residuals and gap), certificates and \f$\rho\f$ every check_termination iterations, then polish
   /// when asked; when the interior point does not converge, an activity test (detail::QpActivityCheck) comes first
@@ -614,6 +616,26 @@ class QpSolver : private detail::QpIpm {
     x_ = out.x;
     y_ = out.y;
     z_ = (A_ * x_).cwiseMax(l_).cwiseMin(u_);
+    if (out.exit == detail::QpPipmExit::Stalled || out.exit == detail::QpPipmExit::MaxIterations ||
+        out.exit == detail::QpPipmExit::NumericalFailure)
+      polishStalledPipm(res);
+  }
+
+  // A stalled proximal interior point (a degenerate LP whose dual residual stays along a near-null direction of
+  // the regularized Newton matrix: Netlib's finnis, MIPLIB's p0201) ends at a point whose active set is usually
+  // right: the active-set polish (QpAdmm::polish(), from that point) solves the KKT system on it exactly. Its
+  // point replaces the interior point's when its primal and dual residuals meet the tolerances; judge() then
+  // decides the status from the recomputed residuals and gap, as for every result.
+  void polishStalledPipm(QpResult& res) {
+    if (m_ == 0) return;
+    Eigen::VectorXd xp, zp, yp;
+    Residuals rp;
+    if (!polish(xp, zp, yp, rp) || !(rp.prim <= rp.eps_prim && rp.dual <= rp.eps_dual)) return;
+    x_ = xp, z_ = zp, y_ = yp;
+    res.x = D_.cwiseProduct(xp);
+    res.y = E_.cwiseProduct(yp) / c_;
+    res.polished = true;
+    res.reason += "; the active-set polish from its last point met the residual tolerances";
   }
 
   // QpMethod::InteriorPoint without its fallback: its last iterate and a status that says it did not converge.
