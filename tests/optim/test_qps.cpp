@@ -197,3 +197,22 @@ TEST_CASE("QPS reader: nw460's LP relaxation at high accuracy: the proximal inte
   CHECK(c.gap <= 1e-9);
   CHECK(r.objective == Approx(c.objective).margin(1e-9));
 }
+
+TEST_CASE("QPS reader: p0033's LP relaxation at high accuracy (the regularization floor lowered when the proximal "
+          "interior point stalls)", "[optim][qp][qps]") {
+  // it stalled with a dual residual of 5e-8 before, and the polish from that point guessed a degenerate active set;
+  // optimality is checked by the recomputed residuals and gap
+  const vkc::QpProblem p = vkc::testing::readQps(qpsData("P0033.QPS"));
+  REQUIRE(p.q.size() == 33);
+  vkc::QpSettings s;
+  s.eps_abs = 1e-9;
+  s.eps_rel = 0.0;
+  const vkc::QpResult r = vkc::solveQp(p, s);
+  CAPTURE(r.reason);
+  REQUIRE(r.status == vkc::QpStatus::Solved);
+  const vkc::testing::hard::Check c = vkc::testing::hard::check(p, r.x, r.y);
+  CHECK(c.prim <= 1e-9);
+  CHECK(c.dual <= 1e-9);
+  CHECK(c.gap <= 1e-9);
+  CHECK(c.objective == Approx(2520.57).epsilon(1e-5));  // MIPLIB's p0033: LP relaxation 2520.57
+}

@@ -138,6 +138,8 @@ class QpPipm {
   // precision, or the problem is nearly infeasible)
   static constexpr int kStallIterations = 40;
   static constexpr double kMuResidualFloor = 1e-2;  // see iterate(): the corrector's target vs the residuals
+  static constexpr int kStallRegIterations = 5;      // see iterate(): the regularization of a stalling solve
+  static constexpr double kRegMinStalled = 1e-10;
 
   // Row kinds: eq (equality), lower/upper finite sides of inequality rows, folded (one nonzero, not an equality).
   void splitRows(const std::vector<QpRowType>& type) {
@@ -542,9 +544,15 @@ class QpPipm {
       if (o_->log) o_->log(it + 1, prim, dual, gap, mu1, a);
       // regularization follows mu (PIQP's rule): shrink by the relative decrease of mu
       const double rate = mu_prev > 0 ? std::clamp(std::abs(mu1 - mu_prev) / mu_prev, 0.0, 1.0) : 1.0;
-      rho_ = std::max(kRegMin, (1.0 - rate) * rho_);
-      delta_ = std::max(kRegMin, (1.0 - rate) * delta_);
-      if (ncomp_ == 0) rho_ = std::max(kRegMin, 0.1 * rho_), delta_ = std::max(kRegMin, 0.1 * delta_);
+      // no halving of the best score in kStallRegIterations: the regularization floor drops to kRegMinStalled and
+      // both shrink by 10 per iteration. A variable whose rows are all inactive moves by its dual residual over
+      // rho per step and keeps that residual (Netlib's finnis: columns of cost 1e-5 at x ~ 5000 whose bound
+      // x >= 0 has to become active), so a smaller rho is what moves it
+      const bool stalling = it - best_it >= kStallRegIterations;
+      const double reg_min = stalling ? kRegMinStalled : kRegMin;
+      rho_ = std::max(reg_min, (1.0 - rate) * rho_);
+      delta_ = std::max(reg_min, (1.0 - rate) * delta_);
+      if (ncomp_ == 0 || stalling) rho_ = std::max(reg_min, 0.1 * rho_), delta_ = std::max(reg_min, 0.1 * delta_);
       mu_prev = mu1;
     }
   }
