@@ -722,3 +722,37 @@ TEST_CASE("sco: feasible_improve_frac stops a feasible point's small predicted g
   CHECK(last.model_improvement >= s.min_approx_improve);  // the TrajOpt test alone would have gone on
   CHECK(early.cost >= full.cost * (1.0 - 1e-9));
 }
+
+TEST_CASE("sco: exact_model_stop skips the QP that would only confirm convergence after an exact step", "[sco]") {
+  // min |x - (2, 2)|^2 + mu max(0, x1 + x2 - 1): the quadratic cost and the linear row are modelled exactly, so
+  // every ratio is 1; the first steps are cut by the trust box (0.2, then 0.3, ...), the one that reaches the
+  // optimum (0.5, 0.5) is not, and after it the default loop solves one more QP that predicts no gain.
+  vkc::ScoProblem p;
+  p.setVariables(2, Eigen::Vector2d::Constant(-10.0), Eigen::Vector2d::Constant(10.0));
+  SpMat H(2, 2);
+  H.insert(0, 0) = 2.0;
+  H.insert(1, 1) = 2.0;
+  p.addQuadraticCost(H, Eigen::Vector2d(-4.0, -4.0), 8.0);
+  vkc::ScoConstraintTerm row;
+  row.name = "x1 + x2 <= 1";
+  row.kind = vkc::ScoConstraintKind::Inequality;
+  row.linearize = [](const Eigen::VectorXd& x) {
+    return denseLin(Eigen::VectorXd::Constant(1, x[0] + x[1] - 1.0), Eigen::RowVector2d(1.0, 1.0));
+  };
+  p.addConstraint(row);
+  vkc::ScoSettings s;
+  s.cnt_tolerance = 1e-6;
+  const vkc::ScoResult full = vkc::solveSco(p, Eigen::Vector2d(-0.2, 0.1), s);
+  s.exact_model_stop = 1e-3;
+  const vkc::ScoResult fast = vkc::solveSco(p, Eigen::Vector2d(-0.2, 0.1), s);
+  CAPTURE(full.qp_solves, fast.qp_solves, full.x.transpose(), fast.x.transpose());
+  REQUIRE(full.status == vkc::ScoStatus::Converged);
+  REQUIRE(fast.status == vkc::ScoStatus::Converged);
+  CHECK((full.x - Eigen::Vector2d(0.5, 0.5)).lpNorm<Eigen::Infinity>() < 1e-3);
+  CHECK(fast.qp_solves == full.qp_solves - 1);
+  CHECK((fast.x.array() == full.x.array()).all());  // the skipped QP would not have moved x
+  CHECK(full.accepted_steps >= 2);                  // a box-limited step first: no stop there
+  CHECK(fast.accepted_steps == full.accepted_steps);
+  s.exact_model_stop = 1.0;
+  CHECK(vkc::validateScoSettings(s).find("settings.exact_model_stop") != std::string::npos);
+}

@@ -351,6 +351,13 @@ struct ScoSettings {
   /// planner uses 0.03) when, near a feasible optimum with contacts coming and going, the model keeps predicting
   /// small gains the true merit does not show and the trust box shrinks over many rejected QPs.
   double feasible_improve_frac = 0.0;
+  /// When an accepted step ends at a point that meets every term's tolerance, was not limited by the trust box
+  /// (every component below 0.999 of its half-width), and its true merit improvement equals the predicted one
+  /// within this relative error, the penalty level converges without another QP (0 disables; not in TrajOpt):
+  /// the convex model was exact along the whole step to its unconstrained minimizer, as on a problem whose terms
+  /// are linear there, and the next QP would only confirm that no improvement is left. A heuristic: a skipped
+  /// QP could still have found a gain (then the result is feasible but less optimal). The planner uses 1e-3.
+  double exact_model_stop = 0.0;
   /// When a step is rejected, re-solve once with the constraint rows shifted by the values at the trial point
   /// (a second-order correction against the Maratos effect; same factorization, new bounds only). Not in TrajOpt.
   bool second_order_correction = true;
@@ -825,7 +832,7 @@ class ScoEngine {
 /// max_trust_box_size < infinity; min_approx_improve finite and >= 0; min_approx_improve_frac a number (-infinity
 /// allowed); max_iter, max_merit_coeff_increases, max_qp_failures >= 1; trust_shrink_ratio in (0, 1);
 /// trust_expand_ratio finite and >= 1; cnt_tolerance finite and >= 0; merit_coeff_increase_ratio finite and > 1;
-/// feasible_improve_frac in [0, 1); max_time > 0 (+infinity allowed). solveSco() applies the same test.
+/// feasible_improve_frac and exact_model_stop in [0, 1); max_time > 0 (+infinity allowed). solveSco() applies the same test.
 /// @param settings the settings to check.
 /// @param prefix prepended to the field name in the message (e.g. "options.sco.").
 /// @return an empty string when every field is valid, otherwise `<prefix><field>: expected ..., got <value>` for
@@ -858,6 +865,8 @@ inline std::string validateScoSettings(const ScoSettings& settings, const std::s
   if (s.max_qp_failures < 1) return bad("max_qp_failures", s.max_qp_failures, ">= 1");
   if (!(s.feasible_improve_frac >= 0 && s.feasible_improve_frac < 1))
     return bad("feasible_improve_frac", s.feasible_improve_frac, "a value in [0, 1)");
+  if (!(s.exact_model_stop >= 0 && s.exact_model_stop < 1))
+    return bad("exact_model_stop", s.exact_model_stop, "a value in [0, 1)");
   if (!(s.max_time > 0)) return bad("max_time", s.max_time, "a value > 0 in seconds (+infinity: no limit)");
   return validateQpSettings(s.qp, prefix + "qp.");
 }
@@ -1053,7 +1062,11 @@ class ScoDriver {
         delta_ = std::min(delta_, step) * s_.trust_shrink_ratio;
         continue;
       }
+      const bool exact_model = s_.exact_model_stop > 0.0 && rec.ratio >= 1.0 - s_.exact_model_stop &&
+                               rec.ratio <= 1.0 + s_.exact_model_stop &&
+                               (x_new - x_).lpNorm<Eigen::Infinity>() < 0.999 * delta_;
       acceptStep(x_new, best);
+      if (exact_model && feasible(cur_)) return ScoStepOutcome::LevelConverged;  // see exact_model_stop
       return ScoStepOutcome::Accepted;
     }
     return ScoStepOutcome::LevelConverged;

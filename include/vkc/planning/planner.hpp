@@ -163,7 +163,8 @@ struct PlannerOptions {
   /// correction; and a stop at feasible points whose predicted gain is below 3 % of the merit
   /// (ScoSettings::feasible_improve_frac; the terms' own tolerances are set by plan(), see the `*_tolerance_fraction`
   /// options): late iterations past that point only push violations below what validation checks, at the cost's
-  /// expense.
+  /// expense; and a stop after an accepted feasible step that the convex model predicted exactly (within 0.1 %)
+  /// without touching the trust box (ScoSettings::exact_model_stop): the QP after it only confirms convergence.
   /// @return the settings.
   static ScoSettings defaultSco() {
     ScoSettings s;
@@ -182,6 +183,7 @@ struct PlannerOptions {
     // costs QP solves without a validated gain
     s.second_order_correction = false;
     s.feasible_improve_frac = 3e-2;
+    s.exact_model_stop = 1e-3;
     return s;
   }
 };
