@@ -5,12 +5,14 @@
 // rate, the median time per task (both stages, every try), the median of each stage's plan() call and the mean
 // time split per task. The six household tasks of Sec. IV-D run as action sequences (planSequence() of
 // sceneTaskActions(), validated by validateSequence()): success over seeded starts and the median time per task.
-// BM_ReplanDoorReach replays the door task's reach stage at 20 Hz with replan() (issue #20).
+// BM_ReplanDoorReach replays the door task's reach stage at 20 Hz with replan() (issue #20); BM_PlanThreads
+// compares the door and drawer tasks planned with 1 and 2 threads (PlannerOptions::threads).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "vkc/planning/replan.hpp"
@@ -259,8 +261,49 @@ void BM_ReplanDoorReach(benchmark::State& state) {
   state.counters["cold_median_s"] = cold.empty() ? 0.0 : cold[cold.size() / 2];
 }
 
+// PlannerOptions::threads (issue #20) on the door (first argument 0) or the drawer (1), Sec. IV-C, from 20 seeded
+// starts: each task is planned with 1 thread and with the second argument's thread count, alternately (so that a
+// change of the machine's load hits both alike). Counters: the median wall time per task of each, the median of
+// the paired ratios (N threads / 1 thread), the validated success rate, and the share of tasks whose trajectories
+// are bit-identical between the two (must be 1).
+void BM_PlanThreads(benchmark::State& state) {
+  const bool door = state.range(0) == 0;
+  const vkc::Scene scene = door ? vkc::doorRoomScene() : vkc::drawerRoomScene();
+  const std::string task = door ? "open_door" : "open_drawer";
+  vkc::PlannerOptions one, many;
+  many.threads = static_cast<int>(state.range(1));
+  std::vector<vkc::TaskSetup> setups;
+  for (const Eigen::Vector3d& s : vkc::sampleStarts(scene, task, 20, 42))
+    setups.push_back(vkc::setupTask(scene, task, s));
+  std::vector<double> t1, tn, ratio;
+  double success = 0.0, identical = 0.0;
+  for (auto _ : state) {
+    for (const vkc::TaskSetup& setup : setups) {
+      const vkc::TaskPlanResult a = vkc::planTask(setup, one);
+      const vkc::TaskPlanResult b = vkc::planTask(setup, many);
+      t1.push_back(a.planning_time);
+      tn.push_back(b.planning_time);
+      ratio.push_back(b.planning_time / a.planning_time);
+      success += b.status == vkc::PlanStatus::Success;
+      identical += a.trajectory.rows() == b.trajectory.rows() && a.trajectory.cols() == b.trajectory.cols() &&
+                   (a.trajectory.array() == b.trajectory.array()).all();
+    }
+  }
+  auto median = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v.empty() ? 0.0 : v[v.size() / 2];
+  };
+  const double n = std::max<double>(1.0, static_cast<double>(t1.size()));
+  state.counters["median_1_thread_s"] = median(t1);
+  state.counters["median_n_threads_s"] = median(tn);
+  state.counters["median_ratio"] = median(ratio);
+  state.counters["success_rate"] = success / n;
+  state.counters["identical"] = identical / n;
+}
+
 }  // namespace
 
+BENCHMARK(BM_PlanThreads)->Args({0, 2})->Args({1, 2})->Iterations(1)->Unit(benchmark::kSecond);
 BENCHMARK(BM_ReplanDoorReach)->Arg(5)->Arg(0)->Iterations(1)->Unit(benchmark::kSecond);
 BENCHMARK(BM_Household)->DenseRange(0, 5)->Iterations(1)->Unit(benchmark::kSecond);
 BENCHMARK(BM_PlanDoor)->Arg(30)->Arg(15)->Arg(60)->Arg(120)->Iterations(1)->Unit(benchmark::kSecond);
