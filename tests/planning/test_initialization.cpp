@@ -191,14 +191,16 @@ TEST_CASE("initialization: face_target puts a reaching base facing its target, t
 
 TEST_CASE("initialization: face_target on a closed chain keeps placements on a straight drive from the start first",
           "[planning][init]") {
-  // the criterion: both headings within the tolerance of the line between the positions, forward or backward
+  // the criterion: both headings within the tolerance of the line between the positions, both forward or both
+  // backward, and the yaw not a whole turn away
   const Eigen::Vector3d start(1.0, 1.0, 0.1);
   auto aligned = [&](double x, double y, double yaw) {
     return detail::baseAlignedWithDrive(Eigen::Vector3d(x, y, yaw), start, 0, 1, 2, 0.3);
   };
   CHECK(aligned(2.0, 1.0, 0.0));            // straight ahead
   CHECK(aligned(0.0, 1.0, 0.2));            // straight behind (backward)
-  CHECK(aligned(2.0, 1.0, M_PI - 0.1));     // ahead, arriving turned about (backward along the line)
+  CHECK_FALSE(aligned(2.0, 1.0, M_PI - 0.1));  // ahead, but turned about: a half turn in place
+  CHECK_FALSE(aligned(2.0, 1.0, 2 * M_PI));    // ahead along the heading, but a whole turn away
   CHECK_FALSE(aligned(2.0, 1.0, 1.2));      // the goal's heading across the line
   CHECK_FALSE(aligned(1.0, 2.0, M_PI / 2)); // the line is across the start's heading
   CHECK(aligned(1.02, 1.03, 2.0));          // within 5 cm: no drive
@@ -252,4 +254,54 @@ TEST_CASE("initialization: caller seeds are solved first, and a score picks the 
   CHECK((nearest.q - p.start).norm() <= (scored.q - p.start).norm());
   o.seeds = {Eigen::VectorXd::Zero(2)};
   CHECK_THROWS_WITH(goalConfiguration(p, scene, o), Catch::Contains("ik.seeds[0]") && Catch::Contains("expected"));
+}
+
+TEST_CASE("initialization: variants of the solutions join them, and the defect of an initialization counts its "
+          "contacts and its closed-chain error", "[planning][init]") {
+  const PlanningProblem p = closedChainProblem();
+  CollisionScene scene = makeCollisionScene(p);
+  const GoalConfigurationResult g0 = goalConfiguration(p, scene);
+  REQUIRE(g0.found);
+  // variants are not checked against the goal, only for their size, the limits and collisions: a wrist turned by
+  // 0.5 rad joins the solutions and the score picks it; one outside the yaw limits and one of the wrong size do not
+  GoalIkOptions o;
+  int calls = 0;
+  o.variants = [&](const Eigen::VectorXd& q) {
+    ++calls;
+    Eigen::VectorXd v = q, out_of_limits = q;
+    v[p.model.qIndex("wrist")] += q[p.model.qIndex("wrist")] > 0 ? -0.5 : 0.5;
+    out_of_limits[p.model.qIndex("base_yaw")] = 4.0;  // outside [-3.14, 3.14]
+    return std::vector<Eigen::VectorXd>{v, out_of_limits, Eigen::VectorXd::Zero(2)};
+  };
+  const double w = g0.q[p.model.qIndex("wrist")] > 0 ? -0.5 : 0.5;
+  o.score = [&](const Eigen::VectorXd& q) {
+    return std::abs(q[p.model.qIndex("wrist")] - (g0.q[p.model.qIndex("wrist")] + w)) +
+           1e-3 * std::abs(q[p.model.qIndex("base_yaw")] - 4.0);  // the out-of-limits variant would win if kept
+  };
+  const GoalConfigurationResult g = goalConfiguration(p, scene, o);
+  REQUIRE(g.found);
+  CHECK(calls >= 1);
+  CHECK(g.q[p.model.qIndex("wrist")] == Approx(g0.q[p.model.qIndex("wrist")] + w).margin(1e-12));
+  CHECK(std::abs(g.q[p.model.qIndex("base_yaw")]) <= 3.14);
+  // the defect: 0 for waypoints clear of everything by the margin and on the closed chain; the closed-chain error
+  // of a waypoint off it; with a filter (that accepts no pair here) the closed-chain error does not count
+  Eigen::MatrixXd traj = p.start.transpose().replicate(2, 1);
+  CHECK(initialTrajectoryDefect(p, scene, traj, 0.0) == Approx(0.0).margin(1e-9));
+  traj(1, p.model.qIndex("base_x")) += 0.2;  // the base moves, the frame with it: 0.2 m off its fixed pose
+  const double off = closedChainError(p, traj.row(1).transpose());
+  CHECK(off == Approx(0.2 * std::cos(0.1)).epsilon(1e-9));  // the error in the frame's axes, turned by the hinge
+  CHECK(initialTrajectoryDefect(p, scene, traj, 0.0) == Approx(off).epsilon(1e-12));
+  CHECK(initialTrajectoryDefect(p, scene, traj, 0.0, [](const Contact&) { return false; }) == 0.0);
+  // a margin of 10 m counts every pair at both waypoints, each by 10 m less its distance
+  Data d(p.model);
+  forwardKinematics(p.model, d, p.start);
+  scene.update(p.model, d);
+  const std::vector<Contact> near = scene.contacts(10.0);
+  REQUIRE_FALSE(near.empty());
+  double expected = 0.0;
+  for (const Contact& c : near) expected += 10.0 - c.distance;
+  const Eigen::MatrixXd still = p.start.transpose().replicate(2, 1);
+  CHECK(initialTrajectoryDefect(p, scene, still, 10.0) == Approx(2.0 * expected).epsilon(1e-12));
+  CHECK_THROWS_WITH(initialTrajectoryDefect(p, scene, Eigen::MatrixXd::Zero(2, 1), 0.0), Catch::Contains("columns"));
+  CHECK_THROWS_WITH(initialTrajectoryDefect(p, scene, still, -1.0), Catch::Contains("margin"));
 }

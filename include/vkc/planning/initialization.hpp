@@ -637,6 +637,14 @@ struct GoalIkOptions {
   /// start (for example the arm's clearance from a door jamb over the swing that follows). Empty (the default):
   /// the nearest.
   std::function<double(const Eigen::VectorXd&)> score;
+  /// Other configurations that meet the same goal as a found solution, e.g. the arm in the other branches of the
+  /// closed-form IK (solveUrIk()) with the base where the solution put it: called with every collision-free
+  /// solution (nq entries) once the search has ended; each variant with nq finite entries inside the joint limits
+  /// that is collision-free joins the solutions (a variant of a facing solution keeps its base, so it faces too),
+  /// unchecked against the goal, before the one returned is picked (by `score`, or the nearest). Lets `score`
+  /// choose among arm branches that random seeds rarely reach (the other shoulder root of a UR arm). Empty (the
+  /// default): none.
+  std::function<std::vector<Eigen::VectorXd>(const Eigen::VectorXd&)> variants;
   /// Prefer goal placements that a differential-drive base (BaseModel::DifferentialDrive) reaches and leaves well.
 /// For a pose-goal target (a reach; not a closed chain): look first for a base placement that faces the target,
   /// i.e. whose heading (the base link's x axis, the yaw joint) points at the target's position within
@@ -648,7 +656,9 @@ struct GoalIkOptions {
   /// ordinary search below runs. For a closed chain (an act on the VKC: the base holds the handle): the ordinary
   /// search, keeping first the placements that lie on a straight drive from the start (the start's heading and the
   /// placement's both within `facing_tolerance` of the line between their positions, forward or backward), the
-  /// others only when there is none. Off (the default): the ordinary search only.
+  /// others only when there is none (plan() with a differential-drive base then ranks those placements by the
+  /// initial trajectory toward each, initialTrajectoryDefect(), added to `score`). Off (the default): the ordinary
+  /// search only.
   bool face_target = false;
   /// Largest angle between the base heading and the bearing of the target that counts as facing (rad, in
   /// (0, pi]; used with `face_target`).
@@ -855,15 +865,35 @@ inline bool baseFacesTarget(const Eigen::VectorXd& q, int ix, int iy, int iyaw, 
 }
 
 // Whether a base placement `q` lies on a straight drive from the start's base position: its heading and the start's
-// both within `tolerance` of the line between their positions, forward or backward (true for a placement within
-// 5 cm of the start: no drive).
+// both within `tolerance` of the line between their positions, both forward or both backward, and its yaw within
+// 2 `tolerance` of the start's (not a whole turn away); true for a placement within 5 cm of the start (no drive). A
+// placement ahead of the start but turned about needs a half turn in place, which the base cannot make while it
+// holds an object on a closed chain.
 inline bool baseAlignedWithDrive(const Eigen::VectorXd& q, const Eigen::VectorXd& start, int ix, int iy, int iyaw,
                                  double tolerance) {
   const Eigen::Vector2d d(q[ix] - start[ix], q[iy] - start[iy]);
   if (d.norm() < 0.05) return true;
+  if (std::abs(q[iyaw] - start[iyaw]) > 2.0 * tolerance) return false;
   const double line = std::atan2(d.y(), d.x());
-  auto off = [&](double yaw) { return std::abs(std::remainder(yaw - line, M_PI)); };  // forward or backward
-  return off(q[iyaw]) <= tolerance && off(start[iyaw]) <= tolerance;
+  auto off = [](double yaw, double dir) { return std::abs(std::remainder(yaw - dir, 2.0 * M_PI)); };
+  for (double dir : {line, line + M_PI})  // forward, backward
+    if (off(q[iyaw], dir) <= tolerance && off(start[iyaw], dir) <= tolerance) return true;
+  return false;
+}
+
+// Step 5a (GoalIkOptions::variants): every variant of the solutions found (nq finite entries within the limits,
+// collision-free) appended to them.
+inline void addGoalVariants(const Model& m, Data& data, CollisionScene& scene, const GoalIkOptions& options,
+                            std::vector<Eigen::VectorXd>& solutions) {
+  if (!options.variants) return;
+  const std::size_t found = solutions.size();
+  for (std::size_t k = 0; k < found; ++k)
+    for (const Eigen::VectorXd& v : options.variants(solutions[k])) {
+      if (v.size() != m.nq() || !v.allFinite()) continue;
+      if ((v.array() < m.lowerLimits().array() - 1e-9).any() || (v.array() > m.upperLimits().array() + 1e-9).any())
+        continue;
+      if (goalCollisionFree(m, data, scene, options, v)) solutions.push_back(v);
+    }
 }
 
 // Step 5: the solution nearest the start in joint space (squared Euclidean; the first of equals).
@@ -991,6 +1021,7 @@ inline GoalConfigurationResult goalConfiguration(
                                   options, smp, deadline, res, best_residual, solutions))
       return detail::goalTimedOut(res, t0);
     if (!solutions.empty()) {
+      detail::addGoalVariants(m, data, scene, options, solutions);
       res.q = detail::nearestGoalSolution(solutions, problem.start, res.q, options.score);
       res.found = true;
       res.time = detail::secondsSince(t0);
@@ -1029,6 +1060,7 @@ inline GoalConfigurationResult goalConfiguration(
     res.time = detail::secondsSince(t0);
     return res;
   }
+  detail::addGoalVariants(m, data, scene, options, solutions);
   res.q = detail::nearestGoalSolution(solutions, problem.start, res.q, options.score);
   res.found = true;
   res.time = detail::secondsSince(t0);
@@ -1165,6 +1197,45 @@ inline int closedChainDriveInitialization(
       if (roles[i] != JointRole::Object) trajectory(t, i) = (1.0 - a) * original(k, i) + a * original(k + 1, i);
   }
   return projectOntoClosedChain(problem, trajectory, max_change, deadline, problem.base_joints);
+}
+
+/// @brief How far an initial trajectory is from one the optimizer can keep: a cost that ranks candidate
+/// initializations (e.g. the goal placements of a differential-drive act, whose straight drive may pass a door
+/// jamb), not a check.
+///
+/// The sum over the waypoints of (a) \f$\max(0, m - d)\f$ over every geometry pair closer than the margin m
+/// (signed distance d, the scene's allowed pairs skipped; the collision rows of Eqs. (6), (7) the optimizer has to
+/// fix) and (b) the largest entry of the pose error of each closed chain of Eq. (2) (where the projection onto the
+/// chain failed). 0 when every waypoint keeps the margin and every closed chain holds.
+/// @param problem the problem (model, closed chains).
+/// @param scene its collision scene (updated in place).
+/// @param trajectory T x n trajectory.
+/// @param margin the clearance below which a pair counts (m, >= 0; e.g. the planner's \f$d_{safe}\f$ plus its
+///   collision buffer).
+/// @param counts if set, only the pairs it accepts count, and the closed-chain error does not (e.g. the arm's links
+///   against a door frame: the clearance of what the optimizer cannot move out of the way).
+/// @return the cost (metres and radians summed; >= 0).
+/// @throws vkc::InvalidArgument for a trajectory with the wrong number of columns or a negative margin.
+inline double initialTrajectoryDefect(const PlanningProblem& problem, CollisionScene& scene,
+                                      const Eigen::MatrixXd& trajectory, double margin,
+                                      const std::function<bool(const Contact&)>& counts = {}) {
+  const Model& m = problem.model;
+  check(trajectory.cols() == m.nq(), "initialTrajectoryDefect: trajectory has ", trajectory.cols(),
+        " columns, expected the chain's nq = ", m.nq());
+  check(margin >= 0.0 && std::isfinite(margin), "initialTrajectoryDefect: margin must be finite and >= 0, got ", margin);
+  Data data(m);
+  double cost = 0.0;
+  for (int t = 0; t < trajectory.rows(); ++t) {
+    forwardKinematics(m, data, trajectory.row(t).transpose());
+    scene.update(m, data);
+    for (const Contact& c : scene.contacts(margin))
+      if (!counts || counts(c)) cost += margin - c.distance;
+    if (counts) continue;
+    for (const ClosedChainSpec& cc : problem.closed_chains)
+      if (m.hasLink(cc.link))
+        cost += poseError<double>(cc.pose, data.link_poses[m.linkIndex(cc.link)]).cwiseAbs().maxCoeff();
+  }
+  return cost;
 }
 
 }  // namespace vkc

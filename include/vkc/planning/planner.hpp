@@ -838,7 +838,23 @@ inline PlanResult planImpl(const PlanningProblem& problem, const PlannerOptions&
 
     GoalIkOptions ikopt = options.ik;
     // a differential-drive base can only push or pull along its heading: its goal placements face the target
-    if (options.base.model == BaseModel::DifferentialDrive) ikopt.face_target = true;
+    if (options.base.model == BaseModel::DifferentialDrive) {
+      ikopt.face_target = true;
+      // holding an object on a closed chain (an act), the goal placement is judged by the initial trajectory that
+      // leads to it (the straight drive in step with the object): the one least in collision (within d_safe) and off
+      // the closed chain (initialTrajectoryDefect()) among up to 6 placements, plus the caller's score (ik.score)
+      if (!problem.closed_chains.empty()) {
+        ikopt.keep_solutions = std::max(ikopt.keep_solutions, 6);
+        ikopt.score = [&ctx, caller = ikopt.score](const Eigen::VectorXd& q) {
+          const double own = caller ? caller(q) : 0.0;
+          Eigen::MatrixXd init = interpolatedInitialization(ctx.problem.start, q, ctx.options.steps);
+          driveInitialization(ctx.problem, {}, ctx.options.base, ctx.options.velocity_limit, init);
+          PlanResult scratch;
+          detail::fitInitialTrajectory(ctx, init, scratch);
+          return own + initialTrajectoryDefect(ctx.problem, ctx.scene, init, ctx.options.safety_distance);
+        };
+      }
+    }
     const int attempts = std::max(1, options.attempts);
     // attempt -1: the warm start (replan()), if any; then the attempts of plan()
     const int last = warm && !warm->fallback ? 0 : attempts;
