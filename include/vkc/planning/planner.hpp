@@ -268,7 +268,8 @@ inline std::string validatePlannerOptions(const PlannerOptions& options) {
   return validateValidationOptions(v, "options.validation.");
 }
 
-/// @brief Wall time of a plan() call, split by activity (seconds).
+/// @brief Wall time of a plan() call, split by activity (seconds). With PlannerOptions::threads > 1, `kinematics` and
+/// `collision` sum the times of every thread of the collision sampling, so they can exceed their share of `total`.
 struct PlanTiming {
   double total = 0.0;       ///< everything
   double ik = 0.0;          ///< goal-configuration IK (with its collision checks), closed-chain projection of the init
