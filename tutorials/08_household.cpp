@@ -15,7 +15,7 @@
 //
 // Usage: tutorial_08_household [OUTPUT] [--starts N seeded starts per task (0: the nominal start only)]
 //          [--shard i/N] [--merge] [--fresh] [--quiet] [--methods VKC,VKC+pull,B1,B2] (also VKC-DD: a
-//          differential-drive base)
+//          differential-drive base) [--tasks pick_place,open_narrow_door,... (default: all six)]
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -59,12 +59,18 @@ void drawScene(vkc::TopDownSvg& svg, const vkc::SequenceSetup& setup) {
 
 int main(int argc, char** argv) try {
   const vkc::TrialOptions opt =
-      vkc::parseTrialArguments(argc, argv, "vkc_output/08_household", 0, {{"methods", "VKC,VKC+pull,B1,B2"}});
+      vkc::parseTrialArguments(argc, argv, "vkc_output/08_household", 0,
+                               {{"methods", "VKC,VKC+pull,B1,B2"},
+                                {"tasks", "pick_place,open_narrow_door,open_low_drawer,pull_dishwasher_rack,"
+                                          "open_fridge,open_cabinet"}});
   // VKC-DD: the one-goal planner with a differential-drive base (issue #19; tutorial 09 plans the door and the drawer
   // with it); not in the default list, since the paper's robot is planned as holonomic.
   const std::vector<std::string> methods =
       vkc::trialSettingList(opt, "methods", {"VKC", "VKC+pull", "VKC-DD", "B1", "B2"});
   const vkc::Scene scene = vkc::householdScene();
+  std::vector<std::string> task_names;
+  for (const vkc::SceneTask& task : scene.tasks) task_names.push_back(task.name);
+  const std::vector<std::string> tasks = vkc::trialSettingList(opt, "tasks", task_names);  // --tasks: a subset
 
   // What Sec. IV-D says of each task (Fig. 5b gives the rates as bars only: the VKC planner has the highest
   // success rate of the three methods, with the least base and arm effort).
@@ -79,6 +85,7 @@ int main(int argc, char** argv) try {
   std::map<std::string, std::vector<Eigen::Vector3d>> starts;
   std::vector<vkc::TrialKey> trials;
   for (const vkc::SceneTask& task : scene.tasks) {
+    if (std::find(tasks.begin(), tasks.end(), task.name) == tasks.end()) continue;
     std::vector<Eigen::Vector3d>& st = starts[task.name];
     st = {task.start.nominal};
     for (const Eigen::Vector3d& s : vkc::sampleStarts(scene, task.name, opt.starts, 14)) st.push_back(s);

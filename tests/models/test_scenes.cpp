@@ -367,3 +367,23 @@ TEST_CASE("scene files: a goto's stow_arm and turn_first keys", "[models][scenes
   CHECK_THROWS_WITH(with(R"("stow_arm": 1)", R"("turn_first": true)"), Catch::Contains("stow_arm"));
   CHECK_THROWS_WITH(with(R"("stow_arm": true)", R"("turn_first": true, "fold": true)"), Catch::Contains("fold"));
 }
+
+TEST_CASE("scene files: an operate's base_on_start_side key", "[models][scenes]") {
+  const std::string path = modelPath("scenes/household.json");
+  std::ifstream in(path);
+  std::stringstream buf;
+  buf << in.rdbuf();
+  const std::string text = buf.str();
+  const std::string key = R"("base_on_start_side": true)";
+  REQUIRE(text.find(key) != std::string::npos);  // the narrow door's push, the only one in the file
+  auto with = [&](const std::string& value) {
+    std::string t = text;
+    t.replace(t.find(key), key.size(), value);
+    return parseScene(t, path);
+  };
+  const Scene s = parseScene(text, path);
+  CHECK(sceneTask(s, "open_narrow_door").actions.at(0).base_on_start_side);
+  CHECK_FALSE(sceneTask(s, "open_fridge").actions.at(0).base_on_start_side);  // the default
+  CHECK_FALSE(sceneTask(with(R"("base_on_start_side": false)"), "open_narrow_door").actions.at(0).base_on_start_side);
+  CHECK_THROWS_WITH(with(R"("base_on_start_side": 1)"), Catch::Contains("base_on_start_side"));
+}

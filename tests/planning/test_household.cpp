@@ -193,3 +193,55 @@ TEST_CASE("household: the narrow door is pushed open from west of the wall, then
   for (std::size_t i = 0; i < setup.scene.robot.arm_joints.size(); ++i)
     CHECK(std::abs(lastValue(r, setup.scene.robot.arm_joints[i]) - setup.scene.robot.home[i]) <= 0.05 + 1e-6);
 }
+
+// [slow]: two reaches, a goal search and one sequence (about 3 s in Release); the sanitizer pass skips it.
+TEST_CASE("household: from a reach in another arm branch the narrow door's push keeps the base west of the wall "
+          "(base_on_start_side)",
+          "[planning][household][slow]") {
+  const Scene s = householdScene();
+  PlannerOptions options = testing::untimedOptions();
+  options.safety_distance = 0.005;  // as tutorial 08 plans the narrow door
+  options.goal_attraction_weight = 0.0;
+  // tutorial 08's start 12 (seed 14): its reach leaves the arm with wrist_2 at -pi beside the handle
+  const Eigen::Vector3d start = sampleStarts(s, "open_narrow_door", 20, 14).at(11);
+  const SequenceSetup setup = setupSequence(s, start);
+  const std::vector<Action> actions = sceneTaskActions(s, "open_narrow_door");
+  REQUIRE(actions[0].base_on_start_side);  // the scene file's key
+  const ActionResult g = planAction(setup, setup.scene.state, grasp("narrow_door"), options, 1);
+  REQUIRE(g.status == PlanStatus::Success);
+  TaskSetup view = detail::actionView(setup, g.end_state, "narrow_door", std::nullopt);
+  view.goals = {{g.end_state.object("narrow_door").jointName("narrow_door_hinge"), actions[0].value,
+                 actions[0].joint_tolerance}};
+  const PlanningProblem act = actProblem(view, g.end_state);
+  const PlanningProblem held = detail::withHeldLatchKeys(act, detail::latchesOpenedByGoal(act, options));
+  int ix = -1, iy = -1, iyaw = -1;
+  detail::planarBaseIndices(act, ix, iy, iyaw);
+  // the plain goal search puts the base east of the wall (x 4.45..4.55), in the panel's sweep
+  CollisionScene scene = makeCollisionScene(held);
+  const GoalConfigurationResult plain = goalConfiguration(held, scene, options.ik);
+  REQUIRE(plain.found);
+  CHECK(plain.q[ix] > 4.55);
+  // the seeds: bases west of the wall, each on the closed chain (the frame where it is) and collision-free
+  PlannerOptions seeded = options;
+  detail::actGoalSeeds(act, setup.scene.robot, seeded);
+  REQUIRE(seeded.ik.seeds.size() == static_cast<std::size_t>(detail::kActSeedCount));
+  REQUIRE(seeded.ik.score);
+  Data d(act.model);
+  const int frame = act.model.linkIndex(act.closed_chains.front().link);
+  for (const Eigen::VectorXd& q : seeded.ik.seeds) {
+    CHECK(q[ix] < 4.45);
+    forwardKinematics(act.model, d, q);
+    CHECK(poseError(Eigen::Isometry3d(d.link_poses[frame].matrix()), act.closed_chains.front().pose).norm() < 1e-6);
+    scene.update(act.model, d);
+    CHECK_FALSE(scene.isColliding(0.0));
+    CHECK(seeded.ik.score(q) < 1e3);                                // on the start's side
+  }
+  CHECK(seeded.ik.score(plain.q) >= 1e3);  // beyond the wall
+  // the task from this start: the push ends west of the wall, then the base passes through
+  const SequenceResult r = planSequence(setup, actions, options);
+  CAPTURE(r.reason);
+  REQUIRE(r.status == PlanStatus::Success);
+  const Eigen::MatrixXd& push = r.actions[0].stages[1].plan.model_trajectory;
+  CHECK(push(push.rows() - 1, 0) < 4.45);
+  CHECK(lastValue(r, "base_x") > 4.55 + setup.scene.robot.length / 2);
+}

@@ -99,6 +99,12 @@ struct Action {
   double value = 0.0;                  ///< Operate: the joint's goal value (rad or m)
   double joint_tolerance = 0.05;       ///< Operate: goal tolerance of Eq. (3) (the authors' 0.05)
   bool release = true;                 ///< Operate: let go of the handle at the end (the object rests again)
+  /// Operate: the act's goal placement of the base stays on the side of the object's fixed root where the act
+  /// starts (the half plane bounded by the vertical plane through the root perpendicular to the hand's horizontal
+  /// motion): a door pushed open from its doorway, not from beyond it. The goal search is seeded with base
+  /// placements on that side around the hand's goal and the arm in every branch of the closed-form UR IK, and
+  /// prefers solutions on that side. false (the default): the ordinary goal search.
+  bool base_on_start_side = false;
   double lift_height = 0.1;            ///< Pick: how far the object is lifted straight up off its support (m)
   /// Place, and Operate with `release`: after letting go, the hand backs off this far along its approach axis
   /// (-z of the end effector) with only the gripper–object contact allowed (m; 0: no retreat, the next action

@@ -28,6 +28,7 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <functional>
 #include <map>
 #include <optional>
@@ -39,6 +40,7 @@
 
 #include "vkc/graph/attach.hpp"
 #include "vkc/io/urdf.hpp"
+#include "vkc/kinematics/ur_ik.hpp"
 #include "vkc/scenes/placement.hpp"
 #include "vkc/scenes/scene.hpp"
 #include "vkc/planning/actions.hpp"
@@ -508,6 +510,138 @@ inline bool placeStages(ActionResult& r, const SequenceSetup& setup, VkcState& s
   return retreatStage(r, setup, state, a.object, a.retreat_distance, options);
 }
 
+// The grid of base placements around the act's hand goal (Action::base_on_start_side): distances from the hand
+// (m; the UR5e's shoulder sits over the base link and reaches about 0.9 m at handle height, so a base beside a
+// doorway stands near the edge of that reach, and the free placements there are small), the step of their bearing
+// (rad), the headings tried about the bearing of the hand (rad, both ways), and the seeds kept.
+inline constexpr double kActRingInner = 0.8, kActRingOuter = 1.05, kActRingRadialStep = 0.025;
+inline constexpr double kActRingStep = M_PI / 60;
+inline constexpr double kActRingTurn = 1.2, kActRingTurnStep = 0.2;
+inline constexpr int kActSeedCount = 6;
+
+// The start's side of an act on a closed chain (Action::base_on_start_side): the half plane, bounded by the vertical
+// plane through the object's fixed root perpendicular to the hand's horizontal displacement over the act, that holds
+// the base at the act's start. `side(p)` >= 0 on it (m).
+struct ActStartSide {
+  Eigen::Vector2d root = Eigen::Vector2d::Zero();     ///< the fixed root's (x, y)
+  Eigen::Vector2d normal = Eigen::Vector2d::UnitX();  ///< unit, pointing into the start's side
+  double side(const Eigen::Vector2d& p) const { return (p - root).dot(normal); }
+};
+
+// The act's goal of the hand: its world pose with the goal joints of `held` (the act with each opened latch's key
+// held, withHeldLatchKeys()) at their values and the root where the closed chain holds it; that configuration
+// (`q_goal`, the start's other joints); the start's side. False if there is no closed chain or planar base, or
+// the hand does not move.
+inline bool actGoalHand(const PlanningProblem& held, const std::string& ee, Eigen::VectorXd& q_goal,
+                        Eigen::Isometry3d& T_world_ee, ActStartSide& side) {
+  const Model& m = held.model;
+  int ix = -1, iy = -1, iyaw = -1;
+  planarBaseIndices(held, ix, iy, iyaw);
+  if (held.closed_chains.empty() || !m.hasLink(ee) || ix < 0) return false;
+  q_goal = held.start;
+  for (const JointGoalSpec& g : held.joint_goals) q_goal[m.qIndex(g.joint)] = g.value;
+  const int ie = m.linkIndex(ee), it = m.linkIndex(held.closed_chains.front().link);
+  Data d(m);
+  forwardKinematics(m, d, held.start);
+  const Eigen::Vector3d hand_start = d.link_poses[ie].translation();
+  forwardKinematics(m, d, q_goal);
+  const Eigen::Isometry3d T_ee_tip(d.link_poses[ie].inverse() * d.link_poses[it]);
+  T_world_ee = held.closed_chains.front().pose * T_ee_tip.inverse();
+  const Eigen::Vector2d move = (T_world_ee.translation() - hand_start).head<2>();
+  if (move.norm() < 1e-3) return false;
+  side.root = held.closed_chains.front().pose.translation().head<2>();
+  side.normal = move.normalized();
+  if (side.side(Eigen::Vector2d(held.start[ix], held.start[iy])) < 0) side.normal = -side.normal;
+  return true;
+}
+
+// Base placements (x, y, yaw) on the grid around `hand` (kActRing*) on the start's side, nearest the start first
+// (distance plus 0.3 m per radian of turn).
+inline std::vector<Eigen::Vector3d> actRingPlacements(const Eigen::Vector2d& hand, const ActStartSide& side,
+                                                      const Eigen::Vector3d& from) {
+  std::vector<std::pair<double, Eigen::Vector3d>> ranked;
+  const int radii = static_cast<int>(std::lround((kActRingOuter - kActRingInner) / kActRingRadialStep));
+  const int bearings = static_cast<int>(std::lround(2 * M_PI / kActRingStep));
+  const int turns = static_cast<int>(std::lround(kActRingTurn / kActRingTurnStep));
+  for (int i = 0; i <= radii; ++i)
+    for (int k = 0; k < bearings; ++k) {
+      const double r = kActRingInner + i * kActRingRadialStep, phi = k * kActRingStep;
+      const Eigen::Vector2d p = hand + r * Eigen::Vector2d(std::cos(phi), std::sin(phi));
+      if (side.side(p) < 0) continue;
+      for (int t = -turns; t <= turns; ++t) {
+        const double yaw = from.z() + std::remainder(phi + M_PI + t * kActRingTurnStep - from.z(), 2 * M_PI);
+        ranked.push_back({(p - from.head<2>()).norm() + 0.3 * std::abs(yaw - from.z()), {p.x(), p.y(), yaw}});
+      }
+    }
+  std::stable_sort(ranked.begin(), ranked.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::vector<Eigen::Vector3d> out;
+  out.reserve(ranked.size());
+  for (const auto& r : ranked) out.push_back(r.second);
+  return out;
+}
+
+// Act goal seeds on the start's side (Action::base_on_start_side). Nothing changes when the planner's own first goal
+// configuration (goalConfiguration() of the act with its latch keys held, as plan() runs it) already puts the base
+// on the start's side. Otherwise: base placements on the grid around the hand's goal (actRingPlacements()), and at
+// each the arm in every branch of the closed-form UR IK (solveUrIkForLink(): the hand exactly at its goal, so the
+// closed chain holds); the first kActSeedCount collision-free ones become GoalIkOptions::seeds, and
+// GoalIkOptions::score ranks solutions by their distance to the start in joint space plus 1e3 for a base off the
+// start's side (the planner's retries, which draw their seeds, keep to that side too). A placement whose base link
+// collides is left after its first branch. Options unchanged without a UR arm, a closed chain or a moving hand.
+inline void actGoalSeeds(const PlanningProblem& act, const RobotInfo& robot, PlannerOptions& options) {
+  const PlanningProblem held = withHeldLatchKeys(act, latchesOpenedByGoal(act, options));
+  const Model& m = held.model;
+  Eigen::VectorXd q_goal;
+  Eigen::Isometry3d T_world_ee;
+  ActStartSide side;
+  if (!actGoalHand(held, robot.ee_link, q_goal, T_world_ee, side) || !m.hasLink(robot.base_link)) return;
+  UrIkGeometry g;
+  try {
+    g = urIkGeometry(m);
+  } catch (const InvalidArgument&) {
+    return;  // not a UR arm: the drawn seeds only
+  }
+  int ix = -1, iy = -1, iyaw = -1;
+  planarBaseIndices(held, ix, iy, iyaw);
+  auto onSide = [side, ix, iy](const Eigen::VectorXd& q) { return side.side(Eigen::Vector2d(q[ix], q[iy])) >= 0; };
+  CollisionScene scene = makeCollisionScene(held);
+  const GoalConfigurationResult own = goalConfiguration(held, scene, options.ik);
+  if (own.found && onSide(own.q)) return;  // the planner's own goal: plan() as without the option
+  const Eigen::Isometry3d F = urFlangeToLink(m, g, robot.ee_link);
+  Data d(m);
+  Eigen::Matrix<double, 6, 1> ref;
+  for (int i = 0; i < 6; ++i) ref[i] = held.start[g.q_index[i]];
+  const std::string& base = robot.base_link;
+  std::vector<Eigen::VectorXd> seeds;
+  const Eigen::Vector3d from(held.start[ix], held.start[iy], held.start[iyaw]);
+  for (const Eigen::Vector3d& b : actRingPlacements(T_world_ee.translation().head<2>(), side, from)) {
+    if (static_cast<int>(seeds.size()) >= kActSeedCount) break;
+    Eigen::VectorXd q = q_goal;
+    q[ix] = b.x(), q[iy] = b.y(), q[iyaw] = b.z();
+    forwardKinematics(m, d, q);
+    const UrIkResult ik = solveUrIkForLink(g, d.link_poses[g.base_link].inverse() * T_world_ee, F, ref);
+    for (const UrIkSolution& s : ik.solutions) {
+      if (static_cast<int>(seeds.size()) >= kActSeedCount) break;
+      Eigen::VectorXd c = q;
+      for (int i = 0; i < 6; ++i) c[g.q_index[i]] = s.q[i];
+      forwardKinematics(m, d, c);
+      scene.update(m, d);
+      if (!scene.isColliding(0.0)) {
+        seeds.push_back(c);
+        continue;
+      }
+      const std::vector<Contact> cs = scene.contacts(0.0);
+      if (std::all_of(cs.begin(), cs.end(), [&](const Contact& x) { return x.name_a == base || x.name_b == base; }))
+        break;  // the base link itself collides: no arm branch frees it
+    }
+  }
+  options.ik.seeds = seeds;
+  const Eigen::VectorXd start = held.start;
+  options.ik.score = [start, onSide](const Eigen::VectorXd& q) {
+    return (q - start).squaredNorm() + (onSide(q) ? 0.0 : 1e3);
+  };
+}
+
 // Operate: reach and attach unless held, then ONE joint goal on the closed chain (actProblem(), Eq. (2));
 // release the handle at the end if asked (the object rests at its new joint value).
 inline bool operateStages(ActionResult& r, const SequenceSetup& setup, VkcState& state, const Action& a,
@@ -516,8 +650,10 @@ inline bool operateStages(ActionResult& r, const SequenceSetup& setup, VkcState&
   if (!held && !reachAndAttach(r, setup, state, a, {}, first)) return false;
   TaskSetup view = actionView(setup, state, a.object, std::nullopt);
   view.goals = {{state.object(a.object).jointName(a.joint), a.value, a.joint_tolerance}};
-  const PlannerOptions& act_options = held ? first : options;
-  if (!runStage(r, "act", actProblem(view, state), state, act_options, setup)) return false;
+  PlannerOptions act_options = held ? first : options;
+  PlanningProblem act = actProblem(view, state);
+  if (a.base_on_start_side) actGoalSeeds(act, setup.scene.robot, act_options);
+  if (!runStage(r, "act", std::move(act), state, act_options, setup)) return false;
   state = state.withConfiguration(lastModelQ(r.stages.back().plan));
   if (!a.release) return true;
   state = detach(state, a.object);

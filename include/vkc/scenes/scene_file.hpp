@@ -345,12 +345,13 @@ inline Action readGoto(const JsonCursor& c) {
 }
 
 /// Grasp, pick and operate: {object, grasp, and pick's lift_height, operate's joint, value, tolerance, release,
-/// retreat_distance}.
+/// retreat_distance, base_on_start_side}.
 inline Action readGraspingAction(const JsonCursor& c, const Scene& scene, const std::string& kind) {
   if (kind == "grasp") c.object({"action", "object", "grasp"});
   if (kind == "pick") c.object({"action", "object", "grasp", "lift_height"});
   if (kind == "operate")
-    c.object({"action", "object", "grasp", "joint", "value", "tolerance", "release", "retreat_distance"});
+    c.object({"action", "object", "grasp", "joint", "value", "tolerance", "release", "retreat_distance",
+              "base_on_start_side"});
   const std::string object = readObjectName(c.at("object"), scene);
   std::optional<GraspSpec> spec;
   if (c.has("grasp")) spec = readGrasp(c.at("grasp"));
@@ -367,6 +368,7 @@ inline Action readGraspingAction(const JsonCursor& c, const Scene& scene, const 
   Action a = operate(object, joint, c.at("value").number(), spec, c.has("release") ? c.at("release").boolean() : true);
   if (c.has("tolerance")) a.joint_tolerance = c.at("tolerance").positive();
   if (c.has("retreat_distance")) a.retreat_distance = c.at("retreat_distance").nonNegative();
+  if (c.has("base_on_start_side")) a.base_on_start_side = c.at("base_on_start_side").boolean();
   return a;
 }
 
