@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <chrono>
 #include <set>
 
 #include "untimed_options.hpp"
@@ -261,7 +262,8 @@ TEST_CASE("actions: the door as grasp + operate gives planTask()'s motion on the
       CAPTURE(actions.size(), r.reason);
       REQUIRE(r.status == PlanStatus::Success);
       CHECK(r.validation.valid);
-      // planTask's reach and act are the sequence's first two stages, bit for bit; the retreat follows
+      // planTask's reach and act are the sequence's first two stages, bit for bit; the retreat follows (planTask()
+      // is itself grasp + operate without the release: this checks its mapping of the stages and the columns)
       REQUIRE(r.trajectory.rows() == task.trajectory.rows() + 29);
       for (std::size_t c = 0; c < task.joint_names.size(); ++c) {
         const auto it = std::find(r.joint_names.begin(), r.joint_names.end(), task.joint_names[c]);
@@ -280,6 +282,25 @@ TEST_CASE("actions: the door as grasp + operate gives planTask()'s motion on the
     }
   }
   CHECK(retried >= 1);
+}
+
+TEST_CASE("actions: planSequence cuts every stage to what is left of the sequence's time limit",
+          "[planning][actions][time]") {
+  const Scene scene = doorRoomScene();
+  const SequenceSetup setup = setupSequence(scene, sceneTask(scene, "open_door").start.nominal);
+  PlannerOptions o = testing::untimedOptions();  // no limit of a stage's own: only the sequence's
+  o.steps = 5000;                                 // a reach of 5000 waypoints sampled every 1e-12: far beyond 0.3 s
+  o.collision_resolution = 1e-12;
+  o.collision_max_substeps = kMaxCollisionSubsteps;
+  const auto t0 = std::chrono::steady_clock::now();
+  const SequenceResult r = planSequence(setup, {grasp("door"), operate("door", "door_hinge", 1.5)}, o, 5, 0.3);
+  const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  CAPTURE(toString(r.status), r.reason, took);
+  CHECK(r.status == PlanStatus::TimeLimit);
+  CHECK(r.reason.rfind("action 1 (grasp 'door'): stage 'reach': ", 0) == 0);
+  CHECK(took < 3.0);  // the limit plus plan()'s bounded overshoot (bad input D9 bounds planTask() the same way)
+  CHECK(planSequence(setup, {grasp("door")}, o, 1, 0.0).status == PlanStatus::InvalidProblem);
+  CHECK(planSequence(setup, {grasp("door")}, o, 1, 0.0).reason.find("time_limit") != std::string::npos);
 }
 
 TEST_CASE("actions: a failing action ends the sequence with a status naming it, never a success",

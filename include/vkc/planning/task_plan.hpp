@@ -16,7 +16,11 @@
 ///   BaseRegion::stow_arm the arm folds to its home pose on the way).
 ///
 /// A retreat whose whole-chain plan fails is planned once more with the base held where the action left it (the
-/// arm alone backs the hand off).
+/// arm alone backs the hand off). An operate with Action::base_on_start_side seeds its act's goal search on the
+/// side of the object where the act starts.
+///
+/// planTask() (the object task of Sec. IV-C, tasks.hpp) is the two actions grasp() + operate() of planSequence(),
+/// with the task's time limit over both (planSequence()'s `time_limit`).
 ///
 /// The lift, the lowering and the retreat (the hand backing off along its approach axis after a release) are the
 /// only derived goals: short straight offsets of the object's or the hand's own pose, so that the contact between
@@ -30,6 +34,7 @@
 #include <chrono>
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <map>
 #include <optional>
 #include <set>
@@ -131,6 +136,9 @@ struct ActionResult {
   VkcState end_state;                              ///< the scene after the action (after attach / detach)
   PlanMetrics metrics;                             ///< Sec. IV-C metrics of its rows of the joined trajectory
   int attempts = 0;                                ///< tries made (see planSequence())
+  /// Why each failed try failed, one line per try ("try k: ..."); empty when the first try succeeded. A grasp()
+  /// (or pick()) retried with the action it serves (planSequence()) holds the tries of both.
+  std::string failed_tries;
   double planning_time = 0.0;                      ///< seconds, every try
 };
 
@@ -355,14 +363,18 @@ inline void addGridOnlyObstacles(PlanningProblem& p, const VkcState& state) {
   }
 }
 
-// Plan one stage, record it; false (status and reason set) when it did not validate.
+// Plan one stage, record it; false (status and reason set) when it did not validate. The stage's time limit is
+// cut to what is left before `deadline` (the whole sequence's).
 inline bool runStage(ActionResult& r, const std::string& name, PlanningProblem problem, const VkcState& start,
-                     const PlannerOptions& options, const SequenceSetup& setup) {
+                     const PlannerOptions& options, const SequenceSetup& setup,
+                     std::chrono::steady_clock::time_point deadline) {
   if (setup.objects_in_grid) addGridOnlyObstacles(problem, start);
   StageResult s;
   s.name = name;
   s.start = start;
-  s.plan = setup.stage_planner ? setup.stage_planner(problem, options) : plan(problem, options);
+  PlannerOptions timed = options;
+  if (const double left = secondsUntil(deadline); left < timed.time_limit) timed.time_limit = std::max(left, 1e-6);
+  s.plan = setup.stage_planner ? setup.stage_planner(problem, timed) : plan(problem, timed);
   s.problem = std::move(problem);
   const bool ok = s.plan.status == PlanStatus::Success;
   if (!ok) {
@@ -376,10 +388,10 @@ inline bool runStage(ActionResult& r, const std::string& name, PlanningProblem p
 // The reach stage (hand to the grasp, Eq. (3)) and the attach; `extra` pairs allowed during the reach.
 inline bool reachAndAttach(ActionResult& r, const SequenceSetup& setup, VkcState& state, const Action& a,
                            const std::vector<std::pair<std::string, std::string>>& extra,
-                           const PlannerOptions& options) {
+                           const PlannerOptions& options, std::chrono::steady_clock::time_point deadline) {
   TaskSetup view = actionView(setup, state, a.object, actionGrasp(setup, a));
   view.allowed_pairs.insert(view.allowed_pairs.end(), extra.begin(), extra.end());
-  if (!runStage(r, "reach", reachProblem(view), state, options, setup)) return false;
+  if (!runStage(r, "reach", reachProblem(view), state, options, setup, deadline)) return false;
   state = graspedState(view, lastModelQ(r.stages.back().plan));
   return true;
 }
@@ -395,7 +407,7 @@ inline constexpr double kHeldBaseTolerance = 1e-3;
 // base through the doorway (the narrow door's handle, pushed open, lies 0.6 m past the wall), where no short motion
 // leads, while the arm alone backs the hand off 0.1 m. Only the successful try is kept among the stages.
 inline bool retreatStage(ActionResult& r, const SequenceSetup& setup, VkcState& state, const std::string& object,
-                         double distance, const PlannerOptions& options,
+                         double distance, const PlannerOptions& options, std::chrono::steady_clock::time_point deadline,
                          const Eigen::Vector3d& direction = -Eigen::Vector3d::UnitZ()) {
   if (distance <= 0) return true;
   const std::string ee = setup.scene.robot.ee_link;
@@ -404,13 +416,13 @@ inline bool retreatStage(ActionResult& r, const SequenceSetup& setup, VkcState& 
   const Eigen::Vector3d d = distance * direction.normalized();
   p.pose_goals.push_back(poseGoal(ee, state.linkPose(ee) * Eigen::Translation3d(d), Vector6<double>::Ones(), 1e-2));
   PlanningProblem held = p;
-  if (!runStage(r, "retreat", std::move(p), state, options, setup)) {
+  if (!runStage(r, "retreat", std::move(p), state, options, setup, deadline)) {
     if (r.status == PlanStatus::InvalidProblem || r.status == PlanStatus::TimeLimit) return false;
     const std::string free_reason = r.reason;
     r.stages.pop_back();
     for (const std::string& b : state.base_joints)
       held.joint_goals.push_back({b, state.q[state.model.qIndex(b)], kHeldBaseTolerance});
-    if (!runStage(r, "retreat", std::move(held), state, options, setup)) {
+    if (!runStage(r, "retreat", std::move(held), state, options, setup, deadline)) {
       r.reason = cat(free_reason, "; with the base held: ", r.reason);
       return false;
     }
@@ -422,16 +434,17 @@ inline bool retreatStage(ActionResult& r, const SequenceSetup& setup, VkcState& 
 // Pick: reach with the object's support contacts allowed, attach, lift the object straight up with them still
 // allowed; afterwards no contact with the support may remain (later stages check the pair again).
 inline bool pickStages(ActionResult& r, const SequenceSetup& setup, VkcState& state, const Action& a,
-                       const PlannerOptions& first, const PlannerOptions& options) {
+                       const PlannerOptions& first, const PlannerOptions& options,
+                       std::chrono::steady_clock::time_point deadline) {
   const auto support = objectContacts(setup.scene, state, a.object, 1e-3);
-  if (!reachAndAttach(r, setup, state, a, support, first)) return false;
+  if (!reachAndAttach(r, setup, state, a, support, first, deadline)) return false;
   TaskSetup view = actionView(setup, state, a.object, std::nullopt);
   view.allowed_pairs.insert(view.allowed_pairs.end(), support.begin(), support.end());
   const std::string grasp_link = state.object(a.object).grasp_link;
   PlanningProblem lift = stageProblem(view, state, grasp_link);
   lift.pose_goals.push_back(poseGoal(grasp_link, raised(state.linkPose(grasp_link), a.lift_height),
                                      Vector6<double>::Ones(), 1e-2));
-  if (!runStage(r, "lift", std::move(lift), state, options, setup)) return false;
+  if (!runStage(r, "lift", std::move(lift), state, options, setup, deadline)) return false;
   state = state.withConfiguration(lastModelQ(r.stages.back().plan));
   const auto still = objectContacts(setup.scene, state, a.object, 0.0);
   if (!still.empty()) {
@@ -448,7 +461,8 @@ inline bool pickStages(ActionResult& r, const SequenceSetup& setup, VkcState& st
 // is taken: a weighted pose goal alone would pull the object to the region's centre, which may be out of reach
 // (the middle of a dining table). std::nullopt if no candidate has one.
 inline std::optional<Eigen::Isometry3d> carryGoal(const PlanningProblem& carry, const Action& a,
-                                                  const Eigen::Vector3d& from, const PlannerOptions& options) {
+                                                  const Eigen::Vector3d& from, const PlannerOptions& options,
+                                                  std::chrono::steady_clock::time_point deadline) {
   const Placement& p = a.placement;
   const int nx = std::min(3, static_cast<int>(p.half_extent.x() / 0.1)),
             ny = std::min(3, static_cast<int>(p.half_extent.y() / 0.1));
@@ -466,7 +480,7 @@ inline std::optional<Eigen::Isometry3d> carryGoal(const PlanningProblem& carry, 
     PlanningProblem test = carry;
     test.pose_goals.front().pose = candidates[k];
     CollisionScene scene = makeCollisionScene(test);
-    if (goalConfiguration(test, scene, options.ik).found) return candidates[k];
+    if (goalConfiguration(test, scene, options.ik, deadline).found) return candidates[k];
   }
   return std::nullopt;
 }
@@ -474,7 +488,8 @@ inline std::optional<Eigen::Isometry3d> carryGoal(const PlanningProblem& carry, 
 // Place: carry the object's root above the placement (every pair checked), lower it onto the support (only the
 // object-support contact allowed), detach it; it must not sink into the support by more than 1 mm.
 inline bool placeStages(ActionResult& r, const SequenceSetup& setup, VkcState& state, const Action& a,
-                        const PlannerOptions& first, const PlannerOptions& options) {
+                        const PlannerOptions& first, const PlannerOptions& options,
+                        std::chrono::steady_clock::time_point deadline) {
   const Placement& p = a.placement;
   const std::string root = state.object(a.object).root_link;
   Vector6<double> w = Vector6<double>::Ones();
@@ -482,14 +497,17 @@ inline bool placeStages(ActionResult& r, const SequenceSetup& setup, VkcState& s
   TaskSetup view = actionView(setup, state, a.object, std::nullopt);
   PlanningProblem carry = stageProblem(view, state, root);
   carry.pose_goals.push_back(poseGoal(root, raised(p.pose, p.approach_height), w, p.tolerance));
-  const std::optional<Eigen::Isometry3d> goal = carryGoal(carry, a, state.linkPose(root).translation(), first);
+  const std::optional<Eigen::Isometry3d> goal =
+      carryGoal(carry, a, state.linkPose(root).translation(), first, deadline);
   if (!goal) {
-    r.status = PlanStatus::GoalUnreachable;
-    r.reason = "stage 'carry': no pose of the placement region has a collision-free goal configuration";
+    const bool late = pastDeadline(deadline);
+    r.status = late ? PlanStatus::TimeLimit : PlanStatus::GoalUnreachable;
+    r.reason = late ? "stage 'carry': the time limit passed while a pose of the placement region was chosen"
+                    : "stage 'carry': no pose of the placement region has a collision-free goal configuration";
     return false;
   }
   carry.pose_goals.front().pose = *goal;
-  if (!runStage(r, "carry", std::move(carry), state, first, setup)) return false;
+  if (!runStage(r, "carry", std::move(carry), state, first, setup, deadline)) return false;
   state = state.withConfiguration(lastModelQ(r.stages.back().plan));
   view = actionView(setup, state, a.object, std::nullopt);
   if (!p.support.empty())
@@ -499,7 +517,7 @@ inline bool placeStages(ActionResult& r, const SequenceSetup& setup, VkcState& s
   // aim 3 mm above the rest pose, 3 mm tolerance: the object ends resting within 0..6 mm of it, never below
   lower.pose_goals.push_back(
       poseGoal(root, raised(state.linkPose(root), 0.003 - p.approach_height), Vector6<double>::Ones(), 3e-3));
-  if (!runStage(r, "lower", std::move(lower), state, options, setup)) return false;
+  if (!runStage(r, "lower", std::move(lower), state, options, setup, deadline)) return false;
   state = detach(state.withConfiguration(lastModelQ(r.stages.back().plan)), a.object);
   const auto sunk = objectContacts(setup.scene, state, a.object, -1e-3);
   if (!sunk.empty()) {
@@ -507,7 +525,7 @@ inline bool placeStages(ActionResult& r, const SequenceSetup& setup, VkcState& s
     r.reason = cat("placed '", sunk.front().first, "' penetrates '", sunk.front().second, "' by more than 1 mm");
     return false;
   }
-  return retreatStage(r, setup, state, a.object, a.retreat_distance, options);
+  return retreatStage(r, setup, state, a.object, a.retreat_distance, options, deadline);
 }
 
 // The grid of base placements around the act's hand goal (Action::base_on_start_side): distances from the hand
@@ -645,27 +663,28 @@ inline void actGoalSeeds(const PlanningProblem& act, const RobotInfo& robot, Pla
 // Operate: reach and attach unless held, then ONE joint goal on the closed chain (actProblem(), Eq. (2));
 // release the handle at the end if asked (the object rests at its new joint value).
 inline bool operateStages(ActionResult& r, const SequenceSetup& setup, VkcState& state, const Action& a,
-                          const PlannerOptions& first, const PlannerOptions& options) {
+                          const PlannerOptions& first, const PlannerOptions& options,
+                          std::chrono::steady_clock::time_point deadline) {
   const bool held = state.object(a.object).attached;
-  if (!held && !reachAndAttach(r, setup, state, a, {}, first)) return false;
+  if (!held && !reachAndAttach(r, setup, state, a, {}, first, deadline)) return false;
   TaskSetup view = actionView(setup, state, a.object, std::nullopt);
   view.goals = {{state.object(a.object).jointName(a.joint), a.value, a.joint_tolerance}};
   PlannerOptions act_options = held ? first : options;
   PlanningProblem act = actProblem(view, state);
   if (a.base_on_start_side) actGoalSeeds(act, setup.scene.robot, act_options);
-  if (!runStage(r, "act", std::move(act), state, act_options, setup)) return false;
+  if (!runStage(r, "act", std::move(act), state, act_options, setup, deadline)) return false;
   state = state.withConfiguration(lastModelQ(r.stages.back().plan));
   if (!a.release) return true;
   state = detach(state, a.object);
   const std::optional<GraspSpec> g = actionGrasp(setup, a);
-  return retreatStage(r, setup, state, a.object, a.retreat_distance, options,
+  return retreatStage(r, setup, state, a.object, a.retreat_distance, options, deadline,
                       g ? g->retreat_direction : Eigen::Vector3d(-Eigen::Vector3d::UnitZ()));
 }
 
 // Use: the held tool's tip to the target (Eq. (3)); the tip (or the link that carries it, if the tip frame has no
 // geometry) may touch the target's links.
 inline bool useStage(ActionResult& r, const SequenceSetup& setup, VkcState& state, const Action& a,
-                     const PlannerOptions& first) {
+                     const PlannerOptions& first, std::chrono::steady_clock::time_point deadline) {
   const VkcObject& tool = state.object(a.object);
   const std::string tip = tool.linkName(setup.tips.at(a.object));
   int tip_body = state.model.linkIndex(tip);
@@ -678,7 +697,7 @@ inline bool useStage(ActionResult& r, const SequenceSetup& setup, VkcState& stat
   const Eigen::Isometry3d T_target = state.linkPose(state.object(a.target).root_link);
   p.pose_goals.push_back(
       poseGoal(tip, T_target * a.tool_goal.T_target_tip, a.tool_goal.weights, a.tool_goal.tolerance));
-  if (!runStage(r, "use", std::move(p), state, first, setup)) return false;
+  if (!runStage(r, "use", std::move(p), state, first, setup, deadline)) return false;
   state = state.withConfiguration(lastModelQ(r.stages.back().plan));
   return true;
 }
@@ -687,7 +706,7 @@ inline bool useStage(ActionResult& r, const SequenceSetup& setup, VkcState& stat
 // ends at the end effector and every arm joint has its home value as a goal; with `turn_first` a "turn" stage comes
 // first: the base yaw at the bearing of the region's centre, x and y free (weights 0), the arm stowed as above.
 inline bool gotoStage(ActionResult& r, const SequenceSetup& setup, VkcState& state, const Action& a,
-                      const PlannerOptions& first) {
+                      const PlannerOptions& first, std::chrono::steady_clock::time_point deadline) {
   const BaseRegion& g = a.region;
   const std::string base = state.base_link;
   const RobotInfo& robot = setup.scene.robot;
@@ -705,8 +724,8 @@ inline bool gotoStage(ActionResult& r, const SequenceSetup& setup, VkcState& sta
     const double bearing = std::atan2(g.center.y() - at.y(), g.center.x() - at.x());
     Vector6<double> w = Vector6<double>::Ones();
     w[0] = w[1] = 0.0;
-    if (!runStage(r, "turn", problem(planarPose(at.x(), at.y(), at.z(), bearing), w), state, first, setup))
-      return false;
+    const Eigen::Isometry3d facing = planarPose(at.x(), at.y(), at.z(), bearing);
+    if (!runStage(r, "turn", problem(facing, w), state, first, setup, deadline)) return false;
     state = state.withConfiguration(lastModelQ(r.stages.back().plan));
   }
   const Eigen::Isometry3d T = planarPose(g.center.x(), g.center.y(), at.z(), g.yaw);
@@ -714,26 +733,27 @@ inline bool gotoStage(ActionResult& r, const SequenceSetup& setup, VkcState& sta
   w[0] = regionWeight(g.half_extent.x(), g.tolerance);
   w[1] = regionWeight(g.half_extent.y(), g.tolerance);
   if (g.free_yaw) w[5] = 0.0;
-  if (!runStage(r, "goto", problem(T, w), state, first, setup)) return false;
+  if (!runStage(r, "goto", problem(T, w), state, first, setup, deadline)) return false;
   state = state.withConfiguration(lastModelQ(r.stages.back().plan));
   return true;
 }
 
 // One try of an action from `state`; `first` are the options of its first stage (retries vary its IK seed).
 inline ActionResult planActionOnce(const SequenceSetup& setup, const VkcState& start, const Action& a,
-                                   const PlannerOptions& first, const PlannerOptions& options) {
+                                   const PlannerOptions& first, const PlannerOptions& options,
+                                   std::chrono::steady_clock::time_point deadline) {
   ActionResult r;
   r.action = a;
   VkcState state = start;
   bool ok = false;
   try {
     switch (a.kind) {
-      case ActionKind::Grasp: ok = reachAndAttach(r, setup, state, a, {}, first); break;
-      case ActionKind::Pick: ok = pickStages(r, setup, state, a, first, options); break;
-      case ActionKind::Place: ok = placeStages(r, setup, state, a, first, options); break;
-      case ActionKind::Operate: ok = operateStages(r, setup, state, a, first, options); break;
-      case ActionKind::Use: ok = useStage(r, setup, state, a, first); break;
-      case ActionKind::Goto: ok = gotoStage(r, setup, state, a, first); break;
+      case ActionKind::Grasp: ok = reachAndAttach(r, setup, state, a, {}, first, deadline); break;
+      case ActionKind::Pick: ok = pickStages(r, setup, state, a, first, options, deadline); break;
+      case ActionKind::Place: ok = placeStages(r, setup, state, a, first, options, deadline); break;
+      case ActionKind::Operate: ok = operateStages(r, setup, state, a, first, options, deadline); break;
+      case ActionKind::Use: ok = useStage(r, setup, state, a, first, deadline); break;
+      case ActionKind::Goto: ok = gotoStage(r, setup, state, a, first, deadline); break;
     }
   } catch (const std::exception& e) {
     r.status = PlanStatus::InvalidProblem;
@@ -751,28 +771,32 @@ inline ActionResult planActionOnce(const SequenceSetup& setup, const VkcState& s
 /// Multiple initializations as in planTask(): when a try fails (any stage), the whole action is planned again
 /// with its first stage's goal configuration drawn from other IK seeds (seed + 7919 k, the unperturbed seed
 /// skipped), up to `attempts` tries, while less than `options.time_limit` has passed since the action started.
-/// Bad input (InvalidProblem) is not retried.
+/// Bad input (InvalidProblem) is not retried. Every stage's time limit is cut to what is left before `deadline`,
+/// and no retry starts after it.
 /// @param setup the scene (obstacles, always-allowed pairs, grasps, tips).
 /// @param state the scene at the action's start.
 /// @param action the action (checked by checkSequence() beforehand).
 /// @param options planner settings of every stage.
 /// @param attempts largest number of tries (>= 1).
 /// @param first_try index of the first try (its IK seed is seed + 7919 first_try; 0: the unperturbed seed too).
+/// @param deadline the end of the whole task's time (steady clock; the default: none).
 /// @return the stages of the last try, the scene after the action, the status.
 inline ActionResult planAction(const SequenceSetup& setup, const VkcState& state, const Action& action,
-                               const PlannerOptions& options = {}, int attempts = 2, int first_try = 0) {
+                               const PlannerOptions& options = {}, int attempts = 2, int first_try = 0,
+                               std::chrono::steady_clock::time_point deadline = detail::noDeadline()) {
   const auto t0 = std::chrono::steady_clock::now();
   ActionResult r;
   std::string earlier;
   PlannerOptions first = options;
   int k = first_try;
   for (; k < first_try + std::max(1, attempts); ++k) {
-    if (k > first_try && detail::secondsSince(t0) >= options.time_limit) break;  // no retry after the time limit
+    // no retry after the time limit
+    if (k > first_try && (detail::secondsSince(t0) >= options.time_limit || detail::pastDeadline(deadline))) break;
     if (k > 0) {
       first.ik.seed = options.ik.seed + 7919u * static_cast<unsigned>(k);
       first.ik.try_unperturbed_seed = false;
     }
-    r = detail::planActionOnce(setup, state, action, first, options);
+    r = detail::planActionOnce(setup, state, action, first, options, deadline);
     if (r.status == PlanStatus::Success || r.status == PlanStatus::InvalidProblem) {
       ++k;
       break;
@@ -782,6 +806,7 @@ inline ActionResult planAction(const SequenceSetup& setup, const VkcState& state
   r.attempts = k - first_try;
   r.planning_time = detail::secondsSince(t0);
   if (r.status != PlanStatus::Success && r.attempts > 1) r.reason = earlier;  // every try's reason
+  r.failed_tries = earlier;
   return r;
 }
 
@@ -871,22 +896,33 @@ inline void appendStages(SequenceResult& res, ActionResult& a) {
 }
 
 // A Grasp (or a Pick) and the action it serves (operate the grasped handle, place or use the object), retried
-// together as planTask() retries its reach and act stages: try t plans the grasp with IK seed + 7919 t, then the
-// next action once. Returns the results of the last try (the second empty if the grasp failed).
+// together: try t plans the grasp with IK seed + 7919 t, then the next action once; no retry after the time limit
+// (counted from the unit's start) or `deadline`. Returns the results of the last try (the second empty if the
+// grasp failed); the grasp's `attempts` and `failed_tries` count the unit's tries.
 inline std::pair<ActionResult, ActionResult> planGraspUnit(const SequenceSetup& setup, const VkcState& state,
                                                            const Action& grasp_action, const Action& next,
-                                                           const PlannerOptions& options, int attempts) {
+                                                           const PlannerOptions& options, int attempts,
+                                                           std::chrono::steady_clock::time_point deadline) {
   const auto t0 = std::chrono::steady_clock::now();
   std::pair<ActionResult, ActionResult> r;
+  std::string earlier;
+  int tries = 0;
   for (int t = 0; t < std::max(1, attempts); ++t) {
-    if (t > 0 && secondsSince(t0) >= options.time_limit) break;  // no retry after the time limit
-    r.first = planAction(setup, state, grasp_action, options, 1, t);
+    if (t > 0 && (secondsSince(t0) >= options.time_limit || pastDeadline(deadline))) break;
+    ++tries;
+    r.first = planAction(setup, state, grasp_action, options, 1, t, deadline);
     r.second = ActionResult{};
     if (r.first.status == PlanStatus::InvalidProblem) break;
-    if (r.first.status != PlanStatus::Success) continue;
-    r.second = planAction(setup, r.first.end_state, next, options, 1, 0);
-    if (r.second.status == PlanStatus::Success || r.second.status == PlanStatus::InvalidProblem) break;
+    if (r.first.status == PlanStatus::Success) {
+      r.second = planAction(setup, r.first.end_state, next, options, 1, 0, deadline);
+      if (r.second.status == PlanStatus::Success || r.second.status == PlanStatus::InvalidProblem) break;
+    }
+    const bool grasp_failed = r.first.status != PlanStatus::Success;
+    const ActionResult& failed = grasp_failed ? r.first : r.second;
+    earlier += cat("try ", t + 1, ": ", describe(grasp_failed ? grasp_action : next), ": ", failed.reason, "\n");
   }
+  r.first.attempts = tries;
+  r.first.failed_tries = earlier;
   return r;
 }
 
@@ -943,14 +979,21 @@ inline std::vector<Action> sceneTaskActions(const Scene& scene, const std::strin
 /// are joined into one trajectory in the robot's and the objects' own joint names; validateSequence() checks the
 /// whole. A failed action ends the sequence: its status, a reason naming it ("action 2 (place 'cup'): stage
 /// 'carry': ..."), and the rows planned so far (never presented as success). Never throws.
+///
+/// Time: each stage's plan() gets `options.time_limit`, cut to what is left of `time_limit` counted from the call,
+/// and no retry starts once either has passed since its action (or its grasp) started, so with a finite
+/// `time_limit` the whole sequence ends within it (plus plan()'s bounded overshoot), with PlanStatus::TimeLimit.
 /// @param setup the scene (from setupSequence()).
 /// @param actions the task.
 /// @param options planner settings of every stage.
 /// @param action_attempts tries per action (see planAction()).
+/// @param time_limit the whole sequence's time (s, > 0; the default: none beyond each stage's own).
 /// @return per-action results, the joined trajectory, its validation and the Sec. IV-C metrics.
 inline SequenceResult planSequence(const SequenceSetup& setup, const std::vector<Action>& actions,
-                                   const PlannerOptions& options = {}, int action_attempts = 2) {
+                                   const PlannerOptions& options = {}, int action_attempts = 2,
+                                   double time_limit = std::numeric_limits<double>::infinity()) {
   const auto t0 = std::chrono::steady_clock::now();
+  const auto deadline = detail::deadlineAfter(t0, time_limit);
   SequenceResult res;
   res.final_state = setup.scene.state;
   auto done = [&](PlanStatus s, std::string why) {
@@ -964,6 +1007,8 @@ inline SequenceResult planSequence(const SequenceSetup& setup, const std::vector
   };
   if (!setup.ok) return done(PlanStatus::StartInCollision, setup.reason);
   if (actions.empty()) return done(PlanStatus::InvalidProblem, "the sequence has no action");
+  if (!(time_limit > 0))
+    return done(PlanStatus::InvalidProblem, detail::cat("time_limit: expected a time > 0 (s), got ", time_limit));
   const std::string bad = checkSequence(setup, actions);
   if (!bad.empty()) return done(PlanStatus::InvalidProblem, bad);
   try {
@@ -976,13 +1021,13 @@ inline SequenceResult planSequence(const SequenceSetup& setup, const std::vector
                           (actions[k + 1].kind == ActionKind::Place || actions[k + 1].kind == ActionKind::Use)));
       if (unit) {  // retried with the action it serves
         auto [g, next] = detail::planGraspUnit(setup, res.final_state, actions[k], actions[k + 1], options,
-                                               action_attempts);
+                                               action_attempts, deadline);
         const PlanStatus gs = g.status, ns = next.status;
         if (!detail::recordAction(res, std::move(g), k, why)) return done(gs, why);
         if (!detail::recordAction(res, std::move(next), ++k, why)) return done(ns, why);
         continue;
       }
-      ActionResult a = planAction(setup, res.final_state, actions[k], options, action_attempts);
+      ActionResult a = planAction(setup, res.final_state, actions[k], options, action_attempts, 0, deadline);
       const PlanStatus status = a.status;
       if (!detail::recordAction(res, std::move(a), k, why)) return done(status, why);
     }
@@ -992,6 +1037,70 @@ inline SequenceResult planSequence(const SequenceSetup& setup, const std::vector
   }
   if (!res.validation.valid) return done(PlanStatus::NotConverged, "sequence validation: " + res.validation.reason);
   return done(PlanStatus::Success, "");
+}
+
+/// @brief Plan an object task of Sec. IV-C: reach the grasp, attach (build the VKC), reach the ONE goal, as the
+/// two-action sequence grasp() + operate() (the handle kept, no retreat) of planSequence().
+///
+/// Multiple initializations (TrajOpt's multi-init): when a try fails (either action), both are planned again with
+/// the reach's goal configuration drawn from other IK seeds (a different base placement at the handle), up to
+/// `task_attempts` tries (planSequence()'s grasp retried with the action it serves); a retry starts only while less
+/// than `options.time_limit` has passed, and every stage's plan() gets at most the time left of `options.time_limit`
+/// counted from the call (planSequence()'s `time_limit`), so the whole task ends within the time limit (plus
+/// plan()'s bounded overshoot) with PlanStatus::TimeLimit. Only failed tries cost extra time; `planning_time`
+/// counts every try. Bad options end the task with PlanStatus::InvalidProblem (no retry). The sequence is
+/// validated as a whole (validateSequence()) besides each stage. The A* grid of each stage holds the obstacles
+/// only (SequenceSetup::objects_in_grid is false), as the task's own problems do.
+/// @param setup the task (from setupTask(); its ONE joint goal).
+/// @param options planner settings for both stages.
+/// @param task_attempts largest number of tries (in [1, 1000]; else InvalidProblem naming `task_attempts`).
+/// @return both stages of the last try, the combined motion (the rows planned so far on a failure: the reach
+///   alone if the act was not reached) and the status; the reason gives every failed try ("try k: ...").
+inline TaskPlanResult planTask(const TaskSetup& setup, const PlannerOptions& options = {}, int task_attempts = 2) {
+  const auto t0 = std::chrono::steady_clock::now();
+  TaskPlanResult r;
+  if (!setup.ok) {
+    r.status = PlanStatus::StartInCollision;
+    r.reason = setup.reason;
+    return r;
+  }
+  if (task_attempts < 1 || task_attempts > 1000) {
+    r.reason = detail::cat("task_attempts: expected a count in [1, 1000], got ", task_attempts);
+    return r;  // status InvalidProblem
+  }
+  if (std::string e = validatePlannerOptions(options); !e.empty()) {
+    r.reason = e;
+    return r;
+  }
+  const VkcObject& obj = setup.state.object(setup.object);
+  if (setup.goals.size() != 1 || setup.goals.front().joint.rfind(obj.prefix, 0) != 0) {
+    r.reason = detail::cat("planTask: the task on '", setup.object, "' has ", setup.goals.size(),
+                           " joint goals of its own; expected ONE (an operate() action)");
+    return r;
+  }
+  SequenceSetup seq;
+  seq.ok = true;
+  seq.scene = setup;
+  seq.objects_in_grid = false;
+  GraspSpec spec;
+  spec.link = setup.grasp_link;
+  spec.T_grasp_ee = setup.T_grasp_ee;
+  const JointGoalSpec& goal = setup.goals.front();
+  Action act = operate(setup.object, goal.joint.substr(obj.prefix.size()), goal.value, spec, false);
+  act.joint_tolerance = goal.tolerance;
+  const SequenceResult s = planSequence(seq, {grasp(setup.object, spec), act}, options, task_attempts,
+                                        options.time_limit);
+  r.status = s.status;
+  const std::string tries = s.actions.empty() ? "" : s.actions.front().failed_tries;
+  if (s.status != PlanStatus::Success) r.reason = tries.empty() ? s.reason : tries;
+  else if (!tries.empty()) r.reason = "succeeded after failed tries:\n" + tries;
+  if (!s.actions.empty() && !s.actions[0].stages.empty()) r.reach = s.actions[0].stages.front().plan;
+  if (!s.actions.empty() && s.actions[0].status == PlanStatus::Success) r.grasped = s.actions[0].end_state;
+  if (s.actions.size() > 1 && !s.actions[1].stages.empty()) r.act = s.actions[1].stages.front().plan;
+  detail::taskColumns(setup, r.joint_names, r.roles);
+  if (s.trajectory.rows() > 0) r.trajectory = detail::gatherColumns(r.joint_names, s.trajectory, s.joint_names);
+  r.planning_time = detail::secondsSince(t0);
+  return r;
 }
 
 }  // namespace vkc

@@ -1,7 +1,8 @@
 /// @file
 /// @brief Object tasks of the paper's scenes (Sec. IV-C): put the Husky+UR5e and the scene's objects into one
-/// VkcState, then plan "reach the grasp" (a Cartesian goal, Eq. (3)) and "act on the object" (ONE joint goal on
-/// the VKC with the closed chain of Eq. (2)), each as one trajectory optimization.
+/// VkcState, the problems of "reach the grasp" (a Cartesian goal, Eq. (3)) and "act on the object" (ONE joint goal
+/// on the VKC with the closed chain of Eq. (2)), each one trajectory optimization, and planTask() (defined in
+/// task_plan.hpp, which this header includes: the two actions grasp() + operate() of planSequence()).
 #pragma once
 
 #include <Eigen/Geometry>
@@ -286,87 +287,9 @@ inline Eigen::MatrixXd joinStages(const Eigen::MatrixXd& a, const Eigen::MatrixX
   return out;
 }
 
-/// One try of planTask(): both stages with the given options (reach options may differ from the act options);
-/// each stage's time limit is cut to what is left before `deadline`.
-inline TaskPlanResult planTaskOnce(const TaskSetup& setup, PlannerOptions reach_options, PlannerOptions options,
-                                   std::chrono::steady_clock::time_point deadline) {
-  TaskPlanResult r;
-  const auto t0 = std::chrono::steady_clock::now();
-  auto done = [&](PlanStatus s, std::string why) {
-    r.status = s;
-    r.reason = std::move(why);
-    r.planning_time = detail::secondsSince(t0);
-    return r;
-  };
-  auto cut = [&](PlannerOptions& o) {  // the stage's own limit, within the task's
-    const double left = secondsUntil(deadline);
-    if (left < o.time_limit) o.time_limit = std::max(left, 1e-6);
-  };
-  // stage 1: reach
-  cut(reach_options);
-  r.reach = plan(reachProblem(setup), reach_options);
-  if (r.reach.status != PlanStatus::Success) return done(r.reach.status, "reach stage: " + r.reach.reason);
-  // stage 2: attach at the actual hand pose and act
-  r.grasped = graspedState(setup, r.reach.model_trajectory.row(r.reach.model_trajectory.rows() - 1).transpose());
-  cut(options);
-  r.act = plan(actProblem(setup, r.grasped), options);
-  // combined trajectory in robot + object joint names
-  taskColumns(setup, r.joint_names, r.roles);
-  r.trajectory = joinStages(gatherColumns(r.joint_names, r.reach.model_trajectory, r.reach.model_joint_names),
-                            gatherColumns(r.joint_names, r.act.model_trajectory, r.act.model_joint_names));
-  if (r.act.status != PlanStatus::Success) return done(r.act.status, "act stage: " + r.act.reason);
-  return done(PlanStatus::Success, "");
-}
-
 }  // namespace detail
 
-/// @brief Plan an object task of Sec. IV-C: reach the grasp, attach (build the VKC), reach the ONE goal.
-///
-/// Multiple initializations (TrajOpt's multi-init): when a try fails (either stage), the whole task is planned
-/// again with the reach stage's goal configuration drawn from other IK seeds (a different base placement at the
-/// handle), up to `task_attempts` tries; a retry starts only while less than `options.time_limit` has passed, and
-/// every stage's plan() gets at most the time left of `options.time_limit` counted from the call, so the whole task
-/// ends within the time limit (plus plan()'s bounded overshoot) with PlanStatus::TimeLimit. Only failed tries cost
-/// extra time; `planning_time` counts every try. Bad options or a bad problem end the task with the first stage's
-/// PlanStatus::InvalidProblem (no retry).
-/// @param setup the task (from setupTask()).
-/// @param options planner settings for both stages.
-/// @param task_attempts largest number of tries (in [1, 1000]; else InvalidProblem naming `task_attempts`).
-/// @return both stages of the last try, the combined motion and the status.
-inline TaskPlanResult planTask(const TaskSetup& setup, const PlannerOptions& options = {}, int task_attempts = 2) {
-  const auto t0 = std::chrono::steady_clock::now();
-  TaskPlanResult r;
-  if (!setup.ok) {
-    r.status = PlanStatus::StartInCollision;
-    r.reason = setup.reason;
-    return r;
-  }
-  if (task_attempts < 1 || task_attempts > 1000) {
-    r.reason = detail::cat("task_attempts: expected a count in [1, 1000], got ", task_attempts);
-    return r;  // status InvalidProblem
-  }
-  if (std::string e = validatePlannerOptions(options); !e.empty()) {
-    r.reason = e;
-    return r;
-  }
-  const auto deadline = detail::deadlineAfter(t0, options.time_limit);
-  std::string earlier;
-  PlannerOptions reach_options = options, act_options = options;
-  for (int k = 0; k < std::max(1, task_attempts); ++k) {
-    if (k > 0 && detail::secondsSince(t0) >= options.time_limit) break;  // no retry after the time limit
-    if (k > 0) {
-      reach_options.ik.seed = options.ik.seed + 7919u * static_cast<unsigned>(k);
-      reach_options.ik.try_unperturbed_seed = false;
-    }
-    r = detail::planTaskOnce(setup, reach_options, act_options, deadline);
-    if (r.status == PlanStatus::Success || r.status == PlanStatus::InvalidProblem) break;
-    earlier += detail::cat("try ", k + 1, ": ", r.reason, "\n");
-    if (r.status == PlanStatus::TimeLimit) break;  // no time left for another try
-  }
-  r.planning_time = detail::secondsSince(t0);
-  if (r.status != PlanStatus::Success && !earlier.empty()) r.reason = earlier;
-  else if (r.status == PlanStatus::Success && !earlier.empty()) r.reason = "succeeded after failed tries:\n" + earlier;
-  return r;
-}
-
 }  // namespace vkc
+
+// planTask(), the two-action sequence grasp() + operate() of planSequence(), is defined with the sequences.
+#include "vkc/planning/task_plan.hpp"
