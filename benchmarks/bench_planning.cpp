@@ -272,6 +272,7 @@ void BM_PlanThreads(benchmark::State& state) {
   const std::string task = door ? "open_door" : "open_drawer";
   vkc::PlannerOptions one, many;
   many.threads = static_cast<int>(state.range(1));
+  one.collision_chunks = many.collision_chunks = many.threads;  // the same plan: it depends on the runs only
   std::vector<vkc::TaskSetup> setups;
   for (const Eigen::Vector3d& s : vkc::sampleStarts(scene, task, 20, 42))
     setups.push_back(vkc::setupTask(scene, task, s));

@@ -93,8 +93,10 @@ struct PlannerOptions {
   int collision_max_substeps = 32;     ///< no sample step shorter than 1 / this of a segment
   /// The optimizer's collision sampling sweeps the T - 1 segments in this many consecutive runs, each started by a
   /// scene query at its first waypoint (SceneContactSource): the unit of work of `threads`. The plan depends on it
-  /// (a run's start is sampled afresh), never on `threads`; more runs than threads gain nothing.
-  int collision_chunks = 2;
+  /// (a run's start is sampled afresh), never on `threads`; more runs than threads gain nothing, and with the
+  /// default 1 the threads have nothing to share, so set both (e.g. 2 and 2). 1 keeps the plans of the single
+  /// sweep: with 2 as the default, the household narrow door's goto failed on 7 more of 21 starts.
+  int collision_chunks = 1;
   /// Threads of plan() (>= 1; the calling thread is one of them): the runs of the collision sampling
   /// (`collision_chunks`) are swept in parallel, each thread over its own copy of the collision scene. The plan is
   /// bit-identical for every count; 1 (the default) starts no thread.
