@@ -4,8 +4,9 @@
 // VKC alike, and the A* path is initialized as a drive (turn in place, drive straight, turn at corners).
 // This program plans the door and the drawer of Sec. IV-C with both base models from the same seeded starts and
 // prints success, efforts, lateral slip and planning time side by side; it draws the two base paths of the first
-// start (door_paths.svg, drawer_paths.svg). For the differential-drive base the reach's goal placement and arm
-// branch are chosen by the act that follows (chooseReachByAct(): GoalIkOptions::variants and ::score).
+// start (door_paths.svg, drawer_paths.svg). A differential-drive task that fails is planned once more with the
+// reach's goal placement and arm branch chosen by the act that follows (chooseReachByAct(): GoalIkOptions::variants
+// and ::score); its time counts both tries.
 //
 // Usage: tutorial_09_diff_drive [OUTPUT] [STARTS (1)] [door|drawer|both] [--verbose]   (the page's numbers:
 // STARTS = 50). --verbose prints one line per start and base model (each stage's status, SCO iterations, QP
@@ -42,6 +43,7 @@ struct Tally {
   double base_effort = 0.0, arm_effort = 0.0;   // sums over the successes
   double max_slip = 0.0;                        // largest lateral slip of a step over the successes (m)
   double sum_slip = 0.0;                        // total lateral slip, summed over the successes (m)
+  int second_tries = 0;                         // starts planned again with the reach chosen by the act
   std::uint64_t checksum = 1469598103934665603ull;  // FNV-1a over the bytes of every trajectory
 };
 
@@ -198,8 +200,17 @@ bool runTask(const vkc::Scene& scene, const std::string& task_name, int n, const
       options.base.model = models[b];     // ... with the base model
       // a differential-drive base reaches the handle facing it, so that the act drives along its heading
       options.ik.face_target = models[b] == vkc::BaseModel::DifferentialDrive;
-      if (models[b] == vkc::BaseModel::DifferentialDrive && setup.ok) chooseReachByAct(setup, options);
-      const vkc::TaskPlanResult r = vkc::planTask(setup, options);
+      vkc::TaskPlanResult r = vkc::planTask(setup, options);
+      // a differential-drive task that fails is planned once more with its reach chosen by the act that follows
+      // (the drawer rarely needs it; the door's arm branch decides whether the wrist clears the jamb); its time
+      // counts both tries
+      if (models[b] == vkc::BaseModel::DifferentialDrive && setup.ok && r.status != vkc::PlanStatus::Success) {
+        const double first = r.planning_time;
+        chooseReachByAct(setup, options);
+        r = vkc::planTask(setup, options);
+        r.planning_time += first;
+        ++tally[b].second_tries;
+      }
       const bool ok = r.status == vkc::PlanStatus::Success;
       const vkc::PlanMetrics m = vkc::computeMetrics(r.trajectory, r.roles, ok, r.planning_time);
       Tally& t = tally[b];
@@ -231,7 +242,9 @@ bool runTask(const vkc::Scene& scene, const std::string& task_name, int n, const
     std::printf("   %-18s %4d/%-4d %10.3f m %8.3f rad %12.2e m %10.2e m %10.3f s\n", vkc::toString(models[b]), t.success,
                 t.starts, t.base_effort / s, t.arm_effort / s, t.max_slip, t.sum_slip / s, median(t.times));
   }
-  std::printf("   (efforts and total slip: means over the successes; median time over every start)\n");
+  std::printf("   (efforts and total slip: means over the successes; median time over every start, both tries)\n");
+  std::printf("   differential drive: %d of %d starts planned a second time with the reach chosen by the act\n",
+              tally[1].second_tries, tally[1].starts);
   if (verbose)
     for (int b = 0; b < 2; ++b)
       std::printf("   checksum of the %s trajectories: %016llx\n", vkc::toString(models[b]),
