@@ -16,23 +16,7 @@ namespace {
 
 std::string qpsData(const std::string& name) { return std::string(VKC_TEST_DATA_DIR) + "/qp/" + name; }
 
-// The reader's error on a file holding `text`.
-std::string qpsError(const std::string& text) {
-  const std::string path =
-      (std::filesystem::temp_directory_path() / ("vkc_test_qps_" + std::to_string(std::random_device{}()) + ".qps"))
-          .string();
-  std::ofstream(path) << text;
-  std::string what;
-  try {
-    (void)vkc::testing::readQps(path);
-  } catch (const std::runtime_error& e) {
-    what = e.what();
-  }
-  std::remove(path.c_str());
-  return what;
-}
-
-// The problem in a file holding `text`.
+// The problem in a file holding `text` (the file is removed again, also when the reader throws).
 vkc::QpProblem qpsText(const std::string& text) {
   const std::string path =
       (std::filesystem::temp_directory_path() / ("vkc_test_qps_" + std::to_string(std::random_device{}()) + ".qps"))
@@ -47,6 +31,33 @@ vkc::QpProblem qpsText(const std::string& text) {
   }
   std::remove(path.c_str());
   return p;
+}
+
+// The reader's error on a file holding `text` (empty when it reads).
+std::string qpsError(const std::string& text) {
+  try {
+    (void)qpsText(text);
+  } catch (const std::runtime_error& e) {
+    return e.what();
+  }
+  return {};
+}
+
+// A file's problem solved at high accuracy (eps_abs 1e-9, eps_rel 0): Solved, and optimal by the residuals and the
+// gap recomputed from the data (not by the solver's word). Returns the result.
+vkc::QpResult solvedAtHighAccuracy(const vkc::QpProblem& p) {
+  vkc::QpSettings s;
+  s.eps_abs = 1e-9;
+  s.eps_rel = 0.0;
+  const vkc::QpResult r = vkc::solveQp(p, s);
+  CAPTURE(r.reason);
+  REQUIRE(r.status == vkc::QpStatus::Solved);
+  const vkc::testing::hard::Check c = vkc::testing::hard::check(p, r.x, r.y);
+  CHECK(c.prim <= 1e-9);
+  CHECK(c.dual <= 1e-9);
+  CHECK(c.gap <= 1e-9);
+  CHECK(r.objective == Approx(c.objective).margin(1e-9));
+  return r;
 }
 
 }  // namespace
@@ -163,19 +174,10 @@ TEST_CASE("QPS reader: scOneInt's LP relaxation at high accuracy reaches its ver
   // vertex y = (7.5, 2.5, 1.25), x = (0.5, 0.125, 0.25), objective 56.25, all three rows active.
   const vkc::QpProblem p = vkc::testing::readQps(qpsData("SCONEINT.QPS"));
   REQUIRE(p.q.size() == 6);
-  vkc::QpSettings s;
-  s.eps_abs = 1e-9;
-  s.eps_rel = 0.0;
-  const vkc::QpResult r = vkc::solveQp(p, s);
-  CAPTURE(r.reason);
-  REQUIRE(r.status == vkc::QpStatus::Solved);  // it stalled at a dual residual of 3e-8 before
+  const vkc::QpResult r = solvedAtHighAccuracy(p);  // it stalled at a dual residual of 3e-8 before
   CHECK(r.objective == Approx(56.25).margin(1e-7));
   const Eigen::VectorXd x_star = (Eigen::VectorXd(6) << 0.5, 0.125, 0.25, 7.5, 2.5, 1.25).finished();
   CHECK((r.x - x_star).lpNorm<Eigen::Infinity>() < 1e-6);
-  const vkc::testing::hard::Check c = vkc::testing::hard::check(p, r.x, r.y);
-  CHECK(c.prim <= 1e-9);
-  CHECK(c.dual <= 1e-9);
-  CHECK(c.gap <= 1e-9);
 }
 
 TEST_CASE("QPS reader: nw460's LP relaxation at high accuracy: the proximal interior point stalls, the active-set "
@@ -184,18 +186,7 @@ TEST_CASE("QPS reader: nw460's LP relaxation at high accuracy: the proximal inte
   // in its last 40 iterations; optimality is checked here by the recomputed residuals and gap, not the solver
   const vkc::QpProblem p = vkc::testing::readQps(qpsData("NW460.QPS"));
   REQUIRE(p.q.size() == 9);
-  vkc::QpSettings s;
-  s.eps_abs = 1e-9;
-  s.eps_rel = 0.0;
-  const vkc::QpResult r = vkc::solveQp(p, s);
-  CAPTURE(r.reason);
-  REQUIRE(r.status == vkc::QpStatus::Solved);
-  CHECK(r.polished);
-  const vkc::testing::hard::Check c = vkc::testing::hard::check(p, r.x, r.y);
-  CHECK(c.prim <= 1e-9);
-  CHECK(c.dual <= 1e-9);
-  CHECK(c.gap <= 1e-9);
-  CHECK(r.objective == Approx(c.objective).margin(1e-9));
+  CHECK(solvedAtHighAccuracy(p).polished);
 }
 
 TEST_CASE("QPS reader: p0033's LP relaxation at high accuracy (the regularization floor lowered when the proximal "
@@ -204,15 +195,5 @@ TEST_CASE("QPS reader: p0033's LP relaxation at high accuracy (the regularizatio
   // optimality is checked by the recomputed residuals and gap
   const vkc::QpProblem p = vkc::testing::readQps(qpsData("P0033.QPS"));
   REQUIRE(p.q.size() == 33);
-  vkc::QpSettings s;
-  s.eps_abs = 1e-9;
-  s.eps_rel = 0.0;
-  const vkc::QpResult r = vkc::solveQp(p, s);
-  CAPTURE(r.reason);
-  REQUIRE(r.status == vkc::QpStatus::Solved);
-  const vkc::testing::hard::Check c = vkc::testing::hard::check(p, r.x, r.y);
-  CHECK(c.prim <= 1e-9);
-  CHECK(c.dual <= 1e-9);
-  CHECK(c.gap <= 1e-9);
-  CHECK(c.objective == Approx(2520.57).epsilon(1e-5));  // MIPLIB's p0033: LP relaxation 2520.57
+  CHECK(solvedAtHighAccuracy(p).objective == Approx(2520.57).epsilon(1e-5));  // MIPLIB's p0033: LP relaxation
 }
