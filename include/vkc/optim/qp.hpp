@@ -622,10 +622,11 @@ class QpSolver : private detail::QpIpm {
   }
 
   // A stalled proximal interior point (a degenerate LP whose dual residual stays along a near-null direction of
-  // the regularized Newton matrix: Netlib's finnis, MIPLIB's p0201) ends at a point whose active set is usually
-  // right: the active-set polish (QpAdmm::polish(), from that point) solves the KKT system on it exactly. Its
-  // point replaces the interior point's when its primal and dual residuals meet the tolerances; judge() then
-  // decides the status from the recomputed residuals and gap, as for every result.
+  // the regularized Newton matrix) may end at a point whose active set is right (MIPLIB's p0201, nw460): the
+  // active-set polish (QpAdmm::polish(), from that point) then solves the KKT system on it exactly. Its point
+  // replaces the interior point's only when its primal and dual residuals meet the tolerances (on Netlib's finnis
+  // the guessed set is degenerate and it is rejected); judge() then decides the status from the recomputed
+  // residuals and gap, as for every result.
   void polishStalledPipm(QpResult& res) {
     if (m_ == 0) return;
     Eigen::VectorXd xp, zp, yp;
