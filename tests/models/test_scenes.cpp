@@ -52,6 +52,15 @@ const testing::PlacedGeometry* find(const std::vector<testing::PlacedGeometry>& 
   return nullptr;
 }
 
+// The whole text of a file (the scene files edited in memory by the key tests below).
+std::string fileText(const std::string& path) {
+  std::ifstream in(path);
+  REQUIRE(in.good());
+  std::stringstream buf;
+  buf << in.rdbuf();
+  return buf.str();
+}
+
 }  // namespace
 
 TEST_CASE("every scene's objects load and its names, joints, grasps and goals are consistent", "[models][scenes]") {
@@ -338,10 +347,7 @@ TEST_CASE("IV-D household: narrow door 1.1 x robot width, chair and dishwasher c
 
 TEST_CASE("scene files: a goto's stow_arm and turn_first keys", "[models][scenes]") {
   const std::string path = modelPath("scenes/household.json");
-  std::ifstream in(path);
-  std::stringstream buf;
-  buf << in.rdbuf();
-  const std::string text = buf.str();
+  const std::string text = fileText(path);
   // the narrow door's goto, the only one in the file, sets both keys
   auto with = [&](const std::string& stow, const std::string& turn) {
     std::string t = text;
@@ -370,10 +376,7 @@ TEST_CASE("scene files: a goto's stow_arm and turn_first keys", "[models][scenes
 
 TEST_CASE("scene files: an operate's base_on_start_side key", "[models][scenes]") {
   const std::string path = modelPath("scenes/household.json");
-  std::ifstream in(path);
-  std::stringstream buf;
-  buf << in.rdbuf();
-  const std::string text = buf.str();
+  const std::string text = fileText(path);
   const std::string key = R"("base_on_start_side": true)";
   REQUIRE(text.find(key) != std::string::npos);  // the narrow door's push, the only one in the file
   auto with = [&](const std::string& value) {
