@@ -46,6 +46,7 @@
 #include "vkc/search/shapes2d.hpp"
 // optim/
 #include "vkc/optim/qp.hpp"
+#include "vkc/optim/qp_types.hpp"
 #include "vkc/optim/sco.hpp"
 // models/
 #include "vkc/scenes/catalogue.hpp"

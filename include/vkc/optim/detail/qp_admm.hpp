@@ -3,11 +3,13 @@
 /// quasi-definite KKT system with per-row penalties, the iteration with over-relaxation, adaptive rho,
 /// infeasibility certificates (checked on the unscaled data) and the active-set polishing.
 ///
-/// Included by vkc/optim/qp.hpp after its public types: include that header, not this one.
+/// Uses the public types of vkc/optim/qp_types.hpp. Included by detail/qp_solver_core.hpp; include vkc/optim/qp.hpp,
+/// not this header.
 #pragma once
 
 #include "vkc/optim/detail/qp_core.hpp"
 #include "vkc/optim/detail/qp_impl.hpp"
+#include "vkc/optim/qp_types.hpp"
 #include "vkc/optim/detail/qp_pipm.hpp"
 
 #include <Eigen/Core>

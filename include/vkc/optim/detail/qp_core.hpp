@@ -2,11 +2,12 @@
 /// @brief Internals of the QP solver: the state its methods share (settings, unscaled and scaled data, scaling,
 /// iterate, counters) and the residuals of ADMM's iterate.
 ///
-/// Included by vkc/optim/qp.hpp after its public types (QpSettings, QpResult, ...), which it uses: include that
-/// header, not this one.
+/// Uses the public types of vkc/optim/qp_types.hpp (QpSettings, QpResult, ...). Included by the solver's other
+/// internals; include vkc/optim/qp.hpp, not this header.
 #pragma once
 
 #include "vkc/optim/detail/qp_impl.hpp"
+#include "vkc/optim/qp_types.hpp"
 
 #include <Eigen/Core>
 #include <Eigen/SparseCore>

@@ -3,12 +3,14 @@
 /// (single-variable bound rows folded into the diagonal of the x block), factorized by QpLdl in its own
 /// fill-reducing order.
 ///
-/// Included by vkc/optim/qp.hpp after its public types: include that header, not this one.
+/// Uses the public types of vkc/optim/qp_types.hpp. Included by detail/qp_solver_core.hpp; include vkc/optim/qp.hpp,
+/// not this header.
 #pragma once
 
 #include "vkc/optim/detail/qp_admm.hpp"
 #include "vkc/optim/detail/qp_core.hpp"
 #include "vkc/optim/detail/qp_impl.hpp"
+#include "vkc/optim/qp_types.hpp"
 #include "vkc/optim/detail/qp_ldl.hpp"
 
 #include <Eigen/Core>
