@@ -6,7 +6,9 @@
 # (tools/) runs every method at the three accuracies of qpbenchmark and prints one summary line each.
 #   scripts/qp_public_set.sh [BUILD (build/release)]
 # Integer markers are read as the continuous relaxation; spec_sections.mps (an SOS section) and the stochastic and
-# .lp files are not QPS, so they are skipped.
+# .lp files are not QPS, so they are skipped. The seven fixed-format MPS examples of glpk-utils
+# (/usr/share/doc/glpk-utils/examples: alloy, furnace, icecream, murtagh, plan, samp1, samp2) come the same way;
+# murtagh is a maximization written without OBJSENSE, so read as a minimization it is unbounded.
 set -euo pipefail
 
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -23,6 +25,10 @@ if ! ls "${work}"/coinor-libcoinutils-dev_*.deb >/dev/null 2>&1; then
   say "downloading coinor-libcoinutils-dev (apt-get download, not installed)"
   (cd "${work}" && apt-get download coinor-libcoinutils-dev) || die "apt-get download coinor-libcoinutils-dev failed"
 fi
+if ! ls "${work}"/glpk-utils_*.deb >/dev/null 2>&1; then
+  say "downloading glpk-utils (apt-get download, not installed)"
+  (cd "${work}" && apt-get download glpk-utils) || die "apt-get download glpk-utils failed"
+fi
 deb=$(ls "${work}"/coinor-libcoinutils-dev_*.deb | head -n 1)
 rm -rf "${work}/unpacked" && dpkg-deb -x "${deb}" "${work}/unpacked"
 sample="${work}/unpacked/usr/share/coin/Data/Sample"
@@ -33,7 +39,12 @@ for f in "${sample}"/*.mps; do
   case "${name}" in spec_sections|conic) continue;; esac  # an SOS section; a conic (not QP) section
   cp "${f}" "${data}/${name}.QPS"
 done
-say "$(ls "${data}" | wc -l) problems from $(basename "${deb}")"
+glpk=$(ls "${work}"/glpk-utils_*.deb | head -n 1)
+rm -rf "${work}/unpacked_glpk" && dpkg-deb -x "${glpk}" "${work}/unpacked_glpk"
+examples="${work}/unpacked_glpk/usr/share/doc/glpk-utils/examples"
+[ -d "${examples}" ] || die "${glpk} has no ${examples#"${work}/unpacked_glpk"}"
+for f in "${examples}"/*.mps; do cp "${f}" "${data}/glpk_$(basename "${f}" .mps).QPS"; done
+say "$(ls "${data}" | wc -l) problems from $(basename "${deb}") and $(basename "${glpk}")"
 
 say "building vkc_qp_bench in ${build}"
 cmake -DVKC_BUILD_TOOLS=ON "${build}" >/dev/null

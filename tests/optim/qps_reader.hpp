@@ -64,13 +64,17 @@ struct QpsReader {
     std::string line, section;
     int ln = 0;
     bool marker_int = false, ended = false;
+    std::string last_col;  // the column of the previous COLUMNS line
     while (std::getline(in, line)) {
       ++ln;
       if (!line.empty() && line.back() == '\r') line.pop_back();
       if (line.empty() || line[0] == '*') continue;
       std::istringstream ss(line);
       std::vector<std::string> t;
-      for (std::string w; ss >> w;) t.push_back(w);
+      for (std::string w; ss >> w;) {
+        if (!t.empty() && w[0] == '$') break;  // IBM's fixed MPS: a '$' opening field 3 or 5 starts a comment
+        t.push_back(w);
+      }
       if (t.empty()) continue;
       if (line[0] != ' ' && line[0] != '\t') {
         section = t[0];
@@ -82,7 +86,9 @@ struct QpsReader {
       }
       if (section == "ENDATA") throw std::runtime_error("line " + std::to_string(ln) + ": data after ENDATA");
       if (section == "ROWS") {
-        if (t.size() < 2) throw std::runtime_error("line " + std::to_string(ln) + ": ROWS expects TYPE NAME");
+        if (t.size() != 2)
+          throw std::runtime_error("line " + std::to_string(ln) + ": ROWS expects TYPE NAME, got " +
+                                   std::to_string(t.size()) + " fields");
         if (t[0] == "N") {
           if (obj_row.empty()) obj_row = t[1];
           continue;
@@ -96,6 +102,14 @@ struct QpsReader {
           continue;
         }
         (void)marker_int;
+        // fixed MPS (GLPK's examples): a blank name field (columns 5-12, the first 14 characters blank) continues
+        // the previous column
+        const bool continued = line.find_first_not_of(" \t") >= 14 && !last_col.empty();
+        if (continued) t.insert(t.begin(), last_col);
+        if (t.size() < 3 || t.size() % 2 == 0)
+          throw std::runtime_error("line " + std::to_string(ln) + ": COLUMNS expects COLUMN ROW VALUE [ROW VALUE], got " +
+                                   std::to_string(t.size()) + " fields");
+        last_col = t[0];
         const int j = col(t[0]);
         for (std::size_t k = 1; k + 1 < t.size(); k += 2) {
           const double v = num(t[k + 1], ln);

@@ -106,8 +106,37 @@ TEST_CASE("QPS reader: a malformed file names the line and what was expected", "
   CHECK(qpsError(head + "    X1  R1  1.0\nBOUNDS\n XX BND  X1  1.0\nENDATA\n") ==
         "line 8: unknown bound type 'XX'");
   CHECK(qpsError(head + "    X1  R1  1.0\nSOS\n S1 SOS  X1  1\nENDATA\n") == "line 8: unsupported section 'SOS'");
-  CHECK(qpsError("NAME T\nROWS\n N\n") == "line 3: ROWS expects TYPE NAME");
+  CHECK(qpsError("NAME T\nROWS\n N\n") == "line 3: ROWS expects TYPE NAME, got 1 fields");
+  // a third field on a ROWS line, or a row without its value, is not silently dropped (GLPK's fixed-format files
+  // were read as 41 columns instead of 20 before the reader knew their continuation lines)
+  CHECK(qpsError("NAME T\nROWS\n N  OBJ\n G  R1  R2\n") == "line 4: ROWS expects TYPE NAME, got 3 fields");
+  CHECK(qpsError(head + "    X1  R1\nENDATA\n") ==
+        "line 6: COLUMNS expects COLUMN ROW VALUE [ROW VALUE], got 2 fields");
   CHECK_THROWS_WITH(vkc::testing::readQps(qpsData("NO_SUCH_FILE.QPS")), Catch::Contains("cannot open"));
+}
+
+TEST_CASE("QPS reader: fixed MPS as GLPK writes it ('$' comments, a blank name field continuing the column)",
+          "[optim][qp][qps]") {
+  // min x1 + 3 x2 s.t. x1 + x2 >= 1, 2 x1 + x2 <= 4, x >= 0: the optimum is x = (1, 0), objective 1
+  const vkc::QpProblem p = qpsText(
+      "NAME          FIX\nROWS\n N  COST      $ Cost   $\n G  R1        $ first row\n L  R2\nCOLUMNS\n"
+      "    X1        COST             1.0   R1   1.0\n              R2               2.0\n"
+      "    X2        COST             3.0\n              R1               1.0   R2   1.0\n"
+      "RHS\n    RHS       R1               1.0   R2   4.0\nENDATA\n");
+  REQUIRE(p.q.size() == 2);
+  CHECK(p.q[0] == 1.0);
+  CHECK(p.q[1] == 3.0);
+  REQUIRE(p.A.rows() == 4);  // R1, R2 and the bound rows x1 >= 0, x2 >= 0
+  CHECK(p.A.coeff(0, 0) == 1.0);
+  CHECK(p.A.coeff(1, 0) == 2.0);
+  CHECK(p.A.coeff(0, 1) == 1.0);
+  CHECK(p.A.coeff(1, 1) == 1.0);
+  CHECK(p.l[0] == 1.0);
+  CHECK(p.u[1] == 4.0);
+  const vkc::QpResult r = solvedAtHighAccuracy(p);
+  CHECK(r.x[0] == Approx(1.0).margin(1e-7));
+  CHECK(r.x[1] == Approx(0.0).margin(1e-7));
+  CHECK(r.objective == Approx(1.0).margin(1e-8));
 }
 
 TEST_CASE("QPS reader: the MIPLIB and CoinUtils variants (markers, BV with a value, a second part after ENDATA "
