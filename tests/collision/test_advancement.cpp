@@ -170,7 +170,7 @@ TEST_CASE("advancing validation gives the dense validator's result on random tra
   std::mt19937 rng(2024);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   int collided = 0, free = 0;
-  long fast_states = 0, dense_states = 0;
+  long fast_states = 0, dense_states = 0, fast_link_queries = 0;
   for (int variant = 0; variant < 2; ++variant) {
     const Model model = variant == 0 ? testArm() : mobileArm();
     Data data(model);
@@ -193,6 +193,9 @@ TEST_CASE("advancing validation gives the dense validator's result on random tra
       const TrajectoryCheck dense = denseValidate(model, data, scene, traj, max_step, tolerance);
       const TrajectoryCheck fast = validateTrajectory(model, data, scene, traj, max_step, tolerance);
       requireSameResult(fast, dense);
+      // one scene query at the start; after it only the link pairs whose budget runs out are queried again
+      CHECK(fast.scene_queries == 1);
+      fast_link_queries += fast.link_pair_queries;
       fast_states += fast.states_checked;
       dense_states += dense.states_checked;
       if (fast.collision_free) {
@@ -211,7 +214,8 @@ TEST_CASE("advancing validation gives the dense validator's result on random tra
       CHECK(fast.reason.find(fast.contact->name_b) != std::string::npos);
     }
   }
-  CAPTURE(collided, free, fast_states, dense_states);
+  CAPTURE(collided, free, fast_states, dense_states, fast_link_queries);
+  CHECK(fast_link_queries > 0);
   CHECK(collided >= 10);
   CHECK(free >= 10);
   CHECK(fast_states < dense_states);
@@ -286,4 +290,56 @@ TEST_CASE("a single pair's contact is the one the scene query reports, bit for b
   CHECK_THROWS_AS(scene.pairContact(data, 0, 0, -1, 0, 0), InvalidArgument);  // the world link has no geometry
   const int hand = model.linkIndex("hand");
   CHECK_THROWS_AS(scene.pairContact(data, hand, 0, hand - 1, -1, 0), InvalidArgument);  // link_b < link_a
+}
+
+TEST_CASE("one link pair's contacts are the scene query's entries of that pair, bit for bit", "[collision][advancement]") {
+  const Model model = mobileArm();
+  Data data(model);
+  CollisionScene scene(model);
+  addArmObstacles(scene);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  int compared = 0, bounded = 0;
+  std::vector<Contact> part;
+  for (int trial = 0; trial < 20; ++trial) {
+    Eigen::VectorXd q(model.nq());
+    for (int i = 0; i < model.nq(); ++i) q[i] = 1.2 * u(rng);
+    forwardKinematics(model, data, q);
+    scene.update(model, data);
+    const double exact_below = trial % 2 == 0 ? std::numeric_limits<double>::infinity() : 0.03;
+    std::vector<Contact> all;
+    scene.contacts(0.3, all, exact_below);
+    // the scene is left at the last state: the link-pair query must read data, not the scene's poses
+    Eigen::VectorXd other(model.nq());
+    for (int i = 0; i < model.nq(); ++i) other[i] = 1.2 * u(rng);
+    Data moved(model);
+    forwardKinematics(model, moved, other);
+    scene.update(model, moved);
+    for (int a = 0; a < model.nlinks(); ++a)
+      for (int b = -1; b < model.nlinks(); ++b) {
+        if (b >= 0 && b <= a) continue;
+        scene.linkPairContacts(data, a, b, 0.3, part, exact_below);
+        std::vector<Contact> expected;
+        for (const Contact& c : all)
+          if (c.link_a == a && c.link_b == b) expected.push_back(c);
+        CAPTURE(trial, a, b);
+        REQUIRE(part.size() == expected.size());
+        for (std::size_t i = 0; i < part.size(); ++i) {
+          CHECK(keyOf(part[i]) == keyOf(expected[i]));
+          CHECK(part[i].distance == expected[i].distance);
+          CHECK(part[i].exact == expected[i].exact);
+          CHECK(part[i].point_a == expected[i].point_a);
+          CHECK(part[i].normal == expected[i].normal);
+          CHECK(part[i].local_a == expected[i].local_a);
+          CHECK(part[i].local_b == expected[i].local_b);
+          ++compared;
+          bounded += !part[i].exact;
+        }
+      }
+  }
+  CHECK(compared > 40);
+  CHECK(bounded > 0);
+  const int hand = model.linkIndex("hand");
+  CHECK_THROWS_AS(scene.linkPairContacts(data, hand, hand - 1, 0.3, part), InvalidArgument);
+  CHECK_THROWS_AS(scene.linkPairContacts(data, model.nlinks(), -1, 0.3, part), InvalidArgument);
 }

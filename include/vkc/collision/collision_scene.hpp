@@ -354,6 +354,69 @@ class CollisionScene {
     c.local_a = data.link_poses[link_a].inverse() * pd.point_a;
     return c;
   }
+  /// @brief The contacts of one link pair closer than a threshold at the link poses in data: every geometry of
+  ///   link_a against every geometry of link_b (link_b > link_a), or against every obstacle (link_b = -1), exactly
+  ///   the entries of contacts() for that link pair after update(model, data), bit for bit, sorted the same way;
+  ///   for re-checking one link pair without moving the scene (conservative advancement, validateTrajectory()).
+  ///
+  /// Does not move the scene's objects (the next scene-wide query still needs update()). An allowed link pair has
+  /// no contacts; link–obstacle pairs are culled by the obstacles' broad phase as in contacts().
+  /// @param data link poses (forwardKinematics() of the scene's model).
+  /// @param link_a first link.
+  /// @param link_b second link (> link_a), or -1 for the obstacles.
+  /// @param threshold distance below which a pair is reported (m).
+  /// @param out the contacts (overwritten).
+  /// @param exact_below as in contacts().
+  /// @throws vkc::InvalidArgument for a link index out of range, link_b <= link_a (other than -1), or a Data of
+  ///   another size.
+  void linkPairContacts(const Data& data, int link_a, int link_b, double threshold, std::vector<Contact>& out,
+                        double exact_below = std::numeric_limits<double>::infinity()) {
+    check(static_cast<int>(data.link_poses.size()) == nlinks(), "CollisionScene::linkPairContacts: data has ",
+          data.link_poses.size(), " link poses, the scene has ", nlinks(), " links");
+    check(link_a >= 0 && link_a < nlinks(), "CollisionScene::linkPairContacts: link_a = ", link_a,
+          " is not a link index in [0, ", nlinks(), ")");
+    check(link_b == -1 || (link_b > link_a && link_b < nlinks()), "CollisionScene::linkPairContacts: expected link_b = -1 or in (",
+          link_a, ", ", nlinks(), "), got ", link_b);
+    out.clear();
+    if (link_b >= 0 && acm_.linksAllowed(link_a, link_b)) return;
+    auto range = [&](int link) {  // link_items_ are sorted by (link, geom)
+      auto lo = std::lower_bound(link_items_.begin(), link_items_.end(), link,
+                                 [](const Item& x, int l) { return x.link < l; });
+      auto hi = std::upper_bound(lo, link_items_.end(), link, [](int l, const Item& x) { return l < x.link; });
+      return std::make_pair(lo, hi);
+    };
+    auto object = [&](Item& it) {  // the FCL object update() would place, with its item as user data
+      auto o = std::make_unique<fcl::CollisionObjectd>(it.geometry, fcl::Transform3d(data.link_poses[it.link] * it.origin));
+      o->setUserData(&it);
+      return o;
+    };
+    const auto [a0, a1] = range(link_a);
+    if (link_b >= 0) {
+      const auto [b0, b1] = range(link_b);
+      std::vector<std::unique_ptr<fcl::CollisionObjectd>> bs;
+      for (auto ib = b0; ib != b1; ++ib) bs.push_back(object(*ib));
+      for (auto ia = a0; ia != a1; ++ia) {
+        const auto oa = object(*ia);
+        for (const auto& ob : bs) pairCallback(oa.get(), ob.get(), threshold, out, false, nullptr, exact_below);
+      }
+    } else if (!obstacle_objects_.empty()) {
+      for (auto ia = a0; ia != a1; ++ia) {
+        const auto oa = object(*ia);
+        Query q{this, Mode::All, threshold, &out, false, std::nullopt};
+        q.exact_below = exact_below;
+        obstacle_manager_->distance(oa.get(), &q, &CollisionScene::distanceCallback);
+      }
+    }
+    for (Contact& c : out) {  // pairCallback's local points use the poses of the last update(): those of data here
+      if (!c.exact) continue;
+      c.local_a = data.link_poses[c.link_a].inverse() * c.point_a;
+      c.local_b = c.link_b >= 0 ? Eigen::Vector3d(data.link_poses[c.link_b].inverse() * c.point_b) : c.point_b;
+    }
+    std::sort(out.begin(), out.end(), [](const Contact& x, const Contact& y) {
+      return std::make_tuple(x.link_a, x.link_b, x.obstacle, x.geom_a, x.geom_b) <
+             std::make_tuple(y.link_a, y.link_b, y.obstacle, y.geom_a, y.geom_b);
+    });
+  }
   /// @brief Like contacts() but for link–link pairs only, unsorted (used by generateAllowedCollisions()).
   /// @param threshold distance below which a pair is reported (m).
   /// @param out the contacts (overwritten).

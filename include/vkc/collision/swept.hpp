@@ -2,6 +2,7 @@
 /// @brief Swept (continuous) collision checks between two states and a dense trajectory validator.
 #pragma once
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -185,6 +186,14 @@ class PairMotionBounds {
   ///   a non-allowed obstacle), i.e. a bound for the pairs a query did not report.
   /// @return the bound (m).
   double maxPairBound() const { return max_pair_; }
+  /// @brief The link–link pairs the scene checks (not allowed, both with geometry), as (a, b, lowest common
+  ///   ancestor) with a < b.
+  /// @return the pairs.
+  const std::vector<std::tuple<int, int, int>>& selfPairs() const { return self_pairs_; }
+  /// @brief Whether a link is checked against some obstacle (it has geometry and a non-allowed obstacle).
+  /// @param link link index.
+  /// @return true if so.
+  bool obstacleChecked(int link) const { return obstacle_checked_.at(link) != 0; }
 
  private:
   int lca(int a, int b) const {
@@ -302,8 +311,9 @@ struct TrajectoryCheck {
   Eigen::VectorXd q;               ///< the first colliding state (empty if none)
   std::optional<Contact> contact;  ///< the deepest pair at that state, with names
   int states_checked = 0;          ///< number of states checked (a scene query or a re-evaluation of pairs there)
-  int scene_queries = 0;           ///< of those, states where the whole scene was queried (validateTrajectory())
+  int scene_queries = 0;           ///< of those, states where the whole scene was queried (validateTrajectory(): the first)
   int pair_queries = 0;            ///< single geometry pairs re-evaluated at the other states (validateTrajectory())
+  int link_pair_queries = 0;       ///< link pairs re-queried at the other states (validateTrajectory(); see there)
   std::string reason;              ///< human-readable summary ("collision between 'a' and 'b' ..." or "collision free")
   /// The deadline of validateTrajectory() passed before the check finished: `collision_free` is then false
   /// (nothing was proven) and `step` is the segment reached.
@@ -313,7 +323,7 @@ struct TrajectoryCheck {
 namespace detail {
 /// Distance up to which validateTrajectory() asks the scene for pair distances (m): pairs farther than this are
 /// culled by the broad phase and bounded by it. Only the speed depends on it (the result is the dense check's);
-/// larger values mean fewer scene queries but more tracked pairs.
+/// larger values mean fewer link-pair queries but more tracked pairs.
 constexpr double kAdvancementQueryDistance = 0.2;
 /// Subtracted from every computed distance before it is used as a lower bound (m): covers the convergence
 /// tolerance of GJK (1e-9 m) with a wide margin.
@@ -328,9 +338,13 @@ constexpr double kAdvancementExactBelow = 0.03;
 namespace detail {
 
 // validateTrajectory()'s walk over the dense grid of states (segment k, sub-step s; k == T - 1: the last waypoint)
-// by conservative advancement: a scene query sets a distance budget per close pair (and one for all the others),
-// each grid step charges every budget with its pair's motion bound, and only states where a budget runs out are
-// evaluated, for the pairs whose budget ran out (or by a new scene query when the others' budget did).
+// by conservative advancement: a scene query sets a distance budget per close geometry pair and one per link pair
+// (link-link, or a link against all obstacles) for that link pair's other geometry pairs; each grid step charges
+// every budget with its pair's motion bound, and only states where a budget runs out are evaluated: the geometry
+// pairs whose budget ran out, and the link pairs whose budget ran out (CollisionScene::linkPairContacts(), which
+// replaces their tracked geometry pairs). Per link pair, not one budget for all the unreported pairs: the
+// largest bound (a door frame at the tip of a VKC, levered by every joint) would otherwise set the pace of the
+// scene queries for every pair.
 template <typename Derived>
 class AdvancementWalk {
  public:
@@ -344,7 +358,11 @@ class AdvancementWalk {
         N_(gridSteps(model, scene, trajectory, max_step)),
         tolerance_(tolerance),
         bounds_(model, scene),
-        q_(model.nq()) {}
+        q_(model.nq()) {
+    for (int l = 0; l < model.nlinks(); ++l)
+      if (bounds_.obstacleChecked(l)) groups_.push_back(Budget{l, -1, -1, -1, -1, 0.0, 0.0, 0.0, 0});
+    for (const auto& [a, b, c] : bounds_.selfPairs()) groups_.push_back(Budget{a, -1, b, -1, -1, 0.0, 0.0, 0.0, 0});
+  }
 
   TrajectoryCheck run(std::chrono::steady_clock::time_point deadline) {
     int k = 0, s = 0;
@@ -365,7 +383,7 @@ class AdvancementWalk {
         setCosts(k);
         continue;  // at k == T - 1 the last waypoint is free too
       }
-      // states s + 1 .. s + m are free; the next one is due for the pairs whose budget ends there
+      // states s + 1 .. s + m are free; the next one is due for the budgets that end there
       charge(m + 1);
       const int seg = k;
       s += static_cast<int>(m) + 1;
@@ -374,19 +392,17 @@ class AdvancementWalk {
         s = 0;
       }
       stateAt(k, s);
-      if (pairs_.back().steps == m) {  // the budget of the unreported pairs ran out
-        if (sceneQuery(k, s)) return r_;
-        continue;
-      }
       if (k != seg) setCosts(k);
-      if (reevaluateDuePairs(k, s, m)) return r_;
+      if (evaluateDue(k, s, m)) return r_;
     }
     r_.reason = "collision free";
     return r_;
   }
 
  private:
-  struct Tracked {
+  // A distance budget: of one geometry pair (pairs_), or of the geometry pairs of a link pair that are not tracked
+  // (groups_: geom_a, obstacle and geom_b are -1; link_b = -1: link_a against every obstacle).
+  struct Budget {
     int link_a, geom_a, link_b, obstacle, geom_b;
     double budget, used, cost;  // distance budget (m), bound accumulated since evaluated, bound per grid step
     long steps;                 // grid steps left within the budget
@@ -439,40 +455,53 @@ class AdvancementWalk {
     r_.reason = detail::cat("time limit reached at step ", k, " of ", T_ - 1, " before the collision check finished");
   }
 
-  // Motion bound per grid step of every tracked pair on segment k.
+  // Motion bound per grid step of a budget's pair on the segment of bounds_ (N grid steps; 0 at the last waypoint).
+  double costOf(const Budget& p, int k) const {
+    return k < T_ - 1 ? bounds_.pairBound(p.link_a, p.link_b) / N_[k] : 0.0;
+  }
+
+  // Motion bound per grid step of every budget on segment k.
   void setCosts(int k) {
     if (k >= T_ - 1) return;
     bounds_.setSegment(model_, traj_.row(k).transpose(), traj_.row(k + 1).transpose());
-    for (Tracked& p : pairs_)
-      p.cost = (p.link_a < 0 ? bounds_.maxPairBound() : bounds_.pairBound(p.link_a, p.link_b)) / N_[k];
+    for (Budget& p : pairs_) p.cost = costOf(p, k);
+    for (Budget& g : groups_) g.cost = costOf(g, k);
   }
 
-  // A scene query at the grid state (k, s) (q): new budgets for the pairs closer than D and one for all the others;
-  // true on a collision.
+  // Track the contacts of a query (new budgets d - eps, not due at this state); true if one is a collision.
+  bool track(const std::vector<Contact>& cs, int k) {
+    for (const Contact& c : cs)
+      if (c.distance < -tolerance_) return true;
+    for (const Contact& c : cs) {
+      pairs_.push_back(Budget{c.link_a, c.geom_a, c.link_b, c.obstacle, c.geom_b, c.distance - kAdvancementMargin,
+                              0.0, 0.0, -1});
+      pairs_.back().cost = costOf(pairs_.back(), k);
+    }
+    return false;
+  }
+
+  // A scene query at the grid state (k, s) (q): new budgets for the pairs closer than D and one per link pair for
+  // its others; true on a collision.
   bool sceneQuery(int k, int s) {
-    const double D = kAdvancementQueryDistance, eps = kAdvancementMargin;
     forwardKinematics(model_, data_, q_);
     scene_.update(model_, data_);
     ++r_.states_checked;
     ++r_.scene_queries;
-    scene_.contacts(D, cs_, kAdvancementExactBelow);
-    for (const Contact& c : cs_)
-      if (c.distance < -tolerance_) {
-        reportCollision(k, s);
-        return true;
-      }
+    scene_.contacts(kAdvancementQueryDistance, cs_, kAdvancementExactBelow);
     pairs_.clear();
-    for (const Contact& c : cs_)
-      pairs_.push_back(Tracked{c.link_a, c.geom_a, c.link_b, c.obstacle, c.geom_b, c.distance - eps, 0.0, 0.0, 0});
-    pairs_.push_back(Tracked{-1, -1, -1, -1, -1, D - eps, 0.0, 0.0, 0});
+    for (Budget& g : groups_) g.budget = kAdvancementQueryDistance - kAdvancementMargin, g.used = 0.0;
     setCosts(k);
+    if (track(cs_, k)) {
+      reportCollision(k, s);
+      return true;
+    }
     return false;
   }
 
-  // Largest number m of grid steps from the current state within every budget (each pair's own count in `steps`).
+  // Largest number m of grid steps from the current state within every budget (each budget's own count in `steps`).
   long stepsWithinBudgets() {
     long m = std::numeric_limits<long>::max();
-    for (Tracked& p : pairs_) {
+    auto within = [&](Budget& p) {
       p.steps = std::numeric_limits<long>::max();
       if (p.cost > 0.0) {
         const double room = p.budget - p.used;
@@ -481,21 +510,39 @@ class AdvancementWalk {
         p.steps = mi;
       }
       m = std::min(m, p.steps);
-    }
+    };
+    for (Budget& p : pairs_) within(p);
+    for (Budget& g : groups_) within(g);
     return m;
   }
 
   // Charge every budget with `steps` grid steps of motion.
   void charge(long steps) {
-    for (Tracked& p : pairs_) p.used += static_cast<double>(steps) * p.cost;
+    for (Budget& p : pairs_) p.used += static_cast<double>(steps) * p.cost;
+    for (Budget& g : groups_) g.used += static_cast<double>(steps) * g.cost;
   }
 
-  // At the grid state (k, s) (q), re-evaluate the pairs whose budget ran out after m free steps (restarting their
-  // budgets); true on a collision.
-  bool reevaluateDuePairs(int k, int s, long m) {
+  // At the grid state (k, s) (q), re-query the link pairs whose budget ran out after m free steps (their tracked
+  // pairs replaced) and re-evaluate the geometry pairs whose budget ran out, restarting their budgets; true on a
+  // collision.
+  bool evaluateDue(int k, int s, long m) {
     forwardKinematics(model_, data_, q_);
     ++r_.states_checked;
-    for (Tracked& p : pairs_) {
+    for (Budget& g : groups_) {
+      if (g.steps != m) continue;
+      scene_.linkPairContacts(data_, g.link_a, g.link_b, kAdvancementQueryDistance, cs_, kAdvancementExactBelow);
+      ++r_.link_pair_queries;
+      pairs_.erase(std::remove_if(pairs_.begin(), pairs_.end(),
+                                  [&](const Budget& p) { return p.link_a == g.link_a && p.link_b == g.link_b; }),
+                   pairs_.end());
+      if (track(cs_, k)) {
+        reportCollision(k, s);
+        return true;
+      }
+      g.budget = kAdvancementQueryDistance - kAdvancementMargin;
+      g.used = 0.0;
+    }
+    for (Budget& p : pairs_) {
       if (p.steps != m) continue;
       const Contact c =
           scene_.pairContact(data_, p.link_a, p.geom_a, p.link_b, p.obstacle, p.geom_b, kAdvancementExactBelow);
@@ -518,7 +565,8 @@ class AdvancementWalk {
   std::vector<int> N_;
   double tolerance_;
   PairMotionBounds bounds_;
-  std::vector<Tracked> pairs_;  // the pairs closer than D at the last scene query; the last entry: all others
+  std::vector<Budget> pairs_;   // the geometry pairs closer than D at their link pair's last query
+  std::vector<Budget> groups_;  // per checked link pair: its geometry pairs not in pairs_
   std::vector<Contact> cs_;
   Eigen::VectorXd q_;
   TrajectoryCheck r_;
@@ -535,13 +583,15 @@ class AdvancementWalk {
 /// below -tolerance. This function walks the same grid of states in the same order. A scene query
 /// `contacts(D)` (D = detail::kAdvancementQueryDistance) gives the distance \f$d_p\f$ of every pair closer than D;
 /// the others are at least D away. From then on each reported pair p has the budget \f$d_p - \epsilon\f$
-/// (\f$\epsilon\f$ = detail::kAdvancementMargin) and all the other pairs together \f$D - \epsilon\f$; walking the
-/// grid, a pair's budget is charged with its PairMotionBounds::pairBound() per grid step (the others with
-/// PairMotionBounds::maxPairBound()). A grid state is skipped while no budget is exceeded; at the first state
-/// where some are, only those pairs are re-evaluated there (CollisionScene::pairContact(), which restarts their
-/// budgets), or the whole scene is queried again if the budget of the unreported pairs ran out. Far from
-/// everything a handful of queries covers a whole trajectory; near contact the close pairs are re-evaluated at
-/// every grid state, and nothing else.
+/// (\f$\epsilon\f$ = detail::kAdvancementMargin), and each checked link pair (two links, or a link and the obstacles)
+/// the budget \f$D - \epsilon\f$ for its geometry pairs that were not reported; walking the grid, a budget is
+/// charged with its link pair's PairMotionBounds::pairBound() per grid step. A grid state is skipped while no
+/// budget is exceeded; at the first state where some are, only those are evaluated there: a geometry pair by
+/// CollisionScene::pairContact(), a link pair by CollisionScene::linkPairContacts() (its pairs closer than D
+/// replace its tracked ones), each restarting its budget. So a link far out on a long lever (the door frame at
+/// the tip of a door's VKC) costs queries of its own pairs, not of the whole scene. Far from everything a handful
+/// of queries covers a whole trajectory; near contact the close pairs are re-evaluated at every grid state, and
+/// nothing else.
 ///
 /// Why the result is the dense one (collision_free, step, fraction, q, contact; only the counts differ):
 /// (1) every evaluated state is a grid state, computed by the same expression, and a pair's distance there is
@@ -552,9 +602,9 @@ class AdvancementWalk {
 /// \epsilon - \delta > 0\f$ where \f$\delta \ll \epsilon\f$ is the narrow phase's error on a separated pair (GJK
 /// tolerance 1e-9 m; closed forms are exact; a pair settled by its separating-axis bound, which is at least
 /// detail::kAdvancementExactBelow > 0, has \f$d_p\f$ = that bound <= its true distance, \f$\delta = 0\f$, and is
-/// separated at the state where it was bounded); a pair the last scene query did not report was at least
-/// \f$D - \delta\f$ away (its bounding boxes are at least D apart, or its computed distance is) and moved at most
-/// \f$D - \epsilon\f$; a pair at a positive distance is reported separated (GJK finds a positive distance), hence
+/// separated at the state where it was bounded); a pair the last query of its link pair did not report was at
+/// least \f$D - \delta\f$ away (its bounding boxes are at least D apart, or its computed distance is) and moved at
+/// most \f$D - \epsilon\f$; a pair at a positive distance is reported separated (GJK finds a positive distance), hence
 /// not colliding for any tolerance >= 0. Allowed pairs are skipped by both. So a grid state is found colliding iff
 /// the dense check finds it colliding, the first one is the same, and if the dense check finds none, neither does
 /// this (tests/collision/test_advancement.cpp keeps the dense check as the oracle).
