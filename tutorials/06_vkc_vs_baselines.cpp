@@ -15,13 +15,20 @@
 //
 // Usage: tutorial_06_vkc_vs_baselines [OUTPUT] [--starts N (4)] [--shard i/N] [--merge] [--fresh] [--quiet]
 //          [--tries K (1)] [--methods VKC,VKC+pull,B1,B2] [--arm analytic|numerical] [--poses regions|ik]
-//          [--b2 both|authors|shrink]
+//          [--b2 both|authors|shrink] [--act-base optimized|astar|astar-ignore] [--base-lag P (1)]
+//          [--reach-region CX,CY,HX,HY] [--final-region CX,CY,HX,HY]
+// --act-base: the act's base motion planned as the authors' (optimized: the base alone, the object held at its goal,
+// by trajectory optimization), or the A* path around the object at its goal (astar) or ignoring it (astar-ignore);
+// --base-lag P: the act's base at fraction (k / m)^P of its path
+// (1: uniform, the authors'); --reach-region / --final-region: replace the scene's regions (centre and half sizes,
+// m; yaw as the scene's) to measure where they should lie.
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -98,6 +105,19 @@ Outcome planOnce(const vkc::TaskSetup& setup, const std::string& method, const v
   Outcome out = outcome(r);
   out.authors = authorsSuccess(r, out, setup);
   return out;
+}
+
+// A region of the scene replaced by "CX,CY,HX,HY" (m), its yaw and free_yaw kept.
+void overrideRegion(std::optional<vkc::BaseRegion>& region, const std::string& arg, const char* name) {
+  double v[4];
+  char tail = 0;
+  if (std::sscanf(arg.c_str(), "%lf,%lf,%lf,%lf%c", &v[0], &v[1], &v[2], &v[3], &tail) != 4 || v[2] < 0 || v[3] < 0)
+    throw vkc::InvalidArgument(std::string("argument --") + name + ": '" + arg +
+                               "', expected CX,CY,HX,HY (centre and half sizes >= 0, m)");
+  vkc::BaseRegion r = region ? *region : vkc::BaseRegion{};
+  r.center = Eigen::Vector2d(v[0], v[1]);
+  r.half_extent = Eigen::Vector2d(v[2], v[3]);
+  region = r;
 }
 
 // A reason on one line (line breaks as " | "), at most 240 characters.
@@ -180,7 +200,8 @@ void drawFirstStart(const Task& task, const vkc::BaselineOptions& baseline, cons
 int main(int argc, char** argv) try {
   const vkc::TrialOptions opt = vkc::parseTrialArguments(
       argc, argv, "vkc_output/06_vkc_vs_baselines", 4,
-      {{"tries", "1"}, {"methods", "VKC,VKC+pull,B1,B2"}, {"arm", "analytic"}, {"poses", "regions"}, {"b2", "both"}});
+      {{"tries", "1"}, {"methods", "VKC,VKC+pull,B1,B2"}, {"arm", "analytic"}, {"poses", "regions"}, {"b2", "both"},
+       {"act-base", "optimized"}, {"base-lag", "1"}, {"reach-region", ""}, {"final-region", ""}});
   const double tries_setting = vkc::trialSetting(opt, "tries", 1, 100);
   if (tries_setting != std::floor(tries_setting))
     throw vkc::InvalidArgument("argument --tries: " + opt.settings.at("tries") + ", expected a whole number of tries");
@@ -200,10 +221,23 @@ int main(int argc, char** argv) try {
   } else if (opt.settings.at("b2") != "both") {
     throw vkc::InvalidArgument("argument --b2: '" + opt.settings.at("b2") + "', expected both, authors or shrink");
   }
+  const std::string act_base = opt.settings.at("act-base");
+  if (act_base != "optimized" && act_base != "astar" && act_base != "astar-ignore")
+    throw vkc::InvalidArgument("argument --act-base: '" + act_base + "', expected optimized, astar or astar-ignore");
+  baseline.optimize_act_base = act_base == "optimized";
+  baseline.act_path_avoids_open_object = act_base != "astar-ignore";
+  baseline.act_base_lag = vkc::trialSetting(opt, "base-lag", 0.25, 8.0);
   const bool regions = opt.settings.at("poses") == "regions";
   if (!regions && opt.settings.at("poses") != "ik")
     throw vkc::InvalidArgument("argument --poses: '" + opt.settings.at("poses") + "', expected regions or ik");
 
+  // the baselines' options for a task: the scene's regions (or whole-chain IK), then the regions given as arguments
+  auto taskBaseline = [&](const Task& t) {
+    vkc::BaselineOptions b = regions ? vkc::withTaskRegions(baseline, vkc::sceneTask(t.scene, t.name)) : baseline;
+    if (!opt.settings.at("reach-region").empty()) overrideRegion(b.reach_region, opt.settings.at("reach-region"), "reach-region");
+    if (!opt.settings.at("final-region").empty()) overrideRegion(b.final_region, opt.settings.at("final-region"), "final-region");
+    return b;
+  };
   std::vector<Task> tasks = {{"open_door", vkc::doorRoomScene(), {}}, {"open_drawer", vkc::drawerRoomScene(), {}}};
   std::vector<vkc::TrialKey> trials;
   for (Task& t : tasks) {
@@ -212,12 +246,16 @@ int main(int argc, char** argv) try {
       for (const auto& m : methods) trials.push_back({t.name, m, s});
   }
   std::printf("VKC planner vs baselines B1, B2 (Sec. IV-C): %d seeded starts per task (seed %u), %d tr%s per method "
-              "and start; baseline arm IK %s, latch keys %s; B2 refinement %s; intermediate base poses %s; shard %d/%d\n",
+              "and start; baseline arm IK %s, latch keys %s; B2 refinement %s; intermediate base poses %s; act base "
+              "motion %s, lag %g; shard %d/%d\n",
               opt.starts, kSeed, tries, tries == 1 ? "y" : "ies", vkc::toString(baseline.arm_solver),
               baseline.schedule_latches ? "turned first" : "left closed",
               vkc::toString(baseline.b2_refinement),
               regions ? "drawn from the scene's reach and final regions" : "from whole-chain IK",
-              opt.shard_index + 1, opt.shard_count);
+              act_base == "optimized" ? "optimized with the object at its goal"
+              : act_base == "astar"   ? "A* around the object at its goal"
+                                      : "A* ignoring the object",
+              baseline.act_base_lag, opt.shard_index + 1, opt.shard_count);
 
   const std::vector<std::string> columns = {"start_x", "start_y", "start_yaw", "success", "authors_success",
                                             "status", "base_effort", "arm_effort", "planning_time", "tries",
@@ -226,8 +264,7 @@ int main(int argc, char** argv) try {
     const Task& task = key.condition == "open_door" ? tasks[0] : tasks[1];
     const Eigen::Vector3d& start = task.starts.at(static_cast<std::size_t>(key.start));
     const vkc::TaskSetup setup = vkc::setupTask(task.scene, task.name, start);
-    const vkc::BaselineOptions b = regions ? vkc::withTaskRegions(baseline, vkc::sceneTask(task.scene, task.name))
-                                           : baseline;
+    const vkc::BaselineOptions b = taskBaseline(task);
     Outcome o;
     double time = 0.0;
     bool authors = false;
@@ -281,8 +318,7 @@ int main(int argc, char** argv) try {
 
   for (const Task& t : tasks)
     if (!t.starts.empty())
-      drawFirstStart(t, regions ? vkc::withTaskRegions(baseline, vkc::sceneTask(t.scene, t.name)) : baseline, methods,
-                     table, opt.output);
+      drawFirstStart(t, taskBaseline(t), methods, table, opt.output);
   std::printf("wrote %s: ivc.csv (one row per trial), ivc_summary.csv, ivc.md, open_{door,drawer}_paths.svg and the "
               "first start's trajectories (*_start0.csv)\n",
               opt.output.string().c_str());

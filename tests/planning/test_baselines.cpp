@@ -36,10 +36,11 @@ TEST_CASE("baselines: B1 and B2 pull the drawer with the hand on the handle at e
     }
     const int g = act.model.qIndex(act.joint_goals.front().joint);
     CHECK(std::abs(r.act.trajectory(r.act.trajectory.rows() - 1, g) - 0.6) <= 0.05 + 1e-6);
-    // the base moved along the A* path from the reach pose to the "open" pose (an intermediate goal)
+    // the base moved along its planned motion from the reach pose to the "open" pose (an intermediate goal, a joint
+    // goal of that plan within 1e-3 per joint)
     CHECK((r.act.trajectory.row(r.act.trajectory.rows() - 1).head<2>() -
            r.act.goal_configuration.head<2>().transpose())
-              .norm() < 1e-6);
+              .norm() < 2e-3);
   }
 }
 
@@ -159,6 +160,85 @@ TEST_CASE("baselines: bad options name the field", "[planning][baselines]") {
   o = {};
   o.ur_ik.verify_tolerance = 0.0;
   CHECK(validateBaselineOptions(o).find("options.ur_ik.verify_tolerance") != std::string::npos);
+  o = {};
+  o.act_base_lag = 0.1;
+  CHECK(validateBaselineOptions(o).find("options.act_base_lag") != std::string::npos);
+}
+
+TEST_CASE("baselines: the act's base waits while the key turns, then follows its path at (k / m)^lag",
+          "[planning][baselines]") {
+  Eigen::MatrixXd path(5, 1);
+  path << 0, 1, 2, 3, 4;  // uniform along a 4 m path
+  Eigen::MatrixXd b = path;
+  detail::baselineHoldBase(b, 0, 2.0);  // no wait, lag 2: 4 (t / 4)^2
+  CHECK(b(1, 0) == Approx(0.25));
+  CHECK(b(2, 0) == Approx(1.0));
+  CHECK(b(3, 0) == Approx(2.25));
+  CHECK(b(4, 0) == Approx(4.0));
+  b = path;
+  detail::baselineHoldBase(b, 1);  // held through waypoint 1, then uniform over the three left
+  CHECK(b(1, 0) == 0.0);
+  CHECK(b(2, 0) == Approx(4.0 / 3.0));
+  CHECK(b(3, 0) == Approx(8.0 / 3.0));
+  CHECK(b(4, 0) == Approx(4.0));
+  b = path;
+  detail::baselineHoldBase(b, 0);  // no wait, lag 1: unchanged
+  CHECK(b == path);
+}
+
+TEST_CASE("baselines: the act's base motion is planned with the door open and the drawer closed, as the authors' "
+          "moveBase()",
+          "[planning][baselines]") {
+  // the door: the robot alone, the arm as at the reach's start, the door at its goal; every waypoint of the motion
+  // is collision-free with the door open, from the grasp to the open base pose
+  const Scene scene = doorRoomScene();
+  const TaskSetup setup = setupTask(scene, "open_door", sampleStarts(scene, "open_door", 1, 2021).front());
+  REQUIRE(setup.ok);
+  BaselineOptions o = withTaskRegions(BaselineOptions{}, sceneTask(scene, "open_door"));
+  const BaselineResult reach = planBaselineReach(reachProblem(setup), o);
+  REQUIRE(reach.status == PlanStatus::Success);
+  const Eigen::VectorXd q_start = reach.model_trajectory.row(0).transpose(),
+                        q_grasp = reach.model_trajectory.row(reach.model_trajectory.rows() - 1).transpose();
+  const Eigen::Vector3d to(5.7, -0.25, 0.0);  // the door room's final region's centre
+  std::string why;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  const Eigen::MatrixXd b = detail::baselineBaseMotion(setup, q_start, q_grasp, o, to, 30, deadline, why);
+  CAPTURE(why);
+  REQUIRE(b.rows() == 30);
+  const Model& fm = setup.state.model;
+  const std::vector<std::string>& bj = setup.state.base_joints;
+  CHECK(b(0, 0) == Approx(q_grasp[fm.qIndex(bj[0])]).margin(1e-9));
+  CHECK(b(0, 1) == Approx(q_grasp[fm.qIndex(bj[1])]).margin(1e-9));
+  CHECK((b.row(29).transpose() - to).cwiseAbs().maxCoeff() <= 1e-3 + 1e-9);
+  Eigen::VectorXd q = q_grasp;
+  for (const std::string& a : setup.robot.arm_joints) q[fm.qIndex(a)] = q_start[fm.qIndex(a)];
+  q[fm.qIndex("door_hinge")] = 1.5;
+  const PlanningProblem open = stageProblem(setup, setup.state.withConfiguration(q), setup.robot.ee_link);
+  CollisionScene cs = makeCollisionScene(open);
+  Data d(open.model);
+  for (int t = 0; t < 30; ++t) {
+    CAPTURE(t);
+    Eigen::VectorXd x = open.start;
+    for (int k = 0; k < 3; ++k) x[open.model.qIndex(open.base_joints[k])] = b(t, k);
+    forwardKinematics(open.model, d, x);
+    cs.update(open.model, d);
+    CHECK_FALSE(cs.isColliding(o.validation.penetration_tolerance));
+  }
+  // the drawer: pulled out it overlaps the robot at the grasp, so the motion is planned with it closed (and found)
+  const Scene drawer = drawerRoomScene();
+  const TaskSetup ds = setupTask(drawer, "open_drawer", Eigen::Vector3d(0.5, 2.5, 0.0));
+  REQUIRE(ds.ok);
+  const BaselineResult dr =
+      planBaselineReach(reachProblem(ds), withTaskRegions(BaselineOptions{}, sceneTask(drawer, "open_drawer")));
+  REQUIRE(dr.status == PlanStatus::Success);
+  const Eigen::VectorXd dq = dr.model_trajectory.row(dr.model_trajectory.rows() - 1).transpose();
+  const std::vector<std::string>& dj = ds.state.base_joints;
+  const Eigen::Vector3d dto(dq[ds.state.model.qIndex(dj[0])] - 0.6, dq[ds.state.model.qIndex(dj[1])],
+                            dq[ds.state.model.qIndex(dj[2])]);
+  const Eigen::MatrixXd db =
+      detail::baselineBaseMotion(ds, dr.model_trajectory.row(0).transpose(), dq, o, dto, 30, deadline, why);
+  CAPTURE(why);
+  CHECK(db.rows() == 30);
 }
 
 TEST_CASE("baselines: sampleBaseRegion draws uniformly inside a turned region, deterministically",
@@ -336,6 +416,7 @@ TEST_CASE("baselineStagePlanner: a sequence planned stage by stage as B1 gives p
   BaselineOptions b;
   b.time_limit = 30.0;
   b.ik = stage.ik;
+  b.optimize_act_base = false;  // the stage planner's act has no task setup: both take the A* base path
   const BaselineTaskResult task = planTaskBaseline(setupTask(scene, "open_drawer", start), BaselineMethod::B1, b);
   CAPTURE(task.reason);
   REQUIRE(task.status == PlanStatus::Success);

@@ -122,6 +122,24 @@ struct BaselineOptions {
   /// plans the mobile base's motion" (Sec. IV-C) to the hand-given base pose and the optimizer keeps it
   /// collision-free. false: the A* initialization itself, validated as is (the behaviour before this option).
   bool optimize_reach = true;
+  /// The act stage's A* base path avoids the object at its goal (the door open at its target angle, with the
+  /// latch keys turned), as the authors plan the act's base motion: run_baseline1/2 (src/vkc_example/src/
+  /// benchmark_env_node.cpp) set the door to its target before planning moveBase(). false: the static obstacles
+  /// only, the object ignored (the behaviour before 0.5).
+  bool act_path_avoids_open_object = true;
+  /// planTaskBaseline(): the act stage's base motion planned like the authors' moveBase() (a goto of the base
+  /// alone, A*-initialized trajectory optimization, src/vkc_example/src/benchmark_env_node.cpp): the planner of
+  /// Sec. III-C on the robot alone, the object held at its goal (the door open; at its start where the robot at the
+  /// grasp overlaps it there: the drawer closed, as the authors plan it) and the arm at the reach stage's
+  /// start (the authors' arm_init), the open base pose as its goal; only its base joints are used. A failed plan
+  /// fails the act (the authors' try ends when that plan does not converge). false, and planBaselineAct() called
+  /// on its own: the A* path (`act_path_avoids_open_object`), not optimized.
+  bool optimize_act_base = true;
+  /// The act stage's base timing: of the m waypoints in which the base moves, waypoint k is at fraction (k / m)^lag
+  /// of the base path (in [0.25, 8]). 1: uniform in time, as the authors' (one waypoint of their base trajectory per
+  /// door step). Above 1 the base lags behind the object and catches up at the end, e.g. waits for a door to swing
+  /// open before it enters the doorway; a measurement knob, not the authors'.
+  double act_base_lag = 1.0;
   /// B2: the fraction of a step by which each try of the refinement (`b2_refinement`) changes the object's step.
   double nudge = 0.1;
   /// B2: tries per step (the authors: 100).
@@ -204,7 +222,7 @@ inline BaselineOptions withTaskRegions(BaselineOptions options, const SceneTask&
 /// arm_ik_seeds in [1, 1000]; arm_seed_noise finite and >= 0; nudge in (0, 1];
 /// max_nudges in [0, 1000]; latch_key_margin finite and >= 0; latch_key_step finite and > 0; velocity_limit and
 /// acceleration_limit (Eq. (5)) finite and > 0; time_limit > 0 (+infinity: none); region_draws in [1, 100000];
-/// region_yaw_spread in [0, pi]; reach_region and final_region, when set, with a finite center and yaw and half sizes
+/// region_yaw_spread in [0, pi]; act_base_lag in [0.25, 8]; reach_region and final_region, when set, with a finite center and yaw and half sizes
 /// >= 0.
 /// @param options the options.
 /// @return empty when valid, else `options.<field>: expected ..., got <value>` for the first invalid field.
@@ -230,6 +248,8 @@ inline std::string validateBaselineOptions(const BaselineOptions& options) {
   if (!(o.time_limit > 0.0)) return bad("time_limit", o.time_limit, "a value > 0 in seconds (+infinity: no limit)");
   if (o.region_draws < 1 || o.region_draws > 100000)
     return bad("region_draws", o.region_draws, "a count in [1, 100000]");
+  if (!(o.act_base_lag >= 0.25 && o.act_base_lag <= 8.0))
+    return bad("act_base_lag", o.act_base_lag, "an exponent in [0.25, 8]");
   if (!(o.region_yaw_spread >= 0.0 && o.region_yaw_spread <= M_PI))
     return bad("region_yaw_spread", o.region_yaw_spread, "a value in [0, pi] (rad)");
   for (const auto& [name, r] : {std::pair{"reach_region", &o.reach_region}, std::pair{"final_region", &o.final_region}})
@@ -553,7 +573,8 @@ class BaselineArmIk {
     const UrIkResult r = analyticSolutions(q);
     if (baselineFreeUrSolution(m_, data_, scene_, ur_, r, out)) return true;
     last_colliding_ = !r.solutions.empty();
-    last_reason_ = last_colliding_ ? "every analytic IK solution collides" : "no analytic IK solution";
+    last_reason_ = last_colliding_ ? "every analytic IK solution collides" + deepestContactOfNearest(q, r)
+                                   : "no analytic IK solution";
     return false;
   }
 
@@ -570,6 +591,23 @@ class BaselineArmIk {
     Eigen::Matrix<double, 6, 1> ref;
     for (int i = 0; i < 6; ++i) ref[i] = q[ur_.q_index[i]];
     return solveUrIk(ur_, U.inverse() * target_ * F.inverse() * W, ref, options_.ur_ik);
+  }
+
+  // " (the nearest: A - B, d m deep)": the deepest pair of the analytic solution nearest q's arm, for the reason.
+  std::string deepestContactOfNearest(const Eigen::VectorXd& q, const UrIkResult& r) {
+    Eigen::Matrix<double, 6, 1> ref;
+    for (int i = 0; i < 6; ++i) ref[i] = q[ur_.q_index[i]];
+    const int k = nearestUrIkSolution(r.solutions, ref);
+    if (k < 0) return "";
+    Eigen::VectorXd c = q;
+    for (int i = 0; i < 6; ++i) c[ur_.q_index[i]] = r.solutions[k].q[i];
+    forwardKinematics(m_, data_, c);
+    scene_.update(m_, data_);
+    const std::vector<Contact> contacts = scene_.contacts(0.0);
+    if (contacts.empty()) return "";
+    const Contact& d = *std::min_element(contacts.begin(), contacts.end(),
+                                         [](const Contact& a, const Contact& b) { return a.distance < b.distance; });
+    return cat(" (the nearest: ", d.name_a, " - ", d.name_b, ", ", -d.distance, " m deep)");
   }
 
   bool solveAnalytic(const Eigen::VectorXd& q, bool need_free, Eigen::VectorXd& out) {
@@ -617,18 +655,20 @@ struct BaselineActSchedule {
 };
 
 /// The base path held at its start through waypoint m and then compressed into the remaining waypoints (linear
-/// interpolation at the fractional index (t - m) / (T - 1 - m) (T - 1)), the time warp scheduleLatchInitialization()
-/// gives the latched joint: the base waits while the key turns.
-inline void baselineHoldBase(Eigen::MatrixXd& base, int m) {
+/// interpolation at the fractional index ((t - m) / (T - 1 - m))^lag (T - 1)), the time warp
+/// scheduleLatchInitialization() gives the latched joint: the base waits while the key turns (m = 0: no wait);
+/// lag (BaselineOptions::act_base_lag) 1 moves it uniformly after that.
+inline void baselineHoldBase(Eigen::MatrixXd& base, int m, double lag = 1.0) {
   const int T = static_cast<int>(base.rows());
-  if (m < 1 || T < 3 || m > T - 2) return;
+  m = std::max(m, 0);
+  if (T < 3 || m > T - 2 || (m == 0 && lag == 1.0)) return;
   const Eigen::MatrixXd b = base;
   for (int t = 1; t < T; ++t) {
     if (t <= m) {
       base.row(t) = b.row(0);
       continue;
     }
-    const double s = static_cast<double>(t - m) / (T - 1 - m) * (T - 1);
+    const double s = std::pow(static_cast<double>(t - m) / (T - 1 - m), lag) * (T - 1);
     const int i = std::min(static_cast<int>(s), T - 2);
     base.row(t) = b.row(i) + (s - i) * (b.row(i + 1) - b.row(i));
   }
@@ -650,7 +690,28 @@ inline void baselineObjectSchedule(const PlanningProblem& problem, const Baselin
   }
   s.first_move = 1;
   while (s.first_move < T - 1 && s.object(s.first_move, gi) == problem.start[gi]) ++s.first_move;
-  if (!opened.empty()) baselineHoldBase(s.base, s.first_move - 1);
+  baselineHoldBase(s.base, opened.empty() ? 0 : s.first_move - 1, options.act_base_lag);
+}
+
+/// The problem with every link of the object (a link below a chain joint of role Object, with its fixed children)
+/// added as a static obstacle where it is at configuration q: the act's A* base path then avoids the object at its
+/// goal (BaselineOptions::act_path_avoids_open_object). The obstacles are only seen by the A* grid.
+inline PlanningProblem baselineWithObjectAt(const PlanningProblem& problem, const Eigen::VectorXd& q,
+                                            const std::vector<JointRole>& roles) {
+  PlanningProblem p = problem;
+  const Model& m = problem.model;
+  Data d(m);
+  forwardKinematics(m, d, q);
+  std::vector<bool> object(static_cast<std::size_t>(m.nlinks()), false);
+  for (int i = 1; i < m.nlinks(); ++i) {
+    const int qi = m.jointQIndex(m.parentJoint(i));
+    object[i] = object[m.parentLink(i)] || (qi >= 0 && roles[qi] == JointRole::Object);
+    const LinkSpec& link = m.links()[i];
+    if (object[i] && !link.collision.empty())
+      p.obstacles.push_back({"baseline_object_at_goal_" + link.name, Eigen::Isometry3d(d.link_poses[i].matrix()),
+                             link.collision});
+  }
+  return p;
 }
 
 /// One waypoint t of the act stage: the base on its path, the latch keys on their schedule, the goal joint one step
@@ -769,7 +830,8 @@ inline GoalConfigurationResult baselineOpenBasePose(const PlanningProblem& probl
 ///    value (and every latch key the goal opens at its turned value), hand on the handle, frame in place,
 ///    collision-free (goalConfiguration()).
 /// 2. The base alone: the A* base path from the start's base pose to it, resampled to T waypoints (yaw
-///    interpolated) — the base never reacts to the arm or the object.
+///    interpolated), on a grid with the object at its goal (`act_path_avoids_open_object`, the authors' base motion
+///    planned with the door open) — the base never reacts to the arm or to the moving object.
 /// 3. The object schedule: a latch the goal opens (the door's) has its key (the lever) turned first, to
 ///    `latch_key_margin` past its unlatch value at `latch_key_step` per waypoint, the latched joint and the base
 ///    held until then (scheduleLatchInitialization(); the base path then runs in the remaining waypoints).
@@ -787,7 +849,19 @@ inline GoalConfigurationResult baselineOpenBasePose(const PlanningProblem& probl
 /// @return the stage (`region_draw`: the draw of the final region used); InvalidProblem naming the joint when
 ///   AnalyticUr is asked for an arm that is not a UR.
 inline BaselineResult planBaselineAct(const PlanningProblem& problem, BaselineMethod method,
-                                      const BaselineOptions& options = {}) {
+                                      const BaselineOptions& options = {});
+
+namespace detail {
+
+/// Plans the act stage's base motion: T rows of (x, y, yaw) from the act's start base pose to `to`; empty, with
+/// `why` set, when it fails. planTaskBaseline() gives one (baselineBaseMotion()); planBaselineAct() has none.
+using BaselineBasePlanner = std::function<Eigen::MatrixXd(const Eigen::Vector3d& to, int steps,
+                                                          std::chrono::steady_clock::time_point deadline,
+                                                          std::string& why)>;
+
+/// planBaselineAct() with the base motion from `base_planner` (null: the A* path).
+inline BaselineResult planBaselineActImpl(const PlanningProblem& problem, BaselineMethod method,
+                                          const BaselineOptions& options, const BaselineBasePlanner* base_planner) {
   const auto t0 = std::chrono::steady_clock::now();
   BaselineResult r;
   auto done = [&](PlanStatus s, std::string why) { return detail::baselineFinish(problem, t0, s, std::move(why), r); };
@@ -812,10 +886,26 @@ inline BaselineResult planBaselineAct(const PlanningProblem& problem, BaselineMe
     detail::BaselineActSchedule s;
     s.goal_index = problem.model.qIndex(problem.joint_goals.front().joint);
     s.goal_value = problem.joint_goals.front().value;
-    const AStarInitResult a = astarInitialization(problem, g.q, T, options.grid);
-    s.base = a.trajectory;
-    r.base_path = a.base_path;
-    if (!a.found) r.reason = a.reason + " (straight base line used); ";
+    if (base_planner) {  // the base alone, planned with the object at its goal (the authors' moveBase())
+      const std::array<int, 3> bi = detail::baselineBaseIndices(problem);
+      std::string why;
+      const Eigen::MatrixXd b = (*base_planner)(Eigen::Vector3d(g.q[bi[0]], g.q[bi[1]], g.q[bi[2]]), T, deadline, why);
+      if (b.rows() != T)
+        return done(detail::pastDeadline(deadline) ? PlanStatus::TimeLimit : PlanStatus::NotConverged,
+                    "act base motion (the base alone, the object at its goal): " + why);
+      s.base = interpolatedInitialization(problem.start, g.q, T);
+      for (int t = 0; t < T; ++t) {
+        for (int k = 0; k < 3; ++k) s.base(t, bi[k]) = b(t, k);
+        r.base_path.emplace_back(b(t, 0), b(t, 1));
+      }
+    } else {
+      const AStarInitResult a = astarInitialization(
+          options.act_path_avoids_open_object ? detail::baselineWithObjectAt(problem, g.q, roles) : problem, g.q, T,
+          options.grid);
+      s.base = a.trajectory;
+      r.base_path = a.base_path;
+      if (!a.found) r.reason = a.reason + " (straight base line used); ";
+    }
     detail::baselineObjectSchedule(problem, options, opened, s);  // 3.
 
     // 4. object joints and arm per waypoint
@@ -842,6 +932,65 @@ inline BaselineResult planBaselineAct(const PlanningProblem& problem, BaselineMe
   } catch (const std::exception& e) {
     return done(PlanStatus::InvalidProblem, e.what());
   }
+}
+
+/// The authors' act-stage base motion (BaselineOptions::optimize_act_base): the task's robot alone with the object
+/// held at its goal (at its start where the robot at the grasp overlaps it there, e.g. a drawer pulled out), the
+/// base at the grasp (`q_grasp`, the scene model's configuration at the end of the reach) and the arm as at the
+/// reach's start (`q_start`); planned by
+/// plan() (A*-initialized, no pull, one attempt) to the base pose `to` with the arm held (joint goals at its start
+/// values). Returns the T rows of its base joints (x, y, yaw), or an empty matrix with `why`.
+inline Eigen::MatrixXd baselineBaseMotion(const TaskSetup& setup, const Eigen::VectorXd& q_start,
+                                          const Eigen::VectorXd& q_grasp, const BaselineOptions& o,
+                                          const Eigen::Vector3d& to, int steps,
+                                          std::chrono::steady_clock::time_point deadline, std::string& why) {
+  const Model& fm = setup.state.model;
+  Eigen::VectorXd q = q_grasp;
+  for (const std::string& a : setup.robot.arm_joints) q[fm.qIndex(a)] = q_start[fm.qIndex(a)];
+  const Eigen::VectorXd q_closed = q;
+  for (const JointGoalSpec& g : setup.goals)
+    if (fm.hasJoint(g.joint) && fm.jointQIndex(fm.jointIndex(g.joint)) >= 0) q[fm.qIndex(g.joint)] = g.value;
+  PlanningProblem p = stageProblem(setup, setup.state.withConfiguration(q), setup.robot.ee_link);
+  {  // where the object at its goal overlaps the robot at the grasp (a drawer pulled out), the object at its
+     // start instead, as the authors plan the drawer's base motion (the door: open; the drawer: closed)
+    CollisionScene cs = makeCollisionScene(p);
+    Data d(p.model);
+    forwardKinematics(p.model, d, p.start);
+    cs.update(p.model, d);
+    if (cs.isColliding(o.validation.penetration_tolerance))
+      p = stageProblem(setup, setup.state.withConfiguration(q_closed), setup.robot.ee_link);
+  }
+  const std::array<int, 3> bi = baselineBaseIndices(p);
+  const std::vector<std::string> names = p.model.qNames();
+  for (int k = 0; k < 3; ++k) p.joint_goals.push_back({names[static_cast<std::size_t>(bi[k])], to[k], 1e-3});
+  for (const std::string& a : setup.robot.arm_joints) p.joint_goals.push_back({a, p.start[p.model.qIndex(a)], 1e-3});
+  PlannerOptions po;
+  po.steps = steps;
+  po.init = InitMethod::AStar;
+  po.grid = o.grid;
+  po.ik = o.ik;
+  po.velocity_limit = o.velocity_limit;
+  po.acceleration_limit = o.acceleration_limit;
+  po.validation = o.validation;
+  po.goal_attraction_weight = 0.0;
+  po.attempts = 1;
+  po.time_limit = std::max(secondsUntil(deadline), 1e-3);
+  const PlanResult pr = plan(p, po);
+  if (pr.status != PlanStatus::Success || pr.trajectory.rows() != steps) {
+    why = cat(toString(pr.status), ": ", pr.reason);
+    return {};
+  }
+  Eigen::MatrixXd b(steps, 3);
+  for (int t = 0; t < steps; ++t)
+    for (int k = 0; k < 3; ++k) b(t, k) = pr.trajectory(t, bi[k]);
+  return b;
+}
+
+}  // namespace detail
+
+inline BaselineResult planBaselineAct(const PlanningProblem& problem, BaselineMethod method,
+                                      const BaselineOptions& options) {
+  return detail::planBaselineActImpl(problem, method, options, nullptr);
 }
 
 /// @brief A stage planner for action sequences (SequenceSetup::stage_planner) that plans each stage as a baseline:
@@ -897,6 +1046,10 @@ struct BaselineTaskResult {
 
 /// @brief A Sec. IV-C task by a baseline: planBaselineReach(), attach, planBaselineAct().
 ///
+/// With `options.optimize_act_base` (the default) the act's base motion is planned as the authors' moveBase():
+/// the robot alone with the object held at its goal and the arm as at the reach's start, by plan() to the open
+/// base pose (detail::baselineBaseMotion()); the act then follows it waypoint by waypoint.
+///
 /// The same setup, goal, validation and trajectory layout as planTask(), so the metrics compare directly. Both
 /// stages together keep `options.time_limit` (PlanStatus::TimeLimit).
 /// @param setup the task (from setupTask()).
@@ -928,7 +1081,14 @@ inline BaselineTaskResult planTaskBaseline(const TaskSetup& setup, BaselineMetho
     r.trajectory = detail::gatherColumns(r.joint_names, r.reach.model_trajectory, r.reach.model_joint_names);
     if (r.reach.status != PlanStatus::Success) return done(r.reach.status, "reach stage: " + r.reach.reason);
     r.grasped = graspedState(setup, r.reach.model_trajectory.row(r.reach.model_trajectory.rows() - 1).transpose());
-    r.act = planBaselineAct(actProblem(setup, r.grasped), method, cut());
+    const Eigen::VectorXd q_start = r.reach.model_trajectory.row(0).transpose(),
+                          q_grasp = r.reach.model_trajectory.row(r.reach.model_trajectory.rows() - 1).transpose();
+    const detail::BaselineBasePlanner base_planner = [&](const Eigen::Vector3d& to, int steps,
+                                                         std::chrono::steady_clock::time_point d, std::string& why) {
+      return detail::baselineBaseMotion(setup, q_start, q_grasp, options, to, steps, d, why);
+    };
+    r.act = detail::planBaselineActImpl(actProblem(setup, r.grasped), method, cut(),
+                                        options.optimize_act_base ? &base_planner : nullptr);
     r.trajectory = detail::joinStages(
         r.trajectory, detail::gatherColumns(r.joint_names, r.act.model_trajectory, r.act.model_joint_names));
     if (r.act.status != PlanStatus::Success) return done(r.act.status, "act stage: " + r.act.reason);
