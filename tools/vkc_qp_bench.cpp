@@ -3,8 +3,12 @@
 // with the qpbenchmark rules: success = the solver says Solved AND the recomputed absolute primal residual
 // ||Ax - Pi(Ax)||, dual residual ||Px + q + A'y|| and duality gap |x'Px + q'x + u'y+ + l'y-| are below tol.
 //
-//   vkc_qp_bench DIR|--generated|--generated-large [--method prox|ipm|admm] [--settings default|high|low] [--eps-abs E]
-//                [--eps-rel E] [--tol T] [--time-limit S] [--max-iter N] [--only NAME_PART] [--log]
+//   vkc_qp_bench DIR|--generated|--generated-large|--mm-like [--method prox|ipm|admm] [--settings default|high|low]
+//                [--eps-abs E] [--eps-rel E] [--tol T] [--time-limit S] [--max-iter N] [--only NAME_PART] [--log]
+//                [--q-variant]
+//
+// --mm-like: the problems of tests/optim/qp_mm_like.hpp (formulas of Maros-Meszaros problems at our sizes, judged
+// by the residual rules only). --q-variant (with DIR): each file's problem with a sparse rank-deficient P added.
 //
 // --settings: default (solver defaults, tol 1), high (eps_abs 1e-9, eps_rel 0, tol 1e-9), low (eps_abs 1e-3,
 // eps_rel 0, tol 1e-3), as qpbenchmark. Prints one line per problem (status, method, iterations, residuals, gap,
@@ -12,6 +16,7 @@
 // On the generated set, problems known to be infeasible succeed when the status names the right infeasibility and
 // the certificate passes the test-side check; a wrong certificate is counted.
 #include "../tests/optim/qp_hard_problems.hpp"
+#include "../tests/optim/qp_mm_like.hpp"
 #include "../tests/optim/qps_reader.hpp"
 #include "vkc/optim/qp.hpp"
 
@@ -33,6 +38,7 @@ using vkc::testing::hard::Known;
 
 struct Options {
   std::string source, only;
+  bool q_variant = false;
   vkc::QpSettings settings;
   double tol = 1.0;
 };
@@ -93,9 +99,9 @@ void run(const std::string& name, const std::string& family, const vkc::QpProble
 
 int usage(const char* why) {
   std::fprintf(stderr,
-               "vkc_qp_bench: %s\nusage: vkc_qp_bench DIR|--generated|--generated-large [--method prox|ipm|admm] "
+               "vkc_qp_bench: %s\nusage: vkc_qp_bench DIR|--generated|--generated-large|--mm-like [--method prox|ipm|admm] "
                "[--settings default|high|low] [--eps-abs E] [--eps-rel E] [--tol T] [--time-limit S] "
-               "[--max-iter N] [--only NAME_PART] [--log]\n",
+               "[--max-iter N] [--only NAME_PART] [--log] [--q-variant]\n",
                why);
   return 2;
 }
@@ -127,6 +133,7 @@ int main(int argc, char** argv) {
         else if (v == "low") o.settings.eps_abs = 1e-3, o.settings.eps_rel = 0.0, o.tol = 1e-3;
         else throw std::runtime_error("--settings: expected default, high or low, got " + v);
       } else if (a == "--only") o.only = value();
+      else if (a == "--q-variant") o.q_variant = true;
       else if (a == "--log") {
         o.settings.callback = [](const vkc::QpIterationLog& e) {
           std::printf("  %-22s it %4d prim %-10.3g dual %-10.3g gap %-10.3g mu %-10.3g step %.3g\n",
@@ -151,6 +158,8 @@ int main(int argc, char** argv) {
     const std::vector<HardQp> set =
         o.source == "--generated" ? vkc::testing::hard::hardSet(true) : vkc::testing::hard::largeSet();
     for (const HardQp& h : set) run(h.name, h.family, h.qp, h.known, false, o, all, fam);
+  } else if (o.source == "--mm-like") {
+    for (const HardQp& h : vkc::testing::mmlike::mmLikeSet()) run(h.name, h.family, h.qp, Known::Optimum, true, o, all, fam);
   } else {
     std::vector<std::filesystem::path> files;
     std::error_code ec;
@@ -169,7 +178,8 @@ int main(int argc, char** argv) {
         std::printf("%-24s READ ERROR: %s\n", f.stem().string().c_str(), e.what());
         continue;
       }
-      run(f.stem().string(), "file", p, Known::Optimum, true, o, all, fam);
+      if (o.q_variant) p = vkc::testing::mmlike::qVariant(std::move(p), 1);
+      run(f.stem().string(), o.q_variant ? "file (Q-variant)" : "file", p, Known::Optimum, true, o, all, fam);
     }
   }
   std::printf("\nfamily                          runs  success  false-success  wrong-cert  time[s]\n");

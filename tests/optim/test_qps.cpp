@@ -209,13 +209,24 @@ TEST_CASE("QPS reader: scOneInt's LP relaxation at high accuracy reaches its ver
   CHECK((r.x - x_star).lpNorm<Eigen::Infinity>() < 1e-6);
 }
 
-TEST_CASE("QPS reader: nw460's LP relaxation at high accuracy: the proximal interior point stalls, the active-set "
-          "polish from its last point is checked optimal", "[optim][qp][qps]") {
-  // a two-row knapsack relaxation (Nemhauser and Wolsey, p. 460): the interior point's dual residual stays at ~6e-8
-  // in its last 40 iterations; optimality is checked here by the recomputed residuals and gap, not the solver
+TEST_CASE("QPS reader: nw460's LP relaxation at high accuracy (the regularization floor of a stalling solve)",
+          "[optim][qp][qps]") {
+  // a two-row knapsack relaxation (Nemhauser and Wolsey, p. 460): with the stalled floor at 1e-10 the dual residual
+  // stayed at ~6e-8 and only the polish solved it; at 1e-14 the interior point does. Optimality is checked by the
+  // recomputed residuals and gap, not the solver's word
   const vkc::QpProblem p = vkc::testing::readQps(qpsData("NW460.QPS"));
   REQUIRE(p.q.size() == 9);
-  CHECK(solvedAtHighAccuracy(p).polished);
+  CHECK(solvedAtHighAccuracy(p).objective == Approx(-371.0027635).epsilon(1e-8));
+}
+
+TEST_CASE("QPS reader: lseu's LP relaxation at high accuracy: the proximal interior point stalls, the active-set "
+          "polish from its last point is checked optimal", "[optim][qp][qps]") {
+  // MIPLIB's lseu (28 rows, 89 binaries read as [0, 1]); its file states the LP relaxation's value, 834.68
+  const vkc::QpProblem p = vkc::testing::readQps(qpsData("LSEU.QPS"));
+  REQUIRE(p.q.size() == 89);
+  const vkc::QpResult r = solvedAtHighAccuracy(p);
+  CHECK(r.polished);
+  CHECK(r.objective == Approx(834.68).epsilon(1e-5));
 }
 
 TEST_CASE("QPS reader: p0033's LP relaxation at high accuracy (the regularization floor lowered when the proximal "

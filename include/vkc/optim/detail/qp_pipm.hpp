@@ -38,6 +38,10 @@ inline constexpr double kQpCertificateRadius = 1e3;
 /// certificates at the price of more ADMM iterations on infeasible problems.
 inline constexpr double kQpAdmmCertificateRadius = 10.0;
 
+/// Iterations without a halving of the best residual-to-tolerance ratio after which the proximal interior point
+/// stops as stalled (see QpPipm's kStallIterations).
+inline constexpr int kQpPipmStallIterations = 150;
+
 /// Options of one proximal interior-point solve (copied from QpSettings by the front door).
 struct QpPipmOptions {
   double eps_abs = 1e-3, eps_rel = 1e-3;          ///< residual tolerances (unscaled, absolute + relative).
@@ -135,11 +139,14 @@ class QpPipm {
   static constexpr double kRhoInit = 1e-6, kDeltaInit = 1e-4, kRegMin = 1e-8, kRegMax = 1e2;
   static constexpr double kFrac = 0.99;  // fraction of the step to the boundary
   // no halving of the best score in this many iterations: stalled (the tolerances are out of reach in double
-  // precision, or the problem is nearly infeasible)
-  static constexpr int kStallIterations = 40;
+  // precision, or the problem is nearly infeasible). Patient, because the score may have to get worse for a long
+  // time first: where the optimal multipliers are large (the LISWET-like fits of tests/optim/qp_mm_like.hpp,
+  // |y*| ~ 1e5), y grows by at most about residual / delta per step, and the gap grows with it before it falls
+  // (40 stopped them all; 150 solves them; prox_max_iter bounds the cost either way)
+  static constexpr int kStallIterations = kQpPipmStallIterations;
   static constexpr double kMuResidualFloor = 1e-2;  // see iterate(): the corrector's target vs the residuals
   static constexpr int kStallRegIterations = 5;      // see iterate(): the regularization of a stalling solve
-  static constexpr double kRegMinStalled = 1e-10;
+  static constexpr double kRegMinStalled = 1e-14;  // see iterate(); 1e-10 left the LISWET-like fits at ~1e-5
 
   // Row kinds: eq (equality), lower/upper finite sides of inequality rows, folded (one nonzero, not an equality).
   void splitRows(const std::vector<QpRowType>& type) {
@@ -547,7 +554,9 @@ class QpPipm {
       // no halving of the best score in kStallRegIterations: the regularization floor drops to kRegMinStalled and
       // both shrink by 10 per iteration. A variable whose rows are all inactive moves by its dual residual over
       // rho per step and keeps that residual (Netlib's finnis: columns of cost 1e-5 at x ~ 5000 whose bound
-      // x >= 0 has to become active), so a smaller rho is what moves it
+      // x >= 0 has to become active), so a smaller rho is what moves it. Likewise a multiplier that has far to go
+      // moves by the primal residual over delta per step (a full step leaves the residual delta dy), so a smaller
+      // delta is what lets y reach a large optimum (the LISWET-like fits: |y*| ~ 1e5)
       const bool stalling = it - best_it >= kStallRegIterations;
       const double reg_min = stalling ? kRegMinStalled : kRegMin;
       rho_ = std::max(reg_min, (1.0 - rate) * rho_);

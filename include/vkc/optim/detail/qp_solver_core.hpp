@@ -242,7 +242,7 @@ class QpSolverCore : protected QpIpm {
       case detail::QpPipmExit::Stalled:
         res.status = QpStatus::MaxIterations;
         res.reason = detail::cat("proximal interior point: stalled (no halving of the worst residual-to-tolerance ratio "
-                                 "in 40 iterations) after ", out.iterations, " iterations");
+                                 "in ", kQpPipmStallIterations, " iterations) after ", out.iterations, " iterations");
         break;
       case detail::QpPipmExit::TimeLimit:
         res.status = QpStatus::TimeLimit;
