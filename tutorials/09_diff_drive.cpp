@@ -4,9 +4,9 @@
 // VKC alike, and the A* path is initialized as a drive (turn in place, drive straight, turn at corners).
 // This program plans the door and the drawer of Sec. IV-C with both base models from the same seeded starts and
 // prints success, efforts, lateral slip and planning time side by side; it draws the two base paths of the first
-// start (door_paths.svg, drawer_paths.svg). A differential-drive task that fails is planned once more with the
-// reach's goal placement and arm branch chosen by the act that follows (chooseReachByAct(): GoalIkOptions::variants
-// and ::score); its time counts both tries.
+// start (door_paths.svg, drawer_paths.svg). A differential-drive task whose first try fails is tried once more by
+// planTask() with the reach's goal placement and arm branch chosen by the act that follows (chooseReachByAct() of
+// reach_choice.hpp); its time counts both tries.
 //
 // Usage: tutorial_09_diff_drive [OUTPUT] [STARTS (1)] [door|drawer|both] [--verbose]   (the page's numbers:
 // STARTS = 50). --verbose prints one line per start and base model (each stage's status, SCO iterations, QP
@@ -22,11 +22,9 @@
 #include <cstring>
 #include <filesystem>
 #include <chrono>
-#include <memory>
 #include <string>
 #include <vector>
 
-#include "vkc/kinematics/ur_ik.hpp"
 #include "vkc/planning/base_model.hpp"
 #include "vkc/planning/metrics.hpp"
 #include "vkc/planning/tasks.hpp"
@@ -93,81 +91,6 @@ void printStages(std::size_t k, const vkc::TaskPlanResult& r, vkc::BaseModel mod
               initSlip(r.act), r.act.base_path.size(), steps(r.act.initial_trajectory).c_str());
 }
 
-// The reach of a differential-drive base chosen by the act that follows (GoalIkOptions::variants and ::score, for
-// the reach stage's configurations only; the act stage's goal placements are ranked by the planner): every IK
-// solution of the reach also with the base moved by up to 0.4 m across its heading and 0.25 m along it, and the arm
-// in each closed-form branch (solveUrIk()) that keeps the hand at the grasp; each judged by the act's initial
-// trajectory from there (its goal placement on a straight drive, the drive in step with the object, the arm alone
-// on the closed chain: closedChainDriveInitialization()): how deep the robot's links other than the base pass the
-// object's fixed link (the door frame) over it, the clearance the optimizer cannot make by driving the base, and
-// how far the arm comes within d_safe of itself (initialTrajectoryDefect()); then the distance from the start. The
-// act's problem is built once (graspedState() at the first candidate): the grasp is the same at every candidate,
-// only the start differs.
-void chooseReachByAct(const vkc::TaskSetup& setup, vkc::PlannerOptions& o) {
-  const auto task = std::make_shared<const vkc::TaskSetup>(setup);
-  const auto reach = std::make_shared<const vkc::PlanningProblem>(vkc::reachProblem(setup));
-  const vkc::UrIkGeometry g = vkc::urIkGeometry(reach->model);
-  const int nq = reach->model.nq();
-  o.ik.variants = [reach, g, nq](const Eigen::VectorXd& q) {
-    std::vector<Eigen::VectorXd> out;
-    if (q.size() != nq) return out;
-    vkc::Data d(reach->model);
-    vkc::forwardKinematics(reach->model, d, q);
-    const Eigen::Isometry3d flange = d.link_poses[g.flange_link];  // the hand's pose, kept
-    Eigen::Matrix<double, 6, 1> ref;
-    for (int j = 0; j < 6; ++j) ref[j] = q[g.q_index[j]];
-    const Eigen::Vector2d ahead(std::cos(q[2]), std::sin(q[2])), left(-ahead.y(), ahead.x());
-    for (double forward : {0.0, 0.25})
-      for (double side : {-0.4, -0.2, 0.0, 0.2, 0.4}) {  // the base moved along its heading and across it
-        Eigen::VectorXd b = q;
-        b.head<2>() += forward * ahead + side * left;
-        vkc::forwardKinematics(reach->model, d, b);
-        for (const vkc::UrIkSolution& s :
-             vkc::solveUrIk(g, d.link_poses[g.base_link].inverse() * flange, ref).solutions) {
-          Eigen::VectorXd v = b;
-          for (int j = 0; j < 6; ++j) v[g.q_index[j]] = s.q[j];
-          if ((v - q).norm() > 1e-6) out.push_back(v);
-        }
-      }
-    return out;
-  };
-  auto act = std::make_shared<vkc::PlanningProblem>();  // built at the first candidate
-  auto scene = std::make_shared<std::unique_ptr<vkc::CollisionScene>>();
-  const vkc::PlannerOptions plain = o;  // the act's settings (without the score below)
-  o.ik.score = [task, reach, act, scene, nq, plain](const Eigen::VectorXd& q) {
-    if (q.size() != nq) return 0.0;  // an act stage's placement: the planner's own ranking
-    if (!*scene) {
-      *act = vkc::actProblem(*task, vkc::graspedState(*task, reach->chain.toModelQ(q)));
-      *scene = std::make_unique<vkc::CollisionScene>(vkc::makeCollisionScene(*act));
-    }
-    vkc::PlanningProblem p = *act;  // the robot's joints from the candidate, the object's as they are
-    for (int i = 0; i < nq; ++i)
-      if (p.model.hasJoint(reach->model.qNames()[i])) p.start[p.model.qIndex(reach->model.qNames()[i])] = q[i];
-    vkc::GoalIkOptions ik = plain.ik;
-    ik.face_target = true;
-    const vkc::GoalConfigurationResult goal = vkc::goalConfiguration(p, **scene, ik);
-    double defect = 10.0;  // no goal placement for the act
-    if (goal.found) {
-      Eigen::MatrixXd init = vkc::interpolatedInitialization(p.start, goal.q, plain.steps);
-      vkc::driveInitialization(p, {}, plain.base, plain.velocity_limit, init);
-      vkc::closedChainDriveInitialization(p, init);
-      const std::string& frame = task->state.object(task->object).root_link;
-      auto arm = [&](const std::string& l) {  // a robot link other than the base
-        return l != task->robot.base_link && p.model.hasLink(l) && task->state.linkOwner(l) == nullptr;
-      };
-      defect = vkc::initialTrajectoryDefect(p, **scene, init, plain.safety_distance + plain.collision_buffer,
-                                            [&](const vkc::Contact& c) {
-                                              if ((c.name_a == frame) == (c.name_b == frame)) return false;
-                                              return arm(c.name_a == frame ? c.name_b : c.name_a);
-                                            }) +
-               vkc::initialTrajectoryDefect(p, **scene, init, plain.safety_distance, [&](const vkc::Contact& c) {
-                 return arm(c.name_a) && arm(c.name_b);  // the arm folded onto itself (forearm and gripper)
-               });
-    }
-    return 1000.0 * defect + (q - reach->start).squaredNorm();
-  };
-}
-
 double median(std::vector<double> v) {
   if (v.empty()) return 0.0;
   std::sort(v.begin(), v.end());
@@ -200,24 +123,22 @@ bool runTask(const vkc::Scene& scene, const std::string& task_name, int n, const
       options.base.model = models[b];     // ... with the base model
       // a differential-drive base reaches the handle facing it, so that the act drives along its heading
       options.ik.face_target = models[b] == vkc::BaseModel::DifferentialDrive;
-      vkc::TaskPlanResult r = vkc::planTask(setup, options);
-      // a differential-drive task that fails is planned once more with its reach chosen by the act that follows
-      // (the drawer rarely needs it; the door's arm branch decides whether the wrist clears the jamb); its time
-      // counts both tries
-      if (models[b] == vkc::BaseModel::DifferentialDrive && setup.ok && r.status != vkc::PlanStatus::Success) {
-        const double first = r.planning_time;
-        chooseReachByAct(setup, options);
-        r = vkc::planTask(setup, options);
-        r.planning_time += first;
-        ++tally[b].second_tries;
-      }
+      // a differential-drive task whose first try fails is tried once more by planTask() with its reach chosen by
+      // the act that follows (chooseReachByAct(); the drawer rarely needs it; the door's arm branch and base
+      // placement decide whether the arm clears the frame and the base the jamb); its time counts both tries
+      const vkc::TaskPlanResult r = vkc::planTask(setup, options);
+      if (r.reach_chosen_by_act) ++tally[b].second_tries;
       const bool ok = r.status == vkc::PlanStatus::Success;
-      const vkc::PlanMetrics m = vkc::computeMetrics(r.trajectory, r.roles, ok, r.planning_time);
+      vkc::PlanMetrics m;  // no rows when the time ran out before the reach
+      if (r.trajectory.rows() > 0) m = vkc::computeMetrics(r.trajectory, r.roles, ok, r.planning_time);
+      m.planning_time = r.planning_time;
       Tally& t = tally[b];
       ++t.starts;
       t.times.push_back(m.planning_time);
       hashInto(t.checksum, r.trajectory);
       if (verbose) printStages(k, r, models[b]);
+      if (verbose && ok && r.reach_chosen_by_act)  // which ranked candidate planned
+        std::printf("   %s", r.reason.substr(r.reason.rfind("the reach chosen")).c_str());
       if (ok) {
         ++t.success;
         t.base_effort += m.base_effort;

@@ -62,6 +62,7 @@
 #include "vkc/planning/metrics.hpp"
 #include "vkc/planning/planner.hpp"
 #include "vkc/planning/problem.hpp"
+#include "vkc/planning/reach_choice.hpp"
 #include "vkc/planning/replan.hpp"
 #include "vkc/planning/scene_contacts.hpp"
 #include "vkc/planning/task_plan.hpp"

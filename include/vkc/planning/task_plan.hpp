@@ -51,6 +51,7 @@
 #include "vkc/planning/actions.hpp"
 #include "vkc/planning/metrics.hpp"
 #include "vkc/planning/tasks.hpp"
+#include "vkc/planning/reach_choice.hpp"
 
 namespace vkc {
 
@@ -1048,7 +1049,11 @@ inline SequenceResult planSequence(const SequenceSetup& setup, const std::vector
 /// than `options.time_limit` has passed, and every stage's plan() gets at most the time left of `options.time_limit`
 /// counted from the call (planSequence()'s `time_limit`), so the whole task ends within the time limit (plus
 /// plan()'s bounded overshoot) with PlanStatus::TimeLimit. Only failed tries cost extra time; `planning_time`
-/// counts every try. Bad options end the task with PlanStatus::InvalidProblem (no retry). The sequence is
+/// counts every try. With a DifferentialDrive base (`options.base.model`) and `task_attempts` > 1, the tries after a
+/// failed first one (not for bad input or the time limit) are up to `task_attempts` more, with the reach chosen by
+/// the act that follows (chooseReachByAct(), default settings; `reach_chosen_by_act`): a base that can only
+/// drive along its heading must leave the reach where, and with the arm in the branch in which, the act can push the
+/// object open (a door) or pull it (a drawer). Bad options end the task with PlanStatus::InvalidProblem (no retry). The sequence is
 /// validated as a whole (validateSequence()) besides each stage. The A* grid of each stage holds the obstacles
 /// only (SequenceSetup::objects_in_grid is false), as the task's own problems do.
 /// @param setup the task (from setupTask(); its ONE joint goal).
@@ -1088,12 +1093,24 @@ inline TaskPlanResult planTask(const TaskSetup& setup, const PlannerOptions& opt
   const JointGoalSpec& goal = setup.goals.front();
   Action act = operate(setup.object, goal.joint.substr(obj.prefix.size()), goal.value, spec, false);
   act.joint_tolerance = goal.tolerance;
-  const SequenceResult s = planSequence(seq, {grasp(setup.object, spec), act}, options, task_attempts,
-                                        options.time_limit);
+  const std::vector<Action> actions{grasp(setup.object, spec), act};
+  const bool choose = options.base.model == BaseModel::DifferentialDrive && task_attempts > 1;
+  SequenceResult s = planSequence(seq, actions, options, choose ? 1 : task_attempts, options.time_limit);
+  std::string chosen;  // a differential-drive task's later tries: the reach chosen by the act
+  if (choose && s.status != PlanStatus::Success && s.status != PlanStatus::InvalidProblem &&
+      s.status != PlanStatus::TimeLimit && detail::secondsSince(t0) < options.time_limit) {
+    const std::string first = s.actions.empty() ? s.reason + "\n" : s.actions.front().failed_tries;
+    PlannerOptions o = options;
+    chooseReachByAct(setup, o);
+    s = planSequence(seq, actions, o, task_attempts, options.time_limit - detail::secondsSince(t0));
+    r.reach_chosen_by_act = true;
+    chosen = "(the reach chosen by the act from try 2)\n";
+    if (!s.actions.empty()) s.actions.front().failed_tries = first + s.actions.front().failed_tries;
+  }
   r.status = s.status;
   const std::string tries = s.actions.empty() ? "" : s.actions.front().failed_tries;
   if (s.status != PlanStatus::Success) r.reason = tries.empty() ? s.reason : tries;
-  else if (!tries.empty()) r.reason = "succeeded after failed tries:\n" + tries;
+  else if (!tries.empty()) r.reason = "succeeded after failed tries:\n" + tries + chosen;
   if (!s.actions.empty() && !s.actions[0].stages.empty()) r.reach = s.actions[0].stages.front().plan;
   if (!s.actions.empty() && s.actions[0].status == PlanStatus::Success) r.grasped = s.actions[0].end_state;
   if (s.actions.size() > 1 && !s.actions[1].stages.empty()) r.act = s.actions[1].stages.front().plan;

@@ -250,6 +250,9 @@ struct TaskPlanResult {
   std::vector<std::string> joint_names;             ///< columns of `trajectory`
   std::vector<JointRole> roles;                     ///< role of each column
   double planning_time = 0.0;                       ///< seconds, both stages
+  /// The last try's reach was chosen by the act that follows (a differential-drive task whose plain first try
+  /// failed: chooseReachByAct(), reach_choice.hpp).
+  bool reach_chosen_by_act = false;
 };
 
 namespace detail {
@@ -291,5 +294,6 @@ inline Eigen::MatrixXd joinStages(const Eigen::MatrixXd& a, const Eigen::MatrixX
 
 }  // namespace vkc
 
-// planTask(), the two-action sequence grasp() + operate() of planSequence(), is defined with the sequences.
-#include "vkc/planning/task_plan.hpp"
+// The reach chosen by the act (reach_choice.hpp, which then includes task_plan.hpp: planTask(), the two-action
+// sequence grasp() + operate() of planSequence(), defined with the sequences, uses it for a differential-drive base).
+#include "vkc/planning/reach_choice.hpp"
