@@ -148,7 +148,7 @@ struct QpSettings {
   /// QpMethod::InteriorPoint only: when it does not converge, run ADMM (QpResult::method then says Admm and the
   /// reason starts with "ADMM fallback"); false returns the interior point's own status.
   bool admm_fallback = true;
-  int prox_max_iter = 200;             ///< iteration limit of QpMethod::ProximalInteriorPoint.
+  int prox_max_iter = 500;             ///< iteration limit of QpMethod::ProximalInteriorPoint (Netlib's finnis: 277).
   /// Absolute tolerance of the duality gap; a negative value means "eps_abs" (see QpStatus::Solved).
   double eps_gap_abs = -1.0;
   /// Relative tolerance of the duality gap; a negative value means "eps_rel".
