@@ -458,22 +458,30 @@ class SceneContactSource {
       for (int l = 0; l < n; ++l) poses_[i][l] = probe_->link_poses[l];
     }
     motion_next_segment_ = t + 1;
-    // displacement of every geometry of link l between two poses: centre change + rotation angle x radius
-    auto geometryDisplacement = [&](const Eigen::Isometry3d& A, const Eigen::Isometry3d& B, int k) {
-      const double angle = std::abs(Eigen::AngleAxisd(A.linear().transpose() * B.linear()).angle());
+    // displacement of every geometry of link l between two poses: centre change + rotation angle x radius (the
+    // angle, one per pair of poses, computed once for all of the link's geometries)
+    auto rotationAngle = [](const Eigen::Isometry3d& A, const Eigen::Isometry3d& B) {
+      return std::abs(Eigen::AngleAxisd(A.linear().transpose() * B.linear()).angle());
+    };
+    auto geometryDisplacement = [&](const Eigen::Isometry3d& A, const Eigen::Isometry3d& B, double angle, int k) {
       return (B * centres_[k] - A * centres_[k]).norm() + angle * radii_[k];
     };
     for (int piece = 0; piece < 2; ++piece) {
-      for (int l = 0; l < n; ++l)
+      for (int l = 0; l < n; ++l) {
+        if (geom_offset_[l] == geom_offset_[l + 1]) continue;
+        const double angle = rotationAngle(poses_[piece][l], poses_[piece + 1][l]);
         for (int k = geom_offset_[l]; k < geom_offset_[l + 1]; ++k)
-          motion_[k] += geometryDisplacement(poses_[piece][l], poses_[piece + 1][l], k);
+          motion_[k] += geometryDisplacement(poses_[piece][l], poses_[piece + 1][l], angle, k);
+      }
       for (size_t r = 0; r < relative_.size(); ++r) {  // motion of link l in the frame of its ancestor c
         const auto [l, c] = relative_[r];
         if (l == c) continue;
         const Eigen::Isometry3d A = poses_[piece][c].inverse() * poses_[piece][l];
         const Eigen::Isometry3d B = poses_[piece + 1][c].inverse() * poses_[piece + 1][l];
+        const double angle = rotationAngle(A, B);
         double m = 0.0;
-        for (int k = geom_offset_[l]; k < geom_offset_[l + 1]; ++k) m = std::max(m, geometryDisplacement(A, B, k));
+        for (int k = geom_offset_[l]; k < geom_offset_[l + 1]; ++k)
+          m = std::max(m, geometryDisplacement(A, B, angle, k));
         relative_motion_[r] += m;
       }
     }

@@ -753,7 +753,11 @@ inline double separationLowerBound(const fcl::CollisionObjectd& a, const fcl::Co
   double best = -std::numeric_limits<double>::infinity();
   if (!A.init(a) || !B.init(b)) return best;
   auto gap = [&](const Eigen::Vector3d& u) {  // u need not point from A to B: both orders are tried
-    const double ab = -B.value(-u) - A.value(u), ba = -A.value(-u) - B.value(u);
+    // the gaps -h_B(-u) - h_A(u) and -h_A(-u) - h_B(u), with h(-u) = -(u.c) + extent(R' u) bit for bit as value()
+    // computes it (negation is exact and every extent is even in its argument): two extents per direction, not four
+    const double ua = u.dot(A.c), ub = u.dot(B.c);
+    const double ea = A.extent(A.R.transpose() * u), eb = B.extent(B.R.transpose() * u);
+    const double ab = -(-ub + eb) - (ua + ea), ba = -(-ua + ea) - (ub + eb);
     best = std::max(best, std::max(ab, ba));
   };
   const Eigen::Vector3d d = B.c - A.c;
