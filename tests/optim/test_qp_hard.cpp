@@ -5,6 +5,7 @@
 #include <catch2/catch.hpp>
 
 #include "qp_hard_problems.hpp"
+#include "qp_mm_like.hpp"
 #include "vkc/optim/qp.hpp"
 
 #include <Eigen/Dense>
@@ -201,4 +202,44 @@ TEST_CASE("qp hard: the proximal interior point stops at time_limit", "[qp][hard
   CHECK(r.reason.find("time limit") != std::string::npos);
   REQUIRE(r.x.size() == h.qp.q.size());
   CHECK(r.x.allFinite());
+}
+
+TEST_CASE("qp hard: POWELL20 (every row active, no interior) reaches its closed-form optimum", "[qp][hard]") {
+  // the rows' left sides sum to zero and so do their right sides: x_{k+1} - x_k = r_k for every k, so x = c + t 1
+  // with c_1 = 0, c_{k+1} = c_k + r_k, and the minimum of ||x||^2 / 2 over t is at t = -mean(c)
+  const int n = 1000;
+  const vkc::testing::hard::HardQp h = vkc::testing::mmlike::powell20(n);
+  Eigen::VectorXd c = Eigen::VectorXd::Zero(n);
+  for (int k = 1; k <= n - 1; ++k) c[k] = c[k - 1] - 0.5 + ((k % 2 == 0) ? k : -k);
+  const Eigen::VectorXd x_star = c.array() - c.mean();
+  const vkc::QpResult r = vkc::solveQp(h.qp);
+  CAPTURE(r.reason);
+  REQUIRE(r.status == vkc::QpStatus::Solved);
+  const vkc::testing::hard::Check chk = vkc::testing::hard::check(h.qp, r.x, r.y);
+  CHECK(chk.prim <= 1e-6);
+  CHECK(chk.dual <= 1e-6);
+  CHECK(chk.gap <= 1e-6);
+  CHECK(r.objective == Approx(0.5 * x_star.squaredNorm()).epsilon(1e-9));
+  CHECK((r.x - x_star).lpNorm<Eigen::Infinity>() < 1e-4);
+}
+
+TEST_CASE("qp hard: a LISWET-like fit whose multipliers are ~1e5 is solved (the stalled regularization floor)",
+          "[qp][hard]") {
+  // concave data under a convexity constraint: the fit is linear, every row active, |y*| ~ 1e5. With the stalled
+  // floor at 1e-10 and a 40-iteration stall test the solve stopped at a gap of 1e-4
+  const vkc::testing::hard::HardQp h = vkc::testing::mmlike::liswet(2000, 2, 1);
+  const vkc::QpResult r = vkc::solveQp(h.qp);
+  CAPTURE(r.reason);
+  REQUIRE(r.status == vkc::QpStatus::Solved);
+  const vkc::testing::hard::Check chk = vkc::testing::hard::check(h.qp, r.x, r.y);
+  CHECK(chk.prim <= 1e-6);
+  CHECK(chk.dual <= 1e-6);
+  CHECK(chk.gap <= 1e-6);
+  CHECK(r.y.lpNorm<Eigen::Infinity>() > 1e4);
+  // the fit is the least-squares line through the data (every second difference zero)
+  const Eigen::Index m = h.qp.q.size();
+  Eigen::MatrixXd V(m, 2);
+  for (Eigen::Index i = 0; i < m; ++i) V(i, 0) = 1.0, V(i, 1) = static_cast<double>(i) / (m - 1);
+  const Eigen::VectorXd line = V * (V.transpose() * V).ldlt().solve(V.transpose() * (-h.qp.q));
+  CHECK((r.x - line).lpNorm<Eigen::Infinity>() < 1e-5);
 }
