@@ -1,6 +1,6 @@
 /// @file
 /// @brief QPs built in the manner of problems of the Maros-Meszaros set whose definitions are formulas (CUTEr's
-/// POWELL20, CVXQP1-3, LISWET / YAO, DTOC3, HUESTIS, BOYD), at sizes we choose, and "Q-variants" of LP files (a
+/// POWELL20, CVXQP1-3, LISWET / YAO, DTOC3, HUESTIS, BOYD, AUG2D), at sizes we choose, and "Q-variants" of LP files (a
 /// sparse rank-deficient P added to a Netlib LP, as QAFIRO, QBRANDY, ... are Netlib LPs with a quadratic term).
 /// For vkc_qp_bench (tools/), which judges them by the qpbenchmark rules (residuals and gap recomputed from the data;
 /// no optimum is assumed). These are our reading of the definitions, not the set's files: a rate on them is not a
@@ -178,6 +178,28 @@ inline HardQp boyd(int n, int m, unsigned seed) {
   return make("BOYD-like", "boyd_" + std::to_string(n), sparse(n, n, p), q, sparse(m + n, n, a), l, u);
 }
 
+/// AUG2D-like (the expanded system of a 2-D PDE): flows x_e on the edges of an N x N grid (right and up),
+/// min ½‖x‖² s.t. the divergence at every node equals b_v, with b of zero mean. Equality-only, and the node rows are
+/// dependent (they sum to zero) but consistent.
+inline HardQp aug2d(int N) {
+  auto node = [N](int i, int j) { return i * N + j; };
+  Triplets p, a;
+  int e = 0;
+  for (int i = 0; i < N; ++i)
+    for (int j = 0; j < N; ++j) {
+      if (j + 1 < N) a.emplace_back(node(i, j), e, -1.0), a.emplace_back(node(i, j + 1), e, 1.0), p.emplace_back(e, e, 1.0), ++e;
+      if (i + 1 < N) a.emplace_back(node(i, j), e, -1.0), a.emplace_back(node(i + 1, j), e, 1.0), p.emplace_back(e, e, 1.0), ++e;
+    }
+  const int nv = N * N;
+  Eigen::VectorXd b(nv);
+  const double pi = std::acos(-1.0);
+  for (int i = 0; i < N; ++i)
+    for (int j = 0; j < N; ++j) b[node(i, j)] = std::sin(2 * pi * (i + 0.5) / N) * std::cos(2 * pi * (j + 0.5) / N);
+  b.array() -= b.mean();
+  return make("AUG2D-like", "aug2d_" + std::to_string(N), sparse(e, e, p), Eigen::VectorXd::Zero(e), sparse(nv, e, a),
+              b, b);
+}
+
 /// An LP file with a quadratic term added: P = B'B with B sparse (n/5 rows, 3 entries each, normal values times
 /// the mean magnitude of the nonzero costs), so P is rank-deficient; as the set's QAFIRO, QBRANDY, ... add a
 /// quadratic term to Netlib LPs (their P are the set's data, not this one).
@@ -212,6 +234,7 @@ inline std::vector<HardQp> mmLikeSet() {
   for (int n : {2000, 10000}) v.push_back(liswet(n, 3, 2));
   for (int N : {1000, 5000}) v.push_back(dtoc3(N));
   for (int n : {1000, 10000}) v.push_back(huestis(n));
+  for (int N : {30, 100}) v.push_back(aug2d(N));
   v.push_back(boyd(5000, 10, 3));
   v.push_back(boyd(20000, 18, 4));
   return v;
