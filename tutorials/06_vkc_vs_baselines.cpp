@@ -234,8 +234,9 @@ int main(int argc, char** argv) try {
   // the baselines' options for a task: the scene's regions (or whole-chain IK), then the regions given as arguments
   auto taskBaseline = [&](const Task& t) {
     vkc::BaselineOptions b = regions ? vkc::withTaskRegions(baseline, vkc::sceneTask(t.scene, t.name)) : baseline;
-    if (!opt.settings.at("reach-region").empty()) overrideRegion(b.reach_region, opt.settings.at("reach-region"), "reach-region");
-    if (!opt.settings.at("final-region").empty()) overrideRegion(b.final_region, opt.settings.at("final-region"), "final-region");
+    for (const auto& [key, region] :
+         {std::pair{"reach-region", &b.reach_region}, std::pair{"final-region", &b.final_region}})
+      if (!opt.settings.at(key).empty()) overrideRegion(*region, opt.settings.at(key), key);
     return b;
   };
   std::vector<Task> tasks = {{"open_door", vkc::doorRoomScene(), {}}, {"open_drawer", vkc::drawerRoomScene(), {}}};

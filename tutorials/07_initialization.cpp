@@ -10,13 +10,23 @@
 // (ivb_summary.csv) and a Markdown table beside the paper's Fig. 3d (ivb.md). Every (start, initialization) is
 // deterministic (fixed seeds), so each is run once. scripts/figures.py draws Fig. 3d from the summary.
 //
+// The planner runs as the paper states it: one goal per stage, nothing pulling the last waypoint toward the IK goal
+// configuration (--pull on: the library's default pull, PlannerOptions::goal_attraction_weight = 5). The paper runs
+// each of its 50 starts 10 times, the authors' code drawing the base's velocity weight anew (30-49) on each run;
+// --runs K does so here (run 0: the default weight 40 and IK seed; run k > 0: a weight drawn from 30-49 and another
+// IK seed, both seeded by start and run).
+//
 // Usage: tutorial_07_initialization [OUTPUT] [--starts N (2)] [--shard i/N] [--merge] [--fresh] [--quiet]
-//          [--time-limit SECONDS per stage (5)]
+//          [--time-limit SECONDS per stage (5)] [--pull off|on] [--runs K (1)] [--scenarios 1,2,3]
+//          [--inits stationary,interpolated,astar]
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -50,9 +60,24 @@ std::filesystem::path firstStartCsv(const std::filesystem::path& out, int scenar
 }  // namespace
 
 int main(int argc, char** argv) try {
-  const vkc::TrialOptions opt =
-      vkc::parseTrialArguments(argc, argv, "vkc_output/07_initialization", 2, {{"time-limit", "5"}});
+  const vkc::TrialOptions opt = vkc::parseTrialArguments(
+      argc, argv, "vkc_output/07_initialization", 2,
+      {{"time-limit", "5"}, {"pull", "off"}, {"runs", "1"}, {"scenarios", "1,2,3"},
+       {"inits", "stationary,interpolated,astar"}});
   const double time_limit = vkc::trialSetting(opt, "time-limit", 1e-3, 3600.0);
+  if (opt.settings.at("pull") != "off" && opt.settings.at("pull") != "on")
+    throw vkc::InvalidArgument("argument --pull: '" + opt.settings.at("pull") + "', expected off or on");
+  const bool pull = opt.settings.at("pull") == "on";
+  const double runs_setting = vkc::trialSetting(opt, "runs", 1, 100);
+  if (runs_setting != std::floor(runs_setting))
+    throw vkc::InvalidArgument("argument --runs: " + opt.settings.at("runs") + ", expected a whole number of runs");
+  const int runs = static_cast<int>(runs_setting);
+  const std::vector<std::string> scenario_list = vkc::trialSettingList(opt, "scenarios", {"1", "2", "3"});
+  const std::vector<std::string> init_list =
+      vkc::trialSettingList(opt, "inits", {"stationary", "interpolated", "astar"});
+  auto wanted = [](const std::vector<std::string>& list, const std::string& x) {
+    return std::find(list.begin(), list.end(), x) != list.end();
+  };
   const vkc::InitMethod methods[3] = {vkc::InitMethod::Stationary, vkc::InitMethod::Interpolated,
                                       vkc::InitMethod::AStar};
   const char* colors[3] = {"#d62728", "#2ca02c", "#1f77b4"};
@@ -62,22 +87,34 @@ int main(int argc, char** argv) try {
   for (int sc = 1; sc <= 3; ++sc) {
     scenes.push_back(vkc::arenaScene(sc));
     starts.push_back(vkc::sampleStarts(scenes.back(), "stick_to_cube", opt.starts, 3));
-    for (int s = 0; s < static_cast<int>(starts.back().size()); ++s)
-      for (const auto m : methods) trials.push_back({"scenario_" + std::to_string(sc), vkc::toString(m), s});
+    if (!wanted(scenario_list, std::to_string(sc))) continue;
+    // trial k is start k / runs, run k % runs
+    for (int k = 0; k < static_cast<int>(starts.back().size()) * runs; ++k)
+      for (const auto m : methods)
+        if (wanted(init_list, vkc::toString(m)))
+          trials.push_back({"scenario_" + std::to_string(sc), vkc::toString(m), k});
   }
-  std::printf("Initialization study of Sec. IV-B: stick to cube, 3 scenarios x 3 initializations x %d seeded starts "
-              "(seed 3), %.3g s per stage; each (start, initialization) is deterministic, so it runs once; shard "
-              "%d/%d\n",
-              opt.starts, time_limit, opt.shard_index + 1, opt.shard_count);
-  const std::vector<std::string> columns = {"start_x", "start_y", "start_yaw", "success", "pick_status",
-                                            "use_status", "base_effort", "arm_effort", "planning_time", "reason"};
+  std::printf("Initialization study of Sec. IV-B: stick to cube, %zu scenarios x %zu initializations x %d seeded "
+              "starts (seed 3) x %d run%s, %.3g s per stage, pull toward the IK goal configuration %s; shard %d/%d\n",
+              scenario_list.size(), init_list.size(), opt.starts, runs, runs == 1 ? "" : "s", time_limit,
+              pull ? "on" : "off (the paper's)", opt.shard_index + 1, opt.shard_count);
+  const std::vector<std::string> columns = {"start_x", "start_y", "start_yaw", "run", "base_velocity_weight",
+                                            "success", "pick_status", "use_status", "base_effort", "arm_effort",
+                                            "planning_time", "reason"};
   vkc::runTrials(opt, "ivb", columns, trials, [&](const vkc::TrialKey& key) {
     const int sc = key.condition.back() - '0';
-    const Eigen::Vector3d& start = starts[sc - 1].at(static_cast<std::size_t>(key.start));
+    const int run = key.start % runs;
+    const Eigen::Vector3d& start = starts[sc - 1].at(static_cast<std::size_t>(key.start / runs));
     vkc::PlannerOptions options;
     for (const auto m : methods)
       if (key.method == vkc::toString(m)) options.init = m;
     options.time_limit = time_limit;  // per stage; a failing initialization ends in limits, not a long search
+    options.goal_attraction_weight = pull ? 5.0 : 0.0;
+    if (run > 0) {  // the authors' per-run draw of the base's velocity weight, and another IK seed
+      std::mt19937 rng(1000u * static_cast<unsigned>(key.start / runs) + static_cast<unsigned>(run));
+      options.base_velocity_weight = 30.0 + static_cast<double>(rng() % 20);
+      options.ik.seed = 7u + 1000u * static_cast<unsigned>(run);
+    }
     const vkc::SequenceResult r = runStick(scenes[sc - 1], start, options);
     const bool ok = r.status == vkc::PlanStatus::Success;
     if (key.start == 0) {  // an empty trajectory (an early failure) leaves no file
@@ -86,12 +123,18 @@ int main(int argc, char** argv) try {
       if (r.trajectory.cols() == static_cast<Eigen::Index>(r.joint_names.size()))
         vkc::writeTrajectoryCsv(path.string(), r.joint_names, r.trajectory);
     }
-    const vkc::PlanMetrics m = vkc::computeMetrics(r.trajectory, r.roles, ok, r.planning_time);
+    // a run that failed before any stage produced a trajectory has no efforts (and no columns to measure them on)
+    const bool measurable =
+        r.trajectory.rows() > 0 && r.trajectory.cols() == static_cast<Eigen::Index>(r.roles.size());
+    const vkc::PlanMetrics m =
+        measurable ? vkc::computeMetrics(r.trajectory, r.roles, ok, r.planning_time) : vkc::PlanMetrics{};
     const std::string why = r.reason.substr(0, std::min<std::size_t>(r.reason.find('\n'), 200));
     if (!ok && !opt.quiet) std::printf("    %s failed: %s\n", key.method.c_str(), why.c_str());
     const auto f = vkc::trialField;
-    return std::vector<std::string>{f(start.x()), f(start.y()), f(start.z()), ok ? "1" : "0", actionStatus(r, 0),
-                                    actionStatus(r, 1), f(m.base_effort), f(m.arm_effort), f(r.planning_time), why};
+    return std::vector<std::string>{f(start.x()),   f(start.y()),        f(start.z()),
+                                    std::to_string(run), f(options.base_velocity_weight), ok ? "1" : "0",
+                                    actionStatus(r, 0), actionStatus(r, 1), f(m.base_effort),
+                                    f(m.arm_effort),    f(r.planning_time), why};
   });
   if (vkc::shardRunDone(opt)) return 0;
 
@@ -116,7 +159,7 @@ int main(int argc, char** argv) try {
   // one picture per scenario: the obstacles and the three base paths of the first start
   const std::size_t success = table.column("success");
   for (int sc = 1; sc <= 3; ++sc) {
-    if (starts[sc - 1].empty()) continue;
+    if (starts[sc - 1].empty() || !wanted(scenario_list, std::to_string(sc))) continue;
     vkc::TopDownSvg svg(40.0);
     svg.setTitle("Fig. 3, scenario " + std::to_string(sc) + ": base paths of the first start by initialization");
     svg.addObstacles(vkc::setupTask(scenes[sc - 1], "stick_to_cube", starts[sc - 1][0]).obstacles,
