@@ -4,17 +4,20 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <limits>
 #include <random>
 #include <string>
 #include <vector>
 
 #include "mini_vkc.hpp"
+#include "vkc/kinematics/ur_ik.hpp"
 #include "term_test_helpers.hpp"
 #include "untimed_options.hpp"
 #include "vkc/planning/base_model.hpp"
 #include "vkc/planning/initialization.hpp"
 #include "vkc/planning/metrics.hpp"
 #include "vkc/planning/planner.hpp"
+#include "vkc/planning/reach_choice.hpp"
 #include "vkc/planning/tasks.hpp"
 #include "vkc/planning/trajectory_terms.hpp"
 #include "vkc/planning/validation.hpp"
@@ -413,4 +416,76 @@ TEST_CASE("drawer with a differential-drive base from seeded starts: validated, 
     CHECK(r.act.validation.max_lateral_slip <= 1e-3);
   }
   CHECK(ok == 3);
+}
+
+TEST_CASE("reach chosen by the act: the arm's branches keep the hand, the hooks leave the act's size alone",
+          "[planning][diff_drive][reach_choice]") {
+  const TaskSetup setup = setupTask(doorRoomScene(), "open_door", Eigen::Vector3d(3.5, 0.0, 0.0));
+  REQUIRE(setup.ok);
+  const PlanningProblem reach = reachProblem(setup);
+  CollisionScene scene = makeCollisionScene(reach);
+  GoalIkOptions ik;
+  ik.face_target = true;
+  const GoalConfigurationResult q = goalConfiguration(reach, scene, ik);
+  REQUIRE(q.found);
+  const int nq = reach.model.nq();
+
+  PlannerOptions o;
+  o.ik.variants = [](const Eigen::VectorXd&) { return std::vector<Eigen::VectorXd>{Eigen::VectorXd::Constant(3, 7.0)}; };
+  o.ik.score = [](const Eigen::VectorXd&) { return 42.0; };
+  ReachChoiceOptions choice;
+  chooseReachByAct(setup, o, choice);
+
+  // a configuration of another size (the act stage's): the caller's hooks, untouched
+  const Eigen::VectorXd other = Eigen::VectorXd::Zero(nq + 2);
+  REQUIRE(o.ik.variants(other).size() == 1);
+  CHECK(o.ik.variants(other).front()[0] == 7.0);
+  CHECK(o.ik.score(other) == 42.0);
+
+  // the reach's size: every variant puts the hand where q does, with the base shifted by a pair of the shifts
+  const UrIkGeometry g = urIkGeometry(reach.model);
+  Data d(reach.model);
+  forwardKinematics(reach.model, d, q.q);
+  const Eigen::Isometry3d hand = d.link_poses[g.flange_link];
+  const std::vector<Eigen::VectorXd> vars = o.ik.variants(q.q);
+  CHECK(vars.size() >= 10);  // 10 placements, at least one branch each
+  CHECK(vars.size() <= 8 * 10);
+  const Eigen::Vector2d ahead(std::cos(q.q[2]), std::sin(q.q[2])), left(-ahead.y(), ahead.x());
+  int other_shoulder = 0;
+  for (const Eigen::VectorXd& v : vars) {
+    REQUIRE(v.size() == nq);
+    forwardKinematics(reach.model, d, v);
+    CHECK((d.link_poses[g.flange_link].translation() - hand.translation()).norm() < 1e-6);
+    CHECK((d.link_poses[g.flange_link].linear() - hand.linear()).norm() < 1e-6);
+    const Eigen::Vector2d shift = v.head<2>() - q.q.head<2>();
+    const double f = shift.dot(ahead), sd = shift.dot(left);
+    CHECK(std::min(std::abs(f), std::abs(f - 0.25)) < 1e-9);
+    CHECK(std::abs(sd / 0.2 - std::round(sd / 0.2)) < 1e-9);
+    CHECK(std::abs(sd) <= 0.4 + 1e-9);
+    CHECK(v[2] == q.q[2]);
+    if (std::abs(v[g.q_index[0]] - q.q[g.q_index[0]]) > 1.0) ++other_shoulder;
+  }
+  CHECK(other_shoulder > 0);  // the other shoulder root, which random seeds rarely reach
+  // the score: the act's defect (>= 0, in steps of 1000 per m) plus the squared distance from the reach's start
+  const double sq = o.ik.score(q.q);
+  CHECK(std::isfinite(sq));
+  CHECK(sq >= (q.q - reach.start).squaredNorm() - 1e-12);
+
+  // bad settings name the field
+  ReachChoiceOptions bad;
+  bad.side_shifts.clear();
+  PlannerOptions o2;
+  CHECK_THROWS_WITH(chooseReachByAct(setup, o2, bad), Catch::Contains("side_shifts"));
+  bad = {};
+  bad.forward_shifts = {std::nan("")};
+  CHECK_THROWS_WITH(chooseReachByAct(setup, o2, bad), Catch::Contains("forward_shifts"));
+  CHECK(validateReachChoiceOptions({}).empty());
+  // planTask() checks its reach choice before planning anything
+  bad = {};
+  bad.side_shifts = {0.0, std::numeric_limits<double>::infinity()};
+  o2.base.model = BaseModel::DifferentialDrive;
+  const TaskPlanResult r = planTask(setup, o2, 2, bad);
+  CHECK(r.status == PlanStatus::InvalidProblem);
+  CHECK_THAT(r.reason, Catch::Contains("reach_choice.side_shifts"));
+  CHECK(r.trajectory.rows() == 0);
 }

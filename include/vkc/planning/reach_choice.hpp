@@ -7,7 +7,7 @@
 /// reach leaves the base and which closed-form branch the arm is in decide whether the act (the door pushed open
 /// while the base drives through the doorway) can be planned: the same hand pose with the shoulder turned the other
 /// way sweeps the forearm through the door frame. The reach's own IK (goalConfiguration()) knows nothing of the act.
-/// chooseReachByAct() sets the reach stage's goal-search hooks (GoalIkOptions::variants and ::score) so that every
+/// chooseReachByAct() sets the reach stage's goal-search hooks (GoalIkOptions::variants and GoalIkOptions::score) so that every
 /// solution of the reach also brings the arm's other closed-form branches (solveUrIk()) at base placements shifted
 /// along and across its heading, and the one returned is the one whose act starts best: the act's initial trajectory
 /// from it (its goal placement on a straight drive, the drive in step with the object, the arm alone on the closed

@@ -1051,7 +1051,7 @@ inline SequenceResult planSequence(const SequenceSetup& setup, const std::vector
 /// plan()'s bounded overshoot) with PlanStatus::TimeLimit. Only failed tries cost extra time; `planning_time`
 /// counts every try. With a DifferentialDrive base (`options.base.model`) and `task_attempts` > 1, the tries after a
 /// failed first one (not for bad input or the time limit) are up to `task_attempts` more, with the reach chosen by
-/// the act that follows (chooseReachByAct(), default settings; `reach_chosen_by_act`): a base that can only
+/// the act that follows (chooseReachByAct() with `reach_choice`; `reach_chosen_by_act`): a base that can only
 /// drive along its heading must leave the reach where, and with the arm in the branch in which, the act can push the
 /// object open (a door) or pull it (a drawer). Bad options end the task with PlanStatus::InvalidProblem (no retry). The sequence is
 /// validated as a whole (validateSequence()) besides each stage. The A* grid of each stage holds the obstacles
@@ -1059,9 +1059,12 @@ inline SequenceResult planSequence(const SequenceSetup& setup, const std::vector
 /// @param setup the task (from setupTask(); its ONE joint goal).
 /// @param options planner settings for both stages.
 /// @param task_attempts largest number of tries (in [1, 1000]; else InvalidProblem naming `task_attempts`).
+/// @param reach_choice the reach chosen by the act of a differential-drive base's later tries (checked here: a bad
+///   one is InvalidProblem naming it).
 /// @return both stages of the last try, the combined motion (the rows planned so far on a failure: the reach
 ///   alone if the act was not reached) and the status; the reason gives every failed try ("try k: ...").
-inline TaskPlanResult planTask(const TaskSetup& setup, const PlannerOptions& options = {}, int task_attempts = 2) {
+inline TaskPlanResult planTask(const TaskSetup& setup, const PlannerOptions& options = {}, int task_attempts = 2,
+                               const ReachChoiceOptions& reach_choice = {}) {
   const auto t0 = std::chrono::steady_clock::now();
   TaskPlanResult r;
   if (!setup.ok) {
@@ -1075,6 +1078,10 @@ inline TaskPlanResult planTask(const TaskSetup& setup, const PlannerOptions& opt
   }
   if (std::string e = validatePlannerOptions(options); !e.empty()) {
     r.reason = e;
+    return r;
+  }
+  if (std::string e = validateReachChoiceOptions(reach_choice); !e.empty()) {
+    r.reason = "reach_choice." + e;
     return r;
   }
   const VkcObject& obj = setup.state.object(setup.object);
@@ -1101,7 +1108,7 @@ inline TaskPlanResult planTask(const TaskSetup& setup, const PlannerOptions& opt
       s.status != PlanStatus::TimeLimit && detail::secondsSince(t0) < options.time_limit) {
     const std::string first = s.actions.empty() ? s.reason + "\n" : s.actions.front().failed_tries;
     PlannerOptions o = options;
-    chooseReachByAct(setup, o);
+    chooseReachByAct(setup, o, reach_choice);
     s = planSequence(seq, actions, o, task_attempts, options.time_limit - detail::secondsSince(t0));
     r.reach_chosen_by_act = true;
     chosen = "(the reach chosen by the act from try 2)\n";
