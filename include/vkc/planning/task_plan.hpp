@@ -1050,7 +1050,8 @@ inline SequenceResult planSequence(const SequenceSetup& setup, const std::vector
 /// counted from the call (planSequence()'s `time_limit`), so the whole task ends within the time limit (plus
 /// plan()'s bounded overshoot) with PlanStatus::TimeLimit. Only failed tries cost extra time; `planning_time`
 /// counts every try. With a DifferentialDrive base (`options.base.model`) and `task_attempts` > 1, the tries after a
-/// failed first one (not for bad input or the time limit) are up to `task_attempts` more, with the reach chosen by
+/// plain first one (a probe: one plan() attempt per stage, `options.attempts` = 1) that failed (not for bad input or the
+/// time limit) are up to `task_attempts` more, with `options` as given and the reach chosen by
 /// the act that follows (chooseReachByAct() with `reach_choice`; `reach_chosen_by_act`): a base that can only
 /// drive along its heading must leave the reach where, and with the arm in the branch in which, the act can push the
 /// object open (a door) or pull it (a drawer). Bad options end the task with PlanStatus::InvalidProblem (no retry). The sequence is
@@ -1102,7 +1103,9 @@ inline TaskPlanResult planTask(const TaskSetup& setup, const PlannerOptions& opt
   act.joint_tolerance = goal.tolerance;
   const std::vector<Action> actions{grasp(setup.object, spec), act};
   const bool choose = options.base.model == BaseModel::DifferentialDrive && task_attempts > 1;
-  SequenceResult s = planSequence(seq, actions, options, choose ? 1 : task_attempts, options.time_limit);
+  PlannerOptions plain = options;  // a differential-drive task's plain try: a probe, one attempt per stage
+  if (choose) plain.attempts = 1;
+  SequenceResult s = planSequence(seq, actions, plain, choose ? 1 : task_attempts, options.time_limit);
   std::string chosen;  // a differential-drive task's later tries: the reach chosen by the act
   if (choose && s.status != PlanStatus::Success && s.status != PlanStatus::InvalidProblem &&
       s.status != PlanStatus::TimeLimit && detail::secondsSince(t0) < options.time_limit) {
