@@ -122,11 +122,12 @@ struct BaselineOptions {
   /// plans the mobile base's motion" (Sec. IV-C) to the hand-given base pose and the optimizer keeps it
   /// collision-free. false: the A* initialization itself, validated as is (the behaviour before this option).
   bool optimize_reach = true;
-  /// The act stage's A* base path avoids the object at its goal (the door open at its target angle, with the
-  /// latch keys turned), as the authors plan the act's base motion: run_baseline1/2 (src/vkc_example/src/
-  /// benchmark_env_node.cpp) set the door to its target before planning moveBase(). false: the static obstacles
-  /// only, the object ignored (the behaviour before 0.5).
-  bool act_path_avoids_open_object = true;
+  /// The act stage's A* base path (planBaselineAct() on its own, the action sequences' stage planner, or
+  /// `optimize_act_base` off) avoids the object at its goal (the door open at its target angle), as the authors
+  /// plan the act's base motion with the door at its target (run_baseline1/2, src/vkc_example/src/
+  /// benchmark_env_node.cpp). Off by default: unoptimized, that path hugs the inflated door frame, and the base
+  /// then sweeps through the jambs; turn it on to compare. false: the static obstacles only, the object ignored.
+  bool act_path_avoids_open_object = false;
   /// planTaskBaseline(): the act stage's base motion planned like the authors' moveBase() (a goto of the base
   /// alone, A*-initialized trajectory optimization, src/vkc_example/src/benchmark_env_node.cpp): the planner of
   /// Sec. III-C on the robot alone, the object held at its goal (the door open; at its start where the robot at the
@@ -830,8 +831,9 @@ inline GoalConfigurationResult baselineOpenBasePose(const PlanningProblem& probl
 ///    value (and every latch key the goal opens at its turned value), hand on the handle, frame in place,
 ///    collision-free (goalConfiguration()).
 /// 2. The base alone: the A* base path from the start's base pose to it, resampled to T waypoints (yaw
-///    interpolated), on a grid with the object at its goal (`act_path_avoids_open_object`, the authors' base motion
-///    planned with the door open) — the base never reacts to the arm or to the moving object.
+///    interpolated), on the static obstacles (with `act_path_avoids_open_object`, also the object at its goal, as
+///    the authors plan it with the door open; planTaskBaseline() plans this motion instead, `optimize_act_base`) —
+///    the base never reacts to the arm or to the moving object.
 /// 3. The object schedule: a latch the goal opens (the door's) has its key (the lever) turned first, to
 ///    `latch_key_margin` past its unlatch value at `latch_key_step` per waypoint, the latched joint and the base
 ///    held until then (scheduleLatchInitialization(); the base path then runs in the remaining waypoints).
