@@ -31,8 +31,8 @@ run() {  # run NAME PROGRAM ARGS...: the shards in parallel, then the merge (whi
 
 echo "== Sec. IV-C: door and drawer, VKC / VKC+pull / B1 / B2, 50 starts, one try each"
 run ivc tutorial_06_vkc_vs_baselines --starts 50
-echo "== Sec. IV-C again, four tries each"
-run ivc_tries4 tutorial_06_vkc_vs_baselines --starts 50 --tries 4
+echo "== Sec. IV-C again, five tries each (the authors' nruns)"
+run ivc_tries5 tutorial_06_vkc_vs_baselines --starts 50 --tries 5
 echo "== Sec. IV-B: 3 scenarios x 3 initializations x 50 starts"
 run ivb tutorial_07_initialization --starts 50
 echo "== Sec. IV-D: 6 household tasks x VKC / VKC+pull x (nominal + 20 starts)"
