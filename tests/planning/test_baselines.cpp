@@ -167,8 +167,7 @@ TEST_CASE("baselines: bad options name the field", "[planning][baselines]") {
 
 TEST_CASE("baselines: the act's base waits while the key turns, then follows its path at (k / m)^lag",
           "[planning][baselines]") {
-  Eigen::MatrixXd path(5, 1);
-  path << 0, 1, 2, 3, 4;  // uniform along a 4 m path
+  const Eigen::MatrixXd path = Eigen::VectorXd::LinSpaced(5, 0.0, 4.0);  // uniform along a 4 m path
   Eigen::MatrixXd b = path;
   detail::baselineHoldBase(b, 0, 2.0);  // no wait, lag 2: 4 (t / 4)^2
   CHECK(b(1, 0) == Approx(0.25));
