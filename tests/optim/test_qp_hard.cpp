@@ -35,6 +35,19 @@ bool checkedOptimum(const hard::HardQp& h, const vkc::QpResult& r, double tol) {
   return residuals && value;
 }
 
+// h solved at the default settings: Solved, and the residuals and gap recomputed from the data within the default
+// eps_abs (1e-6). Returns the result.
+vkc::QpResult solvedAtDefaults(const hard::HardQp& h) {
+  const vkc::QpResult r = vkc::solveQp(h.qp);
+  CAPTURE(h.name, r.reason);
+  REQUIRE(r.status == vkc::QpStatus::Solved);
+  const hard::Check chk = hard::check(h.qp, r.x, r.y);
+  CHECK(chk.prim <= 1e-6);
+  CHECK(chk.dual <= 1e-6);
+  CHECK(chk.gap <= 1e-6);
+  return r;
+}
+
 }  // namespace
 
 TEST_CASE("qp hard: no method ever reports Solved or a certificate that the recomputation refutes", "[qp][hard]") {
@@ -212,13 +225,7 @@ TEST_CASE("qp hard: POWELL20 (every row active, no interior) reaches its closed-
   Eigen::VectorXd c = Eigen::VectorXd::Zero(n);
   for (int k = 1; k <= n - 1; ++k) c[k] = c[k - 1] - 0.5 + ((k % 2 == 0) ? k : -k);
   const Eigen::VectorXd x_star = c.array() - c.mean();
-  const vkc::QpResult r = vkc::solveQp(h.qp);
-  CAPTURE(r.reason);
-  REQUIRE(r.status == vkc::QpStatus::Solved);
-  const vkc::testing::hard::Check chk = vkc::testing::hard::check(h.qp, r.x, r.y);
-  CHECK(chk.prim <= 1e-6);
-  CHECK(chk.dual <= 1e-6);
-  CHECK(chk.gap <= 1e-6);
+  const vkc::QpResult r = solvedAtDefaults(h);
   CHECK(r.objective == Approx(0.5 * x_star.squaredNorm()).epsilon(1e-9));
   CHECK((r.x - x_star).lpNorm<Eigen::Infinity>() < 1e-4);
 }
@@ -228,13 +235,7 @@ TEST_CASE("qp hard: a LISWET-like fit whose multipliers are ~1e5 is solved (the 
   // concave data under a convexity constraint: the fit is linear, every row active, |y*| ~ 1e5. With the stalled
   // floor at 1e-10 and a 40-iteration stall test the solve stopped at a gap of 1e-4
   const vkc::testing::hard::HardQp h = vkc::testing::mmlike::liswet(2000, 2, 1);
-  const vkc::QpResult r = vkc::solveQp(h.qp);
-  CAPTURE(r.reason);
-  REQUIRE(r.status == vkc::QpStatus::Solved);
-  const vkc::testing::hard::Check chk = vkc::testing::hard::check(h.qp, r.x, r.y);
-  CHECK(chk.prim <= 1e-6);
-  CHECK(chk.dual <= 1e-6);
-  CHECK(chk.gap <= 1e-6);
+  const vkc::QpResult r = solvedAtDefaults(h);
   CHECK(r.y.lpNorm<Eigen::Infinity>() > 1e4);
   // the fit is the least-squares line through the data (every second difference zero)
   const Eigen::Index m = h.qp.q.size();

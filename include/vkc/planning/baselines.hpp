@@ -423,6 +423,25 @@ inline GoalConfigurationResult baselineReachBasePose(const PlanningProblem& prob
   return out;
 }
 
+// The planner settings of the baselines' optimized stages (the reach, the act's base motion): T = steps,
+// A*-initialized, no pull toward an IK configuration, one attempt, the baselines' limits, grid, IK and validation,
+// and what is left of the time limit.
+inline PlannerOptions baselinePlannerOptions(const BaselineOptions& o, int steps,
+                                             std::chrono::steady_clock::time_point deadline) {
+  PlannerOptions po;
+  po.steps = steps;
+  po.init = InitMethod::AStar;
+  po.grid = o.grid;
+  po.ik = o.ik;
+  po.velocity_limit = o.velocity_limit;
+  po.acceleration_limit = o.acceleration_limit;
+  po.validation = o.validation;
+  po.goal_attraction_weight = 0.0;
+  po.attempts = 1;
+  po.time_limit = std::max(secondsUntil(deadline), 1e-3);
+  return po;
+}
+
 // The reach stage by the planner of Sec. III-C: the stage's own goals plus the intermediate base pose (the base
 // joints of r.goal_configuration) as joint goals, A*-initialized, no pull; judged by baselineJudge() against
 // `problem` itself, like the unoptimized stage.
@@ -433,17 +452,7 @@ inline BaselineResult baselineOptimizedReach(const PlanningProblem& problem, Col
   const std::vector<std::string> names = problem.model.qNames();
   for (int i : baselineBaseIndices(problem))
     p.joint_goals.push_back({names[static_cast<std::size_t>(i)], r.goal_configuration[i], 1e-3});
-  PlannerOptions po;
-  po.steps = o.steps;
-  po.init = InitMethod::AStar;
-  po.grid = o.grid;
-  po.ik = o.ik;
-  po.velocity_limit = o.velocity_limit;
-  po.acceleration_limit = o.acceleration_limit;
-  po.validation = o.validation;
-  po.goal_attraction_weight = 0.0;
-  po.attempts = 1;
-  po.time_limit = std::max(secondsUntil(deadline), 1e-3);
+  const PlannerOptions po = baselinePlannerOptions(o, o.steps, deadline);
   const PlanResult pr = plan(p, po);
   r.trajectory = pr.trajectory;
   r.base_path = pr.base_path;
@@ -966,17 +975,7 @@ inline Eigen::MatrixXd baselineBaseMotion(const TaskSetup& setup, const Eigen::V
   const std::vector<std::string> names = p.model.qNames();
   for (int k = 0; k < 3; ++k) p.joint_goals.push_back({names[static_cast<std::size_t>(bi[k])], to[k], 1e-3});
   for (const std::string& a : setup.robot.arm_joints) p.joint_goals.push_back({a, p.start[p.model.qIndex(a)], 1e-3});
-  PlannerOptions po;
-  po.steps = steps;
-  po.init = InitMethod::AStar;
-  po.grid = o.grid;
-  po.ik = o.ik;
-  po.velocity_limit = o.velocity_limit;
-  po.acceleration_limit = o.acceleration_limit;
-  po.validation = o.validation;
-  po.goal_attraction_weight = 0.0;
-  po.attempts = 1;
-  po.time_limit = std::max(secondsUntil(deadline), 1e-3);
+  const PlannerOptions po = baselinePlannerOptions(o, steps, deadline);
   const PlanResult pr = plan(p, po);
   if (pr.status != PlanStatus::Success || pr.trajectory.rows() != steps) {
     why = cat(toString(pr.status), ": ", pr.reason);
