@@ -260,10 +260,7 @@ class CollisionScene {
     Query q{this, Mode::All, threshold, &out, false, std::nullopt};
     q.exact_below = exact_below;
     runQuery(q);
-    std::sort(out.begin(), out.end(), [](const Contact& x, const Contact& y) {
-      return std::make_tuple(x.link_a, x.link_b, x.obstacle, x.geom_a, x.geom_b) <
-             std::make_tuple(y.link_a, y.link_b, y.obstacle, y.geom_a, y.geom_b);
-    });
+    sortContacts(out);
   }
   /// @brief Every pair closer than a threshold (see the overload with an output argument).
   /// @param threshold distance below which a pair is reported (m).
@@ -412,10 +409,7 @@ class CollisionScene {
       c.local_a = data.link_poses[c.link_a].inverse() * c.point_a;
       c.local_b = c.link_b >= 0 ? Eigen::Vector3d(data.link_poses[c.link_b].inverse() * c.point_b) : c.point_b;
     }
-    std::sort(out.begin(), out.end(), [](const Contact& x, const Contact& y) {
-      return std::make_tuple(x.link_a, x.link_b, x.obstacle, x.geom_a, x.geom_b) <
-             std::make_tuple(y.link_a, y.link_b, y.obstacle, y.geom_a, y.geom_b);
-    });
+    sortContacts(out);
   }
   /// @brief Like contacts() but for link–link pairs only, unsorted (used by generateAllowedCollisions()).
   /// @param threshold distance below which a pair is reported (m).
@@ -494,10 +488,7 @@ class CollisionScene {
       for (size_t j = 0; j < obstacle_objects_.size(); ++j)
         pairCallback(link_objects_[i].get(), obstacle_objects_[j].get(), threshold, out, false, nullptr, kInf, false);
     }
-    std::sort(out.begin(), out.end(), [](const Contact& x, const Contact& y) {
-      return std::make_tuple(x.link_a, x.link_b, x.obstacle, x.geom_a, x.geom_b) <
-             std::make_tuple(y.link_a, y.link_b, y.obstacle, y.geom_a, y.geom_b);
-    });
+    sortContacts(out);
     return out;
   }
 
@@ -512,6 +503,13 @@ class CollisionScene {
   };
   enum class Mode { All, First, Min };
   static constexpr double kInf = std::numeric_limits<double>::infinity();
+  // The order of contacts() (and of every query that must equal it entry for entry): by link pair, obstacle, geometries.
+  static void sortContacts(std::vector<Contact>& out) {
+    std::sort(out.begin(), out.end(), [](const Contact& x, const Contact& y) {
+      return std::make_tuple(x.link_a, x.link_b, x.obstacle, x.geom_a, x.geom_b) <
+             std::make_tuple(y.link_a, y.link_b, y.obstacle, y.geom_a, y.geom_b);
+    });
+  }
 
   struct Query {
     CollisionScene* scene;
