@@ -33,6 +33,13 @@ echo "== Sec. IV-C: door and drawer, VKC / VKC+pull / B1 / B2, 50 starts, one tr
 run ivc tutorial_06_vkc_vs_baselines --starts 50
 echo "== Sec. IV-C again, five tries each (the authors' nruns)"
 run ivc_tries5 tutorial_06_vkc_vs_baselines --starts 50 --tries 5
+echo "== Sec. IV-C in the authors' rooms (models/scenes/*_room_authors.json), one try and five"
+for task in door drawer; do
+  for tries in 1 5; do
+    run "ivc_authors_${task}_tries${tries}" tutorial_06_vkc_vs_baselines --starts 50 --tries "$tries" \
+      --tasks "open_$task" "--$task-scene" "$here/models/scenes/${task}_room_authors.json"
+  done
+done
 echo "== Sec. IV-B: 3 scenarios x 3 initializations x 50 starts"
 run ivb tutorial_07_initialization --starts 50
 echo "== Sec. IV-D: 6 household tasks x VKC / VKC+pull x (nominal + 20 starts)"

@@ -16,12 +16,18 @@
 // Usage: tutorial_06_vkc_vs_baselines [OUTPUT] [--starts N (4)] [--shard i/N] [--merge] [--fresh] [--quiet]
 //          [--tries K (1)] [--methods VKC,VKC+pull,B1,B2] [--arm analytic|numerical] [--poses regions|ik]
 //          [--b2 both|authors|shrink] [--act-base optimized|astar|astar-ignore] [--base-lag P (1)]
-//          [--reach-region CX,CY,HX,HY] [--final-region CX,CY,HX,HY]
+//          [--reach-region CX,CY,HX,HY] [--final-region CX,CY,HX,HY] [--door-scene FILE] [--drawer-scene FILE]
+//          [--arm-free any|nearest] [--tasks open_door,open_drawer] [--region-yaw RAD]
 // --act-base: the act's base motion planned as the authors' (optimized: the base alone, the object held at its goal,
 // by trajectory optimization), or the A* path around the object at its goal (astar) or ignoring it (astar-ignore);
 // --base-lag P: the act's base at fraction (k / m)^P of its path
 // (1: uniform, the authors'); --reach-region / --final-region: replace the scene's regions (centre and half sizes,
-// m; yaw as the scene's) to measure where they should lie.
+// m; yaw as the scene's, or --region-yaw's) to measure where they should lie; --door-scene / --drawer-scene: another
+// room with the task (models/scenes/door_room_authors.json and drawer_room_authors.json: the authors' benchmark
+// rooms); --arm-free nearest: the act's arm is the nearest analytic IK solution only, not the nearest collision-free
+// one; --tasks: run only these tasks. The column "checks" of ivc.csv names the validation checks a baseline's act
+// breaks (failedChecks()).
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -59,11 +65,12 @@ struct Outcome {
   std::vector<vkc::JointRole> roles;
   double planning_time = 0.0;
   bool authors = false;  // the authors' own success test (see authorsSuccess())
+  std::string checks;    // a baseline's failed validation checks (failedChecks())
 };
 
 template <class R>
 Outcome outcome(const R& r) {
-  return {r.status, r.reason, r.trajectory, r.joint_names, r.roles, r.planning_time};
+  return {r.status, r.reason, r.trajectory, r.joint_names, r.roles, r.planning_time, false, ""};
 }
 
 // The goal joint within 0.1 of its goal at the end of the trajectory.
@@ -85,6 +92,53 @@ bool authorsSuccess(const vkc::BaselineTaskResult& r, const Outcome& o, const vk
          goalWithin(o, setup, 0.1);
 }
 
+// Which checks of the validation a baseline's act stage breaks, for the page's counts (empty when it validated or
+// ended before it was judged): the checks over their tolerances; for the velocity limit the largest per-step change
+// of an arm joint and the act steps where the arm passes the limit (a branch switch of the analytic IK: the authors'
+// sampleArmPose1/2 keep the nearest collision-free solution, which switches branch where the nearer ones collide);
+// for a collision the pair and its segment, marked "at a switch" when the arm switches branch in that segment (the
+// chain's tip, the door frame, then sweeps with the arm's straight-line interpolation between the waypoints).
+std::string failedChecks(const vkc::BaselineTaskResult& r, const vkc::BaselineOptions& b) {
+  const vkc::BaselineResult& a = r.act;
+  if (!a.steps_feasible || a.validation.valid) return "";
+  const vkc::ValidationReport& v = a.validation;
+  const vkc::ValidationOptions& o = b.validation;
+  auto over = [&](vkc::ConstraintType t, double tol) { return !(v.worst[static_cast<int>(t)] <= tol); };
+  const Eigen::Index rows = a.trajectory.rows(), first = r.trajectory.rows() - rows;
+  std::vector<int> switches;  // act steps k (from waypoint k to k + 1) where an arm joint moves past the limit
+  double arm_step = 0.0;
+  for (Eigen::Index t = first; t + 1 < r.trajectory.rows(); ++t) {
+    double m = 0.0;
+    for (std::size_t c = 0; c < r.roles.size(); ++c)
+      if (r.roles[c] == vkc::JointRole::Arm)
+        m = std::max(m, std::abs(r.trajectory(t + 1, static_cast<Eigen::Index>(c)) -
+                                 r.trajectory(t, static_cast<Eigen::Index>(c))));
+    arm_step = std::max(arm_step, m);
+    if (m > b.velocity_limit + o.motion_tolerance) switches.push_back(static_cast<int>(t - first));
+  }
+  std::ostringstream s;
+  s.precision(3);
+  if (over(vkc::ConstraintType::Velocity, o.motion_tolerance)) {
+    s << "velocity(arm " << arm_step << " rad/step; " << switches.size() << " switch"
+      << (switches.size() == 1 ? "" : "es");
+    if (!switches.empty()) s << " at step " << switches.front();
+    s << ") ";
+  }
+  if (over(vkc::ConstraintType::Acceleration, o.motion_tolerance)) s << "acceleration ";
+  if (over(vkc::ConstraintType::JointLimit, o.limit_tolerance)) s << "joint_limit ";
+  if (over(vkc::ConstraintType::ClosedChain, o.closed_chain_tolerance)) s << "closed_chain ";
+  if (over(vkc::ConstraintType::JointGoal, o.goal_tolerance_slack)) s << "joint_goal ";
+  if (over(vkc::ConstraintType::Latch, o.latch_tolerance)) s << "latch ";
+  if (v.collision_step >= 0) {
+    const bool at_switch = std::find(switches.begin(), switches.end(), v.collision_step) != switches.end();
+    s << "collision(" << v.collision_pair << ", segment " << v.collision_step << (at_switch ? ", at a switch" : "")
+      << ") ";
+  }
+  std::string out = s.str();
+  if (!out.empty()) out.pop_back();
+  return out;
+}
+
 // One try of a method on a start; `attempt` varies the draws of a retry (IK seeds, region draws).
 Outcome planOnce(const vkc::TaskSetup& setup, const std::string& method, const vkc::BaselineOptions& baseline,
                  unsigned int draw_seed) {
@@ -104,6 +158,7 @@ Outcome planOnce(const vkc::TaskSetup& setup, const std::string& method, const v
       vkc::planTaskBaseline(setup, method == "B1" ? vkc::BaselineMethod::B1 : vkc::BaselineMethod::B2, b);
   Outcome out = outcome(r);
   out.authors = authorsSuccess(r, out, setup);
+  out.checks = failedChecks(r, b);
   return out;
 }
 
@@ -201,7 +256,9 @@ int main(int argc, char** argv) try {
   const vkc::TrialOptions opt = vkc::parseTrialArguments(
       argc, argv, "vkc_output/06_vkc_vs_baselines", 4,
       {{"tries", "1"}, {"methods", "VKC,VKC+pull,B1,B2"}, {"arm", "analytic"}, {"poses", "regions"}, {"b2", "both"},
-       {"act-base", "optimized"}, {"base-lag", "1"}, {"reach-region", ""}, {"final-region", ""}});
+       {"act-base", "optimized"}, {"base-lag", "1"}, {"reach-region", ""}, {"final-region", ""}, {"door-scene", ""},
+       {"drawer-scene", ""}, {"arm-free", "any"}, {"tasks", "open_door,open_drawer"},
+       {"region-yaw", ""}});
   const double tries_setting = vkc::trialSetting(opt, "tries", 1, 100);
   if (tries_setting != std::floor(tries_setting))
     throw vkc::InvalidArgument("argument --tries: " + opt.settings.at("tries") + ", expected a whole number of tries");
@@ -221,6 +278,11 @@ int main(int argc, char** argv) try {
   } else if (opt.settings.at("b2") != "both") {
     throw vkc::InvalidArgument("argument --b2: '" + opt.settings.at("b2") + "', expected both, authors or shrink");
   }
+  // --arm-free nearest: the act's arm is the nearest analytic solution only (B2 refines the object's step while it
+  // collides) instead of the nearest collision-free one of all eight (BaselineOptions::arm_any_free_solution)
+  if (opt.settings.at("arm-free") != "any" && opt.settings.at("arm-free") != "nearest")
+    throw vkc::InvalidArgument("argument --arm-free: '" + opt.settings.at("arm-free") + "', expected any or nearest");
+  baseline.arm_any_free_solution = opt.settings.at("arm-free") == "any";
   const std::string act_base = opt.settings.at("act-base");
   if (act_base != "optimized" && act_base != "astar" && act_base != "astar-ignore")
     throw vkc::InvalidArgument("argument --act-base: '" + act_base + "', expected optimized, astar or astar-ignore");
@@ -237,18 +299,31 @@ int main(int argc, char** argv) try {
     for (const auto& [key, region] :
          {std::pair{"reach-region", &b.reach_region}, std::pair{"final-region", &b.final_region}})
       if (!opt.settings.at(key).empty()) overrideRegion(*region, opt.settings.at(key), key);
+    if (!opt.settings.at("region-yaw").empty()) {  // both regions' base yaw (rad), e.g. sideways in a corridor
+      const double yaw = vkc::trialSetting(opt, "region-yaw", -M_PI, M_PI);
+      for (std::optional<vkc::BaseRegion>* r : {&b.reach_region, &b.final_region})
+        if (*r) (*r)->yaw = yaw;
+    }
     return b;
   };
-  std::vector<Task> tasks = {{"open_door", vkc::doorRoomScene(), {}}, {"open_drawer", vkc::drawerRoomScene(), {}}};
+  // --door-scene / --drawer-scene FILE: another scene file with the task open_door / open_drawer (a variant room)
+  auto scene = [&](const char* key, vkc::Scene (*shipped)(const std::string&)) {
+    const std::string& f = opt.settings.at(key);
+    return f.empty() ? shipped("") : vkc::loadScene(f);
+  };
+  std::vector<Task> tasks = {{"open_door", scene("door-scene", vkc::doorRoomScene), {}},
+                             {"open_drawer", scene("drawer-scene", vkc::drawerRoomScene), {}}};
+  const std::vector<std::string> task_names = vkc::trialSettingList(opt, "tasks", {"open_door", "open_drawer"});
   std::vector<vkc::TrialKey> trials;
   for (Task& t : tasks) {
+    if (std::find(task_names.begin(), task_names.end(), t.name) == task_names.end()) continue;
     t.starts = vkc::sampleStarts(t.scene, t.name, opt.starts, kSeed);
     for (int s = 0; s < static_cast<int>(t.starts.size()); ++s)
       for (const auto& m : methods) trials.push_back({t.name, m, s});
   }
   std::printf("VKC planner vs baselines B1, B2 (Sec. IV-C): %d seeded starts per task (seed %u), %d tr%s per method "
               "and start; baseline arm IK %s, latch keys %s; B2 refinement %s; intermediate base poses %s; act base "
-              "motion %s, lag %g; shard %d/%d\n",
+              "motion %s, lag %g; act arm %s; shard %d/%d\n",
               opt.starts, kSeed, tries, tries == 1 ? "y" : "ies", vkc::toString(baseline.arm_solver),
               baseline.schedule_latches ? "turned first" : "left closed",
               vkc::toString(baseline.b2_refinement),
@@ -256,11 +331,13 @@ int main(int argc, char** argv) try {
               act_base == "optimized" ? "optimized with the object at its goal"
               : act_base == "astar"   ? "A* around the object at its goal"
                                       : "A* ignoring the object",
-              baseline.act_base_lag, opt.shard_index + 1, opt.shard_count);
+              baseline.act_base_lag,
+              baseline.arm_any_free_solution ? "the nearest collision-free solution" : "the nearest solution only",
+              opt.shard_index + 1, opt.shard_count);
 
   const std::vector<std::string> columns = {"start_x", "start_y", "start_yaw", "success", "authors_success",
                                             "status", "base_effort", "arm_effort", "planning_time", "tries",
-                                            "reason"};
+                                            "reason", "checks"};
   vkc::runTrials(opt, "ivc", columns, trials, [&](const vkc::TrialKey& key) {
     const Task& task = key.condition == "open_door" ? tasks[0] : tasks[1];
     const Eigen::Vector3d& start = task.starts.at(static_cast<std::size_t>(key.start));
@@ -284,12 +361,15 @@ int main(int argc, char** argv) try {
       if (o.trajectory.cols() == static_cast<Eigen::Index>(o.joint_names.size()))
         vkc::writeTrajectoryCsv(path.string(), o.joint_names, o.trajectory);
     }
-    const vkc::PlanMetrics m = vkc::computeMetrics(o.trajectory, o.roles, ok, time);
+    // a try that ended before any trajectory (0 columns) has no efforts
+    const bool columns = o.trajectory.cols() == static_cast<Eigen::Index>(o.roles.size());
+    const vkc::PlanMetrics m =
+        vkc::computeMetrics(o.trajectory, columns ? o.roles : std::vector<vkc::JointRole>{}, ok, time);
     if (!opt.quiet && !ok) std::printf("    %s failed: %s\n", key.method.c_str(), firstLine(o.reason).c_str());
     const auto f = vkc::trialField;
     return std::vector<std::string>{f(start.x()), f(start.y()), f(start.z()), ok ? "1" : "0", authors ? "1" : "0",
                                     vkc::toString(o.status), f(m.base_effort), f(m.arm_effort), f(time),
-                                    std::to_string(used), firstLine(o.reason)};
+                                    std::to_string(used), firstLine(o.reason), o.checks};
   });
   if (vkc::shardRunDone(opt)) return 0;
 
