@@ -4,6 +4,8 @@
 // drawn from the scene's hand-given reach and final regions; bad inputs.
 #include <catch2/catch.hpp>
 
+#include <tuple>
+
 #include "vkc/planning/baselines.hpp"
 #include "vkc/planning/task_plan.hpp"
 
@@ -296,6 +298,40 @@ TEST_CASE("baselines: the scene files declare the reach and final regions of Fig
   REQUIRE(o.final_region);
   CHECK(o.final_region->half_extent.isApprox(Eigen::Vector2d(0.2, 0.15)));
   CHECK_FALSE(withTaskRegions({}, SceneTask{}).reach_region);  // no regions: whole-chain IK stays
+}
+
+TEST_CASE("baselines: the authors' rooms hold their corridors, starts and reachable regions",
+          "[planning][baselines]") {
+  // door_room_authors.json / drawer_room_authors.json: the authors' benchmark rooms (tutorial 06 --door-scene,
+  // --drawer-scene). The starts lie where their room leaves space: the door's before its corridor (x <= -0.5), the
+  // drawer's at the ends of the big table (x 0..2.25, y 0.875..4.125: a base there collides and is not drawn); the
+  // first draws of the regions reach the handle collision-free by the analytic arm IK, as the files' comments say.
+  const Scene door = loadScene(modelPath("scenes/door_room_authors.json"));
+  const Scene drawer = loadScene(modelPath("scenes/drawer_room_authors.json"));
+  const std::vector<Eigen::Vector3d> door_starts = sampleStarts(door, "open_door", 6, 2021);
+  const std::vector<Eigen::Vector3d> drawer_starts = sampleStarts(drawer, "open_drawer", 6, 2021);
+  REQUIRE(door_starts.size() == 6);
+  REQUIRE(drawer_starts.size() == 6);
+  for (const Eigen::Vector3d& s : door_starts) CHECK(s.x() <= -0.5);
+  for (const Eigen::Vector3d& s : drawer_starts) {
+    CAPTURE(s.transpose());
+    CHECK((s.y() < 0.875 || s.y() > 4.125));
+  }
+  const auto far = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  for (const auto& [scene, task, start] : {std::tuple{&door, "open_door", door_starts[0]},
+                                           std::tuple{&drawer, "open_drawer", drawer_starts[0]}}) {
+    CAPTURE(task);
+    const PlanningProblem reach = reachProblem(setupTask(*scene, task, start));
+    CollisionScene cs = makeCollisionScene(reach);
+    const BaselineOptions o = withTaskRegions({}, sceneTask(*scene, task));
+    REQUIRE(o.reach_region);
+    int draw = -1;
+    const GoalConfigurationResult g = detail::baselineReachBasePose(reach, cs, o, far, draw);
+    CHECK(g.found);
+    CHECK(draw >= 0);
+  }
+  // a start inside the start region but on the big table collides: the table is where theirs is
+  CHECK_FALSE(setupTask(drawer, "open_drawer", Eigen::Vector3d(0.5, 2.5, 0.0)).ok);
 }
 
 TEST_CASE("baselines: with the scene's regions B1 and B2 stand where the regions say, deterministically",
