@@ -4,6 +4,7 @@
 #include "mini_vkc.hpp"
 #include "untimed_options.hpp"
 #include "vkc/planning/planner.hpp"
+#include "vkc/planning/task_plan.hpp"
 
 #include <algorithm>
 #include <random>
@@ -266,4 +267,72 @@ TEST_CASE("scene contacts in runs: the same contacts for 1, 2 and 3 threads, eve
       }
   }
   CHECK(reported_runs >= 4);  // contacts in the first and the last runs: the gathering in run order is tested
+}
+
+TEST_CASE("sequence validation: a stage's own validation is reused only for its own rows and tolerances, and a bad "
+          "join is still caught",
+          "[planning][planner]") {
+  const Scene scene = drawerRoomScene();
+  const PlannerOptions options = testing::untimedOptions();
+  const SequenceSetup setup = setupSequence(scene, sceneTask(scene, "open_drawer").start.nominal);
+  REQUIRE(setup.ok);
+  const SequenceResult r = planSequence(setup, sceneTaskActions(scene, "open_drawer"), options);
+  CAPTURE(r.reason);
+  REQUIRE(r.status == PlanStatus::Success);
+  std::vector<const StageResult*> stages;
+  for (const ActionResult& a : r.actions)
+    for (const StageResult& s : a.stages)
+      if (s.first_row >= 0) stages.push_back(&s);
+  const std::size_t n = stages.size();
+  REQUIRE(n >= 2);
+  REQUIRE(r.joins.size() == n - 1);
+  auto all = [](const std::vector<bool>& b, bool value) {
+    return std::all_of(b.begin(), b.end(), [value](bool x) { return x == value; });
+  };
+  // the sequence's own validation reused every stage's report
+  const SequenceValidation v = validateSequence(r, options);
+  CHECK(v.valid);
+  CHECK(v.reused.size() == n);
+  CHECK(all(v.reused, true));
+  // other tolerances: every stage checked again, with the same verdict and the same dense collision check
+  PlannerOptions other = options;
+  other.validation.goal_tolerance_slack *= 2.0;
+  const SequenceValidation w = validateSequence(r, other);
+  CHECK(w.valid);
+  REQUIRE(w.reused.size() == n);
+  CHECK(all(w.reused, false));
+  for (std::size_t k = 0; k < n; ++k) {
+    CHECK(w.stages[k].valid);
+    CHECK(w.stages[k].checked_states == v.stages[k].checked_states);
+    CHECK(w.stages[k].checked_states == stages[k]->plan.validation.checked_states);
+  }
+  // one bit of one row inside the last stage changed (not a join): that stage alone is checked again
+  SequenceResult nudged = r;
+  const int mid = (stages.back()->first_row + stages.back()->last_row) / 2;
+  REQUIRE(mid > stages.back()->first_row);
+  nudged.trajectory(mid, 0) = std::nextafter(nudged.trajectory(mid, 0), 1e9);
+  const SequenceValidation m = validateSequence(nudged, options);
+  REQUIRE(m.reused.size() == n);
+  CHECK(m.valid);
+  CHECK_FALSE(m.reused.back());
+  CHECK(std::count(m.reused.begin(), m.reused.end(), true) == static_cast<long>(n) - 1);
+  // a bad join with every stage's rows untouched (all reused): the first stage's own last waypoint 1 cm off the
+  // shared row
+  SequenceResult gap = r;
+  for (ActionResult& a : gap.actions)
+    for (StageResult& st : a.stages)
+      if (st.first_row >= 0 && st.last_row == r.joins[0]) st.plan.model_trajectory.bottomRows(1).array() += 0.01;
+  const SequenceValidation g = validateSequence(gap, options);
+  CHECK(all(g.reused, true));
+  CHECK_FALSE(g.valid);
+  CHECK(g.max_join_gap == Approx(0.01));
+  CHECK(g.reason.find("do not join") != std::string::npos);
+  // a step into the first join above the velocity limit: the two stages that share it checked again, the join caught
+  SequenceResult jump = r;
+  jump.trajectory.row(r.joins[0]).array() += 0.6;
+  const SequenceValidation j = validateSequence(jump, options);
+  REQUIRE(j.reused.size() == n);
+  CHECK_FALSE((j.reused[0] || j.reused[1]));
+  CHECK_FALSE(j.valid);
+  CHECK(j.reason.find("above the velocity limit") != std::string::npos);
 }

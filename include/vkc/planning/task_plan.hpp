@@ -148,6 +148,10 @@ struct SequenceValidation {
   bool valid = false;                    ///< every stage and every join holds
   std::string reason;                    ///< the failed checks, one per line
   std::vector<ValidationReport> stages;  ///< validatePlan() of each stage on its rows of the joined trajectory
+  /// Per stage: true when its report is the stage's own validation (PlanResult::validation), reused because its
+  /// rows of the joined trajectory are bit for bit the trajectory that validation checked, of the same problem with
+  /// the same tolerances (a complete, valid report); false when validatePlan() ran on the rows here.
+  std::vector<bool> reused;
   std::vector<double> join_steps;        ///< per join: max |dq| over the steps into and out of the shared row
   std::vector<double> join_accelerations;  ///< per join: max |q_{t-1} - 2 q_t + q_{t+1}| at the shared row
   double max_join_gap = 0.0;             ///< largest |end of a stage - start of the next| (0: continuous)
@@ -819,6 +823,10 @@ inline ActionResult planAction(const SequenceSetup& setup, const VkcState& state
 ///
 /// The acceleration at a join is reported (`join_accelerations`), not checked: each stage is its own optimization
 /// and its end velocity is free, so at a grasp or release instant the motion may change its speed abruptly.
+///
+/// A stage whose rows, mapped back onto its chain, are bit for bit the trajectory of its own complete and valid
+/// PlanResult::validation, made with the same tolerances (sameValidationOptions()), keeps that report instead of a
+/// second identical validatePlan() (`reused`); the joins and the columns are checked in every case.
 /// @param result a planned sequence.
 /// @param options the planner settings it was planned with (velocity and acceleration limits, tolerances).
 /// @return the report; valid only if every check holds.
@@ -849,8 +857,17 @@ inline SequenceValidation validateSequence(const SequenceResult& result, const P
     for (const std::string& j : chain.joint_names)
       if (std::find(result.joint_names.begin(), result.joint_names.end(), j) == result.joint_names.end())
         why << "stage " << k + 1 << " ('" << s.name << "'): chain joint '" << j << "' is not a column\n";
-    CollisionScene scene = makeCollisionScene(s.problem);
-    v.stages.push_back(validatePlan(s.problem, traj, scene, vopt));
+    const ValidationReport& own = s.plan.validation;  // the stage's own check of this problem in plan()
+    const bool reuse = own.valid && own.complete && sameValidationOptions(own.options, vopt) &&
+                       s.plan.trajectory.rows() == traj.rows() && s.plan.trajectory.cols() == traj.cols() &&
+                       (s.plan.trajectory.array() == traj.array()).all();
+    v.reused.push_back(reuse);
+    if (reuse) {
+      v.stages.push_back(own);
+    } else {
+      CollisionScene scene = makeCollisionScene(s.problem);
+      v.stages.push_back(validatePlan(s.problem, traj, scene, vopt));
+    }
     if (!v.stages.back().valid) why << "stage " << k + 1 << " ('" << s.name << "'): " << v.stages.back().reason;
     if (k == 0) continue;
     // the join: the previous stage's own last waypoint is this stage's start, and the steps around it are bounded

@@ -11,6 +11,7 @@
 #include <limits>
 #include <sstream>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "vkc/collision/collision_scene.hpp"
@@ -101,7 +102,34 @@ struct ValidationReport {
   /// segment of the joint-space interpolation the collision check samples (m): \f$\tfrac12 |v_t| \tan(|\Delta\theta_t| / 4)\f$,
   /// the arc's sagitta; the collision check's clearance covers it while it stays below \f$d_{safe}\f$.
   double max_arc_deviation = 0.0;
+  /// Set by validatePlan() once every check has run to its end (not cut by its deadline): the report is then its
+  /// full verdict on the trajectory with `options`, and a caller holding the same problem, trajectory and options
+  /// may reuse it instead of checking again (validateSequence() does, for each stage's own validation).
+  bool complete = false;
+  ValidationOptions options;  ///< the tolerances validatePlan() checked with
 };
+
+/// @brief Whether two sets of validation tolerances are equal field by field (base model included), so that
+/// validatePlan() gives the same verdict with either.
+/// @param a one set.
+/// @param b the other.
+/// @return true if every field is equal (a NaN field is unequal to everything).
+inline bool sameValidationOptions(const ValidationOptions& a, const ValidationOptions& b) {
+  // a field added to ValidationOptions or BaseModelOptions must be compared here: the size check reminds
+  static_assert(sizeof(ValidationOptions) == 10 * sizeof(double) + sizeof(BaseModelOptions) &&
+                    sizeof(BaseModelOptions) == 6 * sizeof(double),
+                "sameValidationOptions: compare the new field of ValidationOptions / BaseModelOptions");
+  auto base = [](const BaseModelOptions& o) {
+    return std::make_tuple(o.model, o.max_forward_step, o.max_backward_step, o.max_yaw_step, o.min_turning_radius,
+                           o.penalty);
+  };
+  auto fields = [](const ValidationOptions& o) {
+    return std::make_tuple(o.collision_step, o.penetration_tolerance, o.limit_tolerance, o.velocity_limit,
+                           o.acceleration_limit, o.motion_tolerance, o.closed_chain_tolerance, o.goal_tolerance_slack,
+                           o.latch_tolerance, o.lateral_slip_tolerance);
+  };
+  return fields(a) == fields(b) && base(a.base) == base(b.base);
+}
 
 namespace detail {
 
@@ -267,8 +295,8 @@ inline void validateBaseModel(const PlanningProblem& problem, const Eigen::Matri
 }
 
 /// Collisions, Eqs. (6), (7): the collision module's validator, as dense as every geometry point moving
-/// <= `collision_step` (m) between checked states; stops at `deadline`.
-inline void validateCollisions(const Model& m, Data& data, CollisionScene& scene, const Eigen::MatrixXd& trajectory,
+/// <= `collision_step` (m) between checked states; stops at `deadline`. Returns false if the deadline cut it short.
+inline bool validateCollisions(const Model& m, Data& data, CollisionScene& scene, const Eigen::MatrixXd& trajectory,
                                const ValidationOptions& options, std::chrono::steady_clock::time_point deadline,
                                ValidationReport& rep, std::ostringstream& why) {
   const TrajectoryCheck tc =
@@ -284,6 +312,7 @@ inline void validateCollisions(const Model& m, Data& data, CollisionScene& scene
     }
     why << tc.reason << "\n";
   }
+  return !tc.timed_out;
 }
 
 }  // namespace detail
@@ -322,9 +351,11 @@ inline ValidationReport validatePlan(
   detail::validateGoals(problem, trajectory, options, data, rep, why);
   detail::validateLatches(problem, trajectory, options, rep, why);
   detail::validateBaseModel(problem, trajectory, options, rep, why);
-  detail::validateCollisions(m, data, scene, trajectory, options, deadline, rep, why);
+  const bool finished = detail::validateCollisions(m, data, scene, trajectory, options, deadline, rep, why);
   rep.reason = why.str();
   rep.valid = rep.reason.empty();
+  rep.complete = finished;
+  rep.options = options;
   return rep;
 }
 
