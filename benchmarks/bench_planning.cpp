@@ -5,16 +5,21 @@
 // rate, the median time per task (both stages, every try), the median of each stage's plan() call and the mean
 // time split per task. The six household tasks of Sec. IV-D run as action sequences (planSequence() of
 // sceneTaskActions(), validated by validateSequence()): success over seeded starts and the median time per task.
-// BM_ReplanDoorReach replays the door task's reach stage at 20 Hz with replan() (issue #20); BM_PlanThreads
+// BM_ReplanDoorReach replays the door task's reach stage at 20 Hz with replan() (issue #20), BM_ReplanDoor both
+// stages with a moving cart beside the path; BM_PlanThreads
 // compares the door and drawer tasks planned with 1 and 2 threads (PlannerOptions::threads).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
 #include <cmath>
+#include <ctime>
 #include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
+#include "vkc/kinematics/inverse_kinematics.hpp"
+#include "vkc/planning/latch.hpp"
 #include "vkc/planning/replan.hpp"
 #include "vkc/planning/task_plan.hpp"
 #include "vkc/planning/tasks.hpp"
@@ -261,6 +266,147 @@ void BM_ReplanDoorReach(benchmark::State& state) {
   state.counters["cold_median_s"] = cold.empty() ? 0.0 : cold[cold.size() / 2];
 }
 
+// A 0.4 x 0.4 x 0.9 m cart `side` m to the right of a stage's base path, at its middle waypoint (BM_ReplanDoor).
+vkc::StaticObstacle cartBeside(const vkc::PlanningProblem& p, const Eigen::MatrixXd& traj, double side) {
+  const int ix = p.model.qIndex(p.base_joints[0]), iy = p.model.qIndex(p.base_joints[1]);
+  const int T = static_cast<int>(traj.rows()), k = T / 2;
+  Eigen::Vector2d d(traj(std::min(k + 1, T - 1), ix) - traj(std::max(k - 1, 0), ix),
+                    traj(std::min(k + 1, T - 1), iy) - traj(std::max(k - 1, 0), iy));
+  d = d.norm() < 1e-6 ? Eigen::Vector2d(1.0, 0.0) : Eigen::Vector2d(d.normalized());
+  const Eigen::Vector2d c = Eigen::Vector2d(traj(k, ix), traj(k, iy)) + side * Eigen::Vector2d(d.y(), -d.x());
+  vkc::StaticObstacle o;
+  o.name = "cart";
+  o.pose = Eigen::Isometry3d(Eigen::Translation3d(c.x(), c.y(), 0.45));
+  o.geometries = {vkc::Geometry{vkc::Shape::box(0.4, 0.4, 0.9), Eigen::Isometry3d::Identity(), o.name}};
+  return o;
+}
+
+// What one stage's replay measured (BM_ReplanDoor).
+struct ReplayStats {
+  std::vector<double> wall, cpu, push;
+  double cycles = 0.0, success = 0.0, start_in_collision = 0.0, qps = 0.0;
+};
+
+double threadCpuSeconds() {
+  timespec ts;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+// One stage of BM_ReplanDoor: for every cycle k = 1 .. T - 2 the robot has executed one more waypoint, its base is
+// pushed by up to `push` m and the cart moved to within move/2 of its first place (so by up to `move` m between
+// cycles), and replan() re-optimizes the previous plan shifted by one waypoint. On the act's closed chain the arm
+// and the door comply with the push (IK with the base and the lever held, the hinge too while latched), so that the
+// start holds Eq. (2); a push they cannot take up within 0.25 rad of any joint is halved (up to 3 times, then none).
+void replayStage(const vkc::PlanningProblem& problem0, vkc::PlanResult prev, const vkc::PlannerOptions& options,
+                 double push, double move, std::mt19937& rng, ReplayStats& st) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  vkc::PlanningProblem problem = problem0;
+  const vkc::Model& m = problem.model;
+  const vkc::StaticObstacle cart0 = cartBeside(problem, prev.trajectory, 1.0);
+  const int ix = m.qIndex(problem.base_joints[0]), iy = m.qIndex(problem.base_joints[1]);
+  const bool closed = !problem.closed_chains.empty();
+  vkc::Data data(m);
+  vkc::ReplanOptions ro;
+  ro.shift_steps = 1;
+  for (int k = 1; k + 1 < options.steps; ++k) {
+    const Eigen::VectorXd planned = prev.trajectory.row(1).transpose();
+    Eigen::VectorXd start = planned;
+    const double a = 2.0 * M_PI * u(rng);
+    double r = push * std::sqrt(u(rng));
+    for (int halving = 0; halving < 4; ++halving, r *= 0.5) {
+      Eigen::VectorXd q = planned;
+      q[ix] += r * std::cos(a);
+      q[iy] += r * std::sin(a);
+      if (!closed || r == 0.0) {
+        start = q;
+        break;
+      }
+      vkc::IkOptions ik;
+      ik.mask.assign(static_cast<std::size_t>(m.nq()), true);
+      for (const std::string& j : problem.base_joints) ik.mask[static_cast<std::size_t>(m.qIndex(j))] = false;
+      for (const vkc::JointLatch& l : problem.latches) {
+        ik.mask[static_cast<std::size_t>(m.qIndex(l.key_joint))] = false;  // the hand keeps the lever where it is
+        if (vkc::latchBranches(l, q[m.qIndex(l.latched_joint)], q[m.qIndex(l.key_joint)]).key > 0.0)
+          ik.mask[static_cast<std::size_t>(m.qIndex(l.latched_joint))] = false;
+      }
+      ik.max_restarts = 0;
+      const vkc::ClosedChainSpec& cc = problem.closed_chains.front();
+      const vkc::IkResult res = vkc::solveIk(m, data, m.linkIndex(cc.link), cc.pose, q, ik);
+      if (res.status == vkc::IkStatus::Converged && (res.q - q).cwiseAbs().maxCoeff() <= 0.25) {
+        start = res.q;
+        break;
+      }
+    }
+    st.push.push_back(std::hypot(start[ix] - planned[ix], start[iy] - planned[iy]));
+    vkc::StaticObstacle cart = cart0;
+    const double rc = 0.5 * move * std::sqrt(u(rng)), ac = 2.0 * M_PI * u(rng);
+    cart.pose.translation() += Eigen::Vector3d(rc * std::cos(ac), rc * std::sin(ac), 0.0);
+    const double c0 = threadCpuSeconds();
+    const vkc::PlanResult next = vkc::replan(problem, prev, start, {cart}, options, ro);
+    st.cpu.push_back(threadCpuSeconds() - c0);
+    st.wall.push_back(next.timing.total);
+    st.cycles += 1.0;
+    st.qps += next.sco.qp_solves;
+    if (next.status == vkc::PlanStatus::StartInCollision) st.start_in_collision += 1.0;
+    if (next.status != vkc::PlanStatus::Success) continue;
+    st.success += 1.0;
+    prev = next;
+    for (vkc::StaticObstacle& o : problem.obstacles)
+      if (o.name == "cart") o = cart;
+    if (std::none_of(problem.obstacles.begin(), problem.obstacles.end(),
+                     [](const vkc::StaticObstacle& o) { return o.name == "cart"; }))
+      problem.obstacles.push_back(cart);
+  }
+}
+
+// The whole door task (Sec. IV-C: reach, then the act on the closed chain) replayed as model-predictive control at
+// 20 Hz (issue #20): from each of kStarts seeded starts, planTask() once; then each stage is replayed with
+// replayStage(): the base pushed by up to the first argument in cm per cycle, and a cart 1 m beside the stage's
+// path (it appears at the first replan) moved by up to the second argument in cm between cycles. Counters per stage
+// (reach_, act_): validated success among the cycles whose start is collision-free (a push into the door or the
+// cart is not a tracking error a robot can have) and over all cycles, the median and 95th percentile of the wall
+// and thread-CPU time per replan, QPs per replan, and the median push applied.
+void BM_ReplanDoor(benchmark::State& state) {
+  const vkc::Scene scene = vkc::doorRoomScene();
+  const double push = 0.01 * static_cast<double>(state.range(0)), move = 0.01 * static_cast<double>(state.range(1));
+  const vkc::PlannerOptions options;
+  std::vector<vkc::TaskSetup> setups;
+  for (const Eigen::Vector3d& s : vkc::sampleStarts(scene, "open_door", kStarts, 42))
+    setups.push_back(vkc::setupTask(scene, "open_door", s));
+  ReplayStats reach, act;
+  double cold_ok = 0.0;
+  for (auto _ : state) {
+    reach = act = ReplayStats{};
+    cold_ok = 0.0;
+    std::mt19937 rng(11);
+    for (const vkc::TaskSetup& setup : setups) {
+      const vkc::TaskPlanResult cold = vkc::planTask(setup, options);
+      if (cold.status != vkc::PlanStatus::Success) continue;
+      cold_ok += 1.0;
+      replayStage(vkc::reachProblem(setup), cold.reach, options, push, move, rng, reach);
+      replayStage(vkc::actProblem(setup, cold.grasped), cold.act, options, push, move, rng, act);
+    }
+  }
+  auto quantile = [](std::vector<double> v, double f) {
+    std::sort(v.begin(), v.end());
+    return v.empty() ? 0.0 : v[static_cast<std::size_t>(f * static_cast<double>(v.size() - 1))];
+  };
+  state.counters["cold_tasks_validated"] = cold_ok;
+  for (const auto& [name, st] : {std::pair<std::string, const ReplayStats&>{"reach_", reach}, {"act_", act}}) {
+    const double n = std::max(1.0, st.cycles), free = std::max(1.0, st.cycles - st.start_in_collision);
+    state.counters[name + "cycles"] = st.cycles;
+    state.counters[name + "success_free_start"] = st.success / free;
+    state.counters[name + "success_all"] = st.success / n;
+    state.counters[name + "median_ms"] = 1e3 * quantile(st.wall, 0.5);
+    state.counters[name + "p95_ms"] = 1e3 * quantile(st.wall, 0.95);
+    state.counters[name + "cpu_median_ms"] = 1e3 * quantile(st.cpu, 0.5);
+    state.counters[name + "cpu_p95_ms"] = 1e3 * quantile(st.cpu, 0.95);
+    state.counters[name + "qps"] = st.qps / n;
+    state.counters[name + "push_median_mm"] = 1e3 * quantile(st.push, 0.5);
+  }
+}
+
 // PlannerOptions::threads (issue #20) on the door (first argument 0) or the drawer (1), Sec. IV-C, from 20 seeded
 // starts: each task is planned with 1 thread and with the second argument's thread count, alternately (so that a
 // change of the machine's load hits both alike). Counters: the median wall time per task of each, the median of
@@ -306,6 +452,7 @@ void BM_PlanThreads(benchmark::State& state) {
 
 BENCHMARK(BM_PlanThreads)->Args({0, 2})->Args({1, 2})->Iterations(1)->Unit(benchmark::kSecond);
 BENCHMARK(BM_ReplanDoorReach)->Arg(5)->Arg(0)->Iterations(1)->Unit(benchmark::kSecond);
+BENCHMARK(BM_ReplanDoor)->Args({5, 10})->Args({0, 0})->Iterations(1)->Unit(benchmark::kSecond);
 BENCHMARK(BM_Household)->DenseRange(0, 5)->Iterations(1)->Unit(benchmark::kSecond);
 BENCHMARK(BM_PlanDoor)->Arg(30)->Arg(15)->Arg(60)->Arg(120)->Iterations(1)->Unit(benchmark::kSecond);
 BENCHMARK(BM_PlanDrawer)->Arg(30)->Arg(15)->Arg(60)->Arg(120)->Iterations(1)->Unit(benchmark::kSecond);

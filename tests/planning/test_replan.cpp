@@ -60,6 +60,14 @@ TEST_CASE("replan: a start moved by 5 cm re-optimizes the previous plan without 
   CHECK(r.timing.astar == 0.0);
   CHECK((r.trajectory.row(0).transpose() - start).cwiseAbs().maxCoeff() < 1e-9);
   CHECK(std::abs(r.trajectory(o.steps - 1, p.model.qIndex("shoulder")) - 1.0) <= 0.05 + 1e-6);
+  // the warm start's SCO began from ReplanOptions::initial_trust_box (0.02), not the cold plan's 0.2
+  REQUIRE_FALSE(r.sco.history.empty());
+  CHECK(r.sco.history.front().trust_radius == ReplanOptions{}.initial_trust_box);
+  ReplanOptions wide;
+  wide.initial_trust_box = o.sco.initial_trust_box_size;
+  const PlanResult rw = replan(p, first, start, {}, o, wide);
+  REQUIRE_FALSE(rw.sco.history.empty());
+  CHECK(rw.sco.history.front().trust_radius == o.sco.initial_trust_box_size);
   // the initialization was the shifted previous plan, not a fresh one
   CHECK((r.initial_trajectory.row(o.steps - 1) - first.trajectory.row(o.steps - 1)).cwiseAbs().maxCoeff() < 1e-12);
   // a cold plan from the same start needs at least as many QP solves
@@ -122,6 +130,16 @@ TEST_CASE("replan: bad input gives InvalidProblem naming the item", "[planning][
   cases.push_back({"changed_obstacles[0]", prev, p.start, {StaticObstacle{}}, {}});
   cases.push_back({"replan.shift_steps", prev, p.start, {}, {}});
   cases.back().ro.shift_steps = o.steps;
+  cases.push_back({"replan.initial_trust_box", prev, p.start, {}, {}});
+  cases.back().ro.initial_trust_box = 0.0;
+  cases.push_back({"replan.initial_trust_box", prev, p.start, {}, {}});
+  cases.back().ro.initial_trust_box = 0.5 * o.sco.min_trust_box_size;
+  cases.push_back({"replan.initial_trust_box", prev, p.start, {}, {}});
+  cases.back().ro.initial_trust_box = std::numeric_limits<double>::quiet_NaN();
+  cases.push_back({"replan.feasible_improve_frac", prev, p.start, {}, {}});
+  cases.back().ro.feasible_improve_frac = 1.0;
+  cases.push_back({"replan.feasible_improve_frac", prev, p.start, {}, {}});
+  cases.back().ro.feasible_improve_frac = -0.1;
   for (const Case& c : cases) {
     const PlanResult r = replan(p, c.previous, c.start, c.obstacles, o, c.ro);
     CAPTURE(c.item, r.reason);

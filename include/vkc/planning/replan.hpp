@@ -5,6 +5,8 @@
 
 #include <Eigen/Core>
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -20,11 +22,23 @@ struct ReplanOptions {
   /// When the warm-started optimization fails validation, go on with the attempts of plan() (goal IK and a fresh
   /// initialization); false returns the warm start's outcome.
   bool fallback = true;
+  /// Initial trust box of the warm-started optimization (ScoSettings::initial_trust_box_size, > 0 and at least
+  /// the options' `sco.min_trust_box_size`). The warm start lies next to its optimum: from a 5 cm push the steps
+  /// are centimetres, and a cold plan's 0.2 box made the door act's first QP a rejected step in most cycles
+  /// (the door replay of bench_planning, BM_ReplanDoor: 3.0 SCO iterations and 4.0 QPs per act cycle with 0.2,
+  /// 1.6 and 2.1 with 0.02 together with `feasible_improve_frac` below).
+  double initial_trust_box = 0.02;
+  /// ScoSettings::feasible_improve_frac of the warm-started optimization, in [0, 1): it stops at a feasible point
+  /// whose convex model predicts a gain below this fraction of the merit. A replan only has to hand the robot a
+  /// valid trajectory for the next cycle, which is replanned again; the cold plan's 3 % spends a QP per cycle on
+  /// improvements of a few percent of the cost.
+  double feasible_improve_frac = 0.1;
 };
 
 /// @brief Check replan()'s input against the problem: the previous trajectory (T x n with T = options.steps, n the
 ///   chain's DoF, finite), its goal configuration (empty or size n, finite), the new start (size n, finite), the
-///   changed obstacles (a non-empty name each) and `replan.shift_steps` in [0, T - 1].
+///   changed obstacles (a non-empty name each), `replan.shift_steps` in [0, T - 1], `replan.initial_trust_box`
+///   finite and at least `options.sco.min_trust_box_size` (and > 0), and `replan.feasible_improve_frac` in [0, 1).
 /// @param problem the problem of the previous plan.
 /// @param previous the previous plan.
 /// @param new_start the start state of the new plan.
@@ -55,6 +69,13 @@ inline std::string validateReplanInput(const PlanningProblem& problem, const Pla
                          "new one), got an empty one");
   if (replan.shift_steps < 0 || replan.shift_steps > T - 1)
     return detail::cat("replan.shift_steps: expected a count in [0, ", T - 1, "], got ", replan.shift_steps);
+  if (!std::isfinite(replan.initial_trust_box) || replan.initial_trust_box <= 0.0 ||
+      replan.initial_trust_box < options.sco.min_trust_box_size)
+    return detail::cat("replan.initial_trust_box: expected a finite size > 0 and >= options.sco.min_trust_box_size = ",
+                       options.sco.min_trust_box_size, ", got ", replan.initial_trust_box);
+  if (!(replan.feasible_improve_frac >= 0.0 && replan.feasible_improve_frac < 1.0))
+    return detail::cat("replan.feasible_improve_frac: expected a fraction in [0, 1), got ",
+                       replan.feasible_improve_frac);
   return {};
 }
 
@@ -84,7 +105,8 @@ inline Eigen::MatrixXd shiftedWarmStart(const Eigen::MatrixXd& previous, const E
 /// obstacle of its name (or added, for a new name). The first attempt optimizes shiftedWarmStart() of the previous
 /// trajectory (shifted by `replan.shift_steps`), with the previous goal configuration as the goal attraction's
 /// target (PlannerOptions::goal_attraction_weight): no goal IK and no A*, and an SCO that starts next to its
-/// optimum (the QP's interior point solves each subproblem afresh, so the warm start is the SCO's). It is
+/// optimum (the QP's interior point solves each subproblem afresh, so the warm start is the SCO's), from the trust
+/// box `replan.initial_trust_box` and with the stop `replan.feasible_improve_frac`. It is
 /// validated like plan()'s (validatePlan()); if it fails and `replan.fallback` is set, the attempts of plan()
 /// follow (its reason then starts with "attempt 0 ...", the warm start). Everything else is plan()'s: the same
 /// checks, statuses, time limit, Eqs. (1)-(7).
@@ -114,8 +136,11 @@ inline PlanResult replan(const PlanningProblem& problem, const PlanResult& previ
     if (it != p.obstacles.end()) *it = o;
     else p.obstacles.push_back(o);
   }
+  // feasible_improve_frac 0 means "stop at no predicted gain": pass it as the smallest positive fraction, since the
+  // planner reads 0 as "the options' value"
   const detail::WarmStart warm{shiftedWarmStart(previous.trajectory, new_start, replan.shift_steps),
-                               previous.goal_configuration, replan.fallback};
+                               previous.goal_configuration, replan.fallback, replan.initial_trust_box,
+                               std::max(replan.feasible_improve_frac, std::numeric_limits<double>::min())};
   return detail::planImpl(p, options, &warm);
 }
 
