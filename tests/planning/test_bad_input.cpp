@@ -10,6 +10,7 @@
 
 #include "mini_vkc.hpp"
 #include "vkc/planning/baselines.hpp"
+#include "vkc/planning/metrics.hpp"
 #include "vkc/planning/planner.hpp"
 #include "vkc/planning/tasks.hpp"
 
@@ -339,4 +340,23 @@ TEST_CASE("bad input: a goal configuration in collision is reported as such, not
   CHECK(r.status == PlanStatus::GoalUnreachable);
   CHECK(r.reason.find("goal configuration") != std::string::npos);
   CHECK(r.reason.find("pillar") != std::string::npos);
+}
+
+TEST_CASE("bad input: computeMetrics of a try without a trajectory is zero effort; a role count mismatch throws",
+          "[planning][bad_input]") {
+  const std::vector<JointRole> roles{JointRole::Base, JointRole::Base, JointRole::Base, JointRole::Arm};
+  const PlanMetrics none = computeMetrics(Eigen::MatrixXd(), roles, false, 0.25);
+  CHECK_FALSE(none.success);
+  CHECK(none.planning_time == 0.25);
+  CHECK(none.base_effort == 0.0);
+  CHECK(none.arm_effort == 0.0);
+  CHECK(none.max_lateral_slip == 0.0);
+  Eigen::MatrixXd traj = Eigen::MatrixXd::Zero(2, 4);
+  traj(1, 0) = 0.3;  // base x, y: 0.5 m of travel
+  traj(1, 1) = 0.4;
+  traj(1, 3) = -0.2;  // the arm joint: 0.2 rad
+  const PlanMetrics m = computeMetrics(traj, roles, true, 1.0);
+  CHECK(m.base_effort == Approx(0.5));
+  CHECK(m.arm_effort == Approx(0.2));
+  CHECK_THROWS_AS(computeMetrics(traj, std::vector<JointRole>(3, JointRole::Arm), true, 1.0), InvalidArgument);
 }

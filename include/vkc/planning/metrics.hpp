@@ -60,12 +60,17 @@ inline double armEffort(const Eigen::MatrixXd& trajectory, const std::vector<Joi
 /// @param roles the role of each column.
 /// @param success validated success.
 /// @param planning_time seconds.
-/// @return the metrics (base effort 0 if there are fewer than two Base columns, lateral slip 0 if fewer than three).
+/// @return the metrics (base effort 0 if there are fewer than two Base columns, lateral slip 0 if fewer than three;
+///   every effort 0 for an empty trajectory, e.g. a failed try that produced none).
+/// @throws vkc::InvalidArgument when a non-empty trajectory has another number of columns than `roles` has entries.
 inline PlanMetrics computeMetrics(const Eigen::MatrixXd& trajectory, const std::vector<JointRole>& roles,
                                   bool success, double planning_time) {
   PlanMetrics m;
   m.success = success;
   m.planning_time = planning_time;
+  if (trajectory.size() == 0) return m;
+  check(static_cast<int>(roles.size()) == trajectory.cols(), "computeMetrics: ", roles.size(), " roles for ",
+        trajectory.cols(), " columns");
   std::vector<int> base;
   for (int j = 0; j < static_cast<int>(roles.size()); ++j)
     if (roles[j] == JointRole::Base) base.push_back(j);
