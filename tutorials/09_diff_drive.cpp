@@ -4,9 +4,10 @@
 // VKC alike, and the A* path is initialized as a drive (turn in place, drive straight, turn at corners).
 // This program plans the door and the drawer of Sec. IV-C with both base models from the same seeded starts and
 // prints success, efforts, lateral slip and planning time side by side; it draws the two base paths of the first
-// start (door_paths.svg, drawer_paths.svg). A differential-drive task whose first try fails is tried once more by
-// planTask() with the reach's goal placement and arm branch chosen by the act that follows (chooseReachByAct() of
-// reach_choice.hpp); its time counts both tries.
+// start (door_paths.svg, drawer_paths.svg). A differential-drive task whose first try fails (or whose first try
+// planTask() skips, when the act from the plain reach would pass the door frame) is tried again by planTask() with
+// the reach's goal placement and arm branch chosen by the act that follows (chooseReachByAct() of reach_choice.hpp);
+// its time counts every try.
 //
 // Usage: tutorial_09_diff_drive [OUTPUT] [STARTS (1)] [door|drawer|both] [--verbose]   (the page's numbers:
 // STARTS = 50). --verbose prints one line per start and base model (each stage's status, SCO iterations, QP
@@ -41,7 +42,7 @@ struct Tally {
   double base_effort = 0.0, arm_effort = 0.0;   // sums over the successes
   double max_slip = 0.0;                        // largest lateral slip of a step over the successes (m)
   double sum_slip = 0.0;                        // total lateral slip, summed over the successes (m)
-  int second_tries = 0;                         // starts planned again with the reach chosen by the act
+  int second_tries = 0;                         // starts planned with the reach chosen by the act
   std::uint64_t checksum = 1469598103934665603ull;  // FNV-1a over the bytes of every trajectory
 };
 
@@ -164,7 +165,8 @@ bool runTask(const vkc::Scene& scene, const std::string& task_name, int n, const
                 t.starts, t.base_effort / s, t.arm_effort / s, t.max_slip, t.sum_slip / s, median(t.times));
   }
   std::printf("   (efforts and total slip: means over the successes; median time over every start, both tries)\n");
-  std::printf("   differential drive: %d of %d starts planned a second time with the reach chosen by the act\n",
+  std::printf("   differential drive: %d of %d starts planned with the reach chosen by the act (after a failed or "
+              "skipped plain try)\n",
               tally[1].second_tries, tally[1].starts);
   if (verbose)
     for (int b = 0; b < 2; ++b)

@@ -489,3 +489,19 @@ TEST_CASE("reach chosen by the act: the arm's branches keep the hand, the hooks 
   CHECK_THAT(r.reason, Catch::Contains("reach_choice.side_shifts"));
   CHECK(r.trajectory.rows() == 0);
 }
+
+TEST_CASE("planTask's differential-drive probe is skipped when the act from the plain reach passes the frame",
+          "[planning][diff_drive][reach_choice]") {
+  PlannerOptions o;
+  o.base.model = BaseModel::DifferentialDrive;
+  o.attempts = 1;  // the probe's settings
+  // the door: the plain reach's arm branch sweeps the forearm through the door frame over the act's initial
+  // trajectory, so the probe's act would fail; planTask() goes straight to the reach chosen by the act
+  const TaskSetup door = setupTask(doorRoomScene(), "open_door", Eigen::Vector3d(3.5, 0.0, 0.0));
+  REQUIRE(door.ok);
+  CHECK_FALSE(detail::plainProbeWorthPlanning(door, o));
+  // the drawer: the act from the plain reach is clear of the cabinet, the probe plans (and succeeds, above)
+  const TaskSetup drawer = setupTask(drawerRoomScene(), "open_drawer", Eigen::Vector3d(0.5, 2.5, 0.0));
+  REQUIRE(drawer.ok);
+  CHECK(detail::plainProbeWorthPlanning(drawer, o));
+}

@@ -87,19 +87,20 @@ inline std::vector<Eigen::VectorXd> reachVariants(const PlanningProblem& reach, 
   return out;
 }
 
-// The score of chooseReachByAct() for a reach solution: its rank by the act's initial trajectory from it (its goal
-// placement on a straight drive, the drive in step with the object, the arm alone on the closed chain): how deep the
-// robot's links other than the base pass the object's fixed link within d_safe + buffer (the clearance the optimizer
-// cannot make by driving the base) and how far the arm comes within d_safe of itself; 10 when the act has no goal
-// placement; then the squared distance from the reach's start. `act` is the act's problem at any candidate (the
-// grasp is the same at each; only the start differs).
-inline double reachCandidateScore(const TaskSetup& setup, const PlanningProblem& reach, const PlanningProblem& act,
-                                  CollisionScene& act_scene, const PlannerOptions& o, const Eigen::VectorXd& q) {
+// The act's defect from a reach solution, the rank of chooseReachByAct(): over the act's initial trajectory from
+// it (the first goal placement found on a straight drive, the drive in step with the object, the arm alone on the
+// closed chain), how deep (m, summed over the waypoints) the robot's links other than the base pass the object's fixed
+// link within d_safe + buffer (the clearance the optimizer cannot make by driving the base) and how far the arm
+// comes within d_safe of itself; 10 when the act has no goal placement. `act` is the act's problem at any
+// candidate (the grasp is the same at each; only the start differs).
+inline double reachActDefect(const TaskSetup& setup, const PlanningProblem& reach, const PlanningProblem& act,
+                             CollisionScene& act_scene, const PlannerOptions& o, const Eigen::VectorXd& q) {
   PlanningProblem p = act;  // the robot's joints from the candidate, the object's as they are
   for (int i = 0; i < reach.model.nq(); ++i)
     if (p.model.hasJoint(reach.model.qNames()[i])) p.start[p.model.qIndex(reach.model.qNames()[i])] = q[i];
   GoalIkOptions ik = o.ik;
   ik.face_target = true;
+  ik.keep_solutions = 1;  // the first placement on a straight drive: a rank needs no more, and the search is cheaper
   const GoalConfigurationResult goal = goalConfiguration(p, act_scene, ik);
   double defect = 10.0;
   if (goal.found) {
@@ -118,7 +119,32 @@ inline double reachCandidateScore(const TaskSetup& setup, const PlanningProblem&
              initialTrajectoryDefect(p, act_scene, init, o.safety_distance,
                                      [&](const Contact& c) { return arm(c.name_a) && arm(c.name_b); });
   }
-  return 1000.0 * defect + (q - reach.start).squaredNorm();
+  return defect;
+}
+
+// The score of chooseReachByAct() for a reach solution: 1000 times reachActDefect(), then the squared distance from
+// the reach's start.
+inline double reachCandidateScore(const TaskSetup& setup, const PlanningProblem& reach, const PlanningProblem& act,
+                                  CollisionScene& act_scene, const PlannerOptions& o, const Eigen::VectorXd& q) {
+  return 1000.0 * reachActDefect(setup, reach, act, act_scene, o, q) + (q - reach.start).squaredNorm();
+}
+
+// Whether planTask()'s plain probe of a differential-drive task is worth planning: false when the act from the
+// reach's own goal placement (goalConfiguration() of the reach with `face_target`, as plan()'s first attempt finds
+// it) already passes the object's fixed link or itself (reachActDefect() > 0: the door's arm through its frame),
+// since the probe's act then fails and the choice by the act (chooseReachByAct()) is needed anyway; true when the
+// reach finds no goal placement (the probe says why).
+inline bool plainProbeWorthPlanning(const TaskSetup& setup, const PlannerOptions& options) {
+  const PlanningProblem reach = reachProblem(setup);
+  CollisionScene scene = makeCollisionScene(reach);
+  GoalIkOptions ik = options.ik;
+  ik.face_target = true;
+  const GoalConfigurationResult goal =
+      goalConfiguration(reach, scene, ik, deadlineAfter(std::chrono::steady_clock::now(), options.time_limit));
+  if (!goal.found) return true;
+  const PlanningProblem act = actProblem(setup, graspedState(setup, reach.chain.toModelQ(goal.q)));
+  CollisionScene act_scene = makeCollisionScene(act);
+  return !(reachActDefect(setup, reach, act, act_scene, options, goal.q) > 0.0);
 }
 
 }  // namespace detail
@@ -131,7 +157,7 @@ inline double reachCandidateScore(const TaskSetup& setup, const PlanningProblem&
 /// is 1000 times the depth (m, summed over the waypoints) to which the robot's links other than the base pass within
 /// \f$d_{safe}\f$ + buffer of the object's fixed link and within \f$d_{safe}\f$ of each other over the act's
 /// initial trajectory from the solution (10 if the act finds no goal placement: goalConfiguration() with
-/// `face_target`, then interpolatedInitialization(), driveInitialization() and closedChainDriveInitialization()),
+/// `face_target`, its first placement on a straight drive, then interpolatedInitialization(), driveInitialization() and closedChainDriveInitialization()),
 /// plus the squared distance from the reach's start. The act's problem is built once, at the first solution scored
 /// (actProblem() of graspedState()): the grasp is the same at every solution, only the start differs.
 /// @param setup the task (from setupTask()); copied into the hooks.

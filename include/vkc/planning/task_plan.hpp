@@ -1067,8 +1067,10 @@ inline SequenceResult planSequence(const SequenceSetup& setup, const std::vector
 /// counted from the call (planSequence()'s `time_limit`), so the whole task ends within the time limit (plus
 /// plan()'s bounded overshoot) with PlanStatus::TimeLimit. Only failed tries cost extra time; `planning_time`
 /// counts every try. With a DifferentialDrive base (`options.base.model`) and `task_attempts` > 1, the tries after a
-/// plain first one (a probe: one plan() attempt per stage, `options.attempts` = 1) that failed (not for bad input or the
-/// time limit) are up to `task_attempts` more, with `options` as given and the reach chosen by
+/// plain first one (a probe: one plan() attempt per stage, `options.attempts` = 1; skipped when the act's initial
+/// trajectory from the reach's own goal placement already passes the object's fixed link, as the door's arm does its
+/// frame, since its act then fails) that failed (not for bad input or the time limit) are up to `task_attempts`
+/// more, with `options` as given and the reach chosen by
 /// the act that follows (chooseReachByAct() with `reach_choice`; `reach_chosen_by_act`): a base that can only
 /// drive along its heading must leave the reach where, and with the arm in the branch in which, the act can push the
 /// object open (a door) or pull it (a drawer). Bad options end the task with PlanStatus::InvalidProblem (no retry). The sequence is
@@ -1122,7 +1124,20 @@ inline TaskPlanResult planTask(const TaskSetup& setup, const PlannerOptions& opt
   const bool choose = options.base.model == BaseModel::DifferentialDrive && task_attempts > 1;
   PlannerOptions plain = options;  // a differential-drive task's plain try: a probe, one attempt per stage
   if (choose) plain.attempts = 1;
-  SequenceResult s = planSequence(seq, actions, plain, choose ? 1 : task_attempts, options.time_limit);
+  SequenceResult s;
+  bool probe = true;  // skipped when the act from the plain reach's placement passes the object's fixed link
+  try {
+    probe = !choose || detail::plainProbeWorthPlanning(setup, plain);
+  } catch (const std::exception& e) {
+    r.reason = detail::cat("planTask: ", e.what());
+    return r;  // status InvalidProblem
+  }
+  if (probe) {
+    s = planSequence(seq, actions, plain, choose ? 1 : task_attempts, options.time_limit);
+  } else {
+    s.status = PlanStatus::NotConverged;
+    s.reason = "try 1: the probe skipped: the act from the reach's own goal placement passes the object's fixed link";
+  }
   std::string chosen;  // a differential-drive task's later tries: the reach chosen by the act
   if (choose && s.status != PlanStatus::Success && s.status != PlanStatus::InvalidProblem &&
       s.status != PlanStatus::TimeLimit && detail::secondsSince(t0) < options.time_limit) {

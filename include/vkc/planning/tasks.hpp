@@ -251,7 +251,7 @@ struct TaskPlanResult {
   std::vector<JointRole> roles;                     ///< role of each column
   double planning_time = 0.0;                       ///< seconds, both stages
   /// The last try's reach was chosen by the act that follows (a differential-drive task whose plain first try
-  /// failed: chooseReachByAct(), reach_choice.hpp).
+  /// failed or was skipped: chooseReachByAct(), reach_choice.hpp).
   bool reach_chosen_by_act = false;
 };
 
