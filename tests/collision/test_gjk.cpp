@@ -3,6 +3,8 @@
 // central finite differences, and the fallback of touching / penetrating pairs.
 #include <catch2/catch.hpp>
 
+#include <limits>
+
 #include "collision_helpers.hpp"
 #include "vkc/collision/detail/fcl_narrowphase.hpp"
 
@@ -344,6 +346,13 @@ TEST_CASE("separating-axis lower bound never exceeds the distance and is exact o
         CAPTURE(kNames[ta], kNames[tb], trial, pd.distance, lower);
         REQUIRE(std::isfinite(lower));
         CHECK(lower <= pd.distance + 1e-12);  // also for penetrating pairs (signed distance)
+        // stopping at `enough`: below it the full bound bit for bit, else some gap >= enough and <= the full bound
+        for (const double enough : {-0.05, std::numeric_limits<double>::denorm_min(), 0.02, 0.1, 0.3}) {
+          const double early = separationLowerBound(a, b, enough);
+          CAPTURE(enough, early);
+          if (lower < enough) CHECK(early == lower);
+          else CHECK((early >= enough && early <= lower));
+        }
         separated += pd.distance > 0.0;
         bounded += lower > 0.0;
       }

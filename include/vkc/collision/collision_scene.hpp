@@ -585,7 +585,11 @@ class CollisionScene {
     if (aabb_distance > 0.0 && aabb_distance >= threshold) return std::numeric_limits<double>::infinity();
     // A separating-axis lower bound (a few support evaluations) settles most pairs whose AABBs overlap but whose
     // shapes are beyond the threshold (a mobile base's box against the arm above it) without the narrow phase.
-    const double lower = separating_axes ? detail::separationLowerBound(*o1, *o2) : -kInf;
+    // (the axes stop once one settles the pair: only whether the bound reaches max(threshold, > 0) matters then)
+    const double settled = threshold > 0.0    ? threshold
+                           : threshold <= 0.0 ? std::numeric_limits<double>::denorm_min()
+                                              : kInf;  // a NaN threshold: the full bound
+    const double lower = separating_axes ? detail::separationLowerBound(*o1, *o2, settled) : -kInf;
     if (lower > 0.0 && lower >= threshold) return lower;
     auto named = [&]() {
       Contact c;

@@ -748,7 +748,12 @@ inline bool penetrationByContacts(const fcl::CollisionObjectd& a, const fcl::Col
 /// the distance, so the largest gap over the axes tried (the line of centres and both shapes' frame axes) bounds
 /// it below. Costs a few support evaluations, against a GJK run; -infinity for other geometry (meshes) or when no
 /// axis separates the shapes.
-inline double separationLowerBound(const fcl::CollisionObjectd& a, const fcl::CollisionObjectd& b) {
+///
+/// With `enough` finite, the axes stop as soon as one gives a gap >= `enough`, and that gap is returned: a value
+/// >= `enough` but possibly below the full bound, for callers that only ask whether the bound reaches `enough`
+/// (below it the result is the full bound, bit for bit).
+inline double separationLowerBound(const fcl::CollisionObjectd& a, const fcl::CollisionObjectd& b,
+                                   double enough = std::numeric_limits<double>::infinity()) {
   Support A, B;
   double best = -std::numeric_limits<double>::infinity();
   if (!A.init(a) || !B.init(b)) return best;
@@ -759,16 +764,19 @@ inline double separationLowerBound(const fcl::CollisionObjectd& a, const fcl::Co
     const double ea = A.extent(A.R.transpose() * u), eb = B.extent(B.R.transpose() * u);
     const double ab = -(-ub + eb) - (ua + ea), ba = -(-ua + ea) - (ub + eb);
     best = std::max(best, std::max(ab, ba));
+    return best >= enough;
   };
   const Eigen::Vector3d d = B.c - A.c;
   const double len = d.norm();
-  if (len > 1e-12) gap(d / len);
+  if (len > 1e-12 && gap(d / len)) return best;  // the line of centres first: it separates most far pairs
   for (const Support* S : {&A, &B}) {
     if (S->type == fcl::GEOM_SPHERE) continue;
-    if (S->type == fcl::GEOM_BOX)
-      for (int i = 0; i < 3; ++i) gap(S->R.col(i));
-    else
-      gap(S->R.col(2));  // cylinder and capsule axes
+    if (S->type == fcl::GEOM_BOX) {
+      for (int i = 0; i < 3; ++i)
+        if (gap(S->R.col(i))) return best;
+    } else if (gap(S->R.col(2))) {  // cylinder and capsule axes
+      return best;
+    }
   }
   return best;
 }
