@@ -1,9 +1,11 @@
 // SceneContactSource: the output contract (one contact per segment and pair, at its closest sample, with the real
 // distance there), the sampling guarantee against a dense oracle (no pair dips more than resolution / 2 below what
 // is reported, and a pair that comes close is reported), about one query per segment far from everything, and a
-// dip that the former fixed joint-space sampling (0.05 rad, at most 6 samples) mostly missed.
+// dip that the former fixed joint-space sampling (0.05 rad, at most 6 samples) mostly missed, and the first scene
+// query shared by trajectories from one start.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <map>
 #include <random>
 #include <tuple>
@@ -204,4 +206,48 @@ TEST_CASE("scene contacts: a dip between the former fixed samples is found and s
   CHECK_THROWS_AS(SceneContactSource(scene, 0.0, 6), InvalidArgument);
   CHECK_THROWS_AS(SceneContactSource(scene, 0.02, 0), InvalidArgument);
   CHECK_THROWS_AS(SceneContactSource(scene, 0.02, 6, nullptr, -1.0), InvalidArgument);
+}
+
+TEST_CASE("scene contacts: trajectories from one start share its first scene query, with the contacts of a fresh "
+          "source bit for bit",
+          "[planning][contacts]") {
+  const Model m = miniVkc();
+  const CollisionScene scene = miniScene(m);
+  const double rho = 0.02, threshold = 0.05;
+  const SceneContactSource warm(scene, rho, 32);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  int with_contacts_at_start = 0;
+  for (int trial = 0; trial < 12; ++trial) {
+    const Eigen::MatrixXd first = randomTrajectory(m, rng, 6, 0.3);
+    Eigen::MatrixXd next = first;  // the same start, the other waypoints moved (as an optimizer's next iterate)
+    for (int t = 1; t < next.rows(); ++t)
+      for (int i = 0; i < m.nq(); ++i)
+        next(t, i) = std::clamp(next(t, i) + 0.05 * u(rng), std::max(m.lowerLimits()[i], -1.2),
+                                std::min(m.upperLimits()[i], 1.2));
+    warm(m, first, threshold);
+    const long before = warm.sceneQueries();
+    const std::vector<TrajectoryContact> a = warm(m, next, threshold);
+    const SceneContactSource fresh(scene, rho, 32);
+    const std::vector<TrajectoryContact> b = fresh(m, next, threshold);
+    CHECK(warm.sceneQueries() - before == fresh.sceneQueries() - 1);  // the start's query was not repeated
+    REQUIRE(a.size() == b.size());
+    for (std::size_t i = 0; i < a.size(); ++i)
+      CHECK((a[i].step == b[i].step && a[i].fraction == b[i].fraction && a[i].link_a == b[i].link_a &&
+             a[i].link_b == b[i].link_b && a[i].distance == b[i].distance && a[i].point_a == b[i].point_a &&
+             a[i].point_b == b[i].point_b && a[i].normal == b[i].normal));
+    CollisionScene probe = scene;  // what the shared query found: pairs within threshold + lookahead at the start
+    Data pd(m);
+    forwardKinematics(m, pd, next.row(0).transpose());
+    probe.update(m, pd);
+    with_contacts_at_start += !probe.contacts(threshold + kContactLookahead).empty();
+    // another threshold is another query: nothing reused
+    const long at = warm.sceneQueries();
+    const SceneContactSource fresh2(scene, rho, 32);
+    const std::vector<TrajectoryContact> c = warm(m, next, threshold + 0.1);
+    const std::vector<TrajectoryContact> d = fresh2(m, next, threshold + 0.1);
+    CHECK(warm.sceneQueries() - at == fresh2.sceneQueries());
+    CHECK(c.size() == d.size());
+  }
+  CHECK(with_contacts_at_start >= 3);  // the shared query had pairs to hand on in several trials
 }

@@ -64,6 +64,10 @@ struct PlanningClock {
 /// pair contributes one hinge per segment, linearized at its interpolation fraction (a continuous check in the
 /// sense of TrajOpt: a contact between waypoints pulls on both neighbours).
 ///
+/// A call whose first waypoint is bit for bit the previous call's, with the same threshold (the optimizer's iterates
+/// all start at the fixed \f$q_1\f$), reuses that waypoint's scene query: the contacts are the same, one scene
+/// query fewer (sceneQueries()).
+///
 /// Runs and threads: with `chunks` > 1 the segments are cut into that many consecutive runs, each swept as above
 /// from a scene query at its first waypoint (so the guarantee holds per run, and a run's start is one more scene
 /// query); the contacts are gathered in run order. With `threads` > 1 the runs are shared out among threads (run
@@ -306,6 +310,7 @@ class SceneContactSource {
 
   // The per-model caches, rebuilt when operator() sees another model.
   void cacheModel(const Model& model) const {
+    first_cached_ = false;
     cacheGeometries(model);
     cacheCheckedPairs(model);
     cacheCommonAncestors(model);
@@ -361,11 +366,15 @@ class SceneContactSource {
 
   // A scene query at fraction a of segment t: every pair closer than `query` becomes tracked (and recorded).
   void sceneQuery(Sweep& s, int t, double a) const {
-    stateAt(s, t, a);
+    const bool cached = firstQueryCached(s, t, a);
+    if (!cached) stateAt(s, t, a);
     const auto t0 = std::chrono::steady_clock::now();
-    scene_->update(s.model, *data_);
-    scene_->contacts(s.query, buffer_, s.threshold);  // pairs beyond the threshold only size steps: bounds do
-    ++scene_queries_;
+    if (!cached) {
+      scene_->update(s.model, *data_);
+      scene_->contacts(s.query, buffer_, s.threshold);  // pairs beyond the threshold only size steps: bounds do
+      ++scene_queries_;
+      if (t == 0 && a == 0.0) rememberFirstQuery(s);
+    }
     s.pairs.resize(1);
     s.pairs[0].allowance = lookahead_ + s.half;
     s.pairs[0].used = 0.0;
@@ -374,6 +383,25 @@ class SceneContactSource {
       s.pairs.push_back(Tracked{c, allowance(s, c.distance), 0.0, 0.0});
     }
     if (clock_) clock_->collision += detail::secondsSince(t0);
+  }
+
+  // The first waypoint's scene query of the previous sweep, if this one's is the same (same state bit for bit,
+  // same distances): the optimizer's trajectories all start at the fixed start state q_1, so every sweep of a plan
+  // begins with the same query. Reads the contacts into buffer_ (what the query would have returned) and returns
+  // true; the scene and data_ are not moved, which no later step relies on (each one sets its own state).
+  bool firstQueryCached(const Sweep& s, int t, double a) const {
+    if (t != 0 || a != 0.0 || !first_cached_ || first_query_ != s.query || first_threshold_ != s.threshold) return false;
+    if (first_q_.size() != s.trajectory.cols() || !(first_q_.transpose().array() == s.trajectory.row(0).array()).all())
+      return false;
+    buffer_ = first_contacts_;
+    return true;
+  }
+  void rememberFirstQuery(const Sweep& s) const {
+    first_q_ = s.trajectory.row(0).transpose();
+    first_contacts_ = buffer_;
+    first_query_ = s.query;
+    first_threshold_ = s.threshold;
+    first_cached_ = true;
   }
 
   // The fraction at which the first pair (or the untracked ones) uses up its allowance (infinity: none moves).
@@ -527,6 +555,10 @@ class SceneContactSource {
   mutable std::vector<double> relative_motion_;                          // estimate per relative_ entry
   mutable std::map<std::pair<int, int>, std::pair<int, int>> self_pair_rel_;  // (a, b) -> relative_ of a, of b
   mutable std::vector<Contact> buffer_;
+  mutable Eigen::VectorXd first_q_;             // firstQueryCached(): the state of the cached first query
+  mutable std::vector<Contact> first_contacts_;  // its contacts
+  mutable double first_query_ = 0.0, first_threshold_ = 0.0;  // its query distance and threshold (m)
+  mutable bool first_cached_ = false;
   mutable int motion_next_segment_ = -1;  // estimateMotion(): poses_[2] are the start of this segment of this sweep
   mutable long samples_ = 0, scene_queries_ = 0, pair_queries_ = 0;
 };
