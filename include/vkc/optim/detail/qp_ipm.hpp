@@ -459,8 +459,15 @@ class QpIpm : public QpAdmm {
 
   // Largest step in (0, 1] that keeps every slack and multiplier non-negative (inert sides have a zero step).
   static double ipmStepToBoundary(const IpmIterate& w) {
+    // the same quotients as (dv < 0).select(-v / dv, 1).minCoeff(), dividing only where dv < 0 (about half the
+    // sides): this runs twice per iteration over every row
     auto maxStep = [](const Eigen::ArrayXd& v, const Eigen::ArrayXd& dv) {
-      return (dv < 0.0).select(-v / dv, 1.0).minCoeff();
+      double a = 1.0;
+      const double* pv = v.data();
+      const double* pd = dv.data();
+      for (Eigen::Index i = 0, n = v.size(); i < n; ++i)
+        if (pd[i] < 0.0) a = std::min(a, -pv[i] / pd[i]);
+      return a;
     };
     return std::min({1.0, maxStep(w.sl, w.dsl), maxStep(w.su, w.dsu), maxStep(w.ll, w.dll), maxStep(w.lu, w.dlu)});
   }
