@@ -25,8 +25,8 @@ struct ReplanOptions {
   /// Initial trust box of the warm-started optimization (ScoSettings::initial_trust_box_size, > 0 and at least
   /// the options' `sco.min_trust_box_size`). The warm start lies next to its optimum: from a 5 cm push the steps
   /// are centimetres, and a cold plan's 0.2 box made the door act's first QP a rejected step in most cycles
-  /// (the door replay of bench_planning, BM_ReplanDoor: 3.0 SCO iterations and 4.0 QPs per act cycle with 0.2,
-  /// 1.6 and 2.1 with 0.02 together with `feasible_improve_frac` below).
+  /// (the door replay of bench_planning, BM_ReplanDoor, base pushed by up to 5 cm: 3.0 SCO iterations and 4.1 QPs
+  /// per act cycle with 0.2 and 3 %; 2.0 and 2.7 with 0.02 and `feasible_improve_frac` below).
   double initial_trust_box = 0.02;
   /// ScoSettings::feasible_improve_frac of the warm-started optimization, in [0, 1): it stops at a feasible point
   /// whose convex model predicts a gain below this fraction of the merit. A replan only has to hand the robot a
