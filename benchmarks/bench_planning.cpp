@@ -5,9 +5,8 @@
 // rate, the median time per task (both stages, every try), the median of each stage's plan() call and the mean
 // time split per task. The six household tasks of Sec. IV-D run as action sequences (planSequence() of
 // sceneTaskActions(), validated by validateSequence()): success over seeded starts and the median time per task.
-// BM_ReplanDoorReach replays the door task's reach stage at 20 Hz with replan() (issue #20), BM_ReplanDoor both
-// stages with a moving cart beside the path; BM_PlanThreads
-// compares the door and drawer tasks planned with 1 and 2 threads (PlannerOptions::threads).
+// BM_ReplanDoor replays both stages of the door task at 20 Hz with replan() (issue #20), the base pushed and a cart
+// beside the path moving; BM_PlanThreads compares the door and drawer tasks planned with 1 and 2 threads (PlannerOptions::threads).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -211,61 +210,6 @@ void BM_HouseholdDiffDrive(benchmark::State& state) {
   state.counters["max_slip_m"] = max_slip;
 }
 
-// The door task's reach stage (Sec. IV-C) replayed as model-predictive control at 20 Hz (issue #20): from each of
-// kStarts seeded starts, plan() once, then for every cycle k = 1 .. T - 2 the robot has executed one more waypoint
-// and its base is pushed by a seeded random offset of up to the first argument in cm (x and y, uniformly in a
-// disc), and replan() re-optimizes the previous plan shifted by one waypoint (ReplanOptions::shift_steps = 1) from
-// there. Counters: validated success rate of the replans, their median and 95th-percentile time, the share of
-// cycles within the 50 ms period, and the median of the cold plan() calls for comparison.
-void BM_ReplanDoorReach(benchmark::State& state) {
-  const vkc::Scene scene = vkc::doorRoomScene();
-  const double push = 0.01 * static_cast<double>(state.range(0));
-  vkc::PlannerOptions options;
-  const std::vector<Eigen::Vector3d> starts = vkc::sampleStarts(scene, "open_door", kStarts, 42);
-  std::vector<double> times, cold;
-  double success = 0.0, cycles = 0.0, in_period = 0.0;
-  for (auto _ : state) {
-    times.clear();
-    cold.clear();
-    success = cycles = in_period = 0.0;
-    std::mt19937 rng(11);
-    std::uniform_real_distribution<double> u(0.0, 1.0);
-    for (const Eigen::Vector3d& s : starts) {
-      const vkc::TaskSetup setup = vkc::setupTask(scene, "open_door", s);
-      if (!setup.ok) continue;
-      const vkc::PlanningProblem problem = vkc::reachProblem(setup);
-      vkc::PlanResult prev = vkc::plan(problem, options);
-      cold.push_back(prev.timing.total);
-      if (prev.status != vkc::PlanStatus::Success) continue;
-      const int ix = problem.model.qIndex(problem.base_joints[0]), iy = problem.model.qIndex(problem.base_joints[1]);
-      vkc::ReplanOptions ro;
-      ro.shift_steps = 1;
-      for (int k = 1; k + 1 < options.steps; ++k) {
-        Eigen::VectorXd start = prev.trajectory.row(1).transpose();
-        const double r = push * std::sqrt(u(rng)), a = 2.0 * 3.14159265358979 * u(rng);
-        start[ix] += r * std::cos(a);
-        start[iy] += r * std::sin(a);
-        const vkc::PlanResult next = vkc::replan(problem, prev, start, {}, options, ro);
-        times.push_back(next.timing.total);
-        cycles += 1.0;
-        in_period += next.timing.total <= 0.05 ? 1.0 : 0.0;
-        if (next.status != vkc::PlanStatus::Success) continue;
-        success += 1.0;
-        prev = next;
-      }
-    }
-  }
-  std::sort(times.begin(), times.end());
-  std::sort(cold.begin(), cold.end());
-  const double n = std::max(1.0, cycles);
-  state.counters["cycles"] = cycles;
-  state.counters["success_rate"] = success / n;
-  state.counters["median_s"] = times.empty() ? 0.0 : times[times.size() / 2];
-  state.counters["p95_s"] = times.empty() ? 0.0 : times[times.size() * 95 / 100];
-  state.counters["within_50ms"] = in_period / n;
-  state.counters["cold_median_s"] = cold.empty() ? 0.0 : cold[cold.size() / 2];
-}
-
 // A 0.4 x 0.4 x 0.9 m cart `side` m to the right of a stage's base path, at its middle waypoint (BM_ReplanDoor).
 vkc::StaticObstacle cartBeside(const vkc::PlanningProblem& p, const Eigen::MatrixXd& traj, double side) {
   const int ix = p.model.qIndex(p.base_joints[0]), iy = p.model.qIndex(p.base_joints[1]);
@@ -451,7 +395,6 @@ void BM_PlanThreads(benchmark::State& state) {
 }  // namespace
 
 BENCHMARK(BM_PlanThreads)->Args({0, 2})->Args({1, 2})->Iterations(1)->Unit(benchmark::kSecond);
-BENCHMARK(BM_ReplanDoorReach)->Arg(5)->Arg(0)->Iterations(1)->Unit(benchmark::kSecond);
 BENCHMARK(BM_ReplanDoor)->Args({5, 10})->Args({0, 0})->Iterations(1)->Unit(benchmark::kSecond);
 BENCHMARK(BM_Household)->DenseRange(0, 5)->Iterations(1)->Unit(benchmark::kSecond);
 BENCHMARK(BM_PlanDoor)->Arg(30)->Arg(15)->Arg(60)->Arg(120)->Iterations(1)->Unit(benchmark::kSecond);

@@ -698,12 +698,12 @@ inline ScoProblem scoProblem(const PlanContext& c, const Eigen::VectorXd& goal_c
 
 /// Step 4 of an attempt: solve the SCO problem from the initial trajectory within what is left of `time_limit`.
 /// The warm-start attempt of replan() may start from a smaller trust box and stop at a larger predicted gain
-/// (`trust_box`, `improve_frac`: > 0 replaces the setting).
+/// (`trust_box` > 0 and `improve_frac` >= 0 replace the settings; the defaults keep the options').
 inline void solveScoProblem(const PlanContext& c, const ScoProblem& sp, const Eigen::MatrixXd& init, PlanResult& res,
-                            double trust_box = 0.0, double improve_frac = 0.0) {
+                            double trust_box = 0.0, double improve_frac = -1.0) {
   ScoSettings ss = c.options.sco;
   if (trust_box > 0.0) ss.initial_trust_box_size = trust_box;
-  if (improve_frac > 0.0) ss.feasible_improve_frac = improve_frac;
+  if (improve_frac >= 0.0) ss.feasible_improve_frac = improve_frac;
   ss.max_time = std::min(ss.max_time, std::max(1e-3, c.options.time_limit - secondsSince(c.t_start)));
   res.sco = solveSco(sp, flatten(init), ss);
   res.timing.qp += res.sco.qp_time;
@@ -789,7 +789,7 @@ struct WarmStart {
   Eigen::VectorXd goal_configuration;  ///< its goal configuration (size n or empty)
   bool fallback = true;                ///< on a failed validation, go on with the attempts of plan()
   double trust_box = 0.0;              ///< the warm attempt's initial trust box (0: the options')
-  double improve_frac = 0.0;           ///< the warm attempt's ScoSettings::feasible_improve_frac (0: the options')
+  double improve_frac = -1.0;          ///< the warm attempt's ScoSettings::feasible_improve_frac (< 0: the options')
 };
 
 /// Step 1-2 of the warm-start attempt: the given trajectory, clamped to the bounds (Eq. (4)) and projected onto the
@@ -886,7 +886,7 @@ inline PlanResult planImpl(const PlanningProblem& problem, const PlannerOptions&
         return finish(PlanStatus::TimeLimit, res.reason + "time limit reached while initializing (attempt " +
                                                  std::to_string(attempt + 1) + ")");
       detail::solveScoProblem(ctx, detail::scoProblem(ctx, res.goal_configuration), init, res,
-                              attempt < 0 ? warm->trust_box : 0.0, attempt < 0 ? warm->improve_frac : 0.0);
+                              attempt < 0 ? warm->trust_box : 0.0, attempt < 0 ? warm->improve_frac : -1.0);
       detail::AttemptStep step = detail::judgeScoRun(ctx, attempt, res);
       if (step.kind == detail::AttemptStep::Retry) continue;
       if (step.kind == detail::AttemptStep::Stop) return finish(step.status, step.reason);

@@ -6,7 +6,6 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <string>
 #include <vector>
 
@@ -136,11 +135,9 @@ inline PlanResult replan(const PlanningProblem& problem, const PlanResult& previ
     if (it != p.obstacles.end()) *it = o;
     else p.obstacles.push_back(o);
   }
-  // feasible_improve_frac 0 means "stop at no predicted gain": pass it as the smallest positive fraction, since the
-  // planner reads 0 as "the options' value"
   const detail::WarmStart warm{shiftedWarmStart(previous.trajectory, new_start, replan.shift_steps),
                                previous.goal_configuration, replan.fallback, replan.initial_trust_box,
-                               std::max(replan.feasible_improve_frac, std::numeric_limits<double>::min())};
+                               replan.feasible_improve_frac};
   return detail::planImpl(p, options, &warm);
 }
 
