@@ -336,3 +336,50 @@ TEST_CASE("sequence validation: a stage's own validation is reused only for its 
   CHECK_FALSE(j.valid);
   CHECK(j.reason.find("above the velocity limit") != std::string::npos);
 }
+
+TEST_CASE("planner: a long reach's goal and contacts start penalized above its smoothness tension",
+          "[planning][planner]") {
+  // detail::smoothnessTension(): the largest 2 ||W_vel (q_{t+1} - q_t)|| over the steps (base x, y weighted 40)
+  PlanningProblem p = miniProblem();
+  p.closed_chains.clear();
+  p.joint_goals.clear();
+  p.base_joints = {"base_x", "base_y", "base_yaw"};
+  PlannerOptions o;
+  o.steps = 15;
+  Eigen::MatrixXd X = Eigen::MatrixXd::Zero(3, p.model.nq());
+  X(1, p.model.qIndex("base_x")) = 0.3, X(1, p.model.qIndex("base_y")) = 0.4;  // 0.5 m at weight 40: 40
+  X(2, p.model.qIndex("base_x")) = 0.3, X(2, p.model.qIndex("shoulder")) = 0.5;  // 0.5 rad at weight 5: 5
+  CHECK(detail::smoothnessTension(p, o, X) == Approx(2.0 * 40.0 * 0.5));
+  CHECK(detail::smoothnessTension(p, o, X.topRows(1)) == 0.0);
+  // the hand 4 m ahead (x only): the initial steps of 0.29 m pull with a tension of 23 > the authors' 10; without
+  // the factor the first penalty pass shortens the base path and leaves the goal metres behind, with it the goal
+  // holds through that pass and the plan validates
+  Data d(p.model);
+  forwardKinematics(p.model, d, p.start);
+  PoseGoalSpec g;
+  g.link = "hand";
+  g.pose = Eigen::Isometry3d(Eigen::Translation3d(d.link_poses[p.model.linkIndex("hand")].translation() +
+                                                  Eigen::Vector3d(4.0, 0.0, 0.0)));
+  g.weights << 1, 1, 1, 0, 0, 0;
+  g.tolerance = 2e-3;
+  p.pose_goals.push_back(g);
+  double first_pass[2];
+  for (int k = 0; k < 2; ++k) {
+    o.motion_penalty_factor = k == 0 ? 0.0 : 4.0;
+    o.init = InitMethod::Interpolated;
+    o.goal_attraction_weight = 0.0;
+    const PlanResult r = plan(p, o);
+    CAPTURE(k, r.reason);
+    REQUIRE(r.initial_trajectory.rows() == o.steps);
+    CHECK(detail::smoothnessTension(p, o, r.initial_trajectory) > 20.0);
+    first_pass[k] = 0.0;  // the largest violation at an accepted step of the first penalty pass
+    for (const ScoIterationRecord& h : r.sco.history)
+      if (h.penalty_iteration == 0 && h.accepted) first_pass[k] = std::max(first_pass[k], h.worst_violation);
+    if (k == 1) CHECK(r.status == PlanStatus::Success);
+  }
+  CAPTURE(first_pass[0], first_pass[1]);
+  CHECK(first_pass[0] > 0.5);
+  CHECK(first_pass[1] < 0.05);
+  o.motion_penalty_factor = -1.0;
+  CHECK(validatePlannerOptions(o).find("options.motion_penalty_factor") != std::string::npos);
+}

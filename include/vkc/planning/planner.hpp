@@ -116,6 +116,16 @@ struct PlannerOptions {
   /// \f$\mu\f$ makes the trust region reject the steps that trade goal error for smoothness. Set it to the T the
   /// penalties were tuned for.
   int penalty_reference_steps = 30;
+  /// Factor \f$\kappa\f$ of the initial penalties of the pose goals (Eq. (3)) and of the collision term (Eqs. (6),
+  /// (7)) against the initial trajectory's smoothness tension \f$\tau\f$ (detail::smoothnessTension(): the largest
+  /// \f$2\|W_{vel}(q_{t+1} - q_t)\|\f$ over its steps, the pull of Eq. (1) on a waypoint of a uniform motion): each
+  /// starts at \f$\max(\mu, \kappa\tau)\f$. The \f$\ell_1\f$ penalty holds a row only while \f$\mu\f$ exceeds its
+  /// multiplier, and a row that holds the end (a goal) or a waypoint (a contact) of a long motion against that pull
+  /// carries a multiplier of about \f$\tau\f$, which grows with the length of each step: a 6 m reach at T = 30 with
+  /// the base weight 40 has \f$\tau \approx 17\f$, above the authors' 10, and its first penalty pass trades the
+  /// hand's goal for a shorter base path (metres off the goal, the base turned back), a basin the later passes do
+  /// not leave. Motions with \f$\kappa\tau\f$ below the given penalties keep them. 0 disables it.
+  double motion_penalty_factor = 4.0;
   /// Initial \f$\mu\f$ of the joint latches (LatchTerm), like the closed chain's and the collisions': the
   /// initialization already turns the key first (scheduleLatchInitialization()), so the term only has to keep it
   /// turned; a larger \f$\mu\f$ (the joint goals' 100) makes the first QPs hold the key harder than the closed
@@ -207,8 +217,8 @@ inline constexpr int kMaxPlanThreads = 256;
 /// (velocity_limit, acceleration_limit) finite and > 0; safety_distance (\f$d_{safe}\f$ of Eqs. (6), (7)) finite
 /// and > 0; collision_buffer finite and >= 0; collision_resolution finite and > 0; collision_max_substeps in
 /// [1, kMaxCollisionSubsteps]; collision_chunks in [1, kMaxPlanSteps]; threads in [1, kMaxPlanThreads]; base as
-/// validateBaseModelOptions(); the five initial penalties and latch_key_step finite and > 0; goal_attraction_weight
-/// and latch_key_margin finite and >= 0;
+/// validateBaseModelOptions(); the five initial penalties and latch_key_step finite and > 0; goal_attraction_weight,
+/// motion_penalty_factor and latch_key_margin finite and >= 0;
 /// the three `*_tolerance_fraction` in (0, 1]; start_penetration_tolerance and closed_chain_start_tolerance finite
 /// and >= 0; attempts in [1, 1000]; penalty_reference_steps in [0, kMaxPlanSteps]; time_limit > 0 (+infinity: no
 /// limit).
@@ -229,6 +239,7 @@ inline std::string validatePlannerOptions(const PlannerOptions& options) {
                                 {"acceleration_weight", o.acceleration_weight},
                                 {"collision_buffer", o.collision_buffer},
                                 {"goal_attraction_weight", o.goal_attraction_weight},
+                                {"motion_penalty_factor", o.motion_penalty_factor},
                                 {"latch_key_margin", o.latch_key_margin},
                                 {"start_penetration_tolerance", o.start_penetration_tolerance},
                                 {"closed_chain_start_tolerance", o.closed_chain_start_tolerance}})
@@ -464,16 +475,35 @@ inline PlanningProblem withHeldLatchKeys(const PlanningProblem& problem,
   return held;
 }
 
+/// The velocity weights of Eq. (1), one per joint of the chain: `velocity_weight` (`base_velocity_weight` on the first
+/// two base joints).
+inline Eigen::VectorXd velocityWeightsOf(const PlanningProblem& problem, const PlannerOptions& options) {
+  const Model& m = problem.model;
+  Eigen::VectorXd wv = Eigen::VectorXd::Constant(m.nq(), options.velocity_weight);
+  for (std::size_t b = 0; b < problem.base_joints.size() && b < 2; ++b)
+    if (m.hasJoint(problem.base_joints[b])) wv[m.qIndex(problem.base_joints[b])] = options.base_velocity_weight;
+  return wv;
+}
+
 /// The smoothness cost of Eq. (1): `velocity_weight` per joint (`base_velocity_weight` on the first two base
 /// joints) and `acceleration_weight`.
 inline SmoothnessCost smoothnessCostOf(const PlanningProblem& problem, const PlannerOptions& options,
                                        const TrajectoryLayout& layout) {
-  const Model& m = problem.model;
-  const int n = m.nq();
-  Eigen::VectorXd wv = Eigen::VectorXd::Constant(n, options.velocity_weight);
-  for (std::size_t b = 0; b < problem.base_joints.size() && b < 2; ++b)
-    if (m.hasJoint(problem.base_joints[b])) wv[m.qIndex(problem.base_joints[b])] = options.base_velocity_weight;
-  return SmoothnessCost(layout, wv, Eigen::VectorXd::Constant(n, options.acceleration_weight));
+  return SmoothnessCost(layout, velocityWeightsOf(problem, options),
+                        Eigen::VectorXd::Constant(problem.model.nq(), options.acceleration_weight));
+}
+
+/// The smoothness tension of a trajectory (T x n): the largest \f$2\|W_{vel}(q_{t+1} - q_t)\|\f$ over its steps,
+/// with the velocity weights of Eq. (1) (velocityWeightsOf()). It is the gradient of Eq. (1)'s velocity part at the
+/// last waypoint, and the pull on an inner waypoint where the path bends by a right angle: about the multiplier of a
+/// goal or contact row that holds such a waypoint (PlannerOptions::motion_penalty_factor). 0 for fewer than 2 rows.
+inline double smoothnessTension(const PlanningProblem& problem, const PlannerOptions& options,
+                                const Eigen::MatrixXd& trajectory) {
+  const Eigen::VectorXd w = velocityWeightsOf(problem, options);
+  double tension = 0.0;
+  for (Eigen::Index t = 0; t + 1 < trajectory.rows(); ++t)
+    tension = std::max(tension, 2.0 * w.cwiseProduct((trajectory.row(t + 1) - trajectory.row(t)).transpose()).norm());
+  return tension;
 }
 
 /// The hard linear rows of the per-step velocity and acceleration limits of Eq. (5).
@@ -644,14 +674,16 @@ inline void addBaseModelConstraints(const PlanContext& c, ScoProblem& sp) {
 
 /// The constraints of the SCO problem: velocity and acceleration limits (Eq. (5)) as hard linear rows; closed
 /// chains (Eq. (2)), joint and pose goals (Eq. (3)), joint latches (LatchTerm) and collisions (Eqs. (6), (7),
-/// sampled by SceneContactSource until `deadline`) as l1-penalized constraints.
-inline void addConstraints(const PlanContext& c, ScoProblem& sp) {
+/// sampled by SceneContactSource until `deadline`) as l1-penalized constraints. The pose goals and the collision term
+/// start at least at `motion_penalty_factor` times `tension` (the initial trajectory's smoothnessTension()).
+inline void addConstraints(const PlanContext& c, ScoProblem& sp, double tension) {
   const PlanningProblem& problem = c.problem;
   const PlannerOptions& options = c.options;
   const Model& m = problem.model;
   const TrajectoryLayout& layout = c.layout;
   const int N = layout.size();
   const double k = penaltyScale(options);  // per-waypoint rows, joint goals: (T_ref / T)^2 below the reference T
+  const double held = options.motion_penalty_factor * tension;  // what holds a long motion's goal and contacts
   const LinearTerm& vel = c.motion.velocity;
   const LinearTerm& acc = c.motion.acceleration;
   if (vel.rows() > 0) sp.addLinearConstraint(toSparse(vel, N), vel.lower(), vel.upper(), vel.name());
@@ -667,7 +699,7 @@ inline void addConstraints(const PlanContext& c, ScoProblem& sp) {
         wrapLinearSoft(jointGoal(m, layout, g.joint, g.value, g.tolerance), k * options.joint_goal_penalty, N));
   for (const PoseGoalSpec& g : problem.pose_goals) {
     ScoConstraintTerm t = wrapTerm(std::shared_ptr<NonlinearTerm>(poseGoalTerm(m, layout, g.link, g.pose, g.weights)),
-                                   options.pose_goal_penalty, N, &c.clock->kinematics);
+                                   std::max(options.pose_goal_penalty, held), N, &c.clock->kinematics);
     t.tolerance = options.pose_goal_tolerance_fraction * g.tolerance;
     sp.addConstraint(std::move(t));
   }
@@ -682,17 +714,19 @@ inline void addConstraints(const PlanContext& c, ScoProblem& sp) {
                               kContactLookahead, options.collision_chunks, options.threads);
   contacts.setDeadline(c.deadline);
   auto coll = std::make_shared<CollisionTerm>(m, layout, contacts, options.safety_distance, options.collision_buffer);
-  ScoConstraintTerm ct = wrapTerm(coll, k * options.collision_penalty, N, nullptr);
+  ScoConstraintTerm ct = wrapTerm(coll, std::max(k * options.collision_penalty, held), N, nullptr);
   ct.tolerance = options.collision_tolerance_fraction * options.safety_distance;
   sp.addConstraint(std::move(ct));
 }
 
-/// Step 3 of an attempt: the SCO problem over the bounds of Eq. (4) (q_1 fixed), its costs and constraints.
-inline ScoProblem scoProblem(const PlanContext& c, const Eigen::VectorXd& goal_configuration) {
+/// Step 3 of an attempt: the SCO problem over the bounds of Eq. (4) (q_1 fixed), its costs and constraints; `init`
+/// (the initial trajectory, T x n) sets the penalties of a long motion (PlannerOptions::motion_penalty_factor).
+inline ScoProblem scoProblem(const PlanContext& c, const Eigen::VectorXd& goal_configuration,
+                             const Eigen::MatrixXd& init) {
   ScoProblem sp;
   sp.setVariables(c.layout.size(), c.lb, c.ub);
   addCosts(c, goal_configuration, sp);
-  addConstraints(c, sp);
+  addConstraints(c, sp, smoothnessTension(c.problem, c.options, init));
   return sp;
 }
 
@@ -885,7 +919,7 @@ inline PlanResult planImpl(const PlanningProblem& problem, const PlannerOptions&
       if (detail::pastDeadline(deadline))
         return finish(PlanStatus::TimeLimit, res.reason + "time limit reached while initializing (attempt " +
                                                  std::to_string(attempt + 1) + ")");
-      detail::solveScoProblem(ctx, detail::scoProblem(ctx, res.goal_configuration), init, res,
+      detail::solveScoProblem(ctx, detail::scoProblem(ctx, res.goal_configuration, init), init, res,
                               attempt < 0 ? warm->trust_box : 0.0, attempt < 0 ? warm->improve_frac : -1.0);
       detail::AttemptStep step = detail::judgeScoRun(ctx, attempt, res);
       if (step.kind == detail::AttemptStep::Retry) continue;
