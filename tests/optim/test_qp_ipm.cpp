@@ -317,3 +317,141 @@ TEST_CASE("qp ipm: the LDL' factorization with precomputed row patterns matches 
     CHECK((x - ref).lpNorm<Eigen::Infinity>() < 1e-9 * (1.0 + ref.lpNorm<Eigen::Infinity>()));
   }
 }
+
+TEST_CASE("qp ipm: short inequality rows (2-3 nonzeros, folded as W a a') reach their closed-form projections",
+          "[qp][ipm]") {
+  // min 0.5 |x - c|^2 over rows on disjoint variables, so that the optimum is each row's own projection of c:
+  // x = c + max(0, (b - a'c) / |a|^2) a onto a'x >= b (or the mirror for <=). Rows with 2 and 3 nonzeros are folded
+  // into the x block; the 4-nonzero row and the equality stay general rows of the reduced system.
+  const int n = 14;
+  Eigen::VectorXd c = Eigen::VectorXd::Zero(n);
+  c[1] = 1.0, c[5] = 0.2, c[7] = c[8] = c[9] = c[10] = 1.0;
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(6, n);
+  Eigen::VectorXd l = Eigen::VectorXd::Constant(6, -kInf), u = Eigen::VectorXd::Constant(6, kInf);
+  A(0, 0) = -1.0, A(0, 1) = 1.0, u[0] = 0.2;                    // velocity-like: x1 - x0 <= 0.2 (active)
+  A(1, 2) = 1.0, A(1, 3) = -2.0, A(1, 4) = 1.0, l[1] = 0.5;     // acceleration-like: x2 - 2 x3 + x4 >= 0.5 (active)
+  A(2, 5) = 1.0, A(2, 6) = -1.0, l[2] = 0.1, u[2] = 0.3;        // ranged, inactive at c
+  A.block(3, 7, 1, 4).setOnes(), u[3] = 1.0;                    // 4 nonzeros: a general row (active)
+  A(4, 11) = 1.0, A(4, 12) = -1.0, l[4] = u[4] = 1.0;           // equality with 2 nonzeros: general
+  A(5, 13) = 1.0, u[5] = -1.0;                                  // a bound row (one nonzero)
+  const SpMat P = Eigen::MatrixXd::Identity(n, n).sparseView();
+  const vkc::QpProblem p{P, -c, A.sparseView(), l, u};
+  Eigen::VectorXd expect(n);
+  expect << 0.4, 0.6, 0.5 / 6.0, -1.0 / 6.0, 0.5 / 6.0, 0.2, 0.0, 0.25, 0.25, 0.25, 0.25, 0.5, -0.5, -1.0;
+  for (const double eps : {1e-8, 3e-3}) {  // tight, and the planner's tolerance
+    CAPTURE(eps);
+    vkc::QpSettings s = ipm(eps);
+    if (eps > 1e-6) s.ipm_gap_tolerance = 1e-6;
+    const vkc::QpResult r = vkc::solveQp(p, s);
+    REQUIRE(r.status == vkc::QpStatus::Solved);
+    CHECK(r.method == vkc::QpMethod::InteriorPoint);
+    CHECK((r.x - expect).lpNorm<Eigen::Infinity>() < (eps > 1e-6 ? 1e-5 : 1e-7));
+    CHECK(r.y[0] == Approx(0.4).margin(1e-5));    // multiplier of the velocity row: |c - x| / |a| per entry
+    CHECK(r.y[1] == Approx(-0.5 / 6.0).margin(1e-5));  // lower side: negative
+    CHECK(r.y[2] == Approx(0.0).margin(1e-5));
+  }
+}
+
+TEST_CASE("qp ipm: a trajectory-shaped QP (smoothness P, velocity and acceleration rows on P's pattern) matches "
+          "tight ADMM and the KKT conditions",
+          "[qp][ipm]") {
+  // T waypoints of one joint: P = the second-difference smoothness cost plus a small pull to a target (its pairs
+  // (t, t + 1), (t, t + 2) are the slots the folded rows add to), velocity rows |x_{t+1} - x_t| <= v, acceleration
+  // rows |x_{t+2} - 2 x_{t+1} + x_t| <= a, a start equality and an l1-penalized goal row (the SCO's slack form).
+  const int T = 20, n = T + 1;  // x_0 .. x_{T-1}, slack s of the goal row
+  Eigen::MatrixXd P = Eigen::MatrixXd::Zero(n, n);
+  for (int t = 0; t + 2 < T; ++t) {
+    const Eigen::Vector3d d(1.0, -2.0, 1.0);
+    P.block(t, t, 3, 3) += d * d.transpose();
+  }
+  P.topLeftCorner(T, T) += 0.01 * Eigen::MatrixXd::Identity(T, T);
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(n);
+  q.head(T).setConstant(-0.01 * 3.0);  // pull towards 3: faster than the velocity limit allows
+  q[T] = 10.0;                           // penalty of the goal slack
+  const int mv = T - 1, ma = T - 2, m = mv + ma + 3;
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(m, n);
+  Eigen::VectorXd l(m), u(m);
+  for (int t = 0; t < mv; ++t) A(t, t) = -1.0, A(t, t + 1) = 1.0, l[t] = -0.15, u[t] = 0.15;
+  for (int t = 0; t < ma; ++t) {
+    A(mv + t, t) = 1.0, A(mv + t, t + 1) = -2.0, A(mv + t, t + 2) = 1.0;
+    l[mv + t] = -0.04, u[mv + t] = 0.04;
+  }
+  A(m - 3, 0) = 1.0, l[m - 3] = u[m - 3] = 0.0;                          // start x_0 = 0
+  A(m - 2, T - 1) = 1.0, A(m - 2, T) = 1.0, l[m - 2] = 1.5, u[m - 2] = kInf;  // x_{T-1} + s >= 1.5
+  A(m - 1, T) = 1.0, l[m - 1] = 0.0, u[m - 1] = kInf;                        // s >= 0
+  const vkc::QpProblem p{P.sparseView(), q, A.sparseView(), l, u};
+  const vkc::QpResult r = vkc::solveQp(p, ipm());
+  REQUIRE(r.status == vkc::QpStatus::Solved);
+  checkKkt(p, r, 1e-6);
+  vkc::QpSettings tight;
+  tight.eps_abs = tight.eps_rel = 1e-10;
+  tight.max_iter = 200000;
+  tight.polish = true;
+  const vkc::QpResult ref = vkc::solveQp(p, tight);
+  REQUIRE(ref.status == vkc::QpStatus::Solved);
+  CHECK(r.objective == Approx(ref.objective).margin(1e-7));
+  CHECK((r.x - ref.x).lpNorm<Eigen::Infinity>() < 1e-5);
+  // some velocity and acceleration rows are active (the goal row pulls against both limits)
+  const Eigen::VectorXd Ax = p.A * r.x;
+  int active = 0;
+  for (int i = 0; i < mv + ma; ++i) active += std::abs(Ax[i]) > u[i] - 1e-6;
+  CHECK(active >= 3);
+}
+
+TEST_CASE("qp ipm: the stop test ends a solve at an iterate within its gap of the optimum, or changes nothing",
+          "[qp][ipm]") {
+  std::mt19937 rng(23);
+  const vkc::QpProblem p = randomFeasibleQp(rng, 30, 20, 10);
+  vkc::QpSettings s = ipm(1e-6);
+  vkc::QpSolver solver;
+  REQUIRE(solver.setup(p, s));
+  const vkc::QpResult full = solver.solve();
+  REQUIRE(full.status == vkc::QpStatus::Solved);
+  REQUIRE(full.interior_point_iterations >= 4);
+  int calls = 0;
+  double last_gap = -1.0;
+  auto run = [&](vkc::QpStopVerdict verdict) {
+    calls = 0;
+    solver.setStopTest([&, verdict](const Eigen::VectorXd& x, double gap) {
+      ++calls;
+      CHECK(x.size() == p.q.size());
+      CHECK(gap >= 0.0);
+      last_gap = gap;
+      return verdict;
+    });
+    REQUIRE(solver.setup(p, s));  // the test is kept across setups
+    return solver.solve();
+  };
+  SECTION("Continue and Never: the same solve, bit for bit") {
+    const vkc::QpResult c = run(vkc::QpStopVerdict::Continue);
+    CHECK(calls >= 1);
+    CHECK(c.status == vkc::QpStatus::Solved);
+    CHECK((c.x.array() == full.x.array()).all());
+    const vkc::QpResult n = run(vkc::QpStopVerdict::Never);
+    CHECK(calls == 1);
+    CHECK((n.x.array() == full.x.array()).all());
+    CHECK(n.interior_point_iterations == full.interior_point_iterations);
+  }
+  SECTION("Stop: an earlier iterate whose objective is within its gap of the optimum") {
+    const vkc::QpResult st = run(vkc::QpStopVerdict::Stop);
+    CAPTURE(st.reason, last_gap, st.objective, full.objective);
+    CHECK(calls == 1);
+    CHECK(st.status == vkc::QpStatus::Stopped);
+    CHECK(std::string(vkc::toString(st.status)) == "Stopped");
+    CHECK(st.reason.find("stop test") != std::string::npos);
+    CHECK(st.interior_point_iterations < full.interior_point_iterations);
+    CHECK(st.primal_residual <= 1e-6 * (1.0 + (p.A * st.x).lpNorm<Eigen::Infinity>()) + 1e-9);
+    CHECK(st.gap == Approx(last_gap).epsilon(1e-6).margin(1e-9));
+    CHECK(st.objective >= full.objective - 1e-6);
+    CHECK(st.objective <= full.objective + last_gap + 1e-6);
+  }
+  SECTION("an empty test, and ADMM, never ask") {
+    solver.setStopTest({});
+    REQUIRE(solver.setup(p, s));
+    CHECK((solver.solve().x.array() == full.x.array()).all());
+    s.method = vkc::QpMethod::Admm;
+    const vkc::QpResult a = run(vkc::QpStopVerdict::Stop);
+    CHECK(calls == 0);
+    CHECK(a.status != vkc::QpStatus::Stopped);
+  }
+}

@@ -756,3 +756,38 @@ TEST_CASE("sco: exact_model_stop skips the QP that would only confirm convergenc
   s.exact_model_stop = 1.0;
   CHECK(vkc::validateScoSettings(s).find("settings.exact_model_stop") != std::string::npos);
 }
+
+TEST_CASE("sco: qp_stop_at_convergence ends the converging QPs early and changes no step", "[sco]") {
+  // The point trajectory around the obstacle with the planner's stop at small feasible gains: the QPs whose step
+  // is not taken (the level converges on their predicted gain) end as soon as the gain is known to be small.
+  const PointObstacle po;
+  vkc::ScoSettings s;
+  s.cnt_tolerance = 1e-4;
+  s.feasible_improve_frac = 0.03;
+  s.qp_stop_at_convergence = false;
+  const vkc::ScoResult full = vkc::solveSco(po.p, po.x0, s);
+  s.qp_stop_at_convergence = true;
+  const vkc::ScoResult fast = vkc::solveSco(po.p, po.x0, s);
+  REQUIRE(full.status == vkc::ScoStatus::Converged);
+  REQUIRE(fast.status == vkc::ScoStatus::Converged);
+  CHECK((fast.x.array() == full.x.array()).all());
+  CHECK(fast.accepted_steps == full.accepted_steps);
+  REQUIRE(fast.history.size() == full.history.size());
+  int stopped = 0, its_full = 0, its_fast = 0;
+  for (std::size_t k = 0; k < full.history.size(); ++k) {
+    const vkc::ScoIterationRecord &a = full.history[k], &b = fast.history[k];
+    CHECK(a.merit == b.merit);
+    CHECK(a.accepted == b.accepted);
+    its_full += a.qp_interior_point_iterations;
+    its_fast += b.qp_interior_point_iterations;
+    if (b.qp_status != vkc::QpStatus::Stopped) continue;
+    ++stopped;
+    // a stopped QP's predicted gain is a lower bound of the full solve's, and both converge the level
+    CHECK(std::isnan(b.ratio));
+    CHECK(b.model_improvement <= a.model_improvement + 1e-9);
+    CHECK(b.qp_interior_point_iterations < a.qp_interior_point_iterations);
+  }
+  CAPTURE(its_full, its_fast, stopped);
+  CHECK(stopped >= 1);
+  CHECK(its_fast < its_full);
+}

@@ -118,6 +118,16 @@ class QpSolver : private detail::QpSolverCore {
     return true;
   }
 
+  /// @brief Let the caller end the interior point's solves early (QpMethod::InteriorPoint only; kept across setups
+  ///   and updates until replaced).
+  ///
+  /// At each iterate whose primal and dual residuals meet their tolerances, before the gap does, `test` gets the
+  /// unscaled x and the duality gap; QpStopVerdict::Stop ends the solve there with QpStatus::Stopped, Never stops
+  /// asking for the rest of that solve. The SCO uses it to end a QP as soon as its convex model's improvement is
+  /// known to be below its convergence threshold (the step is then not taken, so its exact value is not needed).
+  /// @param test the test; an empty function (the default) disables it.
+  void setStopTest(QpStopTest test) { stop_test_ = std::move(test); }
+
   /// @brief The reason of the last failed setup/update, or an empty string.
   /// @return the message.
   const std::string& lastError() const { return error_; }

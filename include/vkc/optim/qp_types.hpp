@@ -45,7 +45,11 @@ enum class QpStatus {
   NonConvex,         ///< P is not positive semidefinite (QpResult::reason names the failing diagonal entry or
                      ///< pivot), or the KKT matrix has the wrong inertia.
   InvalidInput,      ///< the data or the settings are malformed; QpResult::reason names the item.
-  TimeLimit          ///< QpSettings::time_limit reached before convergence (QpResult::x holds the last iterate).
+  TimeLimit,         ///< QpSettings::time_limit reached before convergence (QpResult::x holds the last iterate).
+  /// The interior point (QpMethod::InteriorPoint) was ended by the caller's stop test (QpSolver::setStopTest()) at
+  /// an iterate whose primal and dual residuals meet their tolerances; QpResult::x, y hold that iterate and
+  /// QpResult::gap its duality gap, which may be above the gap tolerance.
+  Stopped
 };
 
 /// @brief Human-readable name of a QP status.
@@ -61,9 +65,22 @@ inline const char* toString(QpStatus status) {
     case QpStatus::NonConvex: return "NonConvex";
     case QpStatus::InvalidInput: return "InvalidInput";
     case QpStatus::TimeLimit: return "TimeLimit";
+    case QpStatus::Stopped: return "Stopped";
   }
   return "Unknown";
 }
+
+/// @brief Answer of a QP stop test (QpSolver::setStopTest()).
+enum class QpStopVerdict {
+  Continue,  ///< go on iterating; ask again at the next iterate
+  Stop,      ///< end the solve at this iterate (QpStatus::Stopped)
+  Never      ///< go on to convergence without asking again in this solve
+};
+
+/// @brief A QP stop test: the unscaled primal iterate x (size n) and its duality gap
+/// \f$|x^\top P x + q^\top x + u^\top y_+ + l^\top y_-|\f$ (an upper bound on the objective's distance to the
+/// optimum when the residuals are met) in, a verdict out.
+using QpStopTest = std::function<QpStopVerdict(const Eigen::VectorXd& x, double gap)>;
 
 /// @brief Algorithm used by QpSolver::solve().
 enum class QpMethod {

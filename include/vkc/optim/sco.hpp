@@ -358,6 +358,14 @@ struct ScoSettings {
   /// are linear there, and the next QP would only confirm that no improvement is left. A heuristic: a skipped
   /// QP could still have found a gain (then the result is feasible but less optimal). The planner uses 1e-3.
   double exact_model_stop = 0.0;
+  /// End a QP early (QpSolver::setStopTest(), interior point only) once its solution cannot change the verdict:
+  /// at an iterate with the residuals met, the predicted improvement is at most the improvement at that iterate
+  /// plus its duality gap, and when that bound is below the convergence threshold (`min_approx_improve`, its
+  /// fraction, or `feasible_improve_frac` at a feasible point) the level converges as it would have after the
+  /// full solve, whose step would not be taken either. The QP then ends a few iterations after its residuals are
+  /// met instead of at the complementarity tolerance. A QP whose improvement at an iterate is already above the
+  /// threshold is solved to the end as before. Off: every QP is solved to its tolerances.
+  bool qp_stop_at_convergence = true;
   /// When a step is rejected, re-solve once with the constraint rows shifted by the values at the trial point
   /// (a second-order correction against the Maratos effect; same factorization, new bounds only). Not in TrajOpt.
   bool second_order_correction = true;
@@ -556,12 +564,21 @@ class ScoEngine {
     res_.qp_time += scoSeconds(tq);
     ++res_.qp_solves;
     res_.qp_symbolic_analyses = qp_.symbolicAnalyses();
-    if (r.status == QpStatus::Solved || r.status == QpStatus::SolvedInaccurate)
-      x_new = (x0_ + r.x.head(n_).cwiseMax(l_.head(n_)).cwiseMin(u_.head(n_)))
-                  .cwiseMax(p_.lowerBounds())
-                  .cwiseMin(p_.upperBounds());
+    if (r.status == QpStatus::Solved || r.status == QpStatus::SolvedInaccurate || r.status == QpStatus::Stopped)
+      x_new = stepPoint(r.x);
     return r;
   }
+
+  // The trial point of a QP solution (its first n entries the step): x0 + the step clamped into the trust box of
+  // the last solveBox(), then into the variable bounds.
+  Eigen::VectorXd stepPoint(const Eigen::VectorXd& qp_x) const {
+    return (x0_ + qp_x.head(n_).cwiseMax(l_.head(n_)).cwiseMin(u_.head(n_)))
+        .cwiseMax(p_.lowerBounds())
+        .cwiseMin(p_.upperBounds());
+  }
+
+  // The QP's stop test (QpSolver::setStopTest(); empty: none) for the solves that follow.
+  void setQpStopTest(QpStopTest test) { qp_.setStopTest(std::move(test)); }
 
   // The constraint terms the QPs penalize: the problem's, followed by the elastic linear rows after goElastic().
   const std::vector<ScoConstraintTerm>& constraints() const { return *cnts_; }
@@ -1032,6 +1049,7 @@ class ScoDriver {
         return ScoStepOutcome::Stopped;
       }
       Eigen::VectorXd x_new;
+      eng_.setQpStopTest(s_.qp_stop_at_convergence ? convergenceStopTest(old_merit) : QpStopTest());
       const QpResult qr = eng_.solveBox(delta_, s_.max_time - scoSeconds(t_start_), x_new);
       ScoIterationRecord rec;
       rec.iteration = res_.iterations;
@@ -1043,7 +1061,7 @@ class ScoDriver {
       rec.qp_method = qr.method;
       rec.qp_interior_point_iterations = qr.interior_point_iterations;
       rec.qp_time = qr.solve_time;
-      if (qr.status != QpStatus::Solved && qr.status != QpStatus::SolvedInaccurate) {
+      if (qr.status != QpStatus::Solved && qr.status != QpStatus::SolvedInaccurate && qr.status != QpStatus::Stopped) {
         if (qr.status == QpStatus::PrimalInfeasible && enterElasticMode(rec)) return ScoStepOutcome::Accepted;
         if (!shrinkAfterQpFailure(rec, qr, qp_failures)) return ScoStepOutcome::Stopped;
         continue;
@@ -1117,6 +1135,28 @@ class ScoDriver {
     return true;
   }
 
+  // judgeStep()'s convergence test on a predicted improvement.
+  bool approxConverged(double approx, double old_merit, bool feasible_now) const {
+    const double approx_frac = approx / std::max(std::abs(old_merit), 1e-12);
+    return approx < s_.min_approx_improve || approx_frac < s_.min_approx_improve_frac ||
+           (approx_frac < s_.feasible_improve_frac && feasible_now);
+  }
+
+  // ScoSettings::qp_stop_at_convergence: at a QP iterate x (residuals met) with duality gap g, the model's
+  // improvement at the optimum lies in [a, a + g], a = old merit - model merit at x's trial point (the model at
+  // the optimum is at most the model at x, and at least the dual bound, which is the model at x minus g). Stop
+  // when even a + g converges (judgeStep() then converges on a, the step is not taken); never ask again when a
+  // alone does not (the full solve's improvement cannot converge either).
+  QpStopTest convergenceStopTest(double old_merit) {
+    const bool feasible_now = feasible(cur_);
+    return [this, old_merit, feasible_now](const Eigen::VectorXd& x, double gap) {
+      if (!std::isfinite(old_merit) || !std::isfinite(gap)) return QpStopVerdict::Never;
+      const double a = old_merit - eng_.modelMerit(eng_.stepPoint(x), mu_);
+      if (!approxConverged(a, old_merit, feasible_now)) return QpStopVerdict::Never;
+      return approxConverged(a + gap, old_merit, feasible_now) ? QpStopVerdict::Stop : QpStopVerdict::Continue;
+    };
+  }
+
   // Model improvement (old merit - model merit at x_new) against the true one: the level converges when the
   // predicted improvement is too small (returns true); otherwise `accepted` says whether the ratio passes.
   // `best` receives the evaluation at x_new, `approx` the predicted improvement. The convergence test needs only
@@ -1129,9 +1169,7 @@ class ScoDriver {
     approx = old_merit - model;
     rec.model_merit = model;
     rec.model_improvement = approx;
-    const double approx_frac = approx / std::max(std::abs(old_merit), 1e-12);
-    const bool converged = approx < s_.min_approx_improve || approx_frac < s_.min_approx_improve_frac ||
-                           (approx_frac < s_.feasible_improve_frac && feasible(cur_));
+    const bool converged = approxConverged(approx, old_merit, feasible(cur_));
     if (converged) {
       rec.exact_improvement = rec.ratio = rec.worst_violation = std::numeric_limits<double>::quiet_NaN();
       accepted = rec.accepted = false;
@@ -1156,6 +1194,7 @@ class ScoDriver {
                              ScoPoint& trial) {
     const Eigen::VectorXd d_trial = x_new - x_;
     Eigen::VectorXd x_soc;
+    eng_.setQpStopTest({});  // the correction is solved to its tolerances (its step is what it is for)
     const QpResult qs = eng_.solveBox(delta_, s_.max_time - scoSeconds(t_start_), x_soc, &trial.cnt_values, &d_trial);
     ScoIterationRecord rs = rec;
     rs.second_order_correction = true;

@@ -32,6 +32,12 @@
 
 namespace vkc::detail {
 
+/// Largest number of nonzeros of an inequality row that the interior point folds into the x block of its reduced
+/// Newton system as W_i a_i a_i' (instead of a row and column of its own). The trajectory's velocity and
+/// acceleration limits have 2 and 3; their pairs lie on P's pattern (the smoothness cost), so folding them adds no
+/// fill and removes about 40 % of the system's size. Longer rows (collision, closed chain) stay general.
+inline constexpr int kIpmFoldMaxNonzeros = 3;
+
 /// The Mehrotra interior point on the state of QpCore. It derives from QpAdmm (not from QpCore beside it): its
 /// fallback is ADMM, and a single chain of bases keeps every member at a fixed offset in the hot loops.
 class QpIpm : public QpAdmm {
@@ -48,8 +54,10 @@ class QpIpm : public QpAdmm {
     ipmFillValues();
   }
 
-  // Which rows are folded into the x block (ipm_fold_col_, ipm_fold_a_: their one column and entry) and which are
-  // general (ipm_gen_, ipm_gpos_).
+  // Which rows are folded into the x block and which are general (ipm_gen_, ipm_gpos_). A folded row with one
+  // nonzero keeps its column and entry in ipm_fold_col_, ipm_fold_a_; one with 2 .. kIpmFoldMaxNonzeros (the
+  // trajectory's velocity and acceleration limits) is listed in ipm_mf_rows_ with its entries by row (ipm_mf_ptr_,
+  // ipm_mf_col_, ipm_mf_src_: the column and the entry's index in A's storage).
   void ipmSplitFoldedRows(const std::vector<char>& eq) {
     const int n = static_cast<int>(n_), m = static_cast<int>(m_);
     const int* Ao = A_.outerIndexPtr();
@@ -67,17 +75,37 @@ class QpIpm : public QpAdmm {
       }
     ipm_gen_.clear();
     ipm_gpos_.assign(static_cast<std::size_t>(m), -1);
+    ipm_mf_rows_.clear();
+    ipm_mf_ptr_.assign(1, 0);
+    std::vector<int> mf_pos(static_cast<std::size_t>(m), -1);  // row -> index in ipm_mf_rows_
     for (int i = 0; i < m; ++i) {
       const std::size_t k = static_cast<std::size_t>(i);
-      if (eq[k] || cnt[k] > 1) {
+      if (eq[k] || cnt[k] > kIpmFoldMaxNonzeros) {
         ipm_gpos_[k] = static_cast<int>(ipm_gen_.size());
         ipm_gen_.push_back(i);
         ipm_fold_col_[k] = -1;
         ipm_fold_a_[i] = 0.0;
       } else if (cnt[k] == 0) {
         ipm_fold_col_[k] = -1;
+      } else if (cnt[k] > 1) {
+        mf_pos[k] = static_cast<int>(ipm_mf_rows_.size());
+        ipm_mf_rows_.push_back(i);
+        ipm_mf_ptr_.push_back(ipm_mf_ptr_.back() + cnt[k]);
+        ipm_fold_col_[k] = -1;
+        ipm_fold_a_[i] = 0.0;
       }
     }
+    ipm_mf_col_.resize(static_cast<std::size_t>(ipm_mf_ptr_.back()));
+    ipm_mf_src_.resize(static_cast<std::size_t>(ipm_mf_ptr_.back()));
+    std::vector<int> fill(ipm_mf_ptr_.begin(), ipm_mf_ptr_.end() - 1);
+    for (int j = 0; j < n; ++j)  // by column, so each row's entries are in increasing column order
+      for (int k = Ao[j]; k < Ao[j + 1]; ++k) {
+        const int r = mf_pos[static_cast<std::size_t>(Ai[k])];
+        if (r < 0) continue;
+        const std::size_t at = static_cast<std::size_t>(fill[static_cast<std::size_t>(r)]++);
+        ipm_mf_col_[at] = j;
+        ipm_mf_src_[at] = k;
+      }
   }
 
   // The reduced pattern is a function of the patterns of P and A and of the general rows: true when those are the
@@ -103,17 +131,23 @@ class QpIpm : public QpAdmm {
     const int nnz_p = static_cast<int>(Pu_.nonZeros());
     // Unpermuted upper triangle; the values are codes naming the source of each entry: j < N the diagonal entry j,
     // N + k the k-th stored entry of P, N + nnz(P) + k the k-th stored entry of A.
+    // Codes are offset by one: an entry that only a folded row's pair (j, k) creates sums to 0 (the pairs' own
+    // triplets carry 0), and its slot is looked up after the permutation.
     std::vector<QpTriplet> trip;
     trip.reserve(static_cast<std::size_t>(N + nnz_p + A_.nonZeros()));
-    for (int j = 0; j < N; ++j) trip.emplace_back(j, j, static_cast<double>(j));
+    for (int j = 0; j < N; ++j) trip.emplace_back(j, j, static_cast<double>(j + 1));
     for (int j = 0; j < n; ++j)
       for (int k = Pu_.outerIndexPtr()[j]; k < Pu_.outerIndexPtr()[j + 1]; ++k)
-        if (Pu_.innerIndexPtr()[k] < j) trip.emplace_back(Pu_.innerIndexPtr()[k], j, static_cast<double>(N + k));
+        if (Pu_.innerIndexPtr()[k] < j) trip.emplace_back(Pu_.innerIndexPtr()[k], j, static_cast<double>(N + k + 1));
     for (int j = 0; j < n; ++j)
       for (int k = Ao[j]; k < Ao[j + 1]; ++k) {
         const int g = ipm_gpos_[static_cast<std::size_t>(Ai[k])];
-        if (g >= 0) trip.emplace_back(j, n + g, static_cast<double>(N + nnz_p + k));
+        if (g >= 0) trip.emplace_back(j, n + g, static_cast<double>(N + nnz_p + k + 1));
       }
+    for (std::size_t r = 0; r < ipm_mf_rows_.size(); ++r)
+      for (int a = ipm_mf_ptr_[r]; a < ipm_mf_ptr_[r + 1]; ++a)
+        for (int b = a + 1; b < ipm_mf_ptr_[r + 1]; ++b)
+          trip.emplace_back(ipm_mf_col_[static_cast<std::size_t>(a)], ipm_mf_col_[static_cast<std::size_t>(b)], 0.0);
     SpMat Kr(N, N);
     Kr.setFromTriplets(trip.begin(), trip.end());
     Kr.makeCompressed();
@@ -142,11 +176,24 @@ class QpIpm : public QpAdmm {
     ipm_p_slot_.assign(static_cast<std::size_t>(nnz_p), -1);
     ipm_a_slot_.assign(static_cast<std::size_t>(A_.nonZeros()), -1);
     for (int sl = 0; sl < static_cast<int>(ipm_Kp_.nonZeros()); ++sl) {
-      const int code = static_cast<int>(ipm_Kp_.valuePtr()[sl]);
+      const int code = static_cast<int>(ipm_Kp_.valuePtr()[sl]) - 1;
+      if (code < 0) continue;  // created by folded rows only
       if (code < N) ipm_diag_slot_[static_cast<std::size_t>(code)] = sl;
       else if (code < N + nnz_p) ipm_p_slot_[static_cast<std::size_t>(code - N)] = sl;
       else ipm_a_slot_[static_cast<std::size_t>(code - N - nnz_p)] = sl;
     }
+    // the slot of every pair of every multi-nonzero folded row, in the order ipmFactorizeNewtonSystem() visits them
+    ipm_mf_pair_slot_.clear();
+    for (std::size_t r = 0; r < ipm_mf_rows_.size(); ++r)
+      for (int a = ipm_mf_ptr_[r]; a < ipm_mf_ptr_[r + 1]; ++a)
+        for (int b = a + 1; b < ipm_mf_ptr_[r + 1]; ++b) {
+          const int pa = ipm_perm_[static_cast<std::size_t>(ipm_mf_col_[static_cast<std::size_t>(a)])];
+          const int pb = ipm_perm_[static_cast<std::size_t>(ipm_mf_col_[static_cast<std::size_t>(b)])];
+          const int row = std::min(pa, pb), col = std::max(pa, pb);
+          const int* begin = ipm_Kp_.innerIndexPtr() + ipm_Kp_.outerIndexPtr()[col];
+          const int* end = ipm_Kp_.innerIndexPtr() + ipm_Kp_.outerIndexPtr()[col + 1];
+          ipm_mf_pair_slot_.push_back(static_cast<int>(std::lower_bound(begin, end, row) - ipm_Kp_.innerIndexPtr()));
+        }
     ipm_ldl_.analyze(ipm_Kp_);
     ipm_key_gen_ = ipm_gen_;
     ipm_key_p_outer_.assign(Pu_.outerIndexPtr(), Pu_.outerIndexPtr() + n + 1);
@@ -162,6 +209,7 @@ class QpIpm : public QpAdmm {
     const int n = static_cast<int>(n_);
     const double* Av = A_.valuePtr();
     double* kv = ipm_Kp_.valuePtr();
+    for (const int sl : ipm_mf_pair_slot_) kv[sl] = 0.0;
     ipm_hdiag_.setConstant(n, settings_.sigma);
     for (int j = 0; j < n; ++j)
       for (int k = Pu_.outerIndexPtr()[j]; k < Pu_.outerIndexPtr()[j + 1]; ++k) {
@@ -172,6 +220,8 @@ class QpIpm : public QpAdmm {
       const int sl = ipm_a_slot_[static_cast<std::size_t>(k)];
       if (sl >= 0) kv[sl] = Av[k];
     }
+    ipm_mf_pair_base_.resize(ipm_mf_pair_slot_.size());
+    for (std::size_t p = 0; p < ipm_mf_pair_slot_.size(); ++p) ipm_mf_pair_base_[p] = kv[ipm_mf_pair_slot_[p]];
     ipm_rp_.resize(static_cast<Eigen::Index>(n) + static_cast<Eigen::Index>(ipm_gen_.size()));
   }
 
@@ -200,6 +250,7 @@ class QpIpm : public QpAdmm {
     std::vector<char> eq;                 // row i is an equality
     Eigen::ArrayXd fu, fl, fe, uf, lf, b;  // masks of the upper / lower / equality sides, finite bounds, equality rhs
     double ncomp = 0.0;                   // number of complementarity pairs
+    double dgap = 0.0;                    // unscaled duality gap |x'Px + q'x + support| (ipmResiduals())
     Eigen::Index N = 0;                   // size of the reduced Newton system
     std::size_t mg = 0;                   // number of general (unfolded) rows
     std::vector<int> fold_rows;           // folded rows with one nonzero
@@ -239,7 +290,7 @@ class QpIpm : public QpAdmm {
     ipmSplitRows(w);
     ipmPrepare(w.eq);
     ipmColdStart(w);
-    bool converged = false;
+    bool converged = false, stopped = false, ask = static_cast<bool>(stop_test_);
     const bool timed = std::isfinite(settings_.time_limit);
     Residuals r;
     int it = 0;
@@ -248,6 +299,14 @@ class QpIpm : public QpAdmm {
       if (score <= 1.0) {
         converged = true;
         break;
+      }
+      if (ask && r.prim <= r.eps_prim && r.dual <= r.eps_dual) {  // QpSolver::setStopTest()
+        const QpStopVerdict v = stop_test_(D_.cwiseProduct(w.x), w.dgap);
+        if (v == QpStopVerdict::Stop) {
+          stopped = true;
+          break;
+        }
+        ask = v != QpStopVerdict::Never;
       }
       if (timed && secondsSince(t0) > settings_.time_limit) {
         ipmTimeLimit(res, w.x, w.y, r, it - 1);
@@ -268,6 +327,10 @@ class QpIpm : public QpAdmm {
     if (converged) {
       res.status = QpStatus::Solved;
       res.reason = "interior point: residuals and complementarity gap below tolerance";
+    } else if (stopped) {
+      res.status = QpStatus::Stopped;
+      res.reason = cat("interior point: ended by the stop test at iteration ", it, " (residuals met, duality gap ",
+                       w.dgap, ")");
     } else if (!ipmRestoreBest(res, w, r)) {
       return failed(it);
     }
@@ -344,6 +407,7 @@ class QpIpm : public QpAdmm {
     const double support =
         w.cinv * ((ya.max(0.0) * w.uf).sum() + (ya.min(0.0) * w.lf).sum() + (w.fe * w.b * ya).sum());
     const double gap_tol = gapAbs() + gapRel() * std::max({std::abs(xPx), std::abs(qx), std::abs(support)});
+    w.dgap = std::abs(xPx + qx + support);
     return std::max({r.prim / std::max(r.eps_prim, 1e-300), r.dual / std::max(r.eps_dual, 1e-300),
                      w.cinv * w.gap / (settings_.ipm_gap_tolerance * (1.0 + std::abs(obj))),
                      std::abs(xPx + qx + support) / std::max(gap_tol, 1e-300)});
@@ -377,6 +441,21 @@ class QpIpm : public QpAdmm {
     w.hd = ipm_hdiag_;
     for (const int i : w.fold_rows)
       w.hd[ipm_fold_col_[static_cast<std::size_t>(i)]] += w.W[i] * ipm_fold_a_[i] * ipm_fold_a_[i];
+    // multi-nonzero folded rows: W_i a_i a_i' (diagonal into hd, pairs onto their slots' base values)
+    for (std::size_t p = 0; p < ipm_mf_pair_slot_.size(); ++p) kv[ipm_mf_pair_slot_[p]] = ipm_mf_pair_base_[p];
+    {
+      const double* Av = A_.valuePtr();
+      std::size_t p = 0;
+      for (std::size_t r = 0; r < ipm_mf_rows_.size(); ++r) {
+        const double Wi = w.W[ipm_mf_rows_[r]];
+        for (int a = ipm_mf_ptr_[r]; a < ipm_mf_ptr_[r + 1]; ++a) {
+          const double va = Av[ipm_mf_src_[static_cast<std::size_t>(a)]];
+          w.hd[ipm_mf_col_[static_cast<std::size_t>(a)]] += Wi * va * va;
+          for (int b = a + 1; b < ipm_mf_ptr_[r + 1]; ++b)
+            kv[ipm_mf_pair_slot_[p++]] += Wi * va * Av[ipm_mf_src_[static_cast<std::size_t>(b)]];
+        }
+      }
+    }
     for (Eigen::Index j = 0; j < n; ++j) kv[ipm_diag_slot_[static_cast<std::size_t>(j)]] = w.hd[j];
     const bool factored = ipm_ldl_.factorize(ipm_Kp_);
     ++numeric_count_;
@@ -426,6 +505,14 @@ class QpIpm : public QpAdmm {
     }
     for (const int i : w.fold_rows)  // folded bound row: A_b' W_b (-c / W)
       w.rhs[ipm_fold_col_[static_cast<std::size_t>(i)]] -= ipm_fold_a_[i] * w.ci[i];
+    {
+      const double* Av = A_.valuePtr();
+      for (std::size_t r = 0; r < ipm_mf_rows_.size(); ++r) {
+        const double c = w.ci[ipm_mf_rows_[r]];
+        for (int a = ipm_mf_ptr_[r]; a < ipm_mf_ptr_[r + 1]; ++a)
+          w.rhs[ipm_mf_col_[static_cast<std::size_t>(a)]] -= Av[ipm_mf_src_[static_cast<std::size_t>(a)]] * c;
+      }
+    }
     w.sol = w.rhs;
     ipmSolveReduced(w.sol);
     for (int refine = 0;; ++refine) {
@@ -459,14 +546,18 @@ class QpIpm : public QpAdmm {
 
   // Largest step in (0, 1] that keeps every slack and multiplier non-negative (inert sides have a zero step).
   static double ipmStepToBoundary(const IpmIterate& w) {
-    // the same quotients as (dv < 0).select(-v / dv, 1).minCoeff(), dividing only where dv < 0 (about half the
-    // sides): this runs twice per iteration over every row
+    // The same value as (dv < 0).select(-v / dv, 1).minCoeff() (v > 0), dividing only where the quotient may be a
+    // new minimum: for dv < 0, -v / dv < a is -v > a dv, tested with a margin of 1e-15 that covers the roundings
+    // of both sides, so that no candidate is missed and the minimum is over the same rounded quotients. The test
+    // is branch-free and rarely true (this runs twice per iteration over every row).
     auto maxStep = [](const Eigen::ArrayXd& v, const Eigen::ArrayXd& dv) {
       double a = 1.0;
       const double* pv = v.data();
       const double* pd = dv.data();
-      for (Eigen::Index i = 0, n = v.size(); i < n; ++i)
-        if (pd[i] < 0.0) a = std::min(a, -pv[i] / pd[i]);
+      for (Eigen::Index i = 0, n = v.size(); i < n; ++i) {
+        const double d = pd[i];
+        if ((d < 0.0) & (-pv[i] > a * (1.0 + 1e-15) * d)) a = std::min(a, -pv[i] / d);
+      }
       return a;
     };
     return std::min({1.0, maxStep(w.sl, w.dsl), maxStep(w.su, w.dsu), maxStep(w.ll, w.dll), maxStep(w.lu, w.dlu)});
@@ -529,7 +620,12 @@ class QpIpm : public QpAdmm {
   std::vector<int> ipm_diag_slot_;              // slot of each diagonal entry (reduced, unpermuted index)
   std::vector<int> ipm_p_slot_, ipm_a_slot_;    // slot of each P storage entry (-1: diagonal), each A entry (-1: folded)
   Eigen::VectorXd ipm_hdiag_, ipm_fold_a_, ipm_rp_;
+  // folded rows with 2 .. kIpmFoldMaxNonzeros entries: rows, their entries by row (pointers, columns, index in A's
+  // storage), the slot of each pair of entries in ipm_Kp_ and its value before the rows' W a a' (P's or 0)
+  std::vector<int> ipm_mf_rows_, ipm_mf_ptr_, ipm_mf_col_, ipm_mf_src_, ipm_mf_pair_slot_;
+  std::vector<double> ipm_mf_pair_base_;
   Eigen::VectorXd ipm_last_x_, ipm_last_y_;     // unscaled last iterate of a non-converged solve
+  QpStopTest stop_test_;                        // the caller's stop test (QpSolver::setStopTest()), or empty
   int ipm_last_iterations_ = 0;
 };
 

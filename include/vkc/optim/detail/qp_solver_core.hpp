@@ -353,7 +353,7 @@ class QpSolverCore : protected QpIpm {
     const double tg = gapAbs() + gapRel() * std::max({std::abs(xPx), std::abs(qx), std::abs(support)});
     auto ratio = [](double v, double t) { return t > 0 ? v / t : (v > 0 ? std::numeric_limits<double>::infinity() : 0.0); };
     const double score = std::max({ratio(prim, tp), ratio(dual, td), ratio(gap, tg)});
-    if (res.status == QpStatus::TimeLimit) return;
+    if (res.status == QpStatus::TimeLimit || res.status == QpStatus::Stopped) return;
     // the message only when the verdict differs from the method's (formatting costs more than the check itself)
     auto check = [&]() {
       return detail::cat("unscaled check: primal residual ", prim, " (tolerance ", tp, "), dual residual ", dual,
