@@ -229,6 +229,7 @@ vkc::StaticObstacle cartBeside(const vkc::PlanningProblem& p, const Eigen::Matri
 struct ReplayStats {
   std::vector<double> wall, cpu, push;
   double cycles = 0.0, success = 0.0, start_in_collision = 0.0, qps = 0.0;
+  double checksum = 0.0;  // sum of every successful replan's trajectory (equal sums: the same plans)
 };
 
 double threadCpuSeconds() {
@@ -295,6 +296,7 @@ void replayStage(const vkc::PlanningProblem& problem0, vkc::PlanResult prev, con
     if (next.status == vkc::PlanStatus::StartInCollision) st.start_in_collision += 1.0;
     if (next.status != vkc::PlanStatus::Success) continue;
     st.success += 1.0;
+    st.checksum += next.trajectory.sum();
     prev = next;
     for (vkc::StaticObstacle& o : problem.obstacles)
       if (o.name == "cart") o = cart;
@@ -310,7 +312,8 @@ void replayStage(const vkc::PlanningProblem& problem0, vkc::PlanResult prev, con
 // path (it appears at the first replan) moved by up to the second argument in cm between cycles. Counters per stage
 // (reach_, act_): validated success among the cycles whose start is collision-free (a push into the door or the
 // cart is not a tracking error a robot can have) and over all cycles, the median and 95th percentile of the wall
-// and thread-CPU time per replan, QPs per replan, and the median push applied.
+// and thread-CPU time per replan, QPs per replan, the median push applied, and a checksum (the sum of the
+// successful replans' trajectories: equal sums, the same plans).
 void BM_ReplanDoor(benchmark::State& state) {
   const vkc::Scene scene = vkc::doorRoomScene();
   const double push = 0.01 * static_cast<double>(state.range(0)), move = 0.01 * static_cast<double>(state.range(1));
@@ -348,6 +351,7 @@ void BM_ReplanDoor(benchmark::State& state) {
     state.counters[name + "cpu_p95_ms"] = 1e3 * quantile(st.cpu, 0.95);
     state.counters[name + "qps"] = st.qps / n;
     state.counters[name + "push_median_mm"] = 1e3 * quantile(st.push, 0.5);
+    state.counters[name + "checksum"] = st.checksum;
   }
 }
 
