@@ -402,7 +402,7 @@ TEST_CASE("closed-chain drive initialization: the base waits while the handle tu
 
 TEST_CASE("drawer with a differential-drive base from seeded starts: validated, no lateral slip",
           "[planning][diff_drive][slow]") {
-  // The door is not here: it does not plan with a differential-drive base yet (tutorial 09's page).
+  // The door's act is below (its first attempt from the reach the act chose); its whole task is tutorial 09's.
   const Scene scene = drawerRoomScene();
   PlannerOptions o;
   o.base.model = BaseModel::DifferentialDrive;
@@ -504,4 +504,48 @@ TEST_CASE("planTask's differential-drive probe is skipped when the act from the 
   const TaskSetup drawer = setupTask(drawerRoomScene(), "open_drawer", Eigen::Vector3d(0.5, 2.5, 0.0));
   REQUIRE(drawer.ok);
   CHECK(detail::plainProbeWorthPlanning(drawer, o));
+}
+
+TEST_CASE("the door's act with a differential-drive base plans at its first attempt from the reach the act chose",
+          "[planning][diff_drive]") {
+  // The reach that chooseReachByAct() picks for the door (tutorial 09): the base before the doorway facing it, the
+  // arm in shoulder root 0 with the pan 0.06 rad below its +pi limit, the hand at the lever's grasp (solved below).
+  const TaskSetup setup = setupTask(doorRoomScene(), "open_door", Eigen::Vector3d(3.5, 0.0, 0.0));
+  REQUIRE(setup.ok);
+  const PlanningProblem reach = reachProblem(setup);
+  Eigen::VectorXd q(9);
+  q << 4.158, -0.321, 0.174, 3.082, -1.891, -1.489, 0.239, 1.456, -3.142;
+  REQUIRE(reach.model.nq() == 9);
+  {
+    Data d(reach.model);
+    IkOptions ik;
+    ik.mask.assign(9, true);
+    ik.mask[0] = ik.mask[1] = ik.mask[2] = false;  // the base held, the arm onto the grasp
+    ik.tolerance = 1e-9;
+    const IkResult r = solveIk(reach.model, d, reach.model.linkIndex(reach.pose_goals[0].link),
+                               reach.pose_goals[0].pose, q, ik);
+    REQUIRE(r.status == IkStatus::Converged);
+    q = r.q;
+  }
+  const PlanningProblem act = actProblem(setup, graspedState(setup, reach.chain.toModelQ(q)));
+  PlannerOptions o = testing::untimedOptions();
+  o.base.model = BaseModel::DifferentialDrive;
+  o.ik.face_target = true;
+  // the cause of the first attempts that failed: 60 drawn seeds (the default goal search) give one placement on a
+  // straight drive, 2.5 m through the doorway with the arm stretched, from which the closed chain cannot be kept
+  const PlanningProblem held = detail::withHeldLatchKeys(act, detail::latchesOpenedByGoal(act, o));
+  CollisionScene scene = makeCollisionScene(held);
+  GoalIkOptions few = o.ik;
+  few.keep_solutions = 6;
+  const GoalConfigurationResult g60 = goalConfiguration(held, scene, few);
+  REQUIRE(g60.found);
+  CHECK(g60.q[0] > 6.3);
+  // plan() searches kDriveActGoalAttempts seeds for such an act: its first attempt plans, without side slip
+  o.attempts = 1;
+  const PlanResult p = plan(act, o);
+  INFO(p.reason);
+  REQUIRE(p.status == PlanStatus::Success);
+  CHECK(p.validation.max_lateral_slip <= 1e-3);
+  CHECK(p.goal_configuration[0] < 6.0);  // the placement about 1.1 m through the doorway, the base turned
+  CHECK(p.goal_configuration[2] > q[2] + 0.15);
 }

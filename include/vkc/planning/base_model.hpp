@@ -61,6 +61,21 @@ struct BaseModelOptions {
   double penalty = 10.0;
 };
 
+/// @brief The goal search of an act on a closed chain with a DifferentialDrive base (the base holds the object):
+/// plan() raises GoalIkOptions::max_attempts to at least this many seeded IK solves.
+///
+/// Such an act's goal placement must lie on a straight drive from the start (GoalIkOptions::face_target), and the
+/// placements that also keep the closed chain along the drive are a thin family: the door of tutorial 09 opens
+/// with the base turned by about 0.35 rad and the shoulder pan at its +pi limit, about 1.1 m through the doorway,
+/// which 60 random seeds often miss, while the unperturbed seed lands 2.5 m through it with the arm stretched, where
+/// the closed chain cannot be kept along the drive. With more seeds the planner's ranking of the placements (the
+/// initial trajectory toward each, initialTrajectoryDefect()) finds the family. Raise it if the acts of a new scene
+/// still fail at their first attempt; each seed costs one IK solve (a fraction of a millisecond).
+inline constexpr int kDriveActGoalAttempts = 600;
+/// @brief The collision-free placements on a straight drive that the goal search of such an act collects before it
+/// stops (plan() raises GoalIkOptions::keep_solutions to at least this), each ranked by its initial trajectory.
+inline constexpr int kDriveActGoalSolutions = 12;
+
 /// @brief Check every field of BaseModelOptions.
 ///
 /// Rules: model one of the BaseModel values; max_forward_step, max_backward_step and max_yaw_step >= 0 and not

@@ -886,9 +886,11 @@ inline PlanResult planImpl(const PlanningProblem& problem, const PlannerOptions&
       ikopt.face_target = true;
       // holding an object on a closed chain (an act), the goal placement is judged by the initial trajectory that
       // leads to it (the straight drive in step with the object): the one least in collision (within d_safe) and off
-      // the closed chain (initialTrajectoryDefect()) among up to 6 placements, plus the caller's score (ik.score)
+      // the closed chain (initialTrajectoryDefect()) among up to kDriveActGoalSolutions placements, plus the caller's
+      // score (ik.score); such placements are rare among the drawn seeds, so at least kDriveActGoalAttempts of them
       if (!problem.closed_chains.empty()) {
-        ikopt.keep_solutions = std::max(ikopt.keep_solutions, 6);
+        ikopt.keep_solutions = std::max(ikopt.keep_solutions, kDriveActGoalSolutions);
+        ikopt.max_attempts = std::max(ikopt.max_attempts, kDriveActGoalAttempts);
         ikopt.score = [&ctx, caller = ikopt.score](const Eigen::VectorXd& q) {
           const double own = caller ? caller(q) : 0.0;
           Eigen::MatrixXd init = interpolatedInitialization(ctx.problem.start, q, ctx.options.steps);
