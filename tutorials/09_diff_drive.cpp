@@ -14,7 +14,7 @@
 // solves and time; the reach goal's base yaw against the bearing of the hand's target) and a checksum of every
 // trajectory per base model (to check that a change leaves the plans bit-identical).
 // Exit code 0 when the holonomic plans succeed from some start and every validated differential-drive plan keeps
-// every step's lateral slip within 1 mm; the differential-drive door does not succeed from every start (the page).
+// every step's lateral slip within 1 mm.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
