@@ -528,3 +528,55 @@ TEST_CASE("baselines: B2 pushes the door on when the arm collides (Both, Authors
   CHECK(b1_nearest.act.colliding_waypoints > 0);
   CHECK(b1_nearest.act.colliding_waypoints < b1_nearest.act.trajectory.rows());
 }
+
+TEST_CASE("planner: an act's goal seeds with the base following the object keep it on the pull's line, in the "
+          "authors' drawer corridor", "[planning][planner]") {
+  // the authors' drawer room, tutorial 06's start 6 and seed (one try, no pull): the reach ends sideways at x 3.10
+  // in the 1.25 m corridor; pulling the drawer 0.6 m moves the cabinet's frame 0.6 m from the hand, and a
+  // whole-chain IK solution moves the base by all of it into the table behind (x 2.50), so the drawn seeds gave one
+  // turned placement (yaw 3.7 rad off) and the act failed its closed chain
+  const Scene drawer = loadScene(modelPath("scenes/drawer_room_authors.json"));
+  const Eigen::Vector3d start = sampleStarts(drawer, "open_drawer", 7, 2021).at(6);
+  const TaskSetup setup = setupTask(drawer, "open_drawer", start);
+  REQUIRE(setup.ok);
+  bool ok[2] = {false, false};
+  for (int k = 0; k < 2; ++k) {
+    PlannerOptions o;
+    o.goal_attraction_weight = 0.0;
+    o.attempts = 1;
+    o.ik.seed = 2021 + 1000u * 6;
+    o.act_follow_seeds = k == 0 ? 0 : 4;
+    const TaskPlanResult r = planTask(setup, o, 1);
+    CAPTURE(k, r.reason);
+    REQUIRE(r.reach.status == PlanStatus::Success);
+    ok[k] = r.status == PlanStatus::Success;
+    if (k == 0) continue;
+    const PlanningProblem act = actProblem(setup, r.grasped);
+    CollisionScene cs = makeCollisionScene(act);
+    const std::vector<Eigen::VectorXd> seeds =
+        detail::followingActSeeds(act, cs, 4, std::chrono::steady_clock::time_point::max());
+    REQUIRE(!seeds.empty());
+    CHECK(seeds.size() <= 4);
+    int ix = -1, iy = -1, iyaw = -1;
+    detail::planarBaseIndices(act, ix, iy, iyaw);
+    Data d(act.model);
+    double last_x = -1e9;
+    for (const Eigen::VectorXd& q : seeds) {
+      // the base moved back along x only (the pull's line), by 0.2 .. 0.6 m, its yaw kept; the closed chain holds
+      CHECK(q[iy] == Approx(act.start[iy]).margin(1e-9));
+      CHECK(q[iyaw] == Approx(act.start[iyaw]).margin(1e-9));
+      const double back = act.start[ix] - q[ix];
+      CHECK(back >= 0.12 - 1e-9);
+      CHECK(back <= 0.6 + 1e-9);
+      CHECK(q[ix] > last_x);  // the largest shift first
+      last_x = q[ix];
+      forwardKinematics(act.model, d, q);
+      const ClosedChainSpec& cc = act.closed_chains.front();
+      CHECK(poseError<double>(cc.pose, d.link_poses[act.model.linkIndex(cc.link)]).cwiseAbs().maxCoeff() < 1e-6);
+      cs.update(act.model, d);
+      CHECK_FALSE(cs.isColliding(0.0));
+    }
+  }
+  CHECK_FALSE(ok[0]);
+  CHECK(ok[1]);
+}

@@ -633,6 +633,11 @@ struct GoalIkOptions {
   /// deterministic, so they are tried only with `try_unperturbed_seed` (the planner's first attempt; its retries
   /// draw new seeds). Empty (the default): none.
   std::vector<Eigen::VectorXd> seeds;
+  /// Seeds solved like `seeds` (and only with `try_unperturbed_seed`), but after the drawn ones and only when those
+  /// gave fewer than `keep_solutions` collision-free solutions; theirs join the others. For goals the drawn seeds
+  /// rarely reach where the caller knows a family of solutions (the planner's act on a closed chain with the base
+  /// following the object, PlannerOptions::act_follow_seeds). Empty (the default): none.
+  std::vector<Eigen::VectorXd> fallback_seeds;
   /// Ranks the collision-free solutions: the one with the least score is returned instead of the one nearest the
   /// start (for example the arm's clearance from a door jamb over the swing that follows). Empty (the default):
   /// the nearest.
@@ -978,7 +983,8 @@ inline bool callerSeedSearch(const Model& m, Data& data, CollisionScene& scene, 
 /// `keep_solutions` collision-free solutions is returned. With GoalIkOptions::face_target, the nearest of the
 /// solutions whose base faces the target (pose goal) or lies on a straight drive from the start (closed chain), if
 /// there is one. GoalIkOptions::seeds are solved first and their solutions join the others (they are not tested
-/// for facing); GoalIkOptions::score, when set, picks the solution returned instead of the distance to the start.
+/// for facing); GoalIkOptions::fallback_seeds after the drawn ones, when those found fewer than `keep_solutions`;
+/// GoalIkOptions::score, when set, picks the solution returned instead of the distance to the start.
 /// @param problem the problem.
 /// @param scene its collision scene (updated in place).
 /// @param options attempts, seeds, tolerances.
@@ -1052,6 +1058,14 @@ inline GoalConfigurationResult goalConfiguration(
       continue;
     }
     solutions.push_back(r.q);
+  }
+  if (options.try_unperturbed_seed && !options.fallback_seeds.empty() &&
+      static_cast<int>(solutions.size()) < options.keep_solutions) {
+    GoalIkOptions fallback = options;
+    fallback.seeds = options.fallback_seeds;
+    if (!detail::callerSeedSearch(m, data, scene, link, target, seed, mask, ik, fallback, align, problem.start, ix, iy,
+                                  iyaw, res, best_residual, solutions, unaligned))
+      return detail::goalTimedOut(res, t0);
   }
   if (solutions.empty()) solutions = unaligned;
   if (solutions.empty()) {

@@ -8,12 +8,14 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "vkc/collision/collision_scene.hpp"
+#include "vkc/kinematics/ur_ik.hpp"
 #include "vkc/optim/sco.hpp"
 #include "vkc/planning/base_model.hpp"
 #include "vkc/planning/detail/timing.hpp"
@@ -126,6 +128,18 @@ struct PlannerOptions {
   /// hand's goal for a shorter base path (metres off the goal, the base turned back), a basin the later passes do
   /// not leave. Motions with \f$\kappa\tau\f$ below the given penalties keep them. 0 disables it.
   double motion_penalty_factor = 4.0;
+  /// Goal configurations of an act on a closed chain (Eq. (2)) in which the base follows the object: at most this
+  /// many, tried when the drawn seeds give fewer than GoalIkOptions::keep_solutions (GoalIkOptions::fallback_seeds,
+  /// when the caller gives none), with a Holonomic base and a UR arm. The goal
+  /// joints displace the object's fixed link from where the hand holds it by a shift s (its horizontal part); the
+  /// base is put at the start's pose moved by f s for f = 1, 0.9, ..., 0.2 in turn, and at each the arm's
+  /// collision-free closed-form solution (solveUrIk()) nearest the start's arm, if any, is a seed
+  /// (detail::followingActSeeds()). The drawn seeds of whole-chain IK rarely find one where the base has little room
+  /// (a drawer pulled toward a table across a 1.25 m corridor: a whole-chain solution moves the base by the whole
+  /// shift, into the table, and the rest turn it about); these keep it on the pull's line with the arm taking up what
+  /// the base cannot. They are solutions of the one goal, ranked with the others by nearness to the start. 0 disables
+  /// them.
+  int act_follow_seeds = 4;
   /// Initial \f$\mu\f$ of the joint latches (LatchTerm), like the closed chain's and the collisions': the
   /// initialization already turns the key first (scheduleLatchInitialization()), so the term only has to keep it
   /// turned; a larger \f$\mu\f$ (the joint goals' 100) makes the first QPs hold the key harder than the closed
@@ -220,7 +234,7 @@ inline constexpr int kMaxPlanThreads = 256;
 /// validateBaseModelOptions(); the five initial penalties and latch_key_step finite and > 0; goal_attraction_weight,
 /// motion_penalty_factor and latch_key_margin finite and >= 0;
 /// the three `*_tolerance_fraction` in (0, 1]; start_penetration_tolerance and closed_chain_start_tolerance finite
-/// and >= 0; attempts in [1, 1000]; penalty_reference_steps in [0, kMaxPlanSteps]; time_limit > 0 (+infinity: no
+/// and >= 0; attempts in [1, 1000]; act_follow_seeds in [0, 100]; penalty_reference_steps in [0, kMaxPlanSteps]; time_limit > 0 (+infinity: no
 /// limit).
 /// @param options the options.
 /// @return empty when valid, else `options.<field>: expected ..., got <value>` for the first invalid field.
@@ -267,6 +281,8 @@ inline std::string validatePlannerOptions(const PlannerOptions& options) {
   if (o.threads < 1 || o.threads > kMaxPlanThreads)
     return bad("threads", o.threads, "a thread count in [1, 256]");
   if (o.attempts < 1 || o.attempts > 1000) return bad("attempts", o.attempts, "a count in [1, 1000]");
+  if (o.act_follow_seeds < 0 || o.act_follow_seeds > 100)
+    return bad("act_follow_seeds", o.act_follow_seeds, "a count in [0, 100]");
   if (o.penalty_reference_steps < 0 || o.penalty_reference_steps > kMaxPlanSteps)
     return bad("penalty_reference_steps", o.penalty_reference_steps, "a T in [0, 10000] (0: no scaling)");
   if (!(o.time_limit > 0.0)) return bad("time_limit", o.time_limit, "a value > 0 in seconds (+infinity: no limit)");
@@ -475,6 +491,62 @@ inline PlanningProblem withHeldLatchKeys(const PlanningProblem& problem,
   return held;
 }
 
+/// Goal seeds of an act on a closed chain in which the base follows the object (PlannerOptions::act_follow_seeds):
+/// `problem` with its goal joints (and held latch keys) as joint goals; the start with the goal joints set, the base
+/// moved by f times the horizontal shift of the first closed chain's link from its fixed pose (f = 1, 0.9, ..., 0.2),
+/// the arm the collision-free closed-form solution nearest the start's arm. At most `count`, in that order; none
+/// without a planar base, a closed chain or a UR arm (urIkGeometry()), or once `deadline` has passed; the seconds
+/// spent are added to `clock` if given.
+inline std::vector<Eigen::VectorXd> followingActSeeds(const PlanningProblem& problem, CollisionScene& scene, int count,
+                                                      std::chrono::steady_clock::time_point deadline,
+                                                      double* clock = nullptr) {
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<Eigen::VectorXd> seeds;
+  auto done = [&]() {
+    if (clock) *clock += secondsSince(t0);
+    return seeds;
+  };
+  const Model& m = problem.model;
+  int ix = -1, iy = -1, iyaw = -1;
+  planarBaseIndices(problem, ix, iy, iyaw);
+  if (count <= 0 || ix < 0 || iy < 0 || iyaw < 0 || problem.closed_chains.empty()) return done();
+  UrIkGeometry g;
+  try {
+    g = urIkGeometry(m);
+  } catch (const InvalidArgument&) {
+    return done();  // not a UR arm
+  }
+  Eigen::VectorXd q = problem.start;
+  for (const JointGoalSpec& goal : problem.joint_goals) q[m.qIndex(goal.joint)] = goal.value;
+  Data d(m);
+  forwardKinematics(m, d, q);
+  const ClosedChainSpec& cc = problem.closed_chains.front();
+  const Eigen::Isometry3d& T_tip = d.link_poses[m.linkIndex(cc.link)];
+  const Eigen::Vector2d shift = (cc.pose.translation() - T_tip.translation()).head<2>();
+  // the flange where the tip is at its fixed pose, the joints after the flange as in q
+  const Eigen::Isometry3d T_world_flange = cc.pose * (d.link_poses[g.flange_link].inverse() * T_tip).inverse();
+  Eigen::Matrix<double, 6, 1> ref;
+  for (int i = 0; i < 6; ++i) ref[i] = q[g.q_index[i]];
+  for (int k = 10; k >= 2 && static_cast<int>(seeds.size()) < count && !pastDeadline(deadline); --k) {
+    Eigen::VectorXd c = q;
+    c[ix] += 0.1 * k * shift.x();
+    c[iy] += 0.1 * k * shift.y();
+    forwardKinematics(m, d, c);
+    const UrIkResult ik = solveUrIk(g, d.link_poses[g.base_link].inverse() * T_world_flange, ref);
+    double best = std::numeric_limits<double>::infinity();
+    Eigen::VectorXd chosen;
+    for (const UrIkSolution& sol : ik.solutions) {
+      for (int i = 0; i < 6; ++i) c[g.q_index[i]] = sol.q[i];
+      forwardKinematics(m, d, c);
+      scene.update(m, d);
+      if (scene.isColliding(0.0)) continue;
+      if (const double dist = (sol.q - ref).squaredNorm(); dist < best) best = dist, chosen = c;
+    }
+    if (chosen.size() > 0) seeds.push_back(chosen);
+  }
+  return done();
+}
+
 /// The velocity weights of Eq. (1), one per joint of the chain: `velocity_weight` (`base_velocity_weight` on the first
 /// two base joints).
 inline Eigen::VectorXd velocityWeightsOf(const PlanningProblem& problem, const PlannerOptions& options) {
@@ -568,6 +640,11 @@ inline AttemptStep goalAndInitialTrajectory(const PlanContext& c, int attempt, G
     init = stationaryInitialization(c.problem.start, T);
     return {};
   }
+  // an act on a closed chain with a holonomic base: goal placements in which the base follows the object, for the
+  // first attempt's goal search (PlannerOptions::act_follow_seeds)
+  if (attempt == 0 && options.base.model == BaseModel::Holonomic && ikopt.fallback_seeds.empty() &&
+      !c.problem.closed_chains.empty() && options.act_follow_seeds > 0)
+    ikopt.fallback_seeds = followingActSeeds(c.held, c.scene, options.act_follow_seeds, c.deadline, &res.timing.ik);
   const GoalConfigurationResult goal = goalConfiguration(c.held, c.scene, ikopt, c.deadline);
   res.timing.ik += goal.time;
   if (goal.timed_out) return {AttemptStep::Stop, PlanStatus::TimeLimit, "goal configuration: " + goal.reason};
@@ -842,7 +919,8 @@ inline void warmInitialTrajectory(const PlanContext& c, const WarmStart& warm, P
 }
 
 /// plan(), optionally warm-started: with `warm`, attempt 0 optimizes warm->trajectory (no IK, no A*) and the
-/// attempts of plan() follow only if it fails validation.
+/// attempts of plan() follow only if it fails validation. (Over 80 lines: the checks, the goal search's options per
+/// base model and the attempt loop share the context `ctx`; every step of an attempt is a named function above.)
 inline PlanResult planImpl(const PlanningProblem& problem, const PlannerOptions& options, const WarmStart* warm) {
   const auto t_start = std::chrono::steady_clock::now();
   PlanResult res;
