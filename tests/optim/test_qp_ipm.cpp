@@ -26,6 +26,15 @@ vkc::QpSettings ipm(double eps = 1e-8) {
   return s;
 }
 
+/// The reference optimum: the default QP method at tight tolerances, polished (the callers REQUIRE it Solved).
+vkc::QpResult tightReference(const vkc::QpProblem& p) {
+  vkc::QpSettings tight;
+  tight.eps_abs = tight.eps_rel = 1e-10;
+  tight.max_iter = 200000;
+  tight.polish = true;
+  return vkc::solveQp(p, tight);
+}
+
 }  // namespace
 
 TEST_CASE("qp ipm: equality-constrained QP matches a direct KKT solve", "[qp][ipm]") {
@@ -80,11 +89,7 @@ TEST_CASE("qp ipm: random QPs satisfy the KKT conditions and agree with tight AD
     REQUIRE(r.status == vkc::QpStatus::Solved);
     CHECK(r.iterations <= 40);
     checkKkt(p, r, 1e-6);
-    vkc::QpSettings tight;
-    tight.eps_abs = tight.eps_rel = 1e-10;
-    tight.max_iter = 200000;
-    tight.polish = true;
-    const vkc::QpResult ref = vkc::solveQp(p, tight);
+    const vkc::QpResult ref = tightReference(p);
     REQUIRE(ref.status == vkc::QpStatus::Solved);
     CHECK(r.objective == Approx(ref.objective).margin(1e-6));
     CHECK((r.x - ref.x).lpNorm<Eigen::Infinity>() < 1e-4);  // P has rank n/2 + 1e-2 I: unique optimum
@@ -249,11 +254,7 @@ TEST_CASE("qp ipm: single-variable bound rows (folded into the x block) match ti
     const vkc::QpResult r = vkc::solveQp(p, ipm());
     REQUIRE(r.status == vkc::QpStatus::Solved);
     checkKkt(p, r, 1e-6);
-    vkc::QpSettings tight;
-    tight.eps_abs = tight.eps_rel = 1e-10;
-    tight.max_iter = 200000;
-    tight.polish = true;
-    const vkc::QpResult ref = vkc::solveQp(p, tight);
+    const vkc::QpResult ref = tightReference(p);
     REQUIRE(ref.status == vkc::QpStatus::Solved);
     CHECK(r.objective == Approx(ref.objective).margin(1e-6));
     CHECK((r.x - ref.x).lpNorm<Eigen::Infinity>() < 1e-4);
@@ -383,11 +384,7 @@ TEST_CASE("qp ipm: a trajectory-shaped QP (smoothness P, velocity and accelerati
   const vkc::QpResult r = vkc::solveQp(p, ipm());
   REQUIRE(r.status == vkc::QpStatus::Solved);
   checkKkt(p, r, 1e-6);
-  vkc::QpSettings tight;
-  tight.eps_abs = tight.eps_rel = 1e-10;
-  tight.max_iter = 200000;
-  tight.polish = true;
-  const vkc::QpResult ref = vkc::solveQp(p, tight);
+  const vkc::QpResult ref = tightReference(p);
   REQUIRE(ref.status == vkc::QpStatus::Solved);
   CHECK(r.objective == Approx(ref.objective).margin(1e-7));
   CHECK((r.x - ref.x).lpNorm<Eigen::Infinity>() < 1e-5);
