@@ -383,3 +383,22 @@ TEST_CASE("planner: a long reach's goal and contacts start penalized above its s
   o.motion_penalty_factor = -1.0;
   CHECK(validatePlannerOptions(o).find("options.motion_penalty_factor") != std::string::npos);
 }
+
+TEST_CASE("planner: the start check accepts the closed-chain error that the optimizer leaves at a waypoint",
+          "[planning][planner]") {
+  PlannerOptions o;
+  o.steps = 10;
+  o.init = InitMethod::Stationary;
+  // the default start tolerance is the optimizer's closed-chain tolerance, so a converged plan's waypoint is a start
+  CHECK(o.closed_chain_start_tolerance ==
+        Approx(o.closed_chain_tolerance_fraction * o.validation.closed_chain_tolerance));
+  PlanningProblem p = miniProblem();
+  p.closed_chains[0].pose.translation().x() += 0.002;  // 2 mm off: within the optimizer's 2.5 mm
+  const PlanResult near = plan(p, o);
+  CAPTURE(near.reason);
+  CHECK(near.status != PlanStatus::StartViolatesClosedChain);
+  p.closed_chains[0].pose.translation().x() += 0.001;  // 3 mm off
+  const PlanResult far = plan(p, o);
+  CHECK(far.status == PlanStatus::StartViolatesClosedChain);
+  CHECK(far.reason.find("'frame'") != std::string::npos);
+}

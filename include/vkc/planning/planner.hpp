@@ -169,7 +169,12 @@ struct PlannerOptions {
   /// keep at least (1 - this) d_safe clearance.
   double collision_tolerance_fraction = 0.2;
   double start_penetration_tolerance = 0.0;  ///< deeper start penetration is StartInCollision (m)
-  double closed_chain_start_tolerance = 1e-3;  ///< larger start closed-chain error is StartViolatesClosedChain
+  /// A larger closed-chain error of the start (Eq. (2), largest pose-error component) is StartViolatesClosedChain.
+  /// The default is the optimizer's own closed-chain tolerance at the defaults (closed_chain_tolerance_fraction x
+  /// ValidationOptions::closed_chain_tolerance), so that any waypoint of a converged plan is a valid start for the
+  /// next plan or replan() (with 1e-3, 5 of 280 pushed act cycles of BM_ReplanDoor started 1.37 mm off and failed
+  /// when the warm attempt stopped at 20 % improvement).
+  double closed_chain_start_tolerance = 2.5e-3;
   int attempts = 2;                    ///< plan attempts, each with the next goal configuration (IK seed)
   double time_limit = 10.0;            ///< overall wall-time limit (s)
   ScoSettings sco = defaultSco();      ///< SCO settings (time limit capped by time_limit)
