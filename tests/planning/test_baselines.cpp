@@ -539,18 +539,18 @@ TEST_CASE("planner: an act's goal seeds with the base following the object keep 
   const Eigen::Vector3d start = sampleStarts(drawer, "open_drawer", 7, 2021).at(6);
   const TaskSetup setup = setupTask(drawer, "open_drawer", start);
   REQUIRE(setup.ok);
-  bool ok[2] = {false, false};
-  for (int k = 0; k < 2; ++k) {
+  // (without the following seeds the act failed in the GCC build; whether it does depends on the rounding of the
+  // drawn IK solutions, so that is not asserted)
+  {
     PlannerOptions o;
     o.goal_attraction_weight = 0.0;
     o.attempts = 1;
     o.ik.seed = 2021 + 1000u * 6;
-    o.act_follow_seeds = k == 0 ? 0 : 4;
+    o.act_follow_seeds = 4;
     const TaskPlanResult r = planTask(setup, o, 1);
-    CAPTURE(k, r.reason);
+    CAPTURE(r.reason);
     REQUIRE(r.reach.status == PlanStatus::Success);
-    ok[k] = r.status == PlanStatus::Success;
-    if (k == 0) continue;
+    CHECK(r.status == PlanStatus::Success);
     const PlanningProblem act = actProblem(setup, r.grasped);
     CollisionScene cs = makeCollisionScene(act);
     const std::vector<Eigen::VectorXd> seeds =
@@ -577,6 +577,4 @@ TEST_CASE("planner: an act's goal seeds with the base following the object keep 
       CHECK_FALSE(cs.isColliding(0.0));
     }
   }
-  CHECK_FALSE(ok[0]);
-  CHECK(ok[1]);
 }
