@@ -30,8 +30,11 @@ struct ReplanOptions {
   /// ScoSettings::feasible_improve_frac of the warm-started optimization, in [0, 1): it stops at a feasible point
   /// whose convex model predicts a gain below this fraction of the merit. A replan only has to hand the robot a
   /// valid trajectory for the next cycle, which is replanned again; the cold plan's 3 % spends a QP per cycle on
-  /// improvements of a few percent of the cost.
-  double feasible_improve_frac = 0.1;
+  /// improvements of a few percent of the cost. BM_ReplanDoor, quiet machine, act cycles pushed / unperturbed:
+  /// median 6.2 / 6.4 ms with 0.1, 5.1-5.2 / 4.85 ms with 0.3, 5.1-5.2 / 4.75 ms with 0.5; every cycle with a
+  /// collision-free start validated in each (0.2-0.3 needs PlannerOptions::closed_chain_start_tolerance at the
+  /// optimizer's own tolerance: with 1e-3 a stopped plan's waypoint 1.37 mm off failed the next start check).
+  double feasible_improve_frac = 0.3;
 };
 
 /// @brief Check replan()'s input against the problem: the previous trajectory (T x n with T = options.steps, n the
