@@ -32,8 +32,9 @@ struct ReplanOptions {
   /// valid trajectory for the next cycle, which is replanned again; the cold plan's 3 % spends a QP per cycle on
   /// improvements of a few percent of the cost. BM_ReplanDoor, quiet machine, act cycles pushed / unperturbed:
   /// median 6.2 / 6.4 ms with 0.1, 5.1-5.2 / 4.85 ms with 0.3, 5.1-5.2 / 4.75 ms with 0.5; every cycle with a
-  /// collision-free start validated in each (0.2-0.3 needs PlannerOptions::closed_chain_start_tolerance at the
-  /// optimizer's own tolerance: with 1e-3 a stopped plan's waypoint 1.37 mm off failed the next start check).
+  /// collision-free start validated in each. A stop this early needs PlannerOptions::closed_chain_start_tolerance
+  /// at the optimizer's own tolerance: with its old 1e-3, 5 of 280 act cycles at 0.2 failed, the stopped plan's
+  /// waypoint 1.37 mm off the closed chain refused as the next start.
   double feasible_improve_frac = 0.3;
 };
 
