@@ -239,8 +239,8 @@ inline constexpr int kMaxPlanThreads = 256;
 /// validateBaseModelOptions(); the five initial penalties and latch_key_step finite and > 0; goal_attraction_weight,
 /// motion_penalty_factor and latch_key_margin finite and >= 0;
 /// the three `*_tolerance_fraction` in (0, 1]; start_penetration_tolerance and closed_chain_start_tolerance finite
-/// and >= 0; attempts in [1, 1000]; act_follow_seeds in [0, 100]; penalty_reference_steps in [0, kMaxPlanSteps]; time_limit > 0 (+infinity: no
-/// limit).
+/// and >= 0; attempts in [1, 1000]; act_follow_seeds in [0, 100]; penalty_reference_steps in [0, kMaxPlanSteps];
+/// time_limit > 0 (+infinity: no limit).
 /// @param options the options.
 /// @return empty when valid, else `options.<field>: expected ..., got <value>` for the first invalid field.
 inline std::string validatePlannerOptions(const PlannerOptions& options) {
