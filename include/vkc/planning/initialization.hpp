@@ -638,6 +638,11 @@ struct GoalIkOptions {
   /// rarely reach where the caller knows a family of solutions (the planner's act on a closed chain with the base
   /// following the object, PlannerOptions::act_follow_seeds). Empty (the default): none.
   std::vector<Eigen::VectorXd> fallback_seeds;
+  /// More fallback seeds, made only when they are tried: called at most once per goalConfiguration() call, when
+  /// `fallback_seeds` are tried (same conditions, also when `fallback_seeds` is empty), and its seeds are solved
+  /// after those. For seeds that cost time to make and are rarely needed (the planner's act follow seeds: a
+  /// closed-form IK and collision checks at each base placement). Empty (the default): none.
+  std::function<std::vector<Eigen::VectorXd>()> fallback_seed_source;
   /// Ranks the collision-free solutions: the one with the least score is returned instead of the one nearest the
   /// start (for example the arm's clearance from a door jamb over the swing that follows). Empty (the default):
   /// the nearest.
@@ -983,7 +988,8 @@ inline bool callerSeedSearch(const Model& m, Data& data, CollisionScene& scene, 
 /// `keep_solutions` collision-free solutions is returned. With GoalIkOptions::face_target, the nearest of the
 /// solutions whose base faces the target (pose goal) or lies on a straight drive from the start (closed chain), if
 /// there is one. GoalIkOptions::seeds are solved first and their solutions join the others (they are not tested
-/// for facing); GoalIkOptions::fallback_seeds after the drawn ones, when those found fewer than `keep_solutions`;
+/// for facing); GoalIkOptions::fallback_seeds (and those of GoalIkOptions::fallback_seed_source, made then) after the
+/// drawn ones, when those found fewer than `keep_solutions`;
 /// GoalIkOptions::score, when set, picks the solution returned instead of the distance to the start.
 /// @param problem the problem.
 /// @param scene its collision scene (updated in place).
@@ -1059,11 +1065,13 @@ inline GoalConfigurationResult goalConfiguration(
     }
     solutions.push_back(r.q);
   }
-  if (options.try_unperturbed_seed && !options.fallback_seeds.empty() &&
+  if (options.try_unperturbed_seed && (!options.fallback_seeds.empty() || options.fallback_seed_source) &&
       static_cast<int>(solutions.size()) < options.keep_solutions) {
     GoalIkOptions fallback = options;
     fallback.seeds = options.fallback_seeds;
-    if (!detail::callerSeedSearch(m, data, scene, link, target, seed, mask, ik, fallback, align, problem.start, ix, iy,
+    if (options.fallback_seed_source)
+      for (Eigen::VectorXd& s : options.fallback_seed_source()) fallback.seeds.push_back(std::move(s));
+    if (!fallback.seeds.empty() && !detail::callerSeedSearch(m, data, scene, link, target, seed, mask, ik, fallback, align, problem.start, ix, iy,
                                   iyaw, res, best_residual, solutions, unaligned))
       return detail::goalTimedOut(res, t0);
   }

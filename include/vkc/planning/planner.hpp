@@ -129,8 +129,9 @@ struct PlannerOptions {
   /// not leave. Motions with \f$\kappa\tau\f$ below the given penalties keep them. 0 disables it.
   double motion_penalty_factor = 4.0;
   /// Goal configurations of an act on a closed chain (Eq. (2)) in which the base follows the object: at most this
-  /// many, tried when the drawn seeds give fewer than GoalIkOptions::keep_solutions (GoalIkOptions::fallback_seeds,
-  /// when the caller gives none), with a Holonomic base and a UR arm. The goal
+  /// many, made and tried only when the drawn seeds give fewer than GoalIkOptions::keep_solutions
+  /// (GoalIkOptions::fallback_seed_source, when the caller gives no fallback seeds), with a Holonomic base and a UR
+  /// arm. The goal
   /// joints displace the object's fixed link from where the hand holds it by a shift s (its horizontal part); the
   /// base is put at the start's pose moved by f s for f = 1, 0.9, ..., 0.2 in turn, and at each the arm's
   /// collision-free closed-form solution (solveUrIk()) nearest the start's arm, if any, is a seed
@@ -646,10 +647,13 @@ inline AttemptStep goalAndInitialTrajectory(const PlanContext& c, int attempt, G
     return {};
   }
   // an act on a closed chain with a holonomic base: goal placements in which the base follows the object, for the
-  // first attempt's goal search (PlannerOptions::act_follow_seeds)
+  // first attempt's goal search (PlannerOptions::act_follow_seeds), made only if the goal search tries them (their
+  // time is the goal search's)
   if (attempt == 0 && options.base.model == BaseModel::Holonomic && ikopt.fallback_seeds.empty() &&
-      !c.problem.closed_chains.empty() && options.act_follow_seeds > 0)
-    ikopt.fallback_seeds = followingActSeeds(c.held, c.scene, options.act_follow_seeds, c.deadline, &res.timing.ik);
+      !ikopt.fallback_seed_source && !c.problem.closed_chains.empty() && options.act_follow_seeds > 0)
+    ikopt.fallback_seed_source = [&c]() {
+      return followingActSeeds(c.held, c.scene, c.options.act_follow_seeds, c.deadline);
+    };
   const GoalConfigurationResult goal = goalConfiguration(c.held, c.scene, ikopt, c.deadline);
   res.timing.ik += goal.time;
   if (goal.timed_out) return {AttemptStep::Stop, PlanStatus::TimeLimit, "goal configuration: " + goal.reason};
