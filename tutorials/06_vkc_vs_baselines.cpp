@@ -66,11 +66,13 @@ struct Outcome {
   double planning_time = 0.0;
   bool authors = false;  // the authors' own success test (see authorsSuccess())
   std::string checks;    // a baseline's failed validation checks (failedChecks())
+  Eigen::Index reach_rows = 0;  // the reach stage's waypoints: rows [0, reach_rows) of `trajectory`, the act the rest
 };
 
 template <class R>
 Outcome outcome(const R& r) {
-  return {r.status, r.reason, r.trajectory, r.joint_names, r.roles, r.planning_time, false, ""};
+  return {r.status, r.reason, r.trajectory, r.joint_names, r.roles, r.planning_time, false, "",
+          r.reach.trajectory.rows()};
 }
 
 // The goal joint within 0.1 of its goal at the end of the trajectory.
@@ -337,7 +339,8 @@ int main(int argc, char** argv) try {
 
   const std::vector<std::string> columns = {"start_x", "start_y", "start_yaw", "success", "authors_success",
                                             "status", "base_effort", "arm_effort", "planning_time", "tries",
-                                            "reason", "checks"};
+                                            "reason", "checks", "reach_base_effort", "act_base_effort", "reach_end_x",
+                                            "reach_end_y", "reach_end_yaw"};
   vkc::runTrials(opt, "ivc", columns, trials, [&](const vkc::TrialKey& key) {
     const Task& task = key.condition == "open_door" ? tasks[0] : tasks[1];
     const Eigen::Vector3d& start = task.starts.at(static_cast<std::size_t>(key.start));
@@ -365,18 +368,35 @@ int main(int argc, char** argv) try {
     const bool columns = o.trajectory.cols() == static_cast<Eigen::Index>(o.roles.size());
     const vkc::PlanMetrics m =
         vkc::computeMetrics(o.trajectory, columns ? o.roles : std::vector<vkc::JointRole>{}, ok, time);
+    // the base travel of each stage: the reach's rows, then the act's from the reach's last waypoint (its first)
+    double reach_base = 0.0, act_base = 0.0;
+    Eigen::Vector3d reach_end = Eigen::Vector3d::Constant(std::nan(""));  // the base (x, y, yaw) at the grasp
+    const auto base = std::find(o.roles.begin(), o.roles.end(), vkc::JointRole::Base) - o.roles.begin();
+    if (columns && base + 1 < static_cast<std::ptrdiff_t>(o.roles.size()) && o.reach_rows >= 1 &&
+        o.reach_rows <= o.trajectory.rows()) {
+      const Eigen::Index x = base, n = o.trajectory.rows(), r = o.reach_rows;
+      reach_base = vkc::baseEffort(o.trajectory.topRows(r), static_cast<int>(x), static_cast<int>(x + 1));
+      act_base = vkc::baseEffort(o.trajectory.bottomRows(n - r + 1), static_cast<int>(x), static_cast<int>(x + 1));
+      if (x + 2 < static_cast<Eigen::Index>(o.roles.size()) &&
+          o.roles[static_cast<std::size_t>(x + 2)] == vkc::JointRole::Base)
+        reach_end = o.trajectory.row(r - 1).segment<3>(x).transpose();
+    }
     if (!opt.quiet && !ok) std::printf("    %s failed: %s\n", key.method.c_str(), firstLine(o.reason).c_str());
     const auto f = vkc::trialField;
-    return std::vector<std::string>{f(start.x()), f(start.y()), f(start.z()), ok ? "1" : "0", authors ? "1" : "0",
+    return std::vector<std::string>{f(start.x()),   f(start.y()), f(start.z()), ok ? "1" : "0", authors ? "1" : "0",
                                     vkc::toString(o.status), f(m.base_effort), f(m.arm_effort), f(time),
-                                    std::to_string(used), firstLine(o.reason), o.checks};
+                                    std::to_string(used), firstLine(o.reason), o.checks, f(reach_base), f(act_base),
+                                    ok ? f(reach_end.x()) : "", ok ? f(reach_end.y()) : "", ok ? f(reach_end.z()) : ""};
   });
   if (vkc::shardRunDone(opt)) return 0;
 
   // The summary: every shard's rows, the table beside the paper's numbers, the summary CSV and the pictures.
   const vkc::TrialTable table = vkc::readTrials(opt.output, "ivc", columns);
   const std::vector<vkc::TrialSummary> sum =
-      vkc::summarizeTrials(table, "success", {"base_effort", "arm_effort"}, {"planning_time", "authors_success"});
+      vkc::summarizeTrials(table, "success",
+                           {"base_effort", "arm_effort", "reach_base_effort", "act_base_effort", "reach_end_x",
+                            "reach_end_y", "reach_end_yaw"},
+                           {"planning_time", "authors_success"});
   const std::map<std::pair<std::string, std::string>, std::string> paper = {
       {{"open_door", "B1"}, "48 %"},
       {{"open_door", "B2"}, "higher than B1"},
@@ -393,9 +413,23 @@ int main(int argc, char** argv) try {
   std::printf("\n%s\n(success: validated; efforts: mean ± sd over the successes; time: mean ± sd over all trials, "
               "all tries; authors' test: the fraction passing the authors' own success test, which checks collisions at the waypoints only and no velocity or acceleration limits; %zu trials)\n",
               md.c_str(), table.rows.size());
-  std::ofstream(opt.output / "ivc.md") << md;
+  // the base effort split by stage: where a method's base travel comes from (the reach to the grasp, the act)
+  const std::string stages =
+      vkc::trialsMarkdown(sum,
+                          {{"reach base effort (m)", "reach_base_effort"},
+                           {"act base effort (m)", "act_base_effort"},
+                           {"base x at the grasp (m)", "reach_end_x"},
+                           {"base y at the grasp (m)", "reach_end_y"},
+                           {"base yaw at the grasp (rad)", "reach_end_yaw"}},
+                          {});
+  std::printf("\nbase effort by stage, and where the reach leaves the base (mean ± sd over the successes):\n%s",
+              stages.c_str());
+  std::ofstream(opt.output / "ivc.md")
+      << md << "\nBase effort by stage, and where the reach leaves the base (mean ± sd over the successes):\n\n"
+      << stages;
   vkc::writeTrialSummaryCsv(opt.output / "ivc_summary.csv", sum,
-                            {"base_effort", "arm_effort", "planning_time", "authors_success"});
+                            {"base_effort", "arm_effort", "planning_time", "authors_success", "reach_base_effort",
+                             "act_base_effort"});
 
   for (const Task& t : tasks)
     if (!t.starts.empty())

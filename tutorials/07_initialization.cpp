@@ -16,10 +16,16 @@
 // --runs K does so here (run 0: the default weight 40 and IK seed; run k > 0: a weight drawn from 30-49 and another
 // IK seed, both seeded by start and run).
 //
+// The paper draws the start "uniformly within the blue region" and gives no yaw; the scenes draw it from the full
+// circle. --start-yaw MAX draws it from [-MAX, MAX] instead (0: facing the stick's side, +x, as the authors'
+// sampleInitBasePose() of Sec. IV-C leaves the yaw at 0); use another OUTPUT folder (or --fresh) for it, since the
+// runner resumes from the rows already there. The summary also prints success by the abs(yaw) of the start.
+//
 // Usage: tutorial_07_initialization [OUTPUT] [--starts N (2)] [--shard i/N] [--merge] [--fresh] [--quiet]
 //          [--time-limit SECONDS per stage (5)] [--pull off|on] [--runs K (1)] [--scenarios 1,2,3]
-//          [--inits stationary,interpolated,astar]
+//          [--inits stationary,interpolated,astar] [--start-yaw MAX (the scene's: pi)]
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -63,7 +69,7 @@ int main(int argc, char** argv) try {
   const vkc::TrialOptions opt = vkc::parseTrialArguments(
       argc, argv, "vkc_output/07_initialization", 2,
       {{"time-limit", "5"}, {"pull", "off"}, {"runs", "1"}, {"scenarios", "1,2,3"},
-       {"inits", "stationary,interpolated,astar"}});
+       {"inits", "stationary,interpolated,astar"}, {"start-yaw", ""}});
   const double time_limit = vkc::trialSetting(opt, "time-limit", 1e-3, 3600.0);
   if (opt.settings.at("pull") != "off" && opt.settings.at("pull") != "on")
     throw vkc::InvalidArgument("argument --pull: '" + opt.settings.at("pull") + "', expected off or on");
@@ -72,6 +78,8 @@ int main(int argc, char** argv) try {
   if (runs_setting != std::floor(runs_setting))
     throw vkc::InvalidArgument("argument --runs: " + opt.settings.at("runs") + ", expected a whole number of runs");
   const int runs = static_cast<int>(runs_setting);
+  const bool yaw_set = !opt.settings.at("start-yaw").empty();
+  const double start_yaw = yaw_set ? vkc::trialSetting(opt, "start-yaw", 0.0, M_PI) : M_PI;
   const std::vector<std::string> scenario_list = vkc::trialSettingList(opt, "scenarios", {"1", "2", "3"});
   const std::vector<std::string> init_list =
       vkc::trialSettingList(opt, "inits", {"stationary", "interpolated", "astar"});
@@ -86,6 +94,9 @@ int main(int argc, char** argv) try {
   std::vector<vkc::TrialKey> trials;
   for (int sc = 1; sc <= 3; ++sc) {
     scenes.push_back(vkc::arenaScene(sc));
+    if (yaw_set)
+      for (vkc::SceneTask& t : scenes.back().tasks)
+        if (t.name == "stick_to_cube") t.start.yaw_min = -start_yaw, t.start.yaw_max = start_yaw;
     starts.push_back(vkc::sampleStarts(scenes.back(), "stick_to_cube", opt.starts, 3));
     if (!wanted(scenario_list, std::to_string(sc))) continue;
     // trial k is start k / runs, run k % runs
@@ -95,9 +106,10 @@ int main(int argc, char** argv) try {
           trials.push_back({"scenario_" + std::to_string(sc), vkc::toString(m), k});
   }
   std::printf("Initialization study of Sec. IV-B: stick to cube, %zu scenarios x %zu initializations x %d seeded "
-              "starts (seed 3) x %d run%s, %.3g s per stage, pull toward the IK goal configuration %s; shard %d/%d\n",
-              scenario_list.size(), init_list.size(), opt.starts, runs, runs == 1 ? "" : "s", time_limit,
-              pull ? "on" : "off (the paper's)", opt.shard_index + 1, opt.shard_count);
+              "starts (seed 3, yaw in [-%.3g, %.3g] rad) x %d run%s, %.3g s per stage, pull toward the IK goal "
+              "configuration %s; shard %d/%d\n",
+              scenario_list.size(), init_list.size(), opt.starts, start_yaw, start_yaw, runs, runs == 1 ? "" : "s",
+              time_limit, pull ? "on" : "off (the paper's)", opt.shard_index + 1, opt.shard_count);
   const std::vector<std::string> columns = {"start_x", "start_y", "start_yaw", "run", "base_velocity_weight",
                                             "success", "pick_status", "use_status", "base_effort", "arm_effort",
                                             "planning_time", "reason"};
@@ -154,7 +166,29 @@ int main(int argc, char** argv) try {
   std::printf("\n%s\n(paper: Fig. 3d, read off its bars; efforts: mean ± sd over the successes; time: over all "
               "trials; %zu trials)\n",
               md.c_str(), table.rows.size());
-  std::ofstream(opt.output / "ivb.md") << md;
+  // success by how far the start faces away from the stick (+x): the Stationary initialization's failures gather
+  // where the base must turn about
+  const char* bins[4] = {"< pi/4", "pi/4 - pi/2", "pi/2 - 3pi/4", ">= 3pi/4"};
+  std::map<std::pair<std::string, std::string>, std::array<std::array<int, 2>, 4>> by_yaw;
+  const std::size_t yaw_col = table.column("start_yaw"), ok_col = table.column("success");
+  for (const auto& row : table.rows) {
+    const double a = std::abs(std::stod(row.values[yaw_col]));
+    const int b = std::min(3, static_cast<int>(a / (M_PI / 4)));
+    auto& cell = by_yaw[{row.key.condition, row.key.method}][static_cast<std::size_t>(b)];
+    cell[0] += row.values[ok_col] == "1";
+    ++cell[1];
+  }
+  std::string yaw_md = "| condition | method |";
+  for (const char* b : bins) yaw_md += std::string(" abs(yaw) ") + b + " |";
+  yaw_md += "\n|---|---|---|---|---|---|\n";
+  for (const auto& [key, cells] : by_yaw) {
+    yaw_md += "| " + key.first + " | " + key.second + " |";
+    for (const auto& c : cells) yaw_md += " " + std::to_string(c[0]) + "/" + std::to_string(c[1]) + " |";
+    yaw_md += "\n";
+  }
+  std::printf("\nsuccess by the abs(yaw) of the start (0: facing +x, the stick's side of the arena):\n%s",
+              yaw_md.c_str());
+  std::ofstream(opt.output / "ivb.md") << md << "\nSuccess by the abs(yaw) of the start (0: facing +x):\n\n" << yaw_md;
   vkc::writeTrialSummaryCsv(opt.output / "ivb_summary.csv", sum, {"base_effort", "arm_effort", "planning_time"});
   // one picture per scenario: the obstacles and the three base paths of the first start
   const std::size_t success = table.column("success");
