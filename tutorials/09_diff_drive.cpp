@@ -9,8 +9,10 @@
 // the reach's goal placement and arm branch chosen by the act that follows (chooseReachByAct() of reach_choice.hpp);
 // its time counts every try.
 //
-// Usage: tutorial_09_diff_drive [OUTPUT] [STARTS (1)] [door|drawer|both] [--verbose]   (the page's numbers:
-// STARTS = 50). --verbose prints one line per start and base model (each stage's status, SCO iterations, QP
+// Usage: tutorial_09_diff_drive [OUTPUT] [STARTS (1)] [door|drawer|both] [--verbose] [--dd-only]   (the page's
+// numbers: STARTS = 50). --dd-only plans the differential-drive base alone (for a profile). Besides the median
+// (wall-clock) planning time it prints the median CPU time of the process per start, which a loaded machine
+// disturbs less. --verbose prints one line per start and base model (each stage's status, SCO iterations, QP
 // solves and time; the reach goal's base yaw against the bearing of the hand's target) and a checksum of every
 // trajectory per base model (to check that a change leaves the plans bit-identical).
 // Exit code 0 when the holonomic plans succeed from some start and every validated differential-drive plan keeps
@@ -21,6 +23,7 @@
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
 #include <filesystem>
 #include <chrono>
 #include <string>
@@ -39,6 +42,7 @@ constexpr unsigned int kSeed = 2021;  // seed of the starts (vkc::sampleStarts)
 struct Tally {
   int success = 0, starts = 0;
   std::vector<double> times;                    // planning time of every start (s)
+  std::vector<double> cpu_times;                // CPU time of the process for every start (s)
   double base_effort = 0.0, arm_effort = 0.0;   // sums over the successes
   double max_slip = 0.0;                        // largest lateral slip of a step over the successes (m)
   double sum_slip = 0.0;                        // total lateral slip, summed over the successes (m)
@@ -47,6 +51,13 @@ struct Tally {
 };
 
 bool verbose = false;
+bool dd_only = false;  // --dd-only: the differential-drive base alone
+
+double processCpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
 
 void hashInto(std::uint64_t& h, const Eigen::MatrixXd& m) {
   const auto* p = reinterpret_cast<const unsigned char*>(m.data());
@@ -119,7 +130,7 @@ bool runTask(const vkc::Scene& scene, const std::string& task_name, int n, const
   for (std::size_t k = 0; k < starts.size(); ++k) {
     const vkc::TaskSetup setup = vkc::setupTask(scene, task_name, starts[k]);
     if (k == 0) svg.addObstacles(setup.obstacles, {"#555555", "#bbbbbb", 1.0, 1.0});
-    for (int b = 0; b < 2; ++b) {
+    for (int b = dd_only ? 1 : 0; b < 2; ++b) {
       vkc::PlannerOptions options;        // the defaults of tutorial 05 ...
       options.base.model = models[b];     // ... with the base model
       // a differential-drive base reaches the handle facing it, so that the act drives along its heading
@@ -127,7 +138,9 @@ bool runTask(const vkc::Scene& scene, const std::string& task_name, int n, const
       // a differential-drive task whose first try fails is tried once more by planTask() with its reach chosen by
       // the act that follows (chooseReachByAct(); the drawer rarely needs it; the door's arm branch and base
       // placement decide whether the arm clears the frame and the base the jamb); its time counts both tries
+      const double cpu0 = processCpuSeconds();
       const vkc::TaskPlanResult r = vkc::planTask(setup, options);
+      tally[b].cpu_times.push_back(processCpuSeconds() - cpu0);
       if (r.reach_chosen_by_act) ++tally[b].second_tries;
       const bool ok = r.status == vkc::PlanStatus::Success;
       vkc::PlanMetrics m;  // no rows when the time ran out before the reach
@@ -156,20 +169,22 @@ bool runTask(const vkc::Scene& scene, const std::string& task_name, int n, const
     }
     if (k == 0) svg.addLabel(Eigen::Vector2d(starts[k].x(), starts[k].y()), "start");
   }
-  std::printf("   %-18s %9s %12s %12s %14s %12s %12s\n", "base model", "success", "base effort", "arm effort",
-              "max slip/step", "total slip", "median time");
-  for (int b = 0; b < 2; ++b) {
+  std::printf("   %-18s %9s %12s %12s %14s %12s %12s %10s\n", "base model", "success", "base effort", "arm effort",
+              "max slip/step", "total slip", "median time", "CPU time");
+  for (int b = dd_only ? 1 : 0; b < 2; ++b) {
     const Tally& t = tally[b];
     const double s = std::max(1, t.success);
-    std::printf("   %-18s %4d/%-4d %10.3f m %8.3f rad %12.2e m %10.2e m %10.3f s\n", vkc::toString(models[b]), t.success,
-                t.starts, t.base_effort / s, t.arm_effort / s, t.max_slip, t.sum_slip / s, median(t.times));
+    std::printf("   %-18s %4d/%-4d %10.3f m %8.3f rad %12.2e m %10.2e m %10.3f s %8.3f s\n", vkc::toString(models[b]),
+                t.success, t.starts, t.base_effort / s, t.arm_effort / s, t.max_slip, t.sum_slip / s, median(t.times),
+                median(t.cpu_times));
   }
-  std::printf("   (efforts and total slip: means over the successes; median time over every start, both tries)\n");
+  std::printf("   (efforts and total slip: means over the successes; median time and median CPU time of the process over "
+              "every start, both tries)\n");
   std::printf("   differential drive: %d of %d starts planned with the reach chosen by the act (after a failed or "
               "skipped plain try)\n",
               tally[1].second_tries, tally[1].starts);
   if (verbose)
-    for (int b = 0; b < 2; ++b)
+    for (int b = dd_only ? 1 : 0; b < 2; ++b)
       std::printf("   checksum of the %s trajectories: %016llx\n", vkc::toString(models[b]),
                   static_cast<unsigned long long>(tally[b].checksum));
   svg.setTitle(task_name + ", start 0: base paths");
@@ -177,7 +192,7 @@ bool runTask(const vkc::Scene& scene, const std::string& task_name, int n, const
   svg.write((out / (task_name + "_paths.svg")).string());
   std::printf("   wrote %s_paths.svg (blue: holonomic, red: differential drive; ticks: the base heading)\n",
               task_name.c_str());
-  return tally[0].success > 0 && tally[1].max_slip <= 1e-3;
+  return (dd_only || tally[0].success > 0) && tally[1].max_slip <= 1e-3;
 }
 
 }  // namespace
@@ -192,9 +207,10 @@ int main(int argc, char** argv) {
   std::string which = "both";
   for (int i = 3; i < argc; ++i) {
     if (std::strcmp(argv[i], "--verbose") == 0) verbose = true;
+    else if (std::strcmp(argv[i], "--dd-only") == 0) dd_only = true;
     else if (!std::strcmp(argv[i], "door") || !std::strcmp(argv[i], "drawer") || !std::strcmp(argv[i], "both")) which = argv[i];
     else {
-      std::fprintf(stderr, "expected door, drawer, both or --verbose, got '%s'\n", argv[i]);
+      std::fprintf(stderr, "expected door, drawer, both, --verbose or --dd-only, got '%s'\n", argv[i]);
       return 2;
     }
   }

@@ -3,6 +3,7 @@
 // the drawer task from seeded starts.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -488,6 +489,68 @@ TEST_CASE("reach chosen by the act: the arm's branches keep the hand, the hooks 
   CHECK(r.status == PlanStatus::InvalidProblem);
   CHECK_THAT(r.reason, Catch::Contains("reach_choice.side_shifts"));
   CHECK(r.trajectory.rows() == 0);
+}
+
+TEST_CASE("the reach chosen by the act: the bounded scores pick what the full scores pick",
+          "[planning][diff_drive][reach_choice]") {
+  // the waypoints coarse to fine: every one once, the ends first
+  for (int T : {0, 1, 2, 5, 30}) {
+    const std::vector<int> order = detail::coarseToFineWaypoints(T);
+    REQUIRE(static_cast<int>(order.size()) == T);
+    std::vector<int> sorted = order;
+    std::sort(sorted.begin(), sorted.end());
+    for (int t = 0; t < T; ++t) CHECK(sorted[t] == t);
+    if (T >= 2) CHECK((order[0] == 0 && order[1] == T - 1));
+  }
+  const TaskSetup setup = setupTask(doorRoomScene(), "open_door", Eigen::Vector3d(3.5, 0.0, 0.0));
+  REQUIRE(setup.ok);
+  const PlanningProblem reach = reachProblem(setup);
+  PlannerOptions o;
+  o.base.model = BaseModel::DifferentialDrive;
+  o.ik.face_target = true;
+  const PlannerOptions plain = o;
+  chooseReachByAct(setup, o);
+  std::vector<Eigen::VectorXd> scored;  // every solution the goal search scored, and the score it got
+  std::vector<double> given;
+  const auto hook = o.ik.score;
+  o.ik.score = [&](const Eigen::VectorXd& q) {
+    scored.push_back(q);
+    given.push_back(hook(q));
+    return given.back();
+  };
+  CollisionScene scene = makeCollisionScene(reach);
+  const GoalConfigurationResult g = goalConfiguration(reach, scene, o.ik);
+  REQUIRE(g.found);
+  REQUIRE(scored.size() >= 10);
+  // the full scores (no bound) of the same solutions, and the first of the least
+  const PlanningProblem act = actProblem(setup, graspedState(setup, reach.chain.toModelQ(scored[0])));
+  CollisionScene act_scene = makeCollisionScene(act);
+  std::vector<double> full;
+  std::size_t pick = 0;
+  for (std::size_t i = 0; i < scored.size(); ++i) {
+    full.push_back(detail::reachCandidateScore(setup, reach, act, act_scene, plain, scored[i]));
+    if (full[i] < full[pick]) pick = i;
+  }
+  CHECK(g.q == scored[pick]);  // the same pick
+  int bounded = 0;
+  double least = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < scored.size(); ++i) {
+    INFO("solution " << i << ": given " << given[i] << ", full score " << full[i] << ", least before " << least);
+    if (given[i] != full[i]) {  // a lower bound, and no better than the least before it
+      ++bounded;
+      CHECK(given[i] <= full[i] * (1.0 + 1e-12));
+      CHECK(given[i] >= least);
+    }
+    least = std::min(least, given[i]);
+  }
+  CHECK(bounded >= static_cast<int>(scored.size()) / 2);  // most of the door's solutions need no full score
+  // the defect's limit: below it the defect itself (the same number), at or above it a bound between the two
+  const double d = detail::reachActDefect(setup, reach, act, act_scene, plain, g.q);
+  REQUIRE(d > 0.0);
+  CHECK(detail::reachActDefect(setup, reach, act, act_scene, plain, g.q, 2.0 * d) == d);
+  const double half = detail::reachActDefect(setup, reach, act, act_scene, plain, g.q, 0.5 * d);
+  CHECK(half >= 0.5 * d);
+  CHECK(half <= d * (1.0 + 1e-12));
 }
 
 TEST_CASE("planTask's differential-drive probe is skipped when the act from the plain reach passes the frame",

@@ -17,9 +17,11 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
+#include <vector>
 
 #include "vkc/core/exceptions.hpp"
 
@@ -75,6 +77,29 @@ inline constexpr int kDriveActGoalAttempts = 600;
 /// @brief The collision-free placements on a straight drive that the goal search of such an act collects before it
 /// stops (plan() raises GoalIkOptions::keep_solutions to at least this), each ranked by its initial trajectory.
 inline constexpr int kDriveActGoalSolutions = 12;
+
+namespace detail {
+
+// The waypoints 0 .. T - 1 coarse to fine (0, T - 1, then every 8th, 4th, 2nd, the rest): the order in which the
+// rankings of a differential-drive base's initial trajectories (the act's goal placements in plan(), the reach
+// chosen by the act in reach_choice.hpp) sum their waypoints' terms, so that a partial sum, a lower bound of the
+// whole, grows fast where a trajectory passes an obstacle and a candidate that cannot win is dropped early.
+inline std::vector<int> coarseToFineWaypoints(int T) {
+  std::vector<int> order;
+  std::vector<char> seen(static_cast<std::size_t>(std::max(T, 0)), 0);
+  auto add = [&](int t) {
+    if (t < 0 || t >= T || seen[static_cast<std::size_t>(t)]) return;
+    seen[static_cast<std::size_t>(t)] = 1;
+    order.push_back(t);
+  };
+  add(0);
+  add(T - 1);
+  for (int stride : {8, 4, 2, 1})
+    for (int t = 0; t < T; t += stride) add(t);
+  return order;
+}
+
+}  // namespace detail
 
 /// @brief Check every field of BaseModelOptions.
 ///

@@ -927,6 +927,45 @@ inline void warmInitialTrajectory(const PlanContext& c, const WarmStart& warm, P
   }
 }
 
+/// The rank of a goal placement `q` of an act on a closed chain with a DifferentialDrive base: `own` (the caller's
+/// GoalIkOptions::score) plus initialTrajectoryDefect() at \f$d_{safe}\f$ of the initial trajectory toward it (the
+/// straight drive, fitted as an attempt fits it). `below` bounds the work: a placement whose rank is at least
+/// `below` gets a lower bound of it that is >= `below` (the waypoints are summed coarse to fine and the sum stops
+/// there; every term is >= 0); one below it, its rank, summed in the waypoints' order as initialTrajectoryDefect()
+/// sums it.
+inline double driveActPlacementScore(const PlanContext& c, const Eigen::VectorXd& q, double own, double below) {
+  if (own >= below) return own;
+  const PlanningProblem& problem = c.problem;
+  const Model& m = problem.model;
+  Eigen::MatrixXd init = interpolatedInitialization(problem.start, q, c.options.steps);
+  driveInitialization(problem, {}, c.options.base, c.options.velocity_limit, init);
+  PlanResult scratch;
+  fitInitialTrajectory(c, init, scratch);
+  const double margin = c.options.safety_distance;
+  const int T = static_cast<int>(init.rows());
+  // each waypoint's terms in initialTrajectoryDefect()'s order: the contacts within d_safe, the closed chains' errors
+  std::vector<std::vector<double>> terms(static_cast<std::size_t>(T));
+  Data data(m);
+  std::vector<Contact> contacts;
+  double bound = 0.0;
+  for (int t : coarseToFineWaypoints(T)) {
+    std::vector<double>& w = terms[static_cast<std::size_t>(t)];
+    forwardKinematics(m, data, init.row(t).transpose());
+    c.scene.update(m, data);
+    c.scene.contacts(margin, contacts);
+    for (const Contact& k : contacts) w.push_back(margin - k.distance);
+    for (const ClosedChainSpec& cc : problem.closed_chains)
+      if (m.hasLink(cc.link))
+        w.push_back(poseError<double>(cc.pose, data.link_poses[m.linkIndex(cc.link)]).cwiseAbs().maxCoeff());
+    for (double x : w) bound += x;
+    if (own + bound >= below) return std::max(own + bound, below);
+  }
+  double defect = 0.0;
+  for (const std::vector<double>& w : terms)
+    for (double x : w) defect += x;
+  return own + defect;
+}
+
 /// plan(), optionally warm-started: with `warm`, attempt 0 optimizes warm->trajectory (no IK, no A*) and the
 /// attempts of plan() follow only if it fails validation. (Over 80 lines: the checks, the goal search's options per
 /// base model and the attempt loop share the context `ctx`; every step of an attempt is a named function above.)
@@ -978,13 +1017,17 @@ inline PlanResult planImpl(const PlanningProblem& problem, const PlannerOptions&
       if (!problem.closed_chains.empty()) {
         ikopt.keep_solutions = std::max(ikopt.keep_solutions, kDriveActGoalSolutions);
         ikopt.max_attempts = std::max(ikopt.max_attempts, kDriveActGoalAttempts);
-        ikopt.score = [&ctx, caller = ikopt.score](const Eigen::VectorXd& q) {
-          const double own = caller ? caller(q) : 0.0;
-          Eigen::MatrixXd init = interpolatedInitialization(ctx.problem.start, q, ctx.options.steps);
-          driveInitialization(ctx.problem, {}, ctx.options.base, ctx.options.velocity_limit, init);
-          PlanResult scratch;
-          detail::fitInitialTrajectory(ctx, init, scratch);
-          return own + initialTrajectoryDefect(ctx.problem, ctx.scene, init, ctx.options.safety_distance);
+        // the least score returned since the search asked for its solutions' variants (it asks for all of them, then
+        // scores the placements in turn and keeps the first of the least): one that cannot beat it is not scored out
+        auto best = std::make_shared<double>(std::numeric_limits<double>::infinity());
+        ikopt.variants = [best, caller = ikopt.variants](const Eigen::VectorXd& q) {
+          *best = std::numeric_limits<double>::infinity();
+          return caller ? caller(q) : std::vector<Eigen::VectorXd>{};
+        };
+        ikopt.score = [&ctx, best, caller = ikopt.score](const Eigen::VectorXd& q) {
+          const double s = detail::driveActPlacementScore(ctx, q, caller ? caller(q) : 0.0, *best);
+          *best = std::min(*best, s);
+          return s;
         };
       }
     }

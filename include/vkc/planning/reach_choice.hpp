@@ -20,6 +20,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <string>
 #include <utility>
@@ -93,40 +94,93 @@ inline std::vector<Eigen::VectorXd> reachVariants(const PlanningProblem& reach, 
 // link within d_safe + buffer (the clearance the optimizer cannot make by driving the base) and how far the arm
 // comes within d_safe of itself; 10 when the act has no goal placement. `act` is the act's problem at any
 // candidate (the grasp is the same at each; only the start differs).
+//
+// `limit` (> 0) bounds the work: once the defect is known to be at least `limit`, the search stops and returns a
+// lower bound of it that is >= `limit` (the waypoint at the candidate itself, which needs no goal placement, is
+// summed first, then the others coarse to fine; every term is >= 0); below `limit` the defect itself. Both kinds of
+// contact come from one query per waypoint at d_safe + buffer (a pair closer than d_safe is also closer than that).
+// The sums follow the waypoints' and contacts' order, so the defect is the same number for every `limit` above it.
 inline double reachActDefect(const TaskSetup& setup, const PlanningProblem& reach, const PlanningProblem& act,
-                             CollisionScene& act_scene, const PlannerOptions& o, const Eigen::VectorXd& q) {
+                             CollisionScene& act_scene, const PlannerOptions& o, const Eigen::VectorXd& q,
+                             double limit = std::numeric_limits<double>::infinity()) {
   PlanningProblem p = act;  // the robot's joints from the candidate, the object's as they are
   for (int i = 0; i < reach.model.nq(); ++i)
     if (p.model.hasJoint(reach.model.qNames()[i])) p.start[p.model.qIndex(reach.model.qNames()[i])] = q[i];
+  const std::string& frame = setup.state.object(setup.object).root_link;
+  auto arm = [&](const std::string& l) {  // a robot link other than the base
+    return l != setup.robot.base_link && p.model.hasLink(l) && setup.state.linkOwner(l) == nullptr;
+  };
+  const double frame_margin = o.safety_distance + o.collision_buffer, self_margin = o.safety_distance;
+  // one waypoint's terms, in the order the contacts come: the arm within frame_margin of the frame, the arm within
+  // self_margin of itself
+  Data data(p.model);
+  std::vector<Contact> contacts;
+  auto terms = [&](const Eigen::VectorXd& row, std::vector<double>& frame_terms, std::vector<double>& self_terms) {
+    forwardKinematics(p.model, data, row);
+    act_scene.update(p.model, data);
+    act_scene.contacts(std::max(frame_margin, self_margin), contacts);
+    frame_terms.clear();
+    self_terms.clear();
+    for (const Contact& c : contacts) {
+      if ((c.name_a == frame) != (c.name_b == frame)) {
+        if (c.distance < frame_margin && arm(c.name_a == frame ? c.name_b : c.name_a))
+          frame_terms.push_back(frame_margin - c.distance);
+      } else if (c.distance < self_margin && arm(c.name_a) && arm(c.name_b)) {
+        self_terms.push_back(self_margin - c.distance);
+      }
+    }
+  };
+  auto sum = [](const std::vector<double>& v) {
+    double s = 0.0;
+    for (double x : v) s += x;
+    return s;
+  };
+  std::vector<double> frame0, self0;
+  terms(p.start, frame0, self0);  // the first waypoint of the act's initial trajectory is its start
+  const double first = sum(frame0) + sum(self0);
+  if (std::min(first, 10.0) >= limit) return std::min(first, 10.0);  // 10 if the act has no goal placement
   GoalIkOptions ik = o.ik;
   ik.face_target = true;
   ik.keep_solutions = 1;  // the first placement on a straight drive: a rank needs no more, and the search is cheaper
   const GoalConfigurationResult goal = goalConfiguration(p, act_scene, ik);
-  double defect = 10.0;
-  if (goal.found) {
-    Eigen::MatrixXd init = interpolatedInitialization(p.start, goal.q, o.steps);
-    driveInitialization(p, {}, o.base, o.velocity_limit, init);
-    closedChainDriveInitialization(p, init);
-    const std::string& frame = setup.state.object(setup.object).root_link;
-    auto arm = [&](const std::string& l) {  // a robot link other than the base
-      return l != setup.robot.base_link && p.model.hasLink(l) && setup.state.linkOwner(l) == nullptr;
-    };
-    defect = initialTrajectoryDefect(p, act_scene, init, o.safety_distance + o.collision_buffer,
-                                     [&](const Contact& c) {
-                                       if ((c.name_a == frame) == (c.name_b == frame)) return false;
-                                       return arm(c.name_a == frame ? c.name_b : c.name_a);
-                                     }) +
-             initialTrajectoryDefect(p, act_scene, init, o.safety_distance,
-                                     [&](const Contact& c) { return arm(c.name_a) && arm(c.name_b); });
+  if (!goal.found) return 10.0;
+  Eigen::MatrixXd init = interpolatedInitialization(p.start, goal.q, o.steps);
+  driveInitialization(p, {}, o.base, o.velocity_limit, init);
+  closedChainDriveInitialization(p, init);
+  const int T = static_cast<int>(init.rows());
+  std::vector<std::vector<double>> frame_terms(static_cast<std::size_t>(T)), self_terms(static_cast<std::size_t>(T));
+  double bound = 0.0;  // the terms summed so far: a lower bound of the defect
+  for (int t : coarseToFineWaypoints(T)) {
+    const std::size_t k = static_cast<std::size_t>(t);
+    if (t == 0 && init.row(0).transpose() == p.start) {
+      frame_terms[k] = frame0, self_terms[k] = self0;
+    } else {
+      terms(init.row(t).transpose(), frame_terms[k], self_terms[k]);
+    }
+    bound += sum(frame_terms[k]) + sum(self_terms[k]);
+    if (bound >= limit) return bound;
   }
-  return defect;
+  // every waypoint known: the defect summed as the waypoints come, the frame's terms, then the arm's own
+  double frame_sum = 0.0, self_sum = 0.0;
+  for (const std::vector<double>& v : frame_terms)
+    for (double x : v) frame_sum += x;
+  for (const std::vector<double>& v : self_terms)
+    for (double x : v) self_sum += x;
+  return frame_sum + self_sum;
 }
 
 // The score of chooseReachByAct() for a reach solution: 1000 times reachActDefect(), then the squared distance from
-// the reach's start.
+// the reach's start. `below` bounds the work: a candidate whose score is at least `below` gets a lower bound of it
+// that is >= `below` instead (the defect's search stops early, see reachActDefect()); one below it, its score.
 inline double reachCandidateScore(const TaskSetup& setup, const PlanningProblem& reach, const PlanningProblem& act,
-                                  CollisionScene& act_scene, const PlannerOptions& o, const Eigen::VectorXd& q) {
-  return 1000.0 * reachActDefect(setup, reach, act, act_scene, o, q) + (q - reach.start).squaredNorm();
+                                  CollisionScene& act_scene, const PlannerOptions& o, const Eigen::VectorXd& q,
+                                  double below = std::numeric_limits<double>::infinity()) {
+  const double distance = (q - reach.start).squaredNorm();
+  if (distance >= below) return distance;  // the defect is >= 0
+  const double limit = (below - distance) / 1000.0;
+  const double defect = reachActDefect(setup, reach, act, act_scene, o, q, limit);
+  const double score = 1000.0 * defect + distance;
+  return defect >= limit ? std::max(score, below) : score;  // a bound stays >= `below` despite the rounding
 }
 
 // Whether planTask()'s plain probe of a differential-drive task is worth planning: false when the act from the
@@ -144,7 +198,8 @@ inline bool plainProbeWorthPlanning(const TaskSetup& setup, const PlannerOptions
   if (!goal.found) return true;
   const PlanningProblem act = actProblem(setup, graspedState(setup, reach.chain.toModelQ(goal.q)));
   CollisionScene act_scene = makeCollisionScene(act);
-  return !(reachActDefect(setup, reach, act, act_scene, options, goal.q) > 0.0);
+  // any positive term ends the search: the probe only needs to know whether the defect is 0
+  return !(reachActDefect(setup, reach, act, act_scene, options, goal.q, std::numeric_limits<double>::min()) > 0.0);
 }
 
 }  // namespace detail
@@ -160,6 +215,13 @@ inline bool plainProbeWorthPlanning(const TaskSetup& setup, const PlannerOptions
 /// `face_target`, its first placement on a straight drive, then interpolatedInitialization(), driveInitialization() and closedChainDriveInitialization()),
 /// plus the squared distance from the reach's start. The act's problem is built once, at the first solution scored
 /// (actProblem() of graspedState()): the grasp is the same at every solution, only the start differs.
+///
+/// A solution that cannot beat the least score returned since the goal search asked for its variants gets a lower
+/// bound of its score, at least that least one, instead of the score: the search keeps the first solution of the
+/// least score, so the pick is the one the full scores give, for much less work (the bound is 1000 times the depth
+/// at the waypoints summed so far, the one at the solution itself first, then the others coarse to fine, plus the
+/// squared distance; most solutions of the door's reach stop after a few waypoints). This relies on
+/// goalConfiguration() asking for the variants of every solution before it scores any.
 /// @param setup the task (from setupTask()); copied into the hooks.
 /// @param options the planner settings of both stages, changed in place.
 /// @param choice the base shifts.
@@ -178,8 +240,13 @@ inline void chooseReachByAct(const TaskSetup& setup, PlannerOptions& options, co
   }
   auto variants = options.ik.variants;
   auto score = options.ik.score;
-  options.ik.variants = [reach, g, choice, nq, variants](const Eigen::VectorXd& q) {
+  // the least score returned since the search's variants were asked for: goalConfiguration() asks for the variants of
+  // every solution, then scores each candidate in turn and keeps the first of the least (nearestGoalSolution()), so a
+  // candidate that cannot beat this one needs no exact score
+  auto best = std::make_shared<double>(std::numeric_limits<double>::infinity());
+  options.ik.variants = [reach, g, choice, nq, variants, best](const Eigen::VectorXd& q) {
     if (q.size() != nq) return variants ? variants(q) : std::vector<Eigen::VectorXd>{};
+    *best = std::numeric_limits<double>::infinity();  // a new search's candidates
     return g ? detail::reachVariants(*reach, *g, q, choice) : std::vector<Eigen::VectorXd>{};
   };
   PlannerOptions plain = options;  // the act's settings, without the hooks for the reach
@@ -187,13 +254,16 @@ inline void chooseReachByAct(const TaskSetup& setup, PlannerOptions& options, co
   plain.ik.score = score;
   auto act = std::make_shared<PlanningProblem>();  // built at the first solution scored
   auto scene = std::make_shared<std::unique_ptr<CollisionScene>>();
-  options.ik.score = [task, reach, act, scene, nq, plain, score](const Eigen::VectorXd& q) {
+  options.ik.score = [task, reach, act, scene, nq, plain, score, best](const Eigen::VectorXd& q) {
     if (q.size() != nq) return score ? score(q) : 0.0;  // an act stage's placement: the planner's own ranking
     if (!*scene) {
       *act = actProblem(*task, graspedState(*task, reach->chain.toModelQ(q)));
       *scene = std::make_unique<CollisionScene>(makeCollisionScene(*act));
     }
-    return detail::reachCandidateScore(*task, *reach, *act, **scene, plain, q);
+    // below the best so far: the score; else a lower bound of it that is >= the best, which does not change the pick
+    const double s = detail::reachCandidateScore(*task, *reach, *act, **scene, plain, q, *best);
+    *best = std::min(*best, s);
+    return s;
   };
 }
 
