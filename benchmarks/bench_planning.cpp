@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <cmath>
 #include <ctime>
+#include <memory>
 #include <random>
 #include <string>
 #include <utility>
@@ -254,6 +255,7 @@ void replayStage(const vkc::PlanningProblem& problem0, vkc::PlanResult prev, con
   vkc::Data data(m);
   vkc::ReplanOptions ro;
   ro.shift_steps = 1;
+  ro.qp_ordering_memory = std::make_shared<vkc::QpOrderingMemory>();  // one per replanning loop
   for (int k = 1; k + 1 < options.steps; ++k) {
     const Eigen::VectorXd planned = prev.trajectory.row(1).transpose();
     Eigen::VectorXd start = planned;

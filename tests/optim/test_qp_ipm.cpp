@@ -8,7 +8,9 @@
 #include <Eigen/Dense>
 
 #include <limits>
+#include <memory>
 #include <random>
+#include <vector>
 
 namespace {
 
@@ -451,4 +453,108 @@ TEST_CASE("qp ipm: the stop test ends a solve at an iterate within its gap of th
     CHECK(calls == 0);
     CHECK(a.status != vkc::QpStatus::Stopped);
   }
+}
+
+TEST_CASE("qp ipm: columns with one general row and a diagonal cost (penalty slacks) eliminated in closed form reach "
+          "their known l1 optima",
+          "[qp][ipm]") {
+  // min 0.5 |x - 1|^2 + mu (s + n + p) over x in R^6 and the slacks, s.t. x0 + x1 + x2 - s <= 0 (a hinge row) and
+  // x3 + x4 + x5 + n - p = 0.6 (a two-sided row), s, n, p >= 0, |x| <= 10. Every column has a diagonal cost and
+  // one general row, so the reduced system keeps only the two row nodes. With mu = 0.5 the l1 optimum is
+  // x = 1 - mu = 0.5 (both rows stay violated): s = 1.5, n = 0, p = 1.5 - 0.6 = 0.9, objective 1.95 - 3 (the
+  // constant 0.5 |1|^2 = 3 is not in the QP), and the hinge row's multiplier is its penalty.
+  const int nx = 6, n = nx + 3, is = 6, in = 7, ip = 8;
+  const double mu = 0.5;
+  Eigen::MatrixXd P = Eigen::MatrixXd::Zero(n, n);
+  P.topLeftCorner(nx, nx).setIdentity();
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(n);
+  q.head(nx).setConstant(-1.0);
+  q.tail(3).setConstant(mu);
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(n + 2, n);
+  Eigen::VectorXd l(n + 2), u(n + 2);
+  A.topRows(n).setIdentity();
+  l.head(nx).setConstant(-10.0), u.head(nx).setConstant(10.0);
+  l.segment(nx, 3).setZero(), u.segment(nx, 3).setConstant(kInf);
+  A(n, 0) = A(n, 1) = A(n, 2) = 1.0, A(n, is) = -1.0, l[n] = -kInf, u[n] = 0.0;
+  A(n + 1, 3) = A(n + 1, 4) = A(n + 1, 5) = 1.0, A(n + 1, in) = 1.0, A(n + 1, ip) = -1.0;
+  l[n + 1] = u[n + 1] = 0.6;
+  const vkc::QpProblem p{P.sparseView(), q, A.sparseView(), l, u};
+  const vkc::QpResult r = vkc::solveQp(p, ipm());
+  REQUIRE(r.status == vkc::QpStatus::Solved);
+  checkKkt(p, r, 1e-6);
+  for (int j = 0; j < nx; ++j) CHECK(r.x[j] == Approx(0.5).margin(1e-6));
+  CHECK(r.x[is] == Approx(1.5).margin(1e-6));
+  CHECK(r.x[in] == Approx(0.0).margin(1e-6));
+  CHECK(r.x[ip] == Approx(0.9).margin(1e-6));
+  CHECK(r.objective == Approx(1.95 - 3.0).margin(1e-6));
+  CHECK(r.y[n] == Approx(mu).margin(1e-6));
+}
+
+namespace {
+
+// Two joints over T waypoints with a smoothness cost each, the start fixed, and l1-penalized "contact" rows on
+// both joints at waypoints t and t + 1 (4 entries and a slack: general rows), one per entry of `contacts`.
+vkc::QpProblem contactQp(const std::vector<int>& contacts) {
+  const int T = 12, nx = 2 * T, nc = static_cast<int>(contacts.size()), n = nx + nc;
+  auto at = [](int t, int j) { return 2 * t + j; };
+  Eigen::MatrixXd P = Eigen::MatrixXd::Zero(n, n);
+  for (int j = 0; j < 2; ++j)
+    for (int t = 0; t + 2 < T; ++t) {
+      const Eigen::Vector3d d(1.0, -2.0, 1.0);
+      for (int a = 0; a < 3; ++a)
+        for (int b = 0; b < 3; ++b) P(at(t + a, j), at(t + b, j)) += d[a] * d[b];
+    }
+  P.topLeftCorner(nx, nx) += 0.01 * Eigen::MatrixXd::Identity(nx, nx);
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(n);
+  for (int t = 0; t < T; ++t) q[at(t, 0)] = -0.01 * 2.0, q[at(t, 1)] = -0.01 * 1.0;  // pull towards (2, 1)
+  q.tail(nc).setConstant(5.0);
+  const int m = n + 2 + nc;
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(m, n);
+  Eigen::VectorXd l(m), u(m);
+  A.topRows(n).setIdentity();
+  l.head(nx).setConstant(-5.0), u.head(nx).setConstant(5.0);
+  l.segment(nx, nc).setZero(), u.segment(nx, nc).setConstant(kInf);
+  A(n, at(0, 0)) = 1.0, A(n + 1, at(0, 1)) = 1.0;
+  l[n] = u[n] = l[n + 1] = u[n + 1] = 0.0;
+  for (int c = 0; c < nc; ++c) {  // x0 + 0.5 x1 at t and t + 1 below 1.2 (a contact's linearized distance)
+    const int t = contacts[static_cast<std::size_t>(c)], row = n + 2 + c;
+    A(row, at(t, 0)) = A(row, at(t + 1, 0)) = 1.0;
+    A(row, at(t, 1)) = A(row, at(t + 1, 1)) = 0.5;
+    A(row, nx + c) = -1.0;
+    l[row] = -kInf, u[row] = 2.4;
+  }
+  return vkc::QpProblem{P.sparseView(), q, A.sparseView(), l, u};
+}
+
+}  // namespace
+
+TEST_CASE("qp ipm: a pattern that differs in one row derives its ordering from the last one (QpOrderingMemory) "
+          "and matches a fresh solve; an unrelated one is ordered afresh",
+          "[qp][ipm]") {
+  vkc::QpSettings s = ipm();
+  s.ordering_memory = std::make_shared<vkc::QpOrderingMemory>();
+  const vkc::QpProblem p1 = contactQp({3, 6, 9}), p2 = contactQp({4, 6, 9});
+  const vkc::QpResult r1 = vkc::solveQp(p1, s);
+  REQUIRE(r1.status == vkc::QpStatus::Solved);
+  CHECK(s.ordering_memory->amd_orderings == 1);
+  CHECK(s.ordering_memory->reused_orderings == 0);
+  const vkc::QpResult r2 = vkc::solveQp(p2, s);  // another solver, the same memory: one contact moved
+  REQUIRE(r2.status == vkc::QpStatus::Solved);
+  CHECK(s.ordering_memory->amd_orderings == 1);
+  CHECK(s.ordering_memory->reused_orderings == 1);
+  const vkc::QpResult fresh = vkc::solveQp(p2, ipm());
+  REQUIRE(fresh.status == vkc::QpStatus::Solved);
+  checkKkt(p2, r2, 1e-6);
+  CHECK(r2.objective == Approx(fresh.objective).epsilon(1e-9));
+  CHECK((r2.x - fresh.x).lpNorm<Eigen::Infinity>() < 1e-7);
+  // a contact is active: the pull towards (2, 1) would give a row value of 5 > 2.4 near the end
+  const Eigen::VectorXd Ax = p2.A * r2.x;
+  CHECK(Ax.tail(3).maxCoeff() == Approx(2.4).margin(1e-5));
+  // a problem of another shape shares no node: AMD
+  std::mt19937 rng(5);
+  const vkc::QpProblem other = randomFeasibleQp(rng, 12, 10, 3);
+  const vkc::QpResult r3 = vkc::solveQp(other, s);
+  REQUIRE(r3.status == vkc::QpStatus::Solved);
+  CHECK(s.ordering_memory->amd_orderings == 2);
+  CHECK(s.ordering_memory->reused_orderings == 1);
 }

@@ -14,9 +14,12 @@
 #include <Eigen/SparseCore>
 
 #include <cmath>
+#include <cstdint>
 #include <functional>
 #include <limits>
+#include <memory>
 #include <string>
+#include <vector>
 
 // GCC 12 reports false -Wmaybe-uninitialized warnings inside Eigen's AVX-512 packet reductions (-march=native).
 #if defined(__GNUC__) && !defined(__clang__)
@@ -127,6 +130,26 @@ struct QpProblem {
   Eigen::VectorXd u;              ///< m upper bounds (+infinity allowed).
 };
 
+/// @brief The fill-reducing ordering an interior-point solve last used, kept for the next one
+///   (QpSettings::ordering_memory): successive subproblems of an SCO, and of a replanning loop's cycles, differ in
+///   a few rows (the contacts), so the next ordering starts from it instead of a fresh AMD.
+///
+/// Each node of the reduced Newton system (a variable, or a general row named by its variables) is kept as a
+/// 64-bit hash in elimination order. A new pattern keeps the order of the nodes it shares with it and eliminates
+/// each new node just before its earliest neighbour; when more than a fraction of its nodes are new, or the
+/// factor this order gives has more than 1.15 times the nonzeros per node of the last AMD order, AMD orders it
+/// afresh (and after such a failure the next 1, 3, 7, 15, 16 patterns go straight to AMD). Either way the
+/// factorization is exact: the order changes only the rounding and the fill.
+/// Not thread-safe: share one only between solvers that run one after another.
+struct QpOrderingMemory {
+  std::vector<std::uint64_t> order;  ///< hashes of the nodes in the elimination order of the last analysis.
+  double amd_fill_per_node = 0.0;    ///< nonzeros of L per node of the last AMD ordering (0: none yet).
+  int amd_orderings = 0;             ///< AMD orderings computed with this memory.
+  int reused_orderings = 0;          ///< orderings derived from the previous one instead.
+  int backoff = 0;                   ///< patterns skipped after the last too-dense derived order (0: it was kept).
+  int skip = 0;                      ///< patterns still to order with AMD before the next derived order.
+};
+
 /// @brief Settings of the ADMM QP solver; defaults follow OSQP.
 struct QpSettings {
   double rho = 0.1;                    ///< initial ADMM step \f$\rho\f$ for inequality rows (adaptive_rho retunes it).
@@ -179,6 +202,10 @@ struct QpSettings {
   /// Wall-time limit of one solve() call in seconds (> 0; +infinity: none). ADMM reads the clock every
   /// kQpTimeCheckInterval iterations, the interior points once per iteration; setup and updates are not counted.
   double time_limit = std::numeric_limits<double>::infinity();
+  /// QpMethod::InteriorPoint: where the solver keeps its last fill-reducing ordering (QpOrderingMemory), shared by
+  /// the solvers given the same pointer, e.g. a replanning loop's cycles (ReplanOptions::qp_ordering_memory).
+  /// Empty (the default): each solver keeps its own, so that its second and later patterns start from its first.
+  std::shared_ptr<QpOrderingMemory> ordering_memory;
 };
 
 /// @brief ADMM iterations between two clock readings when QpSettings::time_limit is finite.

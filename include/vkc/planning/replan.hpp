@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -36,6 +37,12 @@ struct ReplanOptions {
   /// at the optimizer's own tolerance: with its old 1e-3, 5 of 280 act cycles at 0.2 failed, the stopped plan's
   /// waypoint 1.37 mm off the closed chain refused as the next start.
   double feasible_improve_frac = 0.3;
+  /// Where the QPs keep their last fill-reducing ordering across replan() calls (QpSettings::ordering_memory; it
+  /// replaces the options' `sco.qp.ordering_memory` when set): give every cycle of a replanning loop the same one,
+  /// so that a cycle's first QP derives its ordering from the previous cycle's last instead of a fresh AMD (its
+  /// contact rows differ in a few rows). Empty: every solveSco() starts its own. The plans then depend on the
+  /// previous cycles' patterns, by rounding only; not thread-safe (one memory per loop).
+  std::shared_ptr<QpOrderingMemory> qp_ordering_memory;
 };
 
 /// @brief Check replan()'s input against the problem: the previous trajectory (T x n with T = options.steps, n the
@@ -142,7 +149,10 @@ inline PlanResult replan(const PlanningProblem& problem, const PlanResult& previ
   const detail::WarmStart warm{shiftedWarmStart(previous.trajectory, new_start, replan.shift_steps),
                                previous.goal_configuration, replan.fallback, replan.initial_trust_box,
                                replan.feasible_improve_frac};
-  return detail::planImpl(p, options, &warm);
+  if (!replan.qp_ordering_memory) return detail::planImpl(p, options, &warm);
+  PlannerOptions o = options;
+  o.sco.qp.ordering_memory = replan.qp_ordering_memory;
+  return detail::planImpl(p, o, &warm);
 }
 
 }  // namespace vkc

@@ -192,14 +192,38 @@ class QpAdmm : public QpCore {
     rho_inv_ = rho_vec_.cwiseInverse();
   }
 
+  // Assemble ADMM's KKT matrix from the scaled data and the current rho when the data changed since (rebuild()
+  // marks it pending); a new pattern makes the next factorization and polish analyze it again.
+  void ensureKkt() {
+    if (!kkt_pending_) return;
+    kkt_pending_ = false;
+    SpMat K;
+    qpAssembleKkt(Pu_, A_, settings_.sigma, rho_inv_, K);
+    const bool same = analyzed_ && qpSamePattern(K, K_);
+    K_ = std::move(K);
+    rho_diag_pos_.resize(static_cast<std::size_t>(m_));
+    for (Eigen::Index i = 0; i < m_; ++i)
+      rho_diag_pos_[static_cast<std::size_t>(i)] = K_.outerIndexPtr()[n_ + i + 1] - 1;
+    if (!same) {
+      analyzed_ = true;
+      polish_analyzed_ = false;
+      admm_analysis_pending_ = true;
+    }
+  }
+
   // New rho values into the KKT matrix; factorized now, or (interior-point mode, outside ADMM) when ADMM needs it.
   void updateKktRho(bool now = false) {
-    for (Eigen::Index i = 0; i < m_; ++i) K_.valuePtr()[rho_diag_pos_[static_cast<std::size_t>(i)]] = -rho_inv_[i];
+    if (kkt_pending_) {  // assembled with the new rho_inv_
+      ensureKkt();
+    } else {
+      for (Eigen::Index i = 0; i < m_; ++i) K_.valuePtr()[rho_diag_pos_[static_cast<std::size_t>(i)]] = -rho_inv_[i];
+    }
     if (now || settings_.method == QpMethod::Admm) factorize();
     else admm_stale_ = true;
   }
 
   void analyzeAdmm() {
+    ensureKkt();
     if (!admm_analysis_pending_) return;
     ldlt_.analyzePattern(K_);
     admm_analysis_pending_ = false;
@@ -331,6 +355,7 @@ class QpAdmm : public QpCore {
       if (z_[i] - l_[i] < -y_[i] && std::isfinite(l_[i])) sideOf(i) = -1;
       else if (u_[i] - z_[i] < y_[i] && std::isfinite(u_[i])) sideOf(i) = 1;
     }
+    ensureKkt();
     if (!polish_analyzed_) {
       ldlt_polish_.analyzePattern(K_);
       polish_analyzed_ = true;
@@ -394,6 +419,7 @@ class QpAdmm : public QpCore {
   Eigen::SimplicialLDLT<SpMat, Eigen::Upper, Eigen::AMDOrdering<int>> ldlt_, ldlt_polish_;
   bool analyzed_ = false, factor_ok_ = false, polish_analyzed_ = false, admm_stale_ = false;
   bool admm_analysis_pending_ = false;
+  bool kkt_pending_ = false;  // K_ is out of date with the scaled data (ensureKkt())
   std::string factor_error_;
   Eigen::VectorXd cert_;
 };

@@ -373,7 +373,10 @@ class QpActivityCheck {
 ///    for diagonal entries below \f$\tau s\f$) is factorized by a sparse LDL' (AMD order; symbolic analysis once
 ///    per pattern) and every pivot must be positive: P passes when its scaled smallest eigenvalue is above about
 ///    \f$-2\tau\f$, so rounding errors in a PSD P are tolerated.
-/// The last verdict is cached: checking the same matrix again (same pattern and values) costs one comparison.
+/// The last verdict is cached, by the checker and per thread (the SCO builds a new QpSolver per solveSco() call,
+/// a replanning loop one per cycle, on the same cost Hessian): checking the same matrix again (same pattern and
+/// values; for a PSD verdict trailing empty columns are ignored: they cannot change it, and the SCO's slack columns
+/// come and go with its rows) costs one comparison.
 class QpPsdCheck {
  public:
   /// Relative tolerance \f$\tau\f$ of the test.
@@ -382,16 +385,59 @@ class QpPsdCheck {
   /// Test Pu (upper triangle of P); returns an empty string when P is PSD, else a reason naming the failing
   /// diagonal entry or pivot (by variable index).
   std::string check(const QpSpMat& Pu) {
-    if (have_key_ && qpSamePattern(Pu, key_) &&
-        std::equal(Pu.valuePtr(), Pu.valuePtr() + Pu.nonZeros(), key_.valuePtr()))
-      return verdict_;
-    key_ = Pu;
-    have_key_ = true;
-    verdict_ = compute(Pu);
-    return verdict_;
+    if (matches(Pu, key_)) return key_.verdict;
+    Key& last = threadLast();
+    if (matches(Pu, last)) {
+      key_ = last;
+      return key_.verdict;
+    }
+    store(Pu, key_);
+    key_.verdict = compute(Pu);
+    last = key_;
+    return key_.verdict;
   }
 
  private:
+  // A checked matrix: its columns up to the last non-empty one (pointers, rows, values) and its verdict.
+  struct Key {
+    bool set = false;
+    Eigen::Index cols = 0;  // a failed verdict names a pivot of the whole matrix: it is reused at this size only
+    std::vector<int> outer, inner;
+    std::vector<double> values;
+    std::string verdict;
+  };
+
+  static Eigen::Index leadingColumns(const QpSpMat& Pu) {
+    Eigen::Index ne = Pu.cols();
+    while (ne > 0 && Pu.outerIndexPtr()[ne] == Pu.outerIndexPtr()[ne - 1]) --ne;
+    return ne;
+  }
+
+  static bool matches(const QpSpMat& Pu, const Key& k) {
+    if (!k.set || !Pu.isCompressed() || (!k.verdict.empty() && k.cols != Pu.cols())) return false;
+    const Eigen::Index ne = leadingColumns(Pu);
+    if (static_cast<Eigen::Index>(k.outer.size()) != ne + 1) return false;
+    const int nnz = Pu.outerIndexPtr()[ne];
+    return static_cast<int>(k.inner.size()) == nnz && std::equal(k.outer.begin(), k.outer.end(), Pu.outerIndexPtr()) &&
+           std::equal(k.inner.begin(), k.inner.end(), Pu.innerIndexPtr()) &&
+           std::equal(k.values.begin(), k.values.end(), Pu.valuePtr());
+  }
+
+  static void store(const QpSpMat& Pu, Key& k) {
+    const Eigen::Index ne = leadingColumns(Pu);
+    const int nnz = Pu.outerIndexPtr()[ne];
+    k.outer.assign(Pu.outerIndexPtr(), Pu.outerIndexPtr() + ne + 1);
+    k.inner.assign(Pu.innerIndexPtr(), Pu.innerIndexPtr() + nnz);
+    k.values.assign(Pu.valuePtr(), Pu.valuePtr() + nnz);
+    k.cols = Pu.cols();
+    k.set = Pu.isCompressed();
+  }
+
+  static Key& threadLast() {
+    static thread_local Key last;
+    return last;
+  }
+
   std::string compute(const QpSpMat& Pu) {
     const Eigen::Index n = Pu.cols();
     Eigen::VectorXd diag = Eigen::VectorXd::Zero(n), off = Eigen::VectorXd::Zero(n);
@@ -443,9 +489,9 @@ class QpPsdCheck {
   }
 
   Eigen::SimplicialLDLT<QpSpMat, Eigen::Upper, Eigen::AMDOrdering<int>> ldlt_;
-  QpSpMat key_, pattern_;
-  bool have_key_ = false, analyzed_ = false;
-  std::string verdict_;
+  QpSpMat pattern_;
+  bool analyzed_ = false;
+  Key key_;
 };
 
 }  // namespace vkc::detail

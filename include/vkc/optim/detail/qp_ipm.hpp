@@ -19,9 +19,12 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdint>
 #include <cmath>
 #include <limits>
 #include <string>
+#include <unordered_map>
+#include <utility>
 #include <vector>
 
 // GCC 12 reports false -Wmaybe-uninitialized warnings inside Eigen's AVX-512 packet reductions (-march=native).
@@ -37,6 +40,14 @@ namespace vkc::detail {
 /// acceleration limits have 2 and 3; their pairs lie on P's pattern (the smoothness cost), so folding them adds no
 /// fill and removes about 40 % of the system's size. Longer rows (collision, closed chain) stay general.
 inline constexpr int kIpmFoldMaxNonzeros = 3;
+
+/// Largest share of new nodes (not in QpOrderingMemory's last order) with which the interior point still derives
+/// its elimination order from the last one instead of a fresh AMD (an SCO's subproblems differ in their contact
+/// rows, a few percent of the nodes; a different problem shares none).
+inline constexpr double kIpmOrderReuseNewFraction = 0.25;
+/// Largest nonzeros of L per node of a derived order, relative to the last AMD order's, that is kept (above it,
+/// AMD orders the pattern afresh).
+inline constexpr double kIpmOrderReuseFill = 1.15;
 
 /// The Mehrotra interior point on the state of QpCore. It derives from QpAdmm (not from QpCore beside it): its
 /// fallback is ADMM, and a single chain of bases keeps every member at a fixed offset in the hot loops.
@@ -106,6 +117,44 @@ class QpIpm : public QpAdmm {
         ipm_mf_col_[at] = j;
         ipm_mf_src_[at] = k;
       }
+    ipmFindEliminatedColumns(mf_pos);
+  }
+
+  // Columns eliminated in closed form from the reduced system (ipm_el_col_): a column j whose P column holds only
+  // its diagonal and whose A column has exactly one entry in a general row g, the others in folded single-variable
+  // rows (no multi-nonzero folded row). Its x-block row is then h_j x_j + a_gj y_g = r_j with h_j its diagonal, so
+  // x_j = (r_j - a_gj y_g) / h_j and the row node g gets -a_gj^2 / h_j on its diagonal and -a_gj r_j / h_j on its
+  // right-hand side (a 1 x 1 Schur complement). The SCO's penalty slacks are such columns (one per hinge row, two
+  // per equality row: about 40 % of the door act's reduced system), and AMD would order each of them first anyway
+  // (degree 1), so the factorization is the same but for rounding, on a smaller system that orders, analyzes,
+  // factorizes and solves faster.
+  void ipmFindEliminatedColumns(const std::vector<int>& mf_pos) {
+    const int n = static_cast<int>(n_);
+    std::vector<char> off(static_cast<std::size_t>(n), 0);
+    for (int j = 0; j < n; ++j)
+      for (int k = Pu_.outerIndexPtr()[j]; k < Pu_.outerIndexPtr()[j + 1]; ++k) {
+        const int i = Pu_.innerIndexPtr()[k];
+        if (i != j) off[static_cast<std::size_t>(i)] = off[static_cast<std::size_t>(j)] = 1;
+      }
+    const int* Ao = A_.outerIndexPtr();
+    const int* Ai = A_.innerIndexPtr();
+    ipm_el_col_.clear();
+    ipm_el_gen_.clear();
+    ipm_el_src_.clear();
+    for (int j = 0; j < n; ++j) {
+      if (off[static_cast<std::size_t>(j)]) continue;
+      int gen = 0, src = -1;
+      bool ok = true;
+      for (int k = Ao[j]; k < Ao[j + 1] && ok; ++k) {
+        const std::size_t i = static_cast<std::size_t>(Ai[k]);
+        if (ipm_gpos_[i] >= 0) ++gen, src = k;
+        else if (mf_pos[i] >= 0) ok = false;
+      }
+      if (!ok || gen != 1) continue;
+      ipm_el_col_.push_back(j);
+      ipm_el_gen_.push_back(ipm_gpos_[static_cast<std::size_t>(Ai[src])]);
+      ipm_el_src_.push_back(src);
+    }
   }
 
   // The reduced pattern is a function of the patterns of P and A and of the general rows: true when those are the
@@ -129,47 +178,175 @@ class QpIpm : public QpAdmm {
     const int* Ai = A_.innerIndexPtr();
     const int mg = static_cast<int>(ipm_gen_.size()), N = n + mg;
     const int nnz_p = static_cast<int>(Pu_.nonZeros());
+    // full reduced index (x block, then general rows) -> index among the nodes kept (-1: eliminated column)
+    std::vector<int> keep(static_cast<std::size_t>(N), 0);
+    for (const int j : ipm_el_col_) keep[static_cast<std::size_t>(j)] = -1;
+    int Nr = 0;
+    for (int k = 0; k < N; ++k)
+      if (keep[static_cast<std::size_t>(k)] == 0) keep[static_cast<std::size_t>(k)] = Nr++;
     // Unpermuted upper triangle; the values are codes naming the source of each entry: j < N the diagonal entry j,
     // N + k the k-th stored entry of P, N + nnz(P) + k the k-th stored entry of A.
     // Codes are offset by one: an entry that only a folded row's pair (j, k) creates sums to 0 (the pairs' own
     // triplets carry 0), and its slot is looked up after the permutation.
     std::vector<QpTriplet> trip;
     trip.reserve(static_cast<std::size_t>(N + nnz_p + A_.nonZeros()));
-    for (int j = 0; j < N; ++j) trip.emplace_back(j, j, static_cast<double>(j + 1));
-    for (int j = 0; j < n; ++j)
+    auto kept = [&keep](int k) { return keep[static_cast<std::size_t>(k)]; };
+    for (int j = 0; j < N; ++j)
+      if (kept(j) >= 0) trip.emplace_back(kept(j), kept(j), static_cast<double>(j + 1));
+    for (int j = 0; j < n; ++j)  // (an eliminated column has no off-diagonal entry of P)
       for (int k = Pu_.outerIndexPtr()[j]; k < Pu_.outerIndexPtr()[j + 1]; ++k)
-        if (Pu_.innerIndexPtr()[k] < j) trip.emplace_back(Pu_.innerIndexPtr()[k], j, static_cast<double>(N + k + 1));
-    for (int j = 0; j < n; ++j)
+        if (Pu_.innerIndexPtr()[k] < j)
+          trip.emplace_back(kept(Pu_.innerIndexPtr()[k]), kept(j), static_cast<double>(N + k + 1));
+    for (int j = 0; j < n; ++j) {
+      if (kept(j) < 0) continue;  // its general row's entry goes through the Schur complement
       for (int k = Ao[j]; k < Ao[j + 1]; ++k) {
         const int g = ipm_gpos_[static_cast<std::size_t>(Ai[k])];
-        if (g >= 0) trip.emplace_back(j, n + g, static_cast<double>(N + nnz_p + k + 1));
+        if (g >= 0) trip.emplace_back(kept(j), kept(n + g), static_cast<double>(N + nnz_p + k + 1));
       }
+    }
     for (std::size_t r = 0; r < ipm_mf_rows_.size(); ++r)
       for (int a = ipm_mf_ptr_[r]; a < ipm_mf_ptr_[r + 1]; ++a)
         for (int b = a + 1; b < ipm_mf_ptr_[r + 1]; ++b)
-          trip.emplace_back(ipm_mf_col_[static_cast<std::size_t>(a)], ipm_mf_col_[static_cast<std::size_t>(b)], 0.0);
-    SpMat Kr(N, N);
+          trip.emplace_back(kept(ipm_mf_col_[static_cast<std::size_t>(a)]), kept(ipm_mf_col_[static_cast<std::size_t>(b)]),
+                            0.0);
+    SpMat Kr(Nr, Nr);
     Kr.setFromTriplets(trip.begin(), trip.end());
     Kr.makeCompressed();
+    // the fill-reducing order: derived from the last one (QpOrderingMemory) when this pattern shares most of its
+    // nodes and the factor stays about as sparse as AMD's was, else AMD
+    QpOrderingMemory& mem = ipmOrderingMemory();
+    const std::vector<std::uint64_t> hash = ipmNodeHashes(Kr, keep, n);
+    std::vector<int> order;  // kept index -> position in the elimination order
+    bool reused = false;
+    if (mem.skip > 0) {
+      --mem.skip;
+    } else if (ipmReuseOrdering(Kr, hash, mem, order)) {
+      ipmPermutedSystem(Kr, order, keep, nnz_p);
+      reused = ipm_ldl_.Lp[static_cast<std::size_t>(Nr)] <= kIpmOrderReuseFill * mem.amd_fill_per_node * Nr;
+      // a derived order that was too dense costs an analysis: after each such failure in a row, skip twice as
+      // many patterns before trying again (up to 16), so that a problem whose contacts move the fill (a chain
+      // without closed-chain rows) pays little for trying
+      mem.backoff = reused ? 0 : std::min(2 * mem.backoff + 1, 16);
+      mem.skip = mem.backoff;
+    }
+    if (reused) {
+      ++mem.reused_orderings;
+    } else {
+      ipmAmdOrder(Kr, order);
+      ipmPermutedSystem(Kr, order, keep, nnz_p);
+      mem.amd_fill_per_node = Nr > 0 ? static_cast<double>(ipm_ldl_.Lp[static_cast<std::size_t>(Nr)]) / Nr : 0.0;
+      ++mem.amd_orderings;
+    }
+    mem.order.assign(static_cast<std::size_t>(Nr), 0);
+    for (int c = 0; c < Nr; ++c) mem.order[static_cast<std::size_t>(order[static_cast<std::size_t>(c)])] = hash[static_cast<std::size_t>(c)];
+    ipm_key_gen_ = ipm_gen_;
+    ipm_key_p_outer_.assign(Pu_.outerIndexPtr(), Pu_.outerIndexPtr() + n + 1);
+    ipm_key_p_inner_.assign(Pu_.innerIndexPtr(), Pu_.innerIndexPtr() + nnz_p);
+    ipm_key_a_outer_.assign(Ao, Ao + n + 1);
+    ipm_key_a_inner_.assign(Ai, Ai + A_.nonZeros());
+    ipm_analyzed_ = true;
+    ++symbolic_count_;
+  }
+
+  // The solver's ordering memory: QpSettings::ordering_memory when given, else its own.
+  QpOrderingMemory& ipmOrderingMemory() { return settings_.ordering_memory ? *settings_.ordering_memory : ipm_memory_; }
+
+  // A hash per node of the kept reduced system Kr (upper triangle): a variable by its index, a general row by the
+  // indices of its variables (the entries of its column of Kr above the diagonal: rows follow the variables).
+  static std::vector<std::uint64_t> ipmNodeHashes(const SpMat& Kr, const std::vector<int>& keep, int n) {
+    const int Nr = static_cast<int>(Kr.cols());
+    std::vector<int> full(static_cast<std::size_t>(Nr), 0);
+    for (std::size_t k = 0; k < keep.size(); ++k)
+      if (keep[k] >= 0) full[static_cast<std::size_t>(keep[k])] = static_cast<int>(k);
+    auto mix = [](std::uint64_t h, std::uint64_t v) { return (h ^ v) * 1099511628211ull; };  // FNV-1a steps
+    std::vector<std::uint64_t> hash(static_cast<std::size_t>(Nr));
+    for (int c = 0; c < Nr; ++c) {
+      const int k = full[static_cast<std::size_t>(c)];
+      std::uint64_t h = mix(14695981039346656037ull, k < n ? 1u : 2u);
+      if (k < n) {
+        h = mix(h, static_cast<std::uint64_t>(k));
+      } else {
+        for (SpMat::InnerIterator it(Kr, c); it; ++it)
+          if (it.row() != c) h = mix(h, static_cast<std::uint64_t>(full[static_cast<std::size_t>(it.row())]));
+      }
+      hash[static_cast<std::size_t>(c)] = h;
+    }
+    return hash;
+  }
+
+  // An elimination order for Kr from the memory's last one: a node whose hash it holds takes that node's place
+  // (repeated hashes in turn), a new node goes just before its earliest such neighbour (first when it has none).
+  // False when the memory is empty or more than kIpmOrderReuseNewFraction of the nodes are new.
+  static bool ipmReuseOrdering(const SpMat& Kr, const std::vector<std::uint64_t>& hash, const QpOrderingMemory& mem,
+                               std::vector<int>& order) {
+    const int Nr = static_cast<int>(Kr.cols());
+    if (mem.order.empty() || !(mem.amd_fill_per_node > 0.0)) return false;
+    std::unordered_map<std::uint64_t, std::pair<std::vector<int>, std::size_t>> at;  // hash -> old places, next
+    at.reserve(mem.order.size());
+    for (std::size_t p = 0; p < mem.order.size(); ++p) at[mem.order[p]].first.push_back(static_cast<int>(p));
+    const double none = std::numeric_limits<double>::infinity();
+    std::vector<double> place(static_cast<std::size_t>(Nr), none);
+    std::vector<char> matched(static_cast<std::size_t>(Nr), 0);
+    int fresh = 0;
+    for (int c = 0; c < Nr; ++c) {
+      auto it = at.find(hash[static_cast<std::size_t>(c)]);
+      if (it != at.end() && it->second.second < it->second.first.size()) {
+        place[static_cast<std::size_t>(c)] = it->second.first[it->second.second++];
+        matched[static_cast<std::size_t>(c)] = 1;
+      } else {
+        ++fresh;
+      }
+    }
+    if (fresh > kIpmOrderReuseNewFraction * Nr) return false;
+    std::vector<double> before(static_cast<std::size_t>(Nr), none);  // earliest matched neighbour of a new node
+    for (int c = 0; c < Nr; ++c)
+      for (SpMat::InnerIterator it(Kr, c); it; ++it) {
+        const std::size_t r = static_cast<std::size_t>(it.row()), cc = static_cast<std::size_t>(c);
+        if (r == cc) continue;
+        if (!matched[r] && matched[cc]) before[r] = std::min(before[r], place[cc]);
+        if (!matched[cc] && matched[r]) before[cc] = std::min(before[cc], place[r]);
+      }
+    for (std::size_t c = 0; c < place.size(); ++c)
+      if (!matched[c]) place[c] = std::isfinite(before[c]) ? before[c] - 0.5 : -1.0;
+    std::vector<int> idx(static_cast<std::size_t>(Nr));
+    for (int c = 0; c < Nr; ++c) idx[static_cast<std::size_t>(c)] = c;
+    std::sort(idx.begin(), idx.end(), [&place](int a, int b) {
+      const double pa = place[static_cast<std::size_t>(a)], pb = place[static_cast<std::size_t>(b)];
+      return pa < pb || (pa == pb && a < b);
+    });
+    order.assign(static_cast<std::size_t>(Nr), 0);
+    for (int k = 0; k < Nr; ++k) order[static_cast<std::size_t>(idx[static_cast<std::size_t>(k)])] = k;
+    return true;
+  }
+
+  // AMD's elimination order of Kr (kept index -> position).
+  static void ipmAmdOrder(const SpMat& Kr, std::vector<int>& order) {
+    const int Nr = static_cast<int>(Kr.cols());
     Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> pinv;
     // The self-adjoint overload orders the full symmetric pattern directly (the same ordering as
     // SimplicialLDLT's, without its A + A' pattern pass).
     Eigen::AMDOrdering<int> amd;
     amd(Kr.selfadjointView<Eigen::Upper>(), pinv);
+    order.assign(static_cast<std::size_t>(Nr), 0);
+    for (int k = 0; k < Nr; ++k) order[static_cast<std::size_t>(pinv.size() == Nr ? pinv.indices()[k] : k)] = k;
+  }
+
+  // The reduced system stored permuted in `order` (ipm_Kp_), the slot of every source entry (diagonal, P, A, the
+  // folded rows' pairs), the eliminated columns' row positions, and the symbolic analysis of the factor.
+  void ipmPermutedSystem(const SpMat& Kr, const std::vector<int>& order, const std::vector<int>& keep, int nnz_p) {
+    const int n = static_cast<int>(n_), N = static_cast<int>(keep.size()), Nr = static_cast<int>(Kr.cols());
+    auto kept = [&keep](int k) { return keep[static_cast<std::size_t>(k)]; };
     ipm_perm_.resize(static_cast<std::size_t>(N));
-    if (pinv.size() == N) {
-      for (int k = 0; k < N; ++k) ipm_perm_[static_cast<std::size_t>(pinv.indices()[k])] = k;
-    } else {
-      for (int k = 0; k < N; ++k) ipm_perm_[static_cast<std::size_t>(k)] = k;
-    }
+    for (int k = 0; k < N; ++k)
+      ipm_perm_[static_cast<std::size_t>(k)] = kept(k) < 0 ? -1 : order[static_cast<std::size_t>(kept(k))];
     std::vector<QpTriplet> tp;
     tp.reserve(static_cast<std::size_t>(Kr.nonZeros()));
-    for (int j = 0; j < N; ++j)
+    for (int j = 0; j < Nr; ++j)
       for (SpMat::InnerIterator it(Kr, j); it; ++it) {
-        const int a = ipm_perm_[static_cast<std::size_t>(it.row())], b = ipm_perm_[static_cast<std::size_t>(j)];
+        const int a = order[static_cast<std::size_t>(it.row())], b = order[static_cast<std::size_t>(j)];
         tp.emplace_back(std::min(a, b), std::max(a, b), it.value());
       }
-    ipm_Kp_.resize(N, N);
+    ipm_Kp_.resize(Nr, Nr);
     ipm_Kp_.setFromTriplets(tp.begin(), tp.end());
     ipm_Kp_.makeCompressed();
     ipm_diag_slot_.assign(static_cast<std::size_t>(N), -1);
@@ -194,14 +371,10 @@ class QpIpm : public QpAdmm {
           const int* end = ipm_Kp_.innerIndexPtr() + ipm_Kp_.outerIndexPtr()[col + 1];
           ipm_mf_pair_slot_.push_back(static_cast<int>(std::lower_bound(begin, end, row) - ipm_Kp_.innerIndexPtr()));
         }
+    ipm_el_rowpos_.resize(ipm_el_col_.size());
+    for (std::size_t e = 0; e < ipm_el_col_.size(); ++e)
+      ipm_el_rowpos_[e] = ipm_perm_[static_cast<std::size_t>(n + ipm_el_gen_[e])];
     ipm_ldl_.analyze(ipm_Kp_);
-    ipm_key_gen_ = ipm_gen_;
-    ipm_key_p_outer_.assign(Pu_.outerIndexPtr(), Pu_.outerIndexPtr() + n + 1);
-    ipm_key_p_inner_.assign(Pu_.innerIndexPtr(), Pu_.innerIndexPtr() + nnz_p);
-    ipm_key_a_outer_.assign(Ao, Ao + n + 1);
-    ipm_key_a_inner_.assign(Ai, Ai + A_.nonZeros());
-    ipm_analyzed_ = true;
-    ++symbolic_count_;
   }
 
   // Values of P (its diagonal plus sigma into ipm_hdiag_) and of the general rows of A into the permuted system.
@@ -222,15 +395,35 @@ class QpIpm : public QpAdmm {
     }
     ipm_mf_pair_base_.resize(ipm_mf_pair_slot_.size());
     for (std::size_t p = 0; p < ipm_mf_pair_slot_.size(); ++p) ipm_mf_pair_base_[p] = kv[ipm_mf_pair_slot_[p]];
-    ipm_rp_.resize(static_cast<Eigen::Index>(n) + static_cast<Eigen::Index>(ipm_gen_.size()));
+    ipm_rp_.resize(ipm_Kp_.cols());
+    ipm_el_a_.resize(static_cast<Eigen::Index>(ipm_el_col_.size()));
+    for (std::size_t e = 0; e < ipm_el_col_.size(); ++e) ipm_el_a_[static_cast<Eigen::Index>(e)] = Av[ipm_el_src_[e]];
+    ipm_el_ah_.resize(ipm_el_a_.size());
+    ipm_el_hinv_.resize(ipm_el_a_.size());
   }
 
-  // Solve the factorized reduced system for rhs (unpermuted order), in place.
+  // Solve the factorized reduced system for rhs (unpermuted order, eliminated columns included), in place: the
+  // eliminated columns' right-hand sides condensed onto their rows, the factorized system solved, then their
+  // values recovered, x_j = (r_j - a_gj y_g) / h_j.
   void ipmSolveReduced(Eigen::VectorXd& v) {
     const Eigen::Index N = v.size();
-    for (Eigen::Index k = 0; k < N; ++k) ipm_rp_[ipm_perm_[static_cast<std::size_t>(k)]] = v[k];
+    for (Eigen::Index k = 0; k < N; ++k) {
+      const int p = ipm_perm_[static_cast<std::size_t>(k)];
+      if (p >= 0) ipm_rp_[p] = v[k];
+    }
+    const std::size_t ne = ipm_el_col_.size();
+    for (std::size_t e = 0; e < ne; ++e)
+      ipm_rp_[ipm_el_rowpos_[e]] -= ipm_el_ah_[static_cast<Eigen::Index>(e)] * v[ipm_el_col_[e]];
     ipm_ldl_.solveInPlace(ipm_rp_);
-    for (Eigen::Index k = 0; k < N; ++k) v[k] = ipm_rp_[ipm_perm_[static_cast<std::size_t>(k)]];
+    for (Eigen::Index k = 0; k < N; ++k) {
+      const int p = ipm_perm_[static_cast<std::size_t>(k)];
+      if (p >= 0) v[k] = ipm_rp_[p];
+    }
+    for (std::size_t e = 0; e < ne; ++e) {
+      const Eigen::Index j = ipm_el_col_[e];
+      v[j] = (v[j] - ipm_el_a_[static_cast<Eigen::Index>(e)] * ipm_rp_[ipm_el_rowpos_[e]]) *
+             ipm_el_hinv_[static_cast<Eigen::Index>(e)];
+    }
   }
 
   // Working arrays of one interior-point solve (scaled space). Rows with a finite lower bound get a slack
@@ -456,12 +649,25 @@ class QpIpm : public QpAdmm {
         }
       }
     }
-    for (Eigen::Index j = 0; j < n; ++j) kv[ipm_diag_slot_[static_cast<std::size_t>(j)]] = w.hd[j];
+    for (Eigen::Index j = 0; j < n; ++j) {
+      const int sl = ipm_diag_slot_[static_cast<std::size_t>(j)];
+      if (sl >= 0) kv[sl] = w.hd[j];
+    }
+    // eliminated columns (ipmFindEliminatedColumns()): their pivots h_j must be positive (the inertia), and each
+    // row node gets -a^2 / h_j
+    for (std::size_t e = 0; e < ipm_el_col_.size(); ++e) {
+      const Eigen::Index ee = static_cast<Eigen::Index>(e);
+      const double h = w.hd[ipm_el_col_[e]];
+      if (!(h > 0.0)) return false;
+      ipm_el_hinv_[ee] = 1.0 / h;
+      ipm_el_ah_[ee] = ipm_el_a_[ee] * ipm_el_hinv_[ee];
+      kv[ipm_diag_slot_[static_cast<std::size_t>(n + ipm_el_gen_[e])]] -= ipm_el_a_[ee] * ipm_el_ah_[ee];
+    }
     const bool factored = ipm_ldl_.factorize(ipm_Kp_);
     ++numeric_count_;
     ++factorizations_in_solve_;
     if (!factored) return false;
-    return ipm_ldl_.positivePivots() == n;
+    return ipm_ldl_.positivePivots() == n - static_cast<Eigen::Index>(ipm_el_col_.size());
   }
 
   // Mehrotra's step: an affine-scaling predictor gives the centering sigma = (mu_aff / mu)^3, the corrector aims at
@@ -624,6 +830,11 @@ class QpIpm : public QpAdmm {
   // storage), the slot of each pair of entries in ipm_Kp_ and its value before the rows' W a a' (P's or 0)
   std::vector<int> ipm_mf_rows_, ipm_mf_ptr_, ipm_mf_col_, ipm_mf_src_, ipm_mf_pair_slot_;
   std::vector<double> ipm_mf_pair_base_;
+  // columns eliminated in closed form (ipmFindEliminatedColumns()): the column, the general index of its one
+  // general row, its entry's index in A's storage, that row's position in the order; its entry a, a / h and 1 / h
+  std::vector<int> ipm_el_col_, ipm_el_gen_, ipm_el_src_, ipm_el_rowpos_;
+  Eigen::VectorXd ipm_el_a_, ipm_el_ah_, ipm_el_hinv_;
+  QpOrderingMemory ipm_memory_;                 // the last ordering, when QpSettings::ordering_memory is empty
   Eigen::VectorXd ipm_last_x_, ipm_last_y_;     // unscaled last iterate of a non-converged solve
   QpStopTest stop_test_;                        // the caller's stop test (QpSolver::setStopTest()), or empty
   int ipm_last_iterations_ = 0;

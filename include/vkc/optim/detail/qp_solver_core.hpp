@@ -428,8 +428,8 @@ class QpSolverCore : protected QpIpm {
     if (had) setIterate(xu, yu);
   }
 
-  // Scale the stored unscaled data, assemble the KKT matrix and factorize it (symbolic analysis only when the
-  // pattern changed).
+  // Scale the stored unscaled data; with ADMM assemble the KKT matrix and factorize it (symbolic analysis only when
+  // the pattern changed).
   void rebuild() {
     Pu_ = P_in_;
     A_ = A_in_;
@@ -439,20 +439,13 @@ class QpSolverCore : protected QpIpm {
     u_ = E_.cwiseProduct(u_in_);
     detail::qpRowTypes(l_, u_, type_);
     setRhoVector();
-    SpMat K;
-    detail::qpAssembleKkt(Pu_, A_, settings_.sigma, rho_inv_, K);
-    const bool same = analyzed_ && detail::qpSamePattern(K, K_);
-    K_ = std::move(K);
-    rho_diag_pos_.resize(static_cast<std::size_t>(m_));
-    for (Eigen::Index i = 0; i < m_; ++i)
-      rho_diag_pos_[static_cast<std::size_t>(i)] = K_.outerIndexPtr()[n_ + i + 1] - 1;
-    if (!same) {
-      analyzed_ = true;
-      polish_analyzed_ = false;
-      admm_analysis_pending_ = true;
+    // The interior points factorize their own systems: ADMM's KKT matrix is assembled (and ordered) only when
+    // ADMM or the polish first needs it (ensureKkt()).
+    kkt_pending_ = true;
+    if (settings_.method == QpMethod::Admm) {
+      ensureKkt();
+      analyzeAdmm();
     }
-    // The interior point factorizes its own reduced system: ADMM's ordering is computed when ADMM first needs it.
-    if (settings_.method == QpMethod::Admm) analyzeAdmm();  // the interior points factorize their own systems
     if (settings_.method == QpMethod::Admm) {
       factorize();
     } else {
