@@ -402,3 +402,44 @@ TEST_CASE("planner: the start check accepts the closed-chain error that the opti
   CHECK(far.status == PlanStatus::StartViolatesClosedChain);
   CHECK(far.reason.find("'frame'") != std::string::npos);
 }
+
+TEST_CASE("goal search: the fallback seed source is called only when the drawn seeds fall short, and once",
+          "[planning][planner]") {
+  PlanningProblem p = miniProblem();  // a position goal of the hand: many solutions
+  p.closed_chains.clear();
+  p.joint_goals.clear();
+  PoseGoalSpec g;
+  g.link = "hand";
+  g.pose = Eigen::Isometry3d(Eigen::Translation3d(1.2, 0.8, 0.45));
+  g.weights << 1, 1, 1, 0, 0, 0;
+  g.tolerance = 2e-3;
+  p.pose_goals.push_back(g);
+  CollisionScene scene = makeCollisionScene(p);
+  int calls = 0;
+  Eigen::VectorXd given = p.start;
+  GoalIkOptions o;
+  o.fallback_seed_source = [&]() {
+    ++calls;
+    return std::vector<Eigen::VectorXd>{given};
+  };
+  // the drawn seeds give the one solution kept: the source is never called
+  o.keep_solutions = 1;
+  const GoalConfigurationResult enough = goalConfiguration(p, scene, o);
+  REQUIRE(enough.found);
+  CHECK(calls == 0);
+  // more solutions asked for than the attempts give: called once, and its seed (a solution found above) is solved,
+  // one IK attempt more than the same search without the source
+  given = enough.q;
+  o.keep_solutions = 1000;
+  GoalIkOptions without = o;
+  without.fallback_seed_source = nullptr;
+  const GoalConfigurationResult drawn_only = goalConfiguration(p, scene, without);
+  const GoalConfigurationResult short_of = goalConfiguration(p, scene, o);
+  CHECK(short_of.found);
+  CHECK(calls == 1);
+  CHECK(short_of.attempts == drawn_only.attempts + 1);
+  // a retry (no unperturbed seed) tries no caller seeds: not called
+  o.try_unperturbed_seed = false;
+  CHECK(goalConfiguration(p, scene, o).found);
+  CHECK(calls == 1);
+}

@@ -254,13 +254,15 @@ class CollisionScene {
   /// @param exact_below pairs whose separating-axis lower bound is at least this far apart are reported with that
   ///   bound as their distance and Contact::exact false, without the narrow phase (for callers that only need to
   ///   know that such pairs are at least that far, e.g. to size steps); default: every reported pair exact.
+  /// @param sorted false leaves the contacts in the broad phase's order (the same entries, for callers that do not
+  ///   depend on the order; sorting them is a few percent of a planner's collision sampling).
   void contacts(double threshold, std::vector<Contact>& out,
-                double exact_below = std::numeric_limits<double>::infinity()) {
+                double exact_below = std::numeric_limits<double>::infinity(), bool sorted = true) {
     out.clear();
     Query q{this, Mode::All, threshold, &out, false, std::nullopt};
     q.exact_below = exact_below;
     runQuery(q);
-    sortContacts(out);
+    if (sorted) sortContacts(out);
   }
   /// @brief Every pair closer than a threshold (see the overload with an output argument).
   /// @param threshold distance below which a pair is reported (m).

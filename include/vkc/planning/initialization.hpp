@@ -978,6 +978,22 @@ inline bool callerSeedSearch(const Model& m, Data& data, CollisionScene& scene, 
   return true;
 }
 
+// The fallback seeds of a goal search, solved like the caller's seeds (callerSeedSearch()): GoalIkOptions::
+// fallback_seeds, then those of GoalIkOptions::fallback_seed_source, made here. False once the deadline has passed.
+inline bool fallbackSeedSearch(const Model& m, Data& data, CollisionScene& scene, int link,
+                               const Eigen::Isometry3d& target, const Eigen::VectorXd& seed,
+                               const std::vector<bool>& mask, const IkOptions& ik, const GoalIkOptions& options,
+                               bool align, const Eigen::VectorXd& start, int ix, int iy, int iyaw,
+                               GoalConfigurationResult& res, double& best_residual,
+                               std::vector<Eigen::VectorXd>& solutions, std::vector<Eigen::VectorXd>& unaligned) {
+  GoalIkOptions fallback = options;
+  fallback.seeds = options.fallback_seeds;
+  if (options.fallback_seed_source)
+    for (Eigen::VectorXd& s : options.fallback_seed_source()) fallback.seeds.push_back(std::move(s));
+  return fallback.seeds.empty() || callerSeedSearch(m, data, scene, link, target, seed, mask, ik, fallback, align,
+                                                    start, ix, iy, iyaw, res, best_residual, solutions, unaligned);
+}
+
 }  // namespace detail
 
 /// @brief A goal configuration: joint goals set, the closed chain (or else the first pose goal) reached by
@@ -1066,15 +1082,10 @@ inline GoalConfigurationResult goalConfiguration(
     solutions.push_back(r.q);
   }
   if (options.try_unperturbed_seed && (!options.fallback_seeds.empty() || options.fallback_seed_source) &&
-      static_cast<int>(solutions.size()) < options.keep_solutions) {
-    GoalIkOptions fallback = options;
-    fallback.seeds = options.fallback_seeds;
-    if (options.fallback_seed_source)
-      for (Eigen::VectorXd& s : options.fallback_seed_source()) fallback.seeds.push_back(std::move(s));
-    if (!fallback.seeds.empty() && !detail::callerSeedSearch(m, data, scene, link, target, seed, mask, ik, fallback, align, problem.start, ix, iy,
+      static_cast<int>(solutions.size()) < options.keep_solutions &&
+      !detail::fallbackSeedSearch(m, data, scene, link, target, seed, mask, ik, options, align, problem.start, ix, iy,
                                   iyaw, res, best_residual, solutions, unaligned))
-      return detail::goalTimedOut(res, t0);
-  }
+    return detail::goalTimedOut(res, t0);
   if (solutions.empty()) solutions = unaligned;
   if (solutions.empty()) {
     res.reason = detail::cat("no collision-free goal configuration in ", res.attempts,

@@ -371,7 +371,9 @@ class SceneContactSource {
     const auto t0 = std::chrono::steady_clock::now();
     if (!cached) {
       scene_->update(s.model, *data_);
-      scene_->contacts(s.query, buffer_, s.threshold);  // pairs beyond the threshold only size steps: bounds do
+      // pairs beyond the threshold only size steps: bounds do; the order of the pairs does not matter (each one is
+      // tracked and recorded on its own, the closest samples per pair are kept in key order)
+      scene_->contacts(s.query, buffer_, s.threshold, false);
       ++scene_queries_;
       if (t == 0 && a == 0.0) rememberFirstQuery(s);
     }
@@ -459,7 +461,7 @@ class SceneContactSource {
     stateAt(s, s.T - 1, 0.0);
     const auto t0 = std::chrono::steady_clock::now();
     scene_->update(s.model, *data_);
-    scene_->contacts(s.threshold, buffer_);
+    scene_->contacts(s.threshold, buffer_, std::numeric_limits<double>::infinity(), false);
     ++scene_queries_;
     for (const Contact& c : buffer_) record(s, c, s.T - 1, 0.0);
     if (clock_) clock_->collision += detail::secondsSince(t0);
@@ -501,11 +503,17 @@ class SceneContactSource {
         for (int k = geom_offset_[l]; k < geom_offset_[l + 1]; ++k)
           motion_[k] += geometryDisplacement(poses_[piece][l], poses_[piece + 1][l], angle, k);
       }
-      for (size_t r = 0; r < relative_.size(); ++r) {  // motion of link l in the frame of its ancestor c
-        const auto [l, c] = relative_[r];
-        if (l == c) continue;
-        const Eigen::Isometry3d A = poses_[piece][c].inverse() * poses_[piece][l];
-        const Eigen::Isometry3d B = poses_[piece + 1][c].inverse() * poses_[piece + 1][l];
+    }
+    for (size_t r = 0; r < relative_.size(); ++r) {  // motion of link l in the frame of its ancestor c
+      const auto [l, c] = relative_[r];
+      if (l == c) continue;
+      // its poses at fractions 0, 1/2 and 1, each computed once for both pieces
+      const std::array<Eigen::Isometry3d, 3> rel = {poses_[0][c].inverse() * poses_[0][l],
+                                                    poses_[1][c].inverse() * poses_[1][l],
+                                                    poses_[2][c].inverse() * poses_[2][l]};
+      for (int piece = 0; piece < 2; ++piece) {
+        const Eigen::Isometry3d& A = rel[static_cast<std::size_t>(piece)];
+        const Eigen::Isometry3d& B = rel[static_cast<std::size_t>(piece) + 1];
         const double angle = rotationAngle(A, B);
         double m = 0.0;
         for (int k = geom_offset_[l]; k < geom_offset_[l + 1]; ++k)
