@@ -6,6 +6,8 @@
 #include "untimed_options.hpp"
 #include "vkc/planning/replan.hpp"
 
+#include <memory>
+
 using namespace vkc;
 
 namespace {
@@ -104,6 +106,35 @@ TEST_CASE("replan: after 3 executed waypoints, with the obstacle moved by 10 cm"
   moved.start = start;
   CollisionScene scene = makeCollisionScene(moved);
   CHECK(validatePlan(moved, r.trajectory, scene, detail::plannerValidationOptions(o)).valid);
+}
+
+TEST_CASE("replan: cycles sharing a QpOrderingMemory derive their QP orderings from the last cycle's and plan as "
+          "without it, to rounding",
+          "[planning][replan]") {
+  const PlanningProblem p = replanProblem();
+  const PlannerOptions o = replanOptions();
+  const PlanResult first = plan(p, o);
+  REQUIRE(first.status == PlanStatus::Success);
+  ReplanOptions shared, own;
+  shared.shift_steps = own.shift_steps = 1;
+  shared.qp_ordering_memory = std::make_shared<QpOrderingMemory>();
+  PlanResult a = first, b = first;
+  for (int cycle = 0; cycle < 4; ++cycle) {
+    CAPTURE(cycle);
+    const Eigen::VectorXd start = a.trajectory.row(1).transpose();
+    a = replan(p, a, start, {}, o, shared);
+    b = replan(p, b, start, {}, o, own);
+    CAPTURE(a.reason, b.reason);
+    REQUIRE(a.status == PlanStatus::Success);
+    REQUIRE(b.status == PlanStatus::Success);
+    CHECK(a.validation.valid);
+    CHECK((a.trajectory - b.trajectory).cwiseAbs().maxCoeff() < 1e-6);
+  }
+  // every cycle's solver ordered its patterns through the shared memory (at least one analysis per cycle; whether
+  // a cycle's order is derived or AMD's depends on its contacts, which tests/optim checks on a known pattern)
+  const QpOrderingMemory& mem = *shared.qp_ordering_memory;
+  CAPTURE(mem.amd_orderings, mem.reused_orderings);
+  CHECK(mem.amd_orderings + mem.reused_orderings >= 4);
 }
 
 TEST_CASE("replan: bad input gives InvalidProblem naming the item", "[planning][replan]") {
