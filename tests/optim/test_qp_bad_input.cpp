@@ -375,3 +375,19 @@ TEST_CASE("sco time limit: a QP that would run for minutes cannot overrun max_ti
   REQUIRE_FALSE(r.history.empty());
   CHECK(r.history.back().qp_status == vkc::QpStatus::TimeLimit);
 }
+
+TEST_CASE("qp bad input: the PSD verdicts cached per thread stay each matrix's own when matrices alternate", "[qp][bad]") {
+  // Six matrices, more than the per-thread cache holds, in turn three times: hits (the first four again right after)
+  // and replaced slots must both give each matrix its own verdict.
+  const std::vector<std::pair<double, bool>> couplings = {{0.5, true},  {2.0, false}, {0.9, true},
+                                                          {1.5, false}, {0.3, true},  {3.0, false}};
+  for (int round = 0; round < 3; ++round)
+    for (const auto& [a, psd] : couplings) {
+      Eigen::Matrix2d P;
+      P << 1, a, a, 1;
+      const vkc::QpResult r = vkc::solveQp(twoVarQp(P), method(vkc::QpMethod::InteriorPoint));
+      CAPTURE(round, a, r.reason);
+      CHECK((r.status == vkc::QpStatus::NonConvex) == !psd);
+      if (psd) CHECK(r.status == vkc::QpStatus::Solved);
+    }
+}

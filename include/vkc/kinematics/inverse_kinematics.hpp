@@ -96,16 +96,24 @@ struct IkProblem {
 
   /// FK at q, weighted error; if `jacobian`, also its Jacobian over the free joints. Returns the error norm.
   double evaluate(const Eigen::VectorXd& q, bool jacobian) {
+    const double r = evaluateError(q);
+    if (jacobian) evaluateJacobian();
+    return r;
+  }
+  /// FK at q into `data` and the weighted error e_w (J_err unchanged). Returns the error norm.
+  double evaluateError(const Eigen::VectorXd& q) {
     forwardKinematics(model, data, q);
-    const Eigen::Isometry3d T = data.link_poses[link] * options.tool;
-    e_w = options.weights.cwiseProduct(poseError(target, T));
-    if (jacobian) {
-      linkJacobian(model, data, link, options.tool.translation(), J_link);
-      const Eigen::Matrix<double, 6, 6> W_E = options.weights.asDiagonal() * poseErrorJacobian(target, T);
-      for (int k = 0; k < static_cast<int>(free.size()); ++k) J_err.col(k) = W_E * J_link.col(free[k]);
-    }
+    T_tool = data.link_poses[link] * options.tool;
+    e_w = options.weights.cwiseProduct(poseError(target, T_tool));
     return e_w.norm();
   }
+  /// J_err at the configuration of the last evaluateError() (its kinematics are still in `data`).
+  void evaluateJacobian() {
+    linkJacobian(model, data, link, options.tool.translation(), J_link);
+    const Eigen::Matrix<double, 6, 6> W_E = options.weights.asDiagonal() * poseErrorJacobian(target, T_tool);
+    for (int k = 0; k < static_cast<int>(free.size()); ++k) J_err.col(k) = W_E * J_link.col(free[k]);
+  }
+  Eigen::Isometry3d T_tool = Eigen::Isometry3d::Identity();  // tool pose of the last evaluateError()
 };
 
 enum class IkAttemptEnd { Converged, Stalled, OutOfIterations, TimedOut };
@@ -124,10 +132,10 @@ inline IkAttemptEnd ikAttempt(IkProblem& P, Eigen::VectorXd& q, double& residual
   residual = P.evaluate(q, true);
   ++iterations;
   Eigen::VectorXd q_try(q.size());
-  Eigen::MatrixXd H(n, n);
-  Eigen::VectorXd g(n), dq(n);
+  Eigen::MatrixXd H(n, n), A(n, n);
+  Eigen::VectorXd g(n), dq(n), b(n);
+  Eigen::LDLT<Eigen::MatrixXd> ldlt(n);
   std::vector<char> blocked(n);
-  Eigen::Matrix<double, 6, Eigen::Dynamic> J_saved(6, n);
   Vector6<double> e_saved;
   int used = 1, slow = 0;
   while (true) {
@@ -143,8 +151,8 @@ inline IkAttemptEnd ikAttempt(IkProblem& P, Eigen::VectorXd& q, double& residual
     }
     bool improved = false;
     while (!improved) {
-      Eigen::MatrixXd A = H;
-      Eigen::VectorXd b = -g;
+      A = H;
+      b = -g;
       for (int k = 0; k < n; ++k) {
         if (blocked[k]) {
           A.row(k).setZero();
@@ -155,7 +163,7 @@ inline IkAttemptEnd ikAttempt(IkProblem& P, Eigen::VectorXd& q, double& residual
           A(k, k) += lambda * (1.0 + H(k, k));
         }
       }
-      dq = A.ldlt().solve(b);
+      dq = ldlt.compute(A).solve(b);
       const double biggest = dq.cwiseAbs().maxCoeff();
       if (!(biggest < std::numeric_limits<double>::infinity())) return IkAttemptEnd::Stalled;
       if (biggest > o.max_step) dq *= o.max_step / biggest;
@@ -165,12 +173,14 @@ inline IkAttemptEnd ikAttempt(IkProblem& P, Eigen::VectorXd& q, double& residual
         q_try[i] = std::min(hi[i], std::max(lo[i], q[i] + dq[k]));
       }
       if (biggest < 1e-15) return IkAttemptEnd::Stalled;
-      J_saved = P.J_err;
+      // the Jacobian only at an accepted step (a rejected one restores e_w and keeps J_err as it is)
       e_saved = P.e_w;
-      const double r_try = P.evaluate(q_try, true);
+      const Eigen::Isometry3d T_saved = P.T_tool;
+      const double r_try = P.evaluateError(q_try);
       ++iterations;
       ++used;
       if (r_try < residual) {
+        P.evaluateJacobian();
         improved = true;
         slow = (residual - r_try < 1e-9 * residual) ? slow + 1 : 0;
         q = q_try;
@@ -178,8 +188,8 @@ inline IkAttemptEnd ikAttempt(IkProblem& P, Eigen::VectorXd& q, double& residual
         lambda = std::max(lambda / 3.0, 1e-12);
         if (residual > o.tolerance && slow >= 3) return IkAttemptEnd::Stalled;
       } else {
-        P.J_err = J_saved;
         P.e_w = e_saved;
+        P.T_tool = T_saved;
         lambda *= 4.0;
         if (lambda > 1e10) return IkAttemptEnd::Stalled;
         if (ikPastDeadline(o)) return IkAttemptEnd::TimedOut;
@@ -303,7 +313,7 @@ inline IkResult solveIk(const Model& model, Data& data, int link_index, const Ei
   if (std::string why = detail::ikInputError(model, data, link_index, target, q_seed, options); !why.empty())
     return invalid(std::move(why));
   const int nq = model.nq();
-  detail::IkProblem P{model, data, link_index, target, options, {}, {}, {}, {}};
+  detail::IkProblem P{model, data, link_index, target, options, {}, {}, {}, {}, Eigen::Isometry3d::Identity()};
   P.free = detail::ikFreeJoints(model, link_index, options.mask);
   if (P.free.empty())
     return invalid(detail::cat("no free joint moves link '", model.link(link_index).name,

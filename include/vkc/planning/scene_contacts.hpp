@@ -306,6 +306,9 @@ class SceneContactSource {
       self_pair_rel_[{a, b}] = {relIndex(a, c), relIndex(b, c)};
     }
     relative_motion_.assign(relative_.size(), 0.0);
+    ancestors_.clear();
+    for (const auto& [l, c] : relative_)
+      if (l != c && std::find(ancestors_.begin(), ancestors_.end(), c) == ancestors_.end()) ancestors_.push_back(c);
   }
 
   // The per-model caches, rebuilt when operator() sees another model.
@@ -479,13 +482,25 @@ class SceneContactSource {
     std::fill(motion_.begin(), motion_.end(), 0.0);
     std::fill(relative_motion_.begin(), relative_motion_.end(), 0.0);
     for (auto& P : poses_) P.resize(n);
+    for (auto& P : ancestor_inverses_) P.resize(n);
+    for (auto& P : relative_poses_) P.resize(relative_.size());
     const Eigen::VectorXd qm = 0.5 * (q0 + q1);
     // the sweep estimates segments in order: the poses at the end of segment t - 1 are those at the start of t
+    // (the links', the ancestors' inverses and the relative poses)
     const bool reuse = t == motion_next_segment_;
-    if (reuse) std::swap(poses_[0], poses_[2]);
+    if (reuse) {
+      std::swap(poses_[0], poses_[2]);
+      std::swap(ancestor_inverses_[0], ancestor_inverses_[2]);
+      std::swap(relative_poses_[0], relative_poses_[2]);
+    }
     for (int i = reuse ? 1 : 0; i < 3; ++i) {
       forwardKinematics(model, *probe_, i == 0 ? q0 : i == 1 ? qm : q1);
       for (int l = 0; l < n; ++l) poses_[i][l] = probe_->link_poses[l];
+      for (int c : ancestors_) ancestor_inverses_[i][c] = poses_[i][c].inverse();
+      for (size_t r = 0; r < relative_.size(); ++r) {  // link l in the frame of its ancestor c
+        const auto [l, c] = relative_[r];
+        if (l != c) relative_poses_[i][r] = ancestor_inverses_[i][c] * poses_[i][l];
+      }
     }
     motion_next_segment_ = t + 1;
     // displacement of every geometry of link l between two poses: centre change + rotation angle x radius (the
@@ -507,13 +522,10 @@ class SceneContactSource {
     for (size_t r = 0; r < relative_.size(); ++r) {  // motion of link l in the frame of its ancestor c
       const auto [l, c] = relative_[r];
       if (l == c) continue;
-      // its poses at fractions 0, 1/2 and 1, each computed once for both pieces
-      const std::array<Eigen::Isometry3d, 3> rel = {poses_[0][c].inverse() * poses_[0][l],
-                                                    poses_[1][c].inverse() * poses_[1][l],
-                                                    poses_[2][c].inverse() * poses_[2][l]};
+      // its poses at fractions 0, 1/2 and 1 (relative_poses_)
       for (int piece = 0; piece < 2; ++piece) {
-        const Eigen::Isometry3d& A = rel[static_cast<std::size_t>(piece)];
-        const Eigen::Isometry3d& B = rel[static_cast<std::size_t>(piece) + 1];
+        const Eigen::Isometry3d& A = relative_poses_[static_cast<std::size_t>(piece)][r];
+        const Eigen::Isometry3d& B = relative_poses_[static_cast<std::size_t>(piece) + 1][r];
         const double angle = rotationAngle(A, B);
         double m = 0.0;
         for (int k = geom_offset_[l]; k < geom_offset_[l + 1]; ++k)
@@ -561,6 +573,11 @@ class SceneContactSource {
   mutable std::map<std::pair<int, int>, int> relative_index_;            // (link, ancestor) -> relative_ index
   mutable std::vector<std::pair<int, int>> relative_;                    // (link, ancestor)
   mutable std::vector<double> relative_motion_;                          // estimate per relative_ entry
+  mutable std::vector<int> ancestors_;                                   // the ancestors c of relative_ (l != c)
+  // estimateMotion(): at fractions 0, 1/2, 1 of the segment, the inverse pose of each ancestor (by link index) and
+  // the pose of each relative_ entry's link in its ancestor's frame
+  mutable std::array<std::vector<Eigen::Isometry3d, Eigen::aligned_allocator<Eigen::Isometry3d>>, 3> ancestor_inverses_;
+  mutable std::array<std::vector<Eigen::Isometry3d, Eigen::aligned_allocator<Eigen::Isometry3d>>, 3> relative_poses_;
   mutable std::map<std::pair<int, int>, std::pair<int, int>> self_pair_rel_;  // (a, b) -> relative_ of a, of b
   mutable std::vector<Contact> buffer_;
   mutable Eigen::VectorXd first_q_;             // firstQueryCached(): the state of the cached first query

@@ -9,6 +9,7 @@
 #include <Eigen/SparseCholesky>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -373,7 +374,7 @@ class QpActivityCheck {
 ///    for diagonal entries below \f$\tau s\f$) is factorized by a sparse LDL' (AMD order; symbolic analysis once
 ///    per pattern) and every pivot must be positive: P passes when its scaled smallest eigenvalue is above about
 ///    \f$-2\tau\f$, so rounding errors in a PSD P are tolerated.
-/// The last verdict is cached, by the checker and per thread (the SCO builds a new QpSolver per solveSco() call,
+/// The last verdict is cached by the checker, and the last kThreadKeys verdicts per thread (the SCO builds a new QpSolver per solveSco() call,
 /// a replanning loop one per cycle, on the same cost Hessian): checking the same matrix again (same pattern and
 /// values; for a PSD verdict trailing empty columns are ignored: they cannot change it, and the SCO's slack columns
 /// come and go with its rows) costs one comparison.
@@ -386,14 +387,16 @@ class QpPsdCheck {
   /// diagonal entry or pivot (by variable index).
   std::string check(const QpSpMat& Pu) {
     if (matches(Pu, key_)) return key_.verdict;
-    Key& last = threadLast();
-    if (matches(Pu, last)) {
-      key_ = last;
-      return key_.verdict;
-    }
+    ThreadKeys& recent = threadRecent();
+    for (const Key& k : recent.keys)
+      if (matches(Pu, k)) {
+        key_ = k;
+        return key_.verdict;
+      }
     store(Pu, key_);
     key_.verdict = compute(Pu);
-    last = key_;
+    recent.keys[recent.next] = key_;  // replaces the oldest
+    recent.next = (recent.next + 1) % kThreadKeys;
     return key_.verdict;
   }
 
@@ -433,9 +436,16 @@ class QpPsdCheck {
     k.set = Pu.isCompressed();
   }
 
-  static Key& threadLast() {
-    static thread_local Key last;
-    return last;
+  // The matrices this thread checked last (a plan's stages alternate between a few Hessians, e.g. the reach's and
+  // the act's of one task): a hit skips the factorization, the verdict is the same.
+  static constexpr std::size_t kThreadKeys = 4;
+  struct ThreadKeys {
+    std::array<Key, kThreadKeys> keys;
+    std::size_t next = 0;  // the slot the next miss overwrites
+  };
+  static ThreadKeys& threadRecent() {
+    static thread_local ThreadKeys recent;
+    return recent;
   }
 
   std::string compute(const QpSpMat& Pu) {
