@@ -164,9 +164,10 @@ TEST_CASE("household: the narrow door is pushed open from west of the wall, then
   CHECK(op == std::vector<std::string>{"reach", "act", "retreat"});
   CHECK(go == std::vector<std::string>{"turn", "goto"});
   const std::string hinge = setup.scene.state.object("narrow_door").jointName("narrow_door_hinge");
-  // wide open (1.55 +- 0.02 rad): the robot fits between the jamb and the panel only from 1.5 rad on
+  // wide open (1.56 +- 0.01 rad): the robot fits between the jamb and the panel only from 1.5 rad on, with about
+  // 3 mm to spare (0.708 m) from 1.55 rad
   CHECK(std::abs(lastValue(r, hinge) - actions[0].value) <= actions[0].joint_tolerance + 1e-6);
-  CHECK(lastValue(r, hinge) >= 1.53 - 1e-6);
+  CHECK(lastValue(r, hinge) >= 1.55 - 1e-6);
   // the act ends with the base west of the wall (x 4.45..4.55), the arm reaching through the doorway
   const StageResult& act = r.actions[0].stages[1];
   CHECK(act.plan.model_trajectory(act.plan.model_trajectory.rows() - 1, 0) < 4.45);
