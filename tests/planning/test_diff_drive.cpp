@@ -510,12 +510,14 @@ TEST_CASE("the reach chosen by the act: the bounded scores pick what the full sc
   o.ik.face_target = true;
   const PlannerOptions plain = o;
   chooseReachByAct(setup, o);
-  std::vector<Eigen::VectorXd> scored;  // every solution the goal search scored, and the score it got
-  std::vector<double> given;
-  const auto hook = o.ik.score;
-  o.ik.score = [&](const Eigen::VectorXd& q) {
+  std::vector<Eigen::VectorXd> scored;  // every solution the goal search scored, the bound and the score given
+  std::vector<double> given, belows;
+  const auto hook = o.ik.score_below;
+  REQUIRE(hook);
+  o.ik.score_below = [&](const Eigen::VectorXd& q, double below) {
     scored.push_back(q);
-    given.push_back(hook(q));
+    belows.push_back(below);
+    given.push_back(hook(q, below));
     return given.back();
   };
   CollisionScene scene = makeCollisionScene(reach);
@@ -527,22 +529,24 @@ TEST_CASE("the reach chosen by the act: the bounded scores pick what the full sc
   CollisionScene act_scene = makeCollisionScene(act);
   std::vector<double> full;
   std::size_t pick = 0;
-  for (std::size_t i = 0; i < scored.size(); ++i) {
-    full.push_back(detail::reachCandidateScore(setup, reach, act, act_scene, plain, scored[i]));
-    if (full[i] < full[pick]) pick = i;
-  }
-  CHECK(g.q == scored[pick]);  // the same pick
   int bounded = 0;
   double least = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < scored.size(); ++i) {
-    INFO("solution " << i << ": given " << given[i] << ", full score " << full[i] << ", least before " << least);
-    if (given[i] != full[i]) {  // a lower bound, and no better than the least before it
+    full.push_back(detail::reachCandidateScore(setup, reach, act, act_scene, plain, scored[i]));
+    CHECK(full[i] == o.ik.score(scored[i]));  // the unbounded hook gives the full score
+    if (full[i] < full[pick]) pick = i;
+    INFO("solution " << i << ": given " << given[i] << ", full score " << full[i] << ", below " << belows[i]);
+    CHECK(belows[i] == least);  // each bounded by the least given before it
+    if (full[i] < belows[i]) {
+      CHECK(given[i] == full[i]);  // below the bound: the score itself
+    } else {
       ++bounded;
+      CHECK(given[i] >= belows[i]);  // a lower bound, no better than the least before it
       CHECK(given[i] <= full[i] * (1.0 + 1e-12));
-      CHECK(given[i] >= least);
     }
     least = std::min(least, given[i]);
   }
+  CHECK(g.q == scored[pick]);  // the same pick
   CHECK(bounded >= static_cast<int>(scored.size()) / 2);  // most of the door's solutions need no full score
   // the defect's limit: below it the defect itself (the same number), at or above it a bound between the two
   const double d = detail::reachActDefect(setup, reach, act, act_scene, plain, g.q);

@@ -256,6 +256,33 @@ TEST_CASE("initialization: caller seeds are solved first, and a score picks the 
   CHECK_THROWS_WITH(goalConfiguration(p, scene, o), Catch::Contains("ik.seeds[0]") && Catch::Contains("expected"));
 }
 
+TEST_CASE("initialization: a bounded score picks the first of the least, each solution bounded by the least "
+          "before it", "[planning][init]") {
+  // six 1-D solutions; exact scores 5, 3, 7, 3, 9, 4 (a tie at 1 and 3: the first, 1, must win)
+  std::vector<Eigen::VectorXd> sols;
+  const std::vector<double> exact{5.0, 3.0, 7.0, 3.0, 9.0, 4.0};
+  for (int k = 0; k < 6; ++k) sols.push_back(Eigen::VectorXd::Constant(1, k));
+  auto index = [](const Eigen::VectorXd& q) { return static_cast<std::size_t>(q[0]); };
+  std::vector<double> belows;
+  GoalIkOptions o;
+  o.score_below = [&](const Eigen::VectorXd& q, double below) {
+    belows.push_back(below);
+    const double s = exact[index(q)];
+    return s < below ? s : below + 0.5 * (s - below);  // a bound between `below` and the score
+  };
+  o.score = [&](const Eigen::VectorXd&) { return -1.0; };  // not used when score_below is set
+  const Eigen::VectorXd start = Eigen::VectorXd::Zero(1), fallback = Eigen::VectorXd::Constant(1, -1.0);
+  const Eigen::VectorXd q = detail::nearestGoalSolution(sols, start, fallback, o);
+  CHECK(q[0] == 1.0);
+  CHECK(belows == std::vector<double>{std::numeric_limits<double>::infinity(), 5.0, 3.0, 3.0, 3.0, 3.0});
+  // every score infinite: none is picked (the fallback), as with `score`
+  o.score_below = [&](const Eigen::VectorXd&, double) { return std::numeric_limits<double>::infinity(); };
+  CHECK(detail::nearestGoalSolution(sols, start, fallback, o)[0] == -1.0);
+  // without score_below the ordinary score picks (here the first of -1)
+  o.score_below = {};
+  CHECK(detail::nearestGoalSolution(sols, start, fallback, o)[0] == 0.0);
+}
+
 TEST_CASE("initialization: variants of the solutions join them, and the defect of an initialization counts its "
           "contacts and its closed-chain error", "[planning][init]") {
   const PlanningProblem p = closedChainProblem();

@@ -647,6 +647,11 @@ struct GoalIkOptions {
   /// start (for example the arm's clearance from a door jamb over the swing that follows). Empty (the default):
   /// the nearest.
   std::function<double(const Eigen::VectorXd&)> score;
+  /// A bounded form of `score`, used instead of it when set: `score_below(q, below)` is q's score when that is less
+  /// than `below`, else any value >= `below` (a lower bound of it, for a score whose work can stop once it cannot
+  /// win). The solutions are scored in turn, each bounded by the least score so far, and the first of the least is
+  /// returned, as with `score`. Empty (the default): `score`.
+  std::function<double(const Eigen::VectorXd&, double)> score_below;
   /// Other configurations that meet the same goal as a found solution, e.g. the arm in the other branches of the
   /// closed-form IK (solveUrIk()) with the base where the solution put it: called with every collision-free
   /// solution (nq entries) once the search has ended; each variant with nq finite entries inside the joint limits
@@ -919,6 +924,20 @@ inline Eigen::VectorXd nearestGoalSolution(const std::vector<Eigen::VectorXd>& s
   return q;
 }
 
+// Step 5 with GoalIkOptions::score_below (else the one above with GoalIkOptions::score): the first solution of the
+// least score, each scored bounded by the least score so far (a later one cannot win a tie).
+inline Eigen::VectorXd nearestGoalSolution(const std::vector<Eigen::VectorXd>& solutions, const Eigen::VectorXd& start,
+                                           const Eigen::VectorXd& fallback, const GoalIkOptions& options) {
+  if (!options.score_below) return nearestGoalSolution(solutions, start, fallback, options.score);
+  Eigen::VectorXd q = fallback;
+  double best = std::numeric_limits<double>::infinity();
+  for (const auto& s : solutions) {
+    const double d = options.score_below(s, best);
+    if (d < best) best = d, q = s;
+  }
+  return q;
+}
+
 // Step 4c (GoalIkOptions::face_target): up to `max_attempts` IK solves from seeds on a ring around the target,
 // facing it (every other one with the base held at the seed); the collision-free solutions whose base faces the
 // target, at most `keep_solutions`. Counts the attempts and keeps the best unconverged residual in `res`; false if
@@ -1050,7 +1069,7 @@ inline GoalConfigurationResult goalConfiguration(
       return detail::goalTimedOut(res, t0);
     if (!solutions.empty()) {
       detail::addGoalVariants(m, data, scene, options, solutions);
-      res.q = detail::nearestGoalSolution(solutions, problem.start, res.q, options.score);
+      res.q = detail::nearestGoalSolution(solutions, problem.start, res.q, options);
       res.found = true;
       res.time = detail::secondsSince(t0);
       return res;
@@ -1094,7 +1113,7 @@ inline GoalConfigurationResult goalConfiguration(
     return res;
   }
   detail::addGoalVariants(m, data, scene, options, solutions);
-  res.q = detail::nearestGoalSolution(solutions, problem.start, res.q, options.score);
+  res.q = detail::nearestGoalSolution(solutions, problem.start, res.q, options);
   res.found = true;
   res.time = detail::secondsSince(t0);
   return res;

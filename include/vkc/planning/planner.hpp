@@ -1017,17 +1017,15 @@ inline PlanResult planImpl(const PlanningProblem& problem, const PlannerOptions&
       if (!problem.closed_chains.empty()) {
         ikopt.keep_solutions = std::max(ikopt.keep_solutions, kDriveActGoalSolutions);
         ikopt.max_attempts = std::max(ikopt.max_attempts, kDriveActGoalAttempts);
-        // the least score returned since the search asked for its solutions' variants (it asks for all of them, then
-        // scores the placements in turn and keeps the first of the least): one that cannot beat it is not scored out
-        auto best = std::make_shared<double>(std::numeric_limits<double>::infinity());
-        ikopt.variants = [best, caller = ikopt.variants](const Eigen::VectorXd& q) {
-          *best = std::numeric_limits<double>::infinity();
-          return caller ? caller(q) : std::vector<Eigen::VectorXd>{};
+        // the search scores the placements in turn, each bounded by the least score so far (GoalIkOptions::
+        // score_below), and keeps the first of the least: one that cannot beat it is not scored out
+        const auto caller = ikopt.score;
+        ikopt.score_below = [&ctx, caller](const Eigen::VectorXd& q, double below) {
+          return detail::driveActPlacementScore(ctx, q, caller ? caller(q) : 0.0, below);
         };
-        ikopt.score = [&ctx, best, caller = ikopt.score](const Eigen::VectorXd& q) {
-          const double s = detail::driveActPlacementScore(ctx, q, caller ? caller(q) : 0.0, *best);
-          *best = std::min(*best, s);
-          return s;
+        ikopt.score = [&ctx, caller](const Eigen::VectorXd& q) {
+          return detail::driveActPlacementScore(ctx, q, caller ? caller(q) : 0.0,
+                                                std::numeric_limits<double>::infinity());
         };
       }
     }

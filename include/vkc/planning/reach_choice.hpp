@@ -88,6 +88,48 @@ inline std::vector<Eigen::VectorXd> reachVariants(const PlanningProblem& reach, 
   return out;
 }
 
+// The act's start from a reach solution `q`: the robot's joints from q, the object's as `act` has them.
+inline Eigen::VectorXd reachActStart(const PlanningProblem& reach, const PlanningProblem& act, const Eigen::VectorXd& q) {
+  Eigen::VectorXd start = act.start;
+  for (int i = 0; i < reach.model.nq(); ++i)
+    if (act.model.hasJoint(reach.model.qNames()[i])) start[act.model.qIndex(reach.model.qNames()[i])] = q[i];
+  return start;
+}
+
+// One waypoint `row` of the act (`p`) for reachActDefect(), in the order the contacts come (one query at the larger
+// margin): the robot's links other than the base within d_safe + buffer of the object's fixed link, and within
+// d_safe of each other (m, each term >= 0). `data` and `contacts` are scratch.
+inline void reachWaypointTerms(const TaskSetup& setup, const PlanningProblem& p, CollisionScene& act_scene,
+                               const PlannerOptions& o, Data& data, std::vector<Contact>& contacts,
+                               const Eigen::VectorXd& row, std::vector<double>& frame_terms,
+                               std::vector<double>& self_terms) {
+  const std::string& frame = setup.state.object(setup.object).root_link;
+  auto arm = [&](const std::string& l) {  // a robot link other than the base
+    return l != setup.robot.base_link && p.model.hasLink(l) && setup.state.linkOwner(l) == nullptr;
+  };
+  const double frame_margin = o.safety_distance + o.collision_buffer, self_margin = o.safety_distance;
+  forwardKinematics(p.model, data, row);
+  act_scene.update(p.model, data);
+  act_scene.contacts(std::max(frame_margin, self_margin), contacts);
+  frame_terms.clear();
+  self_terms.clear();
+  for (const Contact& c : contacts) {
+    if ((c.name_a == frame) != (c.name_b == frame)) {
+      if (c.distance < frame_margin && arm(c.name_a == frame ? c.name_b : c.name_a))
+        frame_terms.push_back(frame_margin - c.distance);
+    } else if (c.distance < self_margin && arm(c.name_a) && arm(c.name_b)) {
+      self_terms.push_back(self_margin - c.distance);
+    }
+  }
+}
+
+// The sum of a waypoint's terms, in their order.
+inline double sumOfTerms(const std::vector<double>& v) {
+  double s = 0.0;
+  for (double x : v) s += x;
+  return s;
+}
+
 // The act's defect from a reach solution, the rank of chooseReachByAct(): over the act's initial trajectory from
 // it (the first goal placement found on a straight drive, the drive in step with the object, the arm alone on the
 // closed chain), how deep (m, summed over the waypoints) the robot's links other than the base pass the object's fixed
@@ -104,37 +146,13 @@ inline double reachActDefect(const TaskSetup& setup, const PlanningProblem& reac
                              CollisionScene& act_scene, const PlannerOptions& o, const Eigen::VectorXd& q,
                              double limit = std::numeric_limits<double>::infinity()) {
   PlanningProblem p = act;  // the robot's joints from the candidate, the object's as they are
-  for (int i = 0; i < reach.model.nq(); ++i)
-    if (p.model.hasJoint(reach.model.qNames()[i])) p.start[p.model.qIndex(reach.model.qNames()[i])] = q[i];
-  const std::string& frame = setup.state.object(setup.object).root_link;
-  auto arm = [&](const std::string& l) {  // a robot link other than the base
-    return l != setup.robot.base_link && p.model.hasLink(l) && setup.state.linkOwner(l) == nullptr;
-  };
-  const double frame_margin = o.safety_distance + o.collision_buffer, self_margin = o.safety_distance;
-  // one waypoint's terms, in the order the contacts come: the arm within frame_margin of the frame, the arm within
-  // self_margin of itself
+  p.start = reachActStart(reach, act, q);
   Data data(p.model);
   std::vector<Contact> contacts;
   auto terms = [&](const Eigen::VectorXd& row, std::vector<double>& frame_terms, std::vector<double>& self_terms) {
-    forwardKinematics(p.model, data, row);
-    act_scene.update(p.model, data);
-    act_scene.contacts(std::max(frame_margin, self_margin), contacts);
-    frame_terms.clear();
-    self_terms.clear();
-    for (const Contact& c : contacts) {
-      if ((c.name_a == frame) != (c.name_b == frame)) {
-        if (c.distance < frame_margin && arm(c.name_a == frame ? c.name_b : c.name_a))
-          frame_terms.push_back(frame_margin - c.distance);
-      } else if (c.distance < self_margin && arm(c.name_a) && arm(c.name_b)) {
-        self_terms.push_back(self_margin - c.distance);
-      }
-    }
+    reachWaypointTerms(setup, p, act_scene, o, data, contacts, row, frame_terms, self_terms);
   };
-  auto sum = [](const std::vector<double>& v) {
-    double s = 0.0;
-    for (double x : v) s += x;
-    return s;
-  };
+  const auto sum = sumOfTerms;
   std::vector<double> frame0, self0;
   terms(p.start, frame0, self0);  // the first waypoint of the act's initial trajectory is its start
   const double first = sum(frame0) + sum(self0);
@@ -206,7 +224,8 @@ inline bool plainProbeWorthPlanning(const TaskSetup& setup, const PlannerOptions
 
 /// @brief Make the reach stage's goal search choose the reach by the act that follows (see the file's comment).
 ///
-/// Sets `options.ik.variants` and `options.ik.score` (the hooks it had are kept for configurations of another size,
+/// Sets `options.ik.variants`, `options.ik.score` and `options.ik.score_below` (the hooks it had are kept for
+/// configurations of another size,
 /// the act stage's). For a reach solution (reachProblem()'s nq entries): the variants are, for a UR arm, every
 /// closed-form branch at the base shifted by each pair of `choice.forward_shifts` x `choice.side_shifts`; the score
 /// is 1000 times the depth (m, summed over the waypoints) to which the robot's links other than the base pass within
@@ -216,12 +235,11 @@ inline bool plainProbeWorthPlanning(const TaskSetup& setup, const PlannerOptions
 /// plus the squared distance from the reach's start. The act's problem is built once, at the first solution scored
 /// (actProblem() of graspedState()): the grasp is the same at every solution, only the start differs.
 ///
-/// A solution that cannot beat the least score returned since the goal search asked for its variants gets a lower
-/// bound of its score, at least that least one, instead of the score: the search keeps the first solution of the
-/// least score, so the pick is the one the full scores give, for much less work (the bound is 1000 times the depth
-/// at the waypoints summed so far, the one at the solution itself first, then the others coarse to fine, plus the
-/// squared distance; most solutions of the door's reach stop after a few waypoints). This relies on
-/// goalConfiguration() asking for the variants of every solution before it scores any.
+/// The goal search scores the solutions in turn through `score_below`, each bounded by the least score so far: one
+/// that cannot beat it gets a lower bound of its score, at least that least one, instead of the score. The search
+/// keeps the first solution of the least score, so the pick is the one the full scores give, for less work (the
+/// bound is 1000 times the depth at the waypoints summed so far, the one at the solution itself first, then the
+/// others coarse to fine, plus the squared distance). `score` gives the full score.
 /// @param setup the task (from setupTask()); copied into the hooks.
 /// @param options the planner settings of both stages, changed in place.
 /// @param choice the base shifts.
@@ -240,30 +258,42 @@ inline void chooseReachByAct(const TaskSetup& setup, PlannerOptions& options, co
   }
   auto variants = options.ik.variants;
   auto score = options.ik.score;
-  // the least score returned since the search's variants were asked for: goalConfiguration() asks for the variants of
-  // every solution, then scores each candidate in turn and keeps the first of the least (nearestGoalSolution()), so a
-  // candidate that cannot beat this one needs no exact score
-  auto best = std::make_shared<double>(std::numeric_limits<double>::infinity());
-  options.ik.variants = [reach, g, choice, nq, variants, best](const Eigen::VectorXd& q) {
+  auto score_below = options.ik.score_below;
+  options.ik.variants = [reach, g, choice, nq, variants](const Eigen::VectorXd& q) {
     if (q.size() != nq) return variants ? variants(q) : std::vector<Eigen::VectorXd>{};
-    *best = std::numeric_limits<double>::infinity();  // a new search's candidates
     return g ? detail::reachVariants(*reach, *g, q, choice) : std::vector<Eigen::VectorXd>{};
   };
   PlannerOptions plain = options;  // the act's settings, without the hooks for the reach
   plain.ik.variants = variants;
   plain.ik.score = score;
-  auto act = std::make_shared<PlanningProblem>();  // built at the first solution scored
-  auto scene = std::make_shared<std::unique_ptr<CollisionScene>>();
-  options.ik.score = [task, reach, act, scene, nq, plain, score, best](const Eigen::VectorXd& q) {
-    if (q.size() != nq) return score ? score(q) : 0.0;  // an act stage's placement: the planner's own ranking
-    if (!*scene) {
-      *act = actProblem(*task, graspedState(*task, reach->chain.toModelQ(q)));
-      *scene = std::make_unique<CollisionScene>(makeCollisionScene(*act));
+  plain.ik.score_below = score_below;
+  // the act's problem and scene, built at the first solution scored or bounded
+  struct Act {
+    PlanningProblem problem;
+    std::unique_ptr<CollisionScene> scene;
+  };
+  auto act = std::make_shared<Act>();
+  auto actAt = [task, reach, act](const Eigen::VectorXd& q) -> Act& {
+    if (!act->scene) {
+      act->problem = actProblem(*task, graspedState(*task, reach->chain.toModelQ(q)));
+      act->scene = std::make_unique<CollisionScene>(makeCollisionScene(act->problem));
     }
-    // below the best so far: the score; else a lower bound of it that is >= the best, which does not change the pick
-    const double s = detail::reachCandidateScore(*task, *reach, *act, **scene, plain, q, *best);
-    *best = std::min(*best, s);
-    return s;
+    return *act;
+  };
+  // another stage's configuration (the act's placements): the hooks the options had (0 without a score)
+  auto other = [score, score_below](const Eigen::VectorXd& q, double below) {
+    return score_below ? score_below(q, below) : score ? score(q) : 0.0;
+  };
+  options.ik.score = [task, reach, nq, plain, actAt, other](const Eigen::VectorXd& q) {
+    if (q.size() != nq) return other(q, std::numeric_limits<double>::infinity());
+    Act& a = actAt(q);
+    return detail::reachCandidateScore(*task, *reach, a.problem, *a.scene, plain, q);
+  };
+  // below the least so far: the score; else a lower bound of it that is >= it, which does not change the pick
+  options.ik.score_below = [task, reach, nq, plain, actAt, other](const Eigen::VectorXd& q, double below) {
+    if (q.size() != nq) return other(q, below);
+    Act& a = actAt(q);
+    return detail::reachCandidateScore(*task, *reach, a.problem, *a.scene, plain, q, below);
   };
 }
 
