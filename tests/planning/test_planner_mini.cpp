@@ -28,6 +28,21 @@ PlanningProblem miniProblem() {
   return p;
 }
 
+// The mini VKC without its closed chain and joint goal, with a position-only goal of the hand at (1.2, 0.8, 0.45):
+// the base and the arm are redundant, so many configurations meet it.
+PlanningProblem miniHandPositionProblem() {
+  PlanningProblem p = miniProblem();
+  p.closed_chains.clear();
+  p.joint_goals.clear();
+  PoseGoalSpec g;
+  g.link = "hand";
+  g.pose = Eigen::Isometry3d(Eigen::Translation3d(1.2, 0.8, 0.45));
+  g.weights << 1, 1, 1, 0, 0, 0;
+  g.tolerance = 2e-3;
+  p.pose_goals.push_back(g);
+  return p;
+}
+
 }  // namespace
 
 TEST_CASE("planner: mini VKC joint goal succeeds with every initialization", "[planning][planner]") {
@@ -109,15 +124,7 @@ TEST_CASE("planner: the goal attraction picks the IK goal configuration among th
   // A position-only goal for the hand leaves the base and the arm redundant; without the attraction the
   // smoothness cost of Eq. (1) keeps the last waypoint near the start, with it the last waypoint moves to the IK
   // goal configuration the initialization aimed at (the one checked collision-free).
-  PlanningProblem p = miniProblem();
-  p.closed_chains.clear();
-  p.joint_goals.clear();
-  PoseGoalSpec g;
-  g.link = "hand";
-  g.pose = Eigen::Isometry3d(Eigen::Translation3d(1.2, 0.8, 0.45));
-  g.weights << 1, 1, 1, 0, 0, 0;
-  g.tolerance = 2e-3;
-  p.pose_goals.push_back(g);
+  PlanningProblem p = miniHandPositionProblem();
   double off[2];
   for (int k = 0; k < 2; ++k) {
     PlannerOptions o;
@@ -133,7 +140,8 @@ TEST_CASE("planner: the goal attraction picks the IK goal configuration among th
     REQUIRE(r.goal_configuration.size() == p.model.nq());
     Data d(p.model);
     forwardKinematics(p.model, d, r.trajectory.row(o.steps - 1).transpose());
-    CHECK((d.link_poses[p.model.linkIndex("hand")].translation() - g.pose.translation()).norm() < 2e-3 * 1.8);
+    const Eigen::Vector3d goal = p.pose_goals[0].pose.translation();
+    CHECK((d.link_poses[p.model.linkIndex("hand")].translation() - goal).norm() < 2e-3 * 1.8);
     off[k] = (r.trajectory.row(o.steps - 1).transpose() - r.goal_configuration).norm();
   }
   CAPTURE(off[0], off[1]);
@@ -405,15 +413,7 @@ TEST_CASE("planner: the start check accepts the closed-chain error that the opti
 
 TEST_CASE("goal search: the fallback seed source is called only when the drawn seeds fall short, and once",
           "[planning][planner]") {
-  PlanningProblem p = miniProblem();  // a position goal of the hand: many solutions
-  p.closed_chains.clear();
-  p.joint_goals.clear();
-  PoseGoalSpec g;
-  g.link = "hand";
-  g.pose = Eigen::Isometry3d(Eigen::Translation3d(1.2, 0.8, 0.45));
-  g.weights << 1, 1, 1, 0, 0, 0;
-  g.tolerance = 2e-3;
-  p.pose_goals.push_back(g);
+  PlanningProblem p = miniHandPositionProblem();  // a position goal of the hand: many solutions
   CollisionScene scene = makeCollisionScene(p);
   int calls = 0;
   Eigen::VectorXd given = p.start;
