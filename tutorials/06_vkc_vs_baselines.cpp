@@ -383,7 +383,7 @@ int main(int argc, char** argv) try {
     }
     if (!opt.quiet && !ok) std::printf("    %s failed: %s\n", key.method.c_str(), firstLine(o.reason).c_str());
     const auto f = vkc::trialField;
-    return std::vector<std::string>{f(start.x()),   f(start.y()), f(start.z()), ok ? "1" : "0", authors ? "1" : "0",
+    return std::vector<std::string>{f(start.x()), f(start.y()), f(start.z()), ok ? "1" : "0", authors ? "1" : "0",
                                     vkc::toString(o.status), f(m.base_effort), f(m.arm_effort), f(time),
                                     std::to_string(used), firstLine(o.reason), o.checks, f(reach_base), f(act_base),
                                     ok ? f(reach_end.x()) : "", ok ? f(reach_end.y()) : "", ok ? f(reach_end.z()) : ""};
