@@ -356,8 +356,8 @@ TEST_CASE("the paper's scene files hold their tasks as action lists", "[scene_fi
   const std::vector<Action> nd = sceneTaskActions(home, "open_narrow_door");
   REQUIRE(nd.size() == 2);
   CHECK(nd[1].kind == ActionKind::Goto);
-  CHECK(nd[0].value == 1.55);
-  CHECK(nd[0].joint_tolerance == 0.02);
+  CHECK(nd[0].value == 1.56);
+  CHECK(nd[0].joint_tolerance == 0.01);
   CHECK(nd[0].base_on_start_side);
   CHECK(nd[1].region.center == Eigen::Vector2d(5.9, 2.98));  // on the doorway's centre line
   CHECK(nd[1].region.half_extent == Eigen::Vector2d(0.2, 0.2));
