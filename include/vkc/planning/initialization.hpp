@@ -613,6 +613,9 @@ struct GoalIkOptions {
   double base_radius = 1.5;       ///< base x, y seeds are drawn within this radius of the start / the target (m)
   double arm_noise = 0.6;         ///< std. dev. of arm-joint seed noise (rad)
   double tolerance = 1e-4;        ///< IK tolerance (weighted pose error norm)
+  /// Iterations of each seeded IK attempt (IkOptions::max_iterations). Fewer make a search whose seeds mostly fail
+  /// cheaper (an attempt that converges needs far fewer), at the risk of losing the solutions of slow ones.
+  int ik_iterations = 150;
   double penetration_tolerance = 0.0;  ///< a solution with deeper penetration than this is rejected (m)
   /// A solution must keep at least this distance to everything it may collide with (m; 0: touching is enough).
   /// Set it to the planner's \f$d_{safe}\f$ (Eqs. (6), (7)) so that a stage ends, and the next one starts, where
@@ -685,7 +688,7 @@ struct GoalIkOptions {
 
 /// @brief Check every field of GoalIkOptions.
 ///
-/// Rules: max_attempts in [1, 100000]; keep_solutions >= 1; base_radius, arm_noise (a standard deviation) and
+/// Rules: max_attempts in [1, 100000]; keep_solutions >= 1; ik_iterations in [1, 100000]; base_radius, arm_noise (a standard deviation) and
 /// penetration_tolerance and clearance finite and >= 0; facing_attempts in [0, 100000]; tolerance finite and > 0 (it becomes IkOptions::tolerance, which
 /// solveIk() requires > 0); facing_tolerance in (0, pi].
 /// @param options the options.
@@ -699,6 +702,8 @@ inline std::string validateGoalIkOptions(const GoalIkOptions& options, const std
   if (options.max_attempts < 1 || options.max_attempts > 100000)
     return bad("max_attempts", options.max_attempts, "a count in [1, 100000]");
   if (options.keep_solutions < 1) return bad("keep_solutions", options.keep_solutions, ">= 1");
+  if (options.ik_iterations < 1 || options.ik_iterations > 100000)
+    return bad("ik_iterations", options.ik_iterations, "a count in [1, 100000]");
   if (!nonNegFinite(options.base_radius)) return bad("base_radius", options.base_radius, "a finite value >= 0");
   if (!nonNegFinite(options.arm_noise)) return bad("arm_noise", options.arm_noise, "a finite value >= 0 (rad)");
   if (!(options.tolerance > 0.0 && std::isfinite(options.tolerance)))
@@ -756,15 +761,15 @@ inline GoalConfigurationResult goalTimedOut(GoalConfigurationResult& res, std::c
   return res;
 }
 
-// The IK options of every goal attempt: one start each (the restarts are goalConfiguration()'s), at most 150
-// iterations, the goal joints held by `mask`.
+// The IK options of every goal attempt: one start each (the restarts are goalConfiguration()'s), at most
+// GoalIkOptions::ik_iterations iterations, the goal joints held by `mask`.
 inline IkOptions goalIkOptions(const GoalIkOptions& options, const std::vector<bool>& mask,
                                std::chrono::steady_clock::time_point deadline) {
   IkOptions ik;
   ik.mask = mask;
   ik.tolerance = options.tolerance;
   ik.max_restarts = 0;
-  ik.max_iterations = 150;
+  ik.max_iterations = options.ik_iterations;
   ik.deadline = deadline;
   return ik;
 }

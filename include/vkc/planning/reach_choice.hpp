@@ -40,6 +40,11 @@ struct ReachChoiceOptions {
   std::vector<double> forward_shifts{0.0, 0.25};
   /// Shifts of the base across its heading, left positive (m).
   std::vector<double> side_shifts{-0.4, -0.2, 0.0, 0.2, 0.4};
+  /// Iterations of each IK attempt of the act's goal search that scores a candidate (GoalIkOptions::ik_iterations
+  /// of that search; the stages' own searches keep theirs). A candidate with no goal placement on a straight drive
+  /// runs every seed of that search, and most of its seeds do not converge: each then costs the whole budget, while
+  /// an attempt that converges needs far fewer. 0 keeps the act's own (`options.ik.ik_iterations`).
+  int act_ik_iterations = 25;
 };
 
 /// @brief Check every field of ReachChoiceOptions.
@@ -52,6 +57,9 @@ inline std::string validateReachChoiceOptions(const ReachChoiceOptions& options)
     for (double s : *v)
       if (!std::isfinite(s)) return detail::cat(name, ": expected finite shifts in m, got ", s);
   }
+  if (options.act_ik_iterations < 0 || options.act_ik_iterations > 100000)
+    return detail::cat("act_ik_iterations: expected a count in [0, 100000] (0: the act's own), got ",
+                       options.act_ik_iterations);
   return {};
 }
 
@@ -267,6 +275,7 @@ inline void chooseReachByAct(const TaskSetup& setup, PlannerOptions& options, co
   plain.ik.variants = variants;
   plain.ik.score = score;
   plain.ik.score_below = score_below;
+  if (choice.act_ik_iterations > 0) plain.ik.ik_iterations = choice.act_ik_iterations;  // the rank's act searches
   // the act's problem and scene, built at the first solution scored or bounded
   struct Act {
     PlanningProblem problem;
