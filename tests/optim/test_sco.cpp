@@ -753,6 +753,16 @@ TEST_CASE("sco: exact_model_stop skips the QP that would only confirm convergenc
   CHECK((fast.x.array() == full.x.array()).all());  // the skipped QP would not have moved x
   CHECK(full.accepted_steps >= 2);                  // a box-limited step first: no stop there
   CHECK(fast.accepted_steps == full.accepted_steps);
+  // An inexact step (qp_inexact_step) ends inside the box with the exact ratio 1 but short of the QP's optimum:
+  // it must not end the level there.
+  s.qp_inexact_step = 0.1;
+  const vkc::ScoResult inexact = vkc::solveSco(p, Eigen::Vector2d(-0.2, 0.1), s);
+  CAPTURE(inexact.qp_solves, inexact.x.transpose());
+  REQUIRE(inexact.status == vkc::ScoStatus::Converged);
+  CHECK((inexact.x - Eigen::Vector2d(0.5, 0.5)).lpNorm<Eigen::Infinity>() < 1e-3);
+  int stopped = 0;
+  for (const vkc::ScoIterationRecord& r : inexact.history) stopped += r.accepted && r.qp_status == vkc::QpStatus::Stopped;
+  CHECK(stopped >= 1);  // some accepted steps were inexact
   s.exact_model_stop = 1.0;
   CHECK(vkc::validateScoSettings(s).find("settings.exact_model_stop") != std::string::npos);
 }
@@ -764,6 +774,7 @@ TEST_CASE("sco: qp_stop_at_convergence ends the converging QPs early and changes
   vkc::ScoSettings s;
   s.cnt_tolerance = 1e-4;
   s.feasible_improve_frac = 0.03;
+  s.qp_inexact_step = 0.0;  // every step a full solve's (qp_inexact_step's own test below)
   s.qp_stop_at_convergence = false;
   const vkc::ScoResult full = vkc::solveSco(po.p, po.x0, s);
   s.qp_stop_at_convergence = true;
@@ -790,4 +801,45 @@ TEST_CASE("sco: qp_stop_at_convergence ends the converging QPs early and changes
   CAPTURE(its_full, its_fast, stopped);
   CHECK(stopped >= 1);
   CHECK(its_fast < its_full);
+}
+
+TEST_CASE("sco: qp_inexact_step takes a QP's step before its last iterations", "[sco]") {
+  // The point trajectory around the obstacle with the planner's stop at small feasible gains, every QP solved to
+  // its tolerances (0) or ended once its step gives at least 1 / 1.1 of the optimal model decrease (0.1).
+  const PointObstacle po;
+  vkc::ScoSettings s;
+  s.cnt_tolerance = 1e-4;
+  s.feasible_improve_frac = 0.03;
+  s.qp_inexact_step = 0.0;
+  const vkc::ScoResult full = vkc::solveSco(po.p, po.x0, s);
+  s.qp_inexact_step = 0.1;
+  const vkc::ScoResult fast = vkc::solveSco(po.p, po.x0, s);
+  REQUIRE(full.status == vkc::ScoStatus::Converged);
+  REQUIRE(fast.status == vkc::ScoStatus::Converged);
+  // still feasible to the tolerance, and the cost close to the fully solved run's
+  CHECK(fast.worst_violation < s.cnt_tolerance);
+  for (int t = 0; t < po.T; ++t)
+    CHECK((fast.x.segment<2>(2 * t) - po.center).norm() >= po.radius + po.margin - s.cnt_tolerance);
+  CAPTURE(full.cost, fast.cost, full.qp_solves, fast.qp_solves);
+  CHECK(fast.cost <= full.cost * 1.05);
+  // the first QP is the same in both runs: the early step's predicted gain lies within the bound of the full one's
+  REQUIRE(!full.history.empty());
+  REQUIRE(!fast.history.empty());
+  const vkc::ScoIterationRecord &a = full.history.front(), &b = fast.history.front();
+  CHECK(a.merit == b.merit);
+  CHECK(b.qp_status == vkc::QpStatus::Stopped);
+  CHECK(b.qp_interior_point_iterations < a.qp_interior_point_iterations);
+  CHECK(b.model_improvement > 0.0);
+  CHECK(b.model_improvement <= a.model_improvement * (1.0 + 1e-3));
+  CHECK(b.model_improvement >= a.model_improvement / 1.1 * (1.0 - 1e-3));
+  CHECK(b.accepted);  // a judged step, not a converging one
+  int its_full = 0, its_fast = 0;
+  for (const vkc::ScoIterationRecord& r : full.history) its_full += r.qp_interior_point_iterations;
+  for (const vkc::ScoIterationRecord& r : fast.history) its_fast += r.qp_interior_point_iterations;
+  CAPTURE(its_full, its_fast);
+  CHECK(its_fast < its_full);
+  s.qp_inexact_step = -0.1;
+  CHECK(vkc::validateScoSettings(s).find("settings.qp_inexact_step") != std::string::npos);
+  s.qp_inexact_step = std::nan("");
+  CHECK(vkc::validateScoSettings(s).find("settings.qp_inexact_step") != std::string::npos);
 }

@@ -366,6 +366,16 @@ struct ScoSettings {
   /// met instead of at the complementarity tolerance. A QP whose improvement at an iterate is already above the
   /// threshold is solved to the end as before. Off: every QP is solved to its tolerances.
   bool qp_stop_at_convergence = true;
+  /// With `qp_stop_at_convergence`, also end a QP early when its step is good enough to take (an inexact SQP
+  /// step, not in TrajOpt): at an iterate with the residuals met whose predicted improvement a is positive and
+  /// at least 1 / (1 + this) of the improvement at the QP's optimum (its duality gap g <= this times a: the
+  /// optimum's improvement lies in [a, a + g]). The step is then judged (ratio test, acceptance) like a full
+  /// solve's; the interior point's last iterations, which only sharpen complementarity, are skipped. Such a step
+  /// ends strictly inside the trust box and short of the QP's optimum, so it never triggers `exact_model_stop`.
+  /// 0 (the default, TrajOpt's loop) solves every QP whose step is taken to its tolerances; 0.1 (within 10 % of
+  /// the optimal model decrease) suits a planner that validates its result to a margin; raise it for fewer
+  /// interior-point iterations per step, lower it for steps closer to the QP's optimum.
+  double qp_inexact_step = 0.0;
   /// When a step is rejected, re-solve once with the constraint rows shifted by the values at the trial point
   /// (a second-order correction against the Maratos effect; same factorization, new bounds only). Not in TrajOpt.
   bool second_order_correction = true;
@@ -849,7 +859,8 @@ class ScoEngine {
 /// max_trust_box_size < infinity; min_approx_improve finite and >= 0; min_approx_improve_frac a number (-infinity
 /// allowed); max_iter, max_merit_coeff_increases, max_qp_failures >= 1; trust_shrink_ratio in (0, 1);
 /// trust_expand_ratio finite and >= 1; cnt_tolerance finite and >= 0; merit_coeff_increase_ratio finite and > 1;
-/// feasible_improve_frac and exact_model_stop in [0, 1); max_time > 0 (+infinity allowed). solveSco() applies the same test.
+/// feasible_improve_frac and exact_model_stop in [0, 1); qp_inexact_step finite and >= 0; max_time > 0 (+infinity
+/// allowed). solveSco() applies the same test.
 /// @param settings the settings to check.
 /// @param prefix prepended to the field name in the message (e.g. "options.sco.").
 /// @return an empty string when every field is valid, otherwise `<prefix><field>: expected ..., got <value>` for
@@ -884,6 +895,8 @@ inline std::string validateScoSettings(const ScoSettings& settings, const std::s
     return bad("feasible_improve_frac", s.feasible_improve_frac, "a value in [0, 1)");
   if (!(s.exact_model_stop >= 0 && s.exact_model_stop < 1))
     return bad("exact_model_stop", s.exact_model_stop, "a value in [0, 1)");
+  if (!(s.qp_inexact_step >= 0) || !std::isfinite(s.qp_inexact_step))
+    return bad("qp_inexact_step", s.qp_inexact_step, "a finite value >= 0");
   if (!(s.max_time > 0)) return bad("max_time", s.max_time, "a value > 0 in seconds (+infinity: no limit)");
   return validateQpSettings(s.qp, prefix + "qp.");
 }
@@ -1080,7 +1093,9 @@ class ScoDriver {
         delta_ = std::min(delta_, step) * s_.trust_shrink_ratio;
         continue;
       }
-      const bool exact_model = s_.exact_model_stop > 0.0 && rec.ratio >= 1.0 - s_.exact_model_stop &&
+      // (an inexact step, qp_inexact_step, is not the QP's minimizer: the test does not apply to it)
+      const bool exact_model = s_.exact_model_stop > 0.0 && qr.status != QpStatus::Stopped &&
+                               rec.ratio >= 1.0 - s_.exact_model_stop &&
                                rec.ratio <= 1.0 + s_.exact_model_stop &&
                                (x_new - x_).lpNorm<Eigen::Infinity>() < 0.999 * delta_;
       acceptStep(x_new, best);
@@ -1149,10 +1164,15 @@ class ScoDriver {
   // alone does not (the full solve's improvement cannot converge either).
   QpStopTest convergenceStopTest(double old_merit) {
     const bool feasible_now = feasible(cur_);
-    return [this, old_merit, feasible_now](const Eigen::VectorXd& x, double gap) {
+    const double inexact = s_.qp_inexact_step;
+    return [this, old_merit, feasible_now, inexact](const Eigen::VectorXd& x, double gap) {
       if (!std::isfinite(old_merit) || !std::isfinite(gap)) return QpStopVerdict::Never;
       const double a = old_merit - eng_.modelMerit(eng_.stepPoint(x), mu_);
-      if (!approxConverged(a, old_merit, feasible_now)) return QpStopVerdict::Never;
+      if (!approxConverged(a, old_merit, feasible_now)) {
+        if (inexact <= 0.0) return QpStopVerdict::Never;
+        // ScoSettings::qp_inexact_step: the step at x already gives all but a fraction of the optimal decrease
+        return a > 0.0 && gap <= inexact * a ? QpStopVerdict::Stop : QpStopVerdict::Continue;
+      }
       return approxConverged(a + gap, old_merit, feasible_now) ? QpStopVerdict::Stop : QpStopVerdict::Continue;
     };
   }
