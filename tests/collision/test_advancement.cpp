@@ -193,6 +193,23 @@ TEST_CASE("advancing validation gives the dense validator's result on random tra
       const TrajectoryCheck dense = denseValidate(model, data, scene, traj, max_step, tolerance);
       const TrajectoryCheck fast = validateTrajectory(model, data, scene, traj, max_step, tolerance);
       requireSameResult(fast, dense);
+      for (int threads : {2, 3, 8}) {  // the segments shared among threads: the same result (and reason)
+        CAPTURE(threads);
+        const TrajectoryCheck par = validateTrajectory(model, data, scene, traj, max_step, tolerance,
+                                                       std::chrono::steady_clock::time_point::max(), threads);
+        REQUIRE(par.collision_free == fast.collision_free);
+        CHECK(par.step == fast.step);
+        CHECK(par.fraction == fast.fraction);
+        CHECK(par.q == fast.q);
+        REQUIRE(par.contact.has_value() == fast.contact.has_value());
+        if (fast.contact) CHECK(keyOf(*par.contact) == keyOf(*fast.contact));
+        CHECK(par.reason == fast.reason);
+        CHECK(par.scene_queries == std::min(threads, T - 1));  // one per run
+      }
+      if (trial == 0)
+        CHECK_THROWS_AS(validateTrajectory(model, data, scene, traj, max_step, tolerance,
+                                           std::chrono::steady_clock::time_point::max(), 0),
+                        InvalidArgument);
       // one scene query at the start; after it only the link pairs whose budget runs out are queried again
       CHECK(fast.scene_queries == 1);
       fast_link_queries += fast.link_pair_queries;
@@ -283,10 +300,40 @@ TEST_CASE("a single pair's contact is the one the scene query reports, bit for b
       CHECK(p.normal == c.normal);
       CHECK(p.name_b == c.name_b);
       CHECK(keyOf(p) == keyOf(c));
+      // without the names: the same pair and numbers, the names left empty
+      const Contact u = scene.pairContact(data, c.link_a, c.geom_a, c.link_b, c.obstacle, c.geom_b,
+                                          std::numeric_limits<double>::infinity(), false);
+      CHECK(u.distance == c.distance);
+      CHECK(u.point_a == c.point_a);
+      CHECK(u.local_a == c.local_a);
+      CHECK(keyOf(u) == keyOf(c));
+      CHECK(u.name_a.empty());
+      CHECK(u.name_b.empty());
       ++compared;
     }
   }
   CHECK(compared > 20);
+  {  // each call places the pair where its own data says: a call at other poses in between changes nothing
+    Eigen::VectorXd q0 = Eigen::VectorXd::Constant(model.nq(), 0.3), q1 = Eigen::VectorXd::Constant(model.nq(), -0.7);
+    Data d0(model), d1(model);
+    forwardKinematics(model, d0, q0);
+    forwardKinematics(model, d1, q1);
+    scene.update(model, d0);
+    int checked = 0;
+    const std::vector<Contact> before = scene.contacts(0.3);
+    for (const Contact& c : before) {
+      scene.pairContact(d1, c.link_a, c.geom_a, c.link_b, c.obstacle, c.geom_b);
+      const Contact p = scene.pairContact(d0, c.link_a, c.geom_a, c.link_b, c.obstacle, c.geom_b);
+      CHECK(p.distance == c.distance);
+      CHECK(p.point_b == c.point_b);
+      ++checked;
+    }
+    CHECK(checked > 0);
+    // nor do they move the scene's own objects: the scene query after them is the one before
+    const std::vector<Contact> again = scene.contacts(0.3);
+    REQUIRE(again.size() == before.size());
+    for (std::size_t i = 0; i < again.size(); ++i) CHECK(again[i].distance == before[i].distance);
+  }
   CHECK_THROWS_AS(scene.pairContact(data, 0, 0, -1, 0, 0), InvalidArgument);  // the world link has no geometry
   const int hand = model.linkIndex("hand");
   CHECK_THROWS_AS(scene.pairContact(data, hand, 0, hand - 1, -1, 0), InvalidArgument);  // link_b < link_a

@@ -132,6 +132,43 @@ TEST_CASE("Jacobians match forward-mode automatic differentiation to 1e-12", "[k
   }
 }
 
+TEST_CASE("FK of one link's path gives that path's poses bit for bit and leaves the others", "[kinematics][fk_path]") {
+  std::mt19937 rng(11);
+  int compared = 0;
+  for (const vkc::Model& m : testModels()) {
+    vkc::Data full(m), part(m);
+    for (int trial = 0; trial < 4; ++trial) {
+      const Eigen::VectorXd q = randomQ(m, rng);
+      vkc::forwardKinematics(m, full, q);
+      for (int link = 0; link < m.nlinks(); ++link) {
+        const std::vector<int> path = vkc::jointPath(m, link);
+        // the path: root first, each joint's child the next joint's parent, ending at the link
+        for (std::size_t i = 0; i < path.size(); ++i) {
+          CHECK(m.parentLink(path[i] + 1) == (i == 0 ? 0 : path[i - 1] + 1));
+        }
+        if (!path.empty()) CHECK(path.back() + 1 == link);
+        for (auto& T : part.link_poses) T.matrix().setConstant(7.0);  // a marker the path FK must not touch
+        vkc::forwardKinematicsPath(m, part, q, path);
+        std::vector<char> on(m.nlinks(), 0);
+        on[0] = 1;
+        for (int j : path) on[j + 1] = 1;
+        for (int l = 0; l < m.nlinks(); ++l) {
+          CAPTURE(m.name(), link, l);
+          if (on[l]) {
+            CHECK(part.link_poses[l].matrix() == full.link_poses[l].matrix());
+            ++compared;
+          } else {
+            CHECK((part.link_poses[l].matrix().array() == 7.0).all());
+          }
+        }
+      }
+    }
+    CHECK_THROWS_AS(vkc::jointPath(m, m.nlinks()), vkc::InvalidArgument);
+    CHECK_THROWS_AS(vkc::forwardKinematicsPath(m, part, Eigen::VectorXd::Zero(m.nq() + 1), {}), vkc::InvalidArgument);
+  }
+  CHECK(compared > 100);
+}
+
 TEST_CASE("FK and Jacobians in float agree with double", "[kinematics][float]") {
   std::mt19937 rng(8);
   for (const vkc::Model& m : testModels()) {

@@ -302,10 +302,14 @@ class CollisionScene {
   /// @param geom_b geometry index in link_b's or the obstacle's list.
   /// @param exact_below as in contacts(): a pair whose separating-axis lower bound is at least this is returned with
   ///   that bound and Contact::exact false (default: always exact).
+  /// @param names false leaves Contact::name_a and name_b empty (callers that only need the indices save the string
+  ///   copies); default: filled.
   /// @return the contact (distance, witness points, normal, names, local points).
   /// @throws vkc::InvalidArgument for indices that name no geometry, link_b <= link_a, or a Data of another size.
+  /// @note Places the scene's own probe objects (one per link geometry, not those of update()): calls on one scene
+  ///   must not run concurrently (give each thread its own copy of the scene, as for the other queries).
   Contact pairContact(const Data& data, int link_a, int geom_a, int link_b, int obstacle, int geom_b,
-                      double exact_below = std::numeric_limits<double>::infinity()) const {
+                      double exact_below = std::numeric_limits<double>::infinity(), bool names = true) const {
     check(static_cast<int>(data.link_poses.size()) == nlinks(), "CollisionScene::pairContact: data has ",
           data.link_poses.size(), " link poses, the scene has ", nlinks(), " links");
     auto find = [](const std::vector<Item>& items, int owner, bool link, int geom) -> int {
@@ -319,11 +323,11 @@ class CollisionScene {
     const int ia = find(link_items_, link_a, true, geom_a);
     check(ia >= 0, "CollisionScene::pairContact: link ", link_a, " has no collision geometry ", geom_a);
     const Item& A = link_items_[ia];
-    const fcl::CollisionObjectd oa(A.geometry, fcl::Transform3d(data.link_poses[link_a] * A.origin));
+    const fcl::CollisionObjectd& oa = placedProbe(ia, data.link_poses[link_a] * A.origin);
     Contact c;
     c.link_a = link_a;
     c.geom_a = geom_a;
-    c.name_a = link_names_[link_a];
+    if (names) c.name_a = link_names_[link_a];
     c.geom_b = geom_b;
     detail::PairDistance pd;
     if (link_b >= 0) {
@@ -331,9 +335,9 @@ class CollisionScene {
       const int ib = find(link_items_, link_b, true, geom_b);
       check(ib >= 0, "CollisionScene::pairContact: link ", link_b, " has no collision geometry ", geom_b);
       const Item& B = link_items_[ib];
-      const fcl::CollisionObjectd ob(B.geometry, fcl::Transform3d(data.link_poses[link_b] * B.origin));
+      const fcl::CollisionObjectd& ob = placedProbe(ib, data.link_poses[link_b] * B.origin);
       c.link_b = link_b;
-      c.name_b = link_names_[link_b];
+      if (names) c.name_b = link_names_[link_b];
       if (boundOnly(oa, ob, exact_below, c)) return c;
       pd = detail::pairDistance(oa, ob);
       c.local_b = data.link_poses[link_b].inverse() * pd.point_b;
@@ -341,7 +345,7 @@ class CollisionScene {
       const int ib = find(obstacle_items_, obstacle, false, geom_b);
       check(ib >= 0, "CollisionScene::pairContact: obstacle ", obstacle, " has no geometry ", geom_b);
       c.obstacle = obstacle;
-      c.name_b = obstacles_[obstacle].name;
+      if (names) c.name_b = obstacles_[obstacle].name;
       if (boundOnly(oa, *obstacle_objects_[ib], exact_below, c)) return c;
       pd = detail::pairDistance(oa, *obstacle_objects_[ib]);
       c.local_b = pd.point_b;
@@ -384,26 +388,27 @@ class CollisionScene {
       auto hi = std::upper_bound(lo, link_items_.end(), link, [](int l, const Item& x) { return l < x.link; });
       return std::make_pair(lo, hi);
     };
-    auto object = [&](Item& it) {  // the FCL object update() would place, with its item as user data
-      auto o = std::make_unique<fcl::CollisionObjectd>(it.geometry, fcl::Transform3d(data.link_poses[it.link] * it.origin));
-      o->setUserData(&it);
-      return o;
+    // the FCL object update() would place (a probe object, with its item as user data)
+    auto object = [&](std::vector<Item>::iterator it) {
+      const auto k = static_cast<std::size_t>(it - link_items_.begin());
+      return &placedProbe(k, data.link_poses[it->link] * it->origin);
     };
     const auto [a0, a1] = range(link_a);
     if (link_b >= 0) {
       const auto [b0, b1] = range(link_b);
-      std::vector<std::unique_ptr<fcl::CollisionObjectd>> bs;
-      for (auto ib = b0; ib != b1; ++ib) bs.push_back(object(*ib));
+      for (auto ib = b0; ib != b1; ++ib) object(ib);
       for (auto ia = a0; ia != a1; ++ia) {
-        const auto oa = object(*ia);
-        for (const auto& ob : bs) pairCallback(oa.get(), ob.get(), threshold, out, false, nullptr, exact_below);
+        fcl::CollisionObjectd* oa = object(ia);
+        for (auto ib = b0; ib != b1; ++ib)
+          pairCallback(oa, probe_objects_[static_cast<std::size_t>(ib - link_items_.begin())].get(), threshold, out,
+                       false, nullptr, exact_below);
       }
     } else if (!obstacle_objects_.empty()) {
       for (auto ia = a0; ia != a1; ++ia) {
-        const auto oa = object(*ia);
+        fcl::CollisionObjectd* oa = object(ia);
         Query q{this, Mode::All, threshold, &out, false, std::nullopt};
         q.exact_below = exact_below;
-        obstacle_manager_->distance(oa.get(), &q, &CollisionScene::distanceCallback);
+        obstacle_manager_->distance(oa, &q, &CollisionScene::distanceCallback);
       }
     }
     for (Contact& c : out) {  // pairCallback's local points use the poses of the last update(): those of data here
@@ -541,6 +546,9 @@ class CollisionScene {
     link_pose_cache_.assign(link_names_.size(), Eigen::Isometry3d::Identity());
     for (const Item& it : link_items_) link_objects_.push_back(std::make_unique<fcl::CollisionObjectd>(it.geometry, it.origin));
     for (size_t k = 0; k < link_items_.size(); ++k) link_objects_[k]->setUserData(&link_items_[k]);
+    probe_objects_.clear();
+    for (const Item& it : link_items_) probe_objects_.push_back(std::make_unique<fcl::CollisionObjectd>(it.geometry, it.origin));
+    for (size_t k = 0; k < link_items_.size(); ++k) probe_objects_[k]->setUserData(&link_items_[k]);
     link_manager_ = std::make_unique<fcl::DynamicAABBTreeCollisionManagerd>();
     for (auto& o : link_objects_) link_manager_->registerObject(o.get());
     link_manager_->setup();
@@ -556,6 +564,16 @@ class CollisionScene {
     for (auto& o : obstacle_objects_) obstacle_manager_->registerObject(o.get());
     obstacle_manager_->setup();
   }
+  // Probe object k (link item k) placed at T, as a new fcl::CollisionObjectd(geometry, T) would be (the same
+  // transform and AABB, bit for bit) without allocating: pairContact() and linkPairContacts() leave the objects of
+  // update() where they are.
+  fcl::CollisionObjectd& placedProbe(std::size_t k, const Eigen::Isometry3d& T) const {
+    fcl::CollisionObjectd& o = *probe_objects_[k];
+    o.setTransform(fcl::Transform3d(T));
+    o.computeAABB();
+    return o;
+  }
+
   // FCL's tree traversal descends while the AABB distance is < dist; AABB distances of overlapping boxes are 0.
   static double pruneDistance(double threshold) { return threshold > 0.0 ? threshold : 1e-12; }
 
@@ -682,6 +700,8 @@ class CollisionScene {
   std::vector<StaticObstacle> obstacles_;
   std::vector<std::unique_ptr<fcl::CollisionObjectd>> link_objects_;
   std::vector<std::unique_ptr<fcl::CollisionObjectd>> obstacle_objects_;
+  // per link item, an object outside the broad phase for the single-pair queries (placedProbe())
+  mutable std::vector<std::unique_ptr<fcl::CollisionObjectd>> probe_objects_;
   std::unique_ptr<fcl::DynamicAABBTreeCollisionManagerd> link_manager_;
   std::unique_ptr<fcl::DynamicAABBTreeCollisionManagerd> obstacle_manager_;
   std::vector<Eigen::Isometry3d, Eigen::aligned_allocator<Eigen::Isometry3d>> link_pose_cache_;

@@ -5,10 +5,12 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <exception>
 #include <limits>
 #include <map>
 #include <optional>
 #include <string>
+#include <thread>
 #include <tuple>
 #include <vector>
 
@@ -337,6 +339,18 @@ constexpr double kAdvancementExactBelow = 0.03;
 
 namespace detail {
 
+// TrajectoryCheck::reason of a collision at fraction t of segment k (or waypoint k), with its deepest pair if any.
+inline std::string collisionReason(const std::optional<Contact>& contact, int k, double t) {
+  if (contact)
+    return cat("collision between '", contact->name_a, "' and '", contact->name_b, "' (distance ", contact->distance,
+               " m) at step ", k, ", fraction ", t);
+  return cat("collision at step ", k, ", fraction ", t);
+}
+// TrajectoryCheck::reason of a check stopped by its deadline at segment k of `segments`.
+inline std::string timeOutReason(int k, int segments) {
+  return cat("time limit reached at step ", k, " of ", segments, " before the collision check finished");
+}
+
 // validateTrajectory()'s walk over the dense grid of states (segment k, sub-step s; k == T - 1: the last waypoint)
 // by conservative advancement: a scene query sets a distance budget per close geometry pair and one per link pair
 // (link-link, or a link against all obstacles) for that link pair's other geometry pairs; each grid step charges
@@ -440,11 +454,7 @@ class AdvancementWalk {
     r_.q = q_;
     for (const Contact& c : cs_)
       if (!r_.contact || c.distance < r_.contact->distance) r_.contact = c;
-    if (r_.contact)
-      r_.reason = detail::cat("collision between '", r_.contact->name_a, "' and '", r_.contact->name_b,
-                              "' (distance ", r_.contact->distance, " m) at step ", k, ", fraction ", t);
-    else
-      r_.reason = detail::cat("collision at step ", k, ", fraction ", t);
+    r_.reason = collisionReason(r_.contact, k, t);
   }
 
   void reportTimeOut(int k, int s) {
@@ -452,7 +462,7 @@ class AdvancementWalk {
     r_.timed_out = true;
     r_.step = k;
     r_.fraction = static_cast<double>(s) / N_[k];
-    r_.reason = detail::cat("time limit reached at step ", k, " of ", T_ - 1, " before the collision check finished");
+    r_.reason = timeOutReason(k, T_ - 1);
   }
 
   // Motion bound per grid step of a budget's pair on the segment of bounds_ (N grid steps; 0 at the last waypoint).
@@ -545,7 +555,8 @@ class AdvancementWalk {
     for (Budget& p : pairs_) {
       if (p.steps != m) continue;
       const Contact c =
-          scene_.pairContact(data_, p.link_a, p.geom_a, p.link_b, p.obstacle, p.geom_b, kAdvancementExactBelow);
+          scene_.pairContact(data_, p.link_a, p.geom_a, p.link_b, p.obstacle, p.geom_b, kAdvancementExactBelow,
+                             false);
       ++r_.pair_queries;
       if (c.distance < -tolerance_) {
         reportCollision(k, s);
@@ -571,6 +582,63 @@ class AdvancementWalk {
   Eigen::VectorXd q_;
   TrajectoryCheck r_;
 };
+
+}  // namespace detail
+
+namespace detail {
+
+// validateTrajectory() with `runs` threads (see there): run c walks segments [bound(c), bound(c + 1)], the first
+// over the caller's scene and data, the others over copies made before any thread starts.
+inline TrajectoryCheck validateTrajectoryRuns(const Model& model, Data& data, CollisionScene& scene,
+                                              const Eigen::MatrixXd& trajectory, double max_step, double tolerance,
+                                              std::chrono::steady_clock::time_point deadline, int runs) {
+  const int segments = static_cast<int>(trajectory.rows()) - 1;
+  auto bound = [&](int c) { return static_cast<int>((static_cast<long>(segments) * c) / runs); };
+  std::vector<CollisionScene> scenes;
+  scenes.reserve(static_cast<std::size_t>(runs - 1));
+  for (int c = 1; c < runs; ++c) scenes.emplace_back(scene);
+  std::vector<TrajectoryCheck> parts(static_cast<std::size_t>(runs));
+  std::vector<std::exception_ptr> errors(static_cast<std::size_t>(runs));
+  auto walkRun = [&](int c) {
+    try {
+      const Eigen::MatrixXd rows = trajectory.middleRows(bound(c), bound(c + 1) - bound(c) + 1);
+      Data own(model);
+      AdvancementWalk<Eigen::MatrixXd> walk(model, c == 0 ? data : own,
+                                            c == 0 ? scene : scenes[static_cast<std::size_t>(c - 1)], rows, max_step,
+                                            tolerance);
+      parts[static_cast<std::size_t>(c)] = walk.run(deadline);
+    } catch (...) {
+      errors[static_cast<std::size_t>(c)] = std::current_exception();
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int c = 1; c < runs; ++c) pool.emplace_back(walkRun, c);
+  walkRun(0);
+  for (std::thread& th : pool) th.join();
+  for (const std::exception_ptr& e : errors)
+    if (e) std::rethrow_exception(e);
+  TrajectoryCheck r;
+  r.reason = "collision free";
+  for (const TrajectoryCheck& p : parts) {
+    r.states_checked += p.states_checked;
+    r.scene_queries += p.scene_queries;
+    r.pair_queries += p.pair_queries;
+    r.link_pair_queries += p.link_pair_queries;
+  }
+  for (int c = 0; c < runs; ++c) {
+    const TrajectoryCheck& p = parts[static_cast<std::size_t>(c)];
+    if (p.collision_free) continue;
+    r.collision_free = false;
+    r.timed_out = p.timed_out;
+    r.step = p.step + bound(c);
+    r.fraction = p.fraction;
+    r.q = p.q;
+    r.contact = p.contact;
+    r.reason = p.timed_out ? timeOutReason(r.step, segments) : collisionReason(r.contact, r.step, r.fraction);
+    break;
+  }
+  return r;
+}
 
 }  // namespace detail
 
@@ -616,21 +684,33 @@ class AdvancementWalk {
 /// @param tolerance penetration depth tolerated (m, >= 0).
 /// @param deadline once the steady clock passes it the check stops, not collision free, with `timed_out` set
 ///   (read at every evaluated state; the default, the latest time point, means none).
+/// @param threads with more than 1 (and at least 2 segments), the segments are cut into that many consecutive runs
+///   of (almost) equal length, each walked as above by its own thread over its own copy of the scene (the calling
+///   thread walks the first over `scene` and `data`; a run's end waypoint is the next run's start), and the first
+///   run in order that is not collision free gives the result, its step counted from the trajectory's start: the
+///   same collision_free, step, fraction, q and contact as one thread (each run's result is the dense check's of
+///   its rows), only the counts (summed over the runs) differ. The copies cost about one scene construction each.
 /// @return where the first collision is, if any, and the numbers of states, scene queries and pair re-evaluations.
-/// @throws vkc::InvalidArgument for a wrong number of columns, an empty or non-finite trajectory.
+/// @throws vkc::InvalidArgument for a wrong number of columns, an empty or non-finite trajectory, or threads < 1.
 template <typename Derived>
 TrajectoryCheck validateTrajectory(
     const Model& model, Data& data, CollisionScene& scene, const Eigen::MatrixBase<Derived>& trajectory,
     double max_step = 0.01, double tolerance = 0.0,
-    std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max()) {
+    std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max(), int threads = 1) {
   check(trajectory.cols() == model.nq(), "validateTrajectory: trajectory has ", trajectory.cols(),
         " columns, expected nq = ", model.nq());
   check(trajectory.rows() >= 1, "validateTrajectory: trajectory has no waypoints");
   check(tolerance >= 0.0, "validateTrajectory: tolerance must be >= 0, got ", tolerance);
+  check(threads >= 1, "validateTrajectory: threads must be >= 1, got ", threads);
   for (int k = 0; k < static_cast<int>(trajectory.rows()); ++k)
     model.checkConfiguration(trajectory.row(k).transpose(), detail::cat("trajectory row ", k));
-  detail::AdvancementWalk<Derived> walk(model, data, scene, trajectory, max_step, tolerance);
-  return walk.run(deadline);
+  const int segments = static_cast<int>(trajectory.rows()) - 1;
+  if (threads == 1 || segments < 2) {
+    detail::AdvancementWalk<Derived> walk(model, data, scene, trajectory, max_step, tolerance);
+    return walk.run(deadline);
+  }
+  return detail::validateTrajectoryRuns(model, data, scene, Eigen::MatrixXd(trajectory), max_step, tolerance,
+                                        deadline, std::min(threads, segments));
 }
 
 }  // namespace vkc

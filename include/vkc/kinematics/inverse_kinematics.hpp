@@ -100,9 +100,10 @@ struct IkProblem {
     if (jacobian) evaluateJacobian();
     return r;
   }
-  /// FK at q into `data` and the weighted error e_w (J_err unchanged). Returns the error norm.
+  /// FK at q into `data` (the joints from the root to the link: all that the error and the Jacobian read) and the
+  /// weighted error e_w (J_err unchanged). Returns the error norm.
   double evaluateError(const Eigen::VectorXd& q) {
-    forwardKinematics(model, data, q);
+    forwardKinematicsPath(model, data, q, path);
     T_tool = data.link_poses[link] * options.tool;
     e_w = options.weights.cwiseProduct(poseError(target, T_tool));
     return e_w.norm();
@@ -114,6 +115,7 @@ struct IkProblem {
     for (int k = 0; k < static_cast<int>(free.size()); ++k) J_err.col(k) = W_E * J_link.col(free[k]);
   }
   Eigen::Isometry3d T_tool = Eigen::Isometry3d::Identity();  // tool pose of the last evaluateError()
+  std::vector<int> path;  // jointPath() of the link
 };
 
 enum class IkAttemptEnd { Converged, Stalled, OutOfIterations, TimedOut };
@@ -292,7 +294,8 @@ inline void ikReportOutcome(IkResult& result, IkAttemptEnd best_end, const IkOpt
 /// Never throws on bad input: wrong sizes, non-finite values, a bad link index, invalid weights or a mask that
 /// frees no joint moving the link give IkStatus::InvalidInput with a reason naming the problem.
 /// On return `data` holds the forward kinematics of `result.q` (unless the input was invalid).
-/// Each iteration costs one forward kinematics and one Jacobian; nothing is cached between calls.
+/// Each iteration costs one forward kinematics of the joints between the root and the link (forwardKinematicsPath())
+/// and one Jacobian; nothing is cached between calls.
 /// @note Used to find goal configurations for the Cartesian goals of Eq. (3) of the paper.
 /// @param model the kinematic model.
 /// @param data its workspace (overwritten).
@@ -313,8 +316,9 @@ inline IkResult solveIk(const Model& model, Data& data, int link_index, const Ei
   if (std::string why = detail::ikInputError(model, data, link_index, target, q_seed, options); !why.empty())
     return invalid(std::move(why));
   const int nq = model.nq();
-  detail::IkProblem P{model, data, link_index, target, options, {}, {}, {}, {}, Eigen::Isometry3d::Identity()};
+  detail::IkProblem P{model, data, link_index, target, options, {}, {}, {}, {}, Eigen::Isometry3d::Identity(), {}};
   P.free = detail::ikFreeJoints(model, link_index, options.mask);
+  P.path = jointPath(model, link_index);
   if (P.free.empty())
     return invalid(detail::cat("no free joint moves link '", model.link(link_index).name,
                                "' (check the mask and the link)"));

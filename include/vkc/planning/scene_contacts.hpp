@@ -319,6 +319,18 @@ class SceneContactSource {
     cacheCommonAncestors(model);
   }
 
+  // What a tracked pair keeps of a contact: the indices and the distance (no name strings to copy).
+  static Contact trackedPair(const Contact& c) {
+    Contact k;
+    k.link_a = c.link_a;
+    k.link_b = c.link_b;
+    k.obstacle = c.obstacle;
+    k.geom_a = c.geom_a;
+    k.geom_b = c.geom_b;
+    k.distance = c.distance;
+    return k;
+  }
+
   // Keep a contact closer than the threshold if it is its pair's closest sample of the current segment.
   void record(Sweep& s, const Contact& c, int t, double a) const {
     if (!(c.distance < s.threshold)) return;
@@ -385,7 +397,7 @@ class SceneContactSource {
     s.pairs[0].used = 0.0;
     for (const Contact& c : buffer_) {
       record(s, c, t, a);
-      s.pairs.push_back(Tracked{c, allowance(s, c.distance), 0.0, 0.0});
+      s.pairs.push_back(Tracked{trackedPair(c), allowance(s, c.distance), 0.0, 0.0});
     }
     if (clock_) clock_->collision += detail::secondsSince(t0);
   }
@@ -450,7 +462,8 @@ class SceneContactSource {
     for (size_t i = 1; i < s.pairs.size(); ++i) {
       Tracked& p = s.pairs[i];
       if (p.used < 0.75 * p.allowance) continue;
-      p.c = scene_->pairContact(*data_, p.c.link_a, p.c.geom_a, p.c.link_b, p.c.obstacle, p.c.geom_b, s.threshold);
+      p.c = scene_->pairContact(*data_, p.c.link_a, p.c.geom_a, p.c.link_b, p.c.obstacle, p.c.geom_b, s.threshold,
+                               false);  // the indices are all a tracked pair needs
       ++pair_queries_;
       record(s, p.c, s.t, s.a);
       p.allowance = std::max(allowance(s, p.c.distance), p.rate * s.min_step);
