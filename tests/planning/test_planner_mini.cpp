@@ -189,6 +189,9 @@ TEST_CASE("planner: identical inputs give bit-identical plans, across runs and t
     CHECK((r[0].trajectory.array() == r[k].trajectory.array()).all());
     CHECK((r[0].goal_configuration.array() == r[k].goal_configuration.array()).all());
     CHECK(r[0].sco.merit == r[k].sco.merit);
+    // the validation's collision check shares its segments among the threads too: the same verdict
+    CHECK(r[k].validation.valid);
+    CHECK(r[0].validation.reason == r[k].validation.reason);
   }
   // the optimizer moved the plan away from its initialization (a test of a no-op would pass trivially)
   CHECK((r[0].trajectory - r[0].initial_trajectory).cwiseAbs().maxCoeff() > 1e-3);

@@ -100,8 +100,9 @@ struct PlannerOptions {
   /// sweep: with 2 as the default, the household narrow door's goto failed on 7 more of 21 starts.
   int collision_chunks = 1;
   /// Threads of plan() (>= 1; the calling thread is one of them): the runs of the collision sampling
-  /// (`collision_chunks`) are swept in parallel, each thread over its own copy of the collision scene. The plan is
-  /// bit-identical for every count; 1 (the default) starts no thread.
+  /// (`collision_chunks`) are swept in parallel, each thread over its own copy of the collision scene, and the
+  /// validation's collision check shares its segments among them (validatePlan()). The plan is bit-identical for
+  /// every count; 1 (the default) starts no thread.
   int threads = 1;
   double collision_penalty = 10.0;     ///< initial \f$\mu\f$ of the collision term (authors: 10)
   double closed_chain_penalty = 10.0;  ///< initial \f$\mu\f$ of the closed chain (authors: weight 10)
@@ -853,7 +854,7 @@ inline AttemptStep judgeScoRun(const PlanContext& c, int attempt, PlanResult& re
 /// accepted, an invalid one noted in the reason and retried, unless the time limit is reached.
 inline AttemptStep validateAttempt(const PlanContext& c, int attempt, PlanResult& res) {
   const auto tv = std::chrono::steady_clock::now();
-  res.validation = validatePlan(c.problem, res.trajectory, c.scene, c.vopt, c.validation_deadline);
+  res.validation = validatePlan(c.problem, res.trajectory, c.scene, c.vopt, c.validation_deadline, c.options.threads);
   res.timing.validation += secondsSince(tv);
   res.worst_violation = res.validation.worst;
   res.timing.kinematics = c.clock->kinematics;

@@ -298,9 +298,9 @@ inline void validateBaseModel(const PlanningProblem& problem, const Eigen::Matri
 /// <= `collision_step` (m) between checked states; stops at `deadline`. Returns false if the deadline cut it short.
 inline bool validateCollisions(const Model& m, Data& data, CollisionScene& scene, const Eigen::MatrixXd& trajectory,
                                const ValidationOptions& options, std::chrono::steady_clock::time_point deadline,
-                               ValidationReport& rep, std::ostringstream& why) {
-  const TrajectoryCheck tc =
-      validateTrajectory(m, data, scene, trajectory, options.collision_step, options.penetration_tolerance, deadline);
+                               int threads, ValidationReport& rep, std::ostringstream& why) {
+  const TrajectoryCheck tc = validateTrajectory(m, data, scene, trajectory, options.collision_step,
+                                                options.penetration_tolerance, deadline, threads);
   rep.checked_states = tc.states_checked;
   if (!tc.collision_free) {
     rep.collision_step = tc.step;
@@ -334,14 +334,19 @@ inline bool validateCollisions(const Model& m, Data& data, CollisionScene& scene
 /// @param options tolerances.
 /// @param deadline the collision check stops once the steady clock passes it (the report is then invalid, its
 ///   reason says so).
+/// @param threads threads of the collision check (validateTrajectory(), >= 1; more than one shares its segments
+///   among them, each over its own copy of the scene): the verdict and the reason are the same for every count, only
+///   ValidationReport::checked_states differs.
 /// @return the report.
+/// @throws vkc::InvalidArgument for a trajectory of the wrong size or threads < 1.
 inline ValidationReport validatePlan(
     const PlanningProblem& problem, const Eigen::MatrixXd& trajectory, CollisionScene& scene,
     const ValidationOptions& options = {},
-    std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max()) {
+    std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max(), int threads = 1) {
   const Model& m = problem.model;
   check(trajectory.cols() == m.nq() && trajectory.rows() >= 1, "validatePlan: trajectory is ",
         trajectory.rows(), " x ", trajectory.cols(), ", expected T x ", m.nq());
+  check(threads >= 1, "validatePlan: threads must be >= 1, got ", threads);
   ValidationReport rep;
   std::ostringstream why;
   detail::validateJointLimits(m, trajectory, options, rep, why);
@@ -351,7 +356,7 @@ inline ValidationReport validatePlan(
   detail::validateGoals(problem, trajectory, options, data, rep, why);
   detail::validateLatches(problem, trajectory, options, rep, why);
   detail::validateBaseModel(problem, trajectory, options, rep, why);
-  const bool finished = detail::validateCollisions(m, data, scene, trajectory, options, deadline, rep, why);
+  const bool finished = detail::validateCollisions(m, data, scene, trajectory, options, deadline, threads, rep, why);
   rep.reason = why.str();
   rep.valid = rep.reason.empty();
   rep.complete = finished;
