@@ -371,7 +371,8 @@ struct ScoSettings {
   /// at least 1 / (1 + this) of the improvement at the QP's optimum (its duality gap g <= this times a: the
   /// optimum's improvement lies in [a, a + g]). The step is then judged (ratio test, acceptance) like a full
   /// solve's; the interior point's last iterations, which only sharpen complementarity, are skipped. Such a step
-  /// ends strictly inside the trust box and short of the QP's optimum, so it never triggers `exact_model_stop`.
+  /// ends inside the trust box and short of the QP's optimum: after it, `exact_model_stop` ends the level only
+  /// when the QP's duality gap there (what the exact model could still gain) meets the convergence test.
   /// 0 (the default, TrajOpt's loop) solves every QP whose step is taken to its tolerances; 0.1 (within 10 % of
   /// the optimal model decrease) suits a planner that validates its result to a margin; raise it for fewer
   /// interior-point iterations per step, lower it for steps closer to the QP's optimum.
@@ -1093,13 +1094,14 @@ class ScoDriver {
         delta_ = std::min(delta_, step) * s_.trust_shrink_ratio;
         continue;
       }
-      // (an inexact step, qp_inexact_step, is not the QP's minimizer: the test does not apply to it)
-      const bool exact_model = s_.exact_model_stop > 0.0 && qr.status != QpStatus::Stopped &&
-                               rec.ratio >= 1.0 - s_.exact_model_stop &&
+      const bool exact_model = s_.exact_model_stop > 0.0 && rec.ratio >= 1.0 - s_.exact_model_stop &&
                                rec.ratio <= 1.0 + s_.exact_model_stop &&
                                (x_new - x_).lpNorm<Eigen::Infinity>() < 0.999 * delta_;
+      const bool inexact = qr.status == QpStatus::Stopped;  // qp_inexact_step: short of the QP's minimizer
       acceptStep(x_new, best);
-      if (exact_model && feasible(cur_)) return ScoStepOutcome::LevelConverged;  // see exact_model_stop
+      // see exact_model_stop; after an inexact step the exact model has at most the QP's duality gap left to give
+      if (exact_model && feasible(cur_) && (!inexact || approxConverged(inexact_gap_, cur_.merit(mu_), true)))
+        return ScoStepOutcome::LevelConverged;
       return ScoStepOutcome::Accepted;
     }
     return ScoStepOutcome::LevelConverged;
@@ -1171,7 +1173,9 @@ class ScoDriver {
       if (!approxConverged(a, old_merit, feasible_now)) {
         if (inexact <= 0.0) return QpStopVerdict::Never;
         // ScoSettings::qp_inexact_step: the step at x already gives all but a fraction of the optimal decrease
-        return a > 0.0 && gap <= inexact * a ? QpStopVerdict::Stop : QpStopVerdict::Continue;
+        if (!(a > 0.0 && gap <= inexact * a)) return QpStopVerdict::Continue;
+        inexact_gap_ = gap;
+        return QpStopVerdict::Stop;
       }
       return approxConverged(a + gap, old_merit, feasible_now) ? QpStopVerdict::Stop : QpStopVerdict::Continue;
     };
@@ -1285,6 +1289,7 @@ class ScoDriver {
   Eigen::VectorXd mu_, tol_, x_;
   ScoPoint cur_;
   double delta_ = 0.0;
+  double inexact_gap_ = 0.0;  // duality gap of the last QP ended by qp_inexact_step (the model's gain it left)
   bool need_convexify_ = true, penalties_changed_ = false;
 };
 
