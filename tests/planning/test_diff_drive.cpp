@@ -557,6 +557,109 @@ TEST_CASE("the reach chosen by the act: the bounded scores pick what the full sc
   CHECK(half <= d * (1.0 + 1e-12));
 }
 
+TEST_CASE("the reach chosen by the act: the act's goal searches of the rank with fewer IK iterations pick the same",
+          "[planning][diff_drive][reach_choice]") {
+  const TaskSetup setup = setupTask(doorRoomScene(), "open_door", Eigen::Vector3d(3.5, 0.0, 0.0));
+  REQUIRE(setup.ok);
+  const PlanningProblem reach = reachProblem(setup);
+  PlannerOptions plain;
+  plain.base.model = BaseModel::DifferentialDrive;
+  plain.ik.face_target = true;
+  auto pick = [&](int iterations, double& score) {
+    PlannerOptions o = plain;
+    ReachChoiceOptions choice;
+    choice.act_ik_iterations = iterations;
+    chooseReachByAct(setup, o, choice);
+    CollisionScene scene = makeCollisionScene(reach);
+    const GoalConfigurationResult g = goalConfiguration(reach, scene, o.ik);
+    REQUIRE(g.found);
+    score = o.ik.score(g.q);
+    return g.q;
+  };
+  CHECK(ReachChoiceOptions{}.act_ik_iterations == 25);
+  double few = 0.0, own = 0.0;
+  const Eigen::VectorXd q_few = pick(25, few), q_own = pick(0, own);  // 0: the act's own 150
+  CHECK(q_few == q_own);  // the same candidate: the door's winner has no placement on a straight drive either way
+  CHECK(few == own);      // and the same placement off it (its score, bit for bit)
+  CHECK(own > 1000.0 * 0.1);  // a defect of decimetres: the winner's act passes the frame's margin on the way
+  // a bad count names the field, in chooseReachByAct() and in planTask()
+  ReachChoiceOptions bad;
+  bad.act_ik_iterations = -1;
+  CHECK_THAT(validateReachChoiceOptions(bad), Catch::Contains("act_ik_iterations") && Catch::Contains("got -1"));
+  PlannerOptions o = plain;
+  CHECK_THROWS_WITH(chooseReachByAct(setup, o, bad), Catch::Contains("choice.act_ik_iterations"));
+  const TaskPlanResult r = planTask(setup, plain, 2, bad);
+  CHECK(r.status == PlanStatus::InvalidProblem);
+  CHECK_THAT(r.reason, Catch::Contains("reach_choice.act_ik_iterations"));
+}
+
+TEST_CASE("goal search off a straight drive: the lazily checked fallback is the nearest collision-free placement",
+          "[planning][diff_drive]") {
+  // the door's act (its collision scene): placements around the act's start, some pushed into the wall
+  const TaskSetup setup = setupTask(doorRoomScene(), "open_door", Eigen::Vector3d(3.5, 0.0, 0.0));
+  REQUIRE(setup.ok);
+  const PlanningProblem reach = reachProblem(setup);
+  CollisionScene reach_scene = makeCollisionScene(reach);
+  GoalIkOptions face;
+  face.face_target = true;
+  const GoalConfigurationResult g = goalConfiguration(reach, reach_scene, face);
+  REQUIRE(g.found);
+  const PlanningProblem act = actProblem(setup, graspedState(setup, reach.chain.toModelQ(g.q)));
+  CollisionScene scene = makeCollisionScene(act);
+  const Model& m = act.model;
+  Data data(m);
+  GoalIkOptions plainik;
+  std::vector<Eigen::VectorXd> list;
+  std::mt19937 rng(7);
+  std::normal_distribution<double> N(0.0, 1.0);
+  for (int k = 0; k < 40; ++k) {
+    Eigen::VectorXd q = act.start;
+    for (int i = 0; i < 3; ++i) q[i] += (i < 2 ? 0.6 : 0.5) * N(rng);  // the base: some into the door or the wall
+    list.push_back(q);
+  }
+  // two of equal distance, both free: the first found is the one returned
+  Eigen::VectorXd e = Eigen::VectorXd::Zero(m.nq());
+  e[3] = 1e-3;
+  list.insert(list.begin() + 5, act.start - e);
+  list.insert(list.begin() + 5, act.start + e);
+  // the oracle: every placement checked in the order found, then the nearest (the search's way before)
+  std::vector<Eigen::VectorXd> free;
+  for (const Eigen::VectorXd& q : list)
+    if (detail::goalCollisionFree(m, data, scene, plainik, q)) free.push_back(q);
+  REQUIRE(free.size() >= 3);
+  REQUIRE(free.size() < list.size());  // some collide
+  const Eigen::VectorXd nearest = detail::nearestGoalSolution(free, act.start, act.start, plainik);
+  std::vector<Eigen::VectorXd> out;
+  REQUIRE(detail::unalignedGoalFallback(m, data, scene, plainik, act.start, list, out));
+  REQUIRE(out.size() == 1);
+  CHECK(out.front() == nearest);
+  CHECK(out.front() == act.start + e);
+  // the nearest in collision is skipped: the nearest colliding placement before the free ones farther than it
+  std::vector<Eigen::VectorXd> colliding;
+  for (const Eigen::VectorXd& q : list)
+    if (!detail::goalCollisionFree(m, data, scene, plainik, q)) colliding.push_back(q);
+  const Eigen::VectorXd c = detail::nearestGoalSolution(colliding, act.start, act.start, plainik);
+  std::vector<Eigen::VectorXd> blocked{c}, farther;
+  for (const Eigen::VectorXd& q : free)
+    if ((q - act.start).squaredNorm() > (c - act.start).squaredNorm()) blocked.push_back(q), farther.push_back(q);
+  REQUIRE(farther.size() >= 2);
+  out.clear();
+  REQUIRE(detail::unalignedGoalFallback(m, data, scene, plainik, act.start, blocked, out));
+  CHECK(out.front() == detail::nearestGoalSolution(farther, act.start, act.start, plainik));
+  CHECK(out.front() != c);
+  // with a hook the caller ranks: every free one, in the order found, and false
+  GoalIkOptions hooked;
+  hooked.score = [](const Eigen::VectorXd& q) { return q[0]; };
+  out.clear();
+  CHECK_FALSE(detail::unalignedGoalFallback(m, data, scene, hooked, act.start, list, out));
+  REQUIRE(out.size() == free.size());
+  for (std::size_t k = 0; k < free.size(); ++k) CHECK(out[k] == free[k]);
+  // none free: false, nothing returned
+  out.clear();
+  CHECK_FALSE(detail::unalignedGoalFallback(m, data, scene, plainik, act.start, colliding, out));
+  CHECK(out.empty());
+}
+
 TEST_CASE("planTask's differential-drive probe is skipped when the act from the plain reach passes the frame",
           "[planning][diff_drive][reach_choice]") {
   PlannerOptions o;

@@ -187,6 +187,11 @@ TEST_CASE("initialization: face_target puts a reaching base facing its target, t
                                                         Catch::Contains("(0, pi]"));
   o.facing_tolerance = 4.0;
   CHECK_THAT(validateGoalIkOptions(o), Catch::Contains("ik.facing_tolerance"));
+  o = {};
+  CHECK(o.ik_iterations == 150);  // the goal search's budget per attempt before the option existed
+  o.ik_iterations = 0;
+  CHECK_THAT(validateGoalIkOptions(o, "options.ik."), Catch::Contains("options.ik.ik_iterations") &&
+                                                        Catch::Contains("got 0"));
 }
 
 TEST_CASE("initialization: face_target on a closed chain keeps placements on a straight drive from the start first",

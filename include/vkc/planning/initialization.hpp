@@ -13,6 +13,7 @@
 #include <functional>
 #include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "vkc/collision/collision_scene.hpp"
@@ -753,6 +754,15 @@ inline bool goalCollisionFree(const Model& m, Data& data, CollisionScene& scene,
   return !scene.isColliding(options.penetration_tolerance);
 }
 
+// The result of a goal search that found `q`.
+inline GoalConfigurationResult goalFound(GoalConfigurationResult& res, Eigen::VectorXd q,
+                                         std::chrono::steady_clock::time_point t0) {
+  res.q = std::move(q);
+  res.found = true;
+  res.time = secondsSince(t0);
+  return res;
+}
+
 // The result of a goal search stopped by its deadline.
 inline GoalConfigurationResult goalTimedOut(GoalConfigurationResult& res, std::chrono::steady_clock::time_point t0) {
   res.timed_out = true;
@@ -943,6 +953,34 @@ inline Eigen::VectorXd nearestGoalSolution(const std::vector<Eigen::VectorXd>& s
   return q;
 }
 
+// Step 5b (GoalIkOptions::face_target on a closed chain, no placement on a straight drive found): the converged
+// placements off a straight drive, kept in the order found without a collision check (most searches find aligned
+// ones, and then never use these), checked now. Without GoalIkOptions::score, score_below and variants the result is
+// the nearest collision-free one (squared distance from `start`, the first of equals), so they are checked nearest
+// first until one is free: `solutions` gets it alone and the function returns true (the caller returns it). With a
+// hook, `solutions` gets every collision-free one, in the order found, and the function returns false (the caller
+// goes on as with aligned solutions). Either way the configuration returned is the one checking every placement as
+// it was found gives.
+inline bool unalignedGoalFallback(const Model& m, Data& data, CollisionScene& scene, const GoalIkOptions& options,
+                                  const Eigen::VectorXd& start, const std::vector<Eigen::VectorXd>& unaligned,
+                                  std::vector<Eigen::VectorXd>& solutions) {
+  if (options.score || options.score_below || options.variants) {
+    for (const Eigen::VectorXd& q : unaligned)
+      if (goalCollisionFree(m, data, scene, options, q)) solutions.push_back(q);
+    return false;
+  }
+  std::vector<std::pair<double, std::size_t>> order;
+  order.reserve(unaligned.size());
+  for (std::size_t k = 0; k < unaligned.size(); ++k) order.emplace_back((unaligned[k] - start).squaredNorm(), k);
+  std::sort(order.begin(), order.end());  // by distance, then by the order found (the first of equals wins)
+  for (const auto& [d, k] : order)
+    if (goalCollisionFree(m, data, scene, options, unaligned[k])) {
+      solutions.push_back(unaligned[k]);
+      return true;
+    }
+  return false;
+}
+
 // Step 4c (GoalIkOptions::face_target): up to `max_attempts` IK solves from seeds on a ring around the target,
 // facing it (every other one with the base held at the seed); the collision-free solutions whose base faces the
 // target, at most `keep_solutions`. Counts the attempts and keeps the best unconverged residual in `res`; false if
@@ -993,10 +1031,9 @@ inline bool callerSeedSearch(const Model& m, Data& data, CollisionScene& scene, 
       if (r.residual < best_residual) best_residual = r.residual, res.q = r.q;
       continue;
     }
-    if (!goalCollisionFree(m, data, scene, options, r.q)) continue;
     if (align && !baseAlignedWithDrive(r.q, start, ix, iy, iyaw, options.facing_tolerance))
-      unaligned.push_back(r.q);
-    else
+      unaligned.push_back(r.q);  // checked for collisions only if needed (unalignedGoalFallback())
+    else if (goalCollisionFree(m, data, scene, options, r.q))
       solutions.push_back(r.q);
   }
   return true;
@@ -1074,10 +1111,7 @@ inline GoalConfigurationResult goalConfiguration(
       return detail::goalTimedOut(res, t0);
     if (!solutions.empty()) {
       detail::addGoalVariants(m, data, scene, options, solutions);
-      res.q = detail::nearestGoalSolution(solutions, problem.start, res.q, options);
-      res.found = true;
-      res.time = detail::secondsSince(t0);
-      return res;
+      return detail::goalFound(res, detail::nearestGoalSolution(solutions, problem.start, res.q, options), t0);
     }
   }
   for (int a = 0; a < total && static_cast<int>(solutions.size()) < options.keep_solutions; ++a) {
@@ -1098,19 +1132,19 @@ inline GoalConfigurationResult goalConfiguration(
       if (r.residual < best_residual) best_residual = r.residual, res.q = r.q;
       continue;
     }
-    if (!detail::goalCollisionFree(m, data, scene, options, r.q)) continue;
-    if (align && !detail::baseAlignedWithDrive(r.q, problem.start, ix, iy, iyaw, options.facing_tolerance)) {
-      unaligned.push_back(r.q);
-      continue;
-    }
-    solutions.push_back(r.q);
+    if (align && !detail::baseAlignedWithDrive(r.q, problem.start, ix, iy, iyaw, options.facing_tolerance))
+      unaligned.push_back(r.q);  // checked for collisions only if needed (unalignedGoalFallback())
+    else if (detail::goalCollisionFree(m, data, scene, options, r.q))
+      solutions.push_back(r.q);
   }
   if (options.try_unperturbed_seed && (!options.fallback_seeds.empty() || options.fallback_seed_source) &&
       static_cast<int>(solutions.size()) < options.keep_solutions &&
       !detail::fallbackSeedSearch(m, data, scene, link, target, seed, mask, ik, options, align, problem.start, ix, iy,
                                   iyaw, res, best_residual, solutions, unaligned))
     return detail::goalTimedOut(res, t0);
-  if (solutions.empty()) solutions = unaligned;
+  if (solutions.empty() && !unaligned.empty() &&
+      detail::unalignedGoalFallback(m, data, scene, options, problem.start, unaligned, solutions))
+    return detail::goalFound(res, solutions.front(), t0);  // the nearest free one (no hook ranks them otherwise)
   if (solutions.empty()) {
     res.reason = detail::cat("no collision-free goal configuration in ", res.attempts,
                              " IK attempts (best IK residual ", best_residual, ")");
@@ -1118,10 +1152,7 @@ inline GoalConfigurationResult goalConfiguration(
     return res;
   }
   detail::addGoalVariants(m, data, scene, options, solutions);
-  res.q = detail::nearestGoalSolution(solutions, problem.start, res.q, options);
-  res.found = true;
-  res.time = detail::secondsSince(t0);
-  return res;
+  return detail::goalFound(res, detail::nearestGoalSolution(solutions, problem.start, res.q, options), t0);
 }
 
 /// @brief Move every waypoint of an initial trajectory onto the closed chain of Eq. (2), keeping the goal joints.

@@ -239,7 +239,8 @@ inline bool plainProbeWorthPlanning(const TaskSetup& setup, const PlannerOptions
 /// is 1000 times the depth (m, summed over the waypoints) to which the robot's links other than the base pass within
 /// \f$d_{safe}\f$ + buffer of the object's fixed link and within \f$d_{safe}\f$ of each other over the act's
 /// initial trajectory from the solution (10 if the act finds no goal placement: goalConfiguration() with
-/// `face_target`, its first placement on a straight drive, then interpolatedInitialization(), driveInitialization() and closedChainDriveInitialization()),
+/// `face_target` and `choice.act_ik_iterations` IK iterations per attempt, its first placement on a straight drive,
+/// then interpolatedInitialization(), driveInitialization() and closedChainDriveInitialization()),
 /// plus the squared distance from the reach's start. The act's problem is built once, at the first solution scored
 /// (actProblem() of graspedState()): the grasp is the same at every solution, only the start differs.
 ///
@@ -250,7 +251,7 @@ inline bool plainProbeWorthPlanning(const TaskSetup& setup, const PlannerOptions
 /// others coarse to fine, plus the squared distance). `score` gives the full score.
 /// @param setup the task (from setupTask()); copied into the hooks.
 /// @param options the planner settings of both stages, changed in place.
-/// @param choice the base shifts.
+/// @param choice the base shifts and the IK budget of the rank's act goal searches.
 /// @throws vkc::InvalidArgument for a bad `choice` (validateReachChoiceOptions()) or an unusable setup.
 inline void chooseReachByAct(const TaskSetup& setup, PlannerOptions& options, const ReachChoiceOptions& choice = {}) {
   check(setup.ok, "chooseReachByAct: the task's start is unusable: ", setup.reason);
