@@ -246,3 +246,43 @@ TEST_CASE("household: from a reach in another arm branch the narrow door's push 
   CHECK(push(push.rows() - 1, 0) < 4.45);
   CHECK(lastValue(r, "base_x") > 4.55 + setup.scene.robot.length / 2);
 }
+
+// The cabinet behind the chair: from these starts (sampleStarts seed 42, the IV-D harness's) the act's first goal
+// search finds only a goal with the base turned about 3 rad from where it holds the handle; its initial trajectory
+// cannot be projected onto the closed chain (steps of 1.3-1.6 rad), so plan()'s first attempt spent ~1 s of SCO on
+// it and failed validation (closed-chain error ~2.5). The act now optimizes toward the first goal whose
+// initialization holds the chain (detail::actGoalOnChain()), in one attempt.
+TEST_CASE("household: the cabinet's act starts from an initialization that holds the closed chain, in one attempt",
+          "[planning][household]") {
+  const Scene s = householdScene();
+  const PlannerOptions options = testing::untimedOptions();
+  const std::vector<Eigen::Vector3d> starts = sampleStarts(s, "open_cabinet", 12, 42);
+  REQUIRE(starts.size() == 12);
+  for (const int i : {0, 4, 7, 11}) {
+    const SequenceResult r = planSequence(setupSequence(s, starts[static_cast<std::size_t>(i)]),
+                                          sceneTaskActions(s, "open_cabinet"), options);
+    CAPTURE(i, r.reason);
+    REQUIRE(r.status == PlanStatus::Success);
+    REQUIRE(r.actions.size() == 1);
+    CHECK(r.actions[0].attempts == 1);
+    REQUIRE(r.actions[0].stages.size() == 3);
+    const StageResult& act = r.actions[0].stages[1];
+    REQUIRE(act.name == "act");
+    CHECK(act.plan.attempts == 1);
+    const Eigen::MatrixXd& init = act.plan.initial_trajectory;
+    REQUIRE(init.rows() == options.steps);
+    double step = 0.0;
+    for (Eigen::Index t = 0; t + 1 < init.rows(); ++t)
+      step = std::max(step, (init.row(t + 1) - init.row(t)).cwiseAbs().maxCoeff());
+    CHECK(step <= options.velocity_limit);
+    CHECK(detail::actInitHoldsChain(act.problem, act.plan.goal_configuration, options, detail::noDeadline()));
+    // plan()'s own first goal search: the base turned by more than 2.5 rad, an initialization that breaks the chain
+    CollisionScene scene = makeCollisionScene(act.problem);
+    const GoalConfigurationResult first = detail::actGoalSearch(act.problem, scene, options, 0, detail::noDeadline());
+    REQUIRE(first.found);
+    const int yaw = act.problem.model.qIndex(act.problem.base_joints[2]);
+    CHECK(std::abs(first.q[yaw] - act.problem.start[yaw]) > 2.5);
+    CHECK_FALSE(detail::actInitHoldsChain(act.problem, first.q, options, detail::noDeadline()));
+    CHECK(std::abs(act.plan.goal_configuration[yaw] - act.problem.start[yaw]) < 2.0);
+  }
+}
