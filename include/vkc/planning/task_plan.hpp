@@ -707,15 +707,13 @@ inline GoalConfigurationResult actGoalSearch(const PlanningProblem& held, Collis
 }
 
 // The goal configuration of an act on a closed chain with a holonomic base, chosen before plan(): up to
-// kActGoalSearches of plan()'s goal searches (actGoalSearch()). When the first search's goal holds the closed chain
-// (actInitHoldsChain(); the usual case) the options are left as they are: plan() finds that goal again, and its
-// later attempts run as they would (handing it over with keep_solutions 1 would change them: the door's second
-// attempt then keeps its first solution instead of the nearest). Otherwise the first later goal that holds becomes
-// the only caller seed of plan()'s goal search (GoalIkOptions::seeds, keep_solutions 1), so plan() optimizes toward
-// it; its further attempts, if any, draw seeds as before and keep the first solution. The cost is one more goal
-// search, A* and projection per act. Options unchanged too when no search finds such a goal (plan() then runs as
-// without this), for a differential-drive base (plan() ranks its placements by the initial trajectory itself), a
-// Stationary initialization, caller seeds already set or the unperturbed seed off, or no closed chain.
+// kActGoalSearches of plan()'s goal searches (actGoalSearch()), and the first goal whose initial trajectory holds
+// the closed chain (actInitHoldsChain()) becomes the only caller seed of plan()'s goal search (GoalIkOptions::seeds,
+// keep_solutions 1), so plan() optimizes toward it; its further attempts, if any, draw seeds as before and keep
+// the first solution. When the first search's goal holds (the usual case) plan() optimizes toward the goal it
+// would have chosen itself. Options unchanged when no search finds such a goal (plan() then runs as without this),
+// for a differential-drive base (plan() ranks its placements by the initial trajectory itself), a Stationary
+// initialization, caller seeds already set or the unperturbed seed off, or no closed chain.
 inline void actGoalOnChain(const PlanningProblem& act, PlannerOptions& options,
                            std::chrono::steady_clock::time_point deadline) {
   if (act.closed_chains.empty() || options.base.model != BaseModel::Holonomic ||
@@ -727,7 +725,6 @@ inline void actGoalOnChain(const PlanningProblem& act, PlannerOptions& options,
     const GoalConfigurationResult goal = actGoalSearch(held, scene, options, k, deadline);
     if (goal.timed_out) return;
     if (!goal.found || !actInitHoldsChain(held, goal.q, options, deadline)) continue;
-    if (k == 0) return;  // plan()'s own first goal: plan() as without this (its later attempts too)
     options.ik.seeds = {goal.q};
     options.ik.keep_solutions = 1;
     return;
