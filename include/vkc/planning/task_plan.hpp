@@ -665,72 +665,6 @@ inline void actGoalSeeds(const PlanningProblem& act, const RobotInfo& robot, Pla
   };
 }
 
-// Goal searches of an act tried by actGoalOnChain(): plan()'s own attempts draw seeds seed + 1000 k, and an act's
-// goal search costs a few ms against about 1 s of SCO on an initial trajectory that cannot hold the closed chain.
-inline constexpr int kActGoalSearches = 4;
-
-// Whether the initial trajectory toward the act's goal configuration `q` can hold the closed chain: plan()'s own
-// initialization (the A* base path, the other joints interpolated, clamped to the joint limits, projected onto the
-// closed chain of Eq. (2) by projectOntoClosedChain()) keeps every step within the velocity limit of Eq. (5). A
-// goal with the base turned about 3 rad from where it holds the handle (the cabinet behind the chair) passes the
-// goal search, but the projection fails on half the waypoints and leaves steps of 1.3-1.6 rad: the velocity rows
-// are hard, the first QP is infeasible and the SCO spends its penalty passes on a closed-chain error of ~2.5.
-inline bool actInitHoldsChain(const PlanningProblem& held, const Eigen::VectorXd& q, const PlannerOptions& options,
-                              std::chrono::steady_clock::time_point deadline) {
-  const Model& m = held.model;
-  const int T = options.steps;
-  Eigen::MatrixXd init = options.init == InitMethod::AStar
-                             ? astarInitialization(held, q, T, options.grid).trajectory
-                             : interpolatedInitialization(held.start, q, T);
-  for (int t = 0; t < T; ++t)
-    init.row(t) = init.row(t).transpose().cwiseMax(m.lowerLimits()).cwiseMin(m.upperLimits()).transpose();
-  projectOntoClosedChain(held, init, 1.0, deadline);
-  for (int t = 0; t + 1 < T; ++t)
-    if ((init.row(t + 1) - init.row(t)).cwiseAbs().maxCoeff() > options.velocity_limit) return false;
-  return true;
-}
-
-// Goal search k of an act (k = 0, 1, ...) as plan()'s attempt k runs it: goalConfiguration() of `held` (the act
-// with its latch keys held) with `options.ik`, its seed + 1000 k, the unperturbed seed only in search 0, and in
-// search 0 the act_follow_seeds fallback (followingActSeeds()) unless the caller gave fallback seeds.
-inline GoalConfigurationResult actGoalSearch(const PlanningProblem& held, CollisionScene& scene,
-                                             const PlannerOptions& options, int k,
-                                             std::chrono::steady_clock::time_point deadline) {
-  GoalIkOptions search = options.ik;
-  search.seed = options.ik.seed + 1000u * static_cast<unsigned>(k);
-  if (k > 0) search.try_unperturbed_seed = false;
-  if (k == 0 && options.act_follow_seeds > 0 && search.fallback_seeds.empty() && !search.fallback_seed_source)
-    search.fallback_seed_source = [&held, &scene, &options, deadline]() {
-      return followingActSeeds(held, scene, options.act_follow_seeds, deadline);
-    };
-  return goalConfiguration(held, scene, search, deadline);
-}
-
-// The goal configuration of an act on a closed chain with a holonomic base, chosen before plan(): up to
-// kActGoalSearches of plan()'s goal searches (actGoalSearch()), and the first goal whose initial trajectory holds
-// the closed chain (actInitHoldsChain()) becomes the only caller seed of plan()'s goal search (GoalIkOptions::seeds,
-// keep_solutions 1), so plan() optimizes toward it; its further attempts, if any, draw seeds as before and keep
-// the first solution. When the first search's goal holds (the usual case) plan() optimizes toward the goal it
-// would have chosen itself. Options unchanged when no search finds such a goal (plan() then runs as without this),
-// for a differential-drive base (plan() ranks its placements by the initial trajectory itself), a Stationary
-// initialization, caller seeds already set or the unperturbed seed off, or no closed chain.
-inline void actGoalOnChain(const PlanningProblem& act, PlannerOptions& options,
-                           std::chrono::steady_clock::time_point deadline) {
-  if (act.closed_chains.empty() || options.base.model != BaseModel::Holonomic ||
-      options.init == InitMethod::Stationary || !options.ik.seeds.empty() || !options.ik.try_unperturbed_seed)
-    return;
-  const PlanningProblem held = withHeldLatchKeys(act, latchesOpenedByGoal(act, options));
-  CollisionScene scene = makeCollisionScene(held);
-  for (int k = 0; k < kActGoalSearches && !pastDeadline(deadline); ++k) {
-    const GoalConfigurationResult goal = actGoalSearch(held, scene, options, k, deadline);
-    if (goal.timed_out) return;
-    if (!goal.found || !actInitHoldsChain(held, goal.q, options, deadline)) continue;
-    options.ik.seeds = {goal.q};
-    options.ik.keep_solutions = 1;
-    return;
-  }
-}
-
 // Operate: reach and attach unless held, then ONE joint goal on the closed chain (actProblem(), Eq. (2));
 // release the handle at the end if asked (the object rests at its new joint value).
 inline bool operateStages(ActionResult& r, const SequenceSetup& setup, VkcState& state, const Action& a,
@@ -742,13 +676,7 @@ inline bool operateStages(ActionResult& r, const SequenceSetup& setup, VkcState&
   view.goals = {{state.object(a.object).jointName(a.joint), a.value, a.joint_tolerance}};
   PlannerOptions act_options = held ? first : options;
   PlanningProblem act = actProblem(view, state);
-  if (a.base_on_start_side) {
-    actGoalSeeds(act, setup.scene.robot, act_options);
-  } else {
-    PlanningProblem gridded = act;  // the act as runStage() gives it to plan(): its A* grid sees the furniture
-    if (setup.objects_in_grid) addGridOnlyObstacles(gridded, state);
-    actGoalOnChain(gridded, act_options, deadline);
-  }
+  if (a.base_on_start_side) actGoalSeeds(act, setup.scene.robot, act_options);
   if (!runStage(r, "act", std::move(act), state, act_options, setup, deadline)) return false;
   state = state.withConfiguration(lastModelQ(r.stages.back().plan));
   if (!a.release) return true;
