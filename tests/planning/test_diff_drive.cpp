@@ -419,16 +419,37 @@ TEST_CASE("drawer with a differential-drive base from seeded starts: validated, 
   CHECK(ok == 3);
 }
 
+// `o` with a differential-drive base whose goal searches face the target.
+PlannerOptions facingDiffDrive(PlannerOptions o = PlannerOptions()) {
+  o.base.model = BaseModel::DifferentialDrive;
+  o.ik.face_target = true;
+  return o;
+}
+
+// The door task from (3.5, 0, 0): its setup, its reach problem and the reach's goal facing the handle.
+struct FacingDoorReach {
+  TaskSetup setup;
+  PlanningProblem reach;
+  GoalConfigurationResult goal;
+};
+FacingDoorReach facingDoorReach() {
+  TaskSetup setup = setupTask(doorRoomScene(), "open_door", Eigen::Vector3d(3.5, 0.0, 0.0));
+  REQUIRE(setup.ok);
+  PlanningProblem reach = reachProblem(setup);
+  CollisionScene scene = makeCollisionScene(reach);
+  GoalIkOptions face;
+  face.face_target = true;
+  GoalConfigurationResult goal = goalConfiguration(reach, scene, face);
+  REQUIRE(goal.found);
+  return FacingDoorReach{std::move(setup), std::move(reach), std::move(goal)};
+}
+
 TEST_CASE("reach chosen by the act: the arm's branches keep the hand, the hooks leave the act's size alone",
           "[planning][diff_drive][reach_choice]") {
-  const TaskSetup setup = setupTask(doorRoomScene(), "open_door", Eigen::Vector3d(3.5, 0.0, 0.0));
-  REQUIRE(setup.ok);
-  const PlanningProblem reach = reachProblem(setup);
-  CollisionScene scene = makeCollisionScene(reach);
-  GoalIkOptions ik;
-  ik.face_target = true;
-  const GoalConfigurationResult q = goalConfiguration(reach, scene, ik);
-  REQUIRE(q.found);
+  const FacingDoorReach door = facingDoorReach();
+  const TaskSetup& setup = door.setup;
+  const PlanningProblem& reach = door.reach;
+  const GoalConfigurationResult& q = door.goal;
   const int nq = reach.model.nq();
 
   PlannerOptions o;
@@ -505,9 +526,7 @@ TEST_CASE("the reach chosen by the act: the bounded scores pick what the full sc
   const TaskSetup setup = setupTask(doorRoomScene(), "open_door", Eigen::Vector3d(3.5, 0.0, 0.0));
   REQUIRE(setup.ok);
   const PlanningProblem reach = reachProblem(setup);
-  PlannerOptions o;
-  o.base.model = BaseModel::DifferentialDrive;
-  o.ik.face_target = true;
+  PlannerOptions o = facingDiffDrive();
   const PlannerOptions plain = o;
   chooseReachByAct(setup, o);
   std::vector<Eigen::VectorXd> scored;  // every solution the goal search scored, the bound and the score given
@@ -562,9 +581,7 @@ TEST_CASE("the reach chosen by the act: the act's goal searches of the rank with
   const TaskSetup setup = setupTask(doorRoomScene(), "open_door", Eigen::Vector3d(3.5, 0.0, 0.0));
   REQUIRE(setup.ok);
   const PlanningProblem reach = reachProblem(setup);
-  PlannerOptions plain;
-  plain.base.model = BaseModel::DifferentialDrive;
-  plain.ik.face_target = true;
+  const PlannerOptions plain = facingDiffDrive();
   auto pick = [&](int iterations, double& score) {
     PlannerOptions o = plain;
     ReachChoiceOptions choice;
@@ -596,15 +613,9 @@ TEST_CASE("the reach chosen by the act: the act's goal searches of the rank with
 TEST_CASE("goal search off a straight drive: the lazily checked fallback is the nearest collision-free placement",
           "[planning][diff_drive]") {
   // the door's act (its collision scene): placements around the act's start, some pushed into the wall
-  const TaskSetup setup = setupTask(doorRoomScene(), "open_door", Eigen::Vector3d(3.5, 0.0, 0.0));
-  REQUIRE(setup.ok);
-  const PlanningProblem reach = reachProblem(setup);
-  CollisionScene reach_scene = makeCollisionScene(reach);
-  GoalIkOptions face;
-  face.face_target = true;
-  const GoalConfigurationResult g = goalConfiguration(reach, reach_scene, face);
-  REQUIRE(g.found);
-  const PlanningProblem act = actProblem(setup, graspedState(setup, reach.chain.toModelQ(g.q)));
+  const FacingDoorReach door = facingDoorReach();
+  const PlanningProblem act =
+      actProblem(door.setup, graspedState(door.setup, door.reach.chain.toModelQ(door.goal.q)));
   CollisionScene scene = makeCollisionScene(act);
   const Model& m = act.model;
   Data data(m);
@@ -698,9 +709,7 @@ TEST_CASE("the door's act with a differential-drive base plans at its first atte
     q = r.q;
   }
   const PlanningProblem act = actProblem(setup, graspedState(setup, reach.chain.toModelQ(q)));
-  PlannerOptions o = testing::untimedOptions();
-  o.base.model = BaseModel::DifferentialDrive;
-  o.ik.face_target = true;
+  PlannerOptions o = facingDiffDrive(testing::untimedOptions());
   // the cause of the first attempts that failed: 60 drawn seeds (the default goal search) give one placement on a
   // straight drive, 2.5 m through the doorway with the arm stretched, from which the closed chain cannot be kept
   const PlanningProblem held = detail::withHeldLatchKeys(act, detail::latchesOpenedByGoal(act, o));
