@@ -1177,7 +1177,9 @@ class ScoDriver {
         inexact_gap_ = gap;
         return QpStopVerdict::Stop;
       }
-      return approxConverged(a + gap, old_merit, feasible_now) ? QpStopVerdict::Stop : QpStopVerdict::Continue;
+      if (!approxConverged(a + gap, old_merit, feasible_now)) return QpStopVerdict::Continue;
+      inexact_gap_ = 0.0;  // a converged stop: no inexact step's gap may carry over to this QP's step
+      return QpStopVerdict::Stop;
     };
   }
 
