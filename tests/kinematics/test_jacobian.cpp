@@ -165,6 +165,10 @@ TEST_CASE("FK of one link's path gives that path's poses bit for bit and leaves 
     }
     CHECK_THROWS_AS(vkc::jointPath(m, m.nlinks()), vkc::InvalidArgument);
     CHECK_THROWS_AS(vkc::forwardKinematicsPath(m, part, Eigen::VectorXd::Zero(m.nq() + 1), {}), vkc::InvalidArgument);
+    const int past_last_joint = m.nlinks() - 1;  // one joint per link but the root
+    CHECK_THROWS_WITH(vkc::forwardKinematicsPath(m, part, Eigen::VectorXd::Zero(m.nq()), {past_last_joint}),
+                      Catch::Contains("joint index " + std::to_string(past_last_joint)) &&
+                          Catch::Contains("out of range"));
   }
   CHECK(compared > 100);
 }

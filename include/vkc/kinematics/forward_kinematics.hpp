@@ -84,6 +84,16 @@ void forwardKinematicsJoint(const ModelTpl<Scalar>& model, DataTpl<Scalar>& data
   }
 }
 
+// The argument checks of forwardKinematics() and forwardKinematicsPath() (`who` names the caller).
+template <typename Scalar>
+void checkFkArguments(const ModelTpl<Scalar>& model, const DataTpl<Scalar>& data, Eigen::Index q_size,
+                      const char* who) {
+  check(q_size == model.nq(), who, ": q has size ", q_size, ", expected nq = ", model.nq(), " for model '",
+        model.name(), "'");
+  check(static_cast<int>(data.link_poses.size()) == model.nlinks(), who, ": data was made for another model (",
+        data.link_poses.size(), " links, model '", model.name(), "' has ", model.nlinks(), ")");
+}
+
 }  // namespace detail
 
 /// @brief Forward kinematics: the world pose of every link (and every joint frame) at configuration q.
@@ -98,11 +108,7 @@ void forwardKinematicsJoint(const ModelTpl<Scalar>& model, DataTpl<Scalar>& data
 /// @throws vkc::InvalidArgument if q has the wrong size.
 template <typename Scalar, typename Derived>
 void forwardKinematics(const ModelTpl<Scalar>& model, DataTpl<Scalar>& data, const Eigen::MatrixBase<Derived>& q) {
-  check(q.size() == model.nq(), "forwardKinematics: q has size ", q.size(), ", expected nq = ", model.nq(),
-        " for model '", model.name(), "'");
-  check(static_cast<int>(data.link_poses.size()) == model.nlinks(),
-        "forwardKinematics: data was made for another model (", data.link_poses.size(), " links, model '",
-        model.name(), "' has ", model.nlinks(), ")");
+  detail::checkFkArguments(model, data, q.size(), "forwardKinematics");
   data.q = q.template cast<Scalar>();
   data.link_poses[0].setIdentity();
   const int nj = static_cast<int>(model.jointKinematics().size());
@@ -116,15 +122,15 @@ void forwardKinematics(const ModelTpl<Scalar>& model, DataTpl<Scalar>& data, con
 /// @param data workspace of the same model (written: q and the path's poses).
 /// @param q configuration of size `model.nq()`.
 /// @param path the joint indices from the root to the link, ascending (jointPath()).
-/// @throws vkc::InvalidArgument if q has the wrong size.
+/// @throws vkc::InvalidArgument if q has the wrong size or a path entry is not a joint index.
 template <typename Scalar, typename Derived>
 void forwardKinematicsPath(const ModelTpl<Scalar>& model, DataTpl<Scalar>& data, const Eigen::MatrixBase<Derived>& q,
                            const std::vector<int>& path) {
-  check(q.size() == model.nq(), "forwardKinematicsPath: q has size ", q.size(), ", expected nq = ", model.nq(),
-        " for model '", model.name(), "'");
-  check(static_cast<int>(data.link_poses.size()) == model.nlinks(),
-        "forwardKinematicsPath: data was made for another model (", data.link_poses.size(), " links, model '",
-        model.name(), "' has ", model.nlinks(), ")");
+  detail::checkFkArguments(model, data, q.size(), "forwardKinematicsPath");
+  const int nj = static_cast<int>(model.jointKinematics().size());
+  for (int j : path)
+    check(j >= 0 && j < nj, "forwardKinematicsPath: joint index ", j, " in the path is out of range [0, ", nj,
+          ") for model '", model.name(), "'");
   data.q = q.template cast<Scalar>();
   data.link_poses[0].setIdentity();
   for (int j : path) detail::forwardKinematicsJoint(model, data, j);
