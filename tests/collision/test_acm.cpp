@@ -84,6 +84,40 @@ TEST_CASE("user link-link and link-obstacle pairs; unknown names throw", "[colli
   CHECK_FALSE(with_ball.isColliding());
 }
 
+TEST_CASE("a link pair allowed or disallowed after a query changes the next queries", "[collision][acm]") {
+  // the scene keeps its own list of the link pairs to check: every change of the matrix must reach it
+  const Model model = armWithExtras();
+  Data data(model);
+  CollisionScene scene(model);
+  forwardKinematics(model, data, Eigen::VectorXd::Zero(model.nq()));
+  scene.update(model, data);
+  const int upper = model.linkIndex("upper_arm"), cover = model.linkIndex("elbow_cover");
+  auto reportsCover = [&]() {
+    int n = 0;
+    for (const Contact& c : scene.contacts(0.0)) n += c.link_a == upper && c.link_b == cover;
+    return n;
+  };
+  REQUIRE(reportsCover() == 1);  // the ball overlaps the upper arm
+  CHECK(scene.isColliding());
+  AllowedCollisionMatrix& acm = scene.allowedCollisions();
+  const auto r0 = acm.revision();
+  acm.allow("upper_arm", "elbow_cover");
+  CHECK(acm.revision() > r0);
+  CHECK(reportsCover() == 0);
+  CHECK(scene.contacts(0.0).empty());
+  CHECK_FALSE(scene.isColliding());
+  const auto r1 = acm.revision();
+  acm.disallow("elbow_cover", "upper_arm");
+  CHECK(acm.revision() > r1);
+  CHECK(reportsCover() == 1);
+  CHECK(scene.isColliding());
+  // a copy rebuilds its own list from the copied matrix
+  acm.allow("upper_arm", "elbow_cover");
+  CollisionScene copy(scene);
+  CHECK(copy.contacts(0.0).empty());
+  CHECK(acm.revision() == copy.allowedCollisions().revision());
+}
+
 TEST_CASE("sampling pass marks always / never pairs, saves and reloads", "[collision][acm]") {
   const Model model = armWithExtras();
   CollisionScene scene(model);

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <algorithm>
+#include <cstdint>
 #include <fstream>
 #include <optional>
 #include <sstream>
@@ -111,12 +112,18 @@ class AllowedCollisionMatrix {
     table_.assign(n * n, kNone);
     for (size_t i = 0; i < n_old; ++i)
       for (size_t j = 0; j < n_old; ++j) table_[i * n + j] = old[i * n_old + j];
+    ++revision_;
     return static_cast<int>(n - 1) - nlinks_;
   }
 
   /// @brief Number of links the matrix covers.
   /// @return the link count of the model it was made for.
   int nlinks() const { return nlinks_; }
+  /// @brief A counter that every change of the matrix increments (allow(), disallow(), addObstacle(), read()):
+  ///   callers that cache something derived from the matrix compare it to know when to rebuild.
+  /// @return the number of changes so far.
+  std::uint64_t revision() const { return revision_; }
+
   /// @brief Number of registered obstacles.
   /// @return the obstacle count.
   int nobstacles() const { return static_cast<int>(names_.size()) - nlinks_; }
@@ -137,6 +144,7 @@ class AllowedCollisionMatrix {
   void disallow(const std::string& a, const std::string& b) {
     const auto [i, j] = pairIndices(a, b, "disallow");
     table_[i * names_.size() + j] = table_[j * names_.size() + i] = kNone;
+    ++revision_;
   }
   /// @brief Whether a pair is allowed (skipped), by names.
   /// @param a a link or obstacle name.
@@ -245,6 +253,7 @@ class AllowedCollisionMatrix {
   }
   void set(size_t i, size_t j, AllowedReason r) {
     table_[i * names_.size() + j] = table_[j * names_.size() + i] = static_cast<signed char>(r);
+    ++revision_;
   }
   int lookup(const std::string& name, const char* what) const {
     auto it = index_.find(name);
@@ -264,6 +273,7 @@ class AllowedCollisionMatrix {
   std::vector<std::string> names_;
   std::unordered_map<std::string, int> index_;
   std::vector<signed char> table_;  // row-major names_.size()^2, kNone or an AllowedReason
+  std::uint64_t revision_ = 0;      // see revision()
 };
 
 }  // namespace vkc

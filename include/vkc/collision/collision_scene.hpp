@@ -5,11 +5,13 @@
 #include <fcl/fcl.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <limits>
 #include <memory>
 #include <optional>
 #include <string>
 #include <tuple>
+#include <utility>
 #include <vector>
 
 #include "vkc/collision/allowed_collision_matrix.hpp"
@@ -61,7 +63,9 @@ struct StaticObstacle {
 /// Every collision Geometry of every link becomes an FCL object (boxes, cylinders, spheres and capsules as FCL
 /// primitives, meshes as `fcl::BVHModel<fcl::OBBRSSd>`); every obstacle Geometry too. Link objects live in one
 /// `fcl::DynamicAABBTreeCollisionManagerd`, obstacles in another, so a query only runs the narrow phase on the
-/// pairs whose AABBs are closer than the query threshold.
+/// pairs whose AABBs are closer than the query threshold. Link–link pairs of contacts() and isColliding() come from
+/// a list of the pairs the allowed-collision matrix checks (rebuilt when it changes, AllowedCollisionMatrix::revision()),
+/// each culled by its AABBs: a robot's links are mostly allowed pairs (neighbours), which a tree walk visits one by one.
 ///
 /// Design (Model / Data split): the FCL objects carry mutable transforms, so the scene is the workspace. Build it
 /// once, then per state call forwardKinematics(model, data, q) and update(model, data), then query. One scene per
@@ -680,11 +684,38 @@ class CollisionScene {
     return false;
   }
 
+  // The link-link pairs a query must look at (link items on different links, not allowed), rebuilt when the
+  // allowed-collision matrix changes: a robot's tree holds many adjacent, allowed pairs that FCL's self-distance
+  // traversal would visit one by one.
+  const std::vector<std::pair<int, int>>& selfPairs() {
+    if (self_pairs_revision_ == acm_.revision() && self_pairs_valid_) return self_pairs_;
+    self_pairs_.clear();
+    for (int a = 0; a < static_cast<int>(link_items_.size()); ++a)
+      for (int b = a + 1; b < static_cast<int>(link_items_.size()); ++b) {
+        const int la = link_items_[a].link, lb = link_items_[b].link;
+        if (la != lb && !acm_.linksAllowed(std::min(la, lb), std::max(la, lb))) self_pairs_.emplace_back(a, b);
+      }
+    self_pairs_revision_ = acm_.revision();
+    self_pairs_valid_ = true;
+    return self_pairs_;
+  }
+
   void runQuery(Query& q) {
     q.found = false;
     q.narrow = 0;
     if (!link_objects_.empty()) {
-      link_manager_->distance(&q, &CollisionScene::distanceCallback);
+      if (q.mode == Mode::Min) {
+        link_manager_->distance(&q, &CollisionScene::distanceCallback);
+      } else {
+        // All and First: every pair the tree would visit (AABBs closer than the threshold) is one pairCallback
+        // rejects by its own AABB test, so the explicit list of checked pairs gives the same contacts (in another
+        // order: contacts() sorts them unless told not to) and the same verdict, without the tree walk.
+        double dist = 0.0;
+        for (const auto& [a, b] : selfPairs())
+          if (distanceCallback(link_objects_[static_cast<std::size_t>(a)].get(),
+                               link_objects_[static_cast<std::size_t>(b)].get(), &q, dist))
+            break;
+      }
       if (!(q.mode == Mode::First && q.found) && !q.self_only && !obstacle_objects_.empty())
         link_manager_->distance(obstacle_manager_.get(), &q, &CollisionScene::distanceCallback);
     }
@@ -707,6 +738,9 @@ class CollisionScene {
   std::vector<Eigen::Isometry3d, Eigen::aligned_allocator<Eigen::Isometry3d>> link_pose_cache_;
   std::vector<Contact> scratch_;
   int last_narrow_phase_ = 0;
+  std::vector<std::pair<int, int>> self_pairs_;  // selfPairs(): link item pairs to check
+  std::uint64_t self_pairs_revision_ = 0;        // the matrix's revision() they were built for
+  bool self_pairs_valid_ = false;
 };
 
 }  // namespace vkc
