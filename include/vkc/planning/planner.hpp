@@ -637,6 +637,68 @@ struct AttemptStep {
   std::string reason;                                         ///< for Stop: the reason returned
 };
 
+inline double driveActPlacementScore(const PlanContext& c, const Eigen::VectorXd& q, double own, double below);
+
+/// The largest defect (initialTrajectoryDefect() at \f$d_{safe}\f$: m and rad summed over the waypoints) of the
+/// straight drive toward the following placement that followingDrivePlacement() accepts: the closed chain's error
+/// after the projection, about 1e-7 per waypoint when the drive keeps it, and no contact within \f$d_{safe}\f$.
+inline constexpr double kFollowingDriveDefect = 1e-4;
+
+/// The goal placement of an act on a closed chain with a DifferentialDrive base in which the base follows the object
+/// along its own heading: the start with the goal joints set, the base moved straight (its yaw kept) by the part along
+/// its heading of the horizontal shift s of the first closed chain's link (as in followingActSeeds(), the shift the
+/// goal joints give it from where the hand holds it), the arm the collision-free closed-form solution (solveUrIk())
+/// nearest the start's arm, which takes up the rest of s. Accepted if the straight drive to it (the initial trajectory
+/// the attempt makes, scored by driveActPlacementScore()) keeps \f$d_{safe}\f$ and the closed chain within
+/// kFollowingDriveDefect in sum: a drawer pulled along (or nearly along) the base's heading, which the base backs out
+/// straight while the arm keeps (nearly) its joints, a drive the optimizer converges from in one or two steps. False
+/// (q untouched) otherwise, and without a UR arm or a planar base: the goal search runs.
+inline bool followingDrivePlacement(const PlanContext& c, Eigen::VectorXd& q) {
+  const PlanningProblem& problem = c.held;
+  const Model& m = problem.model;
+  int ix = -1, iy = -1, iyaw = -1;
+  planarBaseIndices(problem, ix, iy, iyaw);
+  if (ix < 0 || problem.closed_chains.empty()) return false;
+  UrIkGeometry g;
+  try {
+    g = urIkGeometry(m);
+  } catch (const InvalidArgument&) {
+    return false;  // not a UR arm
+  }
+  Eigen::VectorXd c0 = problem.start;
+  for (const JointGoalSpec& goal : problem.joint_goals) c0[m.qIndex(goal.joint)] = goal.value;
+  Data d(m);
+  forwardKinematics(m, d, c0);
+  const ClosedChainSpec& cc = problem.closed_chains.front();
+  const Eigen::Isometry3d& T_tip = d.link_poses[m.linkIndex(cc.link)];
+  const Eigen::Vector2d shift = (cc.pose.translation() - T_tip.translation()).head<2>();
+  const Eigen::Vector2d heading(std::cos(c0[iyaw]), std::sin(c0[iyaw]));
+  // the flange where the tip is at its fixed pose, the joints after the flange as in c0
+  const Eigen::Isometry3d T_world_flange = cc.pose * (d.link_poses[g.flange_link].inverse() * T_tip).inverse();
+  const double along = shift.dot(heading);
+  c0[ix] += along * heading.x();
+  c0[iy] += along * heading.y();
+  forwardKinematics(m, d, c0);
+  Eigen::Matrix<double, 6, 1> ref;
+  for (int i = 0; i < 6; ++i) ref[i] = c0[g.q_index[i]];
+  const UrIkResult ik = solveUrIk(g, d.link_poses[g.base_link].inverse() * T_world_flange, ref);
+  double best = std::numeric_limits<double>::infinity();
+  Eigen::VectorXd chosen;
+  for (const UrIkSolution& sol : ik.solutions) {
+    Eigen::VectorXd v = c0;
+    for (int i = 0; i < 6; ++i) v[g.q_index[i]] = sol.q[i];
+    if ((v.array() < m.lowerLimits().array()).any() || (v.array() > m.upperLimits().array()).any()) continue;
+    forwardKinematics(m, d, v);
+    c.scene.update(m, d);
+    if (c.scene.isColliding(0.0)) continue;
+    if (const double dist = (sol.q - ref).squaredNorm(); dist < best) best = dist, chosen = v;
+  }
+  if (chosen.size() == 0) return false;
+  if (!(driveActPlacementScore(c, chosen, 0.0, kFollowingDriveDefect) < kFollowingDriveDefect)) return false;
+  q = chosen;
+  return true;
+}
+
 /// Step 1 of an attempt: the goal configuration by IK (Interpolated and A* inits; the next attempt draws other
 /// seeds) and the initial trajectory toward it (A* base path, straight interpolation, or stationary).
 inline AttemptStep goalAndInitialTrajectory(const PlanContext& c, int attempt, GoalIkOptions& ikopt, PlanResult& res,
@@ -655,6 +717,24 @@ inline AttemptStep goalAndInitialTrajectory(const PlanContext& c, int attempt, G
     ikopt.fallback_seed_source = [&c]() {
       return followingActSeeds(c.held, c.scene, c.options.act_follow_seeds, c.deadline);
     };
+  // a differential-drive base holding an object on a closed chain: first the placement in which the base follows the
+  // object (a drawer pulled along the base's heading), taken without the goal search when its straight drive keeps
+  // d_safe and the closed chain (followingDrivePlacement())
+  if (attempt == 0 && options.base.model == BaseModel::DifferentialDrive && !c.problem.closed_chains.empty() &&
+      ikopt.try_unperturbed_seed) {
+    const auto tf = std::chrono::steady_clock::now();
+    Eigen::VectorXd q;
+    const bool follow = followingDrivePlacement(c, q);
+    res.timing.ik += secondsSince(tf);
+    if (follow) {
+      ikopt.seed += 1000;                  // as after a goal search: the next attempt draws other seeds ...
+      ikopt.try_unperturbed_seed = false;  // ... and none that repeats this attempt's goal configuration
+      res.goal_configuration = q;
+      init = interpolatedInitialization(c.problem.start, q, T);
+      driveInitialization(c.problem, {}, options.base, options.velocity_limit, init);
+      return {};
+    }
+  }
   const GoalConfigurationResult goal = goalConfiguration(c.held, c.scene, ikopt, c.deadline);
   res.timing.ik += goal.time;
   if (goal.timed_out) return {AttemptStep::Stop, PlanStatus::TimeLimit, "goal configuration: " + goal.reason};
