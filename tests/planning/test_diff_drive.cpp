@@ -419,6 +419,30 @@ TEST_CASE("drawer with a differential-drive base from seeded starts: validated, 
   CHECK(ok == 3);
 }
 
+TEST_CASE("drawer with a differential-drive base: the act backs out straight, following the drawer along the heading",
+          "[planning][diff_drive][slow]") {
+  // The act's goal placement is the one in which the base follows the drawer along its own heading (the planner's
+  // detail::followingDrivePlacement()): the yaw of the act's start, the base moved along that heading only, backward
+  // by about the drawer's 0.6 m opening.
+  const Scene scene = drawerRoomScene();
+  PlannerOptions o;
+  o.base.model = BaseModel::DifferentialDrive;
+  for (const Eigen::Vector3d& s : sampleStarts(scene, "open_drawer", 3, 42)) {
+    const TaskPlanResult r = planTask(setupTask(scene, "open_drawer", s), o);
+    INFO(r.reason);
+    REQUIRE(r.status == PlanStatus::Success);
+    const Eigen::MatrixXd& init = r.act.initial_trajectory;
+    const Eigen::VectorXd& g = r.act.goal_configuration;  // base x, y, yaw are the chain's first three joints
+    REQUIRE(g.size() == init.cols());
+    const double yaw = init(0, 2), dx = g[0] - init(0, 0), dy = g[1] - init(0, 1);
+    CHECK(g[2] == Approx(yaw).margin(1e-12));
+    CHECK(std::abs(-std::sin(yaw) * dx + std::cos(yaw) * dy) < 1e-9);  // no sideways part
+    CHECK(std::cos(yaw) * dx + std::sin(yaw) * dy < -0.5);              // backward, by most of the 0.6 m
+    CHECK(lateralSlips(init, 0, 1, 2).cwiseAbs().maxCoeff() < 1e-9);    // the straight drive does not slip
+    CHECK(r.act.validation.max_lateral_slip <= 1e-3);
+  }
+}
+
 // `o` with a differential-drive base whose goal searches face the target.
 PlannerOptions facingDiffDrive(PlannerOptions o = PlannerOptions()) {
   o.base.model = BaseModel::DifferentialDrive;
