@@ -767,6 +767,50 @@ TEST_CASE("sco: exact_model_stop skips the QP that would only confirm convergenc
   CHECK(vkc::validateScoSettings(s).find("settings.exact_model_stop") != std::string::npos);
 }
 
+TEST_CASE("sco: exact_model_stop at 5 % skips the confirming QP after a nearly exact step on a curved row", "[sco]") {
+  // min |x - (2, 2)|^2 + mu max(0, x1 + x2 + 0.02 x1^2 - 1): the curved row makes the last steps' ratios 0.981 and
+  // 0.9986, not 1. At 1e-3 (0.14 % off) the loop solves one more QP, which predicts no gain; at 0.05 the level ends
+  // after the 0.9986 step, at the same point. The 0.981 step ends infeasible (no stop there at either value).
+  vkc::ScoProblem p;
+  p.setVariables(2, Eigen::Vector2d::Constant(-10.0), Eigen::Vector2d::Constant(10.0));
+  SpMat H(2, 2);
+  H.insert(0, 0) = 2.0;
+  H.insert(1, 1) = 2.0;
+  p.addQuadraticCost(H, Eigen::Vector2d(-4.0, -4.0), 8.0);
+  vkc::ScoConstraintTerm row;
+  row.name = "x1 + x2 + 0.02 x1^2 <= 1";
+  row.kind = vkc::ScoConstraintKind::Inequality;
+  row.linearize = [](const Eigen::VectorXd& x) {
+    return denseLin(Eigen::VectorXd::Constant(1, x[0] + x[1] + 0.02 * x[0] * x[0] - 1.0),
+                    Eigen::RowVector2d(1.0 + 0.04 * x[0], 1.0));
+  };
+  p.addConstraint(row);
+  vkc::ScoSettings s;
+  s.cnt_tolerance = 1e-4;
+  s.exact_model_stop = 1e-3;
+  const vkc::ScoResult tight = vkc::solveSco(p, Eigen::Vector2d(-0.2, 0.1), s);
+  s.exact_model_stop = 0.05;
+  const vkc::ScoResult loose = vkc::solveSco(p, Eigen::Vector2d(-0.2, 0.1), s);
+  CAPTURE(tight.qp_solves, loose.qp_solves, tight.x.transpose(), loose.x.transpose());
+  REQUIRE(tight.status == vkc::ScoStatus::Converged);
+  REQUIRE(loose.status == vkc::ScoStatus::Converged);
+  // the optimum: the row active and the cost's gradient parallel to the row's normal (to the QPs' tolerances)
+  const Eigen::Vector2d x = loose.x, grad(2.0 * (x[0] - 2.0), 2.0 * (x[1] - 2.0)), normal(1.0 + 0.04 * x[0], 1.0);
+  CHECK(std::abs(x[0] + x[1] + 0.02 * x[0] * x[0] - 1.0) < 1e-4);
+  CHECK(std::abs(grad[0] * normal[1] - grad[1] * normal[0]) < 5e-3);
+  CHECK(loose.qp_solves == tight.qp_solves - 1);
+  CHECK((loose.x.array() == tight.x.array()).all());  // the skipped QP would not have moved x
+  REQUIRE(!loose.history.empty());
+  const vkc::ScoIterationRecord& last = loose.history.back();
+  CHECK(last.accepted);
+  CHECK(std::abs(last.ratio - 1.0) > 1e-3);  // outside the tight test's window ...
+  CHECK(std::abs(last.ratio - 1.0) <= 0.05);  // ... inside the loose one's
+  CHECK(last.qp_status != vkc::QpStatus::Stopped);  // a full solve's step
+  const vkc::ScoIterationRecord& confirm = tight.history.back();  // the QP the loose run skipped
+  CHECK(!confirm.accepted);
+  CHECK(confirm.model_improvement < s.min_approx_improve);
+}
+
 TEST_CASE("sco: qp_stop_at_convergence ends the converging QPs early and changes no step", "[sco]") {
   // The point trajectory around the obstacle with the planner's stop at small feasible gains: the QPs whose step
   // is not taken (the level converges on their predicted gain) end as soon as the gain is known to be small.

@@ -196,8 +196,10 @@ struct PlannerOptions {
   /// correction; and a stop at feasible points whose predicted gain is below 3 % of the merit
   /// (ScoSettings::feasible_improve_frac; the terms' own tolerances are set by plan(), see the `*_tolerance_fraction`
   /// options): late iterations past that point only push violations below what validation checks, at the cost's
-  /// expense; and a stop after an accepted feasible step that the convex model predicted exactly (within 0.1 %)
-  /// without touching the trust box (ScoSettings::exact_model_stop): the QP after it only confirms convergence.
+  /// expense; and a stop after an accepted feasible step that the convex model predicted within 5 % without
+  /// touching the trust box (ScoSettings::exact_model_stop): the QP after it only confirms convergence. A
+  /// tighter window solves that QP more often; a looser one may skip a QP that would still find a gain (the plan
+  /// is then valid but less optimal).
   /// @return the settings.
   static ScoSettings defaultSco() {
     ScoSettings s;
@@ -216,7 +218,7 @@ struct PlannerOptions {
     // costs QP solves without a validated gain
     s.second_order_correction = false;
     s.feasible_improve_frac = 3e-2;
-    s.exact_model_stop = 1e-3;
+    s.exact_model_stop = 5e-2;
     return s;
   }
 };
