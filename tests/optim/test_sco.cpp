@@ -115,6 +115,23 @@ SpMat velocityHessian(int T, int d) {
   return H;
 }
 
+// min |x - (2, 2)|^2 over [-10, 10]^2 subject to one inequality row (the exact_model_stop cases).
+template <typename Linearize>
+vkc::ScoProblem towardTwoTwo(const char* row_name, Linearize linearize) {
+  vkc::ScoProblem p;
+  p.setVariables(2, Eigen::Vector2d::Constant(-10.0), Eigen::Vector2d::Constant(10.0));
+  SpMat H(2, 2);
+  H.insert(0, 0) = 2.0;
+  H.insert(1, 1) = 2.0;
+  p.addQuadraticCost(H, Eigen::Vector2d(-4.0, -4.0), 8.0);
+  vkc::ScoConstraintTerm row;
+  row.name = row_name;
+  row.kind = vkc::ScoConstraintKind::Inequality;
+  row.linearize = linearize;
+  p.addConstraint(row);
+  return p;
+}
+
 }  // namespace
 
 TEST_CASE("sco: Hock-Schittkowski 71", "[sco]") {
@@ -727,19 +744,9 @@ TEST_CASE("sco: exact_model_stop skips the QP that would only confirm convergenc
   // min |x - (2, 2)|^2 + mu max(0, x1 + x2 - 1): the quadratic cost and the linear row are modelled exactly, so
   // every ratio is 1; the first steps are cut by the trust box (0.2, then 0.3, ...), the one that reaches the
   // optimum (0.5, 0.5) is not, and after it the default loop solves one more QP that predicts no gain.
-  vkc::ScoProblem p;
-  p.setVariables(2, Eigen::Vector2d::Constant(-10.0), Eigen::Vector2d::Constant(10.0));
-  SpMat H(2, 2);
-  H.insert(0, 0) = 2.0;
-  H.insert(1, 1) = 2.0;
-  p.addQuadraticCost(H, Eigen::Vector2d(-4.0, -4.0), 8.0);
-  vkc::ScoConstraintTerm row;
-  row.name = "x1 + x2 <= 1";
-  row.kind = vkc::ScoConstraintKind::Inequality;
-  row.linearize = [](const Eigen::VectorXd& x) {
+  const vkc::ScoProblem p = towardTwoTwo("x1 + x2 <= 1", [](const Eigen::VectorXd& x) {
     return denseLin(Eigen::VectorXd::Constant(1, x[0] + x[1] - 1.0), Eigen::RowVector2d(1.0, 1.0));
-  };
-  p.addConstraint(row);
+  });
   vkc::ScoSettings s;
   s.cnt_tolerance = 1e-6;
   const vkc::ScoResult full = vkc::solveSco(p, Eigen::Vector2d(-0.2, 0.1), s);
@@ -771,20 +778,10 @@ TEST_CASE("sco: exact_model_stop at 5 % skips the confirming QP after a nearly e
   // min |x - (2, 2)|^2 + mu max(0, x1 + x2 + 0.02 x1^2 - 1): the curved row makes the last steps' ratios 0.981 and
   // 0.9986, not 1. At 1e-3 (0.14 % off) the loop solves one more QP, which predicts no gain; at 0.05 the level ends
   // after the 0.9986 step, at the same point. The 0.981 step ends infeasible (no stop there at either value).
-  vkc::ScoProblem p;
-  p.setVariables(2, Eigen::Vector2d::Constant(-10.0), Eigen::Vector2d::Constant(10.0));
-  SpMat H(2, 2);
-  H.insert(0, 0) = 2.0;
-  H.insert(1, 1) = 2.0;
-  p.addQuadraticCost(H, Eigen::Vector2d(-4.0, -4.0), 8.0);
-  vkc::ScoConstraintTerm row;
-  row.name = "x1 + x2 + 0.02 x1^2 <= 1";
-  row.kind = vkc::ScoConstraintKind::Inequality;
-  row.linearize = [](const Eigen::VectorXd& x) {
+  const vkc::ScoProblem p = towardTwoTwo("x1 + x2 + 0.02 x1^2 <= 1", [](const Eigen::VectorXd& x) {
     return denseLin(Eigen::VectorXd::Constant(1, x[0] + x[1] + 0.02 * x[0] * x[0] - 1.0),
                     Eigen::RowVector2d(1.0 + 0.04 * x[0], 1.0));
-  };
-  p.addConstraint(row);
+  });
   vkc::ScoSettings s;
   s.cnt_tolerance = 1e-4;
   s.exact_model_stop = 1e-3;

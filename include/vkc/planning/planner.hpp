@@ -500,6 +500,52 @@ inline PlanningProblem withHeldLatchKeys(const PlanningProblem& problem,
   return held;
 }
 
+/// Where an act on a closed chain ends when the base follows the object (followingActSeeds(),
+/// followingDrivePlacement()): `q` the start with the goal joints set, `shift` the horizontal shift of the first
+/// closed chain's link from its fixed pose at q, `T_world_flange` the UR flange where that link is at its fixed pose
+/// (the joints after the flange as in q), `ref` the arm's joints at q.
+struct FollowingFrame {
+  Eigen::VectorXd q;                                          ///< the start with the goal joints set
+  Eigen::Vector2d shift = Eigen::Vector2d::Zero();            ///< the closed chain link's shift from its pose (m)
+  Eigen::Isometry3d T_world_flange = Eigen::Isometry3d::Identity();  ///< the flange that holds the chain closed
+  Eigen::Matrix<double, 6, 1> ref = Eigen::Matrix<double, 6, 1>::Zero();  ///< the arm's joints at q
+};
+
+/// The FollowingFrame of `problem` (a closed chain, a UR arm of geometry g; d a workspace of its model).
+inline FollowingFrame followingFrame(const PlanningProblem& problem, const UrIkGeometry& g, Data& d) {
+  const Model& m = problem.model;
+  FollowingFrame f;
+  f.q = problem.start;
+  for (const JointGoalSpec& goal : problem.joint_goals) f.q[m.qIndex(goal.joint)] = goal.value;
+  forwardKinematics(m, d, f.q);
+  const ClosedChainSpec& cc = problem.closed_chains.front();
+  const Eigen::Isometry3d& T_tip = d.link_poses[m.linkIndex(cc.link)];
+  f.shift = (cc.pose.translation() - T_tip.translation()).head<2>();
+  f.T_world_flange = cc.pose * (d.link_poses[g.flange_link].inverse() * T_tip).inverse();
+  for (int i = 0; i < 6; ++i) f.ref[i] = f.q[g.q_index[i]];
+  return f;
+}
+
+/// The arm of base placement c (its base joints set) that puts the flange at f.T_world_flange: the collision-free
+/// closed-form solution (solveUrIk()) nearest f.ref, within the model's limits if `within_limits`; empty if none.
+inline Eigen::VectorXd nearestFollowingArm(const Model& m, const UrIkGeometry& g, Data& d, CollisionScene& scene,
+                                           const FollowingFrame& f, Eigen::VectorXd c, bool within_limits) {
+  forwardKinematics(m, d, c);
+  const UrIkResult ik = solveUrIk(g, d.link_poses[g.base_link].inverse() * f.T_world_flange, f.ref);
+  double best = std::numeric_limits<double>::infinity();
+  Eigen::VectorXd chosen;
+  for (const UrIkSolution& sol : ik.solutions) {
+    for (int i = 0; i < 6; ++i) c[g.q_index[i]] = sol.q[i];
+    if (within_limits && ((c.array() < m.lowerLimits().array()).any() || (c.array() > m.upperLimits().array()).any()))
+      continue;
+    forwardKinematics(m, d, c);
+    scene.update(m, d);
+    if (scene.isColliding(0.0)) continue;
+    if (const double dist = (sol.q - f.ref).squaredNorm(); dist < best) best = dist, chosen = c;
+  }
+  return chosen;
+}
+
 /// Goal seeds of an act on a closed chain in which the base follows the object (PlannerOptions::act_follow_seeds):
 /// `problem` with its goal joints (and held latch keys) as joint goals; the start with the goal joints set, the base
 /// moved by f times the horizontal shift of the first closed chain's link from its fixed pose (f = 1, 0.9, ..., 0.2),
@@ -525,33 +571,14 @@ inline std::vector<Eigen::VectorXd> followingActSeeds(const PlanningProblem& pro
   } catch (const InvalidArgument&) {
     return done();  // not a UR arm
   }
-  Eigen::VectorXd q = problem.start;
-  for (const JointGoalSpec& goal : problem.joint_goals) q[m.qIndex(goal.joint)] = goal.value;
   Data d(m);
-  forwardKinematics(m, d, q);
-  const ClosedChainSpec& cc = problem.closed_chains.front();
-  const Eigen::Isometry3d& T_tip = d.link_poses[m.linkIndex(cc.link)];
-  const Eigen::Vector2d shift = (cc.pose.translation() - T_tip.translation()).head<2>();
-  // the flange where the tip is at its fixed pose, the joints after the flange as in q
-  const Eigen::Isometry3d T_world_flange = cc.pose * (d.link_poses[g.flange_link].inverse() * T_tip).inverse();
-  Eigen::Matrix<double, 6, 1> ref;
-  for (int i = 0; i < 6; ++i) ref[i] = q[g.q_index[i]];
+  const FollowingFrame f = followingFrame(problem, g, d);
   for (int k = 10; k >= 2 && static_cast<int>(seeds.size()) < count && !pastDeadline(deadline); --k) {
-    Eigen::VectorXd c = q;
-    c[ix] += 0.1 * k * shift.x();
-    c[iy] += 0.1 * k * shift.y();
-    forwardKinematics(m, d, c);
-    const UrIkResult ik = solveUrIk(g, d.link_poses[g.base_link].inverse() * T_world_flange, ref);
-    double best = std::numeric_limits<double>::infinity();
-    Eigen::VectorXd chosen;
-    for (const UrIkSolution& sol : ik.solutions) {
-      for (int i = 0; i < 6; ++i) c[g.q_index[i]] = sol.q[i];
-      forwardKinematics(m, d, c);
-      scene.update(m, d);
-      if (scene.isColliding(0.0)) continue;
-      if (const double dist = (sol.q - ref).squaredNorm(); dist < best) best = dist, chosen = c;
-    }
-    if (chosen.size() > 0) seeds.push_back(chosen);
+    Eigen::VectorXd c = f.q;
+    c[ix] += 0.1 * k * f.shift.x();
+    c[iy] += 0.1 * k * f.shift.y();
+    if (Eigen::VectorXd chosen = nearestFollowingArm(m, g, d, scene, f, c, false); chosen.size() > 0)
+      seeds.push_back(std::move(chosen));
   }
   return done();
 }
@@ -667,34 +694,14 @@ inline bool followingDrivePlacement(const PlanContext& c, Eigen::VectorXd& q) {
   } catch (const InvalidArgument&) {
     return false;  // not a UR arm
   }
-  Eigen::VectorXd c0 = problem.start;
-  for (const JointGoalSpec& goal : problem.joint_goals) c0[m.qIndex(goal.joint)] = goal.value;
   Data d(m);
-  forwardKinematics(m, d, c0);
-  const ClosedChainSpec& cc = problem.closed_chains.front();
-  const Eigen::Isometry3d& T_tip = d.link_poses[m.linkIndex(cc.link)];
-  const Eigen::Vector2d shift = (cc.pose.translation() - T_tip.translation()).head<2>();
-  const Eigen::Vector2d heading(std::cos(c0[iyaw]), std::sin(c0[iyaw]));
-  // the flange where the tip is at its fixed pose, the joints after the flange as in c0
-  const Eigen::Isometry3d T_world_flange = cc.pose * (d.link_poses[g.flange_link].inverse() * T_tip).inverse();
-  const double along = shift.dot(heading);
+  const FollowingFrame f = followingFrame(problem, g, d);
+  const Eigen::Vector2d heading(std::cos(f.q[iyaw]), std::sin(f.q[iyaw]));
+  const double along = f.shift.dot(heading);
+  Eigen::VectorXd c0 = f.q;
   c0[ix] += along * heading.x();
   c0[iy] += along * heading.y();
-  forwardKinematics(m, d, c0);
-  Eigen::Matrix<double, 6, 1> ref;
-  for (int i = 0; i < 6; ++i) ref[i] = c0[g.q_index[i]];
-  const UrIkResult ik = solveUrIk(g, d.link_poses[g.base_link].inverse() * T_world_flange, ref);
-  double best = std::numeric_limits<double>::infinity();
-  Eigen::VectorXd chosen;
-  for (const UrIkSolution& sol : ik.solutions) {
-    Eigen::VectorXd v = c0;
-    for (int i = 0; i < 6; ++i) v[g.q_index[i]] = sol.q[i];
-    if ((v.array() < m.lowerLimits().array()).any() || (v.array() > m.upperLimits().array()).any()) continue;
-    forwardKinematics(m, d, v);
-    c.scene.update(m, d);
-    if (c.scene.isColliding(0.0)) continue;
-    if (const double dist = (sol.q - ref).squaredNorm(); dist < best) best = dist, chosen = v;
-  }
+  const Eigen::VectorXd chosen = nearestFollowingArm(m, g, d, c.scene, f, c0, true);
   if (chosen.size() == 0) return false;
   if (!(driveActPlacementScore(c, chosen, 0.0, kFollowingDriveDefect) < kFollowingDriveDefect)) return false;
   q = chosen;
