@@ -688,7 +688,7 @@ class CollisionScene {
   // allowed-collision matrix changes: a robot's tree holds many adjacent, allowed pairs that FCL's self-distance
   // traversal would visit one by one.
   const std::vector<std::pair<int, int>>& selfPairs() {
-    if (self_pairs_revision_ == acm_.revision() && self_pairs_valid_) return self_pairs_;
+    if (self_pairs_revision_ == acm_.revision()) return self_pairs_;
     self_pairs_.clear();
     for (int a = 0; a < static_cast<int>(link_items_.size()); ++a)
       for (int b = a + 1; b < static_cast<int>(link_items_.size()); ++b) {
@@ -696,7 +696,6 @@ class CollisionScene {
         if (la != lb && !acm_.linksAllowed(std::min(la, lb), std::max(la, lb))) self_pairs_.emplace_back(a, b);
       }
     self_pairs_revision_ = acm_.revision();
-    self_pairs_valid_ = true;
     return self_pairs_;
   }
 
@@ -739,8 +738,8 @@ class CollisionScene {
   std::vector<Contact> scratch_;
   int last_narrow_phase_ = 0;
   std::vector<std::pair<int, int>> self_pairs_;  // selfPairs(): link item pairs to check
-  std::uint64_t self_pairs_revision_ = 0;        // the matrix's revision() they were built for
-  bool self_pairs_valid_ = false;
+  // the matrix's revision() they were built for (none yet: a revision the matrix never reaches)
+  std::uint64_t self_pairs_revision_ = std::numeric_limits<std::uint64_t>::max();
 };
 
 }  // namespace vkc
