@@ -247,7 +247,8 @@ TEST_CASE("bad input D9: the door reach with the options that used to succeed", 
 
 TEST_CASE("bad input D9: plan() returns within its time limit whatever the options", "[planning][bad_input][time]") {
   // Options that would run for minutes: a huge T, a tiny collision resolution with the largest substep count. The
-  // limit is 0.3 s, the bound generous: this is a hang test, not a speed test.
+  // limit is 0.05 s, the bound generous: this is a hang test, not a speed test. (The pose goal at T = 10000 plans
+  // in about 0.23 s on a quiet machine since exact_model_stop 0.05, so a limit of 0.3 s no longer stopped it.)
   struct Case {
     const char* what;
     InitMethod init;
@@ -282,7 +283,7 @@ TEST_CASE("bad input D9: plan() returns within its time limit whatever the optio
     o.steps = c.steps;
     o.collision_resolution = 1e-12;
     o.collision_max_substeps = kMaxCollisionSubsteps;
-    o.time_limit = 0.3;
+    o.time_limit = 0.05;
     const auto t0 = std::chrono::steady_clock::now();
     const PlanResult r = plan(p, o);
     const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -302,7 +303,7 @@ TEST_CASE("bad input D9: planTask and the baselines keep their time limit", "[pl
     o.steps = 5000;
     o.collision_resolution = 1e-12;
     o.collision_max_substeps = kMaxCollisionSubsteps;
-    o.time_limit = 0.3;
+    o.time_limit = 0.05;
     const auto t0 = std::chrono::steady_clock::now();
     const TaskPlanResult r = planTask(setup, o, 5);
     const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
