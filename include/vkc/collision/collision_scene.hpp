@@ -706,9 +706,9 @@ class CollisionScene {
       if (q.mode == Mode::Min) {
         link_manager_->distance(&q, &CollisionScene::distanceCallback);
       } else {
-        // All and First: every pair the tree would visit (AABBs closer than the threshold) is one pairCallback
-        // rejects by its own AABB test, so the explicit list of checked pairs gives the same contacts (in another
-        // order: contacts() sorts them unless told not to) and the same verdict, without the tree walk.
+        // All and First: the pairs the tree walk would skip (AABBs not closer than the threshold) are the ones
+        // pairCallback rejects by its own AABB test, so the list of checked pairs gives the same contacts (in
+        // another order: contacts() sorts them unless told not to) and the same verdict, without the tree walk.
         double dist = 0.0;
         for (const auto& [a, b] : selfPairs())
           if (distanceCallback(link_objects_[static_cast<std::size_t>(a)].get(),
