@@ -246,3 +246,51 @@ TEST_CASE("household: from a reach in another arm branch the narrow door's push 
   CHECK(push(push.rows() - 1, 0) < 4.45);
   CHECK(lastValue(r, "base_x") > 4.55 + setup.scene.robot.length / 2);
 }
+
+TEST_CASE("household: the cabinet's act turns its goal placement back toward the start's heading "
+          "(actTurnVariants)",
+          "[planning][household][slow]") {
+  const Scene s = householdScene();
+  const PlannerOptions options = testing::untimedOptions();
+  // BM_Household's first start of the cabinet (10 starts, seed 42): the reach leaves the base facing the cabinet
+  // (yaw about -3.2) and the act's first goal search finds one placement, turned about +3 rad
+  const Eigen::Vector3d start = sampleStarts(s, "open_cabinet", 10, 42).at(0);
+  const SequenceSetup setup = setupSequence(s, start);
+  const std::vector<Action> actions = sceneTaskActions(s, "open_cabinet");
+  const ActionResult g = planAction(setup, setup.scene.state, grasp("cabinet"), options, 1);
+  REQUIRE(g.status == PlanStatus::Success);
+  TaskSetup view = detail::actionView(setup, g.end_state, "cabinet", std::nullopt);
+  view.goals = {{g.end_state.object("cabinet").jointName("cabinet_door_joint"), actions[0].value,
+                 actions[0].joint_tolerance}};
+  const PlanningProblem act = actProblem(view, g.end_state);
+  int ix = -1, iy = -1, iyaw = -1;
+  detail::planarBaseIndices(act, ix, iy, iyaw);
+  CollisionScene scene = makeCollisionScene(act);
+  const GoalConfigurationResult plain = goalConfiguration(act, scene, options.ik);
+  REQUIRE(plain.found);
+  CHECK(std::abs(plain.q[iyaw] - act.start[iyaw]) > detail::kActLongTurn);
+  // with the variants: a placement that turns at most kActTurnCount steps, on the closed chain, collision-free
+  PlannerOptions turned = options;
+  detail::actTurnVariants(act, turned);
+  REQUIRE(turned.ik.variants);
+  const GoalConfigurationResult back = goalConfiguration(act, scene, turned.ik);
+  REQUIRE(back.found);
+  CHECK(std::abs(back.q[iyaw] - act.start[iyaw]) <= detail::kActTurnCount * detail::kActTurnStep + 1e-9);
+  CHECK((back.q - act.start).squaredNorm() < (plain.q - act.start).squaredNorm());
+  Data d(act.model);
+  const int frame = act.model.linkIndex(act.closed_chains.front().link);
+  forwardKinematics(act.model, d, back.q);
+  CHECK(poseError(Eigen::Isometry3d(d.link_poses[frame].matrix()), act.closed_chains.front().pose).norm() < 1e-6);
+  scene.update(act.model, d);
+  CHECK_FALSE(scene.isColliding(0.0));
+  // a solution that turns less than kActLongTurn has no variants: the search is as without them
+  CHECK(turned.ik.variants(back.q).empty());
+  // the task from this start: the act plans with its first goal placement
+  const SequenceResult r = planSequence(setup, actions, options);
+  CAPTURE(r.reason);
+  REQUIRE(r.status == PlanStatus::Success);
+  REQUIRE(r.actions.front().stages.size() >= 2);
+  CHECK(r.actions.front().attempts == 1);
+  CHECK(r.actions.front().stages[1].name == "act");
+  CHECK(r.actions.front().stages[1].plan.attempts == 1);
+}

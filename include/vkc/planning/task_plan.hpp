@@ -36,6 +36,7 @@
 #include <functional>
 #include <limits>
 #include <map>
+#include <memory>
 #include <optional>
 #include <set>
 #include <sstream>
@@ -665,6 +666,60 @@ inline void actGoalSeeds(const PlanningProblem& act, const RobotInfo& robot, Pla
   };
 }
 
+// An act's goal placements that turn the base far (GoalIkOptions::variants, actTurnVariants()): a goal solution whose
+// base yaw is more than kActLongTurn from the start's gets variants with the base at the solution's position and its
+// yaw within kActTurnCount steps of kActTurnStep of the start's (rad). The act's initialization (the base path,
+// projected onto the closed chain of Eq. (2) waypoint by waypoint) cannot hold the chain while the base turns about
+// 3 rad holding the handle (the cabinet's door swung toward the robot): that attempt's optimization fails, slowly,
+// and a retry with other seeds is needed. A solution that turns less keeps the search as it was. Only a revolute act
+// (a hinge: the handle's heading turns with it, so the goal search ranks placements that follow it around) gets the
+// variants; a prismatic act (a drawer) keeps the search as it was: its handle keeps its heading, and a variant turned
+// back toward the start's yaw can put the base beside the drawer into the furniture around it.
+inline constexpr double kActLongTurn = 2.5, kActTurnStep = 0.5;
+inline constexpr int kActTurnCount = 3;
+
+// Add act goal variants for long base turns (see kActLongTurn) to `options.ik.variants` (the hook it had is kept and
+// called first): for a solution of the act's size whose base turns more than kActLongTurn, every closed-form UR IK
+// branch (solveUrIk()) that keeps the hand where the solution puts it (so the closed chain still holds), with the base
+// at the solution's position and its yaw at the start's plus k kActTurnStep, |k| <= kActTurnCount. goalConfiguration()
+// keeps the variants within the limits that are collision-free, and returns the nearest of all to the start, so a
+// placement that turns back toward the start's heading wins. Options unchanged without a UR arm or a planar base.
+inline void actTurnVariants(const PlanningProblem& act, PlannerOptions& options) {
+  int ix = -1, iy = -1, iyaw = -1;
+  planarBaseIndices(act, ix, iy, iyaw);
+  if (ix < 0 || act.closed_chains.empty()) return;
+  std::shared_ptr<const UrIkGeometry> g;
+  try {
+    g = std::make_shared<const UrIkGeometry>(urIkGeometry(act.model));
+  } catch (const InvalidArgument&) {
+    return;  // not a UR arm
+  }
+  const auto model = std::make_shared<const Model>(act.model);
+  const int nq = act.model.nq();
+  const double start_yaw = act.start[iyaw];
+  auto previous = options.ik.variants;
+  options.ik.variants = [previous, model, g, nq, iyaw, start_yaw](const Eigen::VectorXd& q) {
+    std::vector<Eigen::VectorXd> out = previous ? previous(q) : std::vector<Eigen::VectorXd>{};
+    if (q.size() != nq || std::abs(q[iyaw] - start_yaw) <= kActLongTurn) return out;
+    Data d(*model);
+    forwardKinematics(*model, d, q);
+    const Eigen::Isometry3d flange = d.link_poses[g->flange_link];  // the hand's pose, kept
+    Eigen::Matrix<double, 6, 1> ref;
+    for (int j = 0; j < 6; ++j) ref[j] = q[g->q_index[j]];
+    for (int k = -kActTurnCount; k <= kActTurnCount; ++k) {
+      Eigen::VectorXd b = q;
+      b[iyaw] = start_yaw + k * kActTurnStep;
+      forwardKinematics(*model, d, b);
+      for (const UrIkSolution& s : solveUrIk(*g, d.link_poses[g->base_link].inverse() * flange, ref).solutions) {
+        Eigen::VectorXd v = b;
+        for (int j = 0; j < 6; ++j) v[g->q_index[j]] = s.q[j];
+        out.push_back(v);
+      }
+    }
+    return out;
+  };
+}
+
 // Operate: reach and attach unless held, then ONE joint goal on the closed chain (actProblem(), Eq. (2));
 // release the handle at the end if asked (the object rests at its new joint value).
 inline bool operateStages(ActionResult& r, const SequenceSetup& setup, VkcState& state, const Action& a,
@@ -677,6 +732,9 @@ inline bool operateStages(ActionResult& r, const SequenceSetup& setup, VkcState&
   PlannerOptions act_options = held ? first : options;
   PlanningProblem act = actProblem(view, state);
   if (a.base_on_start_side) actGoalSeeds(act, setup.scene.robot, act_options);
+  const JointSpec& act_joint = state.model.joint(state.model.jointIndex(view.goals.front().joint));
+  if (act_options.base.model == BaseModel::Holonomic && act_joint.type == JointType::Revolute)
+    actTurnVariants(act, act_options);
   if (!runStage(r, "act", std::move(act), state, act_options, setup, deadline)) return false;
   state = state.withConfiguration(lastModelQ(r.stages.back().plan));
   if (!a.release) return true;
