@@ -765,9 +765,44 @@ inline bool useStage(ActionResult& r, const SequenceSetup& setup, VkcState& stat
   return true;
 }
 
+// Weight of the turn's goal search on the base's distance from the region's centre line (1/m^2; turnOnCentreLine()).
+inline constexpr double kTurnLineWeight = 10.0;
+
+// The goal search of a goto's "turn" stage (BaseRegion::turn_first) with the region's yaw held: the base's x, y are
+// free in that goal, and the search returns the solution nearest the start in joint space, which beside a doorway
+// can be 0.5 m off the line through the region's centre along its heading (the narrow door: the doorway's centre
+// line, where a base heading along it fits with millimetres to spare); the goto from there enters the doorway at an
+// angle and scrapes a jamb or the panel. Here the solutions are ranked by that distance too (kTurnLineWeight per m^2,
+// besides the squared joint distance), and the base's projection onto the line, facing the region, is the first
+// seed. `center`, `yaw`: the region's; `p`: the turn problem.
+inline void turnOnCentreLine(const PlanningProblem& p, const Eigen::Vector2d& center, double yaw,
+                             PlannerOptions& options) {
+  int ix = -1, iy = -1, iyaw = -1;
+  planarBaseIndices(p, ix, iy, iyaw);
+  if (ix < 0) return;
+  const Eigen::Vector2d dir(std::cos(yaw), std::sin(yaw));
+  auto offLine = [center, dir](double x, double y) {
+    const Eigen::Vector2d v = Eigen::Vector2d(x, y) - center;
+    return v.x() * dir.y() - v.y() * dir.x();
+  };
+  Eigen::VectorXd seed = p.start;
+  const Eigen::Vector2d at(p.start[ix], p.start[iy]);
+  const Eigen::Vector2d on = center + dir * (at - center).dot(dir);
+  seed[ix] = on.x(), seed[iy] = on.y();
+  seed[iyaw] = p.start[iyaw] + std::remainder(std::atan2(center.y() - on.y(), center.x() - on.x()) - p.start[iyaw],
+                                              2 * M_PI);
+  options.ik.seeds.insert(options.ik.seeds.begin(), seed);
+  const Eigen::VectorXd start = p.start;
+  options.ik.score = [start, ix, iy, offLine](const Eigen::VectorXd& q) {
+    const double off = offLine(q[ix], q[iy]);
+    return (q - start).squaredNorm() + kTurnLineWeight * off * off;
+  };
+}
+
 // Goto: the base link into the region (x, y within the half extents, yaw held or free). With `stow_arm` the chain
 // ends at the end effector and every arm joint has its home value as a goal; with `turn_first` a "turn" stage comes
-// first: the base yaw at the bearing of the region's centre, x and y free (weights 0), the arm stowed as above.
+// first: the base yaw at the bearing of the region's centre, x and y free (weights 0), the arm stowed as above; with
+// the region's yaw held, the turn's goal search prefers the base on the region's centre line (turnOnCentreLine()).
 inline bool gotoStage(ActionResult& r, const SequenceSetup& setup, VkcState& state, const Action& a,
                       const PlannerOptions& first, std::chrono::steady_clock::time_point deadline) {
   const BaseRegion& g = a.region;
@@ -788,7 +823,10 @@ inline bool gotoStage(ActionResult& r, const SequenceSetup& setup, VkcState& sta
     Vector6<double> w = Vector6<double>::Ones();
     w[0] = w[1] = 0.0;
     const Eigen::Isometry3d facing = planarPose(at.x(), at.y(), at.z(), bearing);
-    if (!runStage(r, "turn", problem(facing, w), state, first, setup, deadline)) return false;
+    PlanningProblem turn = problem(facing, w);
+    PlannerOptions turn_options = first;
+    if (!g.free_yaw) turnOnCentreLine(turn, g.center, g.yaw, turn_options);
+    if (!runStage(r, "turn", std::move(turn), state, turn_options, setup, deadline)) return false;
     state = state.withConfiguration(lastModelQ(r.stages.back().plan));
   }
   const Eigen::Isometry3d T = planarPose(g.center.x(), g.center.y(), at.z(), g.yaw);
