@@ -103,13 +103,17 @@ void BM_PlanDoorClutter(benchmark::State& state) {
 }
 
 // One Sec. IV-D household task (index into householdScene().tasks) as an action sequence from kStarts seeded
-// starts: validated success rate, median and mean time per task (every action, every try).
+// starts: validated success rate, median and mean time per task (every action, every try). Each task is planned with
+// tutorial 08's safety distance: 0.005 m for the narrow door (its doorway leaves the base 0-4 mm at the default
+// 0.01 m, and most pass-throughs then miss by a fraction of a millimetre and are planned again), the default else.
 void BM_Household(benchmark::State& state) {
   const vkc::Scene scene = vkc::householdScene();
   const vkc::SceneTask& task = scene.tasks.at(static_cast<std::size_t>(state.range(0)));
   state.SetLabel(task.name);
   const std::vector<Eigen::Vector3d> starts = vkc::sampleStarts(scene, task.name, kStarts, 42);
   const std::vector<vkc::Action> actions = vkc::sceneTaskActions(scene, task.name);
+  vkc::PlannerOptions options;
+  if (task.name == "open_narrow_door") options.safety_distance = 0.005;  // as tutorial 08 plans it
   std::vector<vkc::SequenceSetup> setups;
   for (const Eigen::Vector3d& s : starts) setups.push_back(vkc::setupSequence(scene, s));
   double success = 0.0, total = 0.0;
@@ -119,7 +123,7 @@ void BM_Household(benchmark::State& state) {
     total = 0.0;
     times.clear();
     for (const vkc::SequenceSetup& setup : setups) {
-      const vkc::SequenceResult r = vkc::planSequence(setup, actions);
+      const vkc::SequenceResult r = vkc::planSequence(setup, actions, options);
       success += r.status == vkc::PlanStatus::Success;
       times.push_back(r.planning_time);
       total += r.planning_time;
