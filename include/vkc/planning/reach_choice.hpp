@@ -104,29 +104,64 @@ inline Eigen::VectorXd reachActStart(const PlanningProblem& reach, const Plannin
   return start;
 }
 
-// One waypoint `row` of the act (`p`) for reachActDefect(), in the order the contacts come (one query at the larger
-// margin): the robot's links other than the base within d_safe + buffer of the object's fixed link, and within
-// d_safe of each other (m, each term >= 0). `data` and `contacts` are scratch.
-inline void reachWaypointTerms(const TaskSetup& setup, const PlanningProblem& p, CollisionScene& act_scene,
+// The link pairs of the act's model (`p`) that reachActDefect() counts: the object's fixed link (its root link, the
+// door frame) against each robot link other than the base, and those robot links against each other; every pair as
+// (lower index, higher index), not allowed by the scene's allowed-collision matrix, both links with collision
+// geometry, in increasing order (the order of CollisionScene::contacts()).
+struct ReachTermPairs {
+  std::vector<std::pair<int, int>> pairs;  ///< link index pairs (a < b), sorted
+  std::vector<char> with_frame;            ///< per pair: 1 if one link is the fixed link, else 0 (two robot links)
+};
+
+inline ReachTermPairs reachTermPairs(const TaskSetup& setup, const PlanningProblem& p, CollisionScene& act_scene) {
+  const std::string& frame_name = setup.state.object(setup.object).root_link;
+  const Model& m = p.model;
+  const int frame = m.hasLink(frame_name) ? m.linkIndex(frame_name) : -1;
+  auto arm = [&](int l) {  // a robot link other than the base, as reachWaypointTerms() counts them
+    const std::string& name = act_scene.linkName(l);
+    return name != setup.robot.base_link && m.hasLink(name) && setup.state.linkOwner(name) == nullptr;
+  };
+  ReachTermPairs out;
+  const int n = act_scene.nlinks();
+  for (int a = 0; a < n; ++a)
+    for (int b = a + 1; b < n; ++b) {
+      if (!act_scene.hasCollisionGeometry(a) || !act_scene.hasCollisionGeometry(b)) continue;
+      if (act_scene.allowedCollisions().linksAllowed(a, b)) continue;
+      const bool fa = a == frame, fb = b == frame;
+      if ((fa && arm(b)) || (fb && arm(a))) {
+        out.pairs.emplace_back(a, b);
+        out.with_frame.push_back(1);
+      } else if (!fa && !fb && arm(a) && arm(b)) {
+        out.pairs.emplace_back(a, b);
+        out.with_frame.push_back(0);
+      }
+    }
+  return out;
+}
+
+// One waypoint `row` of the act (`p`) for reachActDefect(), in the order CollisionScene::contacts() gives the
+// contacts (one query at the larger margin): the robot's links other than the base within d_safe + buffer of the
+// object's fixed link, and within d_safe of each other (m, each term >= 0). Only the link pairs of `pairs`
+// (reachTermPairs()) are queried, each by CollisionScene::linkPairContacts(), which gives that pair's entries of
+// contacts() bit for bit in the same order, without moving the scene (no update(), no obstacle): the other pairs
+// (the base, the object's moving links, the obstacles) add no term. `data` and `contacts` are scratch.
+inline void reachWaypointTerms(const ReachTermPairs& pairs, const PlanningProblem& p, CollisionScene& act_scene,
                                const PlannerOptions& o, Data& data, std::vector<Contact>& contacts,
                                const Eigen::VectorXd& row, std::vector<double>& frame_terms,
                                std::vector<double>& self_terms) {
-  const std::string& frame = setup.state.object(setup.object).root_link;
-  auto arm = [&](const std::string& l) {  // a robot link other than the base
-    return l != setup.robot.base_link && p.model.hasLink(l) && setup.state.linkOwner(l) == nullptr;
-  };
   const double frame_margin = o.safety_distance + o.collision_buffer, self_margin = o.safety_distance;
   forwardKinematics(p.model, data, row);
-  act_scene.update(p.model, data);
-  act_scene.contacts(std::max(frame_margin, self_margin), contacts);
   frame_terms.clear();
   self_terms.clear();
-  for (const Contact& c : contacts) {
-    if ((c.name_a == frame) != (c.name_b == frame)) {
-      if (c.distance < frame_margin && arm(c.name_a == frame ? c.name_b : c.name_a))
-        frame_terms.push_back(frame_margin - c.distance);
-    } else if (c.distance < self_margin && arm(c.name_a) && arm(c.name_b)) {
-      self_terms.push_back(self_margin - c.distance);
+  for (std::size_t k = 0; k < pairs.pairs.size(); ++k) {
+    act_scene.linkPairContacts(data, pairs.pairs[k].first, pairs.pairs[k].second, std::max(frame_margin, self_margin),
+                               contacts);
+    for (const Contact& c : contacts) {
+      if (pairs.with_frame[k]) {
+        if (c.distance < frame_margin) frame_terms.push_back(frame_margin - c.distance);
+      } else if (c.distance < self_margin) {
+        self_terms.push_back(self_margin - c.distance);
+      }
     }
   }
 }
@@ -148,7 +183,8 @@ inline double sumOfTerms(const std::vector<double>& v) {
 // `limit` (> 0) bounds the work: once the defect is known to be at least `limit`, the search stops and returns a
 // lower bound of it that is >= `limit` (the waypoint at the candidate itself, which needs no goal placement, is
 // summed first, then the others coarse to fine; every term is >= 0); below `limit` the defect itself. Both kinds of
-// contact come from one query per waypoint at d_safe + buffer (a pair closer than d_safe is also closer than that).
+// contact come from one query per waypoint and link pair (reachTermPairs(): only the pairs that give terms) at d_safe +
+// buffer (a pair closer than d_safe is also closer than that).
 // The sums follow the waypoints' and contacts' order, so the defect is the same number for every `limit` above it.
 inline double reachActDefect(const TaskSetup& setup, const PlanningProblem& reach, const PlanningProblem& act,
                              CollisionScene& act_scene, const PlannerOptions& o, const Eigen::VectorXd& q,
@@ -157,8 +193,9 @@ inline double reachActDefect(const TaskSetup& setup, const PlanningProblem& reac
   p.start = reachActStart(reach, act, q);
   Data data(p.model);
   std::vector<Contact> contacts;
+  const ReachTermPairs pairs = reachTermPairs(setup, p, act_scene);
   auto terms = [&](const Eigen::VectorXd& row, std::vector<double>& frame_terms, std::vector<double>& self_terms) {
-    reachWaypointTerms(setup, p, act_scene, o, data, contacts, row, frame_terms, self_terms);
+    reachWaypointTerms(pairs, p, act_scene, o, data, contacts, row, frame_terms, self_terms);
   };
   const auto sum = sumOfTerms;
   std::vector<double> frame0, self0;
