@@ -600,6 +600,61 @@ TEST_CASE("the reach chosen by the act: the bounded scores pick what the full sc
   CHECK(half <= d * (1.0 + 1e-12));
 }
 
+TEST_CASE("the reach chosen by the act: the waypoint terms from its link pairs are those of the whole scene's contacts",
+          "[planning][diff_drive][reach_choice]") {
+  const TaskSetup setup = setupTask(doorRoomScene(), "open_door", Eigen::Vector3d(3.5, 0.0, 0.0));
+  REQUIRE(setup.ok);
+  const PlanningProblem reach = reachProblem(setup);
+  const PlannerOptions o = facingDiffDrive();
+  CollisionScene scene = makeCollisionScene(reach);
+  const GoalConfigurationResult g = goalConfiguration(reach, scene, o.ik);
+  REQUIRE(g.found);
+  PlanningProblem act = actProblem(setup, graspedState(setup, reach.chain.toModelQ(g.q)));
+  act.start = detail::reachActStart(reach, act, g.q);
+  CollisionScene act_scene = makeCollisionScene(act);
+  const detail::ReachTermPairs pairs = detail::reachTermPairs(setup, act, act_scene);
+  REQUIRE(!pairs.pairs.empty());
+  // the terms as one query of every pair gives them: the fixed link (the door frame) against a robot link other than
+  // the base within d_safe + buffer, two such links within d_safe, in the order of contacts()
+  const std::string& frame = setup.state.object(setup.object).root_link;
+  auto arm = [&](const std::string& l) {
+    return l != setup.robot.base_link && act.model.hasLink(l) && setup.state.linkOwner(l) == nullptr;
+  };
+  const double frame_margin = o.safety_distance + o.collision_buffer, self_margin = o.safety_distance;
+  Data data(act.model), scratch(act.model);
+  std::vector<Contact> contacts;
+  std::mt19937 rng(7);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  const std::vector<JointRole> roles = jointRoles(act);
+  int with_frame = 0, with_self = 0;
+  for (int k = 0; k < 300; ++k) {
+    Eigen::VectorXd q = act.start;
+    if (k > 0)  // the arm (and the door) moved about the act's start
+      for (int i = 0; i < q.size(); ++i)
+        if (roles[i] != JointRole::Base) q[i] = std::clamp(q[i] + noise(rng), act.model.lowerLimits()[i], act.model.upperLimits()[i]);
+    std::vector<double> frame_terms, self_terms;
+    detail::reachWaypointTerms(pairs, act, act_scene, o, scratch, contacts, q, frame_terms, self_terms);
+    forwardKinematics(act.model, data, q);
+    act_scene.update(act.model, data);
+    std::vector<double> frame_expected, self_expected;
+    for (const Contact& c : act_scene.contacts(std::max(frame_margin, self_margin))) {
+      if ((c.name_a == frame) != (c.name_b == frame)) {
+        if (c.distance < frame_margin && arm(c.name_a == frame ? c.name_b : c.name_a))
+          frame_expected.push_back(frame_margin - c.distance);
+      } else if (c.distance < self_margin && arm(c.name_a) && arm(c.name_b)) {
+        self_expected.push_back(self_margin - c.distance);
+      }
+    }
+    INFO("configuration " << k);
+    CHECK(frame_terms == frame_expected);  // bit for bit, in the same order
+    CHECK(self_terms == self_expected);
+    with_frame += !frame_expected.empty();
+    with_self += !self_expected.empty();
+  }
+  CHECK(with_frame >= 5);  // the comparison saw both kinds of term
+  CHECK(with_self >= 5);
+}
+
 TEST_CASE("the reach chosen by the act: the act's goal searches of the rank with fewer IK iterations pick the same",
           "[planning][diff_drive][reach_choice]") {
   const TaskSetup setup = setupTask(doorRoomScene(), "open_door", Eigen::Vector3d(3.5, 0.0, 0.0));
