@@ -178,12 +178,19 @@ case "$mode" in
     if [ $sanitize -eq 1 ]; then
       build="$here/build/sanitize-clang"
       mkdir -p "$build"
+      # The test modules whose cases run in seconds under the sanitizers are compiled at -O0 (tests/CMakeLists.txt):
+      # measured with clang 14 (CPU seconds, compile at -O1 with the precompiled header -> -O0 without it; run):
+      # test_models 122 -> 62 (run 3 -> 12), test_graph 55 -> 21 (run 1 -> 7), test_model 44 -> 14, test_core 20 -> 13,
+      # test_io 13 -> 5 (runs under 1 s). test_kinematics (69 -> 30, but its run 3 -> 34 s), test_search, test_optim,
+      # test_collision and test_planning run too long unoptimized and stay at -O1.
+      sanitize_o0_modules="models;graph;model;core;io"
       # clang: its ASan + UBSan build of the tests compiles about 3x faster than g++'s (measured on the
       # collision tests), and the tests then run under a second compiler. Header-only, with the tests' precompiled
       # header: measured at bd1e0b3 on the quiet machine, that build took 260 s against 322 s in the compiled mode
       # (clang's -fpch-instantiate-templates already shares the instantiations; the sanitized library is large).
       step "configure (ASan + UBSan, clang)" configure "$build" -DCMAKE_CXX_COMPILER=clang++ \
         -DCMAKE_BUILD_TYPE=Sanitize -DCMAKE_CXX_FLAGS_SANITIZE="-O1" -DVKC_SANITIZE=ON -DVKC_WERROR=ON -DVKC_UNITY_TESTS=ON \
+        "-DVKC_TEST_O0_MODULES=${sanitize_o0_modules}" \
         -DVKC_BUILD_TESTS=ON -DVKC_BUILD_TUTORIALS=OFF -DVKC_BUILD_BENCHMARKS=OFF -DVKC_BUILD_DOCS=OFF -DVKC_BUILD_TOOLS=OFF
       step "build the tests (ASan + UBSan)" cmake --build "$build" -j "$jobs"
       step "check that CTest has every test the project defines" check_test_count "$build" 0

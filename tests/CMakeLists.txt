@@ -5,6 +5,10 @@ include(Catch)
 
 add_library(vkc_catch_main OBJECT catch_main.cpp)
 target_link_libraries(vkc_catch_main PUBLIC Catch2::Catch2 vkc_dev_flags)
+# Catch2's runner (its command line, reporters, test registry) is not what the tests measure, and its code is large:
+# unoptimized, it compiles in 8 s of CPU under clang's sanitizers instead of 30 s at -O1, and in 11 s instead of 15 s
+# with g++ at -O2. The test cases themselves keep the build's optimization.
+target_compile_options(vkc_catch_main PRIVATE -O0)
 
 include(${PROJECT_SOURCE_DIR}/cmake/VkcKdl.cmake)
 
@@ -38,6 +42,16 @@ endif()
 # while the tutorials and the demo keep -O2; the sanitizer pass is -O1 as well.
 set(VKC_TEST_COMPILE_OPTIONS "" CACHE STRING "Extra compile options of the test executables (e.g. -O1)")
 
+# Test modules compiled unoptimized (-O0), for a build where compiling costs more than running: the sanitizer pass
+# gives the modules whose cases run in seconds there, whose compile time then halves (test_models under clang's ASan +
+# UBSan: 122 s of CPU at -O1 with the precompiled header, 62 s at -O0 without it, its run 3 s -> 12 s). They do not
+# use the shared precompiled header, which is compiled at the build's optimization level (clang refuses a header
+# built with a different __OPTIMIZE__).
+set(VKC_TEST_O0_MODULES "" CACHE STRING "Test modules (e.g. models;graph) compiled at -O0, without the precompiled header")
+
+set(VKC_TEST_TMPDIR ${CMAKE_CURRENT_BINARY_DIR}/tmp)
+file(MAKE_DIRECTORY ${VKC_TEST_TMPDIR})
+
 # Longest to compile first: make starts targets in this order, so the big translation units do not end the build alone
 # on one core.
 set(VKC_TEST_MODULES planning models collision optim kinematics graph model io search core)
@@ -54,7 +68,9 @@ foreach(module IN LISTS VKC_TEST_MODULES)
   target_link_libraries(test_${module} PRIVATE ${VKC_CLIENT_TARGET} vkc_dev_flags Catch2::Catch2)
   target_compile_options(test_${module} PRIVATE ${VKC_TEST_COMPILE_OPTIONS})
   target_compile_definitions(test_${module} PRIVATE VKC_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
-  if(VKC_TEST_PCH)
+  if(module IN_LIST VKC_TEST_O0_MODULES)
+    target_compile_options(test_${module} PRIVATE -O0)
+  elseif(VKC_TEST_PCH)
     target_precompile_headers(test_${module} REUSE_FROM vkc_test_pch)
   endif()
   # One CTest entry per test file (Catch2 tags each case with its file name), so that `ctest -j` spreads a module's
@@ -64,6 +80,9 @@ foreach(module IN LISTS VKC_TEST_MODULES)
     get_filename_component(stem ${source} NAME_WE)
     add_test(NAME ${module}/${stem}
              COMMAND test_${module} "[#${stem}]${VKC_TEST_FILTER}" --filenames-as-tags --warn NoTests --order decl)
+    # The temporary files of the tests (some have fixed names) in this build folder: CI runs the Release and the
+    # sanitizer pass at the same time.
+    set_tests_properties(${module}/${stem} PROPERTIES ENVIRONMENT "TMPDIR=${VKC_TEST_TMPDIR}")
   endforeach()
 endforeach()
 
