@@ -8,6 +8,7 @@
 
 #include "vkc/planning/baselines.hpp"
 #include "vkc/planning/task_plan.hpp"
+#include "untimed_options.hpp"
 
 using namespace vkc;
 
@@ -542,7 +543,7 @@ TEST_CASE("planner: an act's goal seeds with the base following the object keep 
   // (without the following seeds the act failed in the GCC build; whether it does depends on the rounding of the
   // drawn IK solutions, so that is not asserted)
   {
-    PlannerOptions o;
+    PlannerOptions o = testing::untimedOptions();  // the sanitized build at load hit the default time limit here
     o.goal_attraction_weight = 0.0;
     o.attempts = 1;
     o.ik.seed = 2021 + 1000u * 6;
