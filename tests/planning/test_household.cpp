@@ -294,3 +294,41 @@ TEST_CASE("household: the cabinet's act turns its goal placement back toward the
   CHECK(r.actions.front().stages[1].name == "act");
   CHECK(r.actions.front().stages[1].plan.attempts == 1);
 }
+
+TEST_CASE("household: a turn before a goto with the region's yaw held seeds and ranks its goal on the region's "
+          "centre line (turnOnCentreLine)",
+          "[planning][household]") {
+  const Scene s = householdScene();
+  const SequenceSetup setup = setupSequence(s, sceneTask(s, "open_narrow_door").start.nominal);
+  const VkcState& state = setup.scene.state;
+  const PlanningProblem p =
+      stageProblem(detail::actionView(setup, state, "", std::nullopt), state, state.base_link);
+  int ix = -1, iy = -1, iyaw = -1;
+  detail::planarBaseIndices(p, ix, iy, iyaw);
+  REQUIRE(ix >= 0);
+  // a region 1 m east of the base and 0.4 m north of it, its centre line along +x (yaw 0)
+  const Eigen::Vector2d at(p.start[ix], p.start[iy]);
+  const Eigen::Vector2d center = at + Eigen::Vector2d(1.0, 0.4);
+  PlannerOptions o;
+  o.ik.seeds = {p.start};
+  detail::turnOnCentreLine(p, center, 0.0, o);
+  // the first seed: the base's projection onto the line (x kept, y on it), facing the centre (due east, within a
+  // turn of the start's yaw); the seed the options had comes after it
+  REQUIRE(o.ik.seeds.size() == 2);
+  const Eigen::VectorXd& seed = o.ik.seeds.front();
+  CHECK(seed[ix] == Approx(at.x()).margin(1e-12));
+  CHECK(seed[iy] == Approx(center.y()).margin(1e-12));
+  CHECK(std::abs(std::remainder(seed[iyaw], 2 * M_PI)) < 1e-12);
+  CHECK(std::abs(seed[iyaw] - p.start[iyaw]) <= M_PI + 1e-12);
+  CHECK((o.ik.seeds.back() - p.start).norm() == 0.0);
+  for (int i = 0; i < p.model.nq(); ++i)
+    if (i != ix && i != iy && i != iyaw) CHECK(seed[i] == p.start[i]);
+  // the score: squared joint distance from the start plus kTurnLineWeight times the squared distance from the line
+  REQUIRE(o.ik.score);
+  CHECK(o.ik.score(p.start) == Approx(detail::kTurnLineWeight * 0.4 * 0.4).epsilon(1e-12));
+  Eigen::VectorXd q = p.start;
+  q[iy] = center.y() + 0.1;  // 0.5 m from the start, 0.1 m off the line
+  CHECK(o.ik.score(q) == Approx(0.25 + detail::kTurnLineWeight * 0.01).epsilon(1e-12));
+  q[iy] = center.y();  // on the line: the joint distance alone
+  CHECK(o.ik.score(q) == Approx(0.16).epsilon(1e-12));
+}
