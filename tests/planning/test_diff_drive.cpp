@@ -602,13 +602,11 @@ TEST_CASE("the reach chosen by the act: the bounded scores pick what the full sc
 
 TEST_CASE("the reach chosen by the act: the waypoint terms from its link pairs are those of the whole scene's contacts",
           "[planning][diff_drive][reach_choice]") {
-  const TaskSetup setup = setupTask(doorRoomScene(), "open_door", Eigen::Vector3d(3.5, 0.0, 0.0));
-  REQUIRE(setup.ok);
-  const PlanningProblem reach = reachProblem(setup);
   const PlannerOptions o = facingDiffDrive();
-  CollisionScene scene = makeCollisionScene(reach);
-  const GoalConfigurationResult g = goalConfiguration(reach, scene, o.ik);
-  REQUIRE(g.found);
+  const FacingDoorReach door = facingDoorReach();
+  const TaskSetup& setup = door.setup;
+  const PlanningProblem& reach = door.reach;
+  const GoalConfigurationResult& g = door.goal;
   PlanningProblem act = actProblem(setup, graspedState(setup, reach.chain.toModelQ(g.q)));
   act.start = detail::reachActStart(reach, act, g.q);
   CollisionScene act_scene = makeCollisionScene(act);

@@ -21,6 +21,25 @@ double lastValue(const SequenceResult& r, const std::string& joint) {
   return r.trajectory(r.trajectory.rows() - 1, it - r.joint_names.begin());
 }
 
+// A task's first action (an operate of `object`'s `joint`) after its grasp from `start`: the setup, the task's
+// actions, the grasp and the act problem that follows it.
+struct GraspedAct {
+  SequenceSetup setup;
+  std::vector<Action> actions;
+  ActionResult grasp;
+  PlanningProblem act;
+};
+GraspedAct graspedAct(const Scene& s, const std::string& task, const Eigen::Vector3d& start, const std::string& object,
+                      const std::string& joint, const PlannerOptions& options) {
+  GraspedAct r{setupSequence(s, start), sceneTaskActions(s, task), {}, {}};
+  r.grasp = planAction(r.setup, r.setup.scene.state, grasp(object), options, 1);
+  REQUIRE(r.grasp.status == PlanStatus::Success);
+  TaskSetup view = detail::actionView(r.setup, r.grasp.end_state, object, std::nullopt);
+  view.goals = {{r.grasp.end_state.object(object).jointName(joint), r.actions[0].value, r.actions[0].joint_tolerance}};
+  r.act = actProblem(view, r.grasp.end_state);
+  return r;
+}
+
 }  // namespace
 
 TEST_CASE("household: placementOn puts the cube on the dining table's top, anywhere with free yaw",
@@ -204,16 +223,12 @@ TEST_CASE("household: from a reach in another arm branch the narrow door's push 
   options.safety_distance = 0.005;  // as tutorial 08 plans the narrow door
   options.goal_attraction_weight = 0.0;
   // tutorial 08's start 12 (seed 14): its reach leaves the arm with wrist_2 at -pi beside the handle
-  const Eigen::Vector3d start = sampleStarts(s, "open_narrow_door", 20, 14).at(11);
-  const SequenceSetup setup = setupSequence(s, start);
-  const std::vector<Action> actions = sceneTaskActions(s, "open_narrow_door");
+  const GraspedAct ga = graspedAct(s, "open_narrow_door", sampleStarts(s, "open_narrow_door", 20, 14).at(11),
+                                   "narrow_door", "narrow_door_hinge", options);
+  const SequenceSetup& setup = ga.setup;
+  const std::vector<Action>& actions = ga.actions;
   REQUIRE(actions[0].base_on_start_side);  // the scene file's key
-  const ActionResult g = planAction(setup, setup.scene.state, grasp("narrow_door"), options, 1);
-  REQUIRE(g.status == PlanStatus::Success);
-  TaskSetup view = detail::actionView(setup, g.end_state, "narrow_door", std::nullopt);
-  view.goals = {{g.end_state.object("narrow_door").jointName("narrow_door_hinge"), actions[0].value,
-                 actions[0].joint_tolerance}};
-  const PlanningProblem act = actProblem(view, g.end_state);
+  const PlanningProblem& act = ga.act;
   const PlanningProblem held = detail::withHeldLatchKeys(act, detail::latchesOpenedByGoal(act, options));
   int ix = -1, iy = -1, iyaw = -1;
   detail::planarBaseIndices(act, ix, iy, iyaw);
@@ -254,15 +269,11 @@ TEST_CASE("household: the cabinet's act turns its goal placement back toward the
   const PlannerOptions options = testing::untimedOptions();
   // BM_Household's first start of the cabinet (10 starts, seed 42): the reach leaves the base facing the cabinet
   // (yaw about -3.2) and the act's first goal search finds one placement, turned about +3 rad
-  const Eigen::Vector3d start = sampleStarts(s, "open_cabinet", 10, 42).at(0);
-  const SequenceSetup setup = setupSequence(s, start);
-  const std::vector<Action> actions = sceneTaskActions(s, "open_cabinet");
-  const ActionResult g = planAction(setup, setup.scene.state, grasp("cabinet"), options, 1);
-  REQUIRE(g.status == PlanStatus::Success);
-  TaskSetup view = detail::actionView(setup, g.end_state, "cabinet", std::nullopt);
-  view.goals = {{g.end_state.object("cabinet").jointName("cabinet_door_joint"), actions[0].value,
-                 actions[0].joint_tolerance}};
-  const PlanningProblem act = actProblem(view, g.end_state);
+  const GraspedAct ga = graspedAct(s, "open_cabinet", sampleStarts(s, "open_cabinet", 10, 42).at(0), "cabinet",
+                                   "cabinet_door_joint", options);
+  const SequenceSetup& setup = ga.setup;
+  const std::vector<Action>& actions = ga.actions;
+  const PlanningProblem& act = ga.act;
   int ix = -1, iy = -1, iyaw = -1;
   detail::planarBaseIndices(act, ix, iy, iyaw);
   CollisionScene scene = makeCollisionScene(act);
