@@ -281,8 +281,21 @@ TEST_CASE("household: the cabinet's act turns its goal placement back toward the
   REQUIRE(plain.found);
   CHECK(std::abs(plain.q[iyaw] - act.start[iyaw]) > detail::kActLongTurn);
   // with the variants: a placement that turns at most kActTurnCount steps, on the closed chain, collision-free
+  // only a revolute act joint (the cabinet's hinge) gets them: a prismatic joint (the base's x) or a joint the act
+  // does not have leaves the options as they were
+  const std::string hinge = ga.grasp.end_state.object("cabinet").jointName("cabinet_door_joint");
+  REQUIRE(act.model.joint(act.model.jointIndex(hinge)).type == JointType::Revolute);
+  std::string prismatic;
+  for (int j = 0; j < act.model.njoints() && prismatic.empty(); ++j)
+    if (act.model.joint(j).type == JointType::Prismatic) prismatic = act.model.joint(j).name;
+  REQUIRE(!prismatic.empty());
+  for (const std::string& other : {prismatic, std::string("no_such_joint")}) {
+    PlannerOptions kept = options;
+    detail::actTurnVariants(act, other, kept);
+    CHECK_FALSE(kept.ik.variants);
+  }
   PlannerOptions turned = options;
-  detail::actTurnVariants(act, turned);
+  detail::actTurnVariants(act, hinge, turned);
   REQUIRE(turned.ik.variants);
   const GoalConfigurationResult back = goalConfiguration(act, scene, turned.ik);
   REQUIRE(back.found);

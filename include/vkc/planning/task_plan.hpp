@@ -683,8 +683,11 @@ inline constexpr int kActTurnCount = 3;
 // branch (solveUrIk()) that keeps the hand where the solution puts it (so the closed chain still holds), with the base
 // at the solution's position and its yaw at the start's plus k kActTurnStep, |k| <= kActTurnCount. goalConfiguration()
 // keeps the variants within the limits that are collision-free, and returns the nearest of all to the start, so a
-// placement that turns back toward the start's heading wins. Options unchanged without a UR arm or a planar base.
-inline void actTurnVariants(const PlanningProblem& act, PlannerOptions& options) {
+// placement that turns back toward the start's heading wins. Options unchanged without a UR arm or a planar base, or
+// when `act_joint` (the act's goal joint) is not a revolute joint of the act's model (see kActLongTurn).
+inline void actTurnVariants(const PlanningProblem& act, const std::string& act_joint, PlannerOptions& options) {
+  if (!act.model.hasJoint(act_joint) || act.model.joint(act.model.jointIndex(act_joint)).type != JointType::Revolute)
+    return;
   int ix = -1, iy = -1, iyaw = -1;
   planarBaseIndices(act, ix, iy, iyaw);
   if (ix < 0 || act.closed_chains.empty()) return;
@@ -732,9 +735,7 @@ inline bool operateStages(ActionResult& r, const SequenceSetup& setup, VkcState&
   PlannerOptions act_options = held ? first : options;
   PlanningProblem act = actProblem(view, state);
   if (a.base_on_start_side) actGoalSeeds(act, setup.scene.robot, act_options);
-  const JointSpec& act_joint = state.model.joint(state.model.jointIndex(view.goals.front().joint));
-  if (act_options.base.model == BaseModel::Holonomic && act_joint.type == JointType::Revolute)
-    actTurnVariants(act, act_options);
+  if (act_options.base.model == BaseModel::Holonomic) actTurnVariants(act, view.goals.front().joint, act_options);
   if (!runStage(r, "act", std::move(act), state, act_options, setup, deadline)) return false;
   state = state.withConfiguration(lastModelQ(r.stages.back().plan));
   if (!a.release) return true;
