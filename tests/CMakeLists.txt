@@ -80,8 +80,8 @@ foreach(module IN LISTS VKC_TEST_MODULES)
     get_filename_component(stem ${source} NAME_WE)
     add_test(NAME ${module}/${stem}
              COMMAND test_${module} "[#${stem}]${VKC_TEST_FILTER}" --filenames-as-tags --warn NoTests --order decl)
-    # The temporary files of the tests (some have fixed names) in this build folder: CI runs the Release and the
-    # sanitizer pass at the same time.
+    # The temporary files of the tests (test_acm, test_trials, test_models_directory use fixed names) in this build
+    # folder: two build trees' tests (the Release and the sanitizer pass) never share them.
     set_tests_properties(${module}/${stem} PROPERTIES ENVIRONMENT "TMPDIR=${VKC_TEST_TMPDIR}")
   endforeach()
 endforeach()
