@@ -52,9 +52,13 @@ set(VKC_TEST_O0_MODULES "" CACHE STRING "Test modules (e.g. models;graph) compil
 set(VKC_TEST_TMPDIR ${CMAKE_CURRENT_BINARY_DIR}/tmp)
 file(MAKE_DIRECTORY ${VKC_TEST_TMPDIR})
 
-# Longest to compile first: make starts targets in this order, so the big translation units do not end the build alone
-# on one core.
-set(VKC_TEST_MODULES planning models collision optim kinematics graph model io search core)
+# Longest to compile first (the sanitizer pass's clang units: planning, optim and kinematics are the three largest, then
+# models and collision): make starts targets in this order, so the big translation units do not end the build alone
+# on one core. With -j2 make gives a freed job slot to the first target in this list that can start; in the sanitizer
+# pass the -O0 modules (no precompiled header) take the slots until the header is built, so the order among the
+# modules that share the header decides what ends the build. CTest runs the entries in this order too (the long
+# sanitized planning, optim and collision files first).
+set(VKC_TEST_MODULES planning optim kinematics models collision search graph model core io)
 foreach(module IN LISTS VKC_TEST_MODULES)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*.cpp)
   if(NOT sources)
