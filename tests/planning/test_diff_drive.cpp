@@ -805,3 +805,53 @@ TEST_CASE("the door's act with a differential-drive base plans at its first atte
   CHECK(p.goal_configuration[0] < 6.0);  // the placement about 1.1 m through the doorway, the base turned
   CHECK(p.goal_configuration[2] > q[2] + 0.15);
 }
+
+TEST_CASE("a goal hint: the probe's reach goal, planned toward without a second goal search, gives the same plan",
+          "[planning][diff_drive][reach_choice]") {
+  const Scene scene = drawerRoomScene();
+  const TaskSetup setup = setupTask(scene, "open_drawer", sampleStarts(scene, "open_drawer", 1, 42).front());
+  REQUIRE(setup.ok);
+  const PlanningProblem reach = reachProblem(setup);
+  PlannerOptions o = facingDiffDrive(testing::untimedOptions());
+  o.attempts = 1;
+  // the probe's reach goal is the goal search's own (the same search as the reach's first attempt)
+  PlannerOptions probed = o;
+  CHECK(detail::plainProbeWorthPlanning(setup, o, &probed));  // the drawer's plain try is planned
+  REQUIRE(probed.goal_hint);
+  CollisionScene scene_r = makeCollisionScene(reach);
+  const GoalConfigurationResult searched = goalConfiguration(reach, scene_r, o.ik);
+  REQUIRE(searched.found);
+  const Eigen::VectorXd probe_goal = probed.goal_hint(reach);
+  CHECK(probe_goal == searched.q);
+  PlanningProblem elsewhere = reach;  // another start (another stage): no hint
+  elsewhere.start[0] += 0.1;
+  CHECK(probed.goal_hint(elsewhere).size() == 0);
+  // a probe not worth planning (the door's act from its reach passes the frame) leaves no hint
+  PlannerOptions door_probed = o;
+  const bool door_worth = detail::plainProbeWorthPlanning(facingDoorReach().setup, o, &door_probed);
+  CHECK(static_cast<bool>(door_probed.goal_hint) == door_worth);
+
+  const PlanResult plain = plan(reach, o);
+  REQUIRE(plain.status == PlanStatus::Success);
+  CHECK(plain.goal_configuration == searched.q);
+  int calls = 0;
+  PlannerOptions hinted = o;
+  hinted.goal_hint = [&](const PlanningProblem& p) {
+    ++calls;
+    CHECK(p.start == reach.start);
+    return probe_goal;
+  };
+  const PlanResult h = plan(reach, hinted);
+  CHECK(calls == 1);  // the first attempt only
+  REQUIRE(h.status == PlanStatus::Success);
+  CHECK(h.goal_configuration == searched.q);  // a solution of the goal converges where it is: the same goal ...
+  CHECK(h.trajectory == plain.trajectory);    // ... and the same plan, bit for bit
+
+  // a hint of the wrong size, or none (empty), leaves the goal search as it was
+  for (const Eigen::VectorXd& bad : {Eigen::VectorXd(), Eigen::VectorXd(Eigen::VectorXd::Zero(reach.model.nq() + 1))}) {
+    hinted.goal_hint = [bad](const PlanningProblem&) { return bad; };
+    const PlanResult b = plan(reach, hinted);
+    REQUIRE(b.status == PlanStatus::Success);
+    CHECK(b.trajectory == plain.trajectory);
+  }
+}

@@ -8,6 +8,7 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <string>
@@ -189,6 +190,12 @@ struct PlannerOptions {
   /// on a closed chain (an act) as a straight drive to the goal placement, re-timed by the object's schedule
   /// (closedChainDriveInitialization()); and is checked by the validation (copied into `validation.base`).
   BaseModelOptions base;
+  /// A goal configuration the caller already found for a problem (planTask()'s probe of a differential-drive task:
+  /// its reach's): called with the problem on plan()'s first attempt before the goal search, it returns a
+  /// configuration of the problem's nq entries, or an empty vector for none (another problem). One given is solved as
+  /// the goal search's only seed (hintedGoal(): a solution of the same goal converges where it is and is checked for
+  /// collisions as any); if it gives no solution the goal search runs as without it. Empty (the default): none.
+  std::function<Eigen::VectorXd(const PlanningProblem&)> goal_hint;
 
   /// @brief SCO settings used by default: the VKC authors' values (constraint tolerance 1e-3, trust expand 1.5 /
   /// shrink 0.5, min trust box 1e-3, min approx improve 1e-3), 100 iterations per penalty pass; the interior-point
@@ -708,6 +715,28 @@ inline bool followingDrivePlacement(const PlanContext& c, Eigen::VectorXd& q) {
   return true;
 }
 
+/// The goal of PlannerOptions::goal_hint for `c.held` (found = false without one): goalConfiguration() with the hint as
+/// its only seed (GoalIkOptions::seeds; no drawn seeds, no fallback seeds, no hooks, the first solution kept), so the
+/// configuration returned meets the goal and the clearance as a searched one does.
+inline GoalConfigurationResult hintedGoal(const PlanContext& c, const GoalIkOptions& ik) {
+  GoalConfigurationResult none;
+  if (!c.options.goal_hint) return none;
+  Eigen::VectorXd h = c.options.goal_hint(c.held);
+  if (h.size() != c.held.model.nq() || !h.allFinite()) return none;
+  GoalIkOptions one = ik;
+  one.seeds = {std::move(h)};
+  one.max_attempts = 0;
+  one.facing_attempts = 0;
+  one.keep_solutions = 1;
+  one.fallback_seeds.clear();
+  one.fallback_seed_source = nullptr;
+  one.score = nullptr;
+  one.score_below = nullptr;
+  one.variants = nullptr;
+  one.try_unperturbed_seed = true;
+  return goalConfiguration(c.held, c.scene, one, c.deadline);
+}
+
 /// Step 1 of an attempt: the goal configuration by IK (Interpolated and A* inits; the next attempt draws other
 /// seeds) and the initial trajectory toward it (A* base path, straight interpolation, or stationary).
 inline AttemptStep goalAndInitialTrajectory(const PlanContext& c, int attempt, GoalIkOptions& ikopt, PlanResult& res,
@@ -744,7 +773,13 @@ inline AttemptStep goalAndInitialTrajectory(const PlanContext& c, int attempt, G
       return {};
     }
   }
-  const GoalConfigurationResult goal = goalConfiguration(c.held, c.scene, ikopt, c.deadline);
+  // the caller's goal (PlannerOptions::goal_hint) on the first attempt, else the goal search
+  GoalConfigurationResult goal;
+  if (attempt == 0 && ikopt.try_unperturbed_seed) goal = hintedGoal(c, ikopt);
+  if (!goal.found && !goal.timed_out) {
+    res.timing.ik += goal.time;
+    goal = goalConfiguration(c.held, c.scene, ikopt, c.deadline);
+  }
   res.timing.ik += goal.time;
   if (goal.timed_out) return {AttemptStep::Stop, PlanStatus::TimeLimit, "goal configuration: " + goal.reason};
   ikopt.seed += 1000;                  // the next attempt draws other seeds ...

@@ -250,8 +250,12 @@ inline double reachCandidateScore(const TaskSetup& setup, const PlanningProblem&
 // reach's own goal placement (goalConfiguration() of the reach with `face_target`, as plan()'s first attempt finds
 // it) already passes the object's fixed link or itself (reachActDefect() > 0: the door's arm through its frame),
 // since the probe's act then fails and the choice by the act (chooseReachByAct()) is needed anyway; true when the
-// reach finds no goal placement (the probe says why).
-inline bool plainProbeWorthPlanning(const TaskSetup& setup, const PlannerOptions& options) {
+// reach finds no goal placement (the probe says why). `plain` (if given; it may be `options`, read before) gets, when
+// the probe is worth planning and found the reach's goal placement, a PlannerOptions::goal_hint that gives that
+// placement to the reach problem of `setup` (the same start): the probe's reach then plans toward it without
+// searching it again.
+inline bool plainProbeWorthPlanning(const TaskSetup& setup, const PlannerOptions& options,
+                                    PlannerOptions* plain = nullptr) {
   const PlanningProblem reach = reachProblem(setup);
   CollisionScene scene = makeCollisionScene(reach);
   GoalIkOptions ik = options.ik;
@@ -262,7 +266,13 @@ inline bool plainProbeWorthPlanning(const TaskSetup& setup, const PlannerOptions
   const PlanningProblem act = actProblem(setup, graspedState(setup, reach.chain.toModelQ(goal.q)));
   CollisionScene act_scene = makeCollisionScene(act);
   // any positive term ends the search: the probe only needs to know whether the defect is 0
-  return !(reachActDefect(setup, reach, act, act_scene, options, goal.q, std::numeric_limits<double>::min()) > 0.0);
+  if (reachActDefect(setup, reach, act, act_scene, options, goal.q, std::numeric_limits<double>::min()) > 0.0)
+    return false;
+  if (plain)
+    plain->goal_hint = [start = reach.start, q = goal.q](const PlanningProblem& p) {
+      return p.start.size() == start.size() && p.start == start ? q : Eigen::VectorXd();
+    };
+  return true;
 }
 
 }  // namespace detail

@@ -1224,7 +1224,7 @@ inline TaskPlanResult planTask(const TaskSetup& setup, const PlannerOptions& opt
   SequenceResult s;
   bool probe = true;  // skipped when the act from the plain reach's placement passes the object's fixed link
   try {
-    probe = !choose || detail::plainProbeWorthPlanning(setup, plain);
+    probe = !choose || detail::plainProbeWorthPlanning(setup, plain, &plain);  // the probe's reach goal kept
   } catch (const std::exception& e) {
     r.reason = detail::cat("planTask: ", e.what());
     return r;  // status InvalidProblem
