@@ -201,13 +201,17 @@ TEST_CASE("household: the narrow door is pushed open from west of the wall, then
   // pushed handle): the arm alone backs the hand off, the base held where the push left it
   const Eigen::MatrixXd& bq = back.plan.model_trajectory;
   CHECK((bq.bottomRows(1).leftCols(3) - bq.topRows(1).leftCols(3)).cwiseAbs().maxCoeff() <= 1e-3 + 1e-9);
-  // the turn faces the region (its yaw at the bearing of the region's centre, 0.05 rad), the goto ends in it with
-  // the arm at home (0.05 rad) and the base past the wall and the open panel
+  // the turn ends on the region's centre line (y = 2.98, within kTurnLineTolerance) facing along it, toward the
+  // region (its yaw at the bearing of the centre from the base's projection onto the line: the region's yaw 0, within
+  // 0.05 rad); the goto ends in the region with the arm at home (0.05 rad) and the base past the wall and the panel
   const StageResult& turn = r.actions[1].stages[0];
   const Eigen::MatrixXd& tq = turn.plan.model_trajectory;
   const Eigen::Vector2d c = actions[1].region.center;
-  const double bearing = std::atan2(c.y() - tq(0, 1), c.x() - tq(0, 0));
+  const Eigen::Vector2d on = detail::centreLinePoint(c, actions[1].region.yaw, Eigen::Vector2d(tq(0, 0), tq(0, 1)));
+  const double bearing = std::atan2(c.y() - on.y(), c.x() - on.x());
+  CHECK(std::abs(bearing - actions[1].region.yaw) < 1e-12);
   CHECK(std::abs(std::remainder(tq(tq.rows() - 1, 2) - bearing, 2 * M_PI)) < 0.05 + 1e-6);
+  CHECK(std::abs(tq(tq.rows() - 1, 1) - c.y()) <= detail::kTurnLineTolerance + 1e-6);
   CHECK(lastValue(r, "base_x") > 4.55 + setup.scene.robot.length / 2);
   CHECK((Eigen::Vector2d(lastValue(r, "base_x"), lastValue(r, "base_y")) - c).cwiseAbs().maxCoeff() <= 0.2 + 1e-2);
   for (std::size_t i = 0; i < setup.scene.robot.arm_joints.size(); ++i)
@@ -347,6 +351,13 @@ TEST_CASE("household: a turn before a goto with the region's yaw held seeds and 
   CHECK((o.ik.seeds.back() - p.start).norm() == 0.0);
   for (int i = 0; i < p.model.nq(); ++i)
     if (i != ix && i != iy && i != iyaw) CHECK(seed[i] == p.start[i]);
+  // centreLinePoint(): the nearest point of the line through the centre along the heading
+  const Eigen::Vector2d foot = detail::centreLinePoint(Eigen::Vector2d(1.0, 2.0), M_PI / 4, Eigen::Vector2d(3.0, 2.0));
+  CHECK(foot.x() == Approx(2.0).epsilon(1e-12));
+  CHECK(foot.y() == Approx(3.0).epsilon(1e-12));
+  const Eigen::Vector2d along = detail::centreLinePoint(center, 0.0, Eigen::Vector2d(0.5, 7.0));
+  CHECK(along.x() == Approx(0.5).epsilon(1e-12));
+  CHECK(along.y() == Approx(center.y()).epsilon(1e-12));
   // the score: squared joint distance from the start plus kTurnLineWeight times the squared distance from the line
   REQUIRE(o.ik.score);
   CHECK(o.ik.score(p.start) == Approx(detail::kTurnLineWeight * 0.4 * 0.4).epsilon(1e-12));

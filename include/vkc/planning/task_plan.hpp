@@ -768,14 +768,24 @@ inline bool useStage(ActionResult& r, const SequenceSetup& setup, VkcState& stat
 
 // Weight of the turn's goal search on the base's distance from the region's centre line (1/m^2; turnOnCentreLine()).
 inline constexpr double kTurnLineWeight = 10.0;
+// How far the turn's end may lie from the region's centre line when the region's yaw is held (m; gotoStage()): the
+// goto that follows drives along the line, and beside the narrow door's panel a base 9 mm off it does not fit.
+inline constexpr double kTurnLineTolerance = 0.002;
+
+/// @brief The point of the line through `center` along heading `yaw` (rad) nearest `at` (m, world x, y): where a
+/// goto's turn stage (gotoStage(), turnOnCentreLine()) puts the base on a region's centre line.
+inline Eigen::Vector2d centreLinePoint(const Eigen::Vector2d& center, double yaw, const Eigen::Vector2d& at) {
+  const Eigen::Vector2d dir(std::cos(yaw), std::sin(yaw));
+  return center + dir * (at - center).dot(dir);
+}
 
 // The goal search of a goto's "turn" stage (BaseRegion::turn_first) with the region's yaw held: the base's x, y are
 // free in that goal, and the search returns the solution nearest the start in joint space, which beside a doorway
 // can be 0.5 m off the line through the region's centre along its heading (the narrow door: the doorway's centre
 // line, where a base heading along it fits with millimetres to spare); the goto from there enters the doorway at an
 // angle and scrapes a jamb or the panel. Here the solutions are ranked by that distance too (kTurnLineWeight per m^2,
-// besides the squared joint distance), and the base's projection onto the line, facing the region, is the first
-// seed. `center`, `yaw`: the region's; `p`: the turn problem.
+// besides the squared joint distance), and the base's projection onto the line (centreLinePoint()), facing the
+// region, is the first seed. `center`, `yaw`: the region's; `p`: the turn problem.
 inline void turnOnCentreLine(const PlanningProblem& p, const Eigen::Vector2d& center, double yaw,
                              PlannerOptions& options) {
   int ix = -1, iy = -1, iyaw = -1;
@@ -787,8 +797,7 @@ inline void turnOnCentreLine(const PlanningProblem& p, const Eigen::Vector2d& ce
     return v.x() * dir.y() - v.y() * dir.x();
   };
   Eigen::VectorXd seed = p.start;
-  const Eigen::Vector2d at(p.start[ix], p.start[iy]);
-  const Eigen::Vector2d on = center + dir * (at - center).dot(dir);
+  const Eigen::Vector2d on = centreLinePoint(center, yaw, Eigen::Vector2d(p.start[ix], p.start[iy]));
   seed[ix] = on.x(), seed[iy] = on.y();
   seed[iyaw] = p.start[iyaw] + std::remainder(std::atan2(center.y() - on.y(), center.x() - on.x()) - p.start[iyaw],
                                               2 * M_PI);
@@ -803,7 +812,12 @@ inline void turnOnCentreLine(const PlanningProblem& p, const Eigen::Vector2d& ce
 // Goto: the base link into the region (x, y within the half extents, yaw held or free). With `stow_arm` the chain
 // ends at the end effector and every arm joint has its home value as a goal; with `turn_first` a "turn" stage comes
 // first: the base yaw at the bearing of the region's centre, x and y free (weights 0), the arm stowed as above; with
-// the region's yaw held, the turn's goal search prefers the base on the region's centre line (turnOnCentreLine()).
+// the region's yaw held, the turn ends on the region's centre line (within kTurnLineTolerance across it, free along
+// it) facing along it, at the bearing of the centre from the base's projection onto the line (centreLinePoint()),
+// and its goal search prefers the base on the line (turnOnCentreLine()). Facing the centre from where the base stands
+// instead (beside the narrow door, 0.09 rad off the doorway's heading), the goal search can return a base 0.7 m off
+// the line, whose turn sweeps a finger over the open panel; and from a turn's end 9 mm off the line the goto
+// scrapes the panel.
 inline bool gotoStage(ActionResult& r, const SequenceSetup& setup, VkcState& state, const Action& a,
                       const PlannerOptions& first, std::chrono::steady_clock::time_point deadline) {
   const BaseRegion& g = a.region;
@@ -820,10 +834,17 @@ inline bool gotoStage(ActionResult& r, const SequenceSetup& setup, VkcState& sta
   };
   const Eigen::Vector3d at = state.linkPose(base).translation();
   if (g.turn_first && (g.center - at.head<2>()).norm() > 1e-6) {  // (a base on the centre has no bearing)
-    const double bearing = std::atan2(g.center.y() - at.y(), g.center.x() - at.x());
+    // the bearing of the centre, x and y free; with the region's yaw held, from the base's point on the centre line,
+    // and the turn ends on that line (within kTurnLineTolerance across it, anywhere along it), facing along it
+    Eigen::Vector2d from = at.head<2>();
     Vector6<double> w = Vector6<double>::Ones();
     w[0] = w[1] = 0.0;
-    const Eigen::Isometry3d facing = planarPose(at.x(), at.y(), at.z(), bearing);
+    if (!g.free_yaw) {
+      const Eigen::Vector2d on = centreLinePoint(g.center, g.yaw, from);
+      if ((g.center - on).norm() > 1e-6) from = on, w[1] = regionWeight(kTurnLineTolerance, g.tolerance);
+    }
+    const double bearing = std::atan2(g.center.y() - from.y(), g.center.x() - from.x());
+    const Eigen::Isometry3d facing = planarPose(from.x(), from.y(), at.z(), bearing);
     PlanningProblem turn = problem(facing, w);
     PlannerOptions turn_options = first;
     if (!g.free_yaw) turnOnCentreLine(turn, g.center, g.yaw, turn_options);
