@@ -193,3 +193,50 @@ TEST_CASE("IK is deterministic for a given seed", "[ik]") {
   REQUIRE(a.q == b.q);
   REQUIRE(a.iterations == b.iterations);
 }
+
+TEST_CASE("IK joint weights: the weighted least-change solution of a linear error", "[ik]") {
+  // Two prismatic joints along x in series: the tip's x is q0 + q1, so reaching x = 0.9 leaves a line of solutions.
+  // With position-only weights J = [e_x e_x] and (J'J)_ii = 1, so the damping is D = lambda diag(2 w_0, 2 w_1), every
+  // step lies along D^-1 J' and the result is the solution of least sum_i w_i q_i^2 from the seed 0:
+  // q_i = 0.9 (1 / w_i) / (1 / w_0 + 1 / w_1), solved here directly from its KKT system.
+  const vkc::Model m = vkc::parseUrdf(R"(<robot name="rails">
+    <link name="root"/><link name="carriage"/><link name="tip"/>
+    <joint name="rail_0" type="prismatic"><parent link="root"/><child link="carriage"/><axis xyz="1 0 0"/>
+      <limit lower="-2" upper="2" effort="1" velocity="1"/></joint>
+    <joint name="rail_1" type="prismatic"><parent link="carriage"/><child link="tip"/><axis xyz="1 0 0"/>
+      <limit lower="-2" upper="2" effort="1" velocity="1"/></joint>
+  </robot>)");
+  const int tip = m.linkIndex("tip");
+  vkc::Data d(m);
+  const Eigen::Isometry3d target(Eigen::Translation3d(0.9, 0.0, 0.0));
+  vkc::IkOptions o;
+  o.weights << 1, 1, 1, 0, 0, 0;
+  o.tolerance = 1e-10;
+  o.max_restarts = 0;
+  for (const std::vector<double>& w : {std::vector<double>{1.0, 1.0}, {1.0, 100.0}, {5.0, 0.5}}) {
+    o.joint_weights = w;
+    const vkc::IkResult r = vkc::solveIk(m, d, tip, target, Eigen::VectorXd::Zero(2), o);
+    REQUIRE(r.status == IkStatus::Converged);
+    vkc::forwardKinematics(m, d, r.q);
+    CHECK(d.link_poses[tip].translation().x() == Approx(0.9).margin(1e-9));  // on the constraint
+    // KKT of min 1/2 q' W q s.t. [1 1] q = 0.9
+    Eigen::Matrix3d K;
+    K << w[0], 0, 1, 0, w[1], 1, 1, 1, 0;
+    const Eigen::Vector3d sol = K.fullPivLu().solve(Eigen::Vector3d(0, 0, 0.9));
+    CHECK(r.q[0] == Approx(sol[0]).margin(1e-8));
+    CHECK(r.q[1] == Approx(sol[1]).margin(1e-8));
+  }
+  // the heavy joint moves 1/100 as far as the light one
+  o.joint_weights = {1.0, 100.0};
+  const vkc::IkResult heavy = vkc::solveIk(m, d, tip, target, Eigen::VectorXd::Zero(2), o);
+  CHECK(heavy.q[1] == Approx(heavy.q[0] / 100.0).margin(1e-9));
+
+  o.joint_weights = {1.0};
+  auto bad = vkc::solveIk(m, d, tip, target, Eigen::VectorXd::Zero(2), o);
+  CHECK(bad.status == IkStatus::InvalidInput);
+  CHECK_THAT(bad.reason, Contains("joint_weights has size 1, expected nq = 2"));
+  o.joint_weights = {1.0, 0.0};
+  bad = vkc::solveIk(m, d, tip, target, Eigen::VectorXd::Zero(2), o);
+  CHECK(bad.status == IkStatus::InvalidInput);
+  CHECK_THAT(bad.reason, Contains("joint_weights[1] (joint 'rail_1') must be finite and > 0"));
+}

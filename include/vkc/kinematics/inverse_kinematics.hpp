@@ -1,6 +1,6 @@
 /// @file
 /// @brief Numerical inverse kinematics of one link pose: damped least squares (Levenberg-Marquardt) with joint
-/// limits, a joint mask, per-component weights and seeded random restarts.
+/// limits, a joint mask, per-component weights, per-joint damping weights and seeded random restarts.
 #pragma once
 
 #include <Eigen/Cholesky>
@@ -69,6 +69,12 @@ struct IkOptions {
   /// Wall-clock deadline (steady clock): once it has passed, the solve stops after the current iteration with
   /// IkStatus::TimeLimit. The default (the latest time point) means none, and the clock is then never read.
   std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max();
+  /// Per-joint weights of the damping (size nq, each finite and > 0; empty means all 1): the Levenberg-Marquardt
+  /// damping of joint i is \f$\lambda\,w_i\,(1 + (J^\top J)_{ii})\f$. On a redundant chain every step then lies
+  /// in the span of \f$D^{-1} J^\top\f$ (D the damping's diagonal), so a joint of weight w moves about 1/w as far
+  /// along the null space (for a linear error exactly the solution of least \f$\sum_i D_{ii}\,\Delta q_i^2\f$):
+  /// e.g. keep a mobile base where it is and let the arm take up the error.
+  std::vector<double> joint_weights;
 };
 
 /// @brief Outcome of solveIk().
@@ -162,7 +168,7 @@ inline IkAttemptEnd ikAttempt(IkProblem& P, Eigen::VectorXd& q, double& residual
           A(k, k) = 1.0;
           b[k] = 0.0;
         } else {
-          A(k, k) += lambda * (1.0 + H(k, k));
+          A(k, k) += lambda * (1.0 + H(k, k)) * (o.joint_weights.empty() ? 1.0 : o.joint_weights[P.free[k]]);
         }
       }
       dq = ldlt.compute(A).solve(b);
@@ -223,6 +229,12 @@ inline std::string ikInputError(const Model& model, const Data& data, int link_i
                        options.max_restarts);
   if (!options.mask.empty() && static_cast<int>(options.mask.size()) != nq)
     return detail::cat("mask has size ", options.mask.size(), ", expected nq = ", nq, " (or empty)");
+  if (!options.joint_weights.empty() && static_cast<int>(options.joint_weights.size()) != nq)
+    return detail::cat("joint_weights has size ", options.joint_weights.size(), ", expected nq = ", nq, " (or empty)");
+  for (std::size_t i = 0; i < options.joint_weights.size(); ++i)
+    if (!(options.joint_weights[i] > 0.0 && std::isfinite(options.joint_weights[i])))
+      return detail::cat("joint_weights[", i, "] (joint '", model.joint(model.qJoint(static_cast<int>(i))).name,
+                         "') must be finite and > 0, got ", options.joint_weights[i]);
   if (!(options.max_step > 0.0) || !(options.random_range > 0.0) || !(options.initial_damping > 0.0))
     return "max_step, random_range and initial_damping must be > 0";
   return {};
@@ -283,7 +295,8 @@ inline void ikReportOutcome(IkResult& result, IkAttemptEnd best_end, const IkOpt
 /// Minimizes \f$\tfrac12\|W e(q)\|^2\f$ with \f$e\f$ the pose error of poseError() (translation in the target
 /// frame and rotation vector) by Levenberg-Marquardt: \f$(J^\top J + \lambda(I + \mathrm{diag}\,J^\top J))\,
 /// \delta q = -J^\top W e\f$, \f$J = W\,\partial e/\partial\xi\;J_{link}\f$ (poseErrorJacobian() times the
-/// geometric Jacobian), restricted to the joints the mask frees. Joint limits are kept by projecting every
+/// geometric Jacobian), restricted to the joints the mask frees, the damping scaled per joint by
+/// IkOptions::joint_weights (if given). Joint limits are kept by projecting every
 /// step into them and freezing joints that sit on a limit while the gradient pushes outward (an active set).
 /// The damping adapts (divided by 3 after a successful step, multiplied by 4 after a failed one). An attempt
 /// ends when the error is below the tolerance, when it stalls (no descent possible: a local minimum) or after
