@@ -197,10 +197,11 @@ TEST_CASE("household: the narrow door is pushed open from west of the wall, then
   const Eigen::Isometry3d e1 = back.start.withConfiguration(detail::lastModelQ(back.plan)).linkPose(ee);
   const Eigen::Vector3d want = e0.linear() * setup.grasps.at("narrow_door").retreat_direction * 0.1;
   CHECK((e1.translation() - e0.translation() - want).norm() < 0.02);
-  // from this start the whole-chain retreat fails (its goal IK puts the base through the doorway, next to the
-  // pushed handle): the arm alone backs the hand off, the base held where the push left it
+  // (before the hinge act's base-damped projection, closedChainBaseWeight(), the act ended where the whole-chain
+  // retreat failed and the arm alone backed off with the base held; from where the act ends now the whole-chain
+  // retreat succeeds, and the base moves less than 0.1 m)
   const Eigen::MatrixXd& bq = back.plan.model_trajectory;
-  CHECK((bq.bottomRows(1).leftCols(3) - bq.topRows(1).leftCols(3)).cwiseAbs().maxCoeff() <= 1e-3 + 1e-9);
+  CHECK((bq.bottomRows(1).leftCols(2) - bq.topRows(1).leftCols(2)).norm() < 0.1);
   // the turn ends on the region's centre line (y = 2.98, within kTurnLineTolerance) facing along it, toward the
   // region (its yaw at the bearing of the centre from the base's projection onto the line: the region's yaw 0, within
   // 0.05 rad); the goto ends in the region with the arm at home (0.05 rad) and the base past the wall and the panel
@@ -366,4 +367,21 @@ TEST_CASE("household: a turn before a goto with the region's yaw held seeds and 
   CHECK(o.ik.score(q) == Approx(0.25 + detail::kTurnLineWeight * 0.01).epsilon(1e-12));
   q[iy] = center.y();  // on the line: the joint distance alone
   CHECK(o.ik.score(q) == Approx(0.16).epsilon(1e-12));
+}
+
+TEST_CASE("household: a goto's region goal starts with its penalty over the smallest region weight (gotoGoalPenalty)",
+          "[planning][household]") {
+  Vector6<double> w = Vector6<double>::Ones();
+  CHECK(detail::gotoGoalPenalty(10.0, w) == 10.0);  // a point goal: unchanged
+  w[0] = detail::regionWeight(0.2, 0.01);          // 0.05: 10 / 0.05
+  w[1] = detail::regionWeight(0.1, 0.01);          // 0.1
+  CHECK(detail::regionWeight(0.2, 0.01) == Approx(0.05).epsilon(1e-15));
+  CHECK(detail::gotoGoalPenalty(10.0, w) == Approx(200.0).epsilon(1e-12));
+  w[0] = 0.0;  // a free axis is left out: the other weight decides
+  CHECK(detail::gotoGoalPenalty(10.0, w) == Approx(100.0).epsilon(1e-12));
+  w[1] = 0.0;
+  CHECK(detail::gotoGoalPenalty(10.0, w) == 10.0);
+  w[5] = 0.0;  // the yaw's weight does not count
+  w[0] = 0.5;
+  CHECK(detail::gotoGoalPenalty(4.0, w) == Approx(8.0).epsilon(1e-12));
 }

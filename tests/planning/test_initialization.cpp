@@ -337,3 +337,39 @@ TEST_CASE("initialization: variants of the solutions join them, and the defect o
   CHECK_THROWS_WITH(initialTrajectoryDefect(p, scene, Eigen::MatrixXd::Zero(2, 1), 0.0), Catch::Contains("columns"));
   CHECK_THROWS_WITH(initialTrajectoryDefect(p, scene, still, -1.0), Catch::Contains("margin"));
 }
+
+TEST_CASE("initialization: a hinge act's projection damps the base and still closes the chain",
+          "[planning][init]") {
+  PlanningProblem p = closedChainProblem();
+  p.base_joints = {"base_x", "base_y", "base_yaw"};
+  // closedChainBaseWeight(): the weight for a revolute goal joint (the hinge), 1 for a prismatic one or none
+  CHECK(closedChainBaseWeight(p) == kClosedChainBaseWeight);
+  CHECK(kClosedChainBaseWeight > 1.0);
+  PlanningProblem slide = p;
+  slide.joint_goals = {{"base_x", 0.3, 0.05}};
+  CHECK(closedChainBaseWeight(slide) == 1.0);
+  slide.joint_goals.clear();
+  CHECK(closedChainBaseWeight(slide) == 1.0);
+
+  CollisionScene scene = makeCollisionScene(p);
+  const GoalConfigurationResult g = goalConfiguration(p, scene);
+  REQUIRE(g.found);
+  const int T = 12;
+  const Eigen::MatrixXd before = interpolatedInitialization(p.start, g.q, T);
+  Eigen::MatrixXd heavy = before, equal = before;
+  const auto never = std::chrono::steady_clock::time_point::max();
+  CHECK(projectOntoClosedChain(p, heavy, 1.0, never, {}, kClosedChainBaseWeight) == T - 1);
+  CHECK(projectOntoClosedChain(p, equal) == T - 1);  // the default: equal damping
+  const int h = p.model.qIndex("hinge");
+  for (int t = 0; t < T; ++t) {
+    CAPTURE(t);
+    CHECK(closedChainError(p, heavy.row(t).transpose()) < 1e-5);
+    CHECK(closedChainError(p, equal.row(t).transpose()) < 1e-5);
+    CHECK(heavy(t, h) == before(t, h));
+  }
+  // the weight changes the IK's path (the mini chain's one-dimensional null space leaves the base little choice
+  // here, so it need not move less: the weighted least change itself is checked in test_ik)
+  CHECK((heavy - equal).cwiseAbs().maxCoeff() > 1e-6);
+  CHECK_THROWS_WITH(projectOntoClosedChain(p, heavy, 1.0, never, {}, 0.0),
+                    Catch::Contains("base_weight must be finite and > 0, got 0"));
+}

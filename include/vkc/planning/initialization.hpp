@@ -1155,6 +1155,26 @@ inline GoalConfigurationResult goalConfiguration(
   return detail::goalFound(res, detail::nearestGoalSolution(solutions, problem.start, res.q, options), t0);
 }
 
+/// @brief Damping weight of the base joints in a hinge act's projection onto the closed chain
+/// (closedChainBaseWeight()).
+inline constexpr double kClosedChainBaseWeight = 100.0;
+
+/// @brief The base weight of projectOntoClosedChain() (the closed chain of Eq. (2)) for `problem`'s fresh
+/// initialization: kClosedChainBaseWeight when its first joint goal is a revolute joint (a hinge act: the door, the
+/// cabinet, the fridge), else 1.
+///
+/// The door act's A* base path turns the base inside the doorway, and the equal-damping projection turns it further
+/// (0.078 rad on good goals, 0.37-0.48 rad on the goals of the slow starts): the first QPs only undo that. Damped 100x
+/// the base keeps its heading within 0.009 rad and the arm closes the chain: over 20 door starts (issue #20's helper
+/// h21, damping every act's base) the act's QPs fell 184 -> 106, SCO iterations 143 -> 98, rejected steps 60 -> 27
+/// (weights 10, 30 and 1000 gave 147, 145 and 170 QPs). For prismatic acts (drawers) the same weight cost tutorial 06's
+/// authors' drawer room a start (41 -> 40/50), so they keep equal damping.
+inline double closedChainBaseWeight(const PlanningProblem& problem) {
+  if (problem.joint_goals.empty() || !problem.model.hasJoint(problem.joint_goals.front().joint)) return 1.0;
+  const auto& j = problem.model.joint(problem.model.jointIndex(problem.joint_goals.front().joint));
+  return j.type == JointType::Revolute ? kClosedChainBaseWeight : 1.0;
+}
+
 /// @brief Move every waypoint of an initial trajectory onto the closed chain of Eq. (2), keeping the goal joints.
 ///
 /// An interpolated or A* initialization of a VKC with a closed chain (the door frame fixed in its wall) breaks the
@@ -1174,16 +1194,22 @@ inline GoalConfigurationResult goalConfiguration(
 /// @param held_joints joints the IK keeps at their waypoint values besides the goal joints (e.g. the base joints of
 ///   a differential-drive base, whose initialization is a drive without lateral slip that a whole-chain correction
 ///   would break); names not in the chain are ignored.
+/// @param base_weight damping weight of the base joints (problem.base_joints) in the IK (IkOptions::joint_weights;
+///   the other joints 1): 1 (the default) gives every joint the same damping; a large value keeps the base at its
+///   initialized pose, its heading above all, and leaves the chain's error to the arm (closedChainBaseWeight()).
 /// @return the number of waypoints moved onto the closed chain.
-/// @throws vkc::InvalidArgument for a trajectory with the wrong number of columns or max_change <= 0.
+/// @throws vkc::InvalidArgument for a trajectory with the wrong number of columns, max_change <= 0 or a
+///   base_weight that is not finite and > 0.
 inline int projectOntoClosedChain(const PlanningProblem& problem, Eigen::MatrixXd& trajectory,
                                   double max_change = 1.0,
                                   std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max(),
-                                  const std::vector<std::string>& held_joints = {}) {
+                                  const std::vector<std::string>& held_joints = {}, double base_weight = 1.0) {
   const Model& m = problem.model;
   check(trajectory.cols() == m.nq(), "projectOntoClosedChain: trajectory has ", trajectory.cols(),
         " columns, expected the chain's nq = ", m.nq());
   check(max_change > 0.0, "projectOntoClosedChain: max_change must be > 0, got ", max_change);
+  check(base_weight > 0.0 && std::isfinite(base_weight),
+        "projectOntoClosedChain: base_weight must be finite and > 0, got ", base_weight);
   if (problem.closed_chains.empty() || trajectory.rows() < 2) return 0;
   const ClosedChainSpec& cc = problem.closed_chains.front();
   check(m.hasLink(cc.link), "projectOntoClosedChain: closed-chain link '", cc.link, "' is not in the chain");
@@ -1197,6 +1223,11 @@ inline int projectOntoClosedChain(const PlanningProblem& problem, Eigen::MatrixX
   ik.max_iterations = 60;
   ik.max_restarts = 0;
   ik.deadline = deadline;
+  if (base_weight != 1.0) {
+    ik.joint_weights.assign(m.nq(), 1.0);
+    for (const std::string& j : problem.base_joints)
+      if (m.hasJoint(j) && m.jointQIndex(m.jointIndex(j)) >= 0) ik.joint_weights[m.qIndex(j)] = base_weight;
+  }
   const int link = m.linkIndex(cc.link);
   Data data(m);
   Eigen::VectorXd correction = Eigen::VectorXd::Zero(m.nq());

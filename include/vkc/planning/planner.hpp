@@ -831,7 +831,7 @@ inline void fitInitialTrajectory(const PlanContext& c, Eigen::MatrixXd& init, Pl
     // a differential-drive base drives in step with the object, the arm alone takes up the closed chain
     if (options.base.model != BaseModel::DifferentialDrive ||
         closedChainDriveInitialization(c.held, init, 1.0, c.deadline) < 0)
-      projectOntoClosedChain(c.held, init, 1.0, c.deadline);
+      projectOntoClosedChain(c.held, init, 1.0, c.deadline, {}, closedChainBaseWeight(c.held));
     res.timing.ik += secondsSince(tp);
   }
 }

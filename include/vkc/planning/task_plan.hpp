@@ -809,6 +809,22 @@ inline void turnOnCentreLine(const PlanningProblem& p, const Eigen::Vector2d& ce
   };
 }
 
+/// @brief The initial \f$\mu\f$ of a goto's region goal (Eq. (3) on the base link; gotoStage()): `penalty` (the
+/// options' `pose_goal_penalty`) over the smaller of the region's x, y weights `w` (regionWeight(): tolerance / half
+/// extent, so a weighted error at the tolerance is the base at the region's edge). The goal's rows are the weighted
+/// errors, so with the plain penalty a metre of the base's distance from the region costs only
+/// `penalty` x w (0.5 for the narrow door's doorway, w = 0.05), less than the base velocity's pull of Eq. (1): the
+/// first penalty pass gives the goal up and the SCO needs a second (the narrow door's goto: 13-24 SQP iterations; with
+/// this penalty 1-2). The base link's x, y rows are linear in the planar base's joints, so a larger \f$\mu\f$ costs
+/// the trust region nothing there (planner.hpp's note on pose goals concerns the arm's curved rows). A weight of 0 (a
+/// free axis) is left out; unchanged (`penalty`) when no weight is in (0, 1).
+inline double gotoGoalPenalty(double penalty, const Vector6<double>& w) {
+  double smallest = 1.0;
+  for (int i = 0; i < 2; ++i)
+    if (w[i] > 0.0) smallest = std::min(smallest, w[i]);
+  return penalty / smallest;
+}
+
 // Goto: the base link into the region (x, y within the half extents, yaw held or free). With `stow_arm` the chain
 // ends at the end effector and every arm joint has its home value as a goal; with `turn_first` a "turn" stage comes
 // first: the base yaw at the bearing of the region's centre, x and y free (weights 0), the arm stowed as above; with
@@ -856,7 +872,9 @@ inline bool gotoStage(ActionResult& r, const SequenceSetup& setup, VkcState& sta
   w[0] = regionWeight(g.half_extent.x(), g.tolerance);
   w[1] = regionWeight(g.half_extent.y(), g.tolerance);
   if (g.free_yaw) w[5] = 0.0;
-  if (!runStage(r, "goto", problem(T, w), state, first, setup, deadline)) return false;
+  PlannerOptions goto_options = first;
+  goto_options.pose_goal_penalty = gotoGoalPenalty(first.pose_goal_penalty, w);
+  if (!runStage(r, "goto", problem(T, w), state, goto_options, setup, deadline)) return false;
   state = state.withConfiguration(lastModelQ(r.stages.back().plan));
   return true;
 }
