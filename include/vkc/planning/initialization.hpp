@@ -1169,6 +1169,8 @@ inline constexpr double kClosedChainBaseWeight = 100.0;
 /// h21, damping every act's base) the act's QPs fell 184 -> 106, SCO iterations 143 -> 98, rejected steps 60 -> 27
 /// (weights 10, 30 and 1000 gave 147, 145 and 170 QPs). For prismatic acts (drawers) the same weight cost tutorial 06's
 /// authors' drawer room a start (41 -> 40/50), so they keep equal damping.
+/// @param problem the planning problem (its model and first joint goal are read)
+/// @return kClosedChainBaseWeight or 1.
 inline double closedChainBaseWeight(const PlanningProblem& problem) {
   if (problem.joint_goals.empty() || !problem.model.hasJoint(problem.joint_goals.front().joint)) return 1.0;
   const auto& j = problem.model.joint(problem.model.jointIndex(problem.joint_goals.front().joint));
