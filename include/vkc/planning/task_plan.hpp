@@ -815,9 +815,10 @@ inline void turnOnCentreLine(const PlanningProblem& p, const Eigen::Vector2d& ce
 /// errors, so with the plain penalty a metre of the base's distance from the region costs only
 /// `penalty` x w (0.5 for the narrow door's doorway, w = 0.05), less than the base velocity's pull of Eq. (1): the
 /// first penalty pass gives the goal up and the SCO needs a second (the narrow door's goto: 13-24 SQP iterations; with
-/// this penalty 1-2). The base link's x, y rows are linear in the planar base's joints, so a larger \f$\mu\f$ costs
-/// the trust region nothing there (planner.hpp's note on pose goals concerns the arm's curved rows). A weight of 0 (a
-/// free axis) is left out; unchanged (`penalty`) when no weight is in (0, 1).
+/// this penalty 1 QP each over BM_Household/1's 10 starts at a6f0271). The base link's x, y rows are linear in the
+/// planar base's joints, so a larger \f$\mu\f$ costs the trust region nothing there (planner.hpp's note on pose
+/// goals concerns the arm's curved rows). A weight of 0 (a free axis) is left out; unchanged (`penalty`) when no
+/// weight is in (0, 1).
 inline double gotoGoalPenalty(double penalty, const Vector6<double>& w) {
   double smallest = 1.0;
   for (int i = 0; i < 2; ++i)
